@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(speechface VERSION 0.1.0 DESCRIPTION "Speech to a rendered talking 3-D face" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SPEECHFACE_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(SPEECHFACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SPEECHFACE_TESTS "Build the GoogleTest suites" ON)
+option(SPEECHFACE_BENCH "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Dependencies)
+include(Warnings)
+include(Sanitizers)
+include(Shaders)
+include(Modules)
+
+if(SPEECHFACE_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+
+# Modules in dependency order: each may use only those listed before it
+# (../shared/design/ARCHITECTURE.md). Tests beside the code: src/<m>/*_test.cpp.
+speechface_module(core   DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
+speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
+speechface_module(render DEPS speechface_vk sf::openimageio glm::glm TEST_LABEL gpu)
+
+add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_render sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
+target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+speechface_warnings(speechface)
+
+if(SPEECHFACE_TESTS)
+  add_subdirectory(tests)
+endif()
+if(SPEECHFACE_BENCH)
+  add_subdirectory(tools/bench)
+endif()

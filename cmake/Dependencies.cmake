@@ -1,0 +1,30 @@
+# Every third-party package, found through its real CMake config or pkg-config.
+# Two Debian 12 packaging traps are worked around here (see ARCHITECTURE.md).
+find_package(PkgConfig REQUIRED)
+
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+find_package(glm CONFIG REQUIRED)
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+add_library(sf::openimageio INTERFACE IMPORTED)
+target_link_libraries(sf::openimageio INTERFACE PkgConfig::OIIO)
+
+# OpenSubdiv's CMake config names static libraries Debian does not ship.
+find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
+add_library(sf::opensubdiv INTERFACE IMPORTED)
+target_include_directories(sf::opensubdiv INTERFACE ${OPENSUBDIV_INCLUDE_DIR})
+target_link_libraries(sf::opensubdiv INTERFACE ${OPENSUBDIV_CPU_LIBRARY})
+
+if(SPEECHFACE_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+if(SPEECHFACE_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+endif()

@@ -1,0 +1,11 @@
+// Each subcommand of `speechface` registers itself on the root CLI11 app.
+// A command's callback throws speechface::Error for anything the user must fix.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace speechface::app {
+
+void add_doctor_command(CLI::App& root);
+void add_render_command(CLI::App& root);
+
+}  // namespace speechface::app

@@ -1,0 +1,27 @@
+// speechface: speech in, a rendered talking 3-D face out. See README.md.
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "core/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App root{"speechface: turns recorded speech into a talking 3-D face and renders it offline"};
+  root.set_version_flag("--version", std::string("speechface ") + speechface::kVersion);
+  root.require_subcommand(1);
+  speechface::app::add_doctor_command(root);
+  speechface::app::add_render_command(root);
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return root.exit(e);
+  } catch (const speechface::Error& e) {
+    std::fprintf(stderr, "speechface: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "speechface: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

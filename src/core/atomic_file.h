@@ -1,0 +1,33 @@
+// Outputs appear complete or not at all: write to a hidden temporary name in the
+// destination folder, then rename over the final name (atomic on POSIX filesystems).
+#pragma once
+#include <filesystem>
+#include <string_view>
+
+namespace speechface {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path final_path);
+  ~AtomicFile();  // removes the temporary file unless commit() succeeded
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // Where to write: same folder as the final file, so the rename cannot cross devices.
+  const std::filesystem::path& temp_path() const { return temp_; }
+  const std::filesystem::path& final_path() const { return final_; }
+  void commit();  // renames temp -> final; throws Error on failure
+
+ private:
+  std::filesystem::path final_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// Writes `bytes` to `path` through an AtomicFile, creating parent folders.
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+// True when `path` is a temporary file an interrupted AtomicFile left behind.
+bool is_partial_output(const std::filesystem::path& path);
+
+}  // namespace speechface

@@ -1,0 +1,39 @@
+// Frames out (and back in, for tests and goldens) as OpenEXR through OpenImageIO.
+// Writes are atomic: a hidden temporary file renamed into place when complete.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace speechface::render {
+
+// Interleaved float pixels, row 0 at the top, `channels.size()` values per pixel.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::string> channels;  // e.g. R G B A Z, N.X N.Y N.Z, albedo.R ...
+  std::vector<float> pixels;
+
+  int channel_index(const std::string& name) const;  // -1 when absent
+  float at(int x, int y, int channel) const {
+    return pixels[(static_cast<size_t>(y) * width + x) * channels.size() + channel];
+  }
+};
+
+struct ExrOptions {
+  std::string compression = "zip";  // any OpenEXR compression OIIO knows: none, zip, piz, dwaa ...
+  // Channels stored as 32-bit float (depth needs the precision); all others are half.
+  std::vector<std::string> float_channels = {"Z"};
+  std::vector<std::pair<std::string, std::string>> metadata;  // string attributes
+};
+
+void write_exr(const std::filesystem::path& path, const Image& image, const ExrOptions& options = {});
+
+// Reads every channel as float; throws Error naming the file when it cannot.
+Image read_image(const std::filesystem::path& path);
+
+// "OpenImageIO 2.4.7" etc., for `speechface doctor`.
+std::string openimageio_version();
+
+}  // namespace speechface::render

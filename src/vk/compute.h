@@ -1,0 +1,49 @@
+// A compute pipeline over N storage buffers (bindings 0..N-1 of set 0) plus a
+// push-constant block: the shape of every compute pass the renderer runs.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vk/buffer.h"
+
+namespace speechface::vk {
+
+class ComputePipeline {
+ public:
+  // `shader` names an embedded shader (e.g. "scale_buffer.comp").
+  ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
+                  uint32_t push_constant_bytes);
+  ~ComputePipeline();
+  ComputePipeline(const ComputePipeline&) = delete;
+  ComputePipeline& operator=(const ComputePipeline&) = delete;
+
+  // Binds `buffers` (in binding order), pushes `constants` and dispatches `groups_x` groups.
+  // Descriptor sets come from a per-pipeline pool, allocated once per distinct binding.
+  void dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
+                const void* constants, uint32_t groups_x, uint32_t groups_y = 1);
+
+ private:
+  void release() noexcept;
+  VkDescriptorSet descriptor_set_for(std::span<const Buffer* const> buffers);
+
+  VkDevice device_ = VK_NULL_HANDLE;
+  uint32_t buffer_count_ = 0;
+  uint32_t push_constant_bytes_ = 0;
+  VkShaderModule module_ = VK_NULL_HANDLE;
+  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  std::vector<std::pair<std::vector<VkBuffer>, VkDescriptorSet>> sets_;
+};
+
+// Makes one compute pass's writes visible to the next pass and to the host.
+void compute_to_compute_barrier(VkCommandBuffer cmd);
+
+// Vulkan shader module from an embedded shader; throws Error for an unknown name.
+VkShaderModule create_shader_module(VkDevice device, const std::string& shader);
+
+}  // namespace speechface::vk

@@ -1,0 +1,21 @@
+# Renders the built-in scene with the real binary and checks the EXR with oiiotool,
+# a reader nobody here wrote.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${SPEECHFACE} render --test-scene --width 96 --height 54 --frames 2 --out ${OUT}
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "speechface render failed: ${rc}")
+endif()
+foreach(f frame_0000.exr frame_0001.exr)
+  execute_process(COMMAND oiiotool --info -v ${OUT}/${f} OUTPUT_VARIABLE info RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "oiiotool cannot read ${f}")
+  endif()
+  if(NOT info MATCHES "96 x +54, 5 channel" OR NOT info MATCHES "speechface:version")
+    message(FATAL_ERROR "unexpected EXR header for ${f}:\n${info}")
+  endif()
+endforeach()
+file(GLOB leftovers ${OUT}/.*)
+if(leftovers)
+  message(FATAL_ERROR "partial files left behind: ${leftovers}")
+endif()

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The one list of Debian packages speechface needs to build, test and run.
+# Installs only what is missing; prints nothing when everything is present.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config make git
+  # design card: Vulkan (lavapipe), glslang, GLM, OpenSubdiv, OpenImageIO, Eigen
+  mesa-vulkan-drivers libvulkan-dev vulkan-tools glslang-tools glslang-dev spirv-tools
+  libglm-dev libosd-dev libopenimageio-dev openimageio-tools libeigen3-dev
+  # audio, text front end, file formats, command line
+  libsndfile1-dev libsamplerate0-dev libespeak-ng-dev espeak-ng
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtinyobjloader-dev
+  # tests, benchmarks, reference tools, previews
+  libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
