@@ -25,7 +25,7 @@ TEST(Context, FindsADeviceWithAName) {
   auto ctx = try_context(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   EXPECT_FALSE(ctx->info().name.empty());
-  EXPECT_GE(VK_API_VERSION_MINOR(ctx->info().api_version), 2u) << ctx->info().api_version_string();
+  EXPECT_GE(VK_API_VERSION_MINOR(ctx->info().api_version), 3u) << ctx->info().api_version_string();
 }
 
 TEST(ComputePipeline, ScalesABufferLikeTheCpu) {

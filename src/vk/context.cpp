@@ -70,7 +70,7 @@ VkInstance create_instance() {
   app.pApplicationName = "speechface";
   app.applicationVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
   app.pEngineName = "speechface";
-  app.apiVersion = VK_API_VERSION_1_2;
+  app.apiVersion = VK_API_VERSION_1_3;
   VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   info.pApplicationInfo = &app;
   VkInstance instance = VK_NULL_HANDLE;
@@ -161,7 +161,13 @@ Context::Context() {
     queue_info.queueFamilyIndex = queue_family_;
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
+    if (VK_API_VERSION_MINOR(props.apiVersion) < 3 && VK_API_VERSION_MAJOR(props.apiVersion) == 1)
+      throw Error("Vulkan: " + info_.name + " offers Vulkan " + info_.api_version_string() +
+                  "; speechface needs 1.3 (dynamic rendering)");
+    VkPhysicalDeviceVulkan13Features features13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    features13.dynamicRendering = VK_TRUE;
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    device_info.pNext = &features13;
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
     check(vkCreateDevice(physical_, &device_info, nullptr, &device_), "vkCreateDevice");

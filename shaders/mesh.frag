@@ -1,0 +1,107 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Main pass fragment stage: energy-conserving Lambert + GGX (Smith, Schlick), a wrap /
+// subsurface term for skin, PCF shadows from the key light, procedural eyes.
+// Output is linear and un-tone-mapped, plus AOVs (normal, albedo, depth); ids: id.frag.
+layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
+#include "shading.glsl"
+layout(binding = 5) uniform sampler2DShadow shadow_map;
+
+layout(location = 0) in vec3 world_position;
+layout(location = 1) in vec3 world_normal;
+layout(location = 2) in vec2 texcoord;
+
+layout(location = 0) out vec4 out_beauty;
+layout(location = 1) out vec4 out_normal;
+layout(location = 2) out vec4 out_albedo;
+layout(location = 3) out float out_depth;
+
+const float PI = 3.14159265358979;
+
+float ggx_d(float n_h, float a) {
+  float a2 = a * a;
+  float d = n_h * n_h * (a2 - 1.0) + 1.0;
+  return a2 / (PI * d * d);
+}
+float smith_g1(float n_x, float a) {
+  float k = a * 0.5;  // Schlick-GGX fit of Smith with alpha = roughness^2
+  return n_x / (n_x * (1.0 - k) + k);
+}
+vec3 fresnel(float v_h, vec3 f0) { return f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0); }
+
+float shadow_factor(vec3 p) {
+  vec4 l = frame.light_view_proj * vec4(p, 1.0);
+  vec3 c = l.xyz / l.w;
+  vec2 uv = c.xy * 0.5 + 0.5;
+  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || c.z > 1.0) return 1.0;
+  vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
+  float lit = 0.0;
+  for (int y = -1; y <= 1; ++y)  // 3x3 PCF: soft edges at little cost
+    for (int x = -1; x <= 1; ++x) lit += texture(shadow_map, vec3(uv + vec2(x, y) * texel, c.z));
+  return lit / 9.0;
+}
+
+// Eye: sclera, iris with radial fibres and a limbal ring, pupil; by angle from the gaze axis.
+vec3 eye_albedo(Material m, vec3 p) {
+  vec3 d = normalize(p - m.eye_centre.xyz);
+  vec3 f = normalize(m.eye_forward.xyz);
+  float angle = acos(clamp(dot(d, f), -1.0, 1.0));
+  float iris = m.eye_forward.w;
+  if (angle < iris * 0.42) return vec3(0.012);
+  if (angle < iris) {
+    vec3 side = normalize(cross(f, vec3(0.0, 1.0, 0.0)));
+    vec3 up = cross(side, f);
+    float phi = atan(dot(d, up), dot(d, side));
+    float fibres = 0.75 + 0.25 * sin(phi * 37.0) * sin(phi * 11.0 + angle * 40.0);
+    float ring = smoothstep(iris * 0.8, iris, angle);
+    return m.iris_colour.rgb * fibres * (1.0 - 0.7 * ring);
+  }
+  float vessels = 1.0 - 0.08 * smoothstep(iris * 2.5, iris * 4.0, angle);
+  return vec3(0.82, 0.78, 0.74) * vessels;
+}
+
+void main() {
+  uint object = triangle_object[gl_PrimitiveID];
+  Material m = frame.materials[object];
+  vec3 n = normalize(world_normal);
+  vec3 v = normalize(frame.camera_position.xyz - world_position);
+  if (dot(n, v) < 0.0) n = -n;  // inside of the mouth and lips seen from behind
+  vec3 albedo = m.params.z > 0.5 ? eye_albedo(m, world_position) : m.base_colour.rgb;
+  float roughness = max(m.base_colour.a, 0.03);
+  float a = roughness * roughness;
+  vec3 f0 = vec3(m.params.x);
+  float wrap = m.params.y;
+
+  vec3 colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
+  for (uint i = 0; i < frame.counts.x; ++i) {
+    Light light = frame.lights[i];
+    vec3 l;
+    vec3 radiance = light.colour.rgb;
+    if (light.position_type.w < 0.5) {
+      l = normalize(light.position_type.xyz);
+    } else {
+      vec3 to_light = light.position_type.xyz - world_position;
+      float dist2 = max(dot(to_light, to_light), 1e-6);
+      l = to_light * inversesqrt(dist2);
+      radiance /= dist2;  // inverse-square falloff
+    }
+    float shadow = light.colour.a > 0.5 ? shadow_factor(world_position) : 1.0;
+    float n_l_raw = dot(n, l);
+    float n_l = max(n_l_raw, 0.0);
+    // Wrap lighting: light bleeds past the terminator, tinted like blood under skin.
+    float wrapped = max((n_l_raw + wrap) / (1.0 + wrap), 0.0) / (1.0 + wrap);
+    vec3 h = normalize(l + v);
+    float n_v = max(dot(n, v), 1e-4), n_h = max(dot(n, h), 0.0), v_h = max(dot(v, h), 0.0);
+    vec3 F = fresnel(v_h, f0);
+    vec3 spec = ggx_d(n_h, a) * smith_g1(n_l, a) * smith_g1(n_v, a) * F / max(4.0 * n_v * n_l, 1e-4);
+    vec3 kd = (1.0 - F);  // energy conservation: what the specular lobe reflects is not diffused
+    vec3 diffuse = albedo / PI * mix(vec3(n_l * shadow), vec3(wrapped) * mix(vec3(1.0), m.subsurface.rgb, m.params.w) *
+                                     mix(1.0, shadow, 0.7), m.params.w);
+    // Intensities are scaled by PI so that intensity 1 lights a white diffuser to 1.
+    colour += radiance * PI * (kd * diffuse + spec * n_l * shadow);
+  }
+  out_beauty = vec4(colour, 1.0);
+  out_normal = vec4(n, 0.0);
+  out_albedo = vec4(albedo, 1.0);
+  out_depth = -(frame.view * vec4(world_position, 1.0)).z;
+}

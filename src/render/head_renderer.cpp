@@ -1,0 +1,484 @@
+#include "render/head_renderer.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "vk/compute.h"
+#include "vk/graphics.h"
+#include "vk/image.h"
+
+namespace speechface::render {
+
+namespace {
+
+// std430 mirrors of shaders/shading.glsl.
+struct GpuLight {
+  glm::vec4 position_type;
+  glm::vec4 colour;
+};
+struct GpuMaterial {
+  glm::vec4 base_colour, params, subsurface, eye_centre, eye_forward, iris_colour;
+};
+struct GpuFrame {
+  glm::mat4 view_proj, view, light_view_proj;
+  glm::vec4 camera_position, ambient;
+  glm::uvec4 counts;
+  GpuLight lights[4];
+  GpuMaterial materials[8];
+};
+static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + 8 * 96, "GpuFrame must match shading.glsl");
+
+constexpr uint32_t kGroup = 64;
+uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
+
+template <class T>
+vk::Buffer make_buffer(const vk::Context& ctx, const std::vector<T>& data, VkBufferUsageFlags extra = 0) {
+  // Never zero-sized: a head without difference shapes still binds its (empty) delta list.
+  vk::Buffer b(ctx, std::max<VkDeviceSize>(sizeof(T) * data.size(), 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | extra);
+  if (!data.empty()) b.upload<T>(data);
+  return b;
+}
+
+std::vector<glm::vec4> to_vec4(const std::vector<glm::vec3>& v) {
+  std::vector<glm::vec4> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) out[i] = glm::vec4(v[i], 1.0f);
+  return out;
+}
+
+void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst) {
+  VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  b.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
+  b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+  vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, nullptr, 0, nullptr);
+}
+
+VkSampleCountFlagBits sample_bits(const vk::Context& ctx, int samples) {
+  const VkSampleCountFlags offered =
+      ctx.limits().framebufferColorSampleCounts & ctx.limits().framebufferDepthSampleCounts;
+  const VkSampleCountFlagBits bits = static_cast<VkSampleCountFlagBits>(samples);
+  if ((samples != 1 && samples != 4 && samples != 8) || !(offered & bits)) {
+    std::string list;
+    for (int s : {1, 2, 4, 8, 16})
+      if (offered & static_cast<VkSampleCountFlags>(s)) list += (list.empty() ? "" : ", ") + std::to_string(s);
+    throw Error("render: " + std::to_string(samples) + " MSAA samples requested; " + ctx.info().name +
+                " offers " + list);
+  }
+  return bits;
+}
+
+// The main pass's colour targets, in fragment-output order; the id pass adds one more.
+constexpr std::array<VkFormat, 4> kTargetFormats = {
+    VK_FORMAT_R32G32B32A32_SFLOAT,  // beauty
+    VK_FORMAT_R32G32B32A32_SFLOAT,  // normal
+    VK_FORMAT_R32G32B32A32_SFLOAT,  // albedo
+    VK_FORMAT_R32_SFLOAT,           // depth (view-space distance along -z)
+};
+constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;  // object id + 1, 0 = nothing
+
+}  // namespace
+
+const std::vector<std::string>& aov_channels() {
+  static const std::vector<std::string> names = {"R",   "G",   "B",   "A",        "Z",        "N.X",
+                                                 "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "id"};
+  return names;
+}
+
+struct HeadRenderer::Impl {
+  const vk::Context& ctx;
+  scene::RenderSettings settings;
+  size_t control_count, refined_count, triangle_count;
+  int components;
+  HeadGeometry meta;  // sizes, ranges, jaw, object centres (the big arrays live on the GPU)
+  glm::vec3 bounds_centre{0.0f};
+  float bounds_radius = 1.0f;
+
+  vk::Buffer base, delta_offsets, deltas, shares, morphed, jaw_weight, deformed;
+  vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined;
+  vk::Buffer triangles, vertex_face_offsets, vertex_faces, normals, uvs, triangle_object, frame;
+  vk::ComputePipeline morph, jaw, stencil, normal_pass;
+  VkSampleCountFlagBits samples;
+  std::vector<std::unique_ptr<vk::Image>> msaa_targets, resolved;
+  std::unique_ptr<vk::Image> depth, shadow_map, id_target, id_depth;
+  vk::Sampler shadow_sampler;
+  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, id_pipeline;
+  std::vector<std::unique_ptr<vk::Buffer>> readback;
+  VkQueryPool queries = VK_NULL_HANDLE;
+
+  Impl(const vk::Context& c, const HeadGeometry& head, const scene::RenderSettings& s)
+      : ctx(c),
+        settings(s),
+        control_count(head.base.size()),
+        refined_count(head.refined_count()),
+        triangle_count(head.triangle_count()),
+        components(head.components),
+        base(make_buffer(c, to_vec4(head.base))),
+        delta_offsets(make_buffer(c, head.delta_offsets)),
+        deltas(make_buffer(c, head.deltas)),
+        shares(c, std::max<VkDeviceSize>(sizeof(float) * 2 * head.components, 16)),
+        morphed(c, sizeof(glm::vec4) * head.base.size()),
+        jaw_weight(make_buffer(c, head.jaw_weight)),
+        deformed(c, sizeof(glm::vec4) * head.base.size()),
+        stencil_offsets(make_buffer(c, head.stencil_offsets)),
+        stencil_indices(make_buffer(c, head.stencil_indices)),
+        stencil_weights(make_buffer(c, head.stencil_weights)),
+        refined(c, sizeof(glm::vec4) * head.refined_count()),
+        triangles(make_buffer(c, head.triangles, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
+        vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
+        vertex_faces(make_buffer(c, head.vertex_faces)),
+        normals(c, sizeof(glm::vec4) * head.refined_count()),
+        uvs(make_buffer(c, head.uvs)),
+        triangle_object(make_buffer(c, head.triangle_object)),
+        frame(c, sizeof(GpuFrame)),
+        morph(c, "morph.comp", 5, sizeof(uint32_t)),
+        jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
+        stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
+        normal_pass(c, "normals.comp", 5, sizeof(uint32_t)),
+        samples(sample_bits(c, s.samples)),
+        shadow_sampler(c, true) {
+    meta.components = head.components;
+    meta.weight_min = head.weight_min;
+    meta.weight_max = head.weight_max;
+    meta.jaw_axis = glm::normalize(head.jaw_axis);
+    meta.jaw_pivot = head.jaw_pivot;
+    meta.objects = head.objects;
+    meta.object_centre = head.object_centre;
+
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& p : head.base) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    bounds_centre = 0.5f * (lo + hi);
+    bounds_radius = 0.6f * glm::length(hi - lo);  // padded: deformation may leave the base's box
+
+    const uint32_t w = static_cast<uint32_t>(s.width), h = static_cast<uint32_t>(s.height);
+    for (VkFormat f : kTargetFormats) {
+      resolved.push_back(std::make_unique<vk::Image>(
+          c, w, h, f, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT));
+      if (samples != VK_SAMPLE_COUNT_1_BIT)
+        msaa_targets.push_back(
+            std::make_unique<vk::Image>(c, w, h, f, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, samples));
+      readback.push_back(std::make_unique<vk::Buffer>(c, VkDeviceSize{w} * h * vk::format_size(f),
+                                                      VK_BUFFER_USAGE_TRANSFER_DST_BIT));
+    }
+    depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                                        samples);
+    id_target = std::make_unique<vk::Image>(c, w, h, kIdFormat,
+                                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    id_depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+    readback.push_back(std::make_unique<vk::Buffer>(c, VkDeviceSize{w} * h * vk::format_size(kIdFormat),
+                                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT));
+    const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size);
+    shadow_map = std::make_unique<vk::Image>(
+        c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+
+    const std::vector<const vk::Buffer*> raster_buffers = {&refined, &normals, &uvs, &triangle_object, &frame};
+    vk::GraphicsPipelineDesc shadow_desc;
+    shadow_desc.vertex_shader = "shadow.vert";
+    shadow_desc.storage_buffers = 5;
+    shadow_desc.depth_bias = true;
+    shadow_pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
+    shadow_pipeline->bind_resources(raster_buffers, {});
+
+    vk::GraphicsPipelineDesc main_desc;
+    main_desc.vertex_shader = "mesh.vert";
+    main_desc.fragment_shader = "mesh.frag";
+    main_desc.storage_buffers = 5;
+    main_desc.samplers = 1;
+    main_desc.color_formats.assign(kTargetFormats.begin(), kTargetFormats.end());
+    main_desc.samples = samples;
+    main_pipeline = std::make_unique<vk::GraphicsPipeline>(c, main_desc);
+    main_pipeline->bind_resources(raster_buffers, {{shadow_map->view(), shadow_sampler.handle()}});
+
+    vk::GraphicsPipelineDesc id_desc;
+    id_desc.vertex_shader = "mesh.vert";
+    id_desc.fragment_shader = "id.frag";
+    id_desc.storage_buffers = 5;
+    id_desc.color_formats = {kIdFormat};
+    id_pipeline = std::make_unique<vk::GraphicsPipeline>(c, id_desc);
+    id_pipeline->bind_resources(raster_buffers, {});
+
+    VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    q.queryCount = 8;
+    vk::check(vkCreateQueryPool(c.device(), &q, nullptr, &queries), "vkCreateQueryPool");
+  }
+
+  ~Impl() {
+    if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
+  }
+
+  void record_deform(VkCommandBuffer cmd, bool timestamps) {
+    auto stamp = [&](uint32_t i) {
+      if (timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, i);
+    };
+    const uint32_t nc = static_cast<uint32_t>(control_count), nr = static_cast<uint32_t>(refined_count);
+    if (timestamps) vkCmdResetQueryPool(cmd, queries, 0, 8);
+    stamp(0);
+    const vk::Buffer* morph_io[] = {&base, &delta_offsets, &deltas, &shares, &morphed};
+    morph.dispatch(cmd, morph_io, &nc, groups(nc));
+    vk::compute_to_compute_barrier(cmd);
+    stamp(1);
+    struct {
+      glm::vec4 pivot, axis_angle;
+      uint32_t count;
+    } jaw_params{glm::vec4(meta.jaw_pivot, 0.0f), glm::vec4(meta.jaw_axis, jaw_angle), nc};
+    const vk::Buffer* jaw_io[] = {&morphed, &jaw_weight, &deformed};
+    jaw.dispatch(cmd, jaw_io, &jaw_params, groups(nc));
+    vk::compute_to_compute_barrier(cmd);
+    stamp(2);
+    const vk::Buffer* stencil_io[] = {&deformed, &stencil_offsets, &stencil_indices, &stencil_weights, &refined};
+    stencil.dispatch(cmd, stencil_io, &nr, groups(nr));
+    vk::compute_to_compute_barrier(cmd);
+    stamp(3);
+    const vk::Buffer* normal_io[] = {&refined, &triangles, &vertex_face_offsets, &vertex_faces, &normals};
+    normal_pass.dispatch(cmd, normal_io, &nr, groups(nr));
+    memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                   VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
+                       VK_PIPELINE_STAGE_HOST_BIT);
+    stamp(4);
+  }
+
+  void upload_face(const scene::FaceState& face) {
+    const std::vector<float> s = target_shares(meta, face.weights);
+    if (!s.empty()) shares.upload<float>(s);
+    jaw_angle = face.jaw_radians;
+  }
+
+  float jaw_angle = 0.0f;
+};
+
+HeadRenderer::HeadRenderer(const vk::Context& ctx, const HeadGeometry& head, const scene::RenderSettings& settings) {
+  head.validate();
+  if (settings.width <= 0 || settings.height <= 0 || settings.width > 16384 || settings.height > 16384)
+    throw Error("render: image size must be 1..16384 pixels a side");
+  impl_ = std::make_unique<Impl>(ctx, head, settings);
+}
+
+HeadRenderer::~HeadRenderer() = default;
+
+std::vector<glm::vec3> HeadRenderer::deform(const scene::FaceState& face) {
+  impl_->upload_face(face);
+  impl_->ctx.run_commands([&](VkCommandBuffer cmd) { impl_->record_deform(cmd, false); });
+  std::vector<glm::vec3> out(impl_->refined_count);
+  auto p = impl_->refined.as<glm::vec4>();
+  for (size_t i = 0; i < out.size(); ++i) out[i] = glm::vec3(p[i]);
+  return out;
+}
+
+namespace {
+
+glm::mat4 light_matrix(const scene::Light& key, glm::vec3 centre, float radius) {
+  if (key.type == scene::Light::Type::directional) {
+    const glm::vec3 dir = glm::normalize(key.direction);
+    const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+    const glm::mat4 view = glm::lookAtRH(centre + dir * (2.0f * radius), centre, up);
+    return glm::orthoRH_ZO(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius) * view;
+  }
+  const glm::vec3 to_centre = centre - key.position;
+  const float dist = std::max(glm::length(to_centre), radius * 1.01f);
+  const glm::vec3 dir = to_centre / glm::length(to_centre);
+  const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+  const float fov = 2.0f * std::asin(std::min(radius / dist, 0.99f));
+  return glm::perspectiveRH_ZO(fov, 1.0f, std::max(dist - radius, 1e-3f), dist + radius) *
+         glm::lookAtRH(key.position, centre, up);
+}
+
+GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, const scene::RenderSettings& settings,
+                      const HeadGeometry& meta, glm::vec3 centre, float radius) {
+  GpuFrame f{};
+  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(camera.fov_y_degrees), aspect, camera.near_clip,
+                                         camera.far_clip);
+  proj[1][1] *= -1.0f;  // Vulkan's framebuffer y points down
+  f.view = glm::lookAtRH(camera.position, camera.target, camera.up);
+  f.view_proj = proj * f.view;
+  f.camera_position = glm::vec4(camera.position, 1.0f);
+  f.ambient = glm::vec4(settings.ambient, 0.0f);
+  if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
+  if (lighting.materials.size() != meta.objects.size())
+    throw Error("render: " + std::to_string(meta.objects.size()) + " objects but " +
+                std::to_string(lighting.materials.size()) + " materials");
+  bool key_taken = false;
+  f.light_view_proj = glm::mat4(1.0f);
+  for (size_t i = 0; i < lighting.lights.size(); ++i) {
+    const scene::Light& l = lighting.lights[i];
+    const bool point = l.type == scene::Light::Type::point;
+    const bool casts = l.shadow && !key_taken;
+    if (casts) {
+      f.light_view_proj = light_matrix(l, centre, radius);
+      key_taken = true;
+    }
+    f.lights[i].position_type = glm::vec4(point ? l.position : glm::normalize(l.direction), point ? 1.0f : 0.0f);
+    f.lights[i].colour = glm::vec4(l.colour * l.intensity, casts ? 1.0f : 0.0f);
+  }
+  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), 0, 0, 0);
+  for (size_t i = 0; i < lighting.materials.size(); ++i) {
+    const scene::Material& m = lighting.materials[i];
+    GpuMaterial& g = f.materials[i];
+    g.base_colour = glm::vec4(m.base_colour, m.roughness);
+    g.params = glm::vec4(m.specular, m.wrap, m.eye ? 1.0f : 0.0f, m.subsurface);
+    g.subsurface = glm::vec4(m.subsurface_tint, 0.0f);
+    g.eye_centre = glm::vec4(meta.object_centre[i], 1.0f);
+    g.eye_forward = glm::vec4(0.0f, 0.0f, 1.0f, glm::radians(m.iris_degrees));
+    g.iris_colour = glm::vec4(m.iris_colour, 0.0f);
+  }
+  return f;
+}
+
+}  // namespace
+
+Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face) {
+  Impl& r = *impl_;
+  r.upload_face(face);
+  const GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius);
+  std::memcpy(r.frame.data(), &params, sizeof params);
+  const bool has_shadow = params.lights[0].colour.a > 0.5f || params.lights[1].colour.a > 0.5f ||
+                          params.lights[2].colour.a > 0.5f || params.lights[3].colour.a > 0.5f;
+  const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
+  const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
+
+  r.ctx.run_commands([&](VkCommandBuffer cmd) {
+    r.record_deform(cmd, true);
+    const uint32_t tri_indices = static_cast<uint32_t>(r.triangle_count * 3);
+
+    // Shadow map from the key light (cleared to "far" = lit when no light casts).
+    const uint32_t sm = static_cast<uint32_t>(r.settings.shadow_map_size);
+    r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    VkRenderingAttachmentInfo shadow_depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    shadow_depth.imageView = r.shadow_map->view();
+    shadow_depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    shadow_depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    shadow_depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    shadow_depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo shadow_info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    shadow_info.renderArea = {{0, 0}, {sm, sm}};
+    shadow_info.layerCount = 1;
+    shadow_info.pDepthAttachment = &shadow_depth;
+    vkCmdBeginRendering(cmd, &shadow_info);
+    if (has_shadow) {
+      VkViewport vp{0, 0, static_cast<float>(sm), static_cast<float>(sm), 0, 1};
+      VkRect2D sc{{0, 0}, {sm, sm}};
+      vkCmdSetViewport(cmd, 0, 1, &vp);
+      vkCmdSetScissor(cmd, 0, 1, &sc);
+      r.shadow_pipeline->bind(cmd, nullptr);
+      vkCmdBindIndexBuffer(cmd, r.triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
+      vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
+    }
+    vkCmdEndRendering(cmd);
+    r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 5);
+
+    // Main pass: MSAA targets resolved into single-sample images.
+    std::vector<VkRenderingAttachmentInfo> colours;
+    const glm::vec4 bg = r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
+    for (size_t i = 0; i < kTargetFormats.size(); ++i) {
+      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+      if (msaa) r.msaa_targets[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+      VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+      a.imageView = msaa ? r.msaa_targets[i]->view() : r.resolved[i]->view();
+      a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      a.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+      if (i == 0) a.clearValue.color = {{bg.r, bg.g, bg.b, bg.a}};
+      else a.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
+      if (msaa) {
+        a.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        a.resolveImageView = r.resolved[i]->view();
+        a.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      }
+      colours.push_back(a);
+    }
+    r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = r.depth->view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {w, h}};
+    info.layerCount = 1;
+    info.colorAttachmentCount = static_cast<uint32_t>(colours.size());
+    info.pColorAttachments = colours.data();
+    info.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &info);
+    VkViewport vp{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
+    VkRect2D sc{{0, 0}, {w, h}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    r.main_pipeline->bind(cmd, nullptr);
+    vkCmdBindIndexBuffer(cmd, r.triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
+    vkCmdEndRendering(cmd);
+
+    // Id pass: single sample, exact integers.
+    r.id_target->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    r.id_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    VkRenderingAttachmentInfo id_colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    id_colour.imageView = r.id_target->view();
+    id_colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    id_colour.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    id_colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    id_colour.clearValue.color.uint32[0] = 0;
+    depth.imageView = r.id_depth->view();
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &id_colour;
+    vkCmdBeginRendering(cmd, &info);
+    r.id_pipeline->bind(cmd, nullptr);
+    vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
+    vkCmdEndRendering(cmd);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 6);
+
+    std::vector<const vk::Image*> sources;
+    for (auto& img : r.resolved) sources.push_back(img.get());
+    sources.push_back(r.id_target.get());
+    for (size_t i = 0; i < sources.size(); ++i) {
+      sources[i]->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+      VkBufferImageCopy copy{};
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {w, h, 1};
+      vkCmdCopyImageToBuffer(cmd, sources[i]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             r.readback[i]->handle(), 1, &copy);
+    }
+    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 7);
+  });
+
+  uint64_t ts[8] = {};
+  vk::check(vkGetQueryPoolResults(r.ctx.device(), r.queries, 0, 8, sizeof ts, ts, sizeof(uint64_t),
+                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+            "vkGetQueryPoolResults");
+  const double period_ms = static_cast<double>(r.ctx.limits().timestampPeriod) * 1e-6;
+  auto ms = [&](int a, int b) { return static_cast<double>(ts[b] - ts[a]) * period_ms; };
+  timings_ = {ms(0, 1), ms(1, 2), ms(2, 3), ms(3, 4), ms(4, 5), ms(5, 6), ms(6, 7)};
+
+  // Interleave the targets into one multi-channel image.
+  const auto cpu_start = std::chrono::steady_clock::now();
+  Image image;
+  image.width = r.settings.width;
+  image.height = r.settings.height;
+  image.channels = aov_channels();
+  const size_t n = static_cast<size_t>(w) * h, nc = image.channels.size();
+  image.pixels.resize(n * nc);
+  auto beauty = r.readback[0]->as<float>(), normal = r.readback[1]->as<float>(),
+       albedo = r.readback[2]->as<float>(), z = r.readback[3]->as<float>();
+  auto id = r.readback[4]->as<uint32_t>();
+  for (size_t i = 0; i < n; ++i) {
+    float* px = &image.pixels[i * nc];
+    for (int k = 0; k < 4; ++k) px[k] = beauty[4 * i + k];
+    px[4] = z[i];
+    for (int k = 0; k < 3; ++k) px[5 + k] = normal[4 * i + k];
+    for (int k = 0; k < 3; ++k) px[8 + k] = albedo[4 * i + k];
+    px[11] = static_cast<float>(id[i]);
+  }
+  timings_.readback += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cpu_start).count();
+  return image;
+}
+
+}  // namespace speechface::render

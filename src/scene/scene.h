@@ -1,0 +1,62 @@
+// A scene: what to render (head rig, animation), how (camera, lights, materials,
+// render settings) and where to (output). Read from TOML by scene/scene_file.h.
+#pragma once
+#include <glm/glm.hpp>
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace speechface::scene {
+
+struct Camera {
+  glm::vec3 position{0.0f, 0.0f, 600.0f};
+  glm::vec3 target{0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fov_y_degrees = 30.0f;
+  float near_clip = 10.0f;
+  float far_clip = 5000.0f;
+};
+
+struct Light {
+  enum class Type { directional, point };
+  Type type = Type::directional;
+  glm::vec3 direction{0.0f, 0.0f, 1.0f};  // directional: towards the light
+  glm::vec3 position{0.0f};               // point
+  glm::vec3 colour{1.0f};
+  float intensity = 1.0f;  // directional: 1 lights a white diffuser facing it to 1; point: same at 1 unit
+  bool shadow = false;     // only the first shadowing light (the key) casts shadows
+};
+
+struct Material {
+  glm::vec3 base_colour{0.8f};  // linear
+  float roughness = 0.5f;
+  float specular = 0.04f;        // F0 reflectance at normal incidence
+  float subsurface = 0.0f;       // 0..1 share of the wrapped, tinted diffuse
+  float wrap = 0.0f;             // 0..1 how far light wraps past the terminator
+  glm::vec3 subsurface_tint{1.0f, 0.35f, 0.25f};
+  bool eye = false;              // procedural sclera / iris / pupil
+  glm::vec3 iris_colour{0.25f, 0.35f, 0.45f};
+  float iris_degrees = 32.0f;    // angular radius of the iris seen from the eye centre
+};
+
+struct RenderSettings {
+  int width = 640;
+  int height = 360;
+  int subdivision_level = 2;  // 0..4
+  int samples = 4;            // MSAA: 1, 4 or 8 (8 only where the device offers it)
+  glm::vec3 background{0.05f, 0.05f, 0.06f};
+  bool transparent = false;   // alpha 0 outside the head instead of the background colour
+  int shadow_map_size = 2048;
+  glm::vec3 ambient{0.03f, 0.035f, 0.04f};
+};
+
+// One frame's face state: PCA weights (in the model's units) and the jaw angle.
+struct FaceState {
+  std::vector<float> weights;
+  float jaw_radians = 0.0f;
+};
+
+}  // namespace speechface::scene

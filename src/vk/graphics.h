@@ -1,0 +1,67 @@
+// A graphics pipeline for dynamic rendering that pulls its vertices from storage
+// buffers (gl_VertexIndex), with one descriptor set: storage buffers at bindings
+// 0..B-1, combined image samplers after them, and a push-constant block.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vk/buffer.h"
+
+namespace speechface::vk {
+
+struct GraphicsPipelineDesc {
+  std::string vertex_shader;
+  std::string fragment_shader;  // empty: depth-only (shadow maps)
+  uint32_t storage_buffers = 0;
+  uint32_t samplers = 0;
+  uint32_t push_constant_bytes = 0;
+  std::vector<VkFormat> color_formats;
+  VkFormat depth_format = VK_FORMAT_D32_SFLOAT;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  VkCullModeFlags cull = VK_CULL_MODE_NONE;
+  bool depth_bias = false;  // slope-scaled bias for shadow maps
+};
+
+class GraphicsPipeline {
+ public:
+  GraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc);
+  ~GraphicsPipeline();
+  GraphicsPipeline(const GraphicsPipeline&) = delete;
+  GraphicsPipeline& operator=(const GraphicsPipeline&) = delete;
+
+  // Points the descriptor set at these resources (once; they stay bound).
+  void bind_resources(const std::vector<const Buffer*>& buffers,
+                      const std::vector<std::pair<VkImageView, VkSampler>>& images);
+  // Binds pipeline + set + push constants; the caller draws.
+  void bind(VkCommandBuffer cmd, const void* constants) const;
+
+ private:
+  void release() noexcept;
+
+  VkDevice device_ = VK_NULL_HANDLE;
+  GraphicsPipelineDesc desc_;
+  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+// A sampler owned by one RAII object (linear, clamp; compare mode for shadow maps).
+class Sampler {
+ public:
+  Sampler(const Context& ctx, bool depth_compare);
+  ~Sampler();
+  Sampler(const Sampler&) = delete;
+  Sampler& operator=(const Sampler&) = delete;
+  VkSampler handle() const { return sampler_; }
+
+ private:
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkSampler sampler_ = VK_NULL_HANDLE;
+};
+
+}  // namespace speechface::vk
