@@ -60,3 +60,42 @@ struct FaceState {
 };
 
 }  // namespace speechface::scene
+
+namespace speechface::scene {
+
+struct OutputSettings {
+  std::filesystem::path folder = "out/render";  // relative paths: to the scene file's folder
+  std::string pattern = "frame_{:04d}.exr";     // {} or {:0Nd} takes the frame number
+  double fps = 25.0;
+  int first_frame = 0;
+  int last_frame = 0;  // inclusive
+  std::vector<std::string> aovs = {"beauty", "Z", "N", "albedo", "id"};
+  std::string compression = "zip";
+};
+
+struct HeadSettings {
+  std::filesystem::path rig;                   // a rig (see docs/rig-format.md) or an OBJ mesh
+  std::map<std::string, Material> materials;   // by object name: skin, teeth, tongue, palate, eyes ...
+};
+
+struct AnimationSettings {
+  std::filesystem::path file;  // per-frame weights (ANIM JSON/CSV); empty: constant weights
+  FaceState constant;          // used when `file` is empty
+};
+
+struct Scene {
+  std::filesystem::path file;  // the scene file itself
+  std::string hash;            // FNV-1a of its bytes, written into every frame's metadata
+  OutputSettings output;
+  Camera camera;
+  std::vector<Light> lights;
+  std::filesystem::path environment;  // optional lat-long EXR
+  HeadSettings head;
+  AnimationSettings animation;
+  RenderSettings render;
+};
+
+// Formats `pattern` for a frame number; throws Error for a pattern without {} or {:0Nd}.
+std::string frame_file_name(const std::string& pattern, int frame);
+
+}  // namespace speechface::scene

@@ -1,0 +1,369 @@
+#include "scene/scene_file.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace speechface::scene {
+
+namespace {
+namespace fs = std::filesystem;
+
+size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+FileLoc loc(const fs::path& file, const toml::source_region& r) {
+  return FileLoc{file.string(), static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
+}
+
+// Reads one table's keys, remembers which were asked for, and rejects the rest.
+class Fields {
+ public:
+  Fields(const toml::table& table, std::string section, const fs::path& file)
+      : table_(table), section_(std::move(section)), file_(file) {}
+
+  const toml::node* node(std::string_view key) {
+    used_.insert(std::string(key));
+    return table_.get(key);
+  }
+
+  double number(std::string_view key, double fallback, double lo = -1e30, double hi = 1e30) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    std::optional<double> v = n->value<double>();
+    if (!v) fail(*n, key, "expected a number");
+    if (*v < lo || *v > hi)
+      fail(*n, key, "expected a value in [" + trim(lo) + ", " + trim(hi) + "], got " + trim(*v));
+    return *v;
+  }
+  float real(std::string_view key, float fallback, double lo = -1e30, double hi = 1e30) {
+    return static_cast<float>(number(key, fallback, lo, hi));
+  }
+  int integer(std::string_view key, int fallback, int lo, int hi) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (!n->is_integer()) fail(*n, key, "expected an integer");
+    const int64_t v = n->as_integer()->get();
+    if (v < lo || v > hi) fail(*n, key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    return static_cast<int>(v);
+  }
+  bool boolean(std::string_view key, bool fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) fail(*n, key, "expected true or false");
+    return n->as_boolean()->get();
+  }
+  std::string string(std::string_view key, const std::string& fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (!n->is_string()) fail(*n, key, "expected a string");
+    return n->as_string()->get();
+  }
+  std::string choice(std::string_view key, const std::string& fallback, const std::vector<std::string>& allowed) {
+    const toml::node* n = node(key);
+    const std::string v = string(key, fallback);
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(*n, key, "expected one of " + list + ", got \"" + v + "\"" + suggestion(v, allowed));
+    }
+    return v;
+  }
+  fs::path path(std::string_view key) {
+    const std::string s = string(key, "");
+    if (s.empty()) return {};
+    fs::path p(s);
+    return p.is_absolute() ? p : file_.parent_path() / p;
+  }
+  glm::vec3 vec3(std::string_view key, glm::vec3 fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 3) fail(*n, key, "expected an array of 3 numbers");
+    glm::vec3 v;
+    for (size_t i = 0; i < 3; ++i) {
+      std::optional<double> x = (*a)[i].value<double>();
+      if (!x) fail((*a)[i], key, "expected a number");
+      v[static_cast<int>(i)] = static_cast<float>(*x);
+    }
+    return v;
+  }
+  std::vector<float> floats(std::string_view key) {
+    const toml::node* n = node(key);
+    std::vector<float> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) fail(*n, key, "expected an array of numbers");
+    for (const toml::node& e : *a) {
+      std::optional<double> x = e.value<double>();
+      if (!x) fail(e, key, "expected a number");
+      out.push_back(static_cast<float>(*x));
+    }
+    return out;
+  }
+  std::vector<std::string> strings(std::string_view key, const std::vector<std::string>& fallback,
+                                   const std::vector<std::string>& allowed) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    const toml::array* a = n->as_array();
+    if (!a) fail(*n, key, "expected an array of strings");
+    std::vector<std::string> out;
+    for (const toml::node& e : *a) {
+      if (!e.is_string()) fail(e, key, "expected a string");
+      const std::string s = e.as_string()->get();
+      if (std::find(allowed.begin(), allowed.end(), s) == allowed.end())
+        fail(e, key, "unknown value \"" + s + "\"" + suggestion(s, allowed));
+      out.push_back(s);
+    }
+    return out;
+  }
+
+  // Every key not asked for is a mistake (a typo most of the time): say so.
+  void finish(const std::vector<std::string>& also_allowed = {}) const {
+    std::vector<std::string> known(used_.begin(), used_.end());
+    known.insert(known.end(), also_allowed.begin(), also_allowed.end());
+    for (const auto& [k, v] : table_) {
+      const std::string key(k.str());
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      throw Error(loc(file_, k.source()), "unknown key '" + key + "' in " + section_ + suggestion(key, known));
+    }
+  }
+
+  [[noreturn]] void fail(const toml::node& n, std::string_view key, const std::string& what) const {
+    throw Error(loc(file_, n.source()), section_ + " " + std::string(key) + ": " + what);
+  }
+
+ private:
+  static std::string trim(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  static std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+    std::string best;
+    size_t best_d = 3;  // only close matches are worth suggesting
+    for (const auto& c : candidates) {
+      const size_t d = edit_distance(word, c);
+      if (d < best_d) {
+        best_d = d;
+        best = c;
+      }
+    }
+    return best.empty() ? "" : " (did you mean '" + best + "'?)";
+  }
+
+  const toml::table& table_;
+  std::string section_;
+  const fs::path& file_;
+  std::set<std::string> used_;
+};
+
+const toml::table* sub_table(const toml::table& root, std::string_view name, const fs::path& file) {
+  const toml::node* n = root.get(name);
+  if (!n) return nullptr;
+  if (!n->is_table()) throw Error(loc(file, n->source()), "[" + std::string(name) + "] must be a table");
+  return n->as_table();
+}
+
+Material read_material(const toml::table& t, const std::string& section, const fs::path& file) {
+  Fields f(t, section, file);
+  Material m;
+  m.base_colour = f.vec3("base_colour", m.base_colour);
+  m.roughness = f.real("roughness", m.roughness, 0.0, 1.0);
+  m.specular = f.real("specular", m.specular, 0.0, 1.0);
+  m.subsurface = f.real("subsurface", m.subsurface, 0.0, 1.0);
+  m.wrap = f.real("wrap", m.wrap, 0.0, 1.0);
+  m.subsurface_tint = f.vec3("subsurface_tint", m.subsurface_tint);
+  m.eye = f.boolean("eye", m.eye);
+  m.iris_colour = f.vec3("iris_colour", m.iris_colour);
+  m.iris_degrees = f.real("iris_degrees", m.iris_degrees, 5.0, 80.0);
+  f.finish();
+  return m;
+}
+
+uint64_t fnv1a(std::string_view bytes) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::string frame_file_name(const std::string& pattern, int frame) {
+  const size_t open = pattern.find('{');
+  const size_t close = pattern.find('}', open == std::string::npos ? 0 : open);
+  if (open == std::string::npos || close == std::string::npos)
+    throw Error("output pattern \"" + pattern + "\" has no {} for the frame number");
+  const std::string spec = pattern.substr(open + 1, close - open - 1);
+  int width = 0;
+  if (!spec.empty()) {
+    // Only {:0Nd} / {:Nd}: the forms frame sequences use.
+    if (spec.size() < 3 || spec[0] != ':' || spec.back() != 'd')
+      throw Error("output pattern \"" + pattern + "\": expected {} or {:04d}, got {" + spec + "}");
+    const std::string digits = spec.substr(1, spec.size() - 2);
+    if (digits.empty() || digits.size() > 2 || !std::all_of(digits.begin(), digits.end(), ::isdigit))
+      throw Error("output pattern \"" + pattern + "\": expected {} or {:04d}, got {" + spec + "}");
+    width = std::stoi(digits);
+  }
+  std::string number = std::to_string(frame);
+  if (static_cast<int>(number.size()) < width) number.insert(0, static_cast<size_t>(width) - number.size(), '0');
+  return pattern.substr(0, open) + number + pattern.substr(close + 1);
+}
+
+Scene parse_scene(std::string_view text, const fs::path& path) {
+  toml::table root;
+  try {
+    root = toml::parse(text, path.string());
+  } catch (const toml::parse_error& e) {
+    throw Error(loc(path, e.source()), std::string("not valid TOML: ") + std::string(e.description()));
+  }
+  Scene scene;
+  scene.file = path;
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
+  scene.hash = hash;
+
+  if (const toml::table* t = sub_table(root, "output", path)) {
+    Fields f(*t, "[output]", path);
+    OutputSettings& o = scene.output;
+    o.folder = f.path("folder");
+    if (o.folder.empty()) o.folder = path.parent_path() / "out";
+    o.pattern = f.string("pattern", o.pattern);
+    frame_file_name(o.pattern, 0);  // validate now, not at frame 0 of a long render
+    scene.render.width = f.integer("width", scene.render.width, 1, 16384);
+    scene.render.height = f.integer("height", scene.render.height, 1, 16384);
+    o.fps = f.number("fps", o.fps, 1.0, 1000.0);
+    o.first_frame = f.integer("first_frame", 0, 0, 10'000'000);
+    o.last_frame = f.integer("last_frame", o.first_frame, o.first_frame, 10'000'000);
+    o.aovs = f.strings("aovs", o.aovs, {"beauty", "Z", "N", "albedo", "id"});
+    o.compression = f.choice("compression", o.compression, {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "dwaa", "dwab"});
+    f.finish();
+  } else {
+    scene.output.folder = path.parent_path() / "out";
+  }
+
+  if (const toml::table* t = sub_table(root, "camera", path)) {
+    Fields f(*t, "[camera]", path);
+    Camera& c = scene.camera;
+    c.position = f.vec3("position", c.position);
+    c.target = f.vec3("target", c.target);
+    c.up = f.vec3("up", c.up);
+    const bool has_fov = t->contains("fov");
+    const bool has_focal = t->contains("focal_length");
+    if (has_fov && has_focal)
+      f.fail(*t->get("focal_length"), "focal_length", "give fov or focal_length + sensor_height, not both");
+    c.fov_y_degrees = f.real("fov", c.fov_y_degrees, 1.0, 170.0);
+    if (has_focal) {
+      const double focal = f.number("focal_length", 50.0, 1.0, 2000.0);
+      const double sensor = f.number("sensor_height", 24.0, 1.0, 100.0);
+      c.fov_y_degrees = static_cast<float>(2.0 * std::atan(sensor / (2.0 * focal)) * 180.0 / 3.14159265358979);
+    } else {
+      f.node("sensor_height");
+    }
+    c.near_clip = f.real("near", c.near_clip, 1e-4, 1e6);
+    c.far_clip = f.real("far", c.far_clip, c.near_clip, 1e9);
+    if (glm::length(c.position - c.target) < 1e-6f) f.fail(*t, "target", "the camera is at its target");
+    f.finish();
+  }
+
+  if (const toml::node* n = root.get("light")) {
+    const toml::array* lights = n->as_array();
+    if (!lights || !lights->is_array_of_tables()) throw Error(loc(path, n->source()), "light: expected [[light]] tables");
+    if (lights->size() > 4) throw Error(loc(path, n->source()), "at most 4 [[light]] tables are supported");
+    for (const toml::node& e : *lights) {
+      Fields f(*e.as_table(), "[[light]]", path);
+      Light l;
+      l.type = f.choice("type", "directional", {"directional", "point"}) == "point" ? Light::Type::point
+                                                                                      : Light::Type::directional;
+      if (l.type == Light::Type::directional) {
+        l.direction = f.vec3("direction", l.direction);
+        if (glm::length(l.direction) < 1e-6f) f.fail(e, "direction", "must not be zero");
+      } else {
+        l.position = f.vec3("position", l.position);
+      }
+      l.colour = f.vec3("colour", l.colour);
+      l.intensity = f.real("intensity", l.intensity, 0.0, 1e12);
+      l.shadow = f.boolean("shadow", l.shadow);
+      f.finish();
+      scene.lights.push_back(l);
+    }
+  }
+
+  if (const toml::table* t = sub_table(root, "environment", path)) {
+    Fields f(*t, "[environment]", path);
+    scene.environment = f.path("map");
+    scene.render.ambient = f.vec3("ambient", scene.render.ambient);
+    f.finish();
+  }
+
+  if (const toml::table* t = sub_table(root, "head", path)) {
+    Fields f(*t, "[head]", path);
+    scene.head.rig = f.path("rig");
+    if (const toml::node* m = f.node("materials")) {
+      if (!m->is_table()) f.fail(*m, "materials", "expected a table of [head.materials.NAME]");
+      for (const auto& [name, value] : *m->as_table()) {
+        if (!value.is_table()) f.fail(value, "materials", "expected a table");
+        scene.head.materials[std::string(name.str())] =
+            read_material(*value.as_table(), "[head.materials." + std::string(name.str()) + "]", path);
+      }
+    }
+    f.finish();
+    if (scene.head.rig.empty()) throw Error(loc(path, t->source()), "[head] needs rig = \"FILE\"");
+  } else {
+    throw Error(FileLoc{path.string()}, "the scene has no [head] table (rig = \"FILE\")");
+  }
+
+  if (const toml::table* t = sub_table(root, "animation", path)) {
+    Fields f(*t, "[animation]", path);
+    scene.animation.file = f.path("file");
+    scene.animation.constant.weights = f.floats("weights");
+    scene.animation.constant.jaw_radians =
+        static_cast<float>(f.number("jaw_degrees", 0.0, -30.0, 60.0) * 3.14159265358979 / 180.0);
+    f.finish();
+  }
+
+  if (const toml::table* t = sub_table(root, "render", path)) {
+    Fields f(*t, "[render]", path);
+    RenderSettings& r = scene.render;
+    r.subdivision_level = f.integer("subdivision", r.subdivision_level, 0, 4);
+    r.samples = f.integer("samples", r.samples, 1, 8);
+    if (r.samples != 1 && r.samples != 4 && r.samples != 8) f.fail(*t->get("samples"), "samples", "expected 1, 4 or 8");
+    r.background = f.vec3("background", r.background);
+    r.transparent = f.boolean("transparent", r.transparent);
+    r.shadow_map_size = f.integer("shadow_map_size", r.shadow_map_size, 64, 8192);
+    f.finish();
+  }
+
+  Fields top(root, "the scene", path);
+  top.finish({"output", "camera", "light", "environment", "head", "animation", "render"});
+  return scene;
+}
+
+Scene load_scene(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail_in_file(path, "cannot open the scene file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return parse_scene(s.str(), path);
+}
+
+}  // namespace speechface::scene

@@ -1,0 +1,135 @@
+#include "scene/scene_file.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace speechface::scene {
+
+namespace {
+constexpr const char* kFull = R"(# a complete scene
+[output]
+folder = "frames"
+pattern = "shot_{:05d}.exr"
+width = 320
+height = 180
+fps = 30
+first_frame = 2
+last_frame = 9
+aovs = ["beauty", "Z", "id"]
+compression = "piz"
+
+[camera]
+position = [0, 20, 700]
+target = [0, 10, 0]
+focal_length = 85
+sensor_height = 24
+
+[[light]]
+type = "directional"
+direction = [-1, 1, 1]
+colour = [1, 0.95, 0.9]
+intensity = 2.5
+shadow = true
+
+[[light]]
+type = "point"
+position = [300, 100, 400]
+intensity = 90000
+
+[head]
+rig = "rigs/head.rig"
+[head.materials.skin]
+base_colour = [0.8, 0.6, 0.5]
+roughness = 0.45
+subsurface = 0.6
+wrap = 0.4
+[head.materials.eyes]
+eye = true
+iris_colour = [0.3, 0.2, 0.1]
+
+[animation]
+weights = [1.0, -0.5]
+jaw_degrees = 8
+
+[render]
+subdivision = 3
+samples = 4
+transparent = true
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "/scenes/test.toml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(SceneFile, ReadsEverySection) {
+  const Scene s = parse_scene(kFull, "/scenes/test.toml");
+  EXPECT_EQ(s.output.folder, "/scenes/frames");
+  EXPECT_EQ(s.output.pattern, "shot_{:05d}.exr");
+  EXPECT_EQ(s.render.width, 320);
+  EXPECT_EQ(s.render.height, 180);
+  EXPECT_EQ(s.output.fps, 30.0);
+  EXPECT_EQ(s.output.first_frame, 2);
+  EXPECT_EQ(s.output.last_frame, 9);
+  EXPECT_EQ(s.output.aovs, (std::vector<std::string>{"beauty", "Z", "id"}));
+  EXPECT_EQ(s.output.compression, "piz");
+  EXPECT_NEAR(s.camera.fov_y_degrees, 2.0 * std::atan(12.0 / 85.0) * 180.0 / M_PI, 1e-4);
+  ASSERT_EQ(s.lights.size(), 2u);
+  EXPECT_EQ(s.lights[0].type, Light::Type::directional);
+  EXPECT_TRUE(s.lights[0].shadow);
+  EXPECT_EQ(s.lights[1].type, Light::Type::point);
+  EXPECT_FLOAT_EQ(s.lights[1].intensity, 90000.0f);
+  EXPECT_EQ(s.head.rig, "/scenes/rigs/head.rig");
+  ASSERT_EQ(s.head.materials.count("skin"), 1u);
+  EXPECT_FLOAT_EQ(s.head.materials.at("skin").roughness, 0.45f);
+  EXPECT_TRUE(s.head.materials.at("eyes").eye);
+  EXPECT_EQ(s.animation.constant.weights, (std::vector<float>{1.0f, -0.5f}));
+  EXPECT_NEAR(s.animation.constant.jaw_radians, 8.0 * M_PI / 180.0, 1e-6);
+  EXPECT_EQ(s.render.subdivision_level, 3);
+  EXPECT_TRUE(s.render.transparent);
+  EXPECT_EQ(s.hash.size(), 16u);
+}
+
+TEST(SceneFile, ATypoNamesTheLineColumnAndSuggests) {
+  const std::string e = error_of("[head]\nrig = \"x.obj\"\n[render]\nsubdivison = 2\n");
+  EXPECT_NE(e.find("/scenes/test.toml:4:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'subdivison' in [render]"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'subdivision'"), std::string::npos) << e;
+}
+
+TEST(SceneFile, AnUnknownSectionIsAnError) {
+  const std::string e = error_of("[head]\nrig = \"x.obj\"\n[camra]\nfov = 30\n");
+  EXPECT_NE(e.find("unknown key 'camra'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'camera'"), std::string::npos) << e;
+}
+
+TEST(SceneFile, WrongTypesAndRangesSayWhatWasExpected) {
+  EXPECT_NE(error_of("[head]\nrig = \"x\"\n[camera]\nfov = \"wide\"\n").find("test.toml:4:7: [camera] fov: expected a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("[head]\nrig = \"x\"\n[render]\nsamples = 3\n").find("expected 1, 4 or 8"), std::string::npos);
+  EXPECT_NE(error_of("[head]\nrig = \"x\"\n[render]\nsubdivision = 9\n").find("expected an integer in [0, 4]"),
+            std::string::npos);
+  EXPECT_NE(error_of("[head]\nrig = \"x\"\n[[light]]\ntype = \"spot\"\n").find("expected one of directional, point"),
+            std::string::npos);
+}
+
+TEST(SceneFile, BrokenTomlAndMissingHeadAreClear) {
+  EXPECT_NE(error_of("[head\nrig = 1").find("test.toml:1:"), std::string::npos);
+  EXPECT_NE(error_of("[camera]\nfov = 30\n").find("no [head] table"), std::string::npos);
+}
+
+TEST(FrameFileName, FormatsPaddedNumbers) {
+  EXPECT_EQ(frame_file_name("frame_{:04d}.exr", 7), "frame_0007.exr");
+  EXPECT_EQ(frame_file_name("f{}.exr", 123), "f123.exr");
+  EXPECT_EQ(frame_file_name("f{:02d}.exr", 123), "f123.exr");
+  EXPECT_THROW(frame_file_name("frame.exr", 1), Error);
+  EXPECT_THROW(frame_file_name("frame_{:x}.exr", 1), Error);
+}
+
+}  // namespace speechface::scene
