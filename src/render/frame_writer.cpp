@@ -1,0 +1,95 @@
+#include "render/frame_writer.h"
+
+#include "core/error.h"
+
+namespace speechface::render {
+
+FrameWriter::FrameWriter(int threads, size_t max_queued) : max_queued_(std::max<size_t>(max_queued, 1)) {
+  for (int i = 0; i < std::max(threads, 1); ++i) workers_.emplace_back([this] { work(); });
+}
+
+FrameWriter::~FrameWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+void FrameWriter::rethrow_locked() {
+  if (error_) std::rethrow_exception(error_);
+}
+
+void FrameWriter::submit(std::filesystem::path path, Image image, ExrOptions options) {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.size() < max_queued_ || error_; });
+  rethrow_locked();
+  queue_.push_back({std::move(path), std::move(image), std::move(options)});
+  changed_.notify_all();
+}
+
+void FrameWriter::finish() {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return (queue_.empty() && in_flight_ == 0) || error_; });
+  rethrow_locked();
+}
+
+size_t FrameWriter::written() const {
+  std::lock_guard lock(mutex_);
+  return written_;
+}
+
+void FrameWriter::work() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+      if (queue_.empty()) return;  // stopping and drained
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      ++in_flight_;
+    }
+    changed_.notify_all();
+    try {
+      write_exr(job.path, job.image, job.options);
+      std::lock_guard lock(mutex_);
+      ++written_;
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+    {
+      std::lock_guard lock(mutex_);
+      --in_flight_;
+    }
+    changed_.notify_all();
+  }
+}
+
+Image select_aovs(const Image& full, const std::vector<std::string>& aovs) {
+  std::vector<std::string> names;
+  for (const std::string& aov : aovs) {
+    if (aov == "beauty") names.insert(names.end(), {"R", "G", "B", "A"});
+    else if (aov == "Z") names.push_back("Z");
+    else if (aov == "N") names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
+    else if (aov == "albedo") names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+    else if (aov == "id") names.push_back("id");
+    else throw Error("unknown AOV '" + aov + "' (beauty, Z, N, albedo, id)");
+  }
+  std::vector<int> source;
+  for (const std::string& n : names) {
+    const int c = full.channel_index(n);
+    if (c < 0) throw Error("internal: the frame has no channel " + n);
+    source.push_back(c);
+  }
+  Image out{full.width, full.height, names, {}};
+  const size_t n = static_cast<size_t>(full.width) * full.height, nc = full.channels.size();
+  out.pixels.resize(n * names.size());
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = 0; k < source.size(); ++k) out.pixels[i * names.size() + k] = full.pixels[i * nc + source[k]];
+  return out;
+}
+
+}  // namespace speechface::render
