@@ -1,0 +1,56 @@
+#include "scene/animation.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "testing.h"
+
+namespace speechface::scene {
+
+static Animation sample() {
+  Animation a;
+  a.fps = 25.0;
+  a.components = 2;
+  a.frames = {{{0.0f, 1.0f}, 0.0f}, {{2.0f, -1.0f}, 0.1f}, {{4.0f, 0.5f}, 0.2f}};
+  return a;
+}
+
+TEST(Animation, JsonAndCsvRoundTrip) {
+  testing::TempDir dir;
+  for (const char* name : {"a.json", "a.csv"}) {
+    const auto path = dir.path() / name;
+    std::string(name).ends_with(".json") ? write_animation_json(path, sample()) : write_animation_csv(path, sample());
+    const Animation b = read_animation(path);
+    EXPECT_NEAR(b.fps, 25.0, 1e-6) << name;
+    ASSERT_EQ(b.frames.size(), 3u) << name;
+    EXPECT_FLOAT_EQ(b.frames[1].weights[0], 2.0f) << name;
+    EXPECT_FLOAT_EQ(b.frames[1].weights[1], -1.0f) << name;
+    EXPECT_NEAR(b.frames[2].jaw_radians, 0.2f, 1e-6f) << name;
+  }
+}
+
+TEST(Animation, AtTimeInterpolatesAndHolds) {
+  const Animation a = sample();
+  EXPECT_FLOAT_EQ(a.at_time(0.02).weights[0], 1.0f);  // half-way between frames 0 and 1
+  EXPECT_FLOAT_EQ(a.at_time(10.0).weights[0], 4.0f);  // held after the end
+  EXPECT_FLOAT_EQ(a.at_time(-1.0).weights[1], 1.0f);
+}
+
+TEST(Animation, BadFilesNameTheLine) {
+  testing::TempDir dir;
+  const auto path = dir.path() / "bad.csv";
+  std::ofstream(path) << "frame,time,w1,jaw_degrees\n0,0,1,0\n1,0.04,oops,0\n";
+  try {
+    read_animation(path);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3:"), std::string::npos) << e.what();
+  }
+  const auto json = dir.path() / "bad.json";
+  std::ofstream(json) << R"({"format": "speechface-anim", "version": 1, "fps": 25, "components": 2, "frames": [{"weights": [1]}]})";
+  EXPECT_THROW(read_animation(json), Error);
+}
+
+}  // namespace speechface::scene
