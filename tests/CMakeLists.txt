@@ -14,5 +14,25 @@ add_test(NAME e2e.render_test_scene
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_render
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/render_test_scene.cmake)
 set_tests_properties(e2e.render_test_scene PROPERTIES LABELS "e2e;gpu")
+add_test(NAME e2e.render_scene
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_scene
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/render_scene.cmake)
+set_tests_properties(e2e.render_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
+
+# Rigs made from real third-party data, for tests that need a real head.
+add_library(speechface_fixtures STATIC fixtures/makehuman_rig.cpp)
+target_include_directories(speechface_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(speechface_fixtures PUBLIC speechface_rig)
+speechface_warnings(speechface_fixtures)
+
+# Golden images: tests/render/<case>/{scene.toml, ref/*.exr}; tools/bless-goldens re-blesses.
+add_executable(test_render_golden render/golden_test.cpp)
+target_link_libraries(test_render_golden PRIVATE speechface_render speechface_fixtures speechface_testing
+                      GTest::gtest_main)
+target_compile_definitions(test_render_golden PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SPEECHFACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+speechface_warnings(test_render_golden)
+gtest_discover_tests(test_render_golden PROPERTIES LABELS gpu
+                     ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)

@@ -38,4 +38,7 @@ bool in_ci();
 // The data folder, or skip (never fail: CI has ../shared beside the clone).
 #define SPEECHFACE_REQUIRE_SHARED_DATA(var)                                              \
   const std::filesystem::path var = ::speechface::testing::shared_data_dir();           \
-  if (var.empty()) GTEST_SKIP() << "../shared/data is missing: real-data test skipped"
+  if (var.empty()) {                                                                     \
+    GTEST_SKIP() << "../shared/data is missing: real-data test skipped";                 \
+  }                                                                                      \
+  static_assert(true, "")

@@ -3,5 +3,5 @@
 set -euo pipefail
 speechface=${1:-build/speechface}
 rm -rf out/demo
-"$speechface" render --test-scene --width 1280 --height 720 --frames 1 --out out/demo
+"$speechface" render --test-scene --width 1280 --height 720 --out out/demo
 echo "demo: out/demo/ ($(ls out/demo | wc -l) frames)"

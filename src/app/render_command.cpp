@@ -1,45 +1,79 @@
-// `speechface render`: for now the built-in test scene to an EXR sequence.
+// `speechface render SCENE [--frames A-B] [--out DIR] [--resume]`, and the built-in
+// test scene (`--test-scene`) that needs no assets.
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <regex>
 
 #include "app/commands.h"
+#include "core/error.h"
+#include "core/interrupt.h"
 #include "core/version.h"
+#include "render/render_job.h"
 #include "render/test_scene.h"
+#include "scene/scene_file.h"
 
 namespace speechface::app {
 
 namespace {
 struct RenderOptions {
-  std::filesystem::path out = "out/render";
+  std::filesystem::path scene;
+  std::string frames;
+  std::filesystem::path out;
+  bool resume = false;
+  bool test_scene = false;
   int width = 640;
   int height = 360;
-  int frames = 1;
-  bool test_scene = false;
+  int test_frames = 1;
 };
+
+void render_test_scene(const RenderOptions& o) {
+  vk::Context ctx;
+  const std::filesystem::path out = o.out.empty() ? "out/render" : o.out;
+  for (int f = 0; f < o.test_frames; ++f) {
+    render::Image image = render::render_test_scene(ctx, o.width, o.height, static_cast<float>(f) / 25.0f);
+    const std::filesystem::path path = out / scene::frame_file_name("frame_{:04d}.exr", f);
+    render::write_exr(path, image,
+                      {.metadata = {{"speechface:version", kVersion},
+                                    {"speechface:frame", std::to_string(f)},
+                                    {"speechface:scene", "builtin:test"},
+                                    {"vulkan:device", ctx.info().name},
+                                    {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}}});
+    std::printf("%s\n", path.c_str());
+  }
+}
 }  // namespace
 
 void add_render_command(CLI::App& root) {
-  auto opts = std::make_shared<RenderOptions>();
-  CLI::App* cmd = root.add_subcommand("render", "Render a scene to an EXR sequence");
-  cmd->add_flag("--test-scene", opts->test_scene, "Render the built-in test scene (needs no assets)")->required();
-  cmd->add_option("--out", opts->out, "Output folder")->capture_default_str();
-  cmd->add_option("--width", opts->width, "Image width in pixels")->check(CLI::Range(1, 16384))->capture_default_str();
-  cmd->add_option("--height", opts->height, "Image height in pixels")->check(CLI::Range(1, 16384))->capture_default_str();
-  cmd->add_option("--frames", opts->frames, "Number of frames")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->callback([opts] {
-    vk::Context ctx;
-    for (int f = 0; f < opts->frames; ++f) {
-      render::Image image = render::render_test_scene(ctx, opts->width, opts->height, static_cast<float>(f) / 25.0f);
-      char name[64];
-      std::snprintf(name, sizeof name, "frame_%04d.exr", f);
-      render::write_exr(opts->out / name, image,
-                        {.metadata = {{"speechface:version", kVersion},
-                                      {"speechface:frame", std::to_string(f)},
-                                      {"speechface:scene", "builtin:test"},
-                                      {"vulkan:device", ctx.info().name},
-                                      {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}}});
-      std::printf("%s\n", (opts->out / name).c_str());
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = root.add_subcommand("render", "Render a scene file to an EXR sequence");
+  auto* scene_opt = cmd->add_option("scene", o->scene, "Scene file (TOML, docs/scene-format.md)");
+  auto* test_opt = cmd->add_flag("--test-scene", o->test_scene, "Render the built-in test scene (needs no assets)");
+  scene_opt->excludes(test_opt);
+  cmd->add_option("--frames", o->frames, "Frame range A-B (inclusive) or a single frame N");
+  cmd->add_option("--out", o->out, "Output folder (overrides the scene's [output] folder)");
+  cmd->add_flag("--resume", o->resume, "Skip frames whose EXR already exists (files are only ever complete)");
+  cmd->add_option("--width", o->width, "Test scene: width")->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", o->height, "Test scene: height")->check(CLI::Range(1, 16384));
+  cmd->add_option("--test-frames", o->test_frames, "Test scene: frame count")->check(CLI::Range(1, 100000));
+  cmd->callback([o] {
+    if (o->test_scene) return render_test_scene(*o);
+    if (o->scene.empty()) throw Error("render: give a scene file (or --test-scene)");
+    const scene::Scene scene = scene::load_scene(o->scene);
+    render::RenderJobOptions job;
+    if (!o->frames.empty()) {
+      std::smatch m;
+      static const std::regex range(R"((\d+)(?:-(\d+))?)");
+      if (!std::regex_match(o->frames, m, range))
+        throw Error("--frames: expected A-B or N, got \"" + o->frames + "\"");
+      job.first_frame = std::stoi(m[1]);
+      job.last_frame = m[2].matched ? std::stoi(m[2]) : *job.first_frame;
     }
+    if (!o->out.empty()) job.out = o->out;
+    job.resume = o->resume;
+    install_interrupt_handler();
+    const render::RenderJobResult r = render::run_render_job(scene, job);
+    std::printf("rendered %d frames (%d skipped) in %.2f s\n", r.rendered, r.skipped, r.seconds);
   });
 }
 

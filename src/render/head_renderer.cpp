@@ -105,7 +105,7 @@ struct HeadRenderer::Impl {
   std::vector<std::unique_ptr<vk::Image>> msaa_targets, resolved;
   std::unique_ptr<vk::Image> depth, shadow_map, id_target, id_depth;
   vk::Sampler shadow_sampler;
-  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, id_pipeline;
+  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, id_pipeline, flat_pipeline;
   std::vector<std::unique_ptr<vk::Buffer>> readback;
   VkQueryPool queries = VK_NULL_HANDLE;
 
@@ -261,6 +261,61 @@ HeadRenderer::HeadRenderer(const vk::Context& ctx, const HeadGeometry& head, con
 }
 
 HeadRenderer::~HeadRenderer() = default;
+
+double HeadRenderer::raster_floor_ms() {
+  Impl& r = *impl_;
+  if (!r.flat_pipeline) {
+    vk::GraphicsPipelineDesc d;
+    d.vertex_shader = "mesh.vert";
+    d.fragment_shader = "flat.frag";
+    d.storage_buffers = 5;
+    d.color_formats = {kTargetFormats[0]};
+    d.samples = r.samples;
+    r.flat_pipeline = std::make_unique<vk::GraphicsPipeline>(r.ctx, d);
+    r.flat_pipeline->bind_resources({&r.refined, &r.normals, &r.uvs, &r.triangle_object, &r.frame}, {});
+  }
+  const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
+  const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
+  r.ctx.run_commands([&](VkCommandBuffer cmd) {
+    vkCmdResetQueryPool(cmd, r.queries, 0, 2);
+    vk::Image& target = msaa ? *r.msaa_targets[0] : *r.resolved[0];
+    target.transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, r.queries, 0);
+    VkRenderingAttachmentInfo colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    colour.imageView = target.view();
+    colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    colour.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = r.depth->view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {w, h}};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &colour;
+    info.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &info);
+    VkViewport vp{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
+    VkRect2D sc{{0, 0}, {w, h}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    r.flat_pipeline->bind(cmd, nullptr);
+    vkCmdBindIndexBuffer(cmd, r.triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, static_cast<uint32_t>(r.triangle_count * 3), 1, 0, 0, 0);
+    vkCmdEndRendering(cmd);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 1);
+  });
+  uint64_t ts[2] = {};
+  vk::check(vkGetQueryPoolResults(r.ctx.device(), r.queries, 0, 2, sizeof ts, ts, sizeof(uint64_t),
+                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+            "vkGetQueryPoolResults");
+  return static_cast<double>(ts[1] - ts[0]) * static_cast<double>(r.ctx.limits().timestampPeriod) * 1e-6;
+}
 
 std::vector<glm::vec3> HeadRenderer::deform(const scene::FaceState& face) {
   impl_->upload_face(face);

@@ -38,6 +38,10 @@ class HeadRenderer {
   Image render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face);
   const StageTimings& timings() const { return timings_; }
 
+  // Benchmark floor: GPU milliseconds to raster the current refined triangles into the
+  // beauty target with a constant-colour fragment shader (same size, same MSAA).
+  double raster_floor_ms();
+
   // Runs the compute passes only and returns the refined positions (tests, exports).
   std::vector<glm::vec3> deform(const scene::FaceState& face);
 

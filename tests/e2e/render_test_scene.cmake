@@ -1,7 +1,7 @@
 # Renders the built-in scene with the real binary and checks the EXR with oiiotool,
 # a reader nobody here wrote.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${SPEECHFACE} render --test-scene --width 96 --height 54 --frames 2 --out ${OUT}
+execute_process(COMMAND ${SPEECHFACE} render --test-scene --width 96 --height 54 --test-frames 2 --out ${OUT}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "speechface render failed: ${rc}")

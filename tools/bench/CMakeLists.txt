@@ -1,4 +1,4 @@
 # Benchmarks (Google Benchmark), run by `make bench`; results go to docs/benchmarks.md.
 add_executable(bench_render bench_render.cpp)
-target_link_libraries(bench_render PRIVATE speechface_render benchmark::benchmark)
+target_link_libraries(bench_render PRIVATE speechface_render speechface_fixtures speechface_testing benchmark::benchmark)
 speechface_warnings(bench_render)

@@ -1,20 +1,126 @@
-// Render-stage benchmarks on the machine's Vulkan device.
+// Render-stage benchmarks on the machine's Vulkan device: the MakeHuman head (real
+// topology, from ../shared/data) at 1280x720, MSAA 4, levels 2 and 3, per stage from GPU
+// timestamps, the trivial-shader raster floor, EXR encoding, and the CPU reference of
+// morph + stencils for the GPU/CPU ratio.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+#include <map>
+
+#include "fixtures/makehuman_rig.h"
 #include "render/exr.h"
+#include "render/frame_writer.h"
+#include "render/head_loader.h"
+#include "render/head_renderer.h"
+#include "render/render_job.h"
 #include "render/test_scene.h"
+#include "subdiv/subdiv.h"
+#include "testing.h"
 
 namespace {
 using namespace speechface;
 
-void BM_TestSceneRender(benchmark::State& state) {
+const rig::Rig& head_rig() {
+  static const rig::Rig rig = testing::makehuman_head_rig(testing::shared_data_dir());
+  return rig;
+}
+
+scene::Camera camera() {
+  scene::Camera c;
+  c.position = {0, 730, 760};
+  c.target = {0, 720, 60};
+  c.fov_y_degrees = 25;
+  return c;
+}
+
+render::Lighting lighting(const render::HeadGeometry& head) {
+  scene::Light key;
+  key.direction = {-0.6f, 0.55f, 0.8f};
+  key.intensity = 2.2f;
+  key.shadow = true;
+  scene::Light fill;
+  fill.type = scene::Light::Type::point;
+  fill.position = {500, 700, 600};
+  fill.intensity = 250000;
+  return {{key, fill}, render::materials_for(head, {})};
+}
+
+void BM_HeadFrame(benchmark::State& state) {
+  if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
   vk::Context ctx;
-  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
-  for (auto _ : state) benchmark::DoNotOptimize(render::render_test_scene(ctx, w, h));
+  const int level = static_cast<int>(state.range(0));
+  const render::HeadGeometry head = render::head_from_rig(head_rig(), level);
+  scene::RenderSettings settings;
+  settings.width = 1280;
+  settings.height = 720;
+  settings.samples = 4;
+  render::HeadRenderer renderer(ctx, head, settings);
+  const render::Lighting light = lighting(head);
+  std::map<std::string, double> sum;
+  double floor_ms = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const scene::FaceState face{{0.5f * static_cast<float>(n % 3) - 0.5f, 0.3f}, 0.1f};
+    benchmark::DoNotOptimize(renderer.render(camera(), light, face));
+    const render::StageTimings& t = renderer.timings();
+    sum["morph_ms"] += t.morph, sum["jaw_ms"] += t.jaw, sum["stencil_ms"] += t.stencils;
+    sum["normals_ms"] += t.normals, sum["shadow_ms"] += t.shadow, sum["raster_ms"] += t.raster;
+    sum["readback_ms"] += t.readback;
+    ++n;
+  }
+  floor_ms = renderer.raster_floor_ms();
+  for (auto& [k, v] : sum) state.counters[k] = v / n;
+  state.counters["raster_floor_ms"] = floor_ms;
+  state.counters["triangles"] = static_cast<double>(head.triangle_count());
+  state.counters["refined_vertices"] = static_cast<double>(head.refined_count());
   state.SetLabel(ctx.info().name);
+}
+BENCHMARK(BM_HeadFrame)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The whole job's steady state: render + EXR writes on the writer threads.
+void BM_HeadFramesWithWriter(benchmark::State& state) {
+  if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
+  vk::Context ctx;
+  const render::HeadGeometry head = render::head_from_rig(head_rig(), static_cast<int>(state.range(0)));
+  scene::RenderSettings settings;
+  settings.width = 1280;
+  settings.height = 720;
+  settings.samples = 4;
+  render::HeadRenderer renderer(ctx, head, settings);
+  const render::Lighting light = lighting(head);
+  const auto dir = std::filesystem::temp_directory_path() / "speechface-bench-frames";
+  render::FrameWriter writer(2, 2);
+  int n = 0;
+  for (auto _ : state) {
+    render::Image img = renderer.render(camera(), light, {{0.2f, 0.0f}, 0.05f});
+    writer.submit(dir / ("f" + std::to_string(n++ % 4) + ".exr"),
+                  render::select_aovs(img, {"beauty", "Z", "N", "albedo", "id"}), {});
+  }
+  writer.finish();
+  std::filesystem::remove_all(dir);
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_TestSceneRender)->Args({1280, 720})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeadFramesWithWriter)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_CpuMorphAndStencils(benchmark::State& state) {
+  if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
+  const rig::Rig& rig = head_rig();
+  const render::HeadGeometry head = render::head_from_rig(rig, static_cast<int>(state.range(0)));
+  // The CPU reference per frame: morph + jaw (render::deform_control_cpu) then the skin's
+  // OpenSubdiv stencils through Far::StencilTable::UpdateValues.
+  const std::string skin[] = {"skin"};
+  const rig::Extracted e = rig::extract_groups(rig.cage, skin);
+  const subdiv::Refined refined = subdiv::refine(e.mesh, static_cast<int>(state.range(0)));
+  std::vector<Eigen::Vector3f> control(e.mesh.positions.size()), out(static_cast<size_t>(refined.refined_vertices));
+  for (auto _ : state) {
+    const std::vector<glm::vec3> cage = render::deform_control_cpu(head, std::vector<float>{0.5f, 0.3f}, 0.1f);
+    for (size_t i = 0; i < control.size(); ++i) control[i] = Eigen::Vector3f(cage[i].x, cage[i].y, cage[i].z);
+    subdiv::apply_stencils_cpu(refined, control, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["refined_vertices"] = static_cast<double>(refined.refined_vertices);
+}
+BENCHMARK(BM_CpuMorphAndStencils)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 void BM_ExrEncode(benchmark::State& state) {
   vk::Context ctx;
@@ -22,9 +128,8 @@ void BM_ExrEncode(benchmark::State& state) {
   const auto path = std::filesystem::temp_directory_path() / "speechface-bench.exr";
   for (auto _ : state) render::write_exr(path, image);
   std::filesystem::remove(path);
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ExrEncode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExrEncode)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -1,0 +1,132 @@
+#include "render/render_job.h"
+
+#include <chrono>
+
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/progress.h"
+#include "core/version.h"
+#include "render/frame_writer.h"
+#include "render/head_loader.h"
+#include "scene/animation.h"
+#include "scene/scene_file.h"
+
+namespace speechface::render {
+
+namespace fs = std::filesystem;
+
+std::string material_key(const std::string& object_name) {
+  auto has = [&](const char* s) { return object_name.find(s) != std::string::npos; };
+  if (has("teeth") || has("tooth")) return "teeth";
+  if (has("tongue")) return "tongue";
+  if (has("palate") || has("gum") || has("mouth") || has("cavity")) return "palate";
+  if (has("eye")) return "eyes";
+  return "skin";
+}
+
+std::vector<scene::Material> materials_for(const HeadGeometry& head, const scene::HeadSettings& settings) {
+  static const std::map<std::string, scene::Material> defaults = [] {
+    std::map<std::string, scene::Material> d;
+    scene::Material skin;
+    skin.base_colour = {0.62f, 0.43f, 0.34f};
+    skin.roughness = 0.5f;
+    skin.specular = 0.028f;  // skin's index of refraction ~1.4
+    skin.subsurface = 0.55f;
+    skin.wrap = 0.35f;
+    d["skin"] = skin;
+    scene::Material teeth;
+    teeth.base_colour = {0.80f, 0.76f, 0.66f};
+    teeth.roughness = 0.25f;
+    teeth.specular = 0.05f;
+    d["teeth"] = teeth;
+    scene::Material tongue;
+    tongue.base_colour = {0.55f, 0.20f, 0.20f};
+    tongue.roughness = 0.35f;
+    tongue.subsurface = 0.5f;
+    tongue.wrap = 0.3f;
+    d["tongue"] = tongue;
+    scene::Material palate = tongue;
+    palate.base_colour = {0.45f, 0.15f, 0.15f};
+    d["palate"] = palate;
+    scene::Material eyes;
+    eyes.eye = true;
+    eyes.roughness = 0.08f;
+    eyes.specular = 0.025f;
+    d["eyes"] = eyes;
+    return d;
+  }();
+  std::vector<scene::Material> out;
+  for (const std::string& object : head.objects) {
+    const std::string key = material_key(object);
+    auto it = settings.materials.find(object);  // an exact object name wins over its kind
+    if (it == settings.materials.end()) it = settings.materials.find(key);
+    out.push_back(it != settings.materials.end() ? it->second : defaults.at(key));
+  }
+  return out;
+}
+
+RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const int first = options.first_frame.value_or(scene.output.first_frame);
+  const int last = options.last_frame.value_or(scene.output.last_frame);
+  if (last < first) throw Error("render: frame range " + std::to_string(first) + "-" + std::to_string(last) + " is empty");
+  const fs::path folder = options.out.value_or(scene.output.folder);
+
+  std::optional<scene::Animation> animation;
+  if (!scene.animation.file.empty()) animation = scene::read_animation(scene.animation.file);
+
+  vk::Context ctx;
+  const HeadGeometry head = load_head(scene.head.rig, scene.render.subdivision_level);
+  if (animation && animation->components > head.components && head.components > 0)
+    throw Error(scene.animation.file.string() + ": " + std::to_string(animation->components) +
+                " components, but the rig has " + std::to_string(head.components));
+  HeadRenderer renderer(ctx, head, scene.render);
+  const Lighting lighting{scene.lights, materials_for(head, scene.head)};
+  FrameWriter writer(options.writer_threads, 2);
+  ExrOptions exr;
+  exr.compression = scene.output.compression;
+  exr.float_channels = {"Z", "id"};
+
+  RenderJobResult result;
+  Progress progress("render", static_cast<size_t>(last - first + 1));
+  for (int frame = first; frame <= last; ++frame) {
+    if (interrupt_requested()) {
+      writer.finish();  // frames already rendered are written whole
+      throw Error("interrupted after " + std::to_string(result.rendered) +
+                  " frames; they are complete, and `--resume` continues from there");
+    }
+    const fs::path path = folder / scene::frame_file_name(scene.output.pattern, frame);
+    if (options.resume && fs::exists(path)) {
+      ++result.skipped;
+      progress.advance(1, "skipped " + path.filename().string());
+      continue;
+    }
+    const scene::FaceState face =
+        animation ? animation->at_time(static_cast<double>(frame) / scene.output.fps) : scene.animation.constant;
+    Image full = renderer.render(scene.camera, lighting, face);
+    const StageTimings& t = renderer.timings();
+    StageTimings& m = result.mean_timings;
+    m.morph += t.morph, m.jaw += t.jaw, m.stencils += t.stencils, m.normals += t.normals;
+    m.shadow += t.shadow, m.raster += t.raster, m.readback += t.readback;
+    exr.metadata = {{"speechface:version", kVersion},
+                    {"speechface:frame", std::to_string(frame)},
+                    {"speechface:scene", scene.file.filename().string()},
+                    {"speechface:scene_hash", scene.hash},
+                    {"vulkan:device", ctx.info().name},
+                    {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}};
+    writer.submit(path, select_aovs(full, scene.output.aovs), exr);
+    ++result.rendered;
+    if (!options.quiet) progress.advance(1);
+  }
+  writer.finish();
+  progress.finish();
+  if (result.rendered > 0) {
+    const double n = result.rendered;
+    StageTimings& m = result.mean_timings;
+    m.morph /= n, m.jaw /= n, m.stencils /= n, m.normals /= n, m.shadow /= n, m.raster /= n, m.readback /= n;
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace speechface::render

@@ -1,0 +1,38 @@
+// A whole render: scene -> head geometry -> frames on the GPU -> EXR files, with the
+// EXR encoding overlapped with the next frame's GPU work.
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "render/head_geometry.h"
+#include "render/head_renderer.h"
+#include "scene/scene.h"
+
+namespace speechface::render {
+
+struct RenderJobOptions {
+  std::optional<int> first_frame, last_frame;  // override [output]'s range (render-farm chunks)
+  std::optional<std::filesystem::path> out;    // override [output] folder
+  bool resume = false;                         // skip frames whose complete EXR exists
+  int writer_threads = 2;
+  bool quiet = false;
+};
+
+struct RenderJobResult {
+  int rendered = 0, skipped = 0;
+  StageTimings mean_timings;  // per rendered frame
+  double seconds = 0.0;
+};
+
+// The face state of every frame comes from the scene's animation (file or constant).
+RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions& options);
+
+// Materials for each object of `head`, by its kind (skin, teeth, tongue, palate, eyes),
+// from the scene's [head.materials.*] with built-in defaults.
+std::vector<scene::Material> materials_for(const HeadGeometry& head, const scene::HeadSettings& settings);
+
+// "skin", "teeth", "tongue", "palate" or "eyes" for an object (group) name.
+std::string material_key(const std::string& object_name);
+
+}  // namespace speechface::render
