@@ -28,7 +28,7 @@ target_link_libraries(speechface_fixtures PUBLIC speechface_rig)
 speechface_warnings(speechface_fixtures)
 
 # Golden images: tests/render/<case>/{scene.toml, ref/*.exr}; tools/bless-goldens re-blesses.
-add_executable(test_render_golden render/golden_test.cpp)
+add_executable(test_render_golden render/golden_test.cpp render/real_head_test.cpp)
 target_link_libraries(test_render_golden PRIVATE speechface_render speechface_fixtures speechface_testing
                       GTest::gtest_main)
 target_compile_definitions(test_render_golden PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
