@@ -72,7 +72,17 @@ void main() {
   vec3 f0 = vec3(m.params.x);
   float wrap = m.params.y;
 
-  vec3 colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
+  vec3 colour;
+  if (frame.counts.y == 1u) {
+    // Image-based: diffuse irradiance from the SH, and a rough stand-in for the
+    // specular reflection (the irradiance seen along the mirror direction).
+    float n_v0 = max(dot(n, v), 1e-4);
+    vec3 F_env = fresnel(n_v0, f0) * (1.0 - roughness) * (1.0 - roughness);
+    colour = (1.0 - F_env) * albedo * max(sh_irradiance(n), vec3(0.0)) / PI +
+             F_env * max(sh_irradiance(reflect(-v, n)), vec3(0.0)) / PI;
+  } else {
+    colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
+  }
   for (uint i = 0; i < frame.counts.x; ++i) {
     Light light = frame.lights[i];
     vec3 l;

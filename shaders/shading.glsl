@@ -17,7 +17,18 @@ layout(std430, binding = 4) readonly buffer Frame {
   mat4 light_view_proj;
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
-  uvec4 counts;          // x: light count
+  uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene
   Light lights[4];
   Material materials[8];
+  vec4 sh[9];            // environment radiance in 9 SH coefficients (rgb)
 } frame;
+
+// Irradiance from the environment's SH (Ramamoorthi & Hanrahan), cosine-convolved.
+vec3 sh_irradiance(vec3 n) {
+  const float a0 = 3.14159265, a1 = 2.0943951, a2 = 0.78539816;
+  return a0 * 0.282095 * frame.sh[0].rgb
+       + a1 * 0.488603 * (n.y * frame.sh[1].rgb + n.z * frame.sh[2].rgb + n.x * frame.sh[3].rgb)
+       + a2 * (1.092548 * (n.x * n.y * frame.sh[4].rgb + n.y * n.z * frame.sh[5].rgb + n.x * n.z * frame.sh[7].rgb)
+               + 0.315392 * (3.0 * n.z * n.z - 1.0) * frame.sh[6].rgb
+               + 0.546274 * (n.x * n.x - n.y * n.y) * frame.sh[8].rgb);
+}

@@ -30,8 +30,9 @@ struct GpuFrame {
   glm::uvec4 counts;
   GpuLight lights[4];
   GpuMaterial materials[8];
+  glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + 8 * 96, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + 8 * 96 + 9 * 16, "GpuFrame must match shading.glsl");
 
 constexpr uint32_t kGroup = 64;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
@@ -372,7 +373,9 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
     f.lights[i].position_type = glm::vec4(point ? l.position : glm::normalize(l.direction), point ? 1.0f : 0.0f);
     f.lights[i].colour = glm::vec4(l.colour * l.intensity, casts ? 1.0f : 0.0f);
   }
-  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), 0, 0, 0);
+  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), lighting.environment ? 1u : 0u, 0, 0);
+  if (lighting.environment)
+    for (int k = 0; k < 9; ++k) f.sh[k] = glm::vec4((*lighting.environment)[static_cast<size_t>(k)], 0.0f);
   for (size_t i = 0; i < lighting.materials.size(); ++i) {
     const scene::Material& m = lighting.materials[i];
     GpuMaterial& g = f.materials[i];

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "render/environment.h"
 #include "render/exr.h"
 #include "render/head_geometry.h"
 #include "scene/scene.h"
@@ -17,6 +20,7 @@ namespace speechface::render {
 struct Lighting {
   std::vector<scene::Light> lights;        // at most 4
   std::vector<scene::Material> materials;  // one per HeadGeometry object
+  std::optional<ShCoefficients> environment;  // replaces the flat ambient when set
 };
 
 // Milliseconds per stage of the last frame, from GPU timestamps (readback and

@@ -81,7 +81,8 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     throw Error(scene.animation.file.string() + ": " + std::to_string(animation->components) +
                 " components, but the rig has " + std::to_string(head.components));
   HeadRenderer renderer(ctx, head, scene.render);
-  const Lighting lighting{scene.lights, materials_for(head, scene.head)};
+  Lighting lighting{scene.lights, materials_for(head, scene.head), std::nullopt};
+  if (!scene.environment.empty()) lighting.environment = load_environment(scene.environment, scene.environment_intensity);
   FrameWriter writer(options.writer_threads, 2);
   ExrOptions exr;
   exr.compression = scene.output.compression;

@@ -89,7 +89,8 @@ struct Scene {
   OutputSettings output;
   Camera camera;
   std::vector<Light> lights;
-  std::filesystem::path environment;  // optional lat-long EXR
+  std::filesystem::path environment;  // optional lat-long EXR: image-based ambient light
+  float environment_intensity = 1.0f;
   HeadSettings head;
   AnimationSettings animation;
   RenderSettings render;

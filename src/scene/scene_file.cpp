@@ -311,6 +311,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
   if (const toml::table* t = sub_table(root, "environment", path)) {
     Fields f(*t, "[environment]", path);
     scene.environment = f.path("map");
+    scene.environment_intensity = f.real("intensity", 1.0f, 0.0, 1e6);
     scene.render.ambient = f.vec3("ambient", scene.render.ambient);
     f.finish();
   }

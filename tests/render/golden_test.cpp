@@ -133,7 +133,9 @@ TEST_P(Golden, MatchesItsReferences) {
   const fs::path case_dir = kCases / GetParam();
   const fs::path work = rig_dir(data) / GetParam();
   fs::create_directories(work);
-  fs::copy_file(case_dir / "scene.toml", work / "scene.toml", fs::copy_options::overwrite_existing);
+  // The scene and its inputs (an environment map, say) beside the shared rig folder.
+  for (const auto& f : fs::directory_iterator(case_dir))
+    if (f.is_regular_file()) fs::copy_file(f.path(), work / f.path().filename(), fs::copy_options::overwrite_existing);
   scene::Scene scene = scene::load_scene(work / "scene.toml");  // rig = "../rig/rig.json"
   render::RenderJobOptions options;
   options.out = work / "out";
