@@ -36,7 +36,7 @@ speechface_module(rig    DEPS speechface_core Eigen3::Eigen tinyobjloader::tinyo
 speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
-speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv sf::openimageio glm::glm TEST_LABEL gpu)
+speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
 
 add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp)
 target_link_libraries(speechface PRIVATE speechface_render sf::opensubdiv Eigen3::Eigen CLI11::CLI11)

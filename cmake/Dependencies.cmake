@@ -9,6 +9,7 @@ find_package(tomlplusplus CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Imath CONFIG REQUIRED)  # half floats of the render targets (comes with OpenEXR)
 find_package(tinyobjloader CONFIG REQUIRED)
 
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.

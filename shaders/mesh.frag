@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Main pass fragment stage: energy-conserving Lambert + GGX (Smith, Schlick), a wrap /
 // subsurface term for skin, PCF shadows from the key light, procedural eyes.
-// Output is linear and un-tone-mapped, plus AOVs (normal, albedo, depth); ids: id.frag.
+// Output is linear and un-tone-mapped; the AOVs come from aov.frag.
 layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
 #include "shading.glsl"
 layout(binding = 5) uniform sampler2DShadow shadow_map;
@@ -12,9 +12,6 @@ layout(location = 1) in vec3 world_normal;
 layout(location = 2) in vec2 texcoord;
 
 layout(location = 0) out vec4 out_beauty;
-layout(location = 1) out vec4 out_normal;
-layout(location = 2) out vec4 out_albedo;
-layout(location = 3) out float out_depth;
 
 const float PI = 3.14159265358979;
 
@@ -41,32 +38,13 @@ float shadow_factor(vec3 p) {
   return lit / 9.0;
 }
 
-// Eye: sclera, iris with radial fibres and a limbal ring, pupil; by angle from the gaze axis.
-vec3 eye_albedo(Material m, vec3 p) {
-  vec3 d = normalize(p - m.eye_centre.xyz);
-  vec3 f = normalize(m.eye_forward.xyz);
-  float angle = acos(clamp(dot(d, f), -1.0, 1.0));
-  float iris = m.eye_forward.w;
-  if (angle < iris * 0.42) return vec3(0.012);
-  if (angle < iris) {
-    vec3 side = normalize(cross(f, vec3(0.0, 1.0, 0.0)));
-    vec3 up = cross(side, f);
-    float phi = atan(dot(d, up), dot(d, side));
-    float fibres = 0.75 + 0.25 * sin(phi * 37.0) * sin(phi * 11.0 + angle * 40.0);
-    float ring = smoothstep(iris * 0.8, iris, angle);
-    return m.iris_colour.rgb * fibres * (1.0 - 0.7 * ring);
-  }
-  float vessels = 1.0 - 0.08 * smoothstep(iris * 2.5, iris * 4.0, angle);
-  return vec3(0.82, 0.78, 0.74) * vessels;
-}
-
 void main() {
   uint object = triangle_object[gl_PrimitiveID];
   Material m = frame.materials[object];
   vec3 n = normalize(world_normal);
   vec3 v = normalize(frame.camera_position.xyz - world_position);
   if (dot(n, v) < 0.0) n = -n;  // inside of the mouth and lips seen from behind
-  vec3 albedo = m.params.z > 0.5 ? eye_albedo(m, world_position) : m.base_colour.rgb;
+  vec3 albedo = surface_albedo(m, world_position);
   float roughness = max(m.base_colour.a, 0.03);
   float a = roughness * roughness;
   vec3 f0 = vec3(m.params.x);
@@ -111,7 +89,4 @@ void main() {
     colour += radiance * PI * (kd * diffuse + spec * n_l * shadow);
   }
   out_beauty = vec4(colour, 1.0);
-  out_normal = vec4(n, 0.0);
-  out_albedo = vec4(albedo, 1.0);
-  out_depth = -(frame.view * vec4(world_position, 1.0)).z;
 }

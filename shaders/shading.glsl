@@ -32,3 +32,24 @@ vec3 sh_irradiance(vec3 n) {
                + 0.315392 * (3.0 * n.z * n.z - 1.0) * frame.sh[6].rgb
                + 0.546274 * (n.x * n.x - n.y * n.y) * frame.sh[8].rgb);
 }
+
+// Eye: sclera, iris with radial fibres and a limbal ring, pupil; by angle from the gaze axis.
+vec3 eye_albedo(Material m, vec3 p) {
+  vec3 d = normalize(p - m.eye_centre.xyz);
+  vec3 f = normalize(m.eye_forward.xyz);
+  float angle = acos(clamp(dot(d, f), -1.0, 1.0));
+  float iris = m.eye_forward.w;
+  if (angle < iris * 0.42) return vec3(0.012);
+  if (angle < iris) {
+    vec3 side = normalize(cross(f, vec3(0.0, 1.0, 0.0)));
+    vec3 up = cross(side, f);
+    float phi = atan(dot(d, up), dot(d, side));
+    float fibres = 0.75 + 0.25 * sin(phi * 37.0) * sin(phi * 11.0 + angle * 40.0);
+    float ring = smoothstep(iris * 0.8, iris, angle);
+    return m.iris_colour.rgb * fibres * (1.0 - 0.7 * ring);
+  }
+  float vessels = 1.0 - 0.08 * smoothstep(iris * 2.5, iris * 4.0, angle);
+  return vec3(0.82, 0.78, 0.74) * vessels;
+}
+
+vec3 surface_albedo(Material m, vec3 p) { return m.params.z > 0.5 ? eye_albedo(m, p) : m.base_colour.rgb; }

@@ -1,5 +1,6 @@
 #include "render/head_renderer.h"
 
+#include <Imath/half.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
@@ -72,14 +73,16 @@ VkSampleCountFlagBits sample_bits(const vk::Context& ctx, int samples) {
   return bits;
 }
 
-// The main pass's colour targets, in fragment-output order; the id pass adds one more.
-constexpr std::array<VkFormat, 4> kTargetFormats = {
-    VK_FORMAT_R32G32B32A32_SFLOAT,  // beauty
-    VK_FORMAT_R32G32B32A32_SFLOAT,  // normal
-    VK_FORMAT_R32G32B32A32_SFLOAT,  // albedo
+// Single-sample targets in readback order. The MSAA pass shades only the beauty (0);
+// the AOV pass writes 1..4 at one sample per pixel (ids must never be averaged, and
+// lavapipe offers no multisampled integer targets). Half floats halve the bandwidth.
+constexpr std::array<VkFormat, 5> kTargetFormats = {
+    VK_FORMAT_R16G16B16A16_SFLOAT,  // beauty
+    VK_FORMAT_R16G16B16A16_SFLOAT,  // normal
+    VK_FORMAT_R16G16B16A16_SFLOAT,  // albedo
     VK_FORMAT_R32_SFLOAT,           // depth (view-space distance along -z)
+    VK_FORMAT_R32_UINT,             // object id + 1, 0 = nothing
 };
-constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;  // object id + 1, 0 = nothing
 
 }  // namespace
 
@@ -104,9 +107,9 @@ struct HeadRenderer::Impl {
   vk::ComputePipeline morph, jaw, stencil, normal_pass;
   VkSampleCountFlagBits samples;
   std::vector<std::unique_ptr<vk::Image>> msaa_targets, resolved;
-  std::unique_ptr<vk::Image> depth, shadow_map, id_target, id_depth;
+  std::unique_ptr<vk::Image> depth, shadow_map, aov_depth;
   vk::Sampler shadow_sampler;
-  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, id_pipeline, flat_pipeline;
+  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, aov_pipeline, flat_pipeline;
   std::vector<std::unique_ptr<vk::Buffer>> readback;
   VkQueryPool queries = VK_NULL_HANDLE;
 
@@ -161,19 +164,15 @@ struct HeadRenderer::Impl {
     for (VkFormat f : kTargetFormats) {
       resolved.push_back(std::make_unique<vk::Image>(
           c, w, h, f, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT));
-      if (samples != VK_SAMPLE_COUNT_1_BIT)
-        msaa_targets.push_back(
-            std::make_unique<vk::Image>(c, w, h, f, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, samples));
       readback.push_back(std::make_unique<vk::Buffer>(c, VkDeviceSize{w} * h * vk::format_size(f),
                                                       VK_BUFFER_USAGE_TRANSFER_DST_BIT));
     }
+    if (samples != VK_SAMPLE_COUNT_1_BIT)
+      msaa_targets.push_back(
+          std::make_unique<vk::Image>(c, w, h, kTargetFormats[0], VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, samples));
     depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                         samples);
-    id_target = std::make_unique<vk::Image>(c, w, h, kIdFormat,
-                                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-    id_depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
-    readback.push_back(std::make_unique<vk::Buffer>(c, VkDeviceSize{w} * h * vk::format_size(kIdFormat),
-                                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT));
+    aov_depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
     const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size);
     shadow_map = std::make_unique<vk::Image>(
         c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
@@ -191,18 +190,18 @@ struct HeadRenderer::Impl {
     main_desc.fragment_shader = "mesh.frag";
     main_desc.storage_buffers = 5;
     main_desc.samplers = 1;
-    main_desc.color_formats.assign(kTargetFormats.begin(), kTargetFormats.end());
+    main_desc.color_formats = {kTargetFormats[0]};
     main_desc.samples = samples;
     main_pipeline = std::make_unique<vk::GraphicsPipeline>(c, main_desc);
     main_pipeline->bind_resources(raster_buffers, {{shadow_map->view(), shadow_sampler.handle()}});
 
-    vk::GraphicsPipelineDesc id_desc;
-    id_desc.vertex_shader = "mesh.vert";
-    id_desc.fragment_shader = "id.frag";
-    id_desc.storage_buffers = 5;
-    id_desc.color_formats = {kIdFormat};
-    id_pipeline = std::make_unique<vk::GraphicsPipeline>(c, id_desc);
-    id_pipeline->bind_resources(raster_buffers, {});
+    vk::GraphicsPipelineDesc aov_desc;
+    aov_desc.vertex_shader = "mesh.vert";
+    aov_desc.fragment_shader = "aov.frag";
+    aov_desc.storage_buffers = 5;
+    aov_desc.color_formats.assign(kTargetFormats.begin() + 1, kTargetFormats.end());
+    aov_pipeline = std::make_unique<vk::GraphicsPipeline>(c, aov_desc);
+    aov_pipeline->bind_resources(raster_buffers, {});
 
     VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     q.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -432,25 +431,20 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 5);
 
-    // Main pass: MSAA targets resolved into single-sample images.
-    std::vector<VkRenderingAttachmentInfo> colours;
+    // Main pass: the beauty, MSAA-resolved into a single-sample image.
     const glm::vec4 bg = r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
-    for (size_t i = 0; i < kTargetFormats.size(); ++i) {
-      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-      if (msaa) r.msaa_targets[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-      VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-      a.imageView = msaa ? r.msaa_targets[i]->view() : r.resolved[i]->view();
-      a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-      a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      a.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-      if (i == 0) a.clearValue.color = {{bg.r, bg.g, bg.b, bg.a}};
-      else a.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
-      if (msaa) {
-        a.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-        a.resolveImageView = r.resolved[i]->view();
-        a.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-      }
-      colours.push_back(a);
+    r.resolved[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    if (msaa) r.msaa_targets[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    VkRenderingAttachmentInfo beauty{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    beauty.imageView = msaa ? r.msaa_targets[0]->view() : r.resolved[0]->view();
+    beauty.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    beauty.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    beauty.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    beauty.clearValue.color = {{bg.r, bg.g, bg.b, bg.a}};
+    if (msaa) {
+      beauty.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+      beauty.resolveImageView = r.resolved[0]->view();
+      beauty.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     }
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
@@ -462,8 +456,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
     info.renderArea = {{0, 0}, {w, h}};
     info.layerCount = 1;
-    info.colorAttachmentCount = static_cast<uint32_t>(colours.size());
-    info.pColorAttachments = colours.data();
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &beauty;
     info.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &info);
     VkViewport vp{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
@@ -475,33 +469,33 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
     vkCmdEndRendering(cmd);
 
-    // Id pass: single sample, exact integers.
-    r.id_target->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    r.id_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    VkRenderingAttachmentInfo id_colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    id_colour.imageView = r.id_target->view();
-    id_colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    id_colour.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    id_colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    id_colour.clearValue.color.uint32[0] = 0;
-    depth.imageView = r.id_depth->view();
-    info.colorAttachmentCount = 1;
-    info.pColorAttachments = &id_colour;
+    // AOV pass: normal, albedo, depth, id at one sample per pixel.
+    std::vector<VkRenderingAttachmentInfo> aovs;
+    for (size_t i = 1; i < kTargetFormats.size(); ++i) {
+      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+      VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+      a.imageView = r.resolved[i]->view();
+      a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // the clear value is zero: float and uint alike
+      aovs.push_back(a);
+    }
+    r.aov_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    depth.imageView = r.aov_depth->view();
+    info.colorAttachmentCount = static_cast<uint32_t>(aovs.size());
+    info.pColorAttachments = aovs.data();
     vkCmdBeginRendering(cmd, &info);
-    r.id_pipeline->bind(cmd, nullptr);
+    r.aov_pipeline->bind(cmd, nullptr);
     vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
     vkCmdEndRendering(cmd);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 6);
 
-    std::vector<const vk::Image*> sources;
-    for (auto& img : r.resolved) sources.push_back(img.get());
-    sources.push_back(r.id_target.get());
-    for (size_t i = 0; i < sources.size(); ++i) {
-      sources[i]->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    for (size_t i = 0; i < r.resolved.size(); ++i) {
+      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
       VkBufferImageCopy copy{};
       copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
       copy.imageExtent = {w, h, 1};
-      vkCmdCopyImageToBuffer(cmd, sources[i]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+      vkCmdCopyImageToBuffer(cmd, r.resolved[i]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                              r.readback[i]->handle(), 1, &copy);
     }
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
@@ -524,8 +518,9 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
   image.channels = aov_channels();
   const size_t n = static_cast<size_t>(w) * h, nc = image.channels.size();
   image.pixels.resize(n * nc);
-  auto beauty = r.readback[0]->as<float>(), normal = r.readback[1]->as<float>(),
-       albedo = r.readback[2]->as<float>(), z = r.readback[3]->as<float>();
+  auto beauty = r.readback[0]->as<Imath::half>(), normal = r.readback[1]->as<Imath::half>(),
+       albedo = r.readback[2]->as<Imath::half>();
+  auto z = r.readback[3]->as<float>();
   auto id = r.readback[4]->as<uint32_t>();
   for (size_t i = 0; i < n; ++i) {
     float* px = &image.pixels[i * nc];
