@@ -1,0 +1,24 @@
+// Small text helpers shared by the line-oriented marker readers (TRC, CSV) and the
+// corpus checks. Internal to the corpus module.
+#pragma once
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace speechface::corpus::detail {
+
+// Splits on every `sep`, keeping empty fields ("a,,b" -> "a", "", "b").
+std::vector<std::string_view> split_fields(std::string_view line, char sep);
+
+// Leading/trailing spaces, tabs and a trailing '\r' removed.
+std::string_view trim(std::string_view s);
+
+// The whole (trimmed) field as a number, or nothing when it is not one.
+std::optional<double> parse_double(std::string_view field);
+std::optional<long> parse_long(std::string_view field);
+
+// The shortest decimal text that reads back as exactly `value`.
+std::string format_exact(double value);
+
+}  // namespace speechface::corpus::detail
