@@ -4,6 +4,7 @@
 #include <cctype>
 #include <limits>
 
+#include "corpus/c3d.h"
 #include "corpus/text_fields.h"
 #include "core/error.h"
 
@@ -34,6 +35,7 @@ std::string lower(std::string_view s) {
 MarkerData read_markers(const std::filesystem::path& path) {
   const std::string ext = lower(path.extension().string());
   if (ext == ".trc") return read_trc(path);
+  if (ext == ".c3d") return read_c3d(path);
   if (ext == ".csv") return read_csv(path);
   fail_in_file(path, "unknown marker file type '" + path.extension().string() +
                          "': expected .trc, .c3d or .csv");
