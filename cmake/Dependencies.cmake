@@ -10,6 +10,11 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
+# libsndfile: WAV headers and samples. Guarded: several modules ask for it.
+if(NOT TARGET PkgConfig::SNDFILE)
+  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+endif()
+
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_library(sf::openimageio INTERFACE IMPORTED)

@@ -1,0 +1,327 @@
+#include "corpus/corpus_check.h"
+
+#include <sndfile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "corpus/gaps.h"
+#include "corpus/markers.h"
+#include "corpus/text_fields.h"
+
+namespace speechface::corpus {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Thresholds (docs/marker-formats.md).
+constexpr double kFeatureFrame = 0.010;         // s: labels may end within one 100 Hz frame of the audio
+constexpr double kLabelErrorSeconds = 0.100;    // labels further off than this are wrong
+constexpr double kMarkerErrorSeconds = 0.250;   // markers further off than this belong to another take
+constexpr int kMarkerWarningFrames = 2;         // a couple of frames of start/stop slack is normal
+constexpr size_t kGapWarningsPerUtterance = 3;  // then a count
+
+struct AudioFacts {
+  double seconds = 0;
+  int rate = 0;
+  int channels = 0;
+};
+
+AudioFacts read_audio_facts(const fs::path& path) {
+  SF_INFO info{};
+  const std::unique_ptr<SNDFILE, decltype(&sf_close)> file(sf_open(path.c_str(), SFM_READ, &info), &sf_close);
+  if (!file) fail_in_file(path, std::string("cannot read as audio: ") + sf_strerror(nullptr));
+  if (info.samplerate <= 0) fail_in_file(path, "the audio header gives no sample rate");
+  return {static_cast<double>(info.frames) / info.samplerate, info.samplerate, info.channels};
+}
+
+struct LabelFacts {
+  double end_seconds = 0;
+  std::vector<std::string> phones;
+};
+
+// Only as much of the label formats as the checks need (the end time and the phone
+// names); the full label I/O, with MLFs and TextGrid tiers, lives in src/hmm/.
+LabelFacts read_htk_lab(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) fail_in_file(path, "cannot open for reading");
+  LabelFacts facts;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string_view text = detail::trim(line);
+    if (text.empty()) continue;
+    if (text == "///") break;  // alternative transcriptions follow: the first one counts
+    std::istringstream fields{std::string(text)};
+    std::string start_text, end_text, phone;
+    fields >> start_text >> end_text >> phone;
+    const auto start = detail::parse_long(start_text);
+    const auto end = detail::parse_long(end_text);
+    if (!start || !end || phone.empty())
+      throw Error(FileLoc{path.string(), number}, "expected 'start end phone' with times in 100 ns units");
+    if (*end < *start) throw Error(FileLoc{path.string(), number}, "the end time is before the start time");
+    facts.end_seconds = std::max(facts.end_seconds, static_cast<double>(*end) * 1e-7);
+    facts.phones.push_back(phone);
+  }
+  if (facts.phones.empty()) fail_in_file(path, "no labels: expected 'start end phone' lines");
+  return facts;
+}
+
+std::string quoted_value(std::string_view text) {
+  const size_t open = text.find('"');
+  const size_t close = text.rfind('"');
+  return open == std::string_view::npos || close <= open ? std::string() : std::string(text.substr(open + 1, close - open - 1));
+}
+
+// Praat's long TextGrid form: the "phones" interval tier's intervals (xmax, text).
+LabelFacts read_textgrid_phones(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) fail_in_file(path, "cannot open for reading");
+  LabelFacts facts;
+  std::string line;
+  bool in_phones = false, in_interval = false, found = false;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string_view text = detail::trim(line);
+    if (text.rfind("item [", 0) == 0) {
+      in_phones = in_interval = false;
+    } else if (text.rfind("name =", 0) == 0) {
+      in_phones = quoted_value(text) == "phones";
+      found = found || in_phones;
+    } else if (in_phones && text.rfind("intervals [", 0) == 0) {
+      in_interval = true;
+    } else if (in_phones && in_interval && text.rfind("xmax =", 0) == 0) {
+      const auto end = detail::parse_double(text.substr(6));
+      if (!end) throw Error(FileLoc{path.string(), number}, "expected 'xmax = SECONDS'");
+      facts.end_seconds = std::max(facts.end_seconds, *end);
+    } else if (in_phones && in_interval && text.rfind("text =", 0) == 0) {
+      const std::string phone = quoted_value(text);
+      if (!phone.empty()) facts.phones.push_back(phone);
+    }
+  }
+  if (!found) fail_in_file(path, "expected an interval tier named \"phones\" (Praat long text format)");
+  return facts;
+}
+
+LabelFacts read_label_facts(const fs::path& path) {
+  return path.extension() == ".TextGrid" ? read_textgrid_phones(path) : read_htk_lab(path);
+}
+
+std::string seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f s", s);
+  return text;
+}
+
+class Checker {
+ public:
+  Checker(const Corpus& corpus, const CheckOptions& options, CheckReport& report)
+      : corpus_(corpus), options_(options), report_(report) {
+    for (const auto& names : {corpus.face_markers, corpus.head_markers})
+      corpus_markers_.insert(corpus_markers_.end(), names.begin(), names.end());
+  }
+
+  void utterance(const std::string& name, const std::string& set) {
+    UtteranceSummary summary;
+    summary.name = name;
+    summary.set = set;
+    bool have_audio = false, have_labels = false, have_markers = false;
+    try {
+      const AudioFacts audio = read_audio_facts(corpus_.wav(name));
+      summary.audio_seconds = audio.seconds;
+      summary.audio_rate = audio.rate;
+      if (audio.channels != 1)
+        warn(corpus_.wav(name).string() + ": " + std::to_string(audio.channels) + " channels: expected mono speech");
+      have_audio = true;
+    } catch (const Error& e) {
+      report_.errors.push_back(e.what());
+    }
+    try {
+      const LabelFacts labels = read_label_facts(corpus_.lab(name));
+      summary.label_end_seconds = labels.end_seconds;
+      phones_[set].insert(labels.phones.begin(), labels.phones.end());
+      for (const std::string& phone : labels.phones) phone_users_[set][phone].insert(name);
+      if (set == "train" && corpus_.base_face == "leading-silence" && !is_silence(labels.phones.front()))
+        warn(corpus_.lab(name).string() + ": starts with '" + labels.phones.front() +
+             "', not a silence phone: it adds nothing to the closed-mouth base face");
+      have_labels = true;
+    } catch (const Error& e) {
+      report_.errors.push_back(e.what());
+    }
+    try {
+      check_markers(name, summary);
+      have_markers = true;
+    } catch (const Error& e) {
+      report_.errors.push_back(e.what());
+    }
+    if (have_audio && have_labels) {
+      const double off = summary.label_end_seconds - summary.audio_seconds;
+      const std::string what = corpus_.lab(name).string() + ": labels end at " + seconds(summary.label_end_seconds) +
+                               ", the audio at " + seconds(summary.audio_seconds);
+      if (std::abs(off) > kLabelErrorSeconds) report_.errors.push_back(what);
+      else if (std::abs(off) > kFeatureFrame + 1e-6) warn(what);
+    }
+    if (have_audio && have_markers) {
+      const double off = summary.marker_seconds - summary.audio_seconds;
+      const std::string what = corpus_.markers(name).string() + ": markers last " + seconds(summary.marker_seconds) +
+                               ", the audio " + seconds(summary.audio_seconds);
+      if (std::abs(off) > kMarkerErrorSeconds) report_.errors.push_back(what);
+      else if (std::abs(off) > kMarkerWarningFrames / summary.marker_rate + 1e-9) warn(what);
+    }
+    report_.utterances.push_back(summary);
+  }
+
+  void finish() {
+    std::set<double> marker_rates;
+    for (const UtteranceSummary& u : report_.utterances)
+      if (u.marker_rate > 0) marker_rates.insert(u.marker_rate);
+    if (marker_rates.size() > 1) {
+      std::string rates;
+      for (double r : marker_rates) rates += (rates.empty() ? "" : ", ") + detail::format_exact(r) + " Hz";
+      warn("marker rates differ between utterances (" + rates + "): they are resampled to one rate");
+    }
+    const std::set<std::string>& train = phones_["train"];
+    report_.training_phones.assign(train.begin(), train.end());
+    for (const auto& [phone, users] : phone_users_["test"]) {
+      if (train.count(phone)) continue;
+      warn("phone '" + phone + "' of the test labels (" + *users.begin() + (users.size() > 1 ? ", ..." : "") +
+           ") never occurs in the training labels: no model for it");
+    }
+    bool any_silence = false;
+    for (const std::string& s : corpus_.silence_phones) any_silence = any_silence || train.count(s);
+    if (!train.empty() && !any_silence)
+      warn("none of the silence phones (corpus.toml silence_phones) occurs in the training labels");
+    std::set<std::string> test(corpus_.test.begin(), corpus_.test.end());
+    for (const std::string& utt : corpus_.train)
+      if (test.count(utt)) warn("utterance '" + utt + "' is in both train.list and test.list: the open test is not open");
+  }
+
+ private:
+  bool is_silence(const std::string& phone) const {
+    return std::find(corpus_.silence_phones.begin(), corpus_.silence_phones.end(), phone) != corpus_.silence_phones.end();
+  }
+  void warn(std::string message) { report_.warnings.push_back(std::move(message)); }
+
+  void check_markers(const std::string& name, UtteranceSummary& summary) {
+    const fs::path path = corpus_.markers(name);
+    const MarkerData data = read_markers(path);
+    summary.marker_rate = data.rate;
+    summary.marker_frames = data.frames;
+    summary.marker_seconds = data.duration();
+    // Only the corpus's markers matter; a file may carry more.
+    MarkerData used;
+    used.rate = data.rate;
+    std::vector<int> columns;
+    std::string missing;
+    for (const std::string& marker : corpus_markers_) {
+      const int index = data.marker_index(marker);
+      if (index < 0) missing += (missing.empty() ? "'" : ", '") + marker + "'";
+      columns.push_back(index);
+      used.labels.push_back(marker);
+    }
+    if (!missing.empty()) fail_in_file(path, "lacks the corpus.toml markers " + missing);
+    used.resize(data.frames);
+    for (int f = 0; f < data.frames; ++f)
+      for (size_t m = 0; m < columns.size(); ++m) used.at(f, static_cast<int>(m)) = data.at(f, columns[m]);
+
+    const int max_gap = std::max(1, static_cast<int>(std::lround(options_.max_gap_seconds * data.rate)));
+    size_t reported = 0;
+    for (const Gap& gap : find_gaps(used)) {
+      summary.gap_frames += gap.length;
+      if (!gap.at_edge && gap.length <= max_gap) continue;
+      ++summary.long_gaps;
+      if (reported++ < kGapWarningsPerUtterance)
+        warn(path.string() + ": marker '" + used.labels[static_cast<size_t>(gap.marker)] + "' missing for " +
+             std::to_string(gap.length) + " frames from frame " + std::to_string(data.first_frame + gap.start) +
+             (gap.at_edge ? " (at the edge of the take)" : "") + ": too long to interpolate");
+    }
+    if (reported > kGapWarningsPerUtterance)
+      warn(path.string() + ": " + std::to_string(reported - kGapWarningsPerUtterance) + " more long gaps");
+    int unstable = 0;
+    const int heads = static_cast<int>(corpus_.head_markers.size());
+    for (int f = 0; f < data.frames; ++f) {
+      int seen = 0;
+      for (int h = 0; h < heads; ++h) seen += used.valid(f, static_cast<int>(corpus_.face_markers.size()) + h);
+      unstable += seen < 3;
+    }
+    if (unstable > 0)
+      warn(path.string() + ": " + std::to_string(unstable) +
+           " frames see fewer than 3 head markers: they cannot be stabilised and are dropped");
+  }
+
+  const Corpus& corpus_;
+  const CheckOptions& options_;
+  CheckReport& report_;
+  std::vector<std::string> corpus_markers_;
+  std::map<std::string, std::set<std::string>> phones_;
+  std::map<std::string, std::map<std::string, std::set<std::string>>> phone_users_;
+};
+
+}  // namespace
+
+CheckReport check_corpus(const Corpus& corpus, const CheckOptions& options) {
+  CheckReport report;
+  report.corpus = corpus.name;
+  report.language = corpus.language;
+  report.train = static_cast<int>(corpus.train.size());
+  report.test = static_cast<int>(corpus.test.size());
+  Checker checker(corpus, options, report);
+  for (const std::string& utt : corpus.train) checker.utterance(utt, "train");
+  for (const std::string& utt : corpus.test) checker.utterance(utt, "test");
+  checker.finish();
+  return report;
+}
+
+nlohmann::json CheckReport::to_json() const {
+  std::set<double> marker_rates;
+  std::set<int> audio_rates;
+  double audio_total = 0;
+  nlohmann::json utts = nlohmann::json::array();
+  for (const UtteranceSummary& u : utterances) {
+    if (u.marker_rate > 0) marker_rates.insert(u.marker_rate);
+    if (u.audio_rate > 0) audio_rates.insert(u.audio_rate);
+    audio_total += u.audio_seconds;
+    utts.push_back({{"name", u.name},
+                    {"set", u.set},
+                    {"audio_seconds", u.audio_seconds},
+                    {"audio_rate", u.audio_rate},
+                    {"label_end_seconds", u.label_end_seconds},
+                    {"marker_seconds", u.marker_seconds},
+                    {"marker_rate", u.marker_rate},
+                    {"marker_frames", u.marker_frames},
+                    {"gap_frames", u.gap_frames},
+                    {"long_gaps", u.long_gaps}});
+  }
+  return {{"corpus", corpus},
+          {"language", language},
+          {"train", train},
+          {"test", test},
+          {"audio_seconds", audio_total},
+          {"marker_rates", marker_rates},
+          {"audio_rates", audio_rates},
+          {"training_phones", training_phones},
+          {"utterances", utts},
+          {"errors", errors},
+          {"warnings", warnings},
+          {"ok", ok()}};
+}
+
+std::string CheckReport::to_text() const {
+  const nlohmann::json j = to_json();
+  std::string text = "corpus " + corpus + " (" + language + "): " + std::to_string(train) + " training, " +
+                     std::to_string(test) + " test utterances, " + seconds(j["audio_seconds"].get<double>()) +
+                     " of audio\n";
+  text += "marker rates (Hz): " + j["marker_rates"].dump() + ", audio rates (Hz): " + j["audio_rates"].dump() + "\n";
+  text += std::to_string(training_phones.size()) + " phones in the training labels\n";
+  for (const std::string& e : errors) text += "error: " + e + "\n";
+  for (const std::string& w : warnings) text += "warning: " + w + "\n";
+  text += std::to_string(errors.size()) + " errors, " + std::to_string(warnings.size()) + " warnings\n";
+  return text;
+}
+
+}  // namespace speechface::corpus
