@@ -16,3 +16,16 @@ add_test(NAME e2e.render_test_scene
 set_tests_properties(e2e.render_test_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
+
+# Marker files and corpus folders (src/corpus). The real C3D files live in ../shared/data.
+set(SPEECHFACE_C3D_DIR ${PROJECT_SOURCE_DIR}/../shared/data/c3d)
+if(EXISTS ${SPEECHFACE_C3D_DIR}/Qualisys.c3d)
+  add_test(NAME e2e.markers_info_qualisys COMMAND speechface markers info ${SPEECHFACE_C3D_DIR}/Qualisys.c3d --format json)
+  set_tests_properties(e2e.markers_info_qualisys PROPERTIES LABELS e2e
+    PASS_REGULAR_EXPRESSION "\"markers\": 55,[ \n]+\"rate\": 200.0,[ \n]+\"frames\": 340,[ \n]+\"first_frame\": 705")
+  add_test(NAME e2e.markers_info_optotrak COMMAND speechface markers info ${SPEECHFACE_C3D_DIR}/Optotrak.c3d)
+  set_tests_properties(e2e.markers_info_optotrak PROPERTIES LABELS e2e
+    PASS_REGULAR_EXPRESSION "markers: 54\nrate: 30.0\n.*declared_frames: 1149")
+endif()
+add_test(NAME e2e.corpus_check_not_a_corpus COMMAND speechface corpus check ${CMAKE_CURRENT_BINARY_DIR}/no-such-corpus)
+set_tests_properties(e2e.corpus_check_not_a_corpus PROPERTIES LABELS e2e WILL_FAIL TRUE)

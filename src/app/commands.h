@@ -7,5 +7,7 @@ namespace speechface::app {
 
 void add_doctor_command(CLI::App& root);
 void add_render_command(CLI::App& root);
+void add_markers_command(CLI::App& root);
+void add_corpus_command(CLI::App& root);
 
 }  // namespace speechface::app
