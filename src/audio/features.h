@@ -1,0 +1,41 @@
+// The paper's 25-dimensional front end at 100 frames/s: 12 mel-cepstral coefficients
+// c1..c12, their 12 deltas, and the delta of the log power. Every choice behind these
+// numbers (pre-emphasis, filterbank, liftering, delta window, mean normalisation) is in
+// docs/features.md.
+#pragma once
+#include <span>
+
+#include <Eigen/Core>
+
+namespace speechface::audio {
+
+constexpr int kCepstra = 12;           // c1..c12 (c0 is left out, as in the paper)
+constexpr int kFeatureDim = 25;        // 12 cepstra + 12 deltas + 1 delta log power
+constexpr int kFrameShift = 160;       // 10 ms at 16 kHz
+constexpr int kFrameLength = 512;      // 32 ms at 16 kHz
+
+struct FeatureOptions {
+  // Subtract each cepstral coefficient's mean over the utterance (removes the fixed
+  // channel: microphone, room); see docs/features.md. Off only to compare with tools.
+  bool mean_normalise = true;
+  float pre_emphasis = 0.97f;     // y[n] = x[n] - a x[n-1]; 0 = none
+  int mel_channels = 24;          // triangular filters on the mel scale
+  float low_hz = 0.0f;            // filterbank range
+  float high_hz = 8000.0f;        // (Nyquist at 16 kHz)
+  int lifter = 22;                // HTK sinusoidal lifter L; 0 or 1 = none
+  int delta_window = 2;           // regression deltas over +-2 frames (HTK DELTAWINDOW)
+};
+
+// Frames of 16 kHz samples -> one row per frame, kFeatureDim columns.
+// Frame t covers samples [t*kFrameShift, t*kFrameShift + kFrameLength), zero-padded past
+// the end, so there are ceil(N / kFrameShift) frames (0 for no samples).
+// Columns: 0..11 c1..c12, 12..23 their deltas, 24 delta log power.
+Eigen::MatrixXf compute_features(std::span<const float> samples);
+Eigen::MatrixXf compute_features(std::span<const float> samples, const FeatureOptions& options);
+
+// Centre of frame t in seconds (t*10 ms + 16 ms).
+double frame_time(int t);
+// The frame whose 10 ms hop [t*10 ms, (t+1)*10 ms) contains `seconds` (never below 0).
+int frame_at_time(double seconds);
+
+}  // namespace speechface::audio
