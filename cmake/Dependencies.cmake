@@ -28,3 +28,12 @@ endif()
 if(SPEECHFACE_BENCH)
   find_package(benchmark CONFIG REQUIRED)
 endif()
+
+# Audio in (libsndfile) and resampling (libsamplerate). Guarded: another module may ask
+# for the same packages.
+if(NOT TARGET PkgConfig::SNDFILE)
+  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+endif()
+if(NOT TARGET PkgConfig::SAMPLERATE)
+  pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+endif()

@@ -7,5 +7,7 @@ namespace speechface::app {
 
 void add_doctor_command(CLI::App& root);
 void add_render_command(CLI::App& root);
+// Registers `score` (and later train/align/recognize) on the `hmm` subcommand.
+void add_hmm_score_command(CLI::App& hmm);
 
 }  // namespace speechface::app

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   speechface::app::add_doctor_command(root);
   speechface::app::add_render_command(root);
+  CLI::App* hmm = root.add_subcommand("hmm", "Phone HMMs: train, align, recognize, score");
+  hmm->require_subcommand(1);
+  speechface::app::add_hmm_score_command(*hmm);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -33,9 +33,12 @@ struct FeatureOptions {
 Eigen::MatrixXf compute_features(std::span<const float> samples);
 Eigen::MatrixXf compute_features(std::span<const float> samples, const FeatureOptions& options);
 
-// Centre of frame t in seconds (t*10 ms + 16 ms).
+// Centre of frame t in seconds: t*10 ms + 16 ms, the instant the frame describes (what
+// 100 Hz face markers are matched to).
 double frame_time(int t);
-// The frame whose 10 ms hop [t*10 ms, (t+1)*10 ms) contains `seconds` (never below 0).
+// The frame whose centre is nearest to `seconds` (0 before the first centre), so
+// frame_at_time(frame_time(t)) == t. HTK label times follow HTK's own convention instead:
+// frame t is [t*100000, (t+1)*100000) in 100 ns units (see docs/features.md).
 int frame_at_time(double seconds);
 
 }  // namespace speechface::audio

@@ -1,6 +1,7 @@
 // HResults-style scoring of phone recognition: a Levenshtein alignment of the reference
 // and hypothesis sequences with HTK's weights, giving %Corr and %Acc.
 #pragma once
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -28,5 +29,15 @@ ScoreResult score_sequences(const std::vector<std::string>& ref, const std::vect
 std::vector<std::string> normalise_for_scoring(
     const std::vector<Label>& labels,
     const std::vector<std::string>& ignore = {"sil", "sp", "silB", "silE", "SIL", "spn"});
+
+// Scores every reference label file in `ref_dir` (.lab, .txt, .TextGrid) against the
+// hypothesis file of the same stem in `hyp_dir` (any of those extensions), both through
+// normalise_for_scoring, and sums the counts. A reference without a hypothesis, a stem
+// with two files, or a folder without label files is an Error naming them.
+struct FolderScore {
+  ScoreResult total;
+  int files = 0;
+};
+FolderScore score_folders(const std::filesystem::path& ref_dir, const std::filesystem::path& hyp_dir);
 
 }  // namespace speechface::hmm
