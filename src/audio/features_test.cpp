@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -86,6 +87,29 @@ TEST(Features, DeltaLogPowerFollowsAGrowingTone) {
     EXPECT_NEAR(f(t, 2 * kCepstra), 2.0 * rate * 0.01, 1e-3) << "frame " << t;
     EXPECT_LT(f.row(t).segment(kCepstra, kCepstra).cwiseAbs().maxCoeff(), 0.02f) << "frame " << t;
   }
+}
+
+// The whole real corpus: every clip reads, gives ceil(N/160) finite frames, and the
+// normalised cepstra are centred. Prints the front end's speed (not asserted: shared CPUs).
+TEST(Features, EveryLjspeechClip) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  double seconds_of_audio = 0.0, seconds_computing = 0.0;
+  int clips = 0;
+  for (const auto& entry : fs::directory_iterator(data / "ljspeech/wav")) {
+    if (entry.path().extension() != ".wav") continue;
+    const std::vector<float> speech = read_speech(entry.path());
+    const auto start = std::chrono::steady_clock::now();
+    const Eigen::MatrixXf f = compute_features(speech);
+    seconds_computing += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    seconds_of_audio += static_cast<double>(speech.size()) / kSampleRate;
+    ++clips;
+    ASSERT_EQ(f.rows(), static_cast<Eigen::Index>((speech.size() + kFrameShift - 1) / kFrameShift)) << entry.path();
+    ASSERT_TRUE(f.allFinite()) << entry.path();
+    EXPECT_LT(f.leftCols(kCepstra).colwise().mean().cwiseAbs().maxCoeff(), 1e-3f) << entry.path();
+  }
+  EXPECT_GT(clips, 100);
+  std::printf("%d clips, %.1f s of speech, features in %.3f s: real-time factor %.5f\n", clips, seconds_of_audio,
+              seconds_computing, seconds_computing / seconds_of_audio);
 }
 
 TEST(Features, RejectsImpossibleOptions) {
