@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -40,7 +41,7 @@ SndfileHandle open_sound(const std::filesystem::path& path, SF_INFO& info) {
 void reject_truncation(SNDFILE* file, const std::filesystem::path& path) {
   std::string log(8192, '\0');
   sf_command(file, SFC_GET_LOG_INFO, log.data(), static_cast<int>(log.size()));
-  log.resize(log.find('\0'));
+  log.resize(std::min(log.find('\0'), log.size()));
   std::istringstream lines(log);
   std::string line;
   while (std::getline(lines, line)) {
@@ -51,7 +52,7 @@ void reject_truncation(SNDFILE* file, const std::filesystem::path& path) {
     if (chunk != "data" && chunk != "SSND") continue;  // RIFF/W64 and AIFF sample chunks
     const auto should = line.find("(should be ");
     if (should == std::string::npos) continue;
-    const unsigned long long actual = std::stoull(line.substr(should + 11));
+    const unsigned long long actual = std::strtoull(line.c_str() + should + 11, nullptr, 10);
     if (claimed == 0 || claimed >= 0xFFFFFFF0ull) continue;
     if (claimed > actual) {
       fail_in_file(path, "truncated: the header promises " + std::to_string(claimed) + " bytes of samples, the file holds " +
@@ -99,15 +100,26 @@ std::vector<float> read_speech(const std::filesystem::path& path) {
   reject_truncation(file.get(), path);
   if (info.frames <= 0) fail_in_file(path, "contains no samples");
 
-  std::vector<float> interleaved(static_cast<size_t>(info.frames) * static_cast<size_t>(info.channels));
-  const sf_count_t got = sf_readf_float(file.get(), interleaved.data(), info.frames);
-  if (sf_error(file.get()) != SF_ERR_NO_ERROR) {
-    fail_in_file(path, std::string("cannot decode the audio: ") + sf_strerror(file.get()));
+  // Read to the end rather than trusting the header's count: for MP3 without a Xing
+  // header libsndfile can only estimate it.
+  const auto channels = static_cast<size_t>(info.channels);
+  std::vector<float> interleaved;
+  interleaved.reserve(static_cast<size_t>(info.frames) * channels);
+  std::vector<float> block(4096 * channels);
+  sf_count_t got = 0;
+  for (sf_count_t n; (n = sf_readf_float(file.get(), block.data(), 4096)) > 0; got += n) {
+    interleaved.insert(interleaved.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(n * info.channels));
   }
-  if (got < info.frames) {
-    fail_in_file(path, "truncated: the header promises " + std::to_string(info.frames) + " sample frames, only " +
-                           std::to_string(got) + " could be read");
+  const bool decode_error = sf_error(file.get()) != SF_ERR_NO_ERROR;
+  const bool estimated_length = (info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG;
+  if (decode_error || (got < info.frames && !estimated_length)) {
+    // FLAC/OGG cut short are found here (the WAV case above, from the header): the
+    // stream ends, or loses sync, before the frame count its header gives.
+    fail_in_file(path, "truncated or damaged: " + std::to_string(got) + " of the " + std::to_string(info.frames) +
+                           " sample frames the header promises could be decoded" +
+                           (decode_error ? std::string(" (libsndfile: ") + sf_strerror(file.get()) + ")" : ""));
   }
+  if (got == 0) fail_in_file(path, "contains no samples");
 
   std::vector<float> speech = resample(mix_to_mono(interleaved, info.channels), info.samplerate, path);
   // Float files may exceed full scale and the sinc filter rings slightly past it; the

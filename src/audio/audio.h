@@ -14,7 +14,8 @@ constexpr int kSampleRate = 16000;
 // empty, truncated or not audio.
 std::vector<float> read_speech(const std::filesystem::path& path);
 
-// Length of the recording in seconds, from the header alone (no decoding).
+// Length of the recording in seconds, from the header alone (no decoding; for MP3 without
+// a Xing header that is libsndfile's estimate). A WAV truncated on disk is an Error here too.
 double duration_seconds(const std::filesystem::path& path);
 
 }  // namespace speechface::audio

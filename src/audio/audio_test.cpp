@@ -146,21 +146,31 @@ TEST(Audio, VeryShortFilesWork) {
   EXPECT_LE(got.size(), 5u);
 }
 
-TEST(Audio, TruncatedWavIsAnErrorNamingTheFile) {
-  testing::TempDir dir;
-  const fs::path whole = dir.path() / "whole.wav", cut = dir.path() / "cut_download.wav";
-  write_sound(whole, sine(300.0, 0.5, kSampleRate, kSampleRate), kSampleRate, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16);
-  std::string bytes;
-  {
-    std::ifstream in(whole, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+// The first half of a file, as a cut-off download or copy leaves it.
+fs::path write_first_half(const fs::path& whole, const fs::path& cut) {
+  std::ifstream in(whole, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
   std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
-  const std::string message = error_of(cut);
-  EXPECT_NE(message.find(cut.string()), std::string::npos) << message;
-  EXPECT_NE(message.find("truncated"), std::string::npos) << message;
-  EXPECT_THROW(duration_seconds(cut), Error);
-  EXPECT_NO_THROW(read_speech(whole));  // the same file whole is fine
+  return cut;
+}
+
+TEST(Audio, TruncatedFilesAreErrorsNamingTheFile) {
+  testing::TempDir dir;
+  const std::vector<float> tone = sine(300.0, 0.5, kSampleRate, kSampleRate);
+  struct Case {
+    const char* name;
+    int format;
+  } cases[] = {{"cut_download.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16}, {"cut_download.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16}};
+  for (const Case& c : cases) {
+    const fs::path whole = dir.path() / (std::string("whole_") + c.name);
+    write_sound(whole, tone, kSampleRate, 1, c.format);
+    EXPECT_NO_THROW(read_speech(whole));  // the same file whole is fine
+    const fs::path cut = write_first_half(whole, dir.path() / c.name);
+    const std::string message = error_of(cut);
+    EXPECT_NE(message.find(cut.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("truncated"), std::string::npos) << message;
+  }
+  EXPECT_THROW(duration_seconds(dir.path() / "cut_download.wav"), Error);  // seen in the WAV header alone
 }
 
 TEST(Audio, EmptyMissingAndNonAudioFilesAreErrorsNamingTheFile) {
