@@ -16,3 +16,7 @@ add_test(NAME e2e.render_test_scene
 set_tests_properties(e2e.render_test_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
+add_test(NAME e2e.hmm_score
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_hmm_score
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hmm_score.cmake)
+set_tests_properties(e2e.hmm_score PROPERTIES LABELS e2e)
