@@ -49,3 +49,7 @@ if(EXISTS ${SPEECHFACE_C3D_DIR}/Qualisys.c3d)
 endif()
 add_test(NAME e2e.corpus_check_not_a_corpus COMMAND speechface corpus check ${CMAKE_CURRENT_BINARY_DIR}/no-such-corpus)
 set_tests_properties(e2e.corpus_check_not_a_corpus PROPERTIES LABELS e2e WILL_FAIL TRUE)
+add_test(NAME e2e.hmm_score
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_hmm_score
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hmm_score.cmake)
+set_tests_properties(e2e.hmm_score PROPERTIES LABELS e2e)

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   speechface::app::add_render_command(root);
   speechface::app::add_markers_command(root);
   speechface::app::add_corpus_command(root);
+  CLI::App* hmm = root.add_subcommand("hmm", "Phone HMMs: train, align, recognize, score");
+  hmm->require_subcommand(1);
+  speechface::app::add_hmm_score_command(*hmm);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
