@@ -12,10 +12,9 @@ find_package(Threads REQUIRED)
 find_package(Imath CONFIG REQUIRED)  # half floats of the render targets (comes with OpenEXR)
 find_package(tinyobjloader CONFIG REQUIRED)
 
-# libsndfile: WAV headers and samples. Guarded: several modules ask for it.
-if(NOT TARGET PkgConfig::SNDFILE)
-  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-endif()
+# Audio in (libsndfile: WAV/FLAC/OGG headers and samples) and resampling (libsamplerate).
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -34,13 +33,4 @@ if(SPEECHFACE_TESTS)
 endif()
 if(SPEECHFACE_BENCH)
   find_package(benchmark CONFIG REQUIRED)
-endif()
-
-# Audio in (libsndfile) and resampling (libsamplerate). Guarded: another module may ask
-# for the same packages.
-if(NOT TARGET PkgConfig::SNDFILE)
-  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-endif()
-if(NOT TARGET PkgConfig::SAMPLERATE)
-  pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 endif()
