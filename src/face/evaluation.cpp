@@ -1,0 +1,114 @@
+#include "face/evaluation.h"
+
+#include <cmath>
+#include <iomanip>
+#include <cstdlib>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace speechface::face {
+
+double ErrorSum::mean() const {
+  return count > 0 ? sum_mm / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
+}
+
+void ErrorSum::add(const ErrorSum& other) {
+  sum_mm += other.sum_mm;
+  count += other.count;
+}
+
+ErrorSum marker_error(const FaceModel& model, const Eigen::MatrixXd& recorded, const Eigen::MatrixXd& weights,
+                      int max_length_mismatch) {
+  if (recorded.cols() != model.frame_size())
+    throw Error("evaluation: recorded markers have " + std::to_string(recorded.cols()) +
+                " values per frame, the face model " + std::to_string(model.frame_size()));
+  if (std::abs(recorded.rows() - weights.rows()) > max_length_mismatch)
+    throw Error("evaluation: " + std::to_string(recorded.rows()) + " recorded frames but " +
+                std::to_string(weights.rows()) + " synthesized (more than " + std::to_string(max_length_mismatch) +
+                " apart: not the same utterance or not the same frame rate?)");
+  const Eigen::Index n = std::min(recorded.rows(), weights.rows());
+  const Eigen::MatrixXd synthesized = model.reconstruct_frames(weights.topRows(n));
+  ErrorSum e;
+  const Eigen::Index markers = recorded.cols() / 3;
+  for (Eigen::Index t = 0; t < n; ++t)
+    for (Eigen::Index m = 0; m < markers; ++m) {
+      const double d = (recorded.block(t, 3 * m, 1, 3) - synthesized.block(t, 3 * m, 1, 3)).norm();
+      if (!std::isfinite(d)) continue;  // a gap in the recording is not an error of ours
+      e.sum_mm += d;
+      ++e.count;
+    }
+  return e;
+}
+
+std::map<std::string, double> evaluate_set(const FaceModel& model, const MappingTables& tables,
+                                           const std::vector<EvalUtterance>& set, const std::vector<Method>& methods) {
+  std::map<std::string, double> out;
+  for (Method m : methods) {
+    ErrorSum total;
+    for (const EvalUtterance& u : set) {
+      try {
+        total.add(marker_error(model, u.markers, synthesize(tables, u.phone, u.state, m)));
+      } catch (const Error& e) {
+        throw Error("utterance '" + u.name + "': " + e.what());
+      }
+    }
+    out[to_string(m)] = total.mean();
+  }
+  return out;
+}
+
+nlohmann::json TableResult::to_json() const {
+  nlohmann::json j;
+  auto put = [&](const char* key, const std::map<std::string, double>& m) {
+    if (m.empty()) return;
+    j[key] = nlohmann::json::object();
+    for (const auto& [name, mm] : m) j[key][name] = mm;
+  };
+  put("closed", closed);
+  put("open", open);
+  put("closed_forced", closed_forced);
+  put("open_forced", open_forced);
+  j["components"] = components;
+  j["contribution"] = contribution;
+  if (phone_accuracy >= 0) j["phone_accuracy"] = phone_accuracy;
+  return j;
+}
+
+std::string TableResult::to_markdown() const {
+  // Built with ostream inserts: GCC 12 warns falsely (-Wrestrict) on `"literal" + std::string`.
+  std::set<std::string> names;
+  for (const auto* m : {&closed, &open, &closed_forced, &open_forced})
+    for (const auto& [name, mm] : *m) names.insert(name);
+  std::ostringstream md;
+  md << std::fixed;
+  auto cell = [&](const std::map<std::string, double>& m, const std::string& name) {
+    const auto it = m.find(name);
+    if (it == m.end() || !std::isfinite(it->second))
+      md << " - |";
+    else
+      md << ' ' << std::setprecision(2) << it->second << " |";
+  };
+  md << "| method | closed E (mm) | open E (mm) | closed, forced (mm) | open, forced (mm) |\n"
+     << "| --- | --- | --- | --- | --- |\n";
+  for (const std::string& name : names) {
+    md << "| " << name << " |";
+    for (const auto* m : {&closed, &open, &closed_forced, &open_forced}) cell(*m, name);
+    md << '\n';
+  }
+  md << '\n' << components << " components, contribution" << std::setprecision(3);
+  double cumulative = 0;
+  for (double c : contribution) {
+    cumulative += c;
+    md << ' ' << c;
+  }
+  md << " (cumulative " << cumulative << ")";
+  if (phone_accuracy >= 0) md << "; phone accuracy " << std::setprecision(1) << phone_accuracy << " %";
+  md << '\n';
+  return md.str();
+}
+
+}  // namespace speechface::face

@@ -1,0 +1,53 @@
+// The paper's error measure (METHOD.md part 7) and its Table 1: E = the mean, over every
+// marker of every frame, of the 3-D Euclidean distance (mm) between the recorded marker and
+// the one reconstructed from synthesized face parameters. Means are pooled over all
+// marker-frames of a set (long utterances weigh more), as the paper's per-frame average does.
+#pragma once
+#include <Eigen/Core>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "face/pca.h"
+#include "face/synthesis.h"
+
+namespace speechface::face {
+
+struct ErrorSum {
+  double sum_mm = 0;
+  long count = 0;  // marker-frames
+  double mean() const;  // NaN when empty
+  void add(const ErrorSum& other);
+};
+
+// recorded: frames x 3N markers; weights: frames x K. Compares the common length; lengths
+// may differ by at most max_length_mismatch frames (rounding of rates), else throws Error.
+ErrorSum marker_error(const FaceModel& model, const Eigen::MatrixXd& recorded, const Eigen::MatrixXd& weights,
+                      int max_length_mismatch = 2);
+
+// One utterance to evaluate: its recorded markers (100 Hz) and a state path for them, either
+// decoded from the audio (content unknown, the paper's test) or forced-aligned.
+struct EvalUtterance {
+  std::string name;
+  Eigen::MatrixXd markers;
+  std::vector<std::string> phone;
+  std::vector<int> state;
+};
+
+// Method name -> E (mm) pooled over the set.
+std::map<std::string, double> evaluate_set(const FaceModel& model, const MappingTables& tables,
+                                           const std::vector<EvalUtterance>& set, const std::vector<Method>& methods);
+
+// Table 1: closed (training list) and open (test list) sets x methods, from the decoded state
+// path; the *_forced maps hold E with the forced alignment (mapping error alone).
+struct TableResult {
+  std::map<std::string, double> closed, open, closed_forced, open_forced;
+  int components = 0;
+  std::vector<double> contribution;
+  double phone_accuracy = -1;  // percent; < 0: not measured
+  nlohmann::json to_json() const;
+  std::string to_markdown() const;
+};
+
+}  // namespace speechface::face

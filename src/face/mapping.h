@@ -1,0 +1,104 @@
+// HMM state -> face parameters (METHOD.md part 6): the HMM-V, HMM-SV and HMM-PSV tables,
+// learned from state-aligned training frames, and the backoff used to look them up.
+// Plain data in, plain data out: the alignment comes from whoever ran the HMMs.
+#pragma once
+#include <Eigen/Core>
+#include <compare>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "face/viseme.h"
+
+namespace speechface::face {
+
+// One training utterance at the HMM frame rate (100 Hz): per frame its phone and HMM state
+// (0-based, 0..2 for the paper's models) and its projected face parameters (frames x K).
+struct AlignedUtterance {
+  std::vector<std::string> phone;
+  std::vector<int> state;
+  Eigen::MatrixXd weights;
+};
+
+// A phone instance: a run of frames. A new one starts where the phone name changes or the
+// state goes back (a left-to-right model never returns to an earlier state).
+struct Segment {
+  std::string phone;
+  int begin = 0, end = 0;  // frames [begin, end)
+  int first_state = 0, last_state = 0;
+};
+std::vector<Segment> segment_frames(const std::vector<std::string>& phone, const std::vector<int>& state);
+
+// Silence frames either look up their own trained means like any phone (own_means, the
+// paper: silB/silE are HMMs whose frames are averaged like the others), or are forced to the
+// closed mouth, zero weights (closed_mouth).
+enum class SilencePolicy { own_means, closed_mouth };
+const char* to_string(SilencePolicy policy);
+SilencePolicy parse_silence_policy(const std::string& name);  // "own-means" | "closed-mouth"
+
+struct MappingOptions {
+  std::vector<std::string> silence_phones{"sil", "sp", "silB", "silE"};
+  SilencePolicy silence = SilencePolicy::own_means;
+  VisemeRule viseme_rule = VisemeRule::tertiles;
+  int min_count = 1;             // a context with fewer training frames counts as unseen
+  double variance_floor = 0.01;  // x the global variance of each stream dimension
+};
+
+// Which table answered a lookup; deeper levels are the backoff.
+enum class BackoffLevel { psv = 0, sv = 1, v = 2, fallback = 3 };
+const char* to_string(BackoffLevel level);
+
+// (phone, state[, preceding viseme][, succeeding viseme]); -1 = not part of this table's key.
+struct ContextKey {
+  std::string phone;
+  int state = 0;
+  int prev_viseme = -1;
+  int next_viseme = -1;
+  auto operator<=>(const ContextKey&) const = default;
+};
+
+// Statistics of the 3K-dimensional observation [static | delta | delta-delta] of the face
+// parameters (see dynamic_features) over the frames of one context.
+struct ParameterStats {
+  int count = 0;
+  Eigen::VectorXd mean;      // 3K
+  Eigen::VectorXd variance;  // 3K, diagonal, floored
+  bool operator==(const ParameterStats&) const = default;
+};
+
+struct MappingTables {
+  int components = 0;  // K
+  VisemeClasses visemes;
+  std::vector<std::string> silence_phones;
+  SilencePolicy silence = SilencePolicy::own_means;
+  int min_count = 1;
+  std::map<ContextKey, ParameterStats> v, sv, psv;  // every context seen, with its count
+  ParameterStats fallback;  // unknown phones: the closed mouth (zero), pooled variances
+
+  struct Lookup {
+    const ParameterStats* stats;
+    BackoffLevel level;
+  };
+  // Starts at `start` (psv, sv or v) and backs off PSV -> SV -> V -> fallback past any
+  // context with fewer than min_count training frames.
+  Lookup lookup(const std::string& phone, int state, int prev_viseme, int next_viseme, BackoffLevel start) const;
+  bool is_silence(const std::string& phone) const;
+};
+
+// Per frame: the viseme of the preceding phone instance's last state and of the succeeding
+// one's first state (the paper's 3rd and 1st states); at an utterance edge the closed mouth's.
+struct FrameContext {
+  int prev_viseme = 0;
+  int next_viseme = 0;
+};
+std::vector<FrameContext> frame_contexts(const VisemeClasses& visemes, const std::vector<std::string>& phone,
+                                         const std::vector<int>& state);
+
+// frames x K -> frames x 3K: statics, deltas 0.5 (c[t+1] - c[t-1]) and delta-deltas
+// c[t+1] - 2 c[t] + c[t-1], with the edge frames repeated beyond both ends.
+Eigen::MatrixXd dynamic_features(const Eigen::MatrixXd& weights);
+
+// Throws Error naming the utterance (by index) when its lengths disagree.
+MappingTables train_mapping(const std::vector<AlignedUtterance>& utterances, const MappingOptions& options);
+
+}  // namespace speechface::face

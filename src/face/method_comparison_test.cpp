@@ -1,0 +1,71 @@
+// The paper's ordering on a corpus whose mouths depend on their neighbours' visemes, and the
+// beyond-paper MLPG method against it. Trained on the true state paths (forced alignment).
+#include <gtest/gtest.h>
+
+#include "face/evaluation.h"
+#include "face/test_corpus.h"
+
+namespace speechface::face {
+namespace {
+
+double mean_squared_second_difference(const Eigen::MatrixXd& w) {
+  double sum = 0;
+  for (Eigen::Index t = 1; t + 1 < w.rows(); ++t) sum += (w.row(t + 1) - 2 * w.row(t) + w.row(t - 1)).squaredNorm();
+  return sum / static_cast<double>(w.rows() - 2);
+}
+
+class Coarticulated : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    test::SyntheticOptions o;
+    o.coarticulation = 0.5;
+    o.smoothing_frames = 2.0;
+    o.noise_mm = 0.05;
+    corpus_ = new test::SyntheticCorpus(test::make_synthetic_corpus(o));
+    model_ = new FaceModelFile(train_face_model(corpus_->train, FaceTrainOptions{}));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete corpus_;
+  }
+  static test::SyntheticCorpus* corpus_;
+  static FaceModelFile* model_;
+};
+test::SyntheticCorpus* Coarticulated::corpus_ = nullptr;
+FaceModelFile* Coarticulated::model_ = nullptr;
+
+TEST_F(Coarticulated, ContextsLowerTheErrorInThePapersOrder) {
+  for (const auto* set : {&corpus_->train, &corpus_->test}) {
+    const auto e = evaluate_set(model_->pca, model_->tables, test::as_eval_set(*set), all_methods());
+    const char* name = set == &corpus_->train ? "closed" : "open";
+    std::printf("%s: V %.3f  SV %.3f  PSV %.3f  psv-mlpg %.3f  sv-mlpg %.3f  v-mlpg %.3f mm\n", name, e.at("v"),
+                e.at("sv"), e.at("psv"), e.at("psv-mlpg"), e.at("sv-mlpg"), e.at("v-mlpg"));
+    EXPECT_GT(e.at("v"), e.at("sv")) << name;
+    EXPECT_GT(e.at("sv"), e.at("psv")) << name;
+    EXPECT_LE(e.at("psv-mlpg"), e.at("psv")) << name;
+  }
+}
+
+TEST_F(Coarticulated, MlpgIsSmootherThanPsv) {
+  double psv = 0, ours = 0;
+  for (const TrainingUtterance& u : corpus_->test) {
+    psv += mean_squared_second_difference(synthesize(model_->tables, u.phone, u.state, Method::psv));
+    ours += mean_squared_second_difference(synthesize(model_->tables, u.phone, u.state, Method::psv_mlpg));
+  }
+  std::printf("mean squared second difference: psv %.4g, psv-mlpg %.4g\n", psv, ours);
+  EXPECT_LT(ours, 0.5 * psv);
+}
+
+TEST_F(Coarticulated, PsvUsesItsContextsOnTheOpenSet) {
+  std::array<int, 4> levels{0, 0, 0, 0};
+  for (const TrainingUtterance& u : corpus_->test) {
+    const Synthesis s = synthesize_detailed(model_->tables, u.phone, u.state, Method::psv);
+    for (int l = 0; l < 4; ++l) levels[l] += s.level_counts[l];
+  }
+  std::printf("open-set lookups: psv %d, sv %d, v %d, fallback %d\n", levels[0], levels[1], levels[2], levels[3]);
+  EXPECT_GT(levels[0], 5 * (levels[1] + levels[2]));
+  EXPECT_EQ(levels[3], 0);
+}
+
+}  // namespace
+}  // namespace speechface::face

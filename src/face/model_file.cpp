@@ -1,0 +1,262 @@
+#include "face/model_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace speechface::face {
+
+using nlohmann::json;
+
+namespace {
+
+json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+json stats_json(const ParameterStats& s) {
+  return {{"count", s.count}, {"mean", vector_json(s.mean)}, {"variance", vector_json(s.variance)}};
+}
+
+json table_json(const std::map<ContextKey, ParameterStats>& table) {
+  json rows = json::array();
+  for (const auto& [key, stats] : table) {
+    json row = {{"phone", key.phone}, {"state", key.state}};
+    if (key.prev_viseme >= 0) row["prev"] = key.prev_viseme;
+    if (key.next_viseme >= 0) row["next"] = key.next_viseme;
+    row.update(stats_json(stats));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// Reading: every access names the field, so an error says where the file is wrong.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw Error(source_ + ": " + field + ": " + what);
+  }
+  const json& field(const json& object, const std::string& key, const std::string& where) const {
+    if (!object.is_object()) fail(where, "expected an object");
+    const auto it = object.find(key);
+    if (it == object.end()) fail(join(where, key), "missing");
+    return *it;
+  }
+  double number(const json& j, const std::string& where) const {
+    if (!j.is_number()) fail(where, "expected a number");
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(where, "expected a finite number");
+    return v;
+  }
+  long integer(const json& j, const std::string& where, long min, long max) const {
+    if (!j.is_number_integer()) fail(where, "expected an integer");
+    const long v = j.get<long>();
+    if (v < min || v > max) fail(where, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(v));
+    return v;
+  }
+  std::string text(const json& j, const std::string& where) const {
+    if (!j.is_string()) fail(where, "expected a string");
+    return j.get<std::string>();
+  }
+  Eigen::VectorXd vector(const json& j, const std::string& where, long size) const {
+    if (!j.is_array()) fail(where, "expected an array of numbers");
+    if (size >= 0 && static_cast<long>(j.size()) != size)
+      fail(where, "expected " + std::to_string(size) + " numbers, got " + std::to_string(j.size()));
+    Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
+    for (std::size_t i = 0; i < j.size(); ++i) v(static_cast<Eigen::Index>(i)) = number(j[i], index(where, i));
+    return v;
+  }
+  std::vector<std::string> strings(const json& j, const std::string& where) const {
+    if (!j.is_array()) fail(where, "expected an array of strings");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < j.size(); ++i) out.push_back(text(j[i], index(where, i)));
+    return out;
+  }
+  static std::string join(const std::string& where, const std::string& key) { return where.empty() ? key : where + "." + key; }
+  static std::string index(const std::string& where, std::size_t i) { return where + "[" + std::to_string(i) + "]"; }
+
+ private:
+  std::string source_;
+};
+
+ParameterStats read_stats(const Reader& r, const json& j, const std::string& where, long dim) {
+  ParameterStats s;
+  s.count = static_cast<int>(r.integer(r.field(j, "count", where), Reader::join(where, "count"), 0, 2147483647L));
+  s.mean = r.vector(r.field(j, "mean", where), Reader::join(where, "mean"), dim);
+  s.variance = r.vector(r.field(j, "variance", where), Reader::join(where, "variance"), dim);
+  if ((s.variance.array() <= 0).any()) r.fail(Reader::join(where, "variance"), "expected positive variances");
+  return s;
+}
+
+std::map<ContextKey, ParameterStats> read_table(const Reader& r, const json& mapping, const std::string& name,
+                                                bool has_prev, bool has_next, long dim) {
+  const std::string where = "mapping." + name;
+  const json& rows = r.field(mapping, name, "mapping");
+  if (!rows.is_array()) r.fail(where, "expected an array of table entries");
+  std::map<ContextKey, ParameterStats> table;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string at = Reader::index(where, i);
+    ContextKey key;
+    key.phone = r.text(r.field(rows[i], "phone", at), at + ".phone");
+    key.state = static_cast<int>(r.integer(r.field(rows[i], "state", at), at + ".state", 0, 1000));
+    if (has_prev) key.prev_viseme = static_cast<int>(r.integer(r.field(rows[i], "prev", at), at + ".prev", 0, kVisemeClasses - 1));
+    if (has_next) key.next_viseme = static_cast<int>(r.integer(r.field(rows[i], "next", at), at + ".next", 0, kVisemeClasses - 1));
+    if (table.count(key)) r.fail(at, "the same context appears twice in the table");
+    table[key] = read_stats(r, rows[i], at, dim);
+  }
+  return table;
+}
+
+}  // namespace
+
+std::string face_model_to_json(const FaceModelFile& model) {
+  const FaceModel& p = model.pca;
+  const MappingTables& t = model.tables;
+  json components = json::array();
+  for (int q = 0; q < p.num_components(); ++q) components.push_back(vector_json(p.components.col(q)));
+  json states = json::array();
+  for (const auto& [key, mean] : t.visemes.pca1_mean)
+    states.push_back({{"phone", key.first}, {"state", key.second}, {"pca1", mean}, {"class", t.visemes.of(key.first, key.second)}});
+  json j = {
+      {"format", kFaceFormat},
+      {"version", kFaceFormatVersion},
+      {"frame_rate", model.frame_rate},
+      {"units", model.units},
+      {"markers", p.marker_names},
+      {"training", {{"utterances", model.training_utterances}, {"frames", model.training_frames}}},
+      {"pca",
+       {{"base", vector_json(p.base)},
+        {"components", components},
+        {"eigenvalues", vector_json(p.eigenvalues)},
+        {"contribution", p.contribution},
+        {"weight_min", vector_json(p.weight_min)},
+        {"weight_max", vector_json(p.weight_max)},
+        {"subsample", model.pca_subsample},
+        {"training_frames", p.training_frames}}},
+      {"visemes",
+       {{"rule", to_string(t.visemes.rule)},
+        {"thresholds", {t.visemes.thresholds[0], t.visemes.thresholds[1]}},
+        {"states", states}}},
+      {"mapping",
+       {{"silence_phones", t.silence_phones},
+        {"silence", to_string(t.silence)},
+        {"min_count", t.min_count},
+        {"streams", {"static", "delta", "delta-delta"}},
+        {"v", table_json(t.v)},
+        {"sv", table_json(t.sv)},
+        {"psv", table_json(t.psv)},
+        {"fallback", stats_json(t.fallback)}}},
+  };
+  return j.dump(1) + "\n";
+}
+
+FaceModelFile face_model_from_json(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(source + ": not valid JSON (at byte " + std::to_string(e.byte) + "): " + e.what());
+  }
+  const Reader r(source);
+  if (!j.is_object()) r.fail("(top level)", "expected a JSON object");
+  if (r.text(r.field(j, "format", ""), "format") != kFaceFormat)
+    r.fail("format", std::string("expected \"") + kFaceFormat + "\" (is this a speechface face model?)");
+  const long version = r.integer(r.field(j, "version", ""), "version", 0, 1L << 30);
+  if (version != kFaceFormatVersion)
+    r.fail("version", "this speechface reads version " + std::to_string(kFaceFormatVersion) + ", the file is version " +
+                          std::to_string(version));
+
+  FaceModelFile m;
+  m.frame_rate = r.number(r.field(j, "frame_rate", ""), "frame_rate");
+  if (!(m.frame_rate > 0)) r.fail("frame_rate", "expected a positive rate");
+  m.units = r.text(r.field(j, "units", ""), "units");
+  const json& training = r.field(j, "training", "");
+  m.training_utterances = static_cast<int>(r.integer(r.field(training, "utterances", "training"), "training.utterances", 0, 1L << 30));
+  m.training_frames = r.integer(r.field(training, "frames", "training"), "training.frames", 0, 1L << 40);
+
+  // PCA: sizes follow from the base (3N) and the number of components (K).
+  FaceModel& p = m.pca;
+  const json& pca = r.field(j, "pca", "");
+  p.base = r.vector(r.field(pca, "base", "pca"), "pca.base", -1);
+  const long dim = static_cast<long>(p.base.size());
+  if (dim == 0 || dim % 3 != 0) r.fail("pca.base", "expected 3 numbers per marker, got " + std::to_string(dim));
+  p.marker_names = r.strings(r.field(j, "markers", ""), "markers");
+  if (!p.marker_names.empty() && static_cast<long>(p.marker_names.size()) * 3 != dim)
+    r.fail("markers", "expected " + std::to_string(dim / 3) + " names (pca.base has that many markers), got " +
+                          std::to_string(p.marker_names.size()));
+  const json& comps = r.field(pca, "components", "pca");
+  if (!comps.is_array() || comps.empty() || static_cast<long>(comps.size()) > dim)
+    r.fail("pca.components", "expected 1 to " + std::to_string(dim) + " component arrays");
+  const long k = static_cast<long>(comps.size());
+  p.components.resize(dim, k);
+  for (long q = 0; q < k; ++q)
+    p.components.col(q) = r.vector(comps[static_cast<std::size_t>(q)], Reader::index("pca.components", static_cast<std::size_t>(q)), dim);
+  const Eigen::MatrixXd gram = p.components.transpose() * p.components;
+  if ((gram - Eigen::MatrixXd::Identity(k, k)).cwiseAbs().maxCoeff() > 1e-6)
+    r.fail("pca.components", "expected orthonormal components");
+  p.eigenvalues = r.vector(r.field(pca, "eigenvalues", "pca"), "pca.eigenvalues", dim);
+  const Eigen::VectorXd contribution = r.vector(r.field(pca, "contribution", "pca"), "pca.contribution", k);
+  p.contribution.assign(contribution.data(), contribution.data() + k);
+  p.weight_min = r.vector(r.field(pca, "weight_min", "pca"), "pca.weight_min", k);
+  p.weight_max = r.vector(r.field(pca, "weight_max", "pca"), "pca.weight_max", k);
+  if ((p.weight_min.array() > p.weight_max.array()).any()) r.fail("pca.weight_min", "expected weight_min <= weight_max");
+  m.pca_subsample = static_cast<int>(r.integer(r.field(pca, "subsample", "pca"), "pca.subsample", 1, 1L << 30));
+  p.training_frames = static_cast<int>(r.integer(r.field(pca, "training_frames", "pca"), "pca.training_frames", 0, 1L << 30));
+
+  MappingTables& t = m.tables;
+  t.components = static_cast<int>(k);
+  const json& vis = r.field(j, "visemes", "");
+  const std::string rule = r.text(r.field(vis, "rule", "visemes"), "visemes.rule");
+  if (rule != "tertiles" && rule != "kmeans") r.fail("visemes.rule", "expected \"tertiles\" or \"kmeans\"");
+  t.visemes.rule = parse_viseme_rule(rule);
+  const Eigen::VectorXd thresholds = r.vector(r.field(vis, "thresholds", "visemes"), "visemes.thresholds", 2);
+  if (thresholds(0) > thresholds(1)) r.fail("visemes.thresholds", "expected ascending thresholds");
+  t.visemes.thresholds = {thresholds(0), thresholds(1)};
+  const json& states = r.field(vis, "states", "visemes");
+  if (!states.is_array()) r.fail("visemes.states", "expected an array");
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const std::string at = Reader::index("visemes.states", i);
+    const PhoneState key{r.text(r.field(states[i], "phone", at), at + ".phone"),
+                         static_cast<int>(r.integer(r.field(states[i], "state", at), at + ".state", 0, 1000))};
+    if (t.visemes.pca1_mean.count(key)) r.fail(at, "the same (phone, state) appears twice");
+    const double pca1 = r.number(r.field(states[i], "pca1", at), at + ".pca1");
+    const int cls = static_cast<int>(r.integer(r.field(states[i], "class", at), at + ".class", 0, kVisemeClasses - 1));
+    if (cls != t.visemes.classify(pca1))
+      r.fail(at + ".class", "does not match the thresholds for pca1 " + std::to_string(pca1));
+    t.visemes.pca1_mean[key] = pca1;
+    t.visemes.of_state[key] = cls;
+  }
+
+  const json& mapping = r.field(j, "mapping", "");
+  t.silence_phones = r.strings(r.field(mapping, "silence_phones", "mapping"), "mapping.silence_phones");
+  const std::string silence = r.text(r.field(mapping, "silence", "mapping"), "mapping.silence");
+  if (silence != "own-means" && silence != "closed-mouth")
+    r.fail("mapping.silence", "expected \"own-means\" or \"closed-mouth\"");
+  t.silence = parse_silence_policy(silence);
+  t.min_count = static_cast<int>(r.integer(r.field(mapping, "min_count", "mapping"), "mapping.min_count", 1, 1L << 30));
+  const long obs = 3 * k;
+  t.v = read_table(r, mapping, "v", false, false, obs);
+  t.sv = read_table(r, mapping, "sv", false, true, obs);
+  t.psv = read_table(r, mapping, "psv", true, true, obs);
+  t.fallback = read_stats(r, r.field(mapping, "fallback", "mapping"), "mapping.fallback", obs);
+  return m;
+}
+
+void write_face_model(const std::filesystem::path& model_dir, const FaceModelFile& model) {
+  write_file_atomic(model_dir / kFaceFileName, face_model_to_json(model));
+}
+
+FaceModelFile read_face_model(const std::filesystem::path& model_dir) {
+  const std::filesystem::path path = model_dir / kFaceFileName;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail_in_file(path, "cannot open the face model (is " + model_dir.string() + " a speechface model folder?)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return face_model_from_json(text.str(), path.string());
+}
+
+}  // namespace speechface::face

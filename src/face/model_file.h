@@ -1,0 +1,36 @@
+// The face part of a model folder: MODEL/face.json (docs/model-format.md), everything face
+// synthesis needs: the PCA face model, the visemes and the V / SV / PSV tables with counts.
+// MODEL/ also holds the HMM files (docs/hmm-format.md), written by the hmm module.
+#pragma once
+#include <filesystem>
+#include <string>
+
+#include "face/mapping.h"
+#include "face/pca.h"
+
+namespace speechface::face {
+
+inline constexpr const char* kFaceFormat = "speechface-face";
+inline constexpr int kFaceFormatVersion = 1;
+inline constexpr const char* kFaceFileName = "face.json";
+
+struct FaceModelFile {
+  FaceModel pca;
+  MappingTables tables;
+  double frame_rate = 100;   // Hz of the state path / parameter stream the tables expect
+  std::string units = "mm";  // of the marker coordinates
+  int pca_subsample = 10;
+  int training_utterances = 0;
+  long training_frames = 0;  // 100 Hz frames the tables were learned from
+};
+
+// Writes MODEL/face.json atomically (creating MODEL/); never leaves a half-written file.
+void write_face_model(const std::filesystem::path& model_dir, const FaceModelFile& model);
+// Reads and validates MODEL/face.json; throws Error naming the file and the field at fault.
+FaceModelFile read_face_model(const std::filesystem::path& model_dir);
+
+// The same, on text (what the files hold); `source` names the text in error messages.
+std::string face_model_to_json(const FaceModelFile& model);
+FaceModelFile face_model_from_json(const std::string& text, const std::string& source);
+
+}  // namespace speechface::face

@@ -1,0 +1,121 @@
+#include "face/model_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "face/test_corpus.h"
+#include "testing.h"
+
+namespace speechface::face {
+namespace {
+
+FaceModelFile small_model() {
+  test::SyntheticOptions o;
+  o.train_utterances = 30;
+  o.test_utterances = 0;
+  o.coarticulation = 0.5;
+  FaceTrainOptions options;
+  options.marker_names = {"m1", "m2", "m3", "m4", "m5", "m6"};
+  return train_face_model(test::make_synthetic_corpus(o).train, options);
+}
+
+void expect_same(const FaceModelFile& a, const FaceModelFile& b) {
+  EXPECT_EQ(a.pca.base, b.pca.base);
+  EXPECT_EQ(a.pca.components, b.pca.components);
+  EXPECT_EQ(a.pca.eigenvalues, b.pca.eigenvalues);
+  EXPECT_EQ(a.pca.contribution, b.pca.contribution);
+  EXPECT_EQ(a.pca.weight_min, b.pca.weight_min);
+  EXPECT_EQ(a.pca.weight_max, b.pca.weight_max);
+  EXPECT_EQ(a.pca.marker_names, b.pca.marker_names);
+  EXPECT_EQ(a.pca.training_frames, b.pca.training_frames);
+  EXPECT_EQ(a.tables.components, b.tables.components);
+  EXPECT_EQ(a.tables.visemes.rule, b.tables.visemes.rule);
+  EXPECT_EQ(a.tables.visemes.thresholds, b.tables.visemes.thresholds);
+  EXPECT_EQ(a.tables.visemes.pca1_mean, b.tables.visemes.pca1_mean);
+  EXPECT_EQ(a.tables.visemes.of_state, b.tables.visemes.of_state);
+  EXPECT_EQ(a.tables.silence_phones, b.tables.silence_phones);
+  EXPECT_EQ(a.tables.silence, b.tables.silence);
+  EXPECT_EQ(a.tables.min_count, b.tables.min_count);
+  EXPECT_TRUE(a.tables.v == b.tables.v);
+  EXPECT_TRUE(a.tables.sv == b.tables.sv);
+  EXPECT_TRUE(a.tables.psv == b.tables.psv);
+  EXPECT_TRUE(a.tables.fallback == b.tables.fallback);
+  EXPECT_EQ(a.frame_rate, b.frame_rate);
+  EXPECT_EQ(a.units, b.units);
+  EXPECT_EQ(a.pca_subsample, b.pca_subsample);
+  EXPECT_EQ(a.training_utterances, b.training_utterances);
+  EXPECT_EQ(a.training_frames, b.training_frames);
+}
+
+TEST(ModelFile, RoundTripsExactly) {
+  testing::TempDir dir;
+  const FaceModelFile model = small_model();
+  ASSERT_GT(model.tables.psv.size(), 20u);
+  write_face_model(dir.path() / "MODEL", model);
+  const FaceModelFile back = read_face_model(dir.path() / "MODEL");
+  expect_same(model, back);
+  // Writing what was read gives the same bytes.
+  EXPECT_EQ(face_model_to_json(back), face_model_to_json(model));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path() / "MODEL"))
+    EXPECT_FALSE(is_partial_output(entry.path())) << entry.path();
+}
+
+TEST(ModelFile, HeaderAndCounts) {
+  const nlohmann::json j = nlohmann::json::parse(face_model_to_json(small_model()));
+  EXPECT_EQ(j["format"], "speechface-face");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["pca"]["components"].size(), 5u);
+  EXPECT_EQ(j["markers"].size(), 6u);
+  long frames = 0;
+  for (const auto& row : j["mapping"]["v"]) frames += row["count"].get<long>();
+  EXPECT_EQ(frames, j["training"]["frames"].get<long>());
+  EXPECT_TRUE(j["mapping"]["psv"][0].contains("prev"));
+}
+
+std::string error_of(const std::function<void(nlohmann::json&)>& damage) {
+  nlohmann::json j = nlohmann::json::parse(face_model_to_json(small_model()));
+  damage(j);
+  try {
+    face_model_from_json(j.dump(), "MODEL/face.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(ModelFile, BadFilesSayWhereAndWhat) {
+  EXPECT_EQ(error_of([](nlohmann::json& j) { j["format"] = "speechface-hmm"; }).rfind("MODEL/face.json: format: expected", 0), 0u);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["version"] = 2; }).find("version 2"), std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["pca"].erase("base"); }).find("pca.base: missing"), std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["pca"]["components"][2].erase(0); })
+                .find("pca.components[2]: expected 18 numbers, got 17"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["pca"]["components"][1][0] = 5.0; }).find("orthonormal"), std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["mapping"]["psv"][3]["prev"] = 3; }).find("mapping.psv[3].prev"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["mapping"]["sv"][0]["variance"][1] = 0.0; }).find("positive variances"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["mapping"]["v"].push_back(j["mapping"]["v"][0]); }).find("twice"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["visemes"]["states"][0]["class"] = (j["visemes"]["states"][0]["class"].get<int>() + 1) % 3; })
+                .find("visemes.states[0].class"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["markers"].push_back("extra"); }).find("markers: expected 6 names"),
+            std::string::npos);
+
+  try {
+    face_model_from_json("{\"format\": ", "MODEL/face.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("MODEL/face.json: not valid JSON (at byte"), std::string::npos) << e.what();
+  }
+  testing::TempDir dir;
+  EXPECT_THROW(read_face_model(dir.path()), Error);
+}
+
+}  // namespace
+}  // namespace speechface::face

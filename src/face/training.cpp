@@ -1,0 +1,69 @@
+#include "face/training.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "core/error.h"
+
+namespace speechface::face {
+
+FaceModelFile train_face_model(const std::vector<TrainingUtterance>& utterances, const FaceTrainOptions& options) {
+  if (utterances.empty()) throw Error("face training: no training utterances");
+  // Alignment and markers come from different files and rates: cut the few frames one has
+  // more than the other, refuse anything that looks like a different utterance.
+  std::vector<Eigen::MatrixXd> markers;
+  std::vector<int> leading;
+  Eigen::Index total = 0;
+  for (const TrainingUtterance& u : utterances) {
+    if (u.phone.size() != u.state.size())
+      throw Error("face training: utterance '" + u.name + "': " + std::to_string(u.phone.size()) +
+                  " phone labels but " + std::to_string(u.state.size()) + " states");
+    const Eigen::Index aligned = static_cast<Eigen::Index>(u.phone.size());
+    if (std::abs(aligned - u.markers.rows()) > options.max_length_mismatch)
+      throw Error("face training: utterance '" + u.name + "': " + std::to_string(aligned) +
+                  " aligned frames but " + std::to_string(u.markers.rows()) +
+                  " marker frames (markers must be resampled to the 100 Hz feature rate)");
+    if (!markers.empty() && u.markers.cols() != markers.front().cols())
+      throw Error("face training: utterance '" + u.name + "' has " + std::to_string(u.markers.cols()) +
+                  " marker values per frame, the first utterance " + std::to_string(markers.front().cols()));
+    const Eigen::Index n = std::min(aligned, u.markers.rows());
+    markers.push_back(u.markers.topRows(n));
+    std::vector<std::string> phones(u.phone.begin(), u.phone.begin() + n);
+    leading.push_back(std::max(0, leading_silence_frames(phones, options.mapping.silence_phones) -
+                                      options.base_skip_tail_frames));
+    total += n;
+  }
+
+  const Eigen::VectorXd base = options.base ? *options.base : closed_mouth_base(markers, leading);
+  Eigen::MatrixXd all(total, markers.front().cols());
+  Eigen::Index row = 0;
+  for (const Eigen::MatrixXd& m : markers) {
+    all.middleRows(row, m.rows()) = m;
+    row += m.rows();
+  }
+
+  FaceModelFile out;
+  out.pca = fit_pca(all, base, options.pca);
+  if (!options.marker_names.empty()) {
+    if (static_cast<Eigen::Index>(options.marker_names.size()) * 3 != all.cols())
+      throw Error("face training: " + std::to_string(options.marker_names.size()) + " marker names for " +
+                  std::to_string(all.cols() / 3) + " markers");
+    out.pca.marker_names = options.marker_names;
+  }
+
+  std::vector<AlignedUtterance> aligned;
+  aligned.reserve(utterances.size());
+  for (std::size_t u = 0; u < utterances.size(); ++u) {
+    const std::size_t n = static_cast<std::size_t>(markers[u].rows());
+    aligned.push_back({std::vector<std::string>(utterances[u].phone.begin(), utterances[u].phone.begin() + n),
+                       std::vector<int>(utterances[u].state.begin(), utterances[u].state.begin() + n),
+                       out.pca.project_frames(markers[u])});
+  }
+  out.tables = train_mapping(aligned, options.mapping);
+  out.pca_subsample = options.pca.subsample;
+  out.training_utterances = static_cast<int>(utterances.size());
+  out.training_frames = static_cast<long>(total);
+  return out;
+}
+
+}  // namespace speechface::face

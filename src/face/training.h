@@ -1,0 +1,34 @@
+// Training the face part of a model from plain data: per utterance a state alignment (from
+// the HMMs' forced alignment) and the head-stabilised markers at the same 100 Hz rate.
+// Steps: closed-mouth base face -> PCA -> projection -> visemes -> V / SV / PSV tables.
+#pragma once
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "face/mapping.h"
+#include "face/model_file.h"
+#include "face/pca.h"
+
+namespace speechface::face {
+
+struct TrainingUtterance {
+  std::string name;                 // for error messages
+  std::vector<std::string> phone;   // per 100 Hz frame
+  std::vector<int> state;           // per frame, 0-based HMM state
+  Eigen::MatrixXd markers;          // frames x 3N at 100 Hz (see face/resample.h), mm
+};
+
+struct FaceTrainOptions {
+  PcaOptions pca;
+  MappingOptions mapping;
+  std::vector<std::string> marker_names;  // N names, or empty
+  std::optional<Eigen::VectorXd> base;    // else: mean of every utterance's leading silence
+  int base_skip_tail_frames = 0;  // leave out the last frames of each leading silence (anticipation)
+  int max_length_mismatch = 2;    // frames of markers vs alignment that may be cut off the end
+};
+
+FaceModelFile train_face_model(const std::vector<TrainingUtterance>& utterances, const FaceTrainOptions& options);
+
+}  // namespace speechface::face
