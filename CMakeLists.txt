@@ -36,8 +36,8 @@ speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(render DEPS speechface_vk sf::openimageio glm::glm TEST_LABEL gpu)
 
-add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_render sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
+add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp src/app/model_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_render speechface_face sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)
 

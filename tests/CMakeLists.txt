@@ -16,3 +16,5 @@ add_test(NAME e2e.render_test_scene
 set_tests_properties(e2e.render_test_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
+add_test(NAME e2e.model_info_missing COMMAND speechface model info ${CMAKE_CURRENT_BINARY_DIR}/no-such-model)
+set_tests_properties(e2e.model_info_missing PROPERTIES LABELS e2e WILL_FAIL TRUE)

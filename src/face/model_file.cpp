@@ -1,8 +1,11 @@
 #include "face/model_file.h"
 
 #include <cmath>
+#include <array>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -11,19 +14,20 @@
 namespace speechface::face {
 
 using nlohmann::json;
+using ordered = nlohmann::ordered_json;  // written in the documented order: format first
 
 namespace {
 
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+ordered vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-json stats_json(const ParameterStats& s) {
+ordered stats_json(const ParameterStats& s) {
   return {{"count", s.count}, {"mean", vector_json(s.mean)}, {"variance", vector_json(s.variance)}};
 }
 
-json table_json(const std::map<ContextKey, ParameterStats>& table) {
-  json rows = json::array();
+ordered table_json(const std::map<ContextKey, ParameterStats>& table) {
+  ordered rows = ordered::array();
   for (const auto& [key, stats] : table) {
-    json row = {{"phone", key.phone}, {"state", key.state}};
+    ordered row = {{"phone", key.phone}, {"state", key.state}};
     if (key.prev_viseme >= 0) row["prev"] = key.prev_viseme;
     if (key.next_viseme >= 0) row["next"] = key.next_viseme;
     row.update(stats_json(stats));
@@ -116,12 +120,12 @@ std::map<ContextKey, ParameterStats> read_table(const Reader& r, const json& map
 std::string face_model_to_json(const FaceModelFile& model) {
   const FaceModel& p = model.pca;
   const MappingTables& t = model.tables;
-  json components = json::array();
+  ordered components = ordered::array();
   for (int q = 0; q < p.num_components(); ++q) components.push_back(vector_json(p.components.col(q)));
-  json states = json::array();
+  ordered states = ordered::array();
   for (const auto& [key, mean] : t.visemes.pca1_mean)
     states.push_back({{"phone", key.first}, {"state", key.second}, {"pca1", mean}, {"class", t.visemes.of(key.first, key.second)}});
-  json j = {
+  const ordered j = {
       {"format", kFaceFormat},
       {"version", kFaceFormatVersion},
       {"frame_rate", model.frame_rate},
@@ -244,6 +248,56 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
   t.psv = read_table(r, mapping, "psv", true, true, obs);
   t.fallback = read_stats(r, r.field(mapping, "fallback", "mapping"), "mapping.fallback", obs);
   return m;
+}
+
+std::string summarize(const FaceModelFile& model) {
+  const FaceModel& p = model.pca;
+  const MappingTables& t = model.tables;
+  std::ostringstream out;
+  out << std::fixed;
+  out << "face model      " << kFaceFormat << " version " << kFaceFormatVersion << ", " << std::defaultfloat
+      << model.frame_rate << std::fixed << " Hz parameter stream, units " << model.units << "\n";
+  out << "markers         " << p.frame_size() / 3;
+  if (!p.marker_names.empty()) {
+    out << " (";
+    for (std::size_t i = 0; i < p.marker_names.size(); ++i) out << (i ? " " : "") << p.marker_names[i];
+    out << ")";
+  }
+  out << "\ntraining        " << model.training_utterances << " utterances, " << model.training_frames
+      << " frames; PCA on every " << model.pca_subsample << "th (" << p.training_frames << " frames)\n";
+  out << "components      " << p.num_components() << ", contribution";
+  double cumulative = 0;
+  for (double c : p.contribution) {
+    cumulative += c;
+    out << ' ' << std::setprecision(3) << c;
+  }
+  out << " (cumulative " << cumulative << ")\n";
+  for (int q = 0; q < p.num_components(); ++q)
+    out << "  PCA" << q + 1 << "          range [" << std::setprecision(2) << p.weight_min(q) << ", " << p.weight_max(q)
+        << "]\n";
+  std::array<int, kVisemeClasses> per_class{};
+  for (const auto& [key, cls] : t.visemes.of_state) ++per_class[static_cast<std::size_t>(cls)];
+  out << "visemes         " << to_string(t.visemes.rule) << ", PCA1 thresholds " << std::setprecision(3)
+      << t.visemes.thresholds[0] << " " << t.visemes.thresholds[1] << "; (phone, state) per class " << per_class[0]
+      << " / " << per_class[1] << " / " << per_class[2] << "\n";
+  std::set<std::string> phones;
+  for (const auto& [key, stats] : t.v) phones.insert(key.phone);
+  out << "phones          " << phones.size() << " (silence: ";
+  for (std::size_t i = 0; i < t.silence_phones.size(); ++i) out << (i ? " " : "") << t.silence_phones[i];
+  out << ", " << to_string(t.silence) << ")\n";
+  auto table_line = [&](const char* name, const std::map<ContextKey, ParameterStats>& table, int possible) {
+    int usable = 0;
+    for (const auto& [key, stats] : table) usable += stats.count >= t.min_count ? 1 : 0;
+    out << "  " << name << std::string(14 - std::char_traits<char>::length(name), ' ') << table.size()
+        << " contexts seen (" << usable << " with >= " << t.min_count << " frames) of "
+        << possible << " possible\n";
+  };
+  out << "tables          [static | delta | delta-delta] means and variances per context\n";
+  const int states = static_cast<int>(t.v.size());
+  table_line("HMM-V", t.v, states);
+  table_line("HMM-SV", t.sv, states * kVisemeClasses);
+  table_line("HMM-PSV", t.psv, states * kVisemeClasses * kVisemeClasses);
+  return out.str();
 }
 
 void write_face_model(const std::filesystem::path& model_dir, const FaceModelFile& model) {

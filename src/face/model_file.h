@@ -29,6 +29,10 @@ void write_face_model(const std::filesystem::path& model_dir, const FaceModelFil
 // Reads and validates MODEL/face.json; throws Error naming the file and the field at fault.
 FaceModelFile read_face_model(const std::filesystem::path& model_dir);
 
+// A few human-readable lines: markers, components and contributions, visemes, table sizes,
+// training counts (what `speechface model info` prints).
+std::string summarize(const FaceModelFile& model);
+
 // The same, on text (what the files hold); `source` names the text in error messages.
 std::string face_model_to_json(const FaceModelFile& model);
 FaceModelFile face_model_from_json(const std::string& text, const std::string& source);

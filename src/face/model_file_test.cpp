@@ -76,6 +76,16 @@ TEST(ModelFile, HeaderAndCounts) {
   EXPECT_TRUE(j["mapping"]["psv"][0].contains("prev"));
 }
 
+TEST(ModelFile, SummaryNamesTheEssentials) {
+  const FaceModelFile model = small_model();
+  const std::string s = summarize(model);
+  EXPECT_NE(s.find("markers         6 (m1 m2 m3 m4 m5 m6)"), std::string::npos) << s;
+  EXPECT_NE(s.find("components      5"), std::string::npos) << s;
+  EXPECT_NE(s.find("HMM-PSV"), std::string::npos) << s;
+  EXPECT_NE(s.find(std::to_string(model.tables.psv.size()) + " contexts seen"), std::string::npos) << s;
+  EXPECT_NE(s.find("phones          10 (silence"), std::string::npos) << s;
+}
+
 std::string error_of(const std::function<void(nlohmann::json&)>& damage) {
   nlohmann::json j = nlohmann::json::parse(face_model_to_json(small_model()));
   damage(j);

@@ -92,12 +92,19 @@ FaceModel fit_pca(const Eigen::MatrixXd& frames, const Eigen::VectorXd& base, co
                 std::to_string(keep));
 
   model.components = vectors.leftCols(keep);
-  // An eigenvector's sign is arbitrary: fix it (largest-magnitude entry positive) so that
-  // the same data always gives the same model file.
+  // An eigenvector's sign is arbitrary: orient each so that the training frames lie on its
+  // positive side on average (the base is the closed mouth, so opening the mouth raises PCA1),
+  // falling back to "largest-magnitude entry positive"; the same data gives the same file.
   for (int q = 0; q < keep; ++q) {
-    Eigen::Index at = 0;
-    model.components.col(q).cwiseAbs().maxCoeff(&at);
-    if (model.components(at, q) < 0) model.components.col(q) *= -1.0;
+    const double mean_weight = (diff * model.components.col(q)).mean();
+    const double scale = std::sqrt(std::max(model.eigenvalues(q), 0.0) / static_cast<double>(used));
+    bool flip = mean_weight < 0;
+    if (std::abs(mean_weight) <= 1e-9 * std::max(scale, 1e-300)) {
+      Eigen::Index at = 0;
+      model.components.col(q).cwiseAbs().maxCoeff(&at);
+      flip = model.components(at, q) < 0;
+    }
+    if (flip) model.components.col(q) *= -1.0;
     model.contribution.push_back(total > 0 ? model.eigenvalues(q) / total : 0.0);
   }
   const Eigen::MatrixXd weights = model.project_frames(frames);

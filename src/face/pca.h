@@ -10,7 +10,7 @@ namespace speechface::face {
 
 struct FaceModel {
   Eigen::VectorXd base;               // mu_f: the 3N closed-mouth face (not the average)
-  Eigen::MatrixXd components;         // 3N x K, orthonormal columns U
+  Eigen::MatrixXd components;         // 3N x K, orthonormal columns U (signed: mean weight >= 0)
   Eigen::VectorXd eigenvalues;        // all 3N eigenvalues of dF^T dF, descending
   std::vector<double> contribution;   // per kept component: eigenvalue / sum of all
   Eigen::VectorXd weight_min, weight_max;  // PCA_q_min / PCA_q_max over the training frames

@@ -52,7 +52,9 @@ TEST(Pca, ComponentsFollowTheDataDirectionsWithDeterministicSign) {
   d2(2) = -1;
   Eigen::MatrixXd frames(500, 9);
   const Eigen::VectorXd base = Eigen::VectorXd::LinSpaced(9, -4, 4);
-  for (int r = 0; r < 500; ++r) frames.row(r) = (base + 5 * normal(rng) * d1 + 1 * normal(rng) * d2).transpose();
+  // Both directions mostly on their positive side (an opening mouth only goes one way).
+  for (int r = 0; r < 500; ++r)
+    frames.row(r) = (base + (5 + 5 * normal(rng)) * d1 + (1 + normal(rng)) * d2).transpose();
   PcaOptions options;
   options.components = 2;
   const FaceModel model = fit_pca(frames, base, options);
@@ -63,7 +65,9 @@ TEST(Pca, ComponentsFollowTheDataDirectionsWithDeterministicSign) {
   }
   EXPECT_GT(std::abs(model.components.col(0).dot(d1)), 0.99);
   EXPECT_GT(std::abs(model.components.col(1).dot(d2)), 0.99);
-  EXPECT_GT(model.components(2, 1), 0) << "largest-magnitude entry is made positive";
+  EXPECT_GT(model.components.col(0).dot(d1), 0) << "signed so that the mean weight is positive";
+  EXPECT_GT(model.components.col(1).dot(d2), 0);
+  EXPECT_GT(model.project_frames(frames).colwise().mean().minCoeff(), 0);
   EXPECT_NEAR(model.contribution[0] + model.contribution[1], 1.0, 1e-9);
 }
 
