@@ -36,6 +36,13 @@ Eigen::MatrixXd FaceModel::reconstruct_frames(const Eigen::MatrixXd& weights) co
   return (weights * components.transpose()).rowwise() + base.transpose();
 }
 
+Eigen::VectorXd FaceModel::extreme_face(int q, bool at_max) const {
+  if (q < 0 || q >= components.cols())
+    throw Error("component " + std::to_string(q) + " does not exist (the face model has " +
+                std::to_string(components.cols()) + ")");
+  return base + components.col(q) * (at_max ? weight_max(q) : weight_min(q));
+}
+
 namespace {
 
 void require_finite(const Eigen::MatrixXd& frames) {

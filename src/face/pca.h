@@ -23,6 +23,9 @@ struct FaceModel {
   Eigen::VectorXd reconstruct(const Eigen::VectorXd& weights) const;  // -> 3N face
   Eigen::MatrixXd project_frames(const Eigen::MatrixXd& frames) const;       // rows = frames
   Eigen::MatrixXd reconstruct_frames(const Eigen::MatrixXd& weights) const;  // rows = frames
+  // The paper's PCA'_q+ / PCA'_q- in real face space: base + U_q * PCA_q_max (or _min), the
+  // two extreme faces of component q that the rig turns into difference shapes.
+  Eigen::VectorXd extreme_face(int q, bool at_max) const;
 };
 
 struct PcaOptions {

@@ -95,6 +95,14 @@ TEST(Pca, WeightRangeCoversEveryFrameNotOnlyTheSubsample) {
   }
   // The extreme frame sets the range of PCA1 (at one end or the other).
   EXPECT_NEAR(std::min(std::abs(model.weight_min(0) - w(0)), std::abs(model.weight_max(0) - w(0))), 0.0, 1e-9);
+
+  // PCA'_q+- : the extreme faces lie at the range ends along their component.
+  for (int q = 0; q < model.num_components(); ++q) {
+    EXPECT_NEAR(model.project(model.extreme_face(q, true))(q), model.weight_max(q), 1e-9);
+    EXPECT_NEAR(model.project(model.extreme_face(q, false))(q), model.weight_min(q), 1e-9);
+    EXPECT_NEAR(model.project(model.extreme_face(q, true)).norm(), std::abs(model.weight_max(q)), 1e-9);
+  }
+  EXPECT_THROW(model.extreme_face(model.num_components(), true), Error);
 }
 
 TEST(Pca, BaseIsTheClosedMouthMeanNotTheAverage) {
