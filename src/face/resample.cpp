@@ -1,5 +1,6 @@
 #include "face/resample.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,9 +17,15 @@ Eigen::MatrixXd resample(const Eigen::MatrixXd& frames, double in_rate, double o
     throw Error("resample: cutoff_fraction must be in (0, 1] and lobes >= 1");
   const Eigen::Index n = frames.rows();
   if (n == 0) return Eigen::MatrixXd(0, frames.cols());
-  if (in_rate == out_rate) return frames;  // nothing to change, nothing can alias
+  if (!std::isfinite(options.output_start_s)) throw Error("resample: output_start_s must be finite");
+  const bool same_grid = in_rate == out_rate && options.output_start_s == 0;
+  if (same_grid && (options.output_frames < 0 || options.output_frames == n)) return frames;  // nothing can alias
 
-  const Eigen::Index n_out = static_cast<Eigen::Index>(std::floor(static_cast<double>(n - 1) * out_rate / in_rate + 1e-9)) + 1;
+  const double last_input_s = static_cast<double>(n - 1) / in_rate;
+  const Eigen::Index n_out =
+      options.output_frames >= 0
+          ? options.output_frames
+          : std::max<Eigen::Index>(0, static_cast<Eigen::Index>(std::floor((last_input_s - options.output_start_s) * out_rate + 1e-9)) + 1);
   const double cutoff_hz = options.cutoff_fraction * 0.5 * std::min(in_rate, out_rate);
   const double half_width_s = options.lobes / (2.0 * cutoff_hz);  // kernel reaches `lobes` zero crossings
   const double half_width = half_width_s * in_rate;                // in input frames
@@ -33,7 +40,9 @@ Eigen::MatrixXd resample(const Eigen::MatrixXd& frames, double in_rate, double o
   };
   Eigen::MatrixXd out(n_out, frames.cols());
   for (Eigen::Index j = 0; j < n_out; ++j) {
-    const double centre = static_cast<double>(j) * in_rate / out_rate;  // in input frames
+    // In input frames; an output time outside the input holds the edge value.
+    const double time_s = std::clamp(options.output_start_s + static_cast<double>(j) / out_rate, 0.0, last_input_s);
+    const double centre = time_s * in_rate;
     const Eigen::Index first = static_cast<Eigen::Index>(std::ceil(centre - half_width));
     const Eigen::Index last = static_cast<Eigen::Index>(std::floor(centre + half_width));
     Eigen::RowVectorXd acc = Eigen::RowVectorXd::Zero(frames.cols());

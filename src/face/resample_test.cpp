@@ -52,6 +52,25 @@ TEST(Resample, ConstantStaysConstantAndLengthsFollowTheDuration) {
   EXPECT_THROW(resample(in, 0, 25), Error);
 }
 
+TEST(Resample, OutputGridCanBeShiftedAndSized) {
+  // Markers at 100 Hz from t = 0 onto feature frames centred 16 ms later (half a 32 ms window).
+  Eigen::MatrixXd ramp(200, 1);
+  for (int i = 0; i < 200; ++i) ramp(i, 0) = 0.01 * i;  // value = time in seconds
+  ResampleOptions o;
+  o.output_start_s = 0.016;
+  o.output_frames = 198;
+  const Eigen::MatrixXd out = resample(ramp, 100, 100, o);
+  ASSERT_EQ(out.rows(), 198);
+  for (int j = 0; j < 198; ++j) EXPECT_NEAR(out(j, 0), 0.016 + 0.01 * j, 1e-3) << j;
+  o.output_frames = 205;  // past the end: the last value is held
+  const Eigen::MatrixXd longer = resample(ramp, 100, 100, o);
+  ASSERT_EQ(longer.rows(), 205);
+  EXPECT_NEAR(longer(204, 0), 1.99, 1e-9);
+  o = ResampleOptions{};
+  o.output_frames = 200;
+  EXPECT_EQ(resample(ramp, 100, 100, o), ramp);
+}
+
 TEST(Resample, UpsamplesMarkerRatesToo) {
   const Eigen::MatrixXd in = sine(1, 30, 90);  // a 30 Hz capture (like Optotrak.c3d) -> 100 Hz
   const Eigen::MatrixXd out = resample(in, 30, 100);
