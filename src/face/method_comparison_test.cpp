@@ -2,6 +2,8 @@
 // beyond-paper MLPG method against it. Trained on the true state paths (forced alignment).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "face/evaluation.h"
 #include "face/test_corpus.h"
 
@@ -65,6 +67,39 @@ TEST_F(Coarticulated, PsvUsesItsContextsOnTheOpenSet) {
   std::printf("open-set lookups: psv %d, sv %d, v %d, fallback %d\n", levels[0], levels[1], levels[2], levels[3]);
   EXPECT_GT(levels[0], 5 * (levels[1] + levels[2]));
   EXPECT_EQ(levels[3], 0);
+}
+
+TEST_F(Coarticulated, RecognitionErrorsDegradeGracefully) {
+  // A recogniser's mistakes: every 4th speech phone instance relabelled (a neighbouring phone
+  // of the inventory, or one the model never saw). Markers stay the truth.
+  std::vector<EvalUtterance> decoded = test::as_eval_set(corpus_->test);
+  int changed = 0, unknown = 0;
+  for (EvalUtterance& u : decoded) {
+    const std::vector<Segment> segments = segment_frames(u.phone, u.state);
+    for (std::size_t i = 1; i + 1 < segments.size(); ++i) {
+      if (i % 4 != 0) continue;
+      const auto at = std::find(corpus_->phones.begin(), corpus_->phones.end(), segments[i].phone);
+      const std::size_t p = static_cast<std::size_t>(at - corpus_->phones.begin());
+      const std::string wrong = changed % 5 == 4 ? "zh" : corpus_->phones[(p + 1) % corpus_->phones.size()];
+      unknown += wrong == "zh" ? segments[i].end - segments[i].begin : 0;
+      ++changed;
+      for (int t = segments[i].begin; t < segments[i].end; ++t) u.phone[static_cast<std::size_t>(t)] = wrong;
+    }
+  }
+  ASSERT_GT(changed, 20);
+  const auto clean = evaluate_set(model_->pca, model_->tables, test::as_eval_set(corpus_->test), all_methods());
+  const auto noisy = evaluate_set(model_->pca, model_->tables, decoded, all_methods());
+  std::printf("with recognition errors: V %.3f  SV %.3f  PSV %.3f  psv-mlpg %.3f mm\n", noisy.at("v"), noisy.at("sv"),
+              noisy.at("psv"), noisy.at("psv-mlpg"));
+  for (const char* m : {"v", "sv", "psv", "psv-mlpg"}) {
+    EXPECT_GT(noisy.at(m), clean.at(m)) << m;
+    EXPECT_LT(noisy.at(m), 3 * clean.at(m)) << m << ": errors in some phones must not ruin the rest";
+  }
+  EXPECT_LE(noisy.at("psv-mlpg"), noisy.at("psv"));
+  int fallback = 0;
+  for (const EvalUtterance& u : decoded)
+    fallback += synthesize_detailed(model_->tables, u.phone, u.state, Method::psv).level_counts[3];
+  EXPECT_EQ(fallback, unknown) << "exactly the unknown phone's frames fall back to the closed mouth";
 }
 
 }  // namespace
