@@ -34,6 +34,7 @@ speechface_module(core   DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann
 speechface_module(audio  DEPS speechface_core Eigen3::Eigen PkgConfig::SNDFILE PkgConfig::SAMPLERATE TEST_LABEL unit)
 speechface_module(hmm    DEPS speechface_audio Eigen3::Eigen TEST_LABEL unit)
 speechface_module(corpus DEPS speechface_core Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::SNDFILE TEST_LABEL unit)
+speechface_module(face   DEPS speechface_core Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 speechface_module(rig    DEPS speechface_core Eigen3::Eigen tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_LABEL unit)
@@ -42,8 +43,9 @@ speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplu
 speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
 
 add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp
-  src/app/markers_command.cpp src/app/corpus_command.cpp src/app/hmm_score_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_render speechface_corpus speechface_hmm sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
+  src/app/markers_command.cpp src/app/corpus_command.cpp src/app/hmm_score_command.cpp src/app/model_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_render speechface_corpus speechface_hmm speechface_face
+                      sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)
 

@@ -11,5 +11,6 @@ void add_markers_command(CLI::App& root);
 void add_corpus_command(CLI::App& root);
 // Registers `score` (and later train/align/recognize) on the `hmm` subcommand.
 void add_hmm_score_command(CLI::App& hmm);
+void add_model_command(CLI::App& root);
 
 }  // namespace speechface::app

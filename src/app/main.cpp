@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   CLI::App* hmm = root.add_subcommand("hmm", "Phone HMMs: train, align, recognize, score");
   hmm->require_subcommand(1);
   speechface::app::add_hmm_score_command(*hmm);
+  speechface::app::add_model_command(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
