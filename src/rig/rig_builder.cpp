@@ -1,0 +1,337 @@
+#include "rig/rig_builder.h"
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+#include <set>
+
+#include "core/error.h"
+
+namespace speechface::rig {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+struct Similarity {
+  double scale = 1.0;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return scale * (rotation * p) + translation; }
+  Eigen::Vector3d apply_vector(const Eigen::Vector3d& v) const { return scale * (rotation * v); }
+};
+
+// Umeyama (1991): the similarity taking `from` onto `to` in least squares.
+Similarity umeyama(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
+  const Eigen::Vector3d mf = from.rowwise().mean(), mt = to.rowwise().mean();
+  const Eigen::Matrix3Xd a = from.colwise() - mf, b = to.colwise() - mt;
+  const Eigen::Matrix3d cov = b * a.transpose() / static_cast<double>(from.cols());
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;  // no reflections
+  Similarity s;
+  s.rotation = svd.matrixU() * d * svd.matrixV().transpose();
+  const double var = a.squaredNorm() / static_cast<double>(from.cols());
+  s.scale = var > 0 ? (svd.singularValues().asDiagonal() * d).trace() / var : 1.0;
+  s.translation = mt - s.scale * s.rotation * mf;
+  return s;
+}
+
+// Vertex adjacency of the faces in `groups`, and which vertices those faces use.
+struct SkinGraph {
+  std::vector<std::vector<std::pair<int, float>>> neighbours;
+  std::vector<bool> in_skin;
+};
+
+SkinGraph skin_graph(const Mesh& mesh, const std::vector<std::string>& groups) {
+  std::set<int> wanted;
+  for (const std::string& g : groups)
+    if (int i = mesh.group_index(g); i >= 0) wanted.insert(i);
+  SkinGraph graph;
+  graph.neighbours.resize(mesh.positions.size());
+  graph.in_skin.assign(mesh.positions.size(), false);
+  const std::vector<int> offsets = mesh.face_offsets();
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    if (!wanted.count(mesh.face_group[static_cast<size_t>(f)])) continue;
+    const int n = offsets[f + 1] - offsets[f];
+    for (int k = 0; k < n; ++k) {
+      const int a = mesh.face_vertices[static_cast<size_t>(offsets[f] + k)];
+      const int b = mesh.face_vertices[static_cast<size_t>(offsets[f] + (k + 1) % n)];
+      const float len = (mesh.positions[static_cast<size_t>(a)] - mesh.positions[static_cast<size_t>(b)]).norm();
+      graph.neighbours[static_cast<size_t>(a)].push_back({b, len});
+      graph.neighbours[static_cast<size_t>(b)].push_back({a, len});
+      graph.in_skin[static_cast<size_t>(a)] = graph.in_skin[static_cast<size_t>(b)] = true;
+    }
+  }
+  return graph;
+}
+
+// Where a surface point enters the vertex graph: its face's corners when the face is
+// known, else its few nearest skin vertices; each with its straight-line distance.
+std::vector<std::pair<float, int>> entry_vertices(const Mesh& mesh, const SkinGraph& graph, const Eigen::Vector3f& p,
+                                                  int face) {
+  std::vector<std::pair<float, int>> nearest;
+  if (face >= 0) {
+    const std::vector<int> offsets = mesh.face_offsets();
+    for (int c = offsets[face]; c < offsets[face + 1]; ++c) {
+      const int v = mesh.face_vertices[static_cast<size_t>(c)];
+      nearest.push_back({(mesh.positions[static_cast<size_t>(v)] - p).norm(), v});
+    }
+    return nearest;
+  }
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    if (graph.in_skin[v]) nearest.push_back({(mesh.positions[v] - p).norm(), static_cast<int>(v)});
+  const size_t keep = std::min<size_t>(4, nearest.size());
+  std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(keep), nearest.end());
+  nearest.resize(keep);
+  return nearest;
+}
+
+// Geodesic distance (Dijkstra along cage edges) from entry vertices to every skin vertex
+// within `cutoff`.
+std::vector<float> geodesic_from(const Mesh& mesh, const SkinGraph& graph,
+                                 const std::vector<std::pair<float, int>>& entries, float cutoff) {
+  std::vector<float> dist(mesh.positions.size(), std::numeric_limits<float>::infinity());
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (const Item& e : entries) {
+    dist[static_cast<size_t>(e.second)] = std::min(dist[static_cast<size_t>(e.second)], e.first);
+    queue.push(e);
+  }
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[static_cast<size_t>(v)] || d > cutoff) continue;
+    for (const auto& [u, len] : graph.neighbours[static_cast<size_t>(v)])
+      if (d + len < dist[static_cast<size_t>(u)]) {
+        dist[static_cast<size_t>(u)] = d + len;
+        queue.push({d + len, u});
+      }
+  }
+  return dist;
+}
+
+}  // namespace
+
+RotationFit fit_rotation(const Eigen::Matrix3Xd& before, const Eigen::Matrix3Xd& after) {
+  if (before.cols() < 3 || before.cols() != after.cols()) throw Error("fit_rotation: needs >= 3 matching points");
+  const Eigen::Vector3d cb = before.rowwise().mean(), ca = after.rowwise().mean();
+  const Eigen::Matrix3d h = (before.colwise() - cb) * (after.colwise() - ca).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
+  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+  const Eigen::Vector3d t = ca - r * cb;
+
+  RotationFit fit;
+  fit.rms = std::sqrt(((r * before).colwise() + t - after).squaredNorm() / static_cast<double>(before.cols()));
+  const Eigen::AngleAxisd aa(r);
+  fit.angle = aa.angle();
+  fit.axis = aa.axis();
+  if (std::abs(fit.angle) < 1e-9) {
+    fit.pivot = cb;
+    return fit;
+  }
+  // Points of the axis solve (I - R) p = t minus its slide along the axis; (I - R) has
+  // rank 2, so take the least-squares solution and move it next to the points.
+  const Eigen::Vector3d t_perp = t - t.dot(fit.axis) * fit.axis;
+  const Eigen::Matrix3d m = Eigen::Matrix3d::Identity() - r;
+  Eigen::Vector3d p = m.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(t_perp);
+  p += (cb - p).dot(fit.axis) * fit.axis;
+  fit.pivot = p;
+  return fit;
+}
+
+Rig build_rig(const Mesh& cage, const std::vector<BoundMarker>& markers, const face::FaceModel& model,
+              const RigBuildOptions& options, RigBuildReport* report) {
+  const int n = static_cast<int>(model.marker_names.size());
+  if (n * 3 != model.frame_size()) throw Error("rig build: the face model has no marker names");
+  std::map<std::string, const BoundMarker*> bound;
+  for (const BoundMarker& m : markers) bound[m.name] = &m;
+  Eigen::Matrix3Xd model_pts(3, n), mesh_pts(3, n);
+  for (int i = 0; i < n; ++i) {
+    auto it = bound.find(model.marker_names[static_cast<size_t>(i)]);
+    if (it == bound.end())
+      throw Error("rig build: marker '" + model.marker_names[static_cast<size_t>(i)] +
+                  "' of the face model has no place in the binding");
+    model_pts.col(i) = model.base.segment<3>(3 * i);
+    mesh_pts.col(i) = it->second->position.cast<double>();
+  }
+  const Similarity to_mesh = umeyama(model_pts, mesh_pts);
+  if (!(to_mesh.scale > 0.0) || !std::isfinite(to_mesh.scale))
+    throw Error("rig build: the bound markers cannot fix the model-to-mesh alignment (collinear?)");
+
+  // Marker sites on the mesh: the bound ones, plus their mirror images across x = 0.
+  struct Site {
+    Eigen::Vector3f position;
+    int marker;
+    bool mirrored;
+    int face;  // -1 for mirror images: found by position
+  };
+  std::vector<Site> sites;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3f p = mesh_pts.col(i).cast<float>();
+    sites.push_back({p, i, false, bound[model.marker_names[static_cast<size_t>(i)]]->face});
+    if (options.mirror && std::abs(p.x()) > options.midline) sites.push_back({{-p.x(), p.y(), p.z()}, i, true, -1});
+  }
+  const SkinGraph graph = skin_graph(cage, options.skin_groups);
+  const float sigma = options.cluster_sigma, cutoff = options.cluster_cutoff * options.cluster_sigma;
+  std::vector<std::vector<std::pair<float, int>>> entries;
+  std::vector<std::vector<float>> geo;
+  for (const Site& s : sites) {
+    entries.push_back(entry_vertices(cage, graph, s.position, s.face));
+    geo.push_back(geodesic_from(cage, graph, entries.back(), cutoff));
+  }
+  auto kernel = [&](float d) { return d > cutoff ? 0.0 : std::exp(-static_cast<double>(d * d) / (sigma * sigma)); };
+  // Interpolating weights: the Gaussian clusters are solved for coefficients so that
+  // each site moves by exactly its marker's displacement where clusters overlap.
+  const int ns = static_cast<int>(sites.size());
+  // Site to site: through the target's own entry vertices, so the lips' two sides of a
+  // closed mouth are as far apart as the way round the mouth corner.
+  auto site_distance = [&](int from, int to) {
+    float best = std::numeric_limits<float>::infinity();
+    for (const auto& [d, v] : entries[static_cast<size_t>(to)])
+      best = std::min(best, geo[static_cast<size_t>(from)][static_cast<size_t>(v)] + d);
+    return best;
+  };
+  Eigen::MatrixXd k(ns, ns);
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) k(a, b) = a == b ? 1.0 : kernel(site_distance(a, b));
+  k = 0.5 * (k + k.transpose()).eval();
+  k.diagonal().array() += 1e-6;
+  const Eigen::LDLT<Eigen::MatrixXd> solver(k);
+
+  // Lip region: vertices near the lip markers get smoothed.
+  std::vector<bool> lip(cage.positions.size(), false);
+  for (int s = 0; s < ns; ++s)
+    if (model.marker_names[static_cast<size_t>(sites[static_cast<size_t>(s)].marker)].rfind("lip", 0) == 0)
+      for (size_t v = 0; v < lip.size(); ++v) lip[v] = lip[v] || geo[static_cast<size_t>(s)][v] < 1.5f * sigma;
+
+  Rig rig;
+  rig.cage = cage;
+  rig.components = model.num_components();
+  for (int q = 0; q < rig.components; ++q) {
+    rig.weight_min.push_back(static_cast<float>(model.weight_min[q]));
+    rig.weight_max.push_back(static_cast<float>(model.weight_max[q]));
+  }
+  std::set<int> moved;
+  for (int q = 0; q < rig.components; ++q)
+    for (bool positive : {true, false}) {
+      const Eigen::VectorXd face = model.extreme_face(q, positive);
+      Eigen::MatrixXd disp(ns, 3);
+      for (int s = 0; s < ns; ++s) {
+        const Site& site = sites[static_cast<size_t>(s)];
+        Eigen::Vector3d d = to_mesh.apply_vector(face.segment<3>(3 * site.marker) - model.base.segment<3>(3 * site.marker));
+        if (site.mirrored) d.x() = -d.x();
+        disp.row(s) = d.transpose();
+      }
+      const Eigen::MatrixXd coeff = solver.solve(disp);
+      std::vector<Eigen::Vector3f> delta(cage.positions.size(), Eigen::Vector3f::Zero());
+      for (size_t v = 0; v < delta.size(); ++v) {
+        if (!graph.in_skin[v]) continue;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (int s = 0; s < ns; ++s) sum += kernel(geo[static_cast<size_t>(s)][v]) * coeff.row(s).transpose();
+        delta[v] = sum.cast<float>();
+      }
+      for (int pass = 0; pass < options.lip_smoothing_passes; ++pass) {
+        std::vector<Eigen::Vector3f> smoothed = delta;
+        for (size_t v = 0; v < delta.size(); ++v) {
+          if (!lip[v] || graph.neighbours[v].empty()) continue;
+          Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+          for (const auto& [u, len] : graph.neighbours[v]) mean += delta[static_cast<size_t>(u)];
+          smoothed[v] = 0.5f * delta[v] + 0.5f * mean / static_cast<float>(graph.neighbours[v].size());
+        }
+        delta.swap(smoothed);
+      }
+      Target target;
+      target.component = q;
+      target.positive = positive;
+      for (size_t v = 0; v < delta.size(); ++v)
+        if (delta[v].norm() > 1e-4f) {
+          target.vertices.push_back(static_cast<int>(v));
+          target.deltas.push_back(delta[v]);
+          moved.insert(static_cast<int>(v));
+        }
+      rig.targets.push_back(std::move(target));
+    }
+
+  // Jaw: the rotation of the jaw-riding markers between the base face and each
+  // component's PCA'q+ gives the axis and degrees per unit weight.
+  std::vector<int> jaw_sites;
+  for (int s = 0; s < ns; ++s) {
+    const std::string& name = model.marker_names[static_cast<size_t>(sites[static_cast<size_t>(s)].marker)];
+    if (std::find(options.jaw_markers.begin(), options.jaw_markers.end(), name) != options.jaw_markers.end())
+      jaw_sites.push_back(s);
+  }
+  std::vector<double> jaw_degrees(static_cast<size_t>(rig.components), 0.0);
+  rig.jaw.degrees_per_weight.assign(static_cast<size_t>(rig.components), 0.0f);
+  if (jaw_sites.size() >= 3) {
+    RotationFit best;
+    int best_q = -1;
+    std::vector<RotationFit> fits;
+    for (int q = 0; q < rig.components; ++q) {
+      const Eigen::VectorXd face = model.extreme_face(q, true);
+      Eigen::Matrix3Xd before(3, static_cast<Eigen::Index>(jaw_sites.size())), after = before;
+      for (size_t j = 0; j < jaw_sites.size(); ++j) {
+        const Site& site = sites[static_cast<size_t>(jaw_sites[j])];
+        Eigen::Vector3d d = to_mesh.apply_vector(face.segment<3>(3 * site.marker) - model.base.segment<3>(3 * site.marker));
+        if (site.mirrored) d.x() = -d.x();
+        before.col(static_cast<Eigen::Index>(j)) = site.position.cast<double>();
+        after.col(static_cast<Eigen::Index>(j)) = site.position.cast<double>() + d;
+      }
+      fits.push_back(fit_rotation(before, after));
+      if (best_q < 0 || std::abs(fits.back().angle) > std::abs(best.angle)) {
+        best = fits.back();
+        best_q = q;
+      }
+    }
+    // One axis for the jaw: the best-determined component's, oriented so that its
+    // PCA'q+ opens (moves the jaw markers down).
+    Eigen::Vector3d axis = best.axis;
+    const Eigen::Vector3d arm = sites[static_cast<size_t>(jaw_sites[0])].position.cast<double>() - best.pivot;
+    if ((Eigen::AngleAxisd(0.1, axis) * arm - arm).y() > 0) axis = -axis;
+    rig.jaw.axis = axis.cast<float>();
+    rig.jaw.pivot = best.pivot.cast<float>();
+    for (int q = 0; q < rig.components; ++q) {
+      const RotationFit& f = fits[static_cast<size_t>(q)];
+      const double signed_angle = f.angle * (f.axis.dot(axis) >= 0 ? 1.0 : -1.0);
+      jaw_degrees[static_cast<size_t>(q)] = signed_angle * kRadToDeg;
+      rig.jaw.degrees_per_weight[static_cast<size_t>(q)] =
+          static_cast<float>(signed_angle * kRadToDeg / model.weight_max[q]);
+    }
+  }
+  // The skin's motion is the markers' (the difference shapes already hold it); the jaw
+  // turns only what markers cannot see: lower teeth and tongue, rigidly.
+  std::set<int> rigid;
+  for (const std::string& g : options.jaw_rigid_groups)
+    if (int gi = cage.group_index(g); gi >= 0) rigid.insert(gi);
+  const std::vector<int> offsets = cage.face_offsets();
+  std::set<int> jaw_vertices;
+  for (int f = 0; f < cage.face_count(); ++f)
+    if (rigid.count(cage.face_group[static_cast<size_t>(f)]))
+      for (int c = offsets[f]; c < offsets[f + 1]; ++c) jaw_vertices.insert(cage.face_vertices[static_cast<size_t>(c)]);
+  for (int v : jaw_vertices) {
+    rig.jaw.vertices.push_back(v);
+    rig.jaw.weights.push_back(1.0f);
+  }
+  for (const std::string& g : cage.groups)
+    rig.parts.push_back({g, std::find(options.skin_groups.begin(), options.skin_groups.end(), g) !=
+                                    options.skin_groups.end() ? 4 : 3});
+  rig.validate("rig build");
+
+  if (report) {
+    report->scale = to_mesh.scale;
+    double sq = 0;
+    for (int i = 0; i < n; ++i) sq += (to_mesh.apply(model_pts.col(i)) - mesh_pts.col(i)).squaredNorm();
+    report->alignment_rms = std::sqrt(sq / n);
+    report->jaw_degrees = jaw_degrees;
+    report->moved_vertices = static_cast<int>(moved.size());
+  }
+  return rig;
+}
+
+}  // namespace speechface::rig
