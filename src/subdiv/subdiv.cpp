@@ -105,6 +105,9 @@ std::shared_ptr<const Far::StencilTable> build_stencils(const Far::TopologyRefin
   Far::StencilTableFactory::Options options;
   options.generateIntermediateLevels = false;
   options.generateOffsets = true;
+  // Factorized (the default): every stencil a weighted sum of control vertices, not of the
+  // previous level's vertices, so one pass turns the morphed cage into the refined surface.
+  options.factorizeIntermediateLevels = true;
   // At level 0 the last level is the cage: ask for the (identity) control stencils.
   options.generateControlVerts = refiner.GetMaxLevel() == 0;
   return std::shared_ptr<const Far::StencilTable>(Far::StencilTableFactory::Create(refiner, options));
@@ -154,7 +157,7 @@ Refined refine(const rig::Mesh& cage, int level, const Options& options) {
       Factory::Create(descriptor, Factory::Options(Sdc::SCHEME_CATMARK, sdc_options(options))));
   if (!refiner) throw Error("OpenSubdiv rejected the cage topology (see its message above)");
   Far::TopologyRefiner::UniformOptions uniform(level);
-  uniform.fullTopologyInLastLevel = true;
+  uniform.fullTopologyInLastLevel = false;  // faces and UVs of the last level are enough
   refiner->RefineUniform(uniform);
 
   Refined out;

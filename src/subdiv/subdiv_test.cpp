@@ -1,6 +1,9 @@
 #include "subdiv/subdiv.h"
 
 #include <gtest/gtest.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -132,6 +135,75 @@ TEST(Refine, CsrStencilsAppliedByHandMatchOpenSubdiv) {
           << "level " << level << " vertex " << v;
     }
   }
+}
+
+// Positions refined one level at a time with Far::PrimvarRefiner, an independent path
+// through OpenSubdiv that builds no stencils.
+struct Point {
+  Eigen::Vector3f p = Eigen::Vector3f::Zero();
+  void Clear() { p.setZero(); }
+  void AddWithWeight(const Point& src, float weight) { p += weight * src.p; }
+};
+std::vector<Eigen::Vector3f> refine_level_by_level(const Mesh& cage, int level, const Options& options) {
+  namespace Far = OpenSubdiv::Far;
+  namespace Sdc = OpenSubdiv::Sdc;
+  std::vector<int> pairs;
+  std::vector<float> weights;
+  for (const Crease& c : options.creases) {
+    pairs.insert(pairs.end(), {c.v0, c.v1});
+    weights.push_back(c.sharpness);
+  }
+  Far::TopologyDescriptor d;
+  d.numVertices = cage.vertex_count();
+  d.numFaces = cage.face_count();
+  d.numVertsPerFace = cage.face_sizes.data();
+  d.vertIndicesPerFace = cage.face_vertices.data();
+  d.numCreases = static_cast<int>(weights.size());
+  d.creaseVertexIndexPairs = pairs.data();
+  d.creaseWeights = weights.data();
+  Sdc::Options sdc;
+  sdc.SetVtxBoundaryInterpolation(options.boundary == Options::Boundary::EdgeOnly
+                                      ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
+                                      : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::unique_ptr<Far::TopologyRefiner> refiner(Factory::Create(d, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
+  refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
+  std::vector<Point> points(cage.positions.size());
+  for (std::size_t i = 0; i < points.size(); ++i) points[i].p = cage.positions[i];
+  for (int l = 1; l <= level; ++l) {
+    std::vector<Point> finer(static_cast<std::size_t>(refiner->GetLevel(l).GetNumVertices()));
+    Point* destination = finer.data();
+    Far::PrimvarRefiner(*refiner).Interpolate(l, points.data(), destination);
+    points = std::move(finer);
+  }
+  std::vector<Eigen::Vector3f> out;
+  for (const Point& q : points) out.push_back(q.p);
+  return out;
+}
+
+TEST(Refine, StencilsAgreeWithLevelByLevelRefinementAndHaveNoRepeatedSources) {
+  Mesh c = cube();
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> jitter(-0.3f, 0.3f);
+  for (auto& p : c.positions) p += Eigen::Vector3f(jitter(random), jitter(random), jitter(random));
+  Options creased;
+  creased.creases = {{0, 1, 2.5f}, {1, 3, 10.f}, {4, 6, 0.5f}};
+  for (const Mesh& cage : {c, grid(3)})
+    for (const Options& options : {Options{}, creased}) {
+      if (cage.vertex_count() != 8 && !options.creases.empty()) continue;  // creases name cube edges
+      const Refined r = refine(cage, 3, options);
+      const auto expected = refine_level_by_level(cage, 3, options);
+      const auto got = refined_positions(r, cage.positions);
+      ASSERT_EQ(got.size(), expected.size());
+      for (std::size_t v = 0; v < got.size(); ++v)
+        EXPECT_LE((got[v] - expected[v]).norm(), 1e-5f) << "vertex " << v;
+      for (std::size_t v = 0; v + 1 < r.stencil_offsets.size(); ++v) {
+        std::vector<std::uint32_t> sources(r.stencil_indices.begin() + r.stencil_offsets[v],
+                                           r.stencil_indices.begin() + r.stencil_offsets[v + 1]);
+        std::sort(sources.begin(), sources.end());
+        EXPECT_EQ(std::adjacent_find(sources.begin(), sources.end()), sources.end()) << "stencil " << v;
+      }
+    }
 }
 
 TEST(Refine, CubeConvergesToItsLimitSurface) {

@@ -2,3 +2,7 @@
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE speechface_render benchmark::benchmark)
 speechface_warnings(bench_render)
+
+add_executable(bench_subdiv bench_subdiv.cpp)
+target_link_libraries(bench_subdiv PRIVATE speechface_subdiv benchmark::benchmark)
+speechface_warnings(bench_subdiv)
