@@ -6,6 +6,7 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
+#include <Eigen/Geometry>
 #include <set>
 #include <string>
 #include <utility>
@@ -224,6 +225,26 @@ void apply_stencils_cpu(const Refined& refined, std::span<const Eigen::Vector3f>
                 std::to_string(refined.refined_vertices));
   PointsOut destination{out.data()};
   refined.table->UpdateValues(control.data(), destination);
+}
+
+void gather_normals_cpu(const Refined& refined, std::span<const Eigen::Vector3f> positions,
+                        std::span<Eigen::Vector3f> normals) {
+  const auto count = static_cast<std::size_t>(refined.refined_vertices);
+  if (positions.size() != count || normals.size() != count)
+    throw Error("gather_normals_cpu: got " + std::to_string(positions.size()) + " positions and " +
+                std::to_string(normals.size()) + " normals, expected " + std::to_string(count));
+  for (std::size_t v = 0; v < count; ++v) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (auto k = refined.vertex_face_offsets[v]; k < refined.vertex_face_offsets[v + 1]; ++k) {
+      const std::size_t t = 3 * std::size_t{refined.vertex_faces[k]};
+      const Eigen::Vector3f& a = positions[refined.triangles[t]];
+      const Eigen::Vector3f& b = positions[refined.triangles[t + 1]];
+      const Eigen::Vector3f& c = positions[refined.triangles[t + 2]];
+      sum += (b - a).cross(c - a);
+    }
+    const float length = sum.norm();
+    normals[v] = length > 0 ? Eigen::Vector3f(sum / length) : Eigen::Vector3f::Zero();
+  }
 }
 
 }  // namespace speechface::subdiv

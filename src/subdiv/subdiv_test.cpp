@@ -261,6 +261,33 @@ TEST(Refine, TrianglesFaceOutwardAndAdjacencyIsSortedAndComplete) {
   }
 }
 
+TEST(Normals, GatherPointsOutwardAndIsFlatOnAPlane) {
+  const Mesh c = cube();
+  const Refined r = refine(c, 3);
+  const auto p = refined_positions(r, c.positions);
+  std::vector<Eigen::Vector3f> n(p.size());
+  gather_normals_cpu(r, p, n);
+  for (std::size_t v = 0; v < p.size(); ++v) {
+    EXPECT_NEAR(n[v].norm(), 1.f, 1e-5f);
+    EXPECT_GT(n[v].dot(p[v].normalized()), 0.5f) << "vertex " << v;
+  }
+  // On the cube's symmetry axes the normal is the axis itself.
+  for (std::size_t v = 0; v < p.size(); ++v)
+    if (std::abs(p[v].x()) < 1e-6f && std::abs(p[v].y()) < 1e-6f) {
+      EXPECT_NEAR(std::abs(n[v].z()), 1.f, 1e-6f);
+    }
+
+  Mesh plane = grid(2);
+  for (auto& q : plane.positions) q.z() = 0;
+  const Refined flat = refine(plane, 2);
+  const auto fp = refined_positions(flat, plane.positions);
+  std::vector<Eigen::Vector3f> fn(fp.size());
+  gather_normals_cpu(flat, fp, fn);
+  for (const auto& normal : fn) EXPECT_EQ(normal, Eigen::Vector3f(0, 0, 1)) << "counter-clockwise in xy";
+  std::vector<Eigen::Vector3f> wrong(3);
+  EXPECT_NE(error_of([&] { gather_normals_cpu(flat, fp, wrong); }).find("expected"), std::string::npos);
+}
+
 TEST(Refine, UvsFollowAnAffineMapOfTheSurface) {
   // With pinned corners on both, UVs refine with the same weights as positions, and the
   // stencils are affine: refined UVs must equal the cage's affine map of refined (x, y).
