@@ -233,15 +233,19 @@ void gather_normals_cpu(const Refined& refined, std::span<const Eigen::Vector3f>
   if (positions.size() != count || normals.size() != count)
     throw Error("gather_normals_cpu: got " + std::to_string(positions.size()) + " positions and " +
                 std::to_string(normals.size()) + " normals, expected " + std::to_string(count));
+  // Two passes, as on the GPU: each triangle's (b - a) x (c - a) once, then the gather.
+  const std::size_t triangles = refined.triangles.size() / 3;
+  std::vector<Eigen::Vector3f> face_normals(triangles);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const Eigen::Vector3f& a = positions[refined.triangles[3 * t]];
+    const Eigen::Vector3f& b = positions[refined.triangles[3 * t + 1]];
+    const Eigen::Vector3f& c = positions[refined.triangles[3 * t + 2]];
+    face_normals[t] = (b - a).cross(c - a);
+  }
   for (std::size_t v = 0; v < count; ++v) {
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-    for (auto k = refined.vertex_face_offsets[v]; k < refined.vertex_face_offsets[v + 1]; ++k) {
-      const std::size_t t = 3 * std::size_t{refined.vertex_faces[k]};
-      const Eigen::Vector3f& a = positions[refined.triangles[t]];
-      const Eigen::Vector3f& b = positions[refined.triangles[t + 1]];
-      const Eigen::Vector3f& c = positions[refined.triangles[t + 2]];
-      sum += (b - a).cross(c - a);
-    }
+    for (auto k = refined.vertex_face_offsets[v]; k < refined.vertex_face_offsets[v + 1]; ++k)
+      sum += face_normals[refined.vertex_faces[k]];
     const float length = sum.norm();
     normals[v] = length > 0 ? Eigen::Vector3f(sum / length) : Eigen::Vector3f::Zero();
   }

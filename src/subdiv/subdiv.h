@@ -74,8 +74,8 @@ Refined refine(const rig::Mesh& cage, int level, const Options& options = {});
 void apply_stencils_cpu(const Refined& refined, std::span<const Eigen::Vector3f> control,
                         std::span<Eigen::Vector3f> out);
 
-// The normal gather the GPU pass mirrors: per refined vertex, the sum of its triangles'
-// (b - a) x (c - a) (area-weighted) in vertex_faces order, normalized; zero where the sum
+// The normal gather the GPU pass mirrors: (b - a) x (c - a) once per triangle, then per
+// refined vertex their sum (area-weighted) in vertex_faces order, normalized; zero where the sum
 // vanishes. A fixed order of float additions, so the same input gives the same bits.
 void gather_normals_cpu(const Refined& refined, std::span<const Eigen::Vector3f> positions,
                         std::span<Eigen::Vector3f> normals);

@@ -1,6 +1,6 @@
 // Subdivision benchmarks on the MakeHuman head region (../shared/data/makehuman/base.obj,
 // body faces above y = 6.0): the one-off refinement (topology, stencil table, UVs,
-// adjacency) and the per-frame CPU stencil application, at levels 2 and 3.
+// adjacency) and the per-frame CPU work (stencils, normals), at levels 2 and 3.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -77,6 +77,20 @@ void BM_ApplyStencilsCsr(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ApplyStencilsCsr)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+// The deterministic normal gather over the refined triangles (reference of the GPU pass).
+void BM_GatherNormalsCpu(benchmark::State& state) {
+  const auto& cage = head_cage();
+  if (!cage) return state.SkipWithError("../shared/data/makehuman/base.obj is missing");
+  const subdiv::Refined r = subdiv::refine(*cage, static_cast<int>(state.range(0)));
+  std::vector<Eigen::Vector3f> positions(static_cast<std::size_t>(r.refined_vertices)), normals(positions.size());
+  subdiv::apply_stencils_cpu(r, cage->positions, positions);
+  for (auto _ : state) {
+    subdiv::gather_normals_cpu(r, positions, normals);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, r);
+}
+BENCHMARK(BM_GatherNormalsCpu)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 BENCHMARK_MAIN();
