@@ -102,8 +102,10 @@ std::vector<Eigen::Vector2f> refine_uvs(const Far::TopologyRefiner& refiner, con
 }
 
 // Stencils of the last level only, each a weighted sum of control vertices.
-std::shared_ptr<const Far::StencilTable> build_stencils(const Far::TopologyRefiner& refiner) {
-  Far::StencilTableFactory::Options options;
+// Through the template factory: the Far::StencilTable wrapper downcasts to a type the
+// factory never constructed (undefined behaviour that UBSan reports).
+std::shared_ptr<const Far::StencilTableReal<float>> build_stencils(const Far::TopologyRefiner& refiner) {
+  Far::StencilTableFactoryReal<float>::Options options;
   options.generateIntermediateLevels = false;
   options.generateOffsets = true;
   // Factorized (the default): every stencil a weighted sum of control vertices, not of the
@@ -111,7 +113,8 @@ std::shared_ptr<const Far::StencilTable> build_stencils(const Far::TopologyRefin
   options.factorizeIntermediateLevels = true;
   // At level 0 the last level is the cage: ask for the (identity) control stencils.
   options.generateControlVerts = refiner.GetMaxLevel() == 0;
-  return std::shared_ptr<const Far::StencilTable>(Far::StencilTableFactory::Create(refiner, options));
+  return std::shared_ptr<const Far::StencilTableReal<float>>(
+      Far::StencilTableFactoryReal<float>::Create(refiner, options));
 }
 
 }  // namespace

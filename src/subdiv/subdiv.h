@@ -14,7 +14,8 @@
 #include "rig/mesh.h"
 
 namespace OpenSubdiv::OPENSUBDIV_VERSION::Far {
-class StencilTable;
+template <typename REAL>
+class StencilTableReal;
 }
 
 namespace speechface::subdiv {
@@ -61,7 +62,7 @@ struct Refined {
   std::vector<std::uint32_t> vertex_face_offsets;  // refined_vertices + 1
   std::vector<std::uint32_t> vertex_faces;
   // OpenSubdiv's own table, the reference apply_stencils_cpu uses.
-  std::shared_ptr<const OpenSubdiv::OPENSUBDIV_VERSION::Far::StencilTable> table;
+  std::shared_ptr<const OpenSubdiv::OPENSUBDIV_VERSION::Far::StencilTableReal<float>> table;
 };
 
 // Throws Error when level is outside 0..kMaxLevel, the cage is not refinable
@@ -69,7 +70,7 @@ struct Refined {
 // vertices, or a crease names no edge of the cage.
 Refined refine(const rig::Mesh& cage, int level, const Options& options = {});
 
-// refined = stencils(control), via Far::StencilTable::UpdateValues (not the CSR copies), so
+// refined = stencils(control), via Far::StencilTableReal<float>::UpdateValues (not the CSR copies), so
 // a GPU implementation of the CSR arrays is checked against OpenSubdiv itself.
 void apply_stencils_cpu(const Refined& refined, std::span<const Eigen::Vector3f> control,
                         std::span<Eigen::Vector3f> out);
