@@ -2,8 +2,8 @@
 
 #include <tiny_obj_loader.h>
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -47,8 +47,8 @@ void validate(const Mesh& mesh, const std::string& what) {
   if (mesh.face_group.size() != faces)
     bad("face_group has " + std::to_string(mesh.face_group.size()) + " entries, expected " +
         std::to_string(faces));
-  const auto check_range = [&](const std::vector<int>& indices, std::size_t size,
-                               const char* array, const char* target) {
+  const auto check_range = [&](const std::vector<int>& indices, std::size_t size, const char* array,
+                               const char* target) {
     for (std::size_t i = 0; i < indices.size(); ++i)
       if (indices[i] < 0 || static_cast<std::size_t>(indices[i]) >= size)
         bad(std::string(array) + "[" + std::to_string(i) + "] = " + std::to_string(indices[i]) +
@@ -192,7 +192,8 @@ struct ObjReader {
     }
     if (with_uv != 0) ++r.faces_with_uvs;
     r.face_has_uvs.push_back(with_uv != 0);
-    auto [it, added] = r.group_ids.try_emplace(r.current_group, static_cast<int>(r.mesh.groups.size()));
+    auto [it, added] =
+        r.group_ids.try_emplace(r.current_group, static_cast<int>(r.mesh.groups.size()));
     if (added) r.mesh.groups.push_back(r.current_group);
     r.mesh.face_sizes.push_back(count);
     r.mesh.face_group.push_back(it->second);
@@ -269,8 +270,8 @@ Mesh read_obj(const std::filesystem::path& path) {
   callbacks.group_cb = &ObjReader::on_group;
   callbacks.object_cb = &ObjReader::on_object;
   std::string warnings, errors;
-  const bool parsed = tinyobj::LoadObjWithCallback(stream, callbacks, &reader, nullptr,
-                                                   &warnings, &errors);
+  const bool parsed =
+      tinyobj::LoadObjWithCallback(stream, callbacks, &reader, nullptr, &warnings, &errors);
   if (!parsed) fail_in_file(path, "tinyobjloader: " + errors);
   if (reader.error.empty()) reader.finish();
   if (!reader.error.empty()) throw Error(reader.error);
@@ -296,8 +297,8 @@ void append_float(std::string& out, float value) {
 
 void write_obj(const std::filesystem::path& path, const Mesh& mesh) {
   validate(mesh, path.string());
-  std::string out = "# speechface mesh: " + std::to_string(mesh.positions.size()) +
-                    " vertices, " + std::to_string(mesh.face_count()) + " faces\n";
+  std::string out = "# speechface mesh: " + std::to_string(mesh.positions.size()) + " vertices, " +
+                    std::to_string(mesh.face_count()) + " faces\n";
   for (const Eigen::Vector3f& p : mesh.positions) {
     out += "v ";
     append_float(out, p.x());
@@ -343,9 +344,11 @@ Extracted extract(const Mesh& mesh, const std::function<bool(int face)>& keep_fa
   for (int f = 0; f < mesh.face_count(); ++f) {
     if (!keep_face(f)) continue;
     result.original_face.push_back(f);
-    for (int c = offsets[static_cast<std::size_t>(f)]; c < offsets[static_cast<std::size_t>(f) + 1]; ++c) {
+    for (int c = offsets[static_cast<std::size_t>(f)]; c < offsets[static_cast<std::size_t>(f) + 1];
+         ++c) {
       vertex_map[static_cast<std::size_t>(mesh.face_vertices[static_cast<std::size_t>(c)])] = 0;
-      if (with_uvs) uv_map[static_cast<std::size_t>(mesh.face_uvs[static_cast<std::size_t>(c)])] = 0;
+      if (with_uvs)
+        uv_map[static_cast<std::size_t>(mesh.face_uvs[static_cast<std::size_t>(c)])] = 0;
     }
     group_map[static_cast<std::size_t>(mesh.face_group[static_cast<std::size_t>(f)])] = 0;
   }
@@ -398,7 +401,8 @@ Extracted extract_groups(const Mesh& mesh, std::span<const std::string> groups,
     if (!wanted[static_cast<std::size_t>(mesh.face_group[uf])]) return false;
     if (!keep_vertex) return true;
     for (int c = offsets[uf]; c < offsets[uf + 1]; ++c)
-      if (!keep_vertex(mesh.positions[static_cast<std::size_t>(mesh.face_vertices[static_cast<std::size_t>(c)])]))
+      if (!keep_vertex(mesh.positions[static_cast<std::size_t>(
+              mesh.face_vertices[static_cast<std::size_t>(c)])]))
         return false;
     return true;
   });
@@ -412,7 +416,8 @@ struct UnionFind {
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
   int find(int x) {
     while (parent[static_cast<std::size_t>(x)] != x)
-      x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     return x;
   }
   void unite(int a, int b) { parent[static_cast<std::size_t>(find(a))] = find(b); }
@@ -471,7 +476,8 @@ MeshCheck check_mesh(const Mesh& mesh) {
     const bool flat = longest == 0 || newell.norm() <= 1e-6 * longest * longest;
     if (repeated || flat) {
       ++check.degenerate_faces;
-      note("degenerate face " + std::to_string(f) + (repeated ? " (repeated vertex)" : " (zero area)"));
+      note("degenerate face " + std::to_string(f) +
+           (repeated ? " (repeated vertex)" : " (zero area)"));
     }
   }
 
@@ -509,8 +515,8 @@ MeshCheck check_mesh(const Mesh& mesh) {
     std::vector<int> fill(corner_offsets.begin(), corner_offsets.end() - 1);
     for (std::size_t f = 0; f < mesh.face_sizes.size(); ++f)
       for (int i = 0; i < mesh.face_sizes[f]; ++i)
-        corner_face[static_cast<std::size_t>(fill[static_cast<std::size_t>(corner_vertex(f, i))]++)] =
-            static_cast<int>(f);
+        corner_face[static_cast<std::size_t>(
+            fill[static_cast<std::size_t>(corner_vertex(f, i))]++)] = static_cast<int>(f);
   }
   std::vector<int> neighbours_a, neighbours_b;
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -541,7 +547,8 @@ MeshCheck check_mesh(const Mesh& mesh) {
             neighbours_b[i] == neighbours_a[j] || neighbours_b[i] == neighbours_b[j])
           fans.unite(static_cast<int>(i), static_cast<int>(j));
     int roots = 0;
-    for (std::size_t i = 0; i < count; ++i) roots += fans.find(static_cast<int>(i)) == static_cast<int>(i);
+    for (std::size_t i = 0; i < count; ++i)
+      roots += fans.find(static_cast<int>(i)) == static_cast<int>(i);
     if (roots > 1) {
       ++check.non_manifold_vertices;
       note("vertex " + std::to_string(v) + " joins " + std::to_string(roots) + " separate fans");

@@ -13,11 +13,11 @@ namespace speechface::rig {
 struct Mesh {
   std::vector<Eigen::Vector3f> positions;
   std::vector<Eigen::Vector2f> uvs;
-  std::vector<int> face_sizes;     // corners per face (3 or more)
-  std::vector<int> face_vertices;  // corners of all faces, concatenated, into positions
-  std::vector<int> face_uvs;       // same layout as face_vertices, into uvs; empty if no UVs
-  std::vector<int> face_group;     // per face, into groups
-  std::vector<std::string> groups; // in order of first use by a face
+  std::vector<int> face_sizes;      // corners per face (3 or more)
+  std::vector<int> face_vertices;   // corners of all faces, concatenated, into positions
+  std::vector<int> face_uvs;        // same layout as face_vertices, into uvs; empty if no UVs
+  std::vector<int> face_group;      // per face, into groups
+  std::vector<std::string> groups;  // in order of first use by a face
 
   int face_count() const { return static_cast<int>(face_sizes.size()); }
   int vertex_count() const { return static_cast<int>(positions.size()); }
@@ -58,12 +58,12 @@ Extracted extract_groups(const Mesh& mesh, std::span<const std::string> groups,
 // that traverse it in opposite directions.
 struct MeshCheck {
   int edges = 0;
-  int boundary_edges = 0;          // used by one face
-  int non_manifold_edges = 0;      // used by three or more faces
-  int inconsistent_edges = 0;      // two faces traverse it the same way (flipped winding)
-  int non_manifold_vertices = 0;   // faces around it form several fans ("bow tie")
-  std::vector<int> boundary_loops; // edges per hole (connected boundary), largest first
-  int degenerate_faces = 0;        // fewer than 3 distinct vertices, or zero area
+  int boundary_edges = 0;           // used by one face
+  int non_manifold_edges = 0;       // used by three or more faces
+  int inconsistent_edges = 0;       // two faces traverse it the same way (flipped winding)
+  int non_manifold_vertices = 0;    // faces around it form several fans ("bow tie")
+  std::vector<int> boundary_loops;  // edges per hole (connected boundary), largest first
+  int degenerate_faces = 0;         // fewer than 3 distinct vertices, or zero area
   int unreferenced_vertices = 0;
   std::vector<std::string> examples;  // first few problems, with vertex/face indices
 

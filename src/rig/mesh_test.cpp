@@ -15,7 +15,8 @@ namespace {
 
 using testing::TempDir;
 
-std::filesystem::path write_text(const TempDir& dir, const std::string& name, const std::string& text) {
+std::filesystem::path write_text(const TempDir& dir, const std::string& name,
+                                 const std::string& text) {
   const auto path = dir.path() / name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
@@ -104,8 +105,9 @@ TEST(ReadObj, ErrorsNameFileAndLine) {
   expect_error(tri + "vt 0 0\nf 1/1 2/1 3/1\nf 1 2 3\n", "6", "lacks texture coordinates");
   expect_error(tri + "vt 0 0\nf 1/1 2/2 3/1\n", "5", "texture index 2 is beyond");
   expect_error("# nothing\n", "", "no faces");
-  EXPECT_NE(error_of([&] { read_obj(dir.path() / "missing.obj"); }).find("missing.obj: cannot open"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { read_obj(dir.path() / "missing.obj"); }).find("missing.obj: cannot open"),
+      std::string::npos);
 }
 
 TEST(WriteObj, RoundTripsExactlyAndDeterministically) {
@@ -137,8 +139,9 @@ TEST(WriteObj, RefusesInconsistentMeshAndLeavesNothing) {
   Mesh m = cube();
   m.face_vertices[5] = 8;
   const auto path = dir.path() / "bad.obj";
-  EXPECT_NE(error_of([&] { write_obj(path, m); }).find("face_vertices[5] = 8 is outside the 8 positions"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { write_obj(path, m); }).find("face_vertices[5] = 8 is outside the 8 positions"),
+      std::string::npos);
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
@@ -198,7 +201,7 @@ TEST(CheckMesh, FindsNonManifoldEdgeBowTieAndDegenerateFaces) {
   EXPECT_TRUE(c.refinable());
 
   Mesh flat = bow;
-  flat.positions[2] = {2, 0, 0};       // face 0 collinear
+  flat.positions[2] = {2, 0, 0};            // face 0 collinear
   flat.face_vertices = {0, 1, 2, 0, 3, 3};  // face 1 repeats a vertex
   c = check_mesh(flat);
   EXPECT_EQ(c.degenerate_faces, 2) << c.summary();
@@ -221,15 +224,18 @@ TEST(Extract, RenumbersVerticesAndMapsBack) {
     const int original = m.face_vertices[20 + c];
     const int now = e.mesh.face_vertices[c];
     EXPECT_EQ(e.original_vertex[static_cast<std::size_t>(now)], original);
-    EXPECT_EQ(e.mesh.positions[static_cast<std::size_t>(now)], m.positions[static_cast<std::size_t>(original)]);
-    EXPECT_EQ(e.mesh.uvs[static_cast<std::size_t>(e.mesh.face_uvs[c])].x(), static_cast<float>(original));
+    EXPECT_EQ(e.mesh.positions[static_cast<std::size_t>(now)],
+              m.positions[static_cast<std::size_t>(original)]);
+    EXPECT_EQ(e.mesh.uvs[static_cast<std::size_t>(e.mesh.face_uvs[c])].x(),
+              static_cast<float>(original));
   }
   EXPECT_EQ(e.mesh.groups, std::vector<std::string>{"rest"});
   EXPECT_EQ(check_mesh(e.mesh).boundary_loops, std::vector<int>{4});
 
   const std::vector<std::string> unknown = {"lid"};
-  EXPECT_NE(error_of([&] { extract_groups(m, unknown); }).find("no group \"lid\" (groups: bottom, rest)"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { extract_groups(m, unknown); }).find("no group \"lid\" (groups: bottom, rest)"),
+      std::string::npos);
 }
 
 // The real third-party mesh: MakeHuman hm08 (facts from ../shared/data/README.md).
@@ -254,14 +260,16 @@ TEST_F(MakeHuman, ReadsTheDocumentedCounts) {
   EXPECT_EQ(m.face_count(), 18486);
   EXPECT_TRUE(std::all_of(m.face_sizes.begin(), m.face_sizes.end(), [](int n) { return n == 4; }));
   EXPECT_EQ(m.face_uvs.size(), m.face_vertices.size());
-  for (const char* name : {"body", "helper-upper-teeth", "helper-lower-teeth", "helper-tongue", "joint-jaw"})
+  for (const char* name :
+       {"body", "helper-upper-teeth", "helper-lower-teeth", "helper-tongue", "joint-jaw"})
     EXPECT_GE(m.group_index(name), 0) << name;
   // Repeated `g` lines (the eyelash groups alternate) name one group each.
   EXPECT_EQ(std::set<std::string>(m.groups.begin(), m.groups.end()).size(), m.groups.size());
   // Decimetres: the body spans y = -8.17 .. 8.49.
   const std::vector<std::string> body = {"body"};
   float lo = 1e9f, hi = -1e9f;
-  for (const auto& p : extract_groups(m, body).mesh.positions) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+  for (const auto& p : extract_groups(m, body).mesh.positions)
+    lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
   EXPECT_NEAR(lo, -8.17f, 0.01f);
   EXPECT_NEAR(hi, 8.49f, 0.01f);
 }
@@ -273,15 +281,16 @@ TEST_F(MakeHuman, HeadRegionTeethAndTongueExtract) {
   const std::vector<std::string> body = {"body"};
 
   const Extracted whole_body = extract_groups(m, body);
-  const auto head_vertices = std::count_if(whole_body.mesh.positions.begin(),
-                                           whole_body.mesh.positions.end(), above_neck);
+  const auto head_vertices =
+      std::count_if(whole_body.mesh.positions.begin(), whole_body.mesh.positions.end(), above_neck);
   EXPECT_EQ(head_vertices, 4244);  // the README's count
 
   const Extracted head = extract_groups(m, body, above_neck);
   EXPECT_GT(head.mesh.vertex_count(), 4000);
   EXPECT_LE(head.mesh.vertex_count(), 4244);
   for (std::size_t v = 0; v < head.original_vertex.size(); ++v)
-    EXPECT_EQ(head.mesh.positions[v], m.positions[static_cast<std::size_t>(head.original_vertex[v])]);
+    EXPECT_EQ(head.mesh.positions[v],
+              m.positions[static_cast<std::size_t>(head.original_vertex[v])]);
   const MeshCheck check = check_mesh(head.mesh);
   EXPECT_TRUE(check.refinable()) << check.summary();
   EXPECT_EQ(check.unreferenced_vertices, 0);
@@ -296,8 +305,8 @@ TEST_F(MakeHuman, HeadRegionTeethAndTongueExtract) {
     EXPECT_EQ(part.mesh.groups, group);
     const MeshCheck part_check = check_mesh(part.mesh);
     EXPECT_TRUE(part_check.refinable()) << name << ": " << part_check.summary();
-    std::cout << name << ": " << part.mesh.vertex_count() << " vertices, "
-              << part.mesh.face_count() << " faces; " << part_check.summary() << "\n";
+    std::cout << name << ": " << part.mesh.vertex_count() << " vertices, " << part.mesh.face_count()
+              << " faces; " << part_check.summary() << "\n";
   }
 }
 

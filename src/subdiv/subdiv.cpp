@@ -85,7 +85,8 @@ Sdc::Options sdc_options(const Options& options) {
 }
 
 // UVs of every level, refined one level at a time; returns the last level's values.
-std::vector<Eigen::Vector2f> refine_uvs(const Far::TopologyRefiner& refiner, const rig::Mesh& cage) {
+std::vector<Eigen::Vector2f> refine_uvs(const Far::TopologyRefiner& refiner,
+                                        const rig::Mesh& cage) {
   std::vector<Uv> values(cage.uvs.size());
   for (std::size_t i = 0; i < values.size(); ++i) values[i] = {cage.uvs[i].x(), cage.uvs[i].y()};
   const Far::PrimvarRefiner primvar(refiner);
@@ -104,7 +105,8 @@ std::vector<Eigen::Vector2f> refine_uvs(const Far::TopologyRefiner& refiner, con
 // Stencils of the last level only, each a weighted sum of control vertices.
 // Through the template factory: the Far::StencilTable wrapper downcasts to a type the
 // factory never constructed (undefined behaviour that UBSan reports).
-std::shared_ptr<const Far::StencilTableReal<float>> build_stencils(const Far::TopologyRefiner& refiner) {
+std::shared_ptr<const Far::StencilTableReal<float>> build_stencils(
+    const Far::TopologyRefiner& refiner) {
   Far::StencilTableFactoryReal<float>::Options options;
   options.generateIntermediateLevels = false;
   options.generateOffsets = true;
@@ -183,9 +185,9 @@ Refined refine(const rig::Mesh& cage, int level, const Options& options) {
                            {to_index(corners[0]), to_index(corners[i]), to_index(corners[i + 1])});
       out.triangle_cage_face.push_back(to_index(cage_face));
       if (with_uvs)
-        out.triangle_uv_indices.insert(out.triangle_uv_indices.end(),
-                                       {to_index(uv_corners[0]), to_index(uv_corners[i]),
-                                        to_index(uv_corners[i + 1])});
+        out.triangle_uv_indices.insert(
+            out.triangle_uv_indices.end(),
+            {to_index(uv_corners[0]), to_index(uv_corners[i]), to_index(uv_corners[i + 1])});
     }
   }
   if (with_uvs) out.uvs = refine_uvs(*refiner, cage);
@@ -197,13 +199,16 @@ Refined refine(const rig::Mesh& cage, int level, const Options& options) {
   const auto& sizes = out.table->GetSizes();
   const auto& offsets = out.table->GetOffsets();
   out.stencil_offsets.reserve(sizes.size() + 1);
-  for (std::size_t r = 0; r < sizes.size(); ++r) out.stencil_offsets.push_back(to_index(offsets[r]));
+  for (std::size_t r = 0; r < sizes.size(); ++r)
+    out.stencil_offsets.push_back(to_index(offsets[r]));
   out.stencil_offsets.push_back(to_index(offsets.empty() ? 0 : offsets.back() + sizes.back()));
-  for (const int source : out.table->GetControlIndices()) out.stencil_indices.push_back(to_index(source));
+  for (const int source : out.table->GetControlIndices())
+    out.stencil_indices.push_back(to_index(source));
   // OpenSubdiv's weight array may carry unused slack after the last stencil; the CSR copy
   // holds exactly one weight per index (offsets address both arrays alike).
   const auto& weights = out.table->GetWeights();
-  out.stencil_weights.assign(weights.begin(), weights.begin() + static_cast<long>(out.stencil_indices.size()));
+  out.stencil_weights.assign(weights.begin(),
+                             weights.begin() + static_cast<long>(out.stencil_indices.size()));
 
   // Vertex -> triangles by a counting sort over triangles in order: ascending per vertex.
   out.vertex_face_offsets.assign(static_cast<std::size_t>(out.refined_vertices) + 1, 0);

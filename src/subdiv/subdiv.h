@@ -23,8 +23,8 @@ namespace speechface::subdiv {
 constexpr int kMaxLevel = 4;
 
 struct Crease {
-  int v0 = 0, v1 = 0;     // cage vertices of an edge of the cage
-  float sharpness = 0;    // 0 smooth .. 10 infinitely sharp (OpenSubdiv's scale)
+  int v0 = 0, v1 = 0;   // cage vertices of an edge of the cage
+  float sharpness = 0;  // 0 smooth .. 10 infinitely sharp (OpenSubdiv's scale)
 };
 
 struct Options {
@@ -70,8 +70,8 @@ struct Refined {
 // vertices, or a crease names no edge of the cage.
 Refined refine(const rig::Mesh& cage, int level, const Options& options = {});
 
-// refined = stencils(control), via Far::StencilTableReal<float>::UpdateValues (not the CSR copies), so
-// a GPU implementation of the CSR arrays is checked against OpenSubdiv itself.
+// refined = stencils(control), via Far::StencilTableReal<float>::UpdateValues (not the CSR copies),
+// so a GPU implementation of the CSR arrays is checked against OpenSubdiv itself.
 void apply_stencils_cpu(const Refined& refined, std::span<const Eigen::Vector3f> control,
                         std::span<Eigen::Vector3f> out);
 

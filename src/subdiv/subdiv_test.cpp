@@ -62,7 +62,8 @@ Mesh grid(int n) {
   return m;
 }
 
-std::vector<Eigen::Vector3f> refined_positions(const Refined& r, const std::vector<Eigen::Vector3f>& control) {
+std::vector<Eigen::Vector3f> refined_positions(const Refined& r,
+                                               const std::vector<Eigen::Vector3f>& control) {
   std::vector<Eigen::Vector3f> out(static_cast<std::size_t>(r.refined_vertices));
   apply_stencils_cpu(r, control, out);
   return out;
@@ -126,12 +127,14 @@ TEST(Refine, CsrStencilsAppliedByHandMatchOpenSubdiv) {
     for (int v = 0; v < r.refined_vertices; ++v) {
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       float weights = 0;
-      for (auto k = r.stencil_offsets[static_cast<std::size_t>(v)]; k < r.stencil_offsets[static_cast<std::size_t>(v) + 1]; ++k) {
+      for (auto k = r.stencil_offsets[static_cast<std::size_t>(v)];
+           k < r.stencil_offsets[static_cast<std::size_t>(v) + 1]; ++k) {
         sum += r.stencil_weights[k] * c.positions[r.stencil_indices[k]];
         weights += r.stencil_weights[k];
       }
       EXPECT_NEAR(weights, 1.f, 1e-5f) << "stencils are affine";
-      EXPECT_LE((sum - reference[static_cast<std::size_t>(v)]).norm(), 1e-6f * (1 + reference[static_cast<std::size_t>(v)].norm()))
+      EXPECT_LE((sum - reference[static_cast<std::size_t>(v)]).norm(),
+                1e-6f * (1 + reference[static_cast<std::size_t>(v)].norm()))
           << "level " << level << " vertex " << v;
     }
   }
@@ -144,7 +147,8 @@ struct Point {
   void Clear() { p.setZero(); }
   void AddWithWeight(const Point& src, float weight) { p += weight * src.p; }
 };
-std::vector<Eigen::Vector3f> refine_level_by_level(const Mesh& cage, int level, const Options& options) {
+std::vector<Eigen::Vector3f> refine_level_by_level(const Mesh& cage, int level,
+                                                   const Options& options) {
   namespace Far = OpenSubdiv::Far;
   namespace Sdc = OpenSubdiv::Sdc;
   std::vector<int> pairs;
@@ -166,7 +170,8 @@ std::vector<Eigen::Vector3f> refine_level_by_level(const Mesh& cage, int level, 
                                       ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
                                       : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
   using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  std::unique_ptr<Far::TopologyRefiner> refiner(Factory::Create(d, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
+  std::unique_ptr<Far::TopologyRefiner> refiner(
+      Factory::Create(d, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
   refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
   std::vector<Point> points(cage.positions.size());
   for (std::size_t i = 0; i < points.size(); ++i) points[i].p = cage.positions[i];
@@ -190,7 +195,8 @@ TEST(Refine, StencilsAgreeWithLevelByLevelRefinementAndHaveNoRepeatedSources) {
   creased.creases = {{0, 1, 2.5f}, {1, 3, 10.f}, {4, 6, 0.5f}};
   for (const Mesh& cage : {c, grid(3)})
     for (const Options& options : {Options{}, creased}) {
-      if (cage.vertex_count() != 8 && !options.creases.empty()) continue;  // creases name cube edges
+      if (cage.vertex_count() != 8 && !options.creases.empty())
+        continue;  // creases name cube edges
       const Refined r = refine(cage, 3, options);
       const auto expected = refine_level_by_level(cage, 3, options);
       const auto got = refined_positions(r, cage.positions);
@@ -201,7 +207,8 @@ TEST(Refine, StencilsAgreeWithLevelByLevelRefinementAndHaveNoRepeatedSources) {
         std::vector<std::uint32_t> sources(r.stencil_indices.begin() + r.stencil_offsets[v],
                                            r.stencil_indices.begin() + r.stencil_offsets[v + 1]);
         std::sort(sources.begin(), sources.end());
-        EXPECT_EQ(std::adjacent_find(sources.begin(), sources.end()), sources.end()) << "stencil " << v;
+        EXPECT_EQ(std::adjacent_find(sources.begin(), sources.end()), sources.end())
+            << "stencil " << v;
       }
     }
 }
@@ -222,7 +229,8 @@ TEST(Refine, CubeConvergesToItsLimitSurface) {
       return std::abs(q.x()) < 1e-6f && std::abs(q.y()) < 1e-6f && q.z() > 0;
     });
     ASSERT_NE(centre, p.end());
-    const auto corner = std::max_element(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.sum() < b.sum(); });
+    const auto corner = std::max_element(
+        p.begin(), p.end(), [](const auto& a, const auto& b) { return a.sum() < b.sum(); });
     EXPECT_FLOAT_EQ(corner->x(), corner->z()) << "symmetry";
     const double face_error = std::abs(centre->z() - face_limit);
     const double corner_error = std::abs(corner->x() - corner_limit);
@@ -252,10 +260,12 @@ TEST(Refine, TrianglesFaceOutwardAndAdjacencyIsSortedAndComplete) {
     for (std::size_t v = 0; v < static_cast<std::size_t>(r.refined_vertices); ++v) {
       std::vector<std::uint32_t> expected;
       for (std::size_t t = 0; t < triangles; ++t)
-        if (std::count(r.triangles.begin() + static_cast<long>(3 * t), r.triangles.begin() + static_cast<long>(3 * t + 3), v))
+        if (std::count(r.triangles.begin() + static_cast<long>(3 * t),
+                       r.triangles.begin() + static_cast<long>(3 * t + 3), v))
           expected.push_back(static_cast<std::uint32_t>(t));
-      const std::vector<std::uint32_t> listed(r.vertex_faces.begin() + r.vertex_face_offsets[v],
-                                              r.vertex_faces.begin() + r.vertex_face_offsets[v + 1]);
+      const std::vector<std::uint32_t> listed(
+          r.vertex_faces.begin() + r.vertex_face_offsets[v],
+          r.vertex_faces.begin() + r.vertex_face_offsets[v + 1]);
       EXPECT_EQ(listed, expected) << "level " << level << " vertex " << v;
     }
   }
@@ -283,9 +293,11 @@ TEST(Normals, GatherPointsOutwardAndIsFlatOnAPlane) {
   const auto fp = refined_positions(flat, plane.positions);
   std::vector<Eigen::Vector3f> fn(fp.size());
   gather_normals_cpu(flat, fp, fn);
-  for (const auto& normal : fn) EXPECT_EQ(normal, Eigen::Vector3f(0, 0, 1)) << "counter-clockwise in xy";
+  for (const auto& normal : fn)
+    EXPECT_EQ(normal, Eigen::Vector3f(0, 0, 1)) << "counter-clockwise in xy";
   std::vector<Eigen::Vector3f> wrong(3);
-  EXPECT_NE(error_of([&] { gather_normals_cpu(flat, fp, wrong); }).find("expected"), std::string::npos);
+  EXPECT_NE(error_of([&] { gather_normals_cpu(flat, fp, wrong); }).find("expected"),
+            std::string::npos);
 }
 
 TEST(Refine, UvsFollowAnAffineMapOfTheSurface) {
@@ -335,8 +347,18 @@ TEST(Refine, UvSeamsStayInsideTheirIslands) {
 TEST(Refine, SharpCreasesOnEveryEdgeKeepTheCube) {
   Options options;
   const Mesh c = cube();
-  for (const auto& [a, b] : std::vector<std::pair<int, int>>{{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
-                                                              {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}})
+  for (const auto& [a, b] : std::vector<std::pair<int, int>>{{0, 1},
+                                                             {2, 3},
+                                                             {4, 5},
+                                                             {6, 7},
+                                                             {0, 2},
+                                                             {1, 3},
+                                                             {4, 6},
+                                                             {5, 7},
+                                                             {0, 4},
+                                                             {1, 5},
+                                                             {2, 6},
+                                                             {3, 7}})
     options.creases.push_back({a, b, 10.f});
   const Refined sharp = refine(c, 3, options);
   for (const Eigen::Vector3f& q : refined_positions(sharp, c.positions))
@@ -354,7 +376,8 @@ TEST(Refine, BoundaryModeDecidesWhetherOpenCornersArePinned) {
   options.boundary = Options::Boundary::EdgeAndCorner;
   const auto has_origin = [&](const Refined& r) {
     const auto p = refined_positions(r, g.positions);
-    return std::any_of(p.begin(), p.end(), [](const Eigen::Vector3f& q) { return q.norm() == 0.f; });
+    return std::any_of(p.begin(), p.end(),
+                       [](const Eigen::Vector3f& q) { return q.norm() == 0.f; });
   };
   EXPECT_TRUE(has_origin(refine(g, 2, options)));
   EXPECT_FALSE(has_origin(refine(g, 2)));  // EdgeOnly smooths the corner away
@@ -371,20 +394,24 @@ TEST(Refine, RefusesBadInputClearly) {
   EXPECT_NE(error_of([&] { refine(fin, 1); }).find("1 non-manifold edges"), std::string::npos);
   Mesh extra = cube();
   extra.positions.emplace_back(9.f, 9.f, 9.f);
-  EXPECT_NE(error_of([&] { refine(extra, 1); }).find("1 vertices belong to no face"), std::string::npos);
+  EXPECT_NE(error_of([&] { refine(extra, 1); }).find("1 vertices belong to no face"),
+            std::string::npos);
   Options options;
   options.creases.push_back({0, 7, 2.f});
-  EXPECT_NE(error_of([&] { refine(cube(), 1, options); }).find("crease 0 (0-7) is not an edge"), std::string::npos);
+  EXPECT_NE(error_of([&] { refine(cube(), 1, options); }).find("crease 0 (0-7) is not an edge"),
+            std::string::npos);
   const Refined r = refine(cube(), 1);
   std::vector<Eigen::Vector3f> too_few(3), out(26);
-  EXPECT_NE(error_of([&] { apply_stencils_cpu(r, too_few, out); }).find("expected 8 and 26"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_stencils_cpu(r, too_few, out); }).find("expected 8 and 26"),
+            std::string::npos);
 }
 
 TEST(Refine, MakeHumanHeadTeethAndTongueAtLevelTwo) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
   const Mesh base = rig::read_obj(data / "makehuman" / "base.obj");
   const std::vector<std::string> body = {"body"};
-  const rig::Extracted head = rig::extract_groups(base, body, [](const Eigen::Vector3f& p) { return p.y() > 6.0f; });
+  const rig::Extracted head =
+      rig::extract_groups(base, body, [](const Eigen::Vector3f& p) { return p.y() > 6.0f; });
   std::vector<rig::Extracted> parts = {head};
   for (const char* name : {"helper-upper-teeth", "helper-lower-teeth", "helper-tongue"}) {
     const std::vector<std::string> group = {name};
@@ -393,7 +420,8 @@ TEST(Refine, MakeHumanHeadTeethAndTongueAtLevelTwo) {
   for (const rig::Extracted& part : parts) {
     const Mesh& cage = part.mesh;
     const Refined r = refine(cage, 2);
-    EXPECT_EQ(r.triangles.size(), static_cast<std::size_t>(3 * 2 * 16 * cage.face_count())) << cage.groups[0];
+    EXPECT_EQ(r.triangles.size(), static_cast<std::size_t>(3 * 2 * 16 * cage.face_count()))
+        << cage.groups[0];
     EXPECT_GT(r.refined_vertices, 10 * cage.vertex_count() / 2);
     EXPECT_EQ(r.triangle_uv_indices.size(), r.triangles.size());
     const auto p = refined_positions(r, cage.positions);

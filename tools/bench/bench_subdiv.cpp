@@ -54,7 +54,8 @@ void BM_ApplyStencilsCpu(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   set_counters(state, r);
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ApplyStencilsCpu)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
@@ -74,7 +75,8 @@ void BM_ApplyStencilsCsr(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   set_counters(state, r);
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ApplyStencilsCsr)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 // The deterministic normal gather over the refined triangles (reference of the GPU pass).
@@ -82,7 +84,8 @@ void BM_GatherNormalsCpu(benchmark::State& state) {
   const auto& cage = head_cage();
   if (!cage) return state.SkipWithError("../shared/data/makehuman/base.obj is missing");
   const subdiv::Refined r = subdiv::refine(*cage, static_cast<int>(state.range(0)));
-  std::vector<Eigen::Vector3f> positions(static_cast<std::size_t>(r.refined_vertices)), normals(positions.size());
+  std::vector<Eigen::Vector3f> positions(static_cast<std::size_t>(r.refined_vertices)),
+      normals(positions.size());
   subdiv::apply_stencils_cpu(r, cage->positions, positions);
   for (auto _ : state) {
     subdiv::gather_normals_cpu(r, positions, normals);
