@@ -435,3 +435,24 @@ TEST(Refine, MakeHumanHeadTeethAndTongueAtLevelTwo) {
 
 }  // namespace
 }  // namespace speechface::subdiv
+
+namespace speechface::subdiv {
+namespace {
+
+// The separate, higher-resolution MakeHuman teeth and tongue meshes (no `g` records).
+TEST(Refine, MakeHumanSeparateTeethAndTongueMeshes) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  for (const char* name : {"teeth_base.obj", "tongue01.obj"}) {
+    const Mesh cage = rig::read_obj(data / "makehuman" / name);
+    EXPECT_EQ(cage.groups, std::vector<std::string>{"default"}) << name;
+    const rig::MeshCheck check = rig::check_mesh(cage);
+    std::cout << name << ": " << cage.vertex_count() << " vertices, " << cage.face_count()
+              << " faces; " << check.summary() << "\n";
+    const Refined r = refine(cage, 1);
+    EXPECT_EQ(r.triangles.size(), static_cast<std::size_t>(3 * 2 * 4 * cage.face_count()));
+    EXPECT_EQ(r.triangle_uv_indices.size(), r.triangles.size());
+  }
+}
+
+}  // namespace
+}  // namespace speechface::subdiv
