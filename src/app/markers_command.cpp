@@ -1,4 +1,9 @@
 // `speechface markers info FILE`: what a marker file holds (TRC, C3D, CSV).
+// `speechface markers convert IN OUT`: between the formats, optionally gap-filled and
+// head-stabilised.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -6,11 +11,19 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "corpus/c3d.h"
+#include "corpus/gaps.h"
+#include "corpus/head_motion.h"
 #include "corpus/markers.h"
 
 namespace speechface::app {
 
 namespace {
+
+bool is_c3d(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".c3d";
+}
 
 struct MarkersInfoOptions {
   std::filesystem::path file;
@@ -20,7 +33,7 @@ struct MarkersInfoOptions {
 void print_info(const MarkersInfoOptions& opts) {
   corpus::MarkerData data;
   nlohmann::ordered_json c3d_facts;
-  if (opts.file.extension() == ".c3d" || opts.file.extension() == ".C3D") {
+  if (is_c3d(opts.file)) {
     // Describe a truncated C3D instead of refusing it: say what it declares and holds.
     const corpus::C3dInfo c3d = corpus::read_c3d_info(opts.file);
     data = corpus::read_c3d(opts.file, {.keep_complete_frames = true});
@@ -60,6 +73,28 @@ void print_info(const MarkersInfoOptions& opts) {
   std::printf("labels: %s\n", labels.c_str());
 }
 
+struct MarkersConvertOptions {
+  std::filesystem::path in, out;
+  double fill_gaps_seconds = 0;
+  std::vector<std::string> head_markers;
+};
+
+void convert(const MarkersConvertOptions& opts) {
+  corpus::MarkerData data = corpus::read_markers(opts.in);
+  if (opts.fill_gaps_seconds > 0) {
+    const int max_gap = std::max(1, static_cast<int>(std::lround(opts.fill_gaps_seconds * data.rate)));
+    const corpus::GapReport report = corpus::fill_gaps(data, max_gap);
+    std::fprintf(stderr, "speechface: filled %d gaps (%d frames); %zu longer gaps left\n", report.filled_gaps,
+                 report.filled_frames, report.unfilled.size());
+  }
+  if (!opts.head_markers.empty()) corpus::remove_head_motion(data, opts.head_markers);
+  const std::string ext = opts.out.extension().string();
+  if (ext == ".trc") corpus::write_trc(opts.out, data);
+  else if (is_c3d(opts.out)) corpus::write_c3d(opts.out, data);
+  else throw Error(opts.out.string() + ": expected an output name ending in .trc or .c3d");
+  std::printf("%s\n", opts.out.c_str());
+}
+
 }  // namespace
 
 void add_markers_command(CLI::App& root) {
@@ -70,6 +105,16 @@ void add_markers_command(CLI::App& root) {
   info->add_option("file", opts->file, "Marker file (.trc, .c3d, .csv)")->required()->check(CLI::ExistingFile);
   info->add_option("--format", opts->format, "Output format")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
   info->callback([opts] { print_info(*opts); });
+
+  auto conv = std::make_shared<MarkersConvertOptions>();
+  CLI::App* convert_cmd = markers->add_subcommand("convert", "Convert a marker file to TRC or C3D (by OUT's extension)");
+  convert_cmd->add_option("in", conv->in, "Marker file (.trc, .c3d, .csv)")->required()->check(CLI::ExistingFile);
+  convert_cmd->add_option("out", conv->out, "Output file (.trc or .c3d, float, Intel)")->required();
+  convert_cmd->add_option("--fill-gaps", conv->fill_gaps_seconds, "Interpolate gaps up to this many seconds")
+      ->check(CLI::PositiveNumber);
+  convert_cmd->add_option("--stabilise", conv->head_markers, "Remove the rigid motion of these head markers (3 or more)")
+      ->delimiter(',');
+  convert_cmd->callback([conv] { convert(*conv); });
 }
 
 }  // namespace speechface::app

@@ -1,10 +1,14 @@
 #include "corpus/corpus.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "corpus/gaps.h"
+#include "corpus/head_motion.h"
 #include "corpus/markers.h"
 #include "corpus/text_fields.h"
 
@@ -149,6 +153,31 @@ Corpus load_corpus(const fs::path& dir) {
   if (corpus.train.empty()) fail_in_file(train, "expected at least one training utterance");
   if (fs::exists(dir / "test.list")) corpus.test = read_list(dir / "test.list", corpus);
   return corpus;
+}
+
+MarkerData load_stabilised_markers(const Corpus& corpus, const std::string& utt, double max_gap_seconds) {
+  const fs::path path = corpus.markers(utt);
+  const MarkerData recorded = read_markers(path);
+  MarkerData data;
+  data.labels = corpus.face_markers;
+  data.labels.insert(data.labels.end(), corpus.head_markers.begin(), corpus.head_markers.end());
+  data.rate = recorded.rate;
+  data.first_frame = recorded.first_frame;
+  data.units = recorded.units;
+  data.resize(recorded.frames);
+  for (int m = 0; m < data.marker_count(); ++m) {
+    const int column = recorded.marker_index(data.labels[static_cast<size_t>(m)]);
+    if (column < 0) fail_in_file(path, "lacks the corpus.toml marker '" + data.labels[static_cast<size_t>(m)] + "'");
+    for (int f = 0; f < data.frames; ++f) data.at(f, m) = recorded.at(f, column);
+  }
+  // Fill first: a head marker interpolated over a few frames keeps those frames placeable.
+  fill_gaps(data, std::max(1, static_cast<int>(std::lround(max_gap_seconds * data.rate))));
+  try {
+    remove_head_motion(data, corpus.head_markers);
+  } catch (const Error& e) {
+    fail_in_file(path, e.what());
+  }
+  return data;
 }
 
 }  // namespace speechface::corpus

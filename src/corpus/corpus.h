@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "corpus/markers.h"
+
 namespace speechface::corpus {
 
 struct Corpus {
@@ -26,5 +28,11 @@ struct Corpus {
 // lists (train.list required, test.list optional); every listed utterance must have its
 // wav, label and marker file, else the error names the list file and line.
 Corpus load_corpus(const std::filesystem::path& dir);
+
+// An utterance's markers as the face model wants them: the corpus markers only
+// (face_markers, then head_markers, in corpus.toml order), gaps up to `max_gap_seconds`
+// interpolated, head motion removed. Throws Error naming the file when a corpus marker
+// is missing from it.
+MarkerData load_stabilised_markers(const Corpus& corpus, const std::string& utt, double max_gap_seconds = 0.1);
 
 }  // namespace speechface::corpus

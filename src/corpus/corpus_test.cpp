@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
+#include <Eigen/Geometry>
 #include <fstream>
 
 #include "core/error.h"
@@ -45,7 +46,7 @@ MarkerData face_markers(int frames, double rate = 100) {
   data.rate = rate;
   data.resize(frames);
   for (int f = 0; f < frames; ++f)
-    for (int m = 0; m < data.marker_count(); ++m) data.at(f, m) = {10.0 * m, 5.0 + 0.01 * f, -3.0 * m};
+    for (int m = 0; m < data.marker_count(); ++m) data.at(f, m) = {10.0 * m, 5.0 + 0.01 * f + 7.0 * (m % 3), -3.0 * m + 2.0 * (m % 2)};
   return data;
 }
 
@@ -138,6 +139,29 @@ TEST(Corpus, ListErrorsNameTheListAndLine) {
   fs::remove(dir.path() / "markers" / "utt2.trc");
   EXPECT_NE(load_error(dir.path()).find("test.list:1: utterance 'utt2' has no markers"), std::string::npos)
       << load_error(dir.path());
+}
+
+TEST(Corpus, LoadsStabilisedMarkersOfTheCorpusOnly) {
+  testing::TempDir dir;
+  make_corpus(dir.path(), 1, 0);
+  MarkerData moving = face_markers(100);
+  for (int f = 0; f < moving.frames; ++f) {
+    const Eigen::Isometry3d head(Eigen::Translation3d(0.2 * f, -0.1 * f, 0) *
+                                 Eigen::AngleAxisd(0.002 * f, Eigen::Vector3d::UnitY()));
+    for (int m = 0; m < moving.marker_count(); ++m) moving.at(f, m) = head * moving.at(f, m);
+  }
+  moving.at(50, 0) = gap_position();  // short: interpolated
+  write_trc(dir.path() / "markers" / "utt0.trc", moving);
+  const MarkerData data = load_stabilised_markers(load_corpus(dir.path()), "utt0");
+  std::vector<std::string> expected = kFace;
+  expected.insert(expected.end(), kHead.begin(), kHead.end());
+  EXPECT_EQ(data.labels, expected);  // "extra" left out
+  EXPECT_TRUE(data.valid(50, 0));
+  // The head no longer moves: every head marker stays where it is in frame 0.
+  double drift = 0;
+  for (int f = 0; f < data.frames; ++f)
+    for (int h = 3; h < 7; ++h) drift = std::max(drift, (data.at(f, h) - data.at(0, h)).norm());
+  EXPECT_LT(drift, 1e-6);
 }
 
 TEST(CorpusCheck, PassesAWellFormedCorpus) {
