@@ -278,6 +278,8 @@ Layout read_layout(const std::filesystem::path& path) {
     bytes.fail(2, "the header's " + std::to_string(header_points) + " points disagree with POINT:USED = " +
                       std::to_string(static_cast<int>(*used)));
   info.scale = params.number("POINT:SCALE").value_or(header_scale);
+  if (info.scale == 0 || !std::isfinite(info.scale))
+    bytes.fail(12, "expected a non-zero POINT:SCALE (negative: float storage, positive: integer units)");
   info.float_storage = info.scale < 0;
   info.rate = params.number("POINT:RATE").value_or(header_rate);
   if (!(info.rate > 0)) bytes.fail(20, "expected a positive point rate (header or POINT:RATE)");

@@ -116,6 +116,49 @@ TEST(C3d, QualisysHeaderFactsAndAnalogSkipped) {
   EXPECT_LT(largest_step, 50.0);
 }
 
+void patch_byte(const std::filesystem::path& file, long offset, char value) {
+  std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekp(offset);
+  io.put(value);
+}
+
+TEST(C3d, AcceptsTheQualisysReservedBytes) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data_dir);
+  // Qualisys writes 0, 0 where other writers repeat the header's 1 and 0x50.
+  std::ifstream qualisys(data_dir / "c3d" / "Qualisys.c3d", std::ios::binary);
+  char section[2];
+  qualisys.seekg(512);
+  qualisys.read(section, 2);
+  EXPECT_EQ(section[0], 0);
+  EXPECT_EQ(section[1], 0);
+
+  testing::TempDir dir;
+  const MarkerData data = random_markers(5, 3, 6);
+  write_c3d(dir.path() / "q.c3d", data);
+  patch_byte(dir.path() / "q.c3d", 512, 0);
+  patch_byte(dir.path() / "q.c3d", 513, 0);
+  EXPECT_EQ(read_markers(dir.path() / "q.c3d").frames, 5);
+}
+
+TEST(C3d, RealRecordingSurvivesTrcAndC3dRoundTrips) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data_dir);
+  const MarkerData original = read_markers(data_dir / "c3d" / "Qualisys.c3d");
+  testing::TempDir dir;
+  write_trc(dir.path() / "q.trc", original);
+  write_c3d(dir.path() / "q.c3d", original);  // float storage: the recording's floats stay exact
+  for (const char* name : {"q.trc", "q.c3d"}) {
+    const MarkerData back = read_markers(dir.path() / name);
+    EXPECT_EQ(back.labels, original.labels) << name;
+    EXPECT_EQ(back.first_frame, original.first_frame) << name;
+    EXPECT_EQ(back.rate, original.rate) << name;
+    ASSERT_EQ(back.positions.size(), original.positions.size()) << name;
+    size_t differing = 0;
+    for (size_t i = 0; i < original.positions.size(); ++i)
+      differing += original.positions[i].hasNaN() ? !back.positions[i].hasNaN() : back.positions[i] != original.positions[i];
+    EXPECT_EQ(differing, 0u) << name;
+  }
+}
+
 struct Variant {
   C3dProcessor processor;
   bool float_storage;
