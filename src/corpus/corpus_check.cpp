@@ -281,11 +281,14 @@ nlohmann::json CheckReport::to_json() const {
   std::set<double> marker_rates;
   std::set<int> audio_rates;
   double audio_total = 0;
+  long gap_entries = 0, long_gaps = 0;
   nlohmann::json utts = nlohmann::json::array();
   for (const UtteranceSummary& u : utterances) {
     if (u.marker_rate > 0) marker_rates.insert(u.marker_rate);
     if (u.audio_rate > 0) audio_rates.insert(u.audio_rate);
     audio_total += u.audio_seconds;
+    gap_entries += u.gap_frames;
+    long_gaps += u.long_gaps;
     utts.push_back({{"name", u.name},
                     {"set", u.set},
                     {"audio_seconds", u.audio_seconds},
@@ -305,6 +308,8 @@ nlohmann::json CheckReport::to_json() const {
           {"marker_rates", marker_rates},
           {"audio_rates", audio_rates},
           {"training_phones", training_phones},
+          {"gap_entries", gap_entries},
+          {"long_gaps", long_gaps},
           {"utterances", utts},
           {"errors", errors},
           {"warnings", warnings},
@@ -318,6 +323,8 @@ std::string CheckReport::to_text() const {
                      " of audio\n";
   text += "marker rates (Hz): " + j["marker_rates"].dump() + ", audio rates (Hz): " + j["audio_rates"].dump() + "\n";
   text += std::to_string(training_phones.size()) + " phones in the training labels\n";
+  text += "missing marker entries (NaN): " + j["gap_entries"].dump() + ", of them in long gaps: " +
+          j["long_gaps"].dump() + " gaps\n";
   for (const std::string& e : errors) text += "error: " + e + "\n";
   for (const std::string& w : warnings) text += "warning: " + w + "\n";
   text += std::to_string(errors.size()) + " errors, " + std::to_string(warnings.size()) + " warnings\n";

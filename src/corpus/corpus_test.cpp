@@ -205,6 +205,7 @@ TEST(CorpusCheck, FindsMismatchesUnknownPhonesAndGaps) {
   EXPECT_EQ(report.warnings.size(), 2u) << report.to_text();  // the short gap is no news
   EXPECT_EQ(report.utterances[2].gap_frames, 31);
   EXPECT_EQ(report.utterances[2].long_gaps, 1);
+  EXPECT_EQ(report.to_json()["gap_entries"], 31);
 }
 
 TEST(CorpusCheck, ReadsTextGridPhones) {

@@ -23,6 +23,7 @@ MarkerData read_csv(const std::filesystem::path& path) {
   // Header.
   while (std::getline(in, line)) {
     ++line_number;
+    if (line_number == 1) line = std::string(detail::strip_bom(line));
     if (!detail::trim(line).empty()) break;
   }
   if (detail::trim(line).empty()) fail(line_number, 0, "empty file: expected the header 'time,NAME_x,NAME_y,NAME_z,...'");

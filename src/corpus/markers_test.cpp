@@ -139,7 +139,7 @@ TEST(Trc, ErrorsNameTheLineAndWhatWasExpected) {
 TEST(Csv, ReadsNamedColumnsAndTheRateFromTime) {
   testing::TempDir dir;
   write_text(dir.path() / "take.csv",
-             "time,lip_upper_x,lip_upper_y,lip_upper_z,chin_x,chin_y,chin_z\n"
+             "\xEF\xBB\xBFtime,lip_upper_x,lip_upper_y,lip_upper_z,chin_x,chin_y,chin_z\n"
              "0.50,1,2,3,4,5,6\n"
              "0.51,1.5,2,3,,,\n"
              "0.52,2,2,3,NaN,5,6\n");

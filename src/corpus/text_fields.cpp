@@ -25,6 +25,11 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+std::string_view strip_bom(std::string_view text) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  return text.substr(0, kBom.size()) == kBom ? text.substr(kBom.size()) : text;
+}
+
 std::optional<double> parse_double(std::string_view field) {
   field = trim(field);
   if (field.empty()) return std::nullopt;

@@ -14,6 +14,9 @@ std::vector<std::string_view> split_fields(std::string_view line, char sep);
 // Leading/trailing spaces, tabs and a trailing '\r' removed.
 std::string_view trim(std::string_view s);
 
+// `text` without a leading UTF-8 byte-order mark (spreadsheet exports start with one).
+std::string_view strip_bom(std::string_view text);
+
 // The whole (trimmed) field as a number, or nothing when it is not one.
 std::optional<double> parse_double(std::string_view field);
 std::optional<long> parse_long(std::string_view field);

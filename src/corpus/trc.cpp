@@ -58,7 +58,7 @@ int column_of(std::string_view line, std::string_view field) {
 
 MarkerData read_trc(const std::filesystem::path& path) {
   const std::string text = read_whole_file(path);
-  const std::vector<Line> lines = split_lines(text);
+  const std::vector<Line> lines = split_lines(detail::strip_bom(text));
   if (lines.size() < 5)
     fail_at(path, static_cast<int>(lines.size()) + 1,
             "truncated TRC header: expected 5 header lines (PathFileType, keys, values, "
