@@ -283,21 +283,24 @@ Layout read_layout(const std::filesystem::path& path) {
   info.float_storage = info.scale < 0;
   info.rate = params.number("POINT:RATE").value_or(header_rate);
   if (!(info.rate > 0)) bytes.fail(20, "expected a positive point rate (header or POINT:RATE)");
-  // Frame counts beyond 65535 do not fit the header; LONG_FRAMES (float) and FRAMES
-  // (unsigned, as long files use it) carry the real count.
-  if (const auto long_frames = params.number("POINT:LONG_FRAMES")) {
-    info.declared_frames = static_cast<int>(*long_frames);
-  } else if (const auto frames = params.number("POINT:FRAMES", true)) {
-    info.declared_frames = static_cast<int>(*frames);
-  } else {
-    info.declared_frames = header_last >= info.first_frame ? header_last - info.first_frame + 1 : 0;
-  }
   const long data_block = static_cast<long>(params.number("POINT:DATA_START", true).value_or(header_data_block));
   if (data_block < 2) bytes.fail(16, "expected the data start block (2 or more)");
   info.data_offset = (data_block - 1) * kBlock;
   const long value_bytes = info.float_storage ? 4 : 2;
   info.frame_bytes = (4L * info.points + info.analog_values_per_frame) * value_bytes;
   const long available = std::max(0L, bytes.size() - info.data_offset);
+  // The header's range is the count; its 16-bit last frame cannot count beyond 65535,
+  // where POINT:LONG_FRAMES (float) or POINT:FRAMES (read unsigned) take over when the
+  // header is saturated or the file really holds their larger count.
+  const int header_frames = header_last >= info.first_frame ? header_last - info.first_frame + 1 : 0;
+  std::optional<double> parameter_frames = params.number("POINT:LONG_FRAMES");
+  if (!parameter_frames) parameter_frames = params.number("POINT:FRAMES", true);
+  info.declared_frames = header_frames;
+  const bool header_saturated = header_last == 65535 || header_frames == 0;
+  const bool file_holds_more = parameter_frames && *parameter_frames > header_frames && info.frame_bytes > 0 &&
+                               available / info.frame_bytes >= static_cast<long>(*parameter_frames);
+  if (parameter_frames && (header_saturated || file_holds_more))
+    info.declared_frames = static_cast<int>(*parameter_frames);
   info.complete_frames_in_file =
       info.frame_bytes > 0 ? static_cast<int>(std::min<long>(available / info.frame_bytes, info.declared_frames))
                            : info.declared_frames;

@@ -21,7 +21,7 @@ struct C3dInfo {
   int points = 0;
   int analog_values_per_frame = 0;  // all channels x samples per 3-D frame (skipped)
   int first_frame = 1;              // the header's, counted from 1 (ezc3d counts from 0)
-  int declared_frames = 0;          // POINT:LONG_FRAMES, POINT:FRAMES, else the header's range
+  int declared_frames = 0;          // the header's range, or POINT:(LONG_)FRAMES beyond 65535
   int complete_frames_in_file = 0;  // how many frames the file's length really holds
   double rate = 0;                  // POINT:RATE, else the header's
   std::string units = "mm";         // POINT:UNITS as stored

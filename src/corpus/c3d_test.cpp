@@ -159,6 +159,19 @@ TEST(C3d, RealRecordingSurvivesTrcAndC3dRoundTrips) {
   }
 }
 
+TEST(C3d, SaturatedHeaderFallsBackToPointFrames) {
+  testing::TempDir dir;
+  const auto file = dir.path() / "long.c3d";
+  MarkerData data = random_markers(10, 2, 7);
+  data.first_frame = 1;
+  write_c3d(file, data);
+  patch_byte(file, 8, '\xff');  // last frame 65535: what a writer puts for longer takes
+  patch_byte(file, 9, '\xff');
+  const C3dInfo info = read_c3d_info(file);
+  EXPECT_EQ(info.declared_frames, 10);  // POINT:FRAMES
+  EXPECT_EQ(read_markers(file).frames, 10);
+}
+
 struct Variant {
   C3dProcessor processor;
   bool float_storage;
