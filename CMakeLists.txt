@@ -31,6 +31,7 @@ configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.
 # Modules in dependency order: each may use only those listed before it
 # (../shared/design/ARCHITECTURE.md). Tests beside the code: src/<m>/*_test.cpp.
 speechface_module(core   DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
+speechface_module(hmm    DEPS speechface_core Eigen3::Eigen TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(render DEPS speechface_vk sf::openimageio glm::glm TEST_LABEL gpu)

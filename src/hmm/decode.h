@@ -1,0 +1,47 @@
+// Viterbi decoding: forced alignment with a known phone sequence, and free phone
+// recognition (phone loop + bigram). Both are pure functions of their arguments:
+// deterministic, no state kept between calls, safe to call from several threads.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "hmm/bigram.h"
+#include "hmm/hmm_set.h"
+
+namespace speechface::hmm {
+
+struct FrameState {
+  int model;  // index into the HmmSet
+  int state;  // 0-based emitting state
+  bool operator==(const FrameState&) const = default;
+};
+
+struct DecodeOptions {
+  double lm_scale = 5.0;            // weight of the bigram's log-probabilities
+  double insertion_penalty = 0.0;   // added (log domain) for every phone entered
+  double beam = 250.0;              // log-likelihood below the frame's best that is pruned
+};
+
+// One phone of a decoded path: frames [begin, end).
+struct PhoneSegment {
+  int model;
+  int begin, end;
+  bool operator==(const PhoneSegment&) const = default;
+};
+
+// The state of every frame. `phones` are model names; an optional silence is allowed
+// at either end (when the set has a silence model), tee models (sp) may be skipped.
+// Throws Error for an empty sequence, an unknown phone, or too few frames.
+std::vector<FrameState> force_align(const HmmSet& set, const Eigen::MatrixXf& features,
+                                    const std::vector<std::string>& phones);
+std::vector<PhoneSegment> force_align_phones(const HmmSet& set, const Eigen::MatrixXf& features,
+                                             const std::vector<std::string>& phones);
+
+// Content unknown: the best path through a loop of all models weighted by the bigram.
+std::vector<FrameState> recognize(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
+                                  const DecodeOptions& options);
+std::vector<PhoneSegment> recognize_phones(const HmmSet& set, const PhoneBigram& bigram,
+                                           const Eigen::MatrixXf& features, const DecodeOptions& options);
+
+}  // namespace speechface::hmm

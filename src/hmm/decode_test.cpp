@@ -1,0 +1,120 @@
+#include "hmm/decode.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "core/error.h"
+#include "hmm/synthetic_test_data.h"
+
+namespace speechface::hmm {
+namespace {
+
+TEST(ForceAlign, RecoversKnownBoundariesWithinTwoFrames) {
+  const HmmSet set = testdata::true_models();
+  const std::vector<std::string> phones{"sil", "a", "c", "b", "a", "d", "sil"};
+  const testdata::Synthetic s = testdata::draw(set, phones, 42);
+  const std::vector<PhoneSegment> seg = force_align_phones(set, s.utterance.features, phones);
+  ASSERT_EQ(seg.size(), phones.size());
+  for (std::size_t i = 0; i < seg.size(); ++i) {
+    EXPECT_EQ(set.model_name(seg[i].model), phones[i]);
+    EXPECT_LE(std::abs(seg[i].begin - s.utterance.segments[i].first), 2) << "phone " << i;
+    EXPECT_LE(std::abs(seg[i].end - s.utterance.segments[i].second), 2) << "phone " << i;
+  }
+  // State level: every frame gets a state, and state boundaries are within 2 frames too.
+  const std::vector<FrameState> frames = force_align(set, s.utterance.features, phones);
+  ASSERT_EQ(frames.size(), static_cast<std::size_t>(s.utterance.features.rows()));
+  int t = 0;
+  for (std::size_t k = 0; k < s.state_frames.size(); ++k) {
+    const int state = static_cast<int>(k % 3);
+    int first = -1;
+    for (int f = std::max(0, t - 2); f <= t + 2 && f < static_cast<int>(frames.size()); ++f)
+      if (frames[f].state == state && set.model_name(frames[f].model) == phones[k / 3]) {
+        first = f;
+        break;
+      }
+    EXPECT_GE(first, 0) << "state " << k << " does not start near frame " << t;
+    t += s.state_frames[k];
+  }
+}
+
+TEST(ForceAlign, AddsOptionalSilenceAtTheEnds) {
+  const HmmSet set = testdata::true_models();
+  const testdata::Synthetic s = testdata::draw(set, {"sil", "b", "c", "sil"}, 9);
+  // The transcript leaves the silences out; the aligner finds them anyway.
+  const auto seg = force_align_phones(set, s.utterance.features, {"b", "c"});
+  ASSERT_EQ(seg.size(), 4u);
+  EXPECT_EQ(set.model_name(seg.front().model), "sil");
+  EXPECT_LE(std::abs(seg[1].begin - s.utterance.segments[1].first), 2);
+}
+
+TEST(ForceAlign, BadLabelsGiveClearErrors) {
+  const HmmSet set = testdata::true_models();
+  const testdata::Synthetic s = testdata::draw(set, {"sil", "a", "sil"}, 1);
+  try {
+    force_align(set, s.utterance.features, {"a", "x"});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "forced alignment: phone \"x\" (number 2 in the sequence) has no model in the HMM set");
+  }
+  try {
+    force_align(set, s.utterance.features, {});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "forced alignment: the phone sequence is empty");
+  }
+  const std::vector<std::string> long_sequence(20, "a");
+  try {
+    force_align(set, s.utterance.features, long_sequence);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("needs at least 60 frames"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Recognize, FindsTheSpokenPhones) {
+  const HmmSet set = testdata::true_models();
+  const std::vector<std::string> phones{"sil", "d", "a", "b", "c", "a", "sil"};
+  const testdata::Synthetic s = testdata::draw(set, phones, 5);
+  const auto seg = recognize_phones(set, PhoneBigram::uniform(set.model_count()), s.utterance.features, {});
+  std::vector<std::string> got;
+  for (const auto& p : seg) got.push_back(set.model_name(p.model));
+  EXPECT_EQ(got, phones);
+  EXPECT_EQ(seg.back().end, s.utterance.features.rows());
+}
+
+TEST(Recognize, IsDeterministicAndKeepsNoStateBetweenCalls) {
+  const HmmSet set = testdata::true_models();
+  const auto data = testdata::corpus(set, 6, 17);
+  std::vector<std::vector<int>> seqs;
+  for (const auto& u : data) {
+    seqs.emplace_back();
+    for (const auto& p : u.phones) seqs.back().push_back(set.find(p));
+  }
+  const PhoneBigram bigram = PhoneBigram::train(seqs, set.model_count());
+  DecodeOptions opt;
+  opt.beam = 60.0;
+  const auto first = recognize(set, bigram, data[0].features, opt);
+  const auto again = recognize(set, bigram, data[0].features, opt);
+  const auto other = recognize(set, bigram, data[1].features, opt);
+  const auto after_other = recognize(set, bigram, data[0].features, opt);
+  EXPECT_EQ(first, again);
+  EXPECT_EQ(first, after_other);
+  EXPECT_NE(other.size(), 0u);
+  EXPECT_THROW(recognize(set, bigram, Eigen::MatrixXf(0, set.dimension()), opt), Error);
+}
+
+TEST(PhoneBigram, SmoothedAndNormalised) {
+  const PhoneBigram b = PhoneBigram::train({{0, 1, 0, 1}, {0, 1}}, 3);
+  for (int prev : {PhoneBigram::kBoundary, 0, 1, 2}) {
+    double sum = std::exp(b.log_prob(prev, PhoneBigram::kBoundary));
+    for (int q = 0; q < 3; ++q) sum += std::exp(b.log_prob(prev, q));
+    EXPECT_NEAR(sum, 1.0, 1e-9) << "previous " << prev;
+  }
+  EXPECT_GT(b.log_prob(0, 1), b.log_prob(0, 2));
+  EXPECT_GT(b.log_prob(0, 2), kLogZero);  // unseen pairs keep some probability
+}
+
+}  // namespace
+}  // namespace speechface::hmm

@@ -1,0 +1,68 @@
+// Training phone HMMs the way HTK does: HCompV flat start (or HInit Viterbi segmental
+// initialisation when the labels carry times), HERest embedded Baum-Welch over whole
+// utterances, HHEd-style mixture splitting with re-estimation between splits.
+// The E-step runs on several threads; utterances are accumulated in fixed blocks and
+// the blocks summed in order, so results do not depend on the thread count.
+#pragma once
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hmm/hmm_set.h"
+
+namespace speechface::hmm {
+
+struct TrainingUtterance {
+  std::string name;
+  Eigen::MatrixXf features;         // frames x dimension
+  std::vector<std::string> phones;  // model names, in order
+  // Optional frame segments [begin, end) of each phone (time-labelled corpora);
+  // empty when the labels carry no times (flat start).
+  std::vector<std::pair<int, int>> segments;
+};
+
+struct IterationReport {
+  std::string stage;   // "flat-start", "init", "mixtures 2", ...
+  int mixtures = 1;
+  int iteration = 0;   // 1-based within the stage
+  int iterations = 0;  // of the stage
+  double log_likelihood_per_frame = 0.0;  // of the model before this update
+  long frames = 0;
+  int utterances = 0;
+  double seconds = 0.0;
+};
+
+struct TrainingOptions {
+  int mixtures = 8;             // final components per state (1, 2, 4, ... up to this)
+  int iterations = 4;           // Baum-Welch iterations per stage
+  int threads = 0;              // 0 = all hardware threads
+  double variance_floor_fraction = 0.01;  // of the global variance (HCompV -f 0.01)
+  std::string silence = "sil";
+  std::string short_pause = "sp";
+  std::function<void(const IterationReport&)> progress;  // called after every iteration
+};
+
+// The models named in the training labels (in first-seen order, silence first), with
+// single-Gaussian states at the global mean / variance, variance floor set.
+HmmSet flat_start(const std::vector<TrainingUtterance>& data, const TrainingOptions& options);
+
+// HInit-like: for every model, uniform segmentation then Viterbi re-segmentation of
+// its labelled segments; models without segments keep their current parameters.
+void viterbi_initialise(HmmSet& set, const std::vector<TrainingUtterance>& data, int iterations = 5);
+
+struct ReestimationResult {
+  double log_likelihood = 0.0;  // total, of the model before the update
+  long frames = 0;
+  int utterances = 0;
+};
+
+// One embedded Baum-Welch iteration over all utterances (E-step on `threads`).
+// Throws Error naming an utterance that cannot be aligned (too few frames).
+ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingUtterance>& data, int threads);
+
+// The whole recipe: flat start or Viterbi init, then Baum-Welch stages at 1, 2, 4, ...
+// up to `options.mixtures` components.
+HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOptions& options);
+
+}  // namespace speechface::hmm

@@ -1,0 +1,98 @@
+#include "hmm/train.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "hmm/mmf.h"
+#include "hmm/synthetic_test_data.h"
+
+namespace speechface::hmm {
+namespace {
+
+std::vector<TrainingUtterance> without_times(std::vector<TrainingUtterance> data) {
+  for (auto& u : data) u.segments.clear();
+  return data;
+}
+
+TEST(Train, BaumWelchIncreasesTheLikelihoodEveryIteration) {
+  const HmmSet truth = testdata::true_models();
+  const auto data = without_times(testdata::corpus(truth, 24, 3));
+  TrainingOptions opt;
+  HmmSet set = flat_start(data, opt);
+  ASSERT_EQ(set.model_count(), truth.model_count());
+  double previous = -1e300;
+  for (int it = 0; it < 6; ++it) {
+    const ReestimationResult r = baum_welch_iteration(set, data, 2);
+    EXPECT_GT(r.log_likelihood, previous) << "iteration " << it;
+    previous = r.log_likelihood;
+  }
+}
+
+TEST(Train, ResultDoesNotDependOnTheThreadCount) {
+  const HmmSet truth = testdata::true_models();
+  const auto data = without_times(testdata::corpus(truth, 12, 5));
+  HmmSet one = flat_start(data, {}), three = one;
+  for (int it = 0; it < 2; ++it) {
+    baum_welch_iteration(one, data, 1);
+    baum_welch_iteration(three, data, 3);
+  }
+  EXPECT_EQ(format_mmf(one), format_mmf(three));
+}
+
+TEST(Train, TimedLabelsRecoverTheTrueMeans) {
+  const HmmSet truth = testdata::true_models();
+  const auto data = testdata::corpus(truth, 30, 11);
+  TrainingOptions opt;
+  opt.mixtures = 2;
+  opt.iterations = 2;
+  int reports = 0;
+  opt.progress = [&](const IterationReport& r) {
+    ++reports;
+    EXPECT_LT(r.log_likelihood_per_frame, 0.0);
+    EXPECT_GT(r.frames, 0);
+  };
+  const HmmSet set = train_hmms(data, opt);
+  EXPECT_EQ(reports, 4);
+  for (int m = 0; m < truth.model_count(); ++m) {
+    const int mine = set.find(truth.model_name(m));
+    ASSERT_GE(mine, 0);
+    for (int s = 0; s < 3; ++s) {
+      const Gmm& g = set.states()[set.model(mine).states[s]].gmm;
+      ASSERT_EQ(g.size(), 2);
+      Eigen::VectorXd mean = Eigen::VectorXd::Zero(truth.dimension());
+      for (int c = 0; c < 2; ++c) mean += g.weights[c] * g.components[c].mean;
+      const Eigen::VectorXd true_mean = truth.states()[truth.model(m).states[s]].gmm.components[0].mean;
+      EXPECT_LT((mean - true_mean).norm(), 0.5) << truth.model_name(m) << " state " << s;
+    }
+  }
+}
+
+TEST(Train, BadLabelsGiveClearErrors) {
+  const HmmSet truth = testdata::true_models();
+  auto data = without_times(testdata::corpus(truth, 4, 1));
+  HmmSet set = flat_start(data, {});
+  auto empty = data;
+  empty[1].phones.clear();
+  try {
+    flat_start(empty, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "utterance " + data[1].name + ": the phone sequence is empty");
+  }
+  auto too_long = data;
+  too_long[2].features.conservativeResize(5, Eigen::NoChange);
+  try {
+    baum_welch_iteration(set, too_long, 1);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("utterance " + data[2].name + ": the phone sequence needs at least"),
+              std::string::npos)
+        << e.what();
+  }
+  auto unknown = data;
+  unknown[0].phones[1] = "zz";
+  EXPECT_THROW(baum_welch_iteration(set, unknown, 1), Error);
+}
+
+}  // namespace
+}  // namespace speechface::hmm
