@@ -232,13 +232,13 @@ class Parser {
     if (dimension_ <= 0) lex_.fail(lex_.peek(), "a ~o header with <VECSIZE> before any model");
     Gaussian g;
     if (lex_.peek().kind == Token::kMacro && lex_.peek().text == "u") {
-      g.mean = means_.at(lookup_name(means_));
+      g.mean = lookup_name(means_);
     } else {
       lex_.expect_keyword("MEAN");
       g.mean = vector();
     }
     if (lex_.peek().kind == Token::kMacro && lex_.peek().text == "v") {
-      g.variance = variances_.at(lookup_name(variances_));
+      g.variance = lookup_name(variances_);
     } else {
       lex_.expect_keyword("VARIANCE");
       g.variance = vector();
@@ -278,7 +278,7 @@ class Parser {
   }
 
   Gaussian mixture_or_macro() {
-    if (lex_.peek().kind == Token::kMacro && lex_.peek().text == "m") return mixtures_.at(lookup_name(mixtures_));
+    if (lex_.peek().kind == Token::kMacro && lex_.peek().text == "m") return lookup_name(mixtures_);
     return gaussian();
   }
 
@@ -297,7 +297,7 @@ class Parser {
       if (index > n - 1) lex_.fail(st, "a state number from 2 to " + std::to_string(n - 1));
       int pool = -1;
       if (lex_.peek().kind == Token::kMacro && lex_.peek().text == "s") {
-        pool = lookup_name(shared_states_, /*consumed_macro=*/false);
+        pool = lookup_name(shared_states_);
       } else {
         pool = add_state(state_body(), "");
       }
@@ -321,27 +321,24 @@ class Parser {
 
   int add_state(Gmm g, const std::string& macro) { return set_.add_state({std::move(g), macro}); }
 
+  // After a macro token: reads its name and checks `map` defines it.
+  template <class Map>
+  typename Map::const_iterator defined(const Map& map, const std::string& macro_letter) {
+    const Token name = lex_.peek();
+    const std::string n = lex_.expect_word("a quoted macro name");
+    const auto it = map.find(n);
+    if (it == map.end()) lex_.fail(name, "a ~" + macro_letter + " macro defined earlier");
+    return it;
+  }
   template <class Map>
   int lookup(const Map& map, const Token& macro_token) {
-    const Token name = lex_.peek();
-    const std::string n = lex_.expect_word("a quoted macro name");
-    const auto it = map.find(n);
-    if (it == map.end()) lex_.fail(name, "a ~" + macro_token.text + " macro defined earlier");
-    return it->second;
+    return defined(map, macro_token.text)->second;
   }
-  // Consumes "~x name" and returns the name (checked to exist in `map`), or its index.
+  // Consumes "~x name" and returns the macro's value.
   template <class Map>
-  auto lookup_name(const Map& map, bool = true) {
+  typename Map::mapped_type lookup_name(const Map& map) {
     const Token macro = lex_.next();
-    const Token name = lex_.peek();
-    const std::string n = lex_.expect_word("a quoted macro name");
-    const auto it = map.find(n);
-    if (it == map.end()) lex_.fail(name, "a ~" + macro.text + " macro defined earlier");
-    if constexpr (std::is_same_v<typename Map::mapped_type, int>) {
-      return it->second;
-    } else {
-      return n;
-    }
+    return defined(map, macro.text)->second;
   }
 
   Lexer lex_;

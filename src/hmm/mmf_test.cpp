@@ -132,11 +132,11 @@ std::string error_of(const std::string& text) {
 TEST(Mmf, BadInputNamesTheLineAndWhatWasExpected) {
   const std::string head = "~o\n<VECSIZE> 2<NULLD><USER><DIAGC>\n";
   EXPECT_EQ(error_of(head + "~h \"a\"\n<BEGINHMM>\n<NUMSTATES> 3\n<STATE> 2\n<MEAN> 3\n"),
-            "bad.mmf:6:8: expected vector size 2 (from <VECSIZE>), found \"3\"");
+            "bad.mmf:7:8: expected vector size 2 (from <VECSIZE>), found \"3\"");
   EXPECT_NE(error_of(head + "~h \"a\"\n<BEGINHMM>\n<NUMSTATES> 3\n<STATE> 2\n~s \"nope\"\n")
                 .find("bad.mmf:7:4: expected a ~s macro defined earlier"),
             std::string::npos);
-  EXPECT_NE(error_of(head + "~h \"a\"\n<BEGINHMM>\n<NUMSTATES> 3\n<STATE> 2\n<MEAN> 2\n 1 x\n").find("bad.mmf:7:4"),
+  EXPECT_NE(error_of(head + "~h \"a\"\n<BEGINHMM>\n<NUMSTATES> 3\n<STATE> 2\n<MEAN> 2\n 1 x\n").find("bad.mmf:8:4"),
             std::string::npos);
   EXPECT_NE(error_of("<MEAN> 2\n").find("bad.mmf:1:1: expected a macro"), std::string::npos);
   EXPECT_NE(error_of(head + "~h \"a\"\n<BEGINHMM>\n<NUMSTATES> 3\n<STATE> 2\n<MEAN> 2\n 1 2\n<VARIANCE> 2\n 1 -1\n")
