@@ -9,5 +9,7 @@ void add_doctor_command(CLI::App& root);
 void add_render_command(CLI::App& root);
 // Registers `score` (and later train/align/recognize) on the `hmm` subcommand.
 void add_hmm_score_command(CLI::App& hmm);
+// Registers `train`, `align` and `recognize` on the `hmm` subcommand.
+void add_hmm_commands(CLI::App& hmm);
 
 }  // namespace speechface::app

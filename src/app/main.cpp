@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   speechface::app::add_render_command(root);
   CLI::App* hmm = root.add_subcommand("hmm", "Phone HMMs: train, align, recognize, score");
   hmm->require_subcommand(1);
+  speechface::app::add_hmm_commands(*hmm);
   speechface::app::add_hmm_score_command(*hmm);
   try {
     root.parse(argc, argv);

@@ -8,18 +8,21 @@
 namespace speechface::hmm {
 namespace {
 
-std::vector<FrameState> to_frames(const std::vector<PhoneSegment>& segments, const HmmSet&,
-                                  const std::vector<int>& states) {
-  std::vector<FrameState> out(states.size());
-  for (const PhoneSegment& s : segments)
-    for (int t = s.begin; t < s.end; ++t) out[static_cast<std::size_t>(t)] = {s.model, states[static_cast<std::size_t>(t)]};
-  return out;
-}
-
 struct Aligned {
   std::vector<PhoneSegment> segments;
   std::vector<int> states;  // per frame
+  double log_likelihood = 0.0;
 };
+
+DecodedPath to_path(const Aligned& a) {
+  DecodedPath out;
+  out.frames.resize(a.states.size());
+  for (const PhoneSegment& s : a.segments)
+    for (int t = s.begin; t < s.end; ++t) out.frames[static_cast<std::size_t>(t)] = {s.model, a.states[static_cast<std::size_t>(t)]};
+  out.phones = a.segments;
+  out.log_likelihood = a.log_likelihood;
+  return out;
+}
 
 Aligned align(const HmmSet& set, const Eigen::MatrixXf& features, const std::vector<std::string>& phones) {
   if (features.cols() != set.dimension())
@@ -28,8 +31,9 @@ Aligned align(const HmmSet& set, const Eigen::MatrixXf& features, const std::vec
   const SequenceGraph g = build_sequence_graph(set, sequence_elements(set, phones, "forced alignment"));
   require_frames(g, features.rows(), "forced alignment");
   const GmmScorer scorer(set.pool_gmms());
-  const std::vector<int> path = viterbi_path(g, node_log_likelihoods(g, scorer, features), "forced alignment");
   Aligned out;
+  const std::vector<int> path =
+      viterbi_path(g, node_log_likelihoods(g, scorer, features), "forced alignment", &out.log_likelihood);
   for (std::size_t t = 0; t < path.size(); ++t) {
     const auto& node = g.nodes[static_cast<std::size_t>(path[t])];
     const int frame = static_cast<int>(t);
@@ -158,6 +162,7 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
   }
   if (s < 0) throw Error("recognition: no path reaches the end of the audio");
   Aligned out;
+  out.log_likelihood = final_score;
   out.states.resize(static_cast<std::size_t>(frames));
   std::vector<int> starts;
   for (int t = frames - 1; t >= 0; --t) {
@@ -183,24 +188,22 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
 
 std::vector<FrameState> force_align(const HmmSet& set, const Eigen::MatrixXf& features,
                                     const std::vector<std::string>& phones) {
-  const Aligned a = align(set, features, phones);
-  return to_frames(a.segments, set, a.states);
+  return to_path(align(set, features, phones)).frames;
 }
 
-std::vector<PhoneSegment> force_align_phones(const HmmSet& set, const Eigen::MatrixXf& features,
-                                             const std::vector<std::string>& phones) {
-  return align(set, features, phones).segments;
+DecodedPath force_align_path(const HmmSet& set, const Eigen::MatrixXf& features,
+                             const std::vector<std::string>& phones) {
+  return to_path(align(set, features, phones));
 }
 
 std::vector<FrameState> recognize(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
                                   const DecodeOptions& options) {
-  const Aligned a = decode_loop(set, bigram, features, options);
-  return to_frames(a.segments, set, a.states);
+  return to_path(decode_loop(set, bigram, features, options)).frames;
 }
 
-std::vector<PhoneSegment> recognize_phones(const HmmSet& set, const PhoneBigram& bigram,
-                                           const Eigen::MatrixXf& features, const DecodeOptions& options) {
-  return decode_loop(set, bigram, features, options).segments;
+DecodedPath recognize_path(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
+                           const DecodeOptions& options) {
+  return to_path(decode_loop(set, bigram, features, options));
 }
 
 }  // namespace speechface::hmm

@@ -30,18 +30,26 @@ struct PhoneSegment {
   bool operator==(const PhoneSegment&) const = default;
 };
 
+// Both views of one path (a phone may repeat, so frames alone cannot always be split).
+struct DecodedPath {
+  std::vector<FrameState> frames;
+  std::vector<PhoneSegment> phones;
+  double log_likelihood = 0.0;  // of the best path (recognition: LM and penalties included)
+};
+
 // The state of every frame. `phones` are model names; an optional silence is allowed
 // at either end (when the set has a silence model), tee models (sp) may be skipped.
 // Throws Error for an empty sequence, an unknown phone, or too few frames.
 std::vector<FrameState> force_align(const HmmSet& set, const Eigen::MatrixXf& features,
                                     const std::vector<std::string>& phones);
-std::vector<PhoneSegment> force_align_phones(const HmmSet& set, const Eigen::MatrixXf& features,
-                                             const std::vector<std::string>& phones);
+DecodedPath force_align_path(const HmmSet& set, const Eigen::MatrixXf& features,
+                             const std::vector<std::string>& phones);
 
-// Content unknown: the best path through a loop of all models weighted by the bigram.
+// Content unknown: the best path through a loop of all models weighted by the bigram
+// (Viterbi, beam-pruned). A tee model's entry -> exit arc is not used inside the loop.
 std::vector<FrameState> recognize(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
                                   const DecodeOptions& options);
-std::vector<PhoneSegment> recognize_phones(const HmmSet& set, const PhoneBigram& bigram,
-                                           const Eigen::MatrixXf& features, const DecodeOptions& options);
+DecodedPath recognize_path(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
+                           const DecodeOptions& options);
 
 }  // namespace speechface::hmm

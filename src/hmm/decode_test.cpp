@@ -14,7 +14,7 @@ TEST(ForceAlign, RecoversKnownBoundariesWithinTwoFrames) {
   const HmmSet set = testdata::true_models();
   const std::vector<std::string> phones{"sil", "a", "c", "b", "a", "d", "sil"};
   const testdata::Synthetic s = testdata::draw(set, phones, 42);
-  const std::vector<PhoneSegment> seg = force_align_phones(set, s.utterance.features, phones);
+  const std::vector<PhoneSegment> seg = force_align_path(set, s.utterance.features, phones).phones;
   ASSERT_EQ(seg.size(), phones.size());
   for (std::size_t i = 0; i < seg.size(); ++i) {
     EXPECT_EQ(set.model_name(seg[i].model), phones[i]);
@@ -42,7 +42,7 @@ TEST(ForceAlign, AddsOptionalSilenceAtTheEnds) {
   const HmmSet set = testdata::true_models();
   const testdata::Synthetic s = testdata::draw(set, {"sil", "b", "c", "sil"}, 9);
   // The transcript leaves the silences out; the aligner finds them anyway.
-  const auto seg = force_align_phones(set, s.utterance.features, {"b", "c"});
+  const auto seg = force_align_path(set, s.utterance.features, {"b", "c"}).phones;
   ASSERT_EQ(seg.size(), 4u);
   EXPECT_EQ(set.model_name(seg.front().model), "sil");
   EXPECT_LE(std::abs(seg[1].begin - s.utterance.segments[1].first), 2);
@@ -77,7 +77,7 @@ TEST(Recognize, FindsTheSpokenPhones) {
   const HmmSet set = testdata::true_models();
   const std::vector<std::string> phones{"sil", "d", "a", "b", "c", "a", "sil"};
   const testdata::Synthetic s = testdata::draw(set, phones, 5);
-  const auto seg = recognize_phones(set, PhoneBigram::uniform(set.model_count()), s.utterance.features, {});
+  const auto seg = recognize_path(set, PhoneBigram::uniform(set.model_count()), s.utterance.features, {}).phones;
   std::vector<std::string> got;
   for (const auto& p : seg) got.push_back(set.model_name(p.model));
   EXPECT_EQ(got, phones);

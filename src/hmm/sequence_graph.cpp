@@ -165,7 +165,8 @@ Eigen::MatrixXd node_log_likelihoods(const SequenceGraph& g, const GmmScorer& sc
   return out;
 }
 
-std::vector<int> viterbi_path(const SequenceGraph& g, const Eigen::MatrixXd& ll, const std::string& what) {
+std::vector<int> viterbi_path(const SequenceGraph& g, const Eigen::MatrixXd& ll, const std::string& what,
+                              double* log_likelihood) {
   const Eigen::Index frames = ll.rows();
   const auto n = static_cast<Eigen::Index>(g.nodes.size());
   require_frames(g, frames, what);
@@ -196,6 +197,7 @@ std::vector<int> viterbi_path(const SequenceGraph& g, const Eigen::MatrixXd& ll,
       node = arc.from;
     }
   if (node < 0) throw Error(what + ": no state path fits the audio (too few frames for the phone sequence)");
+  if (log_likelihood) *log_likelihood = best;
   std::vector<int> path(static_cast<std::size_t>(frames));
   for (Eigen::Index t = frames - 1; t >= 0; --t) {
     path[static_cast<std::size_t>(t)] = node;

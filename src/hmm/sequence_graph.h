@@ -53,7 +53,8 @@ Eigen::MatrixXd node_log_likelihoods(const SequenceGraph& g, const GmmScorer& sc
 
 // The best path: its node for every frame. Throws Error when no path fits (`what`
 // names the utterance): too few frames for the sequence.
-std::vector<int> viterbi_path(const SequenceGraph& g, const Eigen::MatrixXd& node_ll, const std::string& what);
+std::vector<int> viterbi_path(const SequenceGraph& g, const Eigen::MatrixXd& node_ll, const std::string& what,
+                              double* log_likelihood = nullptr);
 
 // Throws Error unless `frames` can hold the sequence.
 void require_frames(const SequenceGraph& g, long frames, const std::string& what);

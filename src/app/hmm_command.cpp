@@ -1,0 +1,155 @@
+// `speechface hmm train | align | recognize`: phone HMMs on real speech (hmm/).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "app/commands.h"
+#include "audio/audio.h"
+#include "audio/features.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "hmm/labels.h"
+#include "hmm/phone_model.h"
+#include "hmm/training_data.h"
+
+namespace speechface::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TrainOptions {
+  fs::path data, out;
+  int mixtures = 8;
+  int iterations = 4;
+  int threads = 0;
+  std::string list = "train";
+};
+
+struct AlignOptions {
+  fs::path model, data, out;
+  std::string list = "train";
+  int threads = 0;
+};
+
+struct RecognizeOptions {
+  fs::path model, out;
+  std::vector<fs::path> wavs;
+  std::string level = "state";
+};
+
+// HTK label times: 100 ns units, 10 ms frames.
+constexpr int64_t kFrameUnits = 100000;
+
+// State-level labels: one line per run of frames in the same state of the same phone.
+std::vector<hmm::Label> state_labels(const hmm::HmmSet& set, const hmm::DecodedPath& path, bool states) {
+  std::vector<hmm::Label> out;
+  for (const hmm::PhoneSegment& p : path.phones) {
+    const std::string& name = set.model_name(p.model);
+    if (!states) {
+      out.push_back({p.begin * kFrameUnits, p.end * kFrameUnits, name, -1});
+      continue;
+    }
+    for (int t = p.begin; t < p.end; ++t) {
+      const int s = path.frames[static_cast<std::size_t>(t)].state;
+      if (t == p.begin || path.frames[static_cast<std::size_t>(t - 1)].state != s)
+        out.push_back({t * kFrameUnits, (t + 1) * kFrameUnits, name, s});
+      else
+        out.back().end = (t + 1) * kFrameUnits;
+    }
+  }
+  return out;
+}
+
+void train(const TrainOptions& o) {
+  const hmm::DataFolder folder = hmm::find_data(o.data, o.list);
+  std::fprintf(stderr, "reading %zu utterances from %s\n", folder.names.size(), o.data.c_str());
+  const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(folder, o.threads);
+  hmm::RecipeOptions recipe;
+  recipe.training.mixtures = o.mixtures;
+  recipe.training.iterations = o.iterations;
+  recipe.training.threads = o.threads;
+  if (!folder.silence_phones.empty()) recipe.training.silence = folder.silence_phones[0];
+  if (folder.silence_phones.size() > 1) recipe.training.short_pause = folder.silence_phones[1];
+  // One progress step per Baum-Welch iteration (the note carries the likelihood).
+  int steps = o.iterations + 2;
+  for (int m = 1; m < o.mixtures; m = std::min(2 * m, o.mixtures)) steps += o.iterations;
+  if (data.size() >= 10) steps += recipe.final_iterations;
+  Progress progress("hmm train", static_cast<size_t>(steps), "iterations");
+  recipe.training.progress = [&](const hmm::IterationReport& r) {
+    char note[160];
+    std::snprintf(note, sizeof note, "%s, %d mix, iteration %d/%d: log-likelihood/frame %.3f (%.1f s)", r.stage.c_str(),
+                  r.mixtures, r.iteration, r.iterations, r.log_likelihood_per_frame, r.seconds);
+    progress.advance(1, note);
+  };
+  recipe.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  hmm::PhoneModel model = hmm::train_phone_model(data, recipe);
+  progress.finish();
+  model.info["data"] = fs::absolute(o.data).string();
+  hmm::save_phone_model(o.out, model);
+  std::printf("%s: %d phone models, %d mixtures, LM scale %.1f, insertion penalty %.1f\n", o.out.c_str(),
+              model.hmms.model_count(), o.mixtures, model.decode.lm_scale, model.decode.insertion_penalty);
+}
+
+void align(const AlignOptions& o) {
+  const hmm::PhoneModel model = hmm::load_phone_model(o.model);
+  const hmm::DataFolder folder = hmm::find_data(o.data, o.list);
+  const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(folder, o.threads);
+  Progress progress("hmm align", data.size(), "utterances");
+  for (const hmm::TrainingUtterance& u : data) {
+    hmm::DecodedPath path;
+    try {
+      path = hmm::force_align_path(model.hmms, u.features, u.phones);
+    } catch (const Error& e) {
+      throw Error(u.name + ": " + e.what());
+    }
+    hmm::write_htk_lab(o.out / (u.name + ".lab"), state_labels(model.hmms, path, true));
+    progress.advance();
+  }
+}
+
+void recognize(const RecognizeOptions& o) {
+  const hmm::PhoneModel model = hmm::load_phone_model(o.model);
+  for (const fs::path& wav : o.wavs) {
+    const std::vector<float> samples = audio::read_speech(wav);
+    const Eigen::MatrixXf features = audio::compute_features(samples);
+    const hmm::DecodedPath path = hmm::recognize_path(model.hmms, model.bigram, features, model.decode);
+    const fs::path lab = o.out / (wav.stem().string() + ".lab");
+    hmm::write_htk_lab(lab, state_labels(model.hmms, path, o.level == "state"));
+    std::printf("%s\n", lab.c_str());
+  }
+}
+
+}  // namespace
+
+void add_hmm_commands(CLI::App& hmm) {
+  auto t = std::make_shared<TrainOptions>();
+  CLI::App* train_cmd = hmm.add_subcommand("train", "Train phone HMMs (flat start or from timed labels) and a phone bigram");
+  train_cmd->add_option("--data", t->data, "Corpus folder (corpus.toml) or wav/ + phones/ folder")->required();
+  train_cmd->add_option("--out", t->out, "Model folder to write")->required();
+  train_cmd->add_option("--mixtures", t->mixtures, "Gaussians per state")->check(CLI::Range(1, 256))->capture_default_str();
+  train_cmd->add_option("--iterations", t->iterations, "Baum-Welch iterations per mixture stage")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  train_cmd->add_option("--threads", t->threads, "E-step threads (0: all cores)")->check(CLI::Range(0, 1024));
+  train_cmd->add_option("--list", t->list, "Corpus list to train on (<list>.list)")->capture_default_str();
+  train_cmd->callback([t] { train(*t); });
+
+  auto a = std::make_shared<AlignOptions>();
+  CLI::App* align_cmd = hmm.add_subcommand("align", "Forced alignment: state-level .lab for every utterance");
+  align_cmd->add_option("--model", a->model, "Model folder from `hmm train`")->required();
+  align_cmd->add_option("--data", a->data, "Corpus folder or wav/ + phones/ folder")->required();
+  align_cmd->add_option("--out", a->out, "Folder for NAME.lab")->required();
+  align_cmd->add_option("--list", a->list, "Corpus list to align (<list>.list)")->capture_default_str();
+  align_cmd->add_option("--threads", a->threads, "Feature threads (0: all cores)")->check(CLI::Range(0, 1024));
+  align_cmd->callback([a] { align(*a); });
+
+  auto r = std::make_shared<RecognizeOptions>();
+  CLI::App* rec_cmd = hmm.add_subcommand("recognize", "Free phone recognition (content unknown) to .lab files");
+  rec_cmd->add_option("--model", r->model, "Model folder from `hmm train`")->required();
+  rec_cmd->add_option("--out", r->out, "Folder for NAME.lab")->required();
+  rec_cmd->add_option("--level", r->level, "Label level")->check(CLI::IsMember({"state", "phone"}))->capture_default_str();
+  rec_cmd->add_option("wavs", r->wavs, "Speech files")->required()->check(CLI::ExistingFile);
+  rec_cmd->callback([r] { recognize(*r); });
+}
+
+}  // namespace speechface::app

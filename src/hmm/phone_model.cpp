@@ -1,0 +1,214 @@
+#include "hmm/phone_model.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "hmm/mmf.h"
+#include "hmm/score.h"
+
+namespace speechface::hmm {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Runs fn(i) for i in [0, count) on `threads` threads; rethrows the first error (by index).
+template <class Fn>
+void parallel_for(std::size_t count, int threads, Fn fn) {
+  std::vector<std::exception_ptr> errors(count);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < count; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  {
+    const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::jthread> pool;
+    for (int i = 1; i < n; ++i) pool.emplace_back(work);
+    work();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail_in_file(path, "cannot open (is this a model folder written by `speechface hmm train`?)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json parse_json(const fs::path& path) {
+  try {
+    return nlohmann::json::parse(read_text(path));
+  } catch (const nlohmann::json::parse_error& e) {
+    fail_in_file(path, std::string("not valid JSON: ") + e.what());
+  }
+}
+
+std::vector<Label> as_labels(const std::vector<std::string>& names) {
+  std::vector<Label> out;
+  for (const auto& n : names) out.push_back(Label{.name = n});
+  return out;
+}
+
+}  // namespace
+
+void save_phone_model(const fs::path& dir, const PhoneModel& model) {
+  fs::create_directories(dir);
+  write_mmf(dir / "hmmdefs.mmf", model.hmms);
+  std::string list;
+  for (int m = 0; m < model.hmms.model_count(); ++m) list += model.hmms.model_name(m) + "\n";
+  write_file_atomic(dir / "phones.list", list);
+  nlohmann::json bigram = model.bigram.to_json(model.hmms);
+  bigram["lm_scale"] = model.decode.lm_scale;
+  bigram["insertion_penalty"] = model.decode.insertion_penalty;
+  bigram["beam"] = model.decode.beam;
+  write_file_atomic(dir / "bigram.json", bigram.dump(1) + "\n");
+  nlohmann::json info = model.info;
+  info["format"] = "speechface-phone-model 1";
+  info["silence_model"] = model.hmms.silence_name;
+  info["short_pause_model"] = model.hmms.short_pause_name;
+  write_file_atomic(dir / "info.json", info.dump(2) + "\n");
+}
+
+PhoneModel load_phone_model(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": no such model folder");
+  PhoneModel model;
+  model.hmms = read_mmf(dir / "hmmdefs.mmf");
+  // phones.list is HTK's HMM list: every name must have a definition.
+  std::istringstream list(read_text(dir / "phones.list"));
+  std::string name;
+  int line = 0;
+  while (std::getline(list, name)) {
+    ++line;
+    if (!name.empty() && name.back() == '\r') name.pop_back();
+    if (name.empty()) continue;
+    if (model.hmms.find(name) < 0)
+      throw Error(FileLoc{(dir / "phones.list").string(), line, 1},
+                  "\"" + name + "\" has no definition in hmmdefs.mmf");
+  }
+  const fs::path info_path = dir / "info.json";
+  model.info = parse_json(info_path);
+  model.hmms.silence_name = model.info.value("silence_model", std::string("sil"));
+  model.hmms.short_pause_name = model.info.value("short_pause_model", std::string("sp"));
+  const fs::path bigram_path = dir / "bigram.json";
+  const nlohmann::json bigram = parse_json(bigram_path);
+  model.bigram = PhoneBigram::from_json(bigram, model.hmms, bigram_path.string());
+  try {
+    model.decode.lm_scale = bigram.value("lm_scale", model.decode.lm_scale);
+    model.decode.insertion_penalty = bigram.value("insertion_penalty", model.decode.insertion_penalty);
+    model.decode.beam = bigram.value("beam", model.decode.beam);
+  } catch (const nlohmann::json::exception& e) {
+    fail_in_file(bigram_path, std::string("bad decoder setting: ") + e.what());
+  }
+  return model;
+}
+
+std::vector<std::vector<int>> aligned_model_sequences(const HmmSet& set, const std::vector<TrainingUtterance>& data,
+                                                      int threads) {
+  std::vector<std::vector<int>> out(data.size());
+  parallel_for(data.size(), threads, [&](std::size_t i) {
+    for (const PhoneSegment& s : force_align_path(set, data[i].features, data[i].phones).phones) out[i].push_back(s.model);
+  });
+  return out;
+}
+
+double phone_accuracy(const HmmSet& set, const PhoneBigram& bigram, const std::vector<TrainingUtterance>& data,
+                      const DecodeOptions& options, int threads) {
+  std::vector<ScoreResult> scores(data.size());
+  parallel_for(data.size(), threads, [&](std::size_t i) {
+    std::vector<std::string> hyp;
+    for (const PhoneSegment& s : recognize_path(set, bigram, data[i].features, options).phones)
+      hyp.push_back(set.model_name(s.model));
+    scores[i] = score_sequences(normalise_for_scoring(as_labels(data[i].phones)), normalise_for_scoring(as_labels(hyp)));
+  });
+  ScoreResult total;
+  for (const ScoreResult& s : scores) total += s;
+  return total.accuracy();
+}
+
+PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const RecipeOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto log = [&](const std::string& line) {
+    if (options.log) options.log(line);
+  };
+  // Hold out every k-th utterance when there are enough to spare.
+  std::vector<TrainingUtterance> train, heldout;
+  const int k = options.heldout_fraction > 0.0 ? static_cast<int>(std::lround(1.0 / options.heldout_fraction)) : 0;
+  for (std::size_t i = 0; i < data.size(); ++i)
+    (k > 1 && data.size() >= 10 && i % static_cast<std::size_t>(k) == static_cast<std::size_t>(k - 1) ? heldout : train)
+        .push_back(data[i]);
+
+  PhoneModel model;
+  nlohmann::json iterations = nlohmann::json::array();
+  TrainingOptions topt = options.training;
+  topt.progress = [&](const IterationReport& r) {
+    iterations.push_back({{"mixtures", r.mixtures}, {"iteration", r.iteration},
+                          {"log_likelihood_per_frame", r.log_likelihood_per_frame}, {"seconds", r.seconds}});
+    if (options.training.progress) options.training.progress(r);
+  };
+  model.hmms = train_hmms(train, topt);
+  model.bigram = PhoneBigram::train(aligned_model_sequences(model.hmms, train, topt.threads), model.hmms.model_count());
+
+  nlohmann::json grid = nlohmann::json::array();
+  if (!heldout.empty()) {
+    double best = -1e300;
+    for (double scale : options.lm_scales)
+      for (double penalty : options.insertion_penalties) {
+        DecodeOptions d = model.decode;
+        d.lm_scale = scale;
+        d.insertion_penalty = penalty;
+        const double acc = phone_accuracy(model.hmms, model.bigram, heldout, d, topt.threads);
+        grid.push_back({{"lm_scale", scale}, {"insertion_penalty", penalty}, {"accuracy", acc}});
+        if (acc > best) best = acc, model.decode = d;
+      }
+    char line[160];
+    std::snprintf(line, sizeof line, "tuned on %zu held-out utterances: LM scale %.1f, insertion penalty %.1f, %%Acc %.2f",
+                  heldout.size(), model.decode.lm_scale, model.decode.insertion_penalty, best);
+    log(line);
+    // The held-out utterances join the rest for the last passes.
+    for (int it = 1; it <= options.final_iterations; ++it) {
+      const auto ti = std::chrono::steady_clock::now();
+      const ReestimationResult r = baum_welch_iteration(model.hmms, data, topt.threads);
+      IterationReport rep;
+      rep.stage = "all data";
+      rep.mixtures = options.training.mixtures;
+      rep.iteration = it;
+      rep.iterations = options.final_iterations;
+      rep.log_likelihood_per_frame = r.log_likelihood / static_cast<double>(std::max(1L, r.frames));
+      rep.frames = r.frames;
+      rep.utterances = r.utterances;
+      rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ti).count();
+      topt.progress(rep);
+    }
+    model.bigram = PhoneBigram::train(aligned_model_sequences(model.hmms, data, topt.threads), model.hmms.model_count());
+  }
+  long frames = 0;
+  for (const auto& u : data) frames += u.features.rows();
+  model.info = {{"utterances", data.size()},
+                {"frames", frames},
+                {"heldout_utterances", heldout.size()},
+                {"mixtures", options.training.mixtures},
+                {"iterations_per_stage", options.training.iterations},
+                {"variance_floor_fraction", options.training.variance_floor_fraction},
+                {"training_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+                {"iterations", iterations},
+                {"tuning", grid}};
+  return model;
+}
+
+}  // namespace speechface::hmm

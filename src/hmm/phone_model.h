@@ -1,0 +1,54 @@
+// A trained phone recogniser as one folder a user can keep and inspect
+// (docs/hmm-format.md): MODEL/hmmdefs.mmf (HTK MMF), MODEL/phones.list (HTK HMM list),
+// MODEL/bigram.json (phone bigram + tuned LM scale / insertion penalty), MODEL/info.json
+// (how it was trained). And the recipe that makes one from training utterances.
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hmm/bigram.h"
+#include "hmm/decode.h"
+#include "hmm/hmm_set.h"
+#include "hmm/train.h"
+
+namespace speechface::hmm {
+
+struct PhoneModel {
+  HmmSet hmms;
+  PhoneBigram bigram;
+  DecodeOptions decode;
+  nlohmann::json info = nlohmann::json::object();
+};
+
+void save_phone_model(const std::filesystem::path& dir, const PhoneModel& model);  // each file atomic
+PhoneModel load_phone_model(const std::filesystem::path& dir);  // Errors name the file
+
+struct RecipeOptions {
+  TrainingOptions training;
+  // Every k-th utterance (k = 1 / fraction) is held out to tune the LM scale and the
+  // insertion penalty, then joins the rest for the last re-estimation passes.
+  double heldout_fraction = 0.1;
+  std::vector<double> lm_scales{2.0, 4.0, 6.0, 8.0, 11.0, 15.0};
+  std::vector<double> insertion_penalties{-20.0, -10.0, -5.0, 0.0, 5.0};
+  int final_iterations = 2;
+  std::function<void(const std::string&)> log;  // progress lines
+};
+
+// The whole thing: HMMs (train_hmms), bigram from forced alignments of the training
+// data, decoder tuned on the held-out part (%Acc, HResults style).
+PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const RecipeOptions& options);
+
+// Model names of the best path through each utterance's transcript (with the optional
+// silences the aligner chose): what the bigram is counted from.
+std::vector<std::vector<int>> aligned_model_sequences(const HmmSet& set, const std::vector<TrainingUtterance>& data,
+                                                      int threads);
+
+// Phone accuracy (HResults %Acc: silences ignored, stress folded) of recognising `data`.
+double phone_accuracy(const HmmSet& set, const PhoneBigram& bigram, const std::vector<TrainingUtterance>& data,
+                      const DecodeOptions& options, int threads);
+
+}  // namespace speechface::hmm
