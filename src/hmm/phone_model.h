@@ -32,8 +32,8 @@ struct RecipeOptions {
   // Every k-th utterance (k = 1 / fraction) is held out to tune the LM scale and the
   // insertion penalty, then joins the rest for the last re-estimation passes.
   double heldout_fraction = 0.1;
-  std::vector<double> lm_scales{2.0, 4.0, 6.0, 8.0, 11.0, 15.0};
-  std::vector<double> insertion_penalties{-20.0, -10.0, -5.0, 0.0, 5.0};
+  std::vector<double> lm_scales{2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0};
+  std::vector<double> insertion_penalties{-10.0, -5.0, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0};
   int final_iterations = 2;
   std::function<void(const std::string&)> log;  // progress lines
 };

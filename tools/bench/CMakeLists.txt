@@ -2,3 +2,8 @@
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE speechface_render benchmark::benchmark)
 speechface_warnings(bench_render)
+
+# Phone HMMs on real speech (a plain program: one training run is the measurement).
+add_executable(bench_hmm bench_hmm.cpp)
+target_link_libraries(bench_hmm PRIVATE speechface_hmm)
+speechface_warnings(bench_hmm)
