@@ -1,4 +1,5 @@
 // `speechface hmm train | align | recognize`: phone HMMs on real speech (hmm/).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -71,7 +72,8 @@ void train(const TrainOptions& o) {
   if (!folder.silence_phones.empty()) recipe.training.silence = folder.silence_phones[0];
   if (folder.silence_phones.size() > 1) recipe.training.short_pause = folder.silence_phones[1];
   // One progress step per Baum-Welch iteration (the note carries the likelihood).
-  int steps = o.iterations + 2;
+  const bool timed = std::any_of(data.begin(), data.end(), [](const auto& u) { return !u.segments.empty(); });
+  int steps = timed ? o.iterations : 2 * o.iterations + 2;  // flat start: +2 passes, then realigned passes
   for (int m = 1; m < o.mixtures; m = std::min(2 * m, o.mixtures)) steps += o.iterations;
   if (data.size() >= 10) steps += recipe.final_iterations;
   Progress progress("hmm train", static_cast<size_t>(steps), "iterations");

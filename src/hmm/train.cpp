@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "hmm/decode.h"
 #include "hmm/sequence_graph.h"
 
 namespace speechface::hmm {
@@ -342,6 +343,39 @@ void viterbi_initialise(HmmSet& set, const std::vector<TrainingUtterance>& data,
   }
 }
 
+namespace {
+// Viterbi segmentation with the current models becomes the "labels with times" of an
+// HInit-style re-initialisation: sharper states than Baum-Welch from a flat start gives.
+void realign_and_initialise(HmmSet& set, const std::vector<TrainingUtterance>& data, int threads) {
+  std::vector<TrainingUtterance> aligned(data.size());
+  std::vector<std::exception_ptr> errors(data.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < data.size(); i = next++) {
+      try {
+        const DecodedPath path = force_align_path(set, data[i].features, data[i].phones);
+        aligned[i].name = data[i].name;
+        aligned[i].features = data[i].features;
+        for (const PhoneSegment& p : path.phones) {
+          aligned[i].phones.push_back(set.model_name(p.model));
+          aligned[i].segments.emplace_back(p.begin, p.end);
+        }
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int i = 1; i < thread_count(threads); ++i) pool.emplace_back(work);
+    work();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  viterbi_initialise(set, aligned);
+}
+}  // namespace
+
 HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOptions& options) {
   if (options.mixtures < 1) throw Error("--mixtures must be at least 1");
   if (options.iterations < 1) throw Error("--iterations must be at least 1");
@@ -355,15 +389,17 @@ HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOpti
       for (std::size_t s = 0; s < set.states().size(); ++s) split_mixtures(set.state(static_cast<int>(s)).gmm, mixtures);
     // Flat start needs a few more passes before the alignment settles.
     const int iterations = (mixtures == 1 && !timed) ? options.iterations + 2 : options.iterations;
-    for (int it = 1; it <= iterations; ++it) {
+    const bool realign = mixtures == 1 && !timed && options.realign;
+    for (int it = 1; it <= iterations + (realign ? options.iterations : 0); ++it) {
+      if (realign && it == iterations + 1) realign_and_initialise(set, data, options.threads);
       const auto t0 = std::chrono::steady_clock::now();
       const ReestimationResult r = baum_welch_iteration(set, data, options.threads);
       if (options.progress) {
         IterationReport rep;
-        rep.stage = mixtures == 1 ? (timed ? "viterbi-init" : "flat-start") : "mixtures";
+        rep.stage = mixtures > 1 ? "mixtures" : timed ? "viterbi-init" : it > iterations ? "realigned" : "flat-start";
         rep.mixtures = mixtures;
         rep.iteration = it;
-        rep.iterations = iterations;
+        rep.iterations = iterations + (realign ? options.iterations : 0);
         rep.log_likelihood_per_frame = r.log_likelihood / static_cast<double>(std::max(1L, r.frames));
         rep.frames = r.frames;
         rep.utterances = r.utterances;

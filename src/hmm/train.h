@@ -38,6 +38,9 @@ struct TrainingOptions {
   int iterations = 4;           // Baum-Welch iterations per stage
   int threads = 0;              // 0 = all hardware threads
   double variance_floor_fraction = 0.01;  // of the global variance (HCompV -f 0.01)
+  // After the single-Gaussian flat-start passes: force-align, re-initialise every model
+  // from its aligned segments (HInit-style), and re-estimate again at one Gaussian.
+  bool realign = true;
   std::string silence = "sil";
   std::string short_pause = "sp";
   std::function<void(const IterationReport&)> progress;  // called after every iteration
