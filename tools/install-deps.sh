@@ -13,7 +13,8 @@ packages=(
   libsndfile1-dev libsamplerate0-dev libespeak-ng-dev espeak-ng
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtinyobjloader-dev
   # tests, benchmarks, reference tools, previews
-  libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg
+  libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc
+  pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
 )
 
 missing=()

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "app/commands.h"
 #include "audio/audio.h"
@@ -36,6 +37,7 @@ struct RecognizeOptions {
   fs::path model, out;
   std::vector<fs::path> wavs;
   std::string level = "state";
+  std::optional<double> lm_scale, insertion_penalty;
 };
 
 // HTK label times: 100 ns units, 10 ms frames.
@@ -110,7 +112,9 @@ void align(const AlignOptions& o) {
 }
 
 void recognize(const RecognizeOptions& o) {
-  const hmm::PhoneModel model = hmm::load_phone_model(o.model);
+  hmm::PhoneModel model = hmm::load_phone_model(o.model);
+  if (o.lm_scale) model.decode.lm_scale = *o.lm_scale;
+  if (o.insertion_penalty) model.decode.insertion_penalty = *o.insertion_penalty;
   for (const fs::path& wav : o.wavs) {
     const std::vector<float> samples = audio::read_speech(wav);
     const Eigen::MatrixXf features = audio::compute_features(samples);
@@ -150,6 +154,8 @@ void add_hmm_commands(CLI::App& hmm) {
   rec_cmd->add_option("--model", r->model, "Model folder from `hmm train`")->required();
   rec_cmd->add_option("--out", r->out, "Folder for NAME.lab")->required();
   rec_cmd->add_option("--level", r->level, "Label level")->check(CLI::IsMember({"state", "phone"}))->capture_default_str();
+  rec_cmd->add_option("--lm-scale", r->lm_scale, "Override the model's tuned LM scale")->check(CLI::Range(0.0, 100.0));
+  rec_cmd->add_option("--insertion-penalty", r->insertion_penalty, "Override the model's tuned insertion penalty");
   rec_cmd->add_option("wavs", r->wavs, "Speech files")->required()->check(CLI::ExistingFile);
   rec_cmd->callback([r] { recognize(*r); });
 }

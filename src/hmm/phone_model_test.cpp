@@ -1,0 +1,56 @@
+#include "hmm/phone_model.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "hmm/mmf.h"
+#include "hmm/synthetic_test_data.h"
+#include "testing.h"
+
+namespace speechface::hmm {
+namespace {
+
+TEST(PhoneModel, TrainSaveLoadDecodesTheSame) {
+  const HmmSet truth = testdata::true_models();
+  auto data = testdata::corpus(truth, 20, 23);
+  for (auto& u : data) u.segments.clear();
+  RecipeOptions opt;
+  opt.training.mixtures = 2;
+  opt.training.iterations = 2;
+  opt.lm_scales = {1.0, 3.0};
+  opt.insertion_penalties = {-5.0, 0.0};
+  const PhoneModel model = train_phone_model(data, opt);
+  EXPECT_EQ(model.info["heldout_utterances"], 2);
+  EXPECT_EQ(model.info["tuning"].size(), 4u);
+  testing::TempDir dir;
+  save_phone_model(dir.path() / "model", model);
+  const PhoneModel back = load_phone_model(dir.path() / "model");
+  EXPECT_EQ(format_mmf(back.hmms), format_mmf(model.hmms));
+  EXPECT_EQ(back.decode.lm_scale, model.decode.lm_scale);
+  EXPECT_EQ(back.decode.insertion_penalty, model.decode.insertion_penalty);
+  const auto a = recognize_path(model.hmms, model.bigram, data[0].features, model.decode);
+  const auto b = recognize_path(back.hmms, back.bigram, data[0].features, back.decode);
+  EXPECT_EQ(a.frames, b.frames);
+  // The synthetic phones are easy: recognition should match the transcript closely.
+  EXPECT_GT(phone_accuracy(model.hmms, model.bigram, data, model.decode, 2), 90.0);
+}
+
+TEST(PhoneModel, BrokenFolderNamesTheFile) {
+  testing::TempDir dir;
+  EXPECT_THROW(load_phone_model(dir.path() / "nothing"), Error);
+  const HmmSet set = testdata::true_models();
+  PhoneModel model{set, PhoneBigram::uniform(set.model_count()), {}, {}};
+  save_phone_model(dir.path() / "m", model);
+  std::ofstream(dir.path() / "m" / "phones.list") << "sil\na\nzz\n";
+  try {
+    load_phone_model(dir.path() / "m");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("phones.list:3:1: \"zz\" has no definition"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace speechface::hmm
