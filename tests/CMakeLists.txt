@@ -16,3 +16,8 @@ add_test(NAME e2e.render_test_scene
 set_tests_properties(e2e.render_test_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
+add_test(NAME e2e.hmm_train_align_recognize
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_hmm
+                 -DLJSPEECH=${PROJECT_SOURCE_DIR}/../shared/data/ljspeech
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hmm_train_align_recognize.cmake)
+set_tests_properties(e2e.hmm_train_align_recognize PROPERTIES LABELS e2e)

@@ -21,8 +21,8 @@ namespace {
 
 struct TrainOptions {
   fs::path data, out;
-  int mixtures = 8;
-  int iterations = 4;
+  int mixtures = 16;  // best %Acc on ljspeech (docs/benchmarks.md); 32 is no better
+  int iterations = 6;
   int threads = 0;
   std::string list = "train";
 };
@@ -71,8 +71,12 @@ void train(const TrainOptions& o) {
   recipe.training.mixtures = o.mixtures;
   recipe.training.iterations = o.iterations;
   recipe.training.threads = o.threads;
-  if (!folder.silence_phones.empty()) recipe.training.silence = folder.silence_phones[0];
-  if (folder.silence_phones.size() > 1) recipe.training.short_pause = folder.silence_phones[1];
+  // corpus.toml's silence_phones: the first is the leading / trailing silence; the short
+  // pause is "sp" when listed (["silB", "silE", "sp"] keeps silE an ordinary model), else
+  // the last entry.
+  const auto& sil = folder.silence_phones;
+  if (!sil.empty()) recipe.training.silence = sil.front();
+  if (std::find(sil.begin(), sil.end(), "sp") == sil.end() && sil.size() > 1) recipe.training.short_pause = sil.back();
   // One progress step per Baum-Welch iteration (the note carries the likelihood).
   const bool timed = std::any_of(data.begin(), data.end(), [](const auto& u) { return !u.segments.empty(); });
   int steps = timed ? o.iterations : 2 * o.iterations + 2;  // flat start: +2 passes, then realigned passes

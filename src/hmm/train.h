@@ -34,8 +34,8 @@ struct IterationReport {
 };
 
 struct TrainingOptions {
-  int mixtures = 8;             // final components per state (1, 2, 4, ... up to this)
-  int iterations = 4;           // Baum-Welch iterations per stage
+  int mixtures = 16;            // final components per state (1, 2, 4, ... up to this)
+  int iterations = 6;           // Baum-Welch iterations per stage
   int threads = 0;              // 0 = all hardware threads
   double variance_floor_fraction = 0.01;  // of the global variance (HCompV -f 0.01)
   // After the single-Gaussian flat-start passes: force-align, re-initialise every model

@@ -53,8 +53,10 @@ int main(int argc, char** argv) {
     const std::size_t train_count = std::stoul(arg_value(argc, argv, "--train", "100"));
     const std::size_t test_count = std::stoul(arg_value(argc, argv, "--test", "13"));
     hmm::RecipeOptions recipe;
-    recipe.training.mixtures = std::stoi(arg_value(argc, argv, "--mixtures", "8"));
-    recipe.training.iterations = std::stoi(arg_value(argc, argv, "--iterations", "4"));
+    recipe.training.mixtures = std::stoi(arg_value(argc, argv, "--mixtures", "16"));
+    recipe.training.iterations = std::stoi(arg_value(argc, argv, "--iterations", "6"));
+    recipe.training.variance_floor_fraction = std::stod(arg_value(argc, argv, "--floor", "0.01"));
+    recipe.training.realign = arg_value(argc, argv, "--realign", "1") == "1";
     const std::string out_json = arg_value(argc, argv, "--benchmark_out", "");
     const fs::path hyp_dir = arg_value(argc, argv, "--hyp-out", "");
     if (!fs::is_directory(data_dir)) {
