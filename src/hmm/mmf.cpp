@@ -189,6 +189,8 @@ class Parser {
       } else if (t.text == "VECSIZE") {
         const Token at = lex_.peek();
         set_dimension(lex_.expect_int("a vector size", 1), at);
+      } else if (t.text == "HMMSETID") {
+        lex_.expect_word("an HMM set identifier");
       } else if (t.text == "DIAGC" || t.text == "NULLD" || t.text == "INVDIAGC") {
         if (t.text == "INVDIAGC") lex_.fail(t, "<DIAGC> (inverse variances are not supported)");
       } else if (t.text == "FULLC" || t.text == "LLTC" || t.text == "XFORMC" || t.text == "POLYD" ||

@@ -15,6 +15,7 @@ namespace {
 // mixed-case keywords, options glued together, a shared transition and a shared state,
 // a two-component state, GCONST left out on one Gaussian.
 constexpr const char* kHtkStyle = R"(~o
+<HMMSETID> "monophones"
 <STREAMINFO> 1 2
 <VECSIZE> 2<NULLD><MFCC_D_A_0><DIAGC>
 ~v "varFloor1"
