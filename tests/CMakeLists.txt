@@ -21,3 +21,7 @@ add_test(NAME e2e.hmm_train_align_recognize
                  -DLJSPEECH=${PROJECT_SOURCE_DIR}/../shared/data/ljspeech
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hmm_train_align_recognize.cmake)
 set_tests_properties(e2e.hmm_train_align_recognize PROPERTIES LABELS e2e)
+add_test(NAME e2e.hmm_score
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_hmm_score
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hmm_score.cmake)
+set_tests_properties(e2e.hmm_score PROPERTIES LABELS e2e)
