@@ -181,7 +181,8 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
                   heldout.size(), model.decode.lm_scale, model.decode.insertion_penalty, best);
     log(line);
     // The held-out utterances join the rest for the last passes.
-    for (int it = 1; it <= options.final_iterations; ++it) {
+    if (options.retrain_on_all) model.hmms = train_hmms(data, topt);
+    for (int it = 1; it <= (options.retrain_on_all ? 0 : options.final_iterations); ++it) {
       const auto ti = std::chrono::steady_clock::now();
       const ReestimationResult r = baum_welch_iteration(model.hmms, data, topt.threads);
       IterationReport rep;

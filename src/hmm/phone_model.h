@@ -35,6 +35,9 @@ struct RecipeOptions {
   std::vector<double> lm_scales{2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0};
   std::vector<double> insertion_penalties{-10.0, -5.0, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0};
   int final_iterations = 2;
+  // Instead of the final passes, retrain from scratch on all utterances after tuning
+  // (the tuned LM scale / penalty carry over): more data for every split, twice the time.
+  bool retrain_on_all = false;
   std::function<void(const std::string&)> log;  // progress lines
 };
 

@@ -18,6 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// HTK's convention (what HVite writes and we write): frame t is [t, t+1) x 100000 units.
+int htk_frame(int64_t units) { return static_cast<int>((units + 50000) / 100000); }
+
 std::vector<std::string> read_list(const fs::path& path) {
   std::ifstream in(path);
   if (!in) fail_in_file(path, "cannot read the utterance list");
@@ -107,13 +110,12 @@ std::vector<TrainingUtterance> load_utterances(const DataFolder& folder, int thr
         u.features = audio::compute_features(samples);
         for (const Label& l : read_labels(folder.labels[i])) {
           if (l.state > 0 && !u.phones.empty()) {  // later states of a state-level label
-            if (l.end >= 0) u.segments.back().second = audio::frame_at_time(static_cast<double>(l.end) * 1e-7);
+            if (l.end >= 0) u.segments.back().second = htk_frame(l.end);
             continue;
           }
           u.phones.push_back(fold_stress(l.name));
           if (l.start >= 0 && l.end >= 0)
-            u.segments.emplace_back(audio::frame_at_time(static_cast<double>(l.start) * 1e-7),
-                                    audio::frame_at_time(static_cast<double>(l.end) * 1e-7));
+            u.segments.emplace_back(htk_frame(l.start), htk_frame(l.end));
         }
         if (u.phones.empty()) fail_in_file(folder.labels[i], "no phones in the label file");
         if (!u.segments.empty() && u.segments.size() != u.phones.size())

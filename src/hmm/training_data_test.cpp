@@ -51,8 +51,8 @@ TEST(TrainingData, ReadsACorpusFolderWithTimedLabels) {
   EXPECT_EQ(data[0].features.cols(), 25);
   EXPECT_NEAR(static_cast<double>(data[0].features.rows()), 100.0, 1.0);
   ASSERT_EQ(data[0].segments.size(), 3u);
-  EXPECT_NEAR(data[0].segments[1].first, 20, 2);  // frame centres are 16 ms into the frame
-  EXPECT_NEAR(data[0].segments[1].second, 60, 2);
+  EXPECT_EQ(data[0].segments[1].first, 20);  // HTK: frame t = [t, t+1) x 10 ms
+  EXPECT_EQ(data[0].segments[1].second, 60);
   EXPECT_NEAR(static_cast<double>(data[1].features.rows()), 50.0, 1.0);  // resampled from 8 kHz
 }
 
@@ -69,7 +69,7 @@ TEST(TrainingData, LabelsLongerThanTheAudioAreAnError) {
   } catch (const Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("u1.lab"), std::string::npos) << m;
-    EXPECT_NE(m.find("the labels end at frame 19"), std::string::npos) << m;
+    EXPECT_NE(m.find("the labels end at frame 200"), std::string::npos) << m;
   }
   EXPECT_THROW(find_data(dir.path() / "missing"), Error);
   write_text(dir.path() / "train.list", "u1\nu9\n");
