@@ -37,7 +37,8 @@ struct DecodedPath {
   double log_likelihood = 0.0;  // of the best path (recognition: LM and penalties included)
 };
 
-// The state of every frame. `phones` are model names; an optional silence is allowed
+// The state of every frame. `phones` are model names (stress digits are folded when
+// the set has no model of that name: "AH0" -> "AH"); an optional silence is allowed
 // at either end (when the set has a silence model), tee models (sp) may be skipped.
 // Throws Error for an empty sequence, an unknown phone, or too few frames.
 std::vector<FrameState> force_align(const HmmSet& set, const Eigen::MatrixXf& features,

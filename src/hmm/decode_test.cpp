@@ -64,6 +64,8 @@ TEST(ForceAlign, BadLabelsGiveClearErrors) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), "forced alignment: the phone sequence is empty");
   }
+  EXPECT_EQ(force_align(set, s.utterance.features, {"a"}), force_align(set, s.utterance.features, {"a1"}))
+      << "stress digits are folded for lookup";
   const std::vector<std::string> long_sequence(20, "a");
   try {
     force_align(set, s.utterance.features, long_sequence);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "hmm/labels.h"
 
 namespace speechface::hmm {
 namespace {
@@ -117,7 +118,8 @@ std::vector<SequenceElement> sequence_elements(const HmmSet& set, const std::vec
   std::vector<SequenceElement> out;
   const int sil = set.silence_model();
   for (std::size_t i = 0; i < phones.size(); ++i) {
-    const int m = set.find(phones[i]);
+    int m = set.find(phones[i]);
+    if (m < 0) m = set.find(fold_stress(phones[i]));  // "AH0" finds the set's "AH"
     if (m < 0)
       throw Error(what + ": phone \"" + phones[i] + "\" (number " + std::to_string(i + 1) +
                   " in the sequence) has no model in the HMM set");

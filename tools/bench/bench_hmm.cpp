@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
     recipe.training.mixtures = std::stoi(arg_value(argc, argv, "--mixtures", "16"));
     recipe.training.iterations = std::stoi(arg_value(argc, argv, "--iterations", "6"));
     recipe.training.variance_floor_fraction = std::stod(arg_value(argc, argv, "--floor", "0.01"));
+    recipe.heldout_fraction = std::stod(arg_value(argc, argv, "--heldout", "0.1"));
     recipe.retrain_on_all = arg_value(argc, argv, "--retrain", "0") == "1";
     recipe.training.realign = arg_value(argc, argv, "--realign", "1") == "1";
     const std::string out_json = arg_value(argc, argv, "--benchmark_out", "");
