@@ -43,7 +43,8 @@ speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplu
 speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
 
 add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp
-  src/app/markers_command.cpp src/app/corpus_command.cpp src/app/hmm_score_command.cpp src/app/model_command.cpp)
+  src/app/markers_command.cpp src/app/corpus_command.cpp src/app/hmm_score_command.cpp src/app/hmm_command.cpp
+  src/app/model_command.cpp)
 target_link_libraries(speechface PRIVATE speechface_render speechface_corpus speechface_hmm speechface_face
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

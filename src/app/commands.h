@@ -12,5 +12,7 @@ void add_corpus_command(CLI::App& root);
 // Registers `score` (and later train/align/recognize) on the `hmm` subcommand.
 void add_hmm_score_command(CLI::App& hmm);
 void add_model_command(CLI::App& root);
+// Registers `train`, `align` and `recognize` on the `hmm` subcommand.
+void add_hmm_commands(CLI::App& hmm);
 
 }  // namespace speechface::app
