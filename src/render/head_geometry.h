@@ -16,6 +16,7 @@ struct HeadGeometry {
   std::vector<float> jaw_weight;    // per control vertex, 0..1
   glm::vec3 jaw_pivot{0.0f};
   glm::vec3 jaw_axis{1.0f, 0.0f, 0.0f};  // unit; positive angle opens the mouth
+  std::vector<float> jaw_degrees_per_weight;  // per component, for animations without a jaw track
 
   // Difference shapes, sparse, grouped by control vertex (CSR). Target t = 2q is
   // PCA'q+ (reached at weight_max[q]), t = 2q+1 is PCA'q- (reached at weight_min[q]).

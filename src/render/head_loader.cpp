@@ -91,6 +91,7 @@ HeadGeometry head_from_rig(const rig::Rig& rig, int level) {
   }
   head.jaw_pivot = glm::vec3(rig.jaw.pivot.x(), rig.jaw.pivot.y(), rig.jaw.pivot.z());
   head.jaw_axis = glm::vec3(rig.jaw.axis.x(), rig.jaw.axis.y(), rig.jaw.axis.z());
+  head.jaw_degrees_per_weight = rig.jaw.degrees_per_weight;
   for (size_t k = 0; k < rig.jaw.vertices.size(); ++k)
     for (uint32_t g : copies[static_cast<size_t>(rig.jaw.vertices[k])]) head.jaw_weight[g] = rig.jaw.weights[k];
   head.validate();

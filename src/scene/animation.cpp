@@ -44,6 +44,7 @@ Animation parse_json(const std::filesystem::path& path, const std::string& text)
   if (!(a.fps > 0.0) || a.components < 0) fail_in_file(path, "fps must be positive and components >= 0");
   const nlohmann::json& frames = need("frames");
   if (!frames.is_array()) fail_in_file(path, "\"frames\" must be an array");
+  a.has_jaw = !frames.empty() && frames[0].contains("jaw_degrees");
   for (size_t i = 0; i < frames.size(); ++i) {
     const nlohmann::json& f = frames[i];
     FaceState s;
@@ -70,10 +71,11 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
   if (!std::getline(in, line)) fail_in_file(path, "empty animation file");
   ++line_no;
   const std::vector<std::string> header = split(line);
-  if (header.size() < 3 || header[0] != "frame" || header[1] != "time" || header.back() != "jaw_degrees")
-    throw Error(FileLoc{path.string(), 1, 1}, "expected the header frame,time,w1..wK,jaw_degrees");
+  if (header.size() < 2 || header[0] != "frame" || header[1] != "time")
+    throw Error(FileLoc{path.string(), 1, 1}, "expected the header frame,time,w1..wK[,jaw_degrees]");
   Animation a;
-  a.components = static_cast<int>(header.size()) - 3;
+  a.has_jaw = header.back() == "jaw_degrees";
+  a.components = static_cast<int>(header.size()) - 2 - (a.has_jaw ? 1 : 0);
   std::vector<double> times;
   while (std::getline(in, line)) {
     ++line_no;
@@ -86,7 +88,7 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
       FaceState s;
       times.push_back(std::stod(cells[1]));
       for (int k = 0; k < a.components; ++k) s.weights.push_back(std::stof(cells[2 + static_cast<size_t>(k)]));
-      s.jaw_radians = static_cast<float>(std::stod(cells.back()) * kPi / 180.0);
+      if (a.has_jaw) s.jaw_radians = static_cast<float>(std::stod(cells.back()) * kPi / 180.0);
       a.frames.push_back(std::move(s));
     } catch (const std::logic_error&) {
       throw Error(FileLoc{path.string(), line_no, 1}, "expected numbers");
@@ -125,8 +127,11 @@ void write_animation_json(const std::filesystem::path& path, const Animation& an
   j["fps"] = anim.fps;
   j["components"] = anim.components;
   j["frames"] = nlohmann::json::array();
-  for (const FaceState& s : anim.frames)
-    j["frames"].push_back({{"weights", s.weights}, {"jaw_degrees", s.jaw_radians * 180.0 / kPi}});
+  for (const FaceState& s : anim.frames) {
+    nlohmann::json f = {{"weights", s.weights}};
+    if (anim.has_jaw) f["jaw_degrees"] = s.jaw_radians * 180.0 / kPi;
+    j["frames"].push_back(std::move(f));
+  }
   write_file_atomic(path, j.dump(1) + "\n");
 }
 
@@ -134,12 +139,13 @@ void write_animation_csv(const std::filesystem::path& path, const Animation& ani
   std::ostringstream out;
   out << "frame,time";
   for (int k = 1; k <= anim.components; ++k) out << ",w" << k;
-  out << ",jaw_degrees\n";
+  out << (anim.has_jaw ? ",jaw_degrees\n" : "\n");
   out.precision(9);
   for (size_t n = 0; n < anim.frames.size(); ++n) {
     out << n << ',' << static_cast<double>(n) / anim.fps;
     for (float w : anim.frames[n].weights) out << ',' << w;
-    out << ',' << anim.frames[n].jaw_radians * 180.0 / kPi << '\n';
+    if (anim.has_jaw) out << ',' << anim.frames[n].jaw_radians * 180.0 / kPi;
+    out << '\n';
   }
   write_file_atomic(path, out.str());
 }

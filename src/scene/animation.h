@@ -13,6 +13,9 @@ struct Animation {
   double fps = 25.0;
   int components = 0;
   std::vector<FaceState> frames;  // frame n shows time n / fps
+  // False when the file carries no jaw angle: the renderer then derives it from the
+  // weights with the rig's degrees per weight (the jaw follows the face parameters).
+  bool has_jaw = true;
 
   // The face at `seconds` (linear between frames, held at the ends).
   FaceState at_time(double seconds) const;

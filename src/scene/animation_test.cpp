@@ -54,3 +54,19 @@ TEST(Animation, BadFilesNameTheLine) {
 }
 
 }  // namespace speechface::scene
+
+namespace speechface::scene {
+TEST(Animation, AFileWithoutJawSaysSo) {
+  testing::TempDir dir;
+  Animation a = sample();
+  a.has_jaw = false;
+  for (const char* name : {"n.json", "n.csv"}) {
+    const auto path = dir.path() / name;
+    std::string(name).ends_with(".json") ? write_animation_json(path, a) : write_animation_csv(path, a);
+    const Animation b = read_animation(path);
+    EXPECT_FALSE(b.has_jaw) << name;
+    EXPECT_EQ(b.components, 2) << name;
+    EXPECT_FLOAT_EQ(b.frames[2].weights[1], 0.5f) << name;
+  }
+}
+}  // namespace speechface::scene
