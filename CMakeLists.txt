@@ -33,13 +33,17 @@ configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.
 speechface_module(core   DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 speechface_module(rig    DEPS speechface_core Eigen3::Eigen tinyobjloader::tinyobjloader TEST_LABEL unit)
+if(TARGET test_rig)
+  # The rig tests compare the committed assets/ with what the generator writes.
+  target_compile_definitions(test_rig PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(render DEPS speechface_vk speechface_scene sf::openimageio glm::glm TEST_LABEL gpu)
 
-add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_render sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
+add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp src/app/head_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_render speechface_rig sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)
 

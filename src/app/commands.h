@@ -7,5 +7,6 @@ namespace speechface::app {
 
 void add_doctor_command(CLI::App& root);
 void add_render_command(CLI::App& root);
+void add_head_command(CLI::App& root);
 
 }  // namespace speechface::app

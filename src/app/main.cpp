@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   speechface::app::add_doctor_command(root);
   speechface::app::add_render_command(root);
+  speechface::app::add_head_command(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
