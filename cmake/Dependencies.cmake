@@ -9,7 +9,12 @@ find_package(tomlplusplus CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Imath CONFIG REQUIRED)  # half floats of the render targets (comes with OpenEXR)
 find_package(tinyobjloader CONFIG REQUIRED)
+
+# Audio in (libsndfile: WAV/FLAC/OGG headers and samples) and resampling (libsamplerate).
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

@@ -17,7 +17,39 @@ layout(std430, binding = 4) readonly buffer Frame {
   mat4 light_view_proj;
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
-  uvec4 counts;          // x: light count
+  uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene
   Light lights[4];
   Material materials[8];
+  vec4 sh[9];            // environment radiance in 9 SH coefficients (rgb)
 } frame;
+
+// Irradiance from the environment's SH (Ramamoorthi & Hanrahan), cosine-convolved.
+vec3 sh_irradiance(vec3 n) {
+  const float a0 = 3.14159265, a1 = 2.0943951, a2 = 0.78539816;
+  return a0 * 0.282095 * frame.sh[0].rgb
+       + a1 * 0.488603 * (n.y * frame.sh[1].rgb + n.z * frame.sh[2].rgb + n.x * frame.sh[3].rgb)
+       + a2 * (1.092548 * (n.x * n.y * frame.sh[4].rgb + n.y * n.z * frame.sh[5].rgb + n.x * n.z * frame.sh[7].rgb)
+               + 0.315392 * (3.0 * n.z * n.z - 1.0) * frame.sh[6].rgb
+               + 0.546274 * (n.x * n.x - n.y * n.y) * frame.sh[8].rgb);
+}
+
+// Eye: sclera, iris with radial fibres and a limbal ring, pupil; by angle from the gaze axis.
+vec3 eye_albedo(Material m, vec3 p) {
+  vec3 d = normalize(p - m.eye_centre.xyz);
+  vec3 f = normalize(m.eye_forward.xyz);
+  float angle = acos(clamp(dot(d, f), -1.0, 1.0));
+  float iris = m.eye_forward.w;
+  if (angle < iris * 0.42) return vec3(0.012);
+  if (angle < iris) {
+    vec3 side = normalize(cross(f, vec3(0.0, 1.0, 0.0)));
+    vec3 up = cross(side, f);
+    float phi = atan(dot(d, up), dot(d, side));
+    float fibres = 0.75 + 0.25 * sin(phi * 37.0) * sin(phi * 11.0 + angle * 40.0);
+    float ring = smoothstep(iris * 0.8, iris, angle);
+    return m.iris_colour.rgb * fibres * (1.0 - 0.7 * ring);
+  }
+  float vessels = 1.0 - 0.08 * smoothstep(iris * 2.5, iris * 4.0, angle);
+  return vec3(0.82, 0.78, 0.74) * vessels;
+}
+
+vec3 surface_albedo(Material m, vec3 p) { return m.params.z > 0.5 ? eye_albedo(m, p) : m.base_colour.rgb; }

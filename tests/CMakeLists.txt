@@ -14,5 +14,44 @@ add_test(NAME e2e.render_test_scene
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_render
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/render_test_scene.cmake)
 set_tests_properties(e2e.render_test_scene PROPERTIES LABELS "e2e;gpu")
+add_test(NAME e2e.render_scene
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_scene
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/render_scene.cmake)
+set_tests_properties(e2e.render_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
+
+# Rigs made from real third-party data, for tests that need a real head.
+add_library(speechface_fixtures STATIC fixtures/makehuman_rig.cpp)
+target_include_directories(speechface_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(speechface_fixtures PUBLIC speechface_rig)
+speechface_warnings(speechface_fixtures)
+
+# Golden images: tests/render/<case>/{scene.toml, ref/*.exr}; tools/bless-goldens re-blesses.
+add_executable(test_render_golden render/golden_test.cpp render/real_head_test.cpp)
+target_link_libraries(test_render_golden PRIVATE speechface_render speechface_fixtures speechface_testing
+                      GTest::gtest_main)
+target_compile_definitions(test_render_golden PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SPEECHFACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+speechface_warnings(test_render_golden)
+gtest_discover_tests(test_render_golden PROPERTIES LABELS gpu
+                     ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
+
+# Marker files and corpus folders (src/corpus). The real C3D files live in ../shared/data.
+set(SPEECHFACE_C3D_DIR ${PROJECT_SOURCE_DIR}/../shared/data/c3d)
+if(EXISTS ${SPEECHFACE_C3D_DIR}/Qualisys.c3d)
+  add_test(NAME e2e.markers_info_qualisys COMMAND speechface markers info ${SPEECHFACE_C3D_DIR}/Qualisys.c3d --format json)
+  set_tests_properties(e2e.markers_info_qualisys PROPERTIES LABELS e2e
+    PASS_REGULAR_EXPRESSION "\"markers\": 55,[ \n]+\"rate\": 200.0,[ \n]+\"frames\": 340,[ \n]+\"first_frame\": 705")
+  add_test(NAME e2e.markers_info_optotrak COMMAND speechface markers info ${SPEECHFACE_C3D_DIR}/Optotrak.c3d)
+  set_tests_properties(e2e.markers_info_optotrak PROPERTIES LABELS e2e
+    PASS_REGULAR_EXPRESSION "markers: 54\nrate: 30.0\n.*declared_frames: 1149")
+endif()
+add_test(NAME e2e.corpus_check_not_a_corpus COMMAND speechface corpus check ${CMAKE_CURRENT_BINARY_DIR}/no-such-corpus)
+set_tests_properties(e2e.corpus_check_not_a_corpus PROPERTIES LABELS e2e WILL_FAIL TRUE)
+add_test(NAME e2e.hmm_score
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_hmm_score
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hmm_score.cmake)
+set_tests_properties(e2e.hmm_score PROPERTIES LABELS e2e)
+add_test(NAME e2e.model_info_missing COMMAND speechface model info ${CMAKE_CURRENT_BINARY_DIR}/no-such-model)
+set_tests_properties(e2e.model_info_missing PROPERTIES LABELS e2e WILL_FAIL TRUE)

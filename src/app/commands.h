@@ -8,5 +8,10 @@ namespace speechface::app {
 void add_doctor_command(CLI::App& root);
 void add_render_command(CLI::App& root);
 void add_head_command(CLI::App& root);
+void add_markers_command(CLI::App& root);
+void add_corpus_command(CLI::App& root);
+// Registers `score` (and later train/align/recognize) on the `hmm` subcommand.
+void add_hmm_score_command(CLI::App& hmm);
+void add_model_command(CLI::App& root);
 
 }  // namespace speechface::app

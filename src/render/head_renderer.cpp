@@ -1,5 +1,6 @@
 #include "render/head_renderer.h"
 
+#include <Imath/half.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
@@ -30,8 +31,9 @@ struct GpuFrame {
   glm::uvec4 counts;
   GpuLight lights[4];
   GpuMaterial materials[8];
+  glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + 8 * 96, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + 8 * 96 + 9 * 16, "GpuFrame must match shading.glsl");
 
 constexpr uint32_t kGroup = 64;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
@@ -71,14 +73,16 @@ VkSampleCountFlagBits sample_bits(const vk::Context& ctx, int samples) {
   return bits;
 }
 
-// The main pass's colour targets, in fragment-output order; the id pass adds one more.
-constexpr std::array<VkFormat, 4> kTargetFormats = {
-    VK_FORMAT_R32G32B32A32_SFLOAT,  // beauty
-    VK_FORMAT_R32G32B32A32_SFLOAT,  // normal
-    VK_FORMAT_R32G32B32A32_SFLOAT,  // albedo
+// Single-sample targets in readback order. The MSAA pass shades only the beauty (0);
+// the AOV pass writes 1..4 at one sample per pixel (ids must never be averaged, and
+// lavapipe offers no multisampled integer targets). Half floats halve the bandwidth.
+constexpr std::array<VkFormat, 5> kTargetFormats = {
+    VK_FORMAT_R16G16B16A16_SFLOAT,  // beauty
+    VK_FORMAT_R16G16B16A16_SFLOAT,  // normal
+    VK_FORMAT_R16G16B16A16_SFLOAT,  // albedo
     VK_FORMAT_R32_SFLOAT,           // depth (view-space distance along -z)
+    VK_FORMAT_R32_UINT,             // object id + 1, 0 = nothing
 };
-constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;  // object id + 1, 0 = nothing
 
 }  // namespace
 
@@ -103,9 +107,9 @@ struct HeadRenderer::Impl {
   vk::ComputePipeline morph, jaw, stencil, normal_pass;
   VkSampleCountFlagBits samples;
   std::vector<std::unique_ptr<vk::Image>> msaa_targets, resolved;
-  std::unique_ptr<vk::Image> depth, shadow_map, id_target, id_depth;
+  std::unique_ptr<vk::Image> depth, shadow_map, aov_depth;
   vk::Sampler shadow_sampler;
-  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, id_pipeline;
+  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, aov_pipeline, flat_pipeline;
   std::vector<std::unique_ptr<vk::Buffer>> readback;
   VkQueryPool queries = VK_NULL_HANDLE;
 
@@ -160,19 +164,15 @@ struct HeadRenderer::Impl {
     for (VkFormat f : kTargetFormats) {
       resolved.push_back(std::make_unique<vk::Image>(
           c, w, h, f, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT));
-      if (samples != VK_SAMPLE_COUNT_1_BIT)
-        msaa_targets.push_back(
-            std::make_unique<vk::Image>(c, w, h, f, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, samples));
       readback.push_back(std::make_unique<vk::Buffer>(c, VkDeviceSize{w} * h * vk::format_size(f),
                                                       VK_BUFFER_USAGE_TRANSFER_DST_BIT));
     }
+    if (samples != VK_SAMPLE_COUNT_1_BIT)
+      msaa_targets.push_back(
+          std::make_unique<vk::Image>(c, w, h, kTargetFormats[0], VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, samples));
     depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                         samples);
-    id_target = std::make_unique<vk::Image>(c, w, h, kIdFormat,
-                                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-    id_depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
-    readback.push_back(std::make_unique<vk::Buffer>(c, VkDeviceSize{w} * h * vk::format_size(kIdFormat),
-                                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT));
+    aov_depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
     const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size);
     shadow_map = std::make_unique<vk::Image>(
         c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
@@ -190,18 +190,18 @@ struct HeadRenderer::Impl {
     main_desc.fragment_shader = "mesh.frag";
     main_desc.storage_buffers = 5;
     main_desc.samplers = 1;
-    main_desc.color_formats.assign(kTargetFormats.begin(), kTargetFormats.end());
+    main_desc.color_formats = {kTargetFormats[0]};
     main_desc.samples = samples;
     main_pipeline = std::make_unique<vk::GraphicsPipeline>(c, main_desc);
     main_pipeline->bind_resources(raster_buffers, {{shadow_map->view(), shadow_sampler.handle()}});
 
-    vk::GraphicsPipelineDesc id_desc;
-    id_desc.vertex_shader = "mesh.vert";
-    id_desc.fragment_shader = "id.frag";
-    id_desc.storage_buffers = 5;
-    id_desc.color_formats = {kIdFormat};
-    id_pipeline = std::make_unique<vk::GraphicsPipeline>(c, id_desc);
-    id_pipeline->bind_resources(raster_buffers, {});
+    vk::GraphicsPipelineDesc aov_desc;
+    aov_desc.vertex_shader = "mesh.vert";
+    aov_desc.fragment_shader = "aov.frag";
+    aov_desc.storage_buffers = 5;
+    aov_desc.color_formats.assign(kTargetFormats.begin() + 1, kTargetFormats.end());
+    aov_pipeline = std::make_unique<vk::GraphicsPipeline>(c, aov_desc);
+    aov_pipeline->bind_resources(raster_buffers, {});
 
     VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     q.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -262,6 +262,61 @@ HeadRenderer::HeadRenderer(const vk::Context& ctx, const HeadGeometry& head, con
 
 HeadRenderer::~HeadRenderer() = default;
 
+double HeadRenderer::raster_floor_ms() {
+  Impl& r = *impl_;
+  if (!r.flat_pipeline) {
+    vk::GraphicsPipelineDesc d;
+    d.vertex_shader = "mesh.vert";
+    d.fragment_shader = "flat.frag";
+    d.storage_buffers = 5;
+    d.color_formats = {kTargetFormats[0]};
+    d.samples = r.samples;
+    r.flat_pipeline = std::make_unique<vk::GraphicsPipeline>(r.ctx, d);
+    r.flat_pipeline->bind_resources({&r.refined, &r.normals, &r.uvs, &r.triangle_object, &r.frame}, {});
+  }
+  const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
+  const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
+  r.ctx.run_commands([&](VkCommandBuffer cmd) {
+    vkCmdResetQueryPool(cmd, r.queries, 0, 2);
+    vk::Image& target = msaa ? *r.msaa_targets[0] : *r.resolved[0];
+    target.transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, r.queries, 0);
+    VkRenderingAttachmentInfo colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    colour.imageView = target.view();
+    colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    colour.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = r.depth->view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {w, h}};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &colour;
+    info.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &info);
+    VkViewport vp{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
+    VkRect2D sc{{0, 0}, {w, h}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    r.flat_pipeline->bind(cmd, nullptr);
+    vkCmdBindIndexBuffer(cmd, r.triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, static_cast<uint32_t>(r.triangle_count * 3), 1, 0, 0, 0);
+    vkCmdEndRendering(cmd);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 1);
+  });
+  uint64_t ts[2] = {};
+  vk::check(vkGetQueryPoolResults(r.ctx.device(), r.queries, 0, 2, sizeof ts, ts, sizeof(uint64_t),
+                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+            "vkGetQueryPoolResults");
+  return static_cast<double>(ts[1] - ts[0]) * static_cast<double>(r.ctx.limits().timestampPeriod) * 1e-6;
+}
+
 std::vector<glm::vec3> HeadRenderer::deform(const scene::FaceState& face) {
   impl_->upload_face(face);
   impl_->ctx.run_commands([&](VkCommandBuffer cmd) { impl_->record_deform(cmd, false); });
@@ -317,7 +372,9 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
     f.lights[i].position_type = glm::vec4(point ? l.position : glm::normalize(l.direction), point ? 1.0f : 0.0f);
     f.lights[i].colour = glm::vec4(l.colour * l.intensity, casts ? 1.0f : 0.0f);
   }
-  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), 0, 0, 0);
+  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), lighting.environment ? 1u : 0u, 0, 0);
+  if (lighting.environment)
+    for (int k = 0; k < 9; ++k) f.sh[k] = glm::vec4((*lighting.environment)[static_cast<size_t>(k)], 0.0f);
   for (size_t i = 0; i < lighting.materials.size(); ++i) {
     const scene::Material& m = lighting.materials[i];
     GpuMaterial& g = f.materials[i];
@@ -374,25 +431,20 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 5);
 
-    // Main pass: MSAA targets resolved into single-sample images.
-    std::vector<VkRenderingAttachmentInfo> colours;
+    // Main pass: the beauty, MSAA-resolved into a single-sample image.
     const glm::vec4 bg = r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
-    for (size_t i = 0; i < kTargetFormats.size(); ++i) {
-      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-      if (msaa) r.msaa_targets[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-      VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-      a.imageView = msaa ? r.msaa_targets[i]->view() : r.resolved[i]->view();
-      a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-      a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      a.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-      if (i == 0) a.clearValue.color = {{bg.r, bg.g, bg.b, bg.a}};
-      else a.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
-      if (msaa) {
-        a.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-        a.resolveImageView = r.resolved[i]->view();
-        a.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-      }
-      colours.push_back(a);
+    r.resolved[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    if (msaa) r.msaa_targets[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    VkRenderingAttachmentInfo beauty{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    beauty.imageView = msaa ? r.msaa_targets[0]->view() : r.resolved[0]->view();
+    beauty.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    beauty.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    beauty.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    beauty.clearValue.color = {{bg.r, bg.g, bg.b, bg.a}};
+    if (msaa) {
+      beauty.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+      beauty.resolveImageView = r.resolved[0]->view();
+      beauty.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     }
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
@@ -404,8 +456,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
     info.renderArea = {{0, 0}, {w, h}};
     info.layerCount = 1;
-    info.colorAttachmentCount = static_cast<uint32_t>(colours.size());
-    info.pColorAttachments = colours.data();
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &beauty;
     info.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &info);
     VkViewport vp{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
@@ -417,33 +469,33 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
     vkCmdEndRendering(cmd);
 
-    // Id pass: single sample, exact integers.
-    r.id_target->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    r.id_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    VkRenderingAttachmentInfo id_colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    id_colour.imageView = r.id_target->view();
-    id_colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    id_colour.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    id_colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    id_colour.clearValue.color.uint32[0] = 0;
-    depth.imageView = r.id_depth->view();
-    info.colorAttachmentCount = 1;
-    info.pColorAttachments = &id_colour;
+    // AOV pass: normal, albedo, depth, id at one sample per pixel.
+    std::vector<VkRenderingAttachmentInfo> aovs;
+    for (size_t i = 1; i < kTargetFormats.size(); ++i) {
+      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+      VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+      a.imageView = r.resolved[i]->view();
+      a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // the clear value is zero: float and uint alike
+      aovs.push_back(a);
+    }
+    r.aov_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    depth.imageView = r.aov_depth->view();
+    info.colorAttachmentCount = static_cast<uint32_t>(aovs.size());
+    info.pColorAttachments = aovs.data();
     vkCmdBeginRendering(cmd, &info);
-    r.id_pipeline->bind(cmd, nullptr);
+    r.aov_pipeline->bind(cmd, nullptr);
     vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
     vkCmdEndRendering(cmd);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 6);
 
-    std::vector<const vk::Image*> sources;
-    for (auto& img : r.resolved) sources.push_back(img.get());
-    sources.push_back(r.id_target.get());
-    for (size_t i = 0; i < sources.size(); ++i) {
-      sources[i]->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    for (size_t i = 0; i < r.resolved.size(); ++i) {
+      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
       VkBufferImageCopy copy{};
       copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
       copy.imageExtent = {w, h, 1};
-      vkCmdCopyImageToBuffer(cmd, sources[i]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+      vkCmdCopyImageToBuffer(cmd, r.resolved[i]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                              r.readback[i]->handle(), 1, &copy);
     }
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
@@ -466,8 +518,9 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
   image.channels = aov_channels();
   const size_t n = static_cast<size_t>(w) * h, nc = image.channels.size();
   image.pixels.resize(n * nc);
-  auto beauty = r.readback[0]->as<float>(), normal = r.readback[1]->as<float>(),
-       albedo = r.readback[2]->as<float>(), z = r.readback[3]->as<float>();
+  auto beauty = r.readback[0]->as<Imath::half>(), normal = r.readback[1]->as<Imath::half>(),
+       albedo = r.readback[2]->as<Imath::half>();
+  auto z = r.readback[3]->as<float>();
   auto id = r.readback[4]->as<uint32_t>();
   for (size_t i = 0; i < n; ++i) {
     float* px = &image.pixels[i * nc];

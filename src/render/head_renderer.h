@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "render/environment.h"
 #include "render/exr.h"
 #include "render/head_geometry.h"
 #include "scene/scene.h"
@@ -17,6 +20,7 @@ namespace speechface::render {
 struct Lighting {
   std::vector<scene::Light> lights;        // at most 4
   std::vector<scene::Material> materials;  // one per HeadGeometry object
+  std::optional<ShCoefficients> environment;  // replaces the flat ambient when set
 };
 
 // Milliseconds per stage of the last frame, from GPU timestamps (readback and
@@ -37,6 +41,10 @@ class HeadRenderer {
 
   Image render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face);
   const StageTimings& timings() const { return timings_; }
+
+  // Benchmark floor: GPU milliseconds to raster the current refined triangles into the
+  // beauty target with a constant-colour fragment shader (same size, same MSAA).
+  double raster_floor_ms();
 
   // Runs the compute passes only and returns the refined positions (tests, exports).
   std::vector<glm::vec3> deform(const scene::FaceState& face);

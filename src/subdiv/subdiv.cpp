@@ -6,6 +6,7 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
+#include <Eigen/Geometry>
 #include <set>
 #include <string>
 #include <utility>
@@ -84,7 +85,8 @@ Sdc::Options sdc_options(const Options& options) {
 }
 
 // UVs of every level, refined one level at a time; returns the last level's values.
-std::vector<Eigen::Vector2f> refine_uvs(const Far::TopologyRefiner& refiner, const rig::Mesh& cage) {
+std::vector<Eigen::Vector2f> refine_uvs(const Far::TopologyRefiner& refiner,
+                                        const rig::Mesh& cage) {
   std::vector<Uv> values(cage.uvs.size());
   for (std::size_t i = 0; i < values.size(); ++i) values[i] = {cage.uvs[i].x(), cage.uvs[i].y()};
   const Far::PrimvarRefiner primvar(refiner);
@@ -101,13 +103,20 @@ std::vector<Eigen::Vector2f> refine_uvs(const Far::TopologyRefiner& refiner, con
 }
 
 // Stencils of the last level only, each a weighted sum of control vertices.
-std::shared_ptr<const Far::StencilTable> build_stencils(const Far::TopologyRefiner& refiner) {
-  Far::StencilTableFactory::Options options;
+// Through the template factory: the Far::StencilTable wrapper downcasts to a type the
+// factory never constructed (undefined behaviour that UBSan reports).
+std::shared_ptr<const Far::StencilTableReal<float>> build_stencils(
+    const Far::TopologyRefiner& refiner) {
+  Far::StencilTableFactoryReal<float>::Options options;
   options.generateIntermediateLevels = false;
   options.generateOffsets = true;
+  // Factorized (the default): every stencil a weighted sum of control vertices, not of the
+  // previous level's vertices, so one pass turns the morphed cage into the refined surface.
+  options.factorizeIntermediateLevels = true;
   // At level 0 the last level is the cage: ask for the (identity) control stencils.
   options.generateControlVerts = refiner.GetMaxLevel() == 0;
-  return std::shared_ptr<const Far::StencilTable>(Far::StencilTableFactory::Create(refiner, options));
+  return std::shared_ptr<const Far::StencilTableReal<float>>(
+      Far::StencilTableFactoryReal<float>::Create(refiner, options));
 }
 
 }  // namespace
@@ -154,7 +163,7 @@ Refined refine(const rig::Mesh& cage, int level, const Options& options) {
       Factory::Create(descriptor, Factory::Options(Sdc::SCHEME_CATMARK, sdc_options(options))));
   if (!refiner) throw Error("OpenSubdiv rejected the cage topology (see its message above)");
   Far::TopologyRefiner::UniformOptions uniform(level);
-  uniform.fullTopologyInLastLevel = true;
+  uniform.fullTopologyInLastLevel = false;  // faces and UVs of the last level are enough
   refiner->RefineUniform(uniform);
 
   Refined out;
@@ -176,9 +185,9 @@ Refined refine(const rig::Mesh& cage, int level, const Options& options) {
                            {to_index(corners[0]), to_index(corners[i]), to_index(corners[i + 1])});
       out.triangle_cage_face.push_back(to_index(cage_face));
       if (with_uvs)
-        out.triangle_uv_indices.insert(out.triangle_uv_indices.end(),
-                                       {to_index(uv_corners[0]), to_index(uv_corners[i]),
-                                        to_index(uv_corners[i + 1])});
+        out.triangle_uv_indices.insert(
+            out.triangle_uv_indices.end(),
+            {to_index(uv_corners[0]), to_index(uv_corners[i]), to_index(uv_corners[i + 1])});
     }
   }
   if (with_uvs) out.uvs = refine_uvs(*refiner, cage);
@@ -190,13 +199,16 @@ Refined refine(const rig::Mesh& cage, int level, const Options& options) {
   const auto& sizes = out.table->GetSizes();
   const auto& offsets = out.table->GetOffsets();
   out.stencil_offsets.reserve(sizes.size() + 1);
-  for (std::size_t r = 0; r < sizes.size(); ++r) out.stencil_offsets.push_back(to_index(offsets[r]));
+  for (std::size_t r = 0; r < sizes.size(); ++r)
+    out.stencil_offsets.push_back(to_index(offsets[r]));
   out.stencil_offsets.push_back(to_index(offsets.empty() ? 0 : offsets.back() + sizes.back()));
-  for (const int source : out.table->GetControlIndices()) out.stencil_indices.push_back(to_index(source));
+  for (const int source : out.table->GetControlIndices())
+    out.stencil_indices.push_back(to_index(source));
   // OpenSubdiv's weight array may carry unused slack after the last stencil; the CSR copy
   // holds exactly one weight per index (offsets address both arrays alike).
   const auto& weights = out.table->GetWeights();
-  out.stencil_weights.assign(weights.begin(), weights.begin() + static_cast<long>(out.stencil_indices.size()));
+  out.stencil_weights.assign(weights.begin(),
+                             weights.begin() + static_cast<long>(out.stencil_indices.size()));
 
   // Vertex -> triangles by a counting sort over triangles in order: ascending per vertex.
   out.vertex_face_offsets.assign(static_cast<std::size_t>(out.refined_vertices) + 1, 0);
@@ -221,6 +233,30 @@ void apply_stencils_cpu(const Refined& refined, std::span<const Eigen::Vector3f>
                 std::to_string(refined.refined_vertices));
   PointsOut destination{out.data()};
   refined.table->UpdateValues(control.data(), destination);
+}
+
+void gather_normals_cpu(const Refined& refined, std::span<const Eigen::Vector3f> positions,
+                        std::span<Eigen::Vector3f> normals) {
+  const auto count = static_cast<std::size_t>(refined.refined_vertices);
+  if (positions.size() != count || normals.size() != count)
+    throw Error("gather_normals_cpu: got " + std::to_string(positions.size()) + " positions and " +
+                std::to_string(normals.size()) + " normals, expected " + std::to_string(count));
+  // Two passes, as on the GPU: each triangle's (b - a) x (c - a) once, then the gather.
+  const std::size_t triangles = refined.triangles.size() / 3;
+  std::vector<Eigen::Vector3f> face_normals(triangles);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const Eigen::Vector3f& a = positions[refined.triangles[3 * t]];
+    const Eigen::Vector3f& b = positions[refined.triangles[3 * t + 1]];
+    const Eigen::Vector3f& c = positions[refined.triangles[3 * t + 2]];
+    face_normals[t] = (b - a).cross(c - a);
+  }
+  for (std::size_t v = 0; v < count; ++v) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (auto k = refined.vertex_face_offsets[v]; k < refined.vertex_face_offsets[v + 1]; ++k)
+      sum += face_normals[refined.vertex_faces[k]];
+    const float length = sum.norm();
+    normals[v] = length > 0 ? Eigen::Vector3f(sum / length) : Eigen::Vector3f::Zero();
+  }
 }
 
 }  // namespace speechface::subdiv

@@ -14,7 +14,8 @@
 #include "rig/mesh.h"
 
 namespace OpenSubdiv::OPENSUBDIV_VERSION::Far {
-class StencilTable;
+template <typename REAL>
+class StencilTableReal;
 }
 
 namespace speechface::subdiv {
@@ -22,8 +23,8 @@ namespace speechface::subdiv {
 constexpr int kMaxLevel = 4;
 
 struct Crease {
-  int v0 = 0, v1 = 0;     // cage vertices of an edge of the cage
-  float sharpness = 0;    // 0 smooth .. 10 infinitely sharp (OpenSubdiv's scale)
+  int v0 = 0, v1 = 0;   // cage vertices of an edge of the cage
+  float sharpness = 0;  // 0 smooth .. 10 infinitely sharp (OpenSubdiv's scale)
 };
 
 struct Options {
@@ -61,7 +62,7 @@ struct Refined {
   std::vector<std::uint32_t> vertex_face_offsets;  // refined_vertices + 1
   std::vector<std::uint32_t> vertex_faces;
   // OpenSubdiv's own table, the reference apply_stencils_cpu uses.
-  std::shared_ptr<const OpenSubdiv::OPENSUBDIV_VERSION::Far::StencilTable> table;
+  std::shared_ptr<const OpenSubdiv::OPENSUBDIV_VERSION::Far::StencilTableReal<float>> table;
 };
 
 // Throws Error when level is outside 0..kMaxLevel, the cage is not refinable
@@ -69,9 +70,15 @@ struct Refined {
 // vertices, or a crease names no edge of the cage.
 Refined refine(const rig::Mesh& cage, int level, const Options& options = {});
 
-// refined = stencils(control), via Far::StencilTable::UpdateValues (not the CSR copies), so
-// a GPU implementation of the CSR arrays is checked against OpenSubdiv itself.
+// refined = stencils(control), via Far::StencilTableReal<float>::UpdateValues (not the CSR copies),
+// so a GPU implementation of the CSR arrays is checked against OpenSubdiv itself.
 void apply_stencils_cpu(const Refined& refined, std::span<const Eigen::Vector3f> control,
                         std::span<Eigen::Vector3f> out);
+
+// The normal gather the GPU pass mirrors: (b - a) x (c - a) once per triangle, then per
+// refined vertex their sum (area-weighted) in vertex_faces order, normalized; zero where the sum
+// vanishes. A fixed order of float additions, so the same input gives the same bits.
+void gather_normals_cpu(const Refined& refined, std::span<const Eigen::Vector3f> positions,
+                        std::span<Eigen::Vector3f> normals);
 
 }  // namespace speechface::subdiv
