@@ -37,6 +37,10 @@ speechface_module(corpus DEPS speechface_core Eigen3::Eigen tomlplusplus::tomlpl
 speechface_module(face   DEPS speechface_core Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 speechface_module(rig    DEPS speechface_face Eigen3::Eigen tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json TEST_LABEL unit)
+if(TARGET test_rig)
+  # The rig tests compare the committed assets/ with what the generator writes.
+  target_compile_definitions(test_rig PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
@@ -44,8 +48,8 @@ speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv s
 
 add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp
   src/app/markers_command.cpp src/app/corpus_command.cpp src/app/hmm_score_command.cpp src/app/hmm_command.cpp
-  src/app/model_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_render speechface_corpus speechface_hmm speechface_face
+  src/app/model_command.cpp src/app/head_command.cpp src/app/rig_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)
