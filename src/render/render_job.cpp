@@ -1,6 +1,7 @@
 #include "render/render_job.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -67,13 +68,20 @@ std::vector<scene::Material> materials_for(const HeadGeometry& head, const scene
 
 RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const int first = options.first_frame.value_or(scene.output.first_frame);
-  const int last = options.last_frame.value_or(scene.output.last_frame);
-  if (last < first) throw Error("render: frame range " + std::to_string(first) + "-" + std::to_string(last) + " is empty");
-  const fs::path folder = options.out.value_or(scene.output.folder);
-
   std::optional<scene::Animation> animation;
   if (!scene.animation.file.empty()) animation = scene::read_animation(scene.animation.file);
+
+  // Without a last frame, an animated scene runs for the animation's length at the
+  // scene's fps (frame n shows time n / fps), a still for one frame.
+  int scene_last = scene.output.last_frame;
+  if (scene_last < 0)
+    scene_last = animation ? std::max(scene.output.first_frame,
+                                      static_cast<int>(std::ceil(animation->duration() * scene.output.fps - 1e-9)) - 1)
+                           : scene.output.first_frame;
+  const int first = options.first_frame.value_or(scene.output.first_frame);
+  const int last = options.last_frame.value_or(scene_last);
+  if (last < first) throw Error("render: frame range " + std::to_string(first) + "-" + std::to_string(last) + " is empty");
+  const fs::path folder = options.out.value_or(scene.output.folder);
 
   vk::Context ctx;
   const HeadGeometry head = load_head(scene.head.rig, scene.render.subdivision_level);

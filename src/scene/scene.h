@@ -68,7 +68,7 @@ struct OutputSettings {
   std::string pattern = "frame_{:04d}.exr";     // {} or {:0Nd} takes the frame number
   double fps = 25.0;
   int first_frame = 0;
-  int last_frame = 0;  // inclusive
+  int last_frame = -1;  // inclusive; -1: the animation file's length at fps (else first_frame)
   std::vector<std::string> aovs = {"beauty", "Z", "N", "albedo", "id"};
   std::string compression = "zip";
 };

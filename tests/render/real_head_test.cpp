@@ -11,6 +11,7 @@
 #include "render/head_loader.h"
 #include "render/head_renderer.h"
 #include "render/render_job.h"
+#include "scene/animation.h"
 #include "scene/scene_file.h"
 #include "subdiv/subdiv.h"
 #include "testing.h"
@@ -108,4 +109,33 @@ TEST(RealHead, TheSameSceneTwiceGivesTheSameBytes) {
   EXPECT_TRUE(a == bytes(dir.path() / "b" / "frame_0000.exr")) << "two renders of one scene differ";
 }
 
+}  // namespace speechface
+
+namespace speechface {
+TEST(RealHead, AnAnimatedSceneRunsForTheAnimationsLength) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  std::string why;
+  auto ctx = context_or_null(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  ctx.reset();
+  testing::TempDir dir;
+  rig::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+  // 0.96 s at 50 fps, no jaw track: the renderer derives the jaw from the rig.
+  scene::Animation anim;
+  anim.fps = 50;
+  anim.components = 2;
+  anim.has_jaw = false;
+  for (int i = 0; i < 48; ++i) anim.frames.push_back({{static_cast<float>(i) / 47.0f, 0.0f}, 0.0f});
+  scene::write_animation_json(dir.path() / "anim.json", anim);
+  std::ofstream(dir.path() / "scene.toml") << "[output]\nwidth = 32\nheight = 24\nfps = 25\naovs = [\"beauty\"]\n"
+                                              "[camera]\nposition = [0, 680, 480]\ntarget = [0, 665, 100]\n"
+                                              "[head]\nrig = \"rig/rig.json\"\n[animation]\nfile = \"anim.json\"\n"
+                                              "[render]\nsubdivision = 0\nsamples = 1\n";
+  render::RenderJobOptions o;
+  o.quiet = true;
+  const render::RenderJobResult r = render::run_render_job(scene::load_scene(dir.path() / "scene.toml"), o);
+  EXPECT_EQ(r.rendered, 24);  // 0.96 s x 25 fps: frames 0..23
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "frame_0023.exr"));
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "frame_0024.exr"));
+}
 }  // namespace speechface
