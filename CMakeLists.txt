@@ -31,13 +31,14 @@ configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.
 # Modules in dependency order: each may use only those listed before it
 # (../shared/design/ARCHITECTURE.md). Tests beside the code: src/<m>/*_test.cpp.
 speechface_module(core   DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
-speechface_module(corpus DEPS speechface_core Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
+speechface_module(corpus DEPS speechface_core Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+                         PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::ESPEAK TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(render DEPS speechface_vk sf::openimageio glm::glm TEST_LABEL gpu)
 
-add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_render sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
+add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp src/app/corpus_make_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_corpus speechface_render sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)
 

@@ -10,6 +10,11 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
+# Audio files, resampling and the espeak-ng speech synthesiser (corpus generator).
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_library(sf::openimageio INTERFACE IMPORTED)

@@ -7,5 +7,7 @@ namespace speechface::app {
 
 void add_doctor_command(CLI::App& root);
 void add_render_command(CLI::App& root);
+// `corpus make`, registered on the `corpus` subcommand.
+void add_corpus_make_command(CLI::App& corpus);
 
 }  // namespace speechface::app

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   speechface::app::add_doctor_command(root);
   speechface::app::add_render_command(root);
+  CLI::App* corpus = root.add_subcommand("corpus", "Make and check speech + 3-D marker corpora");
+  corpus->require_subcommand(1);
+  speechface::app::add_corpus_make_command(*corpus);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,51 @@
+// `speechface corpus make`: generates a speech + 3-D marker corpus (docs/corpus-model.md).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "app/commands.h"
+#include "corpus/generate.h"
+
+namespace speechface::app {
+
+namespace {
+struct CorpusMakeArgs {
+  std::string language;
+  std::filesystem::path out;
+  int train = 216;
+  int test = 100;
+  uint64_t seed = 1;
+  bool sentences = false;
+  bool force = false;
+};
+}  // namespace
+
+void add_corpus_make_command(CLI::App& corpus) {
+  auto args = std::make_shared<CorpusMakeArgs>();
+  CLI::App* cmd = corpus.add_subcommand(
+      "make", "Generate a corpus: espeak-ng speech, HTK phone labels and 3-D face markers from an articulatory model");
+  cmd->add_option("--lang", args->language, "Language: en or ja")->required()->check(CLI::IsMember({"en", "ja"}));
+  cmd->add_option("--out", args->out, "Corpus folder to create")->required();
+  cmd->add_option("--train", args->train, "Training (\"closed\") utterances")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--test", args->test, "Test (\"open\") utterances")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Speaker (voice, pitch, rate, face) and motion seed")->capture_default_str();
+  cmd->add_flag("--sentences", args->sentences, "Speak the sentence list instead of the word list");
+  cmd->add_flag("--force", args->force, "Write into a folder that is not empty");
+  cmd->callback([args] {
+    corpus::CorpusMakeOptions options;
+    options.language = corpus::parse_language(args->language);
+    options.out = args->out;
+    options.train = args->train;
+    options.test = args->test;
+    options.seed = args->seed;
+    options.sentences = args->sentences;
+    options.force = args->force;
+    const auto t0 = std::chrono::steady_clock::now();
+    const corpus::CorpusSummary s = corpus::make_corpus(options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s: %d training + %d test utterances, %.1f s of speech, made in %.1f s\n",
+                options.out.c_str(), s.train, s.test, s.audio_seconds, seconds);
+  });
+}
+
+}  // namespace speechface::app

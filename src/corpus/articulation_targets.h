@@ -1,0 +1,24 @@
+// Per-phone articulatory targets and Cohen-Massaro dominance of the corpus model
+// (docs/corpus-model.md has the table and its reasoning). Internal to the corpus module.
+#pragma once
+#include <string_view>
+
+#include "corpus/articulation.h"
+
+namespace speechface::corpus::detail {
+
+struct PhoneGesture {
+  Articulation target;      // where the phone drives each parameter
+  Articulation dominance;   // how strongly (alpha of the dominance function), per parameter
+  // A diphthong's second target; the phone's time is split between the two.
+  bool has_second = false;
+  Articulation second;
+  double rate_before = 20;  // 1/s: how fast the dominance decays before the centre (anticipation)
+  double rate_after = 25;   // 1/s: ... and after it (carry-over)
+  bool plateau = false;     // silences: full dominance over their whole span
+};
+
+// Throws Error for a phone outside phone_set(language).
+const PhoneGesture& phone_gesture(Language language, std::string_view phone);
+
+}  // namespace speechface::corpus::detail

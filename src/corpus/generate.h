@@ -1,0 +1,65 @@
+// `speechface corpus make`: a speech + 3-D marker corpus generated from espeak-ng speech
+// and the articulatory model, written in the corpus folder format of
+// ../shared/design/ARCHITECTURE.md (docs/corpus-model.md describes what it contains).
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "corpus/articulation.h"
+#include "corpus/espeak_speech.h"
+#include "corpus/generate_phones.h"
+#include "corpus/markers.h"
+#include "corpus/wordlists.h"
+
+namespace speechface::corpus {
+
+// One synthetic speaker: espeak voice (variant, pitch, rate) and face, drawn from a seed.
+struct SyntheticSpeaker {
+  EspeakVoice voice;
+  SpeakerFace face;
+};
+SyntheticSpeaker make_synthetic_speaker(Language language, uint64_t seed);
+
+constexpr int kCorpusSampleRate = 16000;
+
+struct GeneratedUtterance {
+  std::vector<int16_t> samples;    // mono, kCorpusSampleRate
+  std::vector<TimedPhone> phones;  // sample ranges at kCorpusSampleRate; "sil" first and last,
+                                   // the last ending at samples.size()
+  MarkerData markers;              // face + head markers, 100 Hz
+};
+
+// Speaks `text` and moves the face with it. The leading silence (0.40-0.50 s, closed
+// mouth) and trailing silence are the generator's; `utterance_seed` draws their length,
+// the dither, the head motion and the marker noise.
+GeneratedUtterance generate_utterance(Language language, const std::string& text,
+                                      const SyntheticSpeaker& speaker, uint64_t utterance_seed);
+
+// HTK label text: "start end phone" a line, times in 100 ns units.
+std::string htk_labels(const std::vector<TimedPhone>& phones, int sample_rate);
+
+struct CorpusMakeOptions {
+  Language language = Language::english;
+  std::filesystem::path out;
+  int train = 216;
+  int test = 100;
+  uint64_t seed = 1;
+  bool sentences = false;  // speak the sentence list instead of the word list
+  bool force = false;      // write into a folder that is not empty
+};
+
+struct CorpusSummary {
+  int train = 0;
+  int test = 0;
+  double audio_seconds = 0;
+};
+
+// Writes the corpus: wav/, lab/, markers/ per utterance, then train.list, test.list and
+// corpus.toml last (a folder without corpus.toml is an unfinished corpus). Every file is
+// written atomically. Throws Error when the lists are too short for the counts asked
+// for, or `out` is a non-empty folder and `force` is off.
+CorpusSummary make_corpus(const CorpusMakeOptions& options);
+
+}  // namespace speechface::corpus
