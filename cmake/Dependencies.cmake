@@ -10,9 +10,14 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
-# Audio files, resampling and the espeak-ng speech synthesiser (corpus generator).
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+# libsndfile: WAV headers and samples. Guarded: several modules ask for it.
+if(NOT TARGET PkgConfig::SNDFILE)
+  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+endif()
+# Resampling and the espeak-ng speech synthesiser (corpus generator).
+if(NOT TARGET PkgConfig::SAMPLERATE)
+  pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+endif()
 pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
 
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
