@@ -56,7 +56,8 @@ struct CorpusSummary {
   double audio_seconds = 0;
 };
 
-// Writes the corpus: wav/, lab/, markers/ per utterance, then train.list, test.list and
+// Writes the corpus: `train` and `test` prompts, evenly spaced through the lists (all of
+// them at full size); wav/, lab/, markers/ per utterance, then train.list, test.list and
 // corpus.toml last (a folder without corpus.toml is an unfinished corpus). Every file is
 // written atomically. Throws Error when the lists are too short for the counts asked
 // for, or `out` is a non-empty folder and `force` is off.

@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "corpus/corpus.h"
+#include "corpus/corpus_check.h"
 #include "testing.h"
 
 namespace speechface::corpus {
@@ -112,6 +114,26 @@ TEST_P(GeneratedCorpus, HasTheCorpusFolderLayout) {
   const std::string toml = read_bytes(c / "corpus.toml");
   EXPECT_NE(toml.find("language = \"" + language_code(GetParam()) + "\""), std::string::npos) << toml;
   EXPECT_NE(toml.find("\"forehead_2\"]"), std::string::npos) << toml;
+}
+
+TEST_P(GeneratedCorpus, LoadsAndPassesCorpusCheck) {
+  const Corpus corpus = load_corpus(corpus_dir(GetParam()));
+  EXPECT_EQ(corpus.language, language_code(GetParam()));
+  EXPECT_EQ(corpus.face_markers, face_marker_names());
+  EXPECT_EQ(corpus.head_markers, head_marker_names());
+  EXPECT_EQ(corpus.train.size(), 14u);
+  const CheckReport report = check_corpus(corpus);
+  EXPECT_TRUE(report.ok()) << report.to_text();
+  // A 20-word corpus may leave a test phone out of its training words; nothing else.
+  for (const std::string& w : report.warnings)
+    EXPECT_NE(w.find("never occurs in the training labels"), std::string::npos) << w;
+  // Head stabilisation leaves the face, whose rigid motion the generator added, with
+  // the head band fixed: its markers stay within the noise of their mean position.
+  const MarkerData m = load_stabilised_markers(corpus, corpus.train[0]);
+  const int head = m.marker_index("head_1");
+  ASSERT_GE(head, 0);
+  for (int f = 0; f < m.frames; ++f)
+    EXPECT_LT((m.at(f, head) - m.at(0, head)).norm(), 1.0) << "frame " << f;
 }
 
 TEST_P(GeneratedCorpus, LabelsAudioAndMarkersHaveTheSameDuration) {
