@@ -29,3 +29,13 @@ if(EXISTS ${SPEECHFACE_C3D_DIR}/Qualisys.c3d)
 endif()
 add_test(NAME e2e.corpus_check_not_a_corpus COMMAND speechface corpus check ${CMAKE_CURRENT_BINARY_DIR}/no-such-corpus)
 set_tests_properties(e2e.corpus_check_not_a_corpus PROPERTIES LABELS e2e WILL_FAIL TRUE)
+
+# The corpus generator (docs/corpus-model.md): a 20-utterance corpus per language, checked.
+foreach(lang en ja)
+  add_test(NAME e2e.corpus_make_${lang}
+           COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_corpus_${lang}
+                   -DLANG=${lang} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/corpus_make.cmake)
+  set_tests_properties(e2e.corpus_make_${lang} PROPERTIES LABELS e2e)
+endforeach()
+add_test(NAME e2e.corpus_make_bad_language COMMAND speechface corpus make --lang de --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_corpus_de)
+set_tests_properties(e2e.corpus_make_bad_language PROPERTIES LABELS e2e WILL_FAIL TRUE)

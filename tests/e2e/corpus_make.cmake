@@ -1,0 +1,22 @@
+# e2e: `speechface corpus make` writes a 20-utterance corpus that `corpus check` accepts.
+# Run as: cmake -DSPEECHFACE=<binary> -DOUT=<folder> -DLANG=en|ja -P corpus_make.cmake
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${SPEECHFACE} corpus make --lang ${LANG} --out ${OUT} --train 14 --test 6 --seed 3
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "corpus make failed (${rc}): ${out}${err}")
+endif()
+set(expected corpus.toml train.list test.list)
+if(LANG STREQUAL "en")
+  list(APPEND expected wav/tr001_pea.wav lab/tr001_pea.lab markers/tr001_pea.trc)
+endif()
+foreach(f ${expected})
+  if(NOT EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "corpus make did not write ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND ${SPEECHFACE} corpus check ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "corpus check rejected the generated corpus (${rc}): ${out}${err}")
+endif()
+message(STATUS "${out}")
