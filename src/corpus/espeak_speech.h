@@ -34,6 +34,8 @@ struct EspeakUtterance {
 // Synthesises `text` (UTF-8) with `voice`. Throws Error when espeak-ng cannot be
 // initialised, does not know the voice, or fails to synthesise. Deterministic: the same
 // text and voice give the same samples and events, in any order, in any process.
+// Forks: call it from a process whose other threads do not hold locks the child needs
+// (the product's commands are single-threaded while they generate).
 EspeakUtterance synthesize_with_espeak(const std::string& text, const EspeakVoice& voice);
 
 }  // namespace speechface::corpus

@@ -57,7 +57,7 @@ PromptList sentences(const char* embedded) {
   PromptList list;
   const size_t train_count = (all.size() * 2 + 2) / 3;
   for (size_t i = 0; i < all.size(); ++i) {
-    all[i].name = "s" + std::to_string(i + 1);
+    all[i].name = std::to_string(i + 1).insert(0, 1, 's');  // "s" + ... trips GCC 12's -Wrestrict
     (i < train_count ? list.train : list.test).push_back(all[i]);
   }
   return list;
