@@ -87,7 +87,7 @@ GeneratedUtterance generate_utterance(Language language, const std::string& text
 
   // Silence of our own around espeak's speech: the closed-mouth frames of the leading
   // silence are the base face of the method.
-  const auto lead = static_cast<int64_t>(std::llround(rng.uniform(0.40, 0.50) * kCorpusSampleRate));
+  const auto lead = static_cast<int64_t>(std::llround(rng.uniform(0.45, 0.55) * kCorpusSampleRate));
   const auto trail = static_cast<int64_t>(std::llround(rng.uniform(0.20, 0.30) * kCorpusSampleRate));
   const std::vector<float> voiced = resample(speech.samples, speech.sample_rate, kCorpusSampleRate);
 
@@ -186,7 +186,7 @@ CorpusSummary make_corpus(const CorpusMakeOptions& options) {
        << "head_markers = " << toml_string_array(head_marker_names()) << "\n"
        << "silence_phones = [\"sil\", \"sp\"]\n"
        << "# The closed-mouth base face: the frames inside the leading silence of every\n"
-       << "# training utterance (0.40-0.50 s here, mouth closed).\n"
+       << "# training utterance (0.45-0.55 s here, mouth closed).\n"
        << "base_face = \"leading-silence\"\n";
   write_file_atomic(options.out / "corpus.toml", toml.str());
   return summary;

@@ -31,7 +31,7 @@ struct GeneratedUtterance {
   MarkerData markers;              // face + head markers, 100 Hz
 };
 
-// Speaks `text` and moves the face with it. The leading silence (0.40-0.50 s, closed
+// Speaks `text` and moves the face with it. The leading silence (0.45-0.55 s, closed
 // mouth) and trailing silence are the generator's; `utterance_seed` draws their length,
 // the dither, the head motion and the marker noise.
 GeneratedUtterance generate_utterance(Language language, const std::string& text,
