@@ -16,5 +16,7 @@ void add_model_command(CLI::App& root);
 void add_rig_command(CLI::App& root);
 // Registers `train`, `align` and `recognize` on the `hmm` subcommand.
 void add_hmm_commands(CLI::App& hmm);
+// `corpus make`, registered on the `corpus` subcommand add_corpus_command creates.
+void add_corpus_make_command(CLI::App& corpus);
 
 }  // namespace speechface::app

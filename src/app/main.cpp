@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   speechface::app::add_head_command(root);
   speechface::app::add_markers_command(root);
   speechface::app::add_corpus_command(root);
+  speechface::app::add_corpus_make_command(*root.get_subcommand("corpus"));
   CLI::App* hmm = root.add_subcommand("hmm", "Phone HMMs: train, align, recognize, score");
   hmm->require_subcommand(1);
   speechface::app::add_hmm_commands(*hmm);
