@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <span>
 
 #include "vk/compute.h"
 #include "vk/graphics.h"
@@ -57,6 +58,50 @@ void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineSta
   b.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
   b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
   vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, nullptr, 0, nullptr);
+}
+
+VkRenderingAttachmentInfo colour_attachment(VkImageView view, VkClearColorValue clear = {}) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  a.clearValue.color = clear;
+  return a;
+}
+
+VkRenderingAttachmentInfo depth_attachment(VkImageView view, bool keep) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+  a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  a.storeOp = keep ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  a.clearValue.depthStencil = {1.0f, 0};
+  return a;
+}
+
+// One raster pass over every refined triangle: clear the attachments, draw, end.
+// `pipeline` may be null: the pass only clears (a shadow map no light casts into).
+void draw_pass(VkCommandBuffer cmd, const vk::GraphicsPipeline* pipeline, const vk::Buffer& triangles,
+               uint32_t index_count, uint32_t width, uint32_t height,
+               std::span<const VkRenderingAttachmentInfo> colours, const VkRenderingAttachmentInfo& depth) {
+  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  info.renderArea = {{0, 0}, {width, height}};
+  info.layerCount = 1;
+  info.colorAttachmentCount = static_cast<uint32_t>(colours.size());
+  info.pColorAttachments = colours.data();
+  info.pDepthAttachment = &depth;
+  vkCmdBeginRendering(cmd, &info);
+  if (pipeline) {
+    const VkViewport vp{0, 0, static_cast<float>(width), static_cast<float>(height), 0, 1};
+    const VkRect2D sc{{0, 0}, {width, height}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    pipeline->bind(cmd, nullptr);
+    vkCmdBindIndexBuffer(cmd, triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, index_count, 1, 0, 0, 0);
+  }
+  vkCmdEndRendering(cmd);
 }
 
 VkSampleCountFlagBits sample_bits(const vk::Context& ctx, int samples) {
@@ -282,32 +327,9 @@ double HeadRenderer::raster_floor_ms() {
     target.transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, r.queries, 0);
-    VkRenderingAttachmentInfo colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    colour.imageView = target.view();
-    colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    colour.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = r.depth->view();
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    depth.clearValue.depthStencil = {1.0f, 0};
-    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, {w, h}};
-    info.layerCount = 1;
-    info.colorAttachmentCount = 1;
-    info.pColorAttachments = &colour;
-    info.pDepthAttachment = &depth;
-    vkCmdBeginRendering(cmd, &info);
-    VkViewport vp{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
-    VkRect2D sc{{0, 0}, {w, h}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
-    r.flat_pipeline->bind(cmd, nullptr);
-    vkCmdBindIndexBuffer(cmd, r.triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, static_cast<uint32_t>(r.triangle_count * 3), 1, 0, 0, 0);
-    vkCmdEndRendering(cmd);
+    const VkRenderingAttachmentInfo colour = colour_attachment(target.view());
+    draw_pass(cmd, r.flat_pipeline.get(), r.triangles, static_cast<uint32_t>(r.triangle_count * 3), w, h, {&colour, 1},
+              depth_attachment(r.depth->view(), false));
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 1);
   });
   uint64_t ts[2] = {};
@@ -407,27 +429,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     // Shadow map from the key light (cleared to "far" = lit when no light casts).
     const uint32_t sm = static_cast<uint32_t>(r.settings.shadow_map_size);
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    VkRenderingAttachmentInfo shadow_depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    shadow_depth.imageView = r.shadow_map->view();
-    shadow_depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    shadow_depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    shadow_depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    shadow_depth.clearValue.depthStencil = {1.0f, 0};
-    VkRenderingInfo shadow_info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    shadow_info.renderArea = {{0, 0}, {sm, sm}};
-    shadow_info.layerCount = 1;
-    shadow_info.pDepthAttachment = &shadow_depth;
-    vkCmdBeginRendering(cmd, &shadow_info);
-    if (has_shadow) {
-      VkViewport vp{0, 0, static_cast<float>(sm), static_cast<float>(sm), 0, 1};
-      VkRect2D sc{{0, 0}, {sm, sm}};
-      vkCmdSetViewport(cmd, 0, 1, &vp);
-      vkCmdSetScissor(cmd, 0, 1, &sc);
-      r.shadow_pipeline->bind(cmd, nullptr);
-      vkCmdBindIndexBuffer(cmd, r.triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
-      vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
-    }
-    vkCmdEndRendering(cmd);
+    draw_pass(cmd, has_shadow ? r.shadow_pipeline.get() : nullptr, r.triangles, tri_indices, sm, sm, {},
+              depth_attachment(r.shadow_map->view(), true));
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 5);
 
@@ -435,59 +438,27 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     const glm::vec4 bg = r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
     r.resolved[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     if (msaa) r.msaa_targets[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    VkRenderingAttachmentInfo beauty{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    beauty.imageView = msaa ? r.msaa_targets[0]->view() : r.resolved[0]->view();
-    beauty.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    beauty.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    beauty.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-    beauty.clearValue.color = {{bg.r, bg.g, bg.b, bg.a}};
+    VkRenderingAttachmentInfo beauty = colour_attachment(msaa ? r.msaa_targets[0]->view() : r.resolved[0]->view(),
+                                                         {{bg.r, bg.g, bg.b, bg.a}});
     if (msaa) {
+      beauty.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;  // only the resolve is kept
       beauty.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
       beauty.resolveImageView = r.resolved[0]->view();
       beauty.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     }
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = r.depth->view();
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    depth.clearValue.depthStencil = {1.0f, 0};
-    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, {w, h}};
-    info.layerCount = 1;
-    info.colorAttachmentCount = 1;
-    info.pColorAttachments = &beauty;
-    info.pDepthAttachment = &depth;
-    vkCmdBeginRendering(cmd, &info);
-    VkViewport vp{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
-    VkRect2D sc{{0, 0}, {w, h}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
-    r.main_pipeline->bind(cmd, nullptr);
-    vkCmdBindIndexBuffer(cmd, r.triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
-    vkCmdEndRendering(cmd);
+    draw_pass(cmd, r.main_pipeline.get(), r.triangles, tri_indices, w, h, {&beauty, 1},
+              depth_attachment(r.depth->view(), false));
 
-    // AOV pass: normal, albedo, depth, id at one sample per pixel.
+    // AOV pass: normal, albedo, depth, id at one sample per pixel; all cleared to zero.
     std::vector<VkRenderingAttachmentInfo> aovs;
     for (size_t i = 1; i < kTargetFormats.size(); ++i) {
       r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-      VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-      a.imageView = r.resolved[i]->view();
-      a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-      a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // the clear value is zero: float and uint alike
-      aovs.push_back(a);
+      aovs.push_back(colour_attachment(r.resolved[i]->view()));
     }
     r.aov_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    depth.imageView = r.aov_depth->view();
-    info.colorAttachmentCount = static_cast<uint32_t>(aovs.size());
-    info.pColorAttachments = aovs.data();
-    vkCmdBeginRendering(cmd, &info);
-    r.aov_pipeline->bind(cmd, nullptr);
-    vkCmdDrawIndexed(cmd, tri_indices, 1, 0, 0, 0);
-    vkCmdEndRendering(cmd);
+    draw_pass(cmd, r.aov_pipeline.get(), r.triangles, tri_indices, w, h, aovs,
+              depth_attachment(r.aov_depth->view(), false));
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 6);
 
     for (size_t i = 0; i < r.resolved.size(); ++i) {
