@@ -12,9 +12,15 @@ find_package(Threads REQUIRED)
 find_package(Imath CONFIG REQUIRED)  # half floats of the render targets (comes with OpenEXR)
 find_package(tinyobjloader CONFIG REQUIRED)
 
-# Audio in (libsndfile: WAV/FLAC/OGG headers and samples) and resampling (libsamplerate).
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+# libsndfile: WAV headers and samples. Guarded: several modules ask for it.
+if(NOT TARGET PkgConfig::SNDFILE)
+  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+endif()
+# Resampling and the espeak-ng speech synthesiser (corpus generator).
+if(NOT TARGET PkgConfig::SAMPLERATE)
+  pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+endif()
+pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
 
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

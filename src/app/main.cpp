@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   speechface::app::add_hmm_commands(*hmm);
   speechface::app::add_hmm_score_command(*hmm);
   speechface::app::add_model_command(root);
+  speechface::app::add_corpus_make_command(*root.get_subcommand("corpus"));
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
