@@ -45,7 +45,8 @@ speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv s
 
 add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp
   src/app/markers_command.cpp src/app/corpus_command.cpp src/app/hmm_score_command.cpp src/app/hmm_command.cpp
-  src/app/model_command.cpp src/app/corpus_make_command.cpp)
+  src/app/model_command.cpp src/app/corpus_make_command.cpp
+  src/app/face_pipeline.cpp src/app/face_command.cpp src/app/animate_command.cpp)
 target_link_libraries(speechface PRIVATE speechface_render speechface_corpus speechface_hmm speechface_face
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

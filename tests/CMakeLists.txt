@@ -70,3 +70,12 @@ foreach(lang en ja)
 endforeach()
 add_test(NAME e2e.corpus_make_bad_language COMMAND speechface corpus make --lang de --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_corpus_de)
 set_tests_properties(e2e.corpus_make_bad_language PROPERTIES LABELS e2e WILL_FAIL TRUE)
+
+# speech -> face: corpus make, hmm train, face train, face eval, animate (seconds).
+find_program(SPEECHFACE_FFMPEG ffmpeg)
+add_test(NAME e2e.face_train_eval_animate
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_face
+                 -DFFMPEG=${SPEECHFACE_FFMPEG} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/face_train_eval_animate.cmake)
+set_tests_properties(e2e.face_train_eval_animate PROPERTIES LABELS e2e)
+add_test(NAME e2e.animate_missing_model COMMAND speechface animate ${PROJECT_SOURCE_DIR}/README.md --model ${CMAKE_CURRENT_BINARY_DIR}/no-such-model --out ${CMAKE_CURRENT_BINARY_DIR}/x.json)
+set_tests_properties(e2e.animate_missing_model PROPERTIES LABELS e2e WILL_FAIL TRUE)

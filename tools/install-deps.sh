@@ -14,6 +14,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtinyobjloader-dev
   # tests, benchmarks, reference tools, previews
   libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc
+  gnuplot-nox  # `face eval --plot` (PNG via pngcairo)
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
 )
 

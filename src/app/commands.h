@@ -14,6 +14,10 @@ void add_hmm_score_command(CLI::App& hmm);
 void add_model_command(CLI::App& root);
 // Registers `train`, `align` and `recognize` on the `hmm` subcommand.
 void add_hmm_commands(CLI::App& hmm);
+// `face train` and `face eval` (src/app/face_command.cpp).
+void add_face_command(CLI::App& root);
+// `animate WAV --model MODEL --out ANIM` (src/app/animate_command.cpp).
+void add_animate_command(CLI::App& root);
 // `corpus make`, registered on the `corpus` subcommand add_corpus_command creates.
 void add_corpus_make_command(CLI::App& corpus);
 

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   speechface::app::add_hmm_score_command(*hmm);
   speechface::app::add_model_command(root);
   speechface::app::add_corpus_make_command(*root.get_subcommand("corpus"));
+  speechface::app::add_face_command(root);
+  speechface::app::add_animate_command(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

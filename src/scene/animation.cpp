@@ -121,6 +121,10 @@ Animation read_animation(const std::filesystem::path& path) {
 }
 
 void write_animation_json(const std::filesystem::path& path, const Animation& anim) {
+  write_file_atomic(path, animation_to_json(anim).dump(1) + "\n");
+}
+
+nlohmann::json animation_to_json(const Animation& anim) {
   nlohmann::json j;
   j["format"] = kFormat;
   j["version"] = kVersion;
@@ -132,7 +136,7 @@ void write_animation_json(const std::filesystem::path& path, const Animation& an
     if (anim.has_jaw) f["jaw_degrees"] = s.jaw_radians * 180.0 / kPi;
     j["frames"].push_back(std::move(f));
   }
-  write_file_atomic(path, j.dump(1) + "\n");
+  return j;
 }
 
 void write_animation_csv(const std::filesystem::path& path, const Animation& anim) {

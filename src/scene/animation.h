@@ -2,6 +2,7 @@
 // JSON (docs/animation-format.md) or CSV with a header "frame,time,w1..wK,jaw_degrees".
 #pragma once
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct Animation {
 
 Animation read_animation(const std::filesystem::path& path);  // by extension: .json / .csv
 void write_animation_json(const std::filesystem::path& path, const Animation& anim);
+// The JSON document write_animation_json writes, for writers that add keys of their own
+// (readers ignore extra keys, e.g. the 100 Hz debug track of `speechface animate`).
+nlohmann::json animation_to_json(const Animation& anim);
 void write_animation_csv(const std::filesystem::path& path, const Animation& anim);
 
 }  // namespace speechface::scene

@@ -1,0 +1,82 @@
+#include "app/face_pipeline.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "audio/audio.h"
+#include "audio/features.h"
+#include "core/error.h"
+#include "face/resample.h"
+
+namespace speechface::app {
+namespace fs = std::filesystem;
+
+SpeechFaceModel load_speechface_model(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a folder (expected a model folder from `face train`)");
+  SpeechFaceModel model;
+  model.face = face::read_face_model(dir);
+  model.phones = hmm::load_phone_model(dir);
+  return model;
+}
+
+StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameState>& frames) {
+  StatePath path;
+  path.phone.reserve(frames.size());
+  path.state.reserve(frames.size());
+  for (const hmm::FrameState& f : frames) {
+    path.phone.push_back(set.model_name(f.model));
+    path.state.push_back(f.state);
+  }
+  return path;
+}
+
+Eigen::MatrixXd face_markers_on_feature_frames(const corpus::Corpus& corpus, const std::string& utt,
+                                               long feature_frames) {
+  const corpus::MarkerData data = corpus::load_stabilised_markers(corpus, utt);
+  if (data.rate <= 0) throw Error(corpus.markers(utt).string() + ": marker rate is not positive");
+  const auto n = static_cast<Eigen::Index>(corpus.face_markers.size());
+  Eigen::MatrixXd frames(data.frames, 3 * n);
+  for (Eigen::Index m = 0; m < n; ++m) {
+    const int index = data.marker_index(corpus.face_markers[static_cast<std::size_t>(m)]);
+    if (index < 0)
+      throw Error(corpus.markers(utt).string() + ": face marker '" + corpus.face_markers[static_cast<std::size_t>(m)] +
+                  "' is missing");
+    for (int f = 0; f < data.frames; ++f) frames.block<1, 3>(f, 3 * m) = data.at(f, index).transpose();
+  }
+  // Marker frame 0 is at 0 s; feature frame t is centred at frame_time(t).
+  face::ResampleOptions options;
+  options.output_start_s = audio::frame_time(0);
+  options.output_frames = feature_frames;
+  constexpr double kFeatureRate = static_cast<double>(audio::kSampleRate) / audio::kFrameShift;  // 100 Hz
+  return face::resample(frames, data.rate, kFeatureRate, options);
+}
+
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& job) {
+  unsigned count = threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency());
+  count = static_cast<unsigned>(std::min<std::size_t>(count, std::max<std::size_t>(n, 1)));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr first_error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        job(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = std::current_exception();
+        next = n;  // stop handing out work
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < count; ++k) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (first_error) std::rethrow_exception(first_error);
+}
+
+}  // namespace speechface::app
