@@ -59,11 +59,11 @@ double head_sdf(const V3& world) {
   double d = ellipsoid(p, V3(0, 88, -100), V3(74, 86, 95));                      // cranium
   d = smooth_union(d, ellipsoid(p, V3(0, 112, -108), V3(69, 60, 82)), 20.0);      // parietal dome
   d = smooth_union(d, ellipsoid(p, V3(0, 44, -60), V3(60, 58, 56)), 14.0);        // midface
-  d = smooth_union(d, ellipsoid(p, V3(0, -4, -60), V3(50, 42, 48)), 16.0);        // lower face
+  d = smooth_union(d, ellipsoid(p, V3(0, -8, -58), V3(50, 44, 50)), 16.0);        // lower face and jaw
   d = smooth_union(d, ellipsoid(p, V3(30, 16, -46), V3(28, 30, 30)), 18.0);      // cheeks
   d = smooth_union(d, ellipsoid(p, V3(0, 2, -33), V3(35, 28, 32)), 10.0);         // muzzle over the teeth
-  d = smooth_union(d, ellipsoid(p, V3(0, -41, -17), V3(19, 14, 12)), 9.0);        // chin
-  d = smooth_union(d, capsule(p, V3(47, -20, -80), V3(19, -45, -24), 6.0, 6.0), 10.0);  // jaw line
+  d = smooth_union(d, ellipsoid(p, V3(0, -41, -17), V3(19, 14, 12)), 12.0);       // chin
+  d = smooth_union(d, capsule(p, V3(46, -22, -80), V3(17, -44, -22), 7.0, 7.5), 14.0);  // jaw line
   {
     // Neck: an elliptic cylinder below the head, blended into jaw and skull.
     const double top = -20.0, bottom = -230.0;
@@ -78,7 +78,7 @@ double head_sdf(const V3& world) {
   // Brow ridge.
   d = smooth_union(d, capsule(p, V3(8, 80, -4), V3(46, 79, -22), 6.0, 5.0), 8.0);
   // Eye sockets, the lids over the eyeball, and the lid opening (the eyeball shows there).
-  d = smooth_subtract(d, ellipsoid(p, V3(32, 63, -8), V3(17, 12, 13)), 6.0);
+  d = smooth_subtract(d, ellipsoid(p, V3(32, 63, -8), V3(15, 11.5, 12)), 6.0);
   d = smooth_union(d, (p - kLand.eye_centre).norm() - (kLand.eye_radius + 1.5), 2.5);
   d = smooth_subtract(d, ellipsoid(p, V3(32, 61.8, -12), V3(17.0, 5.4, 14)), 1.2);
   // Nose: bridge, tip, alae; nostrils under the tip.
