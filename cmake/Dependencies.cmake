@@ -15,6 +15,7 @@ find_package(tinyobjloader CONFIG REQUIRED)
 # Audio in (libsndfile: WAV/FLAC/OGG headers and samples) and resampling (libsamplerate).
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)  # the corpus generator's speech
 
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

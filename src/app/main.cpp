@@ -15,10 +15,13 @@ int main(int argc, char** argv) {
   speechface::app::add_head_command(root);
   speechface::app::add_markers_command(root);
   speechface::app::add_corpus_command(root);
+  speechface::app::add_corpus_make_command(*root.get_subcommand("corpus"));
   CLI::App* hmm = root.add_subcommand("hmm", "Phone HMMs: train, align, recognize, score");
   hmm->require_subcommand(1);
+  speechface::app::add_hmm_commands(*hmm);
   speechface::app::add_hmm_score_command(*hmm);
   speechface::app::add_model_command(root);
+  speechface::app::add_rig_command(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

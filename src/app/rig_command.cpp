@@ -1,0 +1,86 @@
+// `speechface rig build` (difference shapes and jaw from a face model on a bound mesh)
+// and `speechface rig info`.
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "face/model_file.h"
+#include "rig/binding.h"
+#include "rig/rig_builder.h"
+#include "rig/rig_file.h"
+
+namespace speechface::app {
+
+namespace {
+namespace fs = std::filesystem;
+
+struct BuildOptions {
+  fs::path mesh, binding, model, out;
+  rig::RigBuildOptions rig;
+};
+
+fs::path rig_json(const fs::path& p) { return fs::is_directory(p) ? p / "rig.json" : p; }
+
+void build(const BuildOptions& o) {
+  const rig::Mesh mesh = rig::read_obj(o.mesh);
+  std::vector<rig::BoundMarker> markers;
+  for (const rig::MarkerBinding& b : rig::read_binding(o.binding, mesh)) markers.push_back({b.name, b.position, b.face});
+  const face::FaceModelFile model = face::read_face_model(o.model);
+  rig::RigBuildReport report;
+  const rig::Rig rig = rig::build_rig(mesh, markers, model.pca, o.rig, &report);
+  rig::write_rig(o.out, rig);
+  std::printf("rig: %s\n  %d components, %d skin vertices moved, model->mesh scale %.4f (alignment rms %.2f)\n",
+              (o.out / "rig.json").c_str(), rig.components, report.moved_vertices, report.scale, report.alignment_rms);
+  for (size_t q = 0; q < report.jaw_degrees.size(); ++q)
+    std::printf("  PCA%zu: [%.2f, %.2f], jaw %.2f deg at max\n", q + 1, rig.weight_min[q], rig.weight_max[q],
+                report.jaw_degrees[q]);
+}
+
+void info(const fs::path& path) {
+  const rig::Rig rig = rig::read_rig(rig_json(path));
+  std::printf("cage: %d vertices, %d faces, units %s\n", rig.cage.vertex_count(), rig.cage.face_count(),
+              rig.units.c_str());
+  for (const std::string& g : rig.cage.groups) {
+    int faces = 0;
+    const int gi = rig.cage.group_index(g);
+    for (int f : rig.cage.face_group) faces += f == gi;
+    int max_level = 4;
+    for (const rig::RigPart& p : rig.parts)
+      if (p.group == g) max_level = p.max_level;
+    std::printf("  %-14s %6d faces, max level %d\n", g.c_str(), faces, max_level);
+  }
+  std::printf("components: %d\n", rig.components);
+  for (int q = 0; q < rig.components; ++q) {
+    size_t plus = 0, minus = 0;
+    for (const rig::Target& t : rig.targets)
+      if (t.component == q) (t.positive ? plus : minus) += t.vertices.size();
+    std::printf("  PCA%d: [%.3f, %.3f], PCA'+ moves %zu vertices, PCA'- %zu, jaw %.3f deg per unit\n", q + 1,
+                rig.weight_min[static_cast<size_t>(q)], rig.weight_max[static_cast<size_t>(q)], plus, minus,
+                rig.jaw.degrees_per_weight.empty() ? 0.0 : rig.jaw.degrees_per_weight[static_cast<size_t>(q)]);
+  }
+  std::printf("jaw: pivot (%.2f, %.2f, %.2f), axis (%.3f, %.3f, %.3f), %zu weighted vertices\n", rig.jaw.pivot.x(),
+              rig.jaw.pivot.y(), rig.jaw.pivot.z(), rig.jaw.axis.x(), rig.jaw.axis.y(), rig.jaw.axis.z(),
+              rig.jaw.vertices.size());
+}
+}  // namespace
+
+void add_rig_command(CLI::App& root) {
+  CLI::App* rig = root.add_subcommand("rig", "Rigs: difference face shapes and the jaw on a head mesh");
+  rig->require_subcommand(1);
+  auto o = std::make_shared<BuildOptions>();
+  CLI::App* b = rig->add_subcommand("build", "Build PCA'q+/- shapes and the jaw from a face model (docs/rig-format.md)");
+  b->add_option("--mesh", o->mesh, "Head mesh (OBJ with groups: skin, teeth_lower, tongue, ...)")->required()->check(CLI::ExistingFile);
+  b->add_option("--binding", o->binding, "Marker binding (TOML, docs/head-model.md)")->required()->check(CLI::ExistingFile);
+  b->add_option("--model", o->model, "Model folder with face.json")->required();
+  b->add_option("--out", o->out, "Rig folder to write (rig.json + cage.obj)")->required();
+  b->add_option("--sigma", o->rig.cluster_sigma, "Cluster fall-off along the surface (mesh units)")->capture_default_str();
+  b->add_option("--lip-smoothing", o->rig.lip_smoothing_passes, "Smoothing passes over the lips")->capture_default_str();
+  b->callback([o] { build(*o); });
+  auto path = std::make_shared<fs::path>();
+  CLI::App* i = rig->add_subcommand("info", "Components, ranges, jaw axis and vertex counts of a rig");
+  i->add_option("rig", *path, "Rig folder or rig.json")->required();
+  i->callback([path] { info(*path); });
+}
+
+}  // namespace speechface::app
