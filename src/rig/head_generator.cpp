@@ -84,8 +84,8 @@ double head_sdf(const V3& world) {
   // Nose: bridge, tip, alae; nostrils under the tip.
   d = smooth_union(d, capsule(p, V3(0, 74, -9), V3(0, 40, 11), 5.0, 7.5), 5.0);
   d = smooth_union(d, (p - V3(0, 32, 13)).norm() - 8.5, 5.0);
-  d = smooth_union(d, ellipsoid(p, V3(12, 27, 1), V3(6.5, 6, 7)), 4.0);
-  d = smooth_subtract(d, ellipsoid(p, V3(5.5, 23.5, 7.5), V3(2.6, 1.8, 4.0)), 1.5);
+  d = smooth_union(d, ellipsoid(p, V3(12, 27, 1), V3(6, 5.5, 6.5)), 6.0);
+  d = smooth_subtract(d, ellipsoid(p, V3(5.0, 23.0, 9.0), V3(2.4, 1.6, 3.5)), 1.5);
   // Lips: two tubes along the arch that meet on the mouth line (y = 0).
   const V3 u = unbend(p);
   d = smooth_union(d, ellipsoid(u, V3(0, 4.9, -2.2), V3(25, 5.4, 7.5)), 2.0);     // upper
