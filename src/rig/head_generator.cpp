@@ -59,11 +59,11 @@ double head_sdf(const V3& world) {
   double d = ellipsoid(p, V3(0, 88, -100), V3(74, 86, 95));                      // cranium
   d = smooth_union(d, ellipsoid(p, V3(0, 112, -108), V3(69, 60, 82)), 20.0);      // parietal dome
   d = smooth_union(d, ellipsoid(p, V3(0, 44, -60), V3(60, 58, 56)), 14.0);        // midface
-  d = smooth_union(d, ellipsoid(p, V3(0, -4, -60), V3(50, 42, 48)), 16.0);        // lower face
+  d = smooth_union(d, ellipsoid(p, V3(0, -8, -58), V3(50, 44, 50)), 16.0);        // lower face and jaw
   d = smooth_union(d, ellipsoid(p, V3(30, 16, -46), V3(28, 30, 30)), 18.0);      // cheeks
   d = smooth_union(d, ellipsoid(p, V3(0, 2, -33), V3(35, 28, 32)), 10.0);         // muzzle over the teeth
-  d = smooth_union(d, ellipsoid(p, V3(0, -41, -17), V3(19, 14, 12)), 9.0);        // chin
-  d = smooth_union(d, capsule(p, V3(47, -20, -80), V3(19, -45, -24), 6.0, 6.0), 10.0);  // jaw line
+  d = smooth_union(d, ellipsoid(p, V3(0, -41, -17), V3(19, 14, 12)), 12.0);       // chin
+  d = smooth_union(d, capsule(p, V3(46, -22, -80), V3(17, -44, -22), 7.0, 7.5), 14.0);  // jaw line
   {
     // Neck: an elliptic cylinder below the head, blended into jaw and skull.
     const double top = -20.0, bottom = -230.0;
@@ -78,14 +78,14 @@ double head_sdf(const V3& world) {
   // Brow ridge.
   d = smooth_union(d, capsule(p, V3(8, 80, -4), V3(46, 79, -22), 6.0, 5.0), 8.0);
   // Eye sockets, the lids over the eyeball, and the lid opening (the eyeball shows there).
-  d = smooth_subtract(d, ellipsoid(p, V3(32, 63, -8), V3(17, 12, 13)), 6.0);
+  d = smooth_subtract(d, ellipsoid(p, V3(32, 63, -8), V3(15, 11.5, 12)), 6.0);
   d = smooth_union(d, (p - kLand.eye_centre).norm() - (kLand.eye_radius + 1.5), 2.5);
   d = smooth_subtract(d, ellipsoid(p, V3(32, 61.8, -12), V3(17.0, 5.4, 14)), 1.2);
   // Nose: bridge, tip, alae; nostrils under the tip.
   d = smooth_union(d, capsule(p, V3(0, 74, -9), V3(0, 40, 11), 5.0, 7.5), 5.0);
   d = smooth_union(d, (p - V3(0, 32, 13)).norm() - 8.5, 5.0);
-  d = smooth_union(d, ellipsoid(p, V3(12, 27, 1), V3(6.5, 6, 7)), 4.0);
-  d = smooth_subtract(d, ellipsoid(p, V3(5.5, 23.5, 7.5), V3(2.6, 1.8, 4.0)), 1.5);
+  d = smooth_union(d, ellipsoid(p, V3(12, 27, 1), V3(6, 5.5, 6.5)), 6.0);
+  d = smooth_subtract(d, ellipsoid(p, V3(5.0, 23.0, 9.0), V3(2.4, 1.6, 3.5)), 1.5);
   // Lips: two tubes along the arch that meet on the mouth line (y = 0).
   const V3 u = unbend(p);
   d = smooth_union(d, ellipsoid(u, V3(0, 4.9, -2.2), V3(25, 5.4, 7.5)), 2.0);     // upper
