@@ -79,3 +79,11 @@ add_test(NAME e2e.face_train_eval_animate
 set_tests_properties(e2e.face_train_eval_animate PROPERTIES LABELS e2e)
 add_test(NAME e2e.animate_missing_model COMMAND speechface animate ${PROJECT_SOURCE_DIR}/README.md --model ${CMAKE_CURRENT_BINARY_DIR}/no-such-model --out ${CMAKE_CURRENT_BINARY_DIR}/x.json)
 set_tests_properties(e2e.animate_missing_model PROPERTIES LABELS e2e WILL_FAIL TRUE)
+
+# Rigging both heads (the default one and MakeHuman's) from the shipped face model.
+add_executable(test_rig_heads rig/rig_heads_test.cpp)
+target_link_libraries(test_rig_heads PRIVATE speechface_render speechface_rig speechface_testing GTest::gtest_main)
+target_compile_definitions(test_rig_heads PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+speechface_warnings(test_rig_heads)
+gtest_discover_tests(test_rig_heads PROPERTIES LABELS gpu
+                     ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
