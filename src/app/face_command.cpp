@@ -38,6 +38,7 @@ struct FaceTrainArgs {
   fs::path corpus, hmm, out;
   int components = 5;
   double min_contribution = 0;
+  int min_count = 1;
   int threads = 0;
 };
 
@@ -98,6 +99,7 @@ void train(const FaceTrainArgs& a) {
   options.pca.components = a.components;
   options.pca.min_contribution = a.min_contribution;
   options.mapping.silence_phones = corpus.silence_phones;
+  options.mapping.min_count = a.min_count;
   options.marker_names = corpus.face_markers;
   const face::FaceModelFile model = face::train_face_model(utterances, options);
 
@@ -276,6 +278,10 @@ void add_face_command(CLI::App& root) {
   train_cmd->add_option("--min-contribution", t->min_contribution,
                         "Instead of K: the smallest K whose cumulative contribution reaches this (0..1)")
       ->check(CLI::Range(0.0, 1.0));
+  train_cmd->add_option("--min-count", t->min_count,
+                        "Contexts with fewer training frames back off (PSV -> SV -> V; docs/face-model.md)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   train_cmd->add_option("--threads", t->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
   train_cmd->callback([t] { train(*t); });
 
