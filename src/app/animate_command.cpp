@@ -85,7 +85,7 @@ void animate(const AnimateArgs& a) {
     try {
       path = to_state_path(set, hmm::recognize(set, model.phones.bigram, features, model.phones.decode));
     } catch (const Error& e) {
-      if (features.rows() >= kShortAudioFrames) throw Error(a.wav.string() + ": recognition failed: " + e.what());
+      if (features.rows() >= kShortAudioFrames) throw Error(a.wav.string() + ": " + e.what());
       std::fprintf(stderr, "animate: %s is %.0f ms long, too short to recognise: closed mouth\n", a.wav.c_str(),
                    1000 * duration);
     }

@@ -65,7 +65,7 @@ StatePath align(const hmm::PhoneModel& phones, const hmm::TrainingUtterance& u) 
   try {
     return to_state_path(phones.hmms, hmm::force_align(phones.hmms, u.features, u.phones));
   } catch (const Error& e) {
-    throw Error(u.name + ": forced alignment failed: " + e.what());
+    throw Error(u.name + ": " + e.what());
   }
 }
 
@@ -144,7 +144,7 @@ EvaluatedList evaluate_list(const SpeechFaceModel& model, const corpus::Corpus& 
     try {
       decoded = hmm::recognize_path(set, model.phones.bigram, u.features, model.phones.decode);
     } catch (const Error& e) {
-      throw Error(u.name + ": recognition failed: " + e.what());
+      throw Error(u.name + ": " + e.what());
     }
     StatePath recognised = to_state_path(set, decoded.frames);
     out.decoded[i] = {u.name, markers, std::move(recognised.phone), std::move(recognised.state)};

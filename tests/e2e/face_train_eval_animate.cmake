@@ -23,6 +23,18 @@ foreach(f face.json hmmdefs.mmf phones.list bigram.json info.json)
 endforeach()
 run(model info ${OUT}/model)
 
+# HMMs of another language: face train must stop and name the utterance and the phone.
+run(corpus make --lang ja --out ${OUT}/ja --train 6 --test 0 --seed 1)
+run(hmm train --data ${OUT}/ja --out ${OUT}/hmm_ja --mixtures 1 --iterations 1)
+execute_process(COMMAND ${SPEECHFACE} face train --corpus ${OUT}/corpus --hmm ${OUT}/hmm_ja --out ${OUT}/bad_model
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "error: tr[0-9]+_[a-z]+: forced alignment: .*phone \"[A-Z]+\"")
+  message(FATAL_ERROR "face train with Japanese HMMs on an English corpus: expected an error naming the utterance and phone, got (${rc}):\n${err}")
+endif()
+if(EXISTS ${OUT}/bad_model/face.json)
+  message(FATAL_ERROR "face train failed but left ${OUT}/bad_model/face.json")
+endif()
+
 run(face eval --model ${OUT}/model --corpus ${OUT}/corpus --format json)
 set(json "${last_out}")
 foreach(set closed open closed_forced open_forced)
