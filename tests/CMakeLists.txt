@@ -73,9 +73,10 @@ set_tests_properties(e2e.corpus_make_bad_language PROPERTIES LABELS e2e WILL_FAI
 
 # speech -> face: corpus make, hmm train, face train, face eval, animate (seconds).
 find_program(SPEECHFACE_FFMPEG ffmpeg)
+find_program(SPEECHFACE_GNUPLOT gnuplot)
 add_test(NAME e2e.face_train_eval_animate
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_face
-                 -DFFMPEG=${SPEECHFACE_FFMPEG} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/face_train_eval_animate.cmake)
+                 -DFFMPEG=${SPEECHFACE_FFMPEG} -DGNUPLOT=${SPEECHFACE_GNUPLOT} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/face_train_eval_animate.cmake)
 set_tests_properties(e2e.face_train_eval_animate PROPERTIES LABELS e2e)
 add_test(NAME e2e.animate_missing_model COMMAND speechface animate ${PROJECT_SOURCE_DIR}/README.md --model ${CMAKE_CURRENT_BINARY_DIR}/no-such-model --out ${CMAKE_CURRENT_BINARY_DIR}/x.json)
 set_tests_properties(e2e.animate_missing_model PROPERTIES LABELS e2e WILL_FAIL TRUE)

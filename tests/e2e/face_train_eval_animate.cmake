@@ -1,7 +1,7 @@
 # e2e: the whole speech -> face chain as a user runs it, on a tiny generated corpus:
 # corpus make -> hmm train (1 mixture, 1 pass) -> face train -> face eval -> animate.
 # Seconds, not minutes; the numbers are not judged here (docs/results.md), the joins are.
-# Run as: cmake -DSPEECHFACE=<binary> -DOUT=<folder> [-DFFMPEG=<ffmpeg>] -P face_train_eval_animate.cmake
+# Run as: cmake -DSPEECHFACE=<binary> -DOUT=<folder> [-DFFMPEG=<ffmpeg>] [-DGNUPLOT=<gnuplot>] -P face_train_eval_animate.cmake
 file(REMOVE_RECURSE ${OUT})
 function(run)
   execute_process(COMMAND ${SPEECHFACE} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -57,6 +57,24 @@ endif()
 run(face eval --model ${OUT}/model --corpus ${OUT}/corpus --format md)
 if(NOT last_out MATCHES "\\| psv-mlpg \\|")
   message(FATAL_ERROR "face eval --format md: no psv-mlpg row:\n${last_out}")
+endif()
+
+# --plot: a PNG of PCA1-3 for one test utterance (needs gnuplot; skipped without it).
+if(GNUPLOT)
+  file(STRINGS ${OUT}/corpus/test.list plot_utts)
+  list(GET plot_utts 0 plot_utt)
+  run(face eval --model ${OUT}/model --corpus ${OUT}/corpus --plot ${plot_utt} --plot-out ${OUT}/plot/${plot_utt}.png)
+  file(READ ${OUT}/plot/${plot_utt}.png magic LIMIT 8 HEX)
+  if(NOT magic STREQUAL "89504e470d0a1a0a")
+    message(FATAL_ERROR "face eval --plot: ${OUT}/plot/${plot_utt}.png is not a PNG (${magic})")
+  endif()
+  execute_process(COMMAND ${SPEECHFACE} face eval --model ${OUT}/model --corpus ${OUT}/corpus --plot no_such_utt
+                          --plot-out ${OUT}/plot/x.png RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+  if(rc EQUAL 0 OR NOT err MATCHES "no utterance 'no_such_utt'")
+    message(FATAL_ERROR "face eval --plot of an unknown utterance: expected an error, got (${rc}) ${err}")
+  endif()
+else()
+  message(STATUS "gnuplot not found: --plot check skipped")
 endif()
 
 # WAV duration from the header: byte rate (offset 28) and the size of the "data" chunk.
