@@ -88,3 +88,9 @@ target_compile_definitions(test_rig_heads PRIVATE SPEECHFACE_SOURCE_DIR="${PROJE
 speechface_warnings(test_rig_heads)
 gtest_discover_tests(test_rig_heads PROPERTIES LABELS gpu
                      ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
+
+# Audio-driven scenes: speech -> animation -> frames with the shipped model and rig.
+add_test(NAME e2e.audio_driven_scene
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_audio
+                 -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/audio_scene.cmake)
+set_tests_properties(e2e.audio_driven_scene PROPERTIES LABELS "e2e;gpu")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # make demo: speech in, a rendered talking head out, on the shipped defaults
 # (assets/model, assets/head/rig, scenes/demo.toml). Needs no ../shared.
-# Leaves in out/demo/: speech.wav, anim.json (+ the debug track), frames/*.exr,
+# Leaves in out/demo/: speech.wav, frames/*.exr (+ frames/animation.json, with the debug track),
 # preview.mp4 (sRGB, H.264, with the audio) and contact_sheet.png (every 10th frame).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,8 +12,7 @@ mkdir -p "$out/png"
 
 sentence="Speech goes in, and a talking face comes out. Map the mouth, open the jaw, and close the lips."
 espeak-ng -v en-us -s 140 -w "$out/speech.wav" "$sentence"
-"$sf" animate "$out/speech.wav" --model assets/model --out "$out/anim.json"
-"$sf" render scenes/demo.toml
+"$sf" render scenes/demo.toml   # audio-driven: animates the speech, then renders it
 
 # Previews: tone-map each frame to sRGB, then H.264 with the audio, and a contact sheet.
 frames=("$out"/frames/frame_*.exr)

@@ -134,6 +134,11 @@ void animate(const AnimateArgs& a) {
 
 }  // namespace
 
+void animate_speech(const fs::path& wav, const fs::path& model, const std::string& method, double fps,
+                    const fs::path& out, const std::string& format) {
+  animate(AnimateArgs{wav, model, out, method, fps, format});
+}
+
 void add_animate_command(CLI::App& root) {
   auto a = std::make_shared<AnimateArgs>();
   CLI::App* cmd = root.add_subcommand("animate", "Speech -> face parameters per video frame (ANIM, JSON or CSV)");

@@ -36,6 +36,11 @@ StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameStat
 Eigen::MatrixXd face_markers_on_feature_frames(const corpus::Corpus& corpus, const std::string& utt,
                                                long feature_frames);
 
+// `speechface animate`: speech in `wav` -> an ANIM file at `fps` (what audio-driven
+// scenes run before they render).
+void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,
+                    double fps, const std::filesystem::path& out, const std::string& format = "");
+
 // Runs job(i) for i in [0, n) on up to `threads` threads (0: all cores); the first
 // exception thrown by any job is rethrown after all have stopped.
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& job);

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "app/commands.h"
+#include "app/face_pipeline.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/version.h"
@@ -59,7 +60,7 @@ void add_render_command(CLI::App& root) {
   cmd->callback([o] {
     if (o->test_scene) return render_test_scene(*o);
     if (o->scene.empty()) throw Error("render: give a scene file (or --test-scene)");
-    const scene::Scene scene = scene::load_scene(o->scene);
+    scene::Scene scene = scene::load_scene(o->scene);
     render::RenderJobOptions job;
     if (!o->frames.empty()) {
       std::smatch m;
@@ -71,6 +72,15 @@ void add_render_command(CLI::App& root) {
     }
     if (!o->out.empty()) job.out = o->out;
     job.resume = o->resume;
+    if (!scene.animation.audio.empty()) {
+      // Audio-driven: synthesize at the scene's fps (frame n = time n / fps) and cache the
+      // animation beside the frames; --resume reuses the cache.
+      const std::filesystem::path folder = job.out.value_or(scene.output.folder);
+      scene.animation.file = folder / "animation.json";
+      if (!(o->resume && std::filesystem::exists(scene.animation.file)))
+        animate_speech(scene.animation.audio, scene.animation.model, scene.animation.method, scene.output.fps,
+                       scene.animation.file);
+    }
     install_interrupt_handler();
     const render::RenderJobResult r = render::run_render_job(scene, job);
     std::printf("rendered %d frames (%d skipped) in %.2f s\n", r.rendered, r.skipped, r.seconds);

@@ -80,6 +80,10 @@ struct HeadSettings {
 
 struct AnimationSettings {
   std::filesystem::path file;  // per-frame weights (ANIM JSON/CSV); empty: constant weights
+  // Audio-driven: the render synthesizes the animation from this speech with this model
+  // (`speechface animate`) and caches it as `file` in the output folder.
+  std::filesystem::path audio, model;
+  std::string method = "psv-mlpg";
   FaceState constant;          // used when `file` is empty
 };
 

@@ -336,6 +336,13 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
   if (const toml::table* t = sub_table(root, "animation", path)) {
     Fields f(*t, "[animation]", path);
     scene.animation.file = f.path("file");
+    scene.animation.audio = f.path("audio");
+    scene.animation.model = f.path("model");
+    scene.animation.method = f.choice("method", "psv-mlpg", {"v", "sv", "psv", "v-mlpg", "sv-mlpg", "psv-mlpg"});
+    if (!scene.animation.audio.empty() && scene.animation.model.empty())
+      f.fail(*t->get("audio"), "audio", "an audio-driven scene also needs model = \"MODEL\"");
+    if (!scene.animation.audio.empty() && !scene.animation.file.empty())
+      f.fail(*t->get("file"), "file", "give file (an animation) or audio + model (speech), not both");
     scene.animation.constant.weights = f.floats("weights");
     scene.animation.constant.jaw_radians =
         static_cast<float>(f.number("jaw_degrees", 0.0, -30.0, 60.0) * 3.14159265358979 / 180.0);
