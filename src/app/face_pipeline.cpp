@@ -55,28 +55,5 @@ Eigen::MatrixXd face_markers_on_feature_frames(const corpus::Corpus& corpus, con
   return face::resample(frames, data.rate, kFeatureRate, options);
 }
 
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& job) {
-  unsigned count = threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency());
-  count = static_cast<unsigned>(std::min<std::size_t>(count, std::max<std::size_t>(n, 1)));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr first_error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      try {
-        job(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!first_error) first_error = std::current_exception();
-        next = n;  // stop handing out work
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < count; ++k) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (first_error) std::rethrow_exception(first_error);
-}
 
 }  // namespace speechface::app

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parallel.h"
 #include "corpus/corpus.h"
 #include "face/model_file.h"
 #include "hmm/decode.h"
@@ -41,8 +42,6 @@ Eigen::MatrixXd face_markers_on_feature_frames(const corpus::Corpus& corpus, con
 void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,
                     double fps, const std::filesystem::path& out, const std::string& format = "");
 
-// Runs job(i) for i in [0, n) on up to `threads` threads (0: all cores); the first
-// exception thrown by any job is rethrown after all have stopped.
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& job);
+using speechface::parallel_for;  // core/parallel.h
 
 }  // namespace speechface::app

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+
+#include "core/marker_layout.h"
 #include <vector>
 
 #include "corpus/generate_phones.h"
@@ -15,9 +17,9 @@
 
 namespace speechface::corpus {
 
-// The paper's layout: 14 markers of the (left) half face, then 4 rigid head markers.
-const std::vector<std::string>& face_marker_names();
-const std::vector<std::string>& head_marker_names();
+// The paper's marker layout (core/marker_layout.h).
+using speechface::face_marker_names;
+using speechface::head_marker_names;
 
 // The six articulatory parameters at one instant.
 struct Articulation {

@@ -13,35 +13,12 @@
 #include "core/error.h"
 #include "hmm/mmf.h"
 #include "hmm/score.h"
+#include "core/parallel.h"
 
 namespace speechface::hmm {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Runs fn(i) for i in [0, count) on `threads` threads; rethrows the first error (by index).
-template <class Fn>
-void parallel_for(std::size_t count, int threads, Fn fn) {
-  std::vector<std::exception_ptr> errors(count);
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < count; i = next++) {
-      try {
-        fn(i);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  {
-    const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::jthread> pool;
-    for (int i = 1; i < n; ++i) pool.emplace_back(work);
-    work();
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

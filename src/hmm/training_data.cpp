@@ -1,5 +1,7 @@
 #include "hmm/training_data.h"
 
+#include "core/parallel.h"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -99,11 +101,7 @@ DataFolder find_data(const fs::path& dir, const std::string& list) {
 std::vector<TrainingUtterance> load_utterances(const DataFolder& folder, int threads) {
   const std::size_t count = folder.names.size();
   std::vector<TrainingUtterance> out(count);
-  std::vector<std::exception_ptr> errors(count);
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < count; i = next++) {
-      try {
+  parallel_for(count, threads, [&](std::size_t i) {
         TrainingUtterance& u = out[i];
         u.name = folder.names[i];
         const std::vector<float> samples = audio::read_speech(folder.wavs[i]);
@@ -125,19 +123,7 @@ std::vector<TrainingUtterance> load_utterances(const DataFolder& folder, int thr
                                              " but the audio " + folder.wavs[i].string() + " has only " +
                                              std::to_string(u.features.rows()) + " frames");
         for (auto& s : u.segments) s.second = std::min(s.second, static_cast<int>(u.features.rows()));
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  {
-    const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::jthread> pool;
-    for (int i = 1; i < n; ++i) pool.emplace_back(work);
-    work();
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  });
   return out;
 }
 

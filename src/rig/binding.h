@@ -8,16 +8,17 @@
 #include <filesystem>
 #include <span>
 #include <string>
+
+#include "core/marker_layout.h"
 #include <vector>
 
 #include "rig/mesh.h"
 
 namespace speechface::rig {
 
-// The paper's layout: 5 markers around the outer lip contour, 7 on the cheek, 2 on the
-// forehead (one half of the face), and 4 head markers on rigid parts.
-const std::vector<std::string>& face_marker_names();
-const std::vector<std::string>& head_marker_names();
+// The paper's marker layout (core/marker_layout.h).
+using speechface::face_marker_names;
+using speechface::head_marker_names;
 
 struct MarkerBinding {
   std::string name;
