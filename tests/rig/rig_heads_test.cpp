@@ -84,6 +84,7 @@ TEST(RigHeads, TheMakeHumanHeadRigsAndRendersAtLevelTwo) {
   rig::RigBuildReport report;
   const rig::Rig rig = rig::build_rig(head, bound(binding), model.pca, options, &report);
   EXPECT_NEAR(report.scale, 0.01, 0.005) << "mm -> dm";
+  EXPECT_LT(report.alignment_rms, 0.1) << "the binding does not follow the model's marker layout (dm)";
   EXPECT_GT(report.moved_vertices, 200);
 
   const render::HeadGeometry geometry = render::head_from_rig(rig, 2);
