@@ -94,3 +94,15 @@ add_test(NAME e2e.audio_driven_scene
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_audio
                  -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/audio_scene.cmake)
 set_tests_properties(e2e.audio_driven_scene PROPERTIES LABELS "e2e;gpu")
+
+# Real speech meets modelled motion: LJ Speech clips aligned with the shipped HMMs drive
+# the articulatory model; the corpus must pass corpus check.
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/ljspeech/wav)
+  add_test(NAME e2e.corpus_make_audio_from
+           COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/e2e_audio_from' && \
+'$<TARGET_FILE:speechface>' corpus make --lang en --audio-from '${PROJECT_SOURCE_DIR}/../shared/data/ljspeech' \
+--hmm '${PROJECT_SOURCE_DIR}/assets/model' --train 4 --test 2 --out '${CMAKE_CURRENT_BINARY_DIR}/e2e_audio_from' && \
+'$<TARGET_FILE:speechface>' corpus check '${CMAKE_CURRENT_BINARY_DIR}/e2e_audio_from'")
+  set_tests_properties(e2e.corpus_make_audio_from PROPERTIES LABELS e2e
+                       PASS_REGULAR_EXPRESSION "4 training \\+ 2 test utterances.*0 errors")
+endif()

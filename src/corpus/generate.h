@@ -63,4 +63,15 @@ struct CorpusSummary {
 // for, or `out` is a non-empty folder and `force` is off.
 CorpusSummary make_corpus(const CorpusMakeOptions& options);
 
+// Real speech meets modelled motion (`corpus make --audio-from`): recorded utterances,
+// with phone times from a forced alignment, drive the same articulatory model. The first
+// options.train utterances form train.list, the next options.test test.list.
+struct RecordedUtterance {
+  std::string name;
+  std::vector<int16_t> samples;    // mono, kCorpusSampleRate
+  std::vector<TimedPhone> phones;  // contiguous sample ranges covering `samples`
+};
+CorpusSummary make_corpus_from_recordings(const CorpusMakeOptions& options, const std::string& source,
+                                          const std::vector<RecordedUtterance>& recordings);
+
 }  // namespace speechface::corpus
