@@ -1,7 +1,7 @@
 # Support code every test program links, and the end-to-end tests of the binary.
 add_library(speechface_testing STATIC testing.cpp)
 target_include_directories(speechface_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(speechface_testing PUBLIC GTest::gtest)
+target_link_libraries(speechface_testing PUBLIC speechface_core GTest::gtest)
 
 # e2e: the real binary, as a user runs it.
 add_test(NAME e2e.help COMMAND speechface --help)

@@ -33,6 +33,15 @@ fs::path shared_data_dir() {
   return fs::is_directory(dir) ? fs::canonical(dir) : fs::path{};
 }
 
+std::string error_message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 bool in_ci() {
   const char* ci = std::getenv("CI");
   return ci && std::string(ci) == "true";

@@ -2,7 +2,11 @@
 // and the rule for GPU tests (skip on a developer machine without Vulkan, fail in CI).
 #pragma once
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
+
+#include "core/error.h"
 
 namespace speechface::testing {
 
@@ -23,6 +27,21 @@ std::filesystem::path shared_data_dir();
 
 // True when CI=true: missing prerequisites are failures there, not skips.
 bool in_ci();
+
+// The message of the speechface::Error that `f` throws, or "(no error)".
+std::string error_message(const std::function<void()>& f);
+
+// A T made with no arguments, or null with the Error's message in *why: a Vulkan
+// context on a machine without a device, for SPEECHFACE_REQUIRE to skip or fail on.
+template <class T>
+std::unique_ptr<T> try_create(std::string* why) {
+  try {
+    return std::make_unique<T>();
+  } catch (const Error& e) {
+    *why = e.what();
+    return nullptr;
+  }
+}
 
 }  // namespace speechface::testing
 

@@ -12,15 +12,6 @@
 namespace speechface::corpus {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 MarkerData random_markers(int frames, int markers, unsigned seed) {
   MarkerData data;
   for (int m = 0; m < markers; ++m) data.labels.push_back("marker_" + std::to_string(m));
@@ -75,7 +66,7 @@ TEST(C3d, OptotrakHeaderFacts) {
 TEST(C3d, OptotrakTruncationIsAnErrorUnlessAsked) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data_dir);
   const auto file = data_dir / "c3d" / "Optotrak.c3d";
-  const std::string error = error_of([&] { read_markers(file); });
+  const std::string error = testing::error_message([&] { read_markers(file); });
   EXPECT_NE(error.find("Optotrak.c3d: byte 28640: truncated: expected 1149 frames of 864 bytes from byte 3584"),
             std::string::npos)
       << error;
@@ -236,17 +227,17 @@ TEST(C3d, ErrorsNameTheByteAndWhatWasExpected) {
   write_c3d(file, random_markers(10, 4, 5));
   const auto size = std::filesystem::file_size(file);
   std::filesystem::resize_file(file, 1024 + 100);
-  std::string error = error_of([&] { read_markers(file); });
+  std::string error = testing::error_message([&] { read_markers(file); });
   EXPECT_NE(error.find("cut.c3d: byte 1124: truncated: expected 10 frames of 64 bytes"), std::string::npos) << error;
   std::filesystem::resize_file(file, 700);
-  error = error_of([&] { read_markers(file); });
+  error = testing::error_message([&] { read_markers(file); });
   EXPECT_NE(error.find("cut.c3d: byte "), std::string::npos) << error;
   EXPECT_NE(error.find("the file ends at byte 700, expected the parameter section's blocks"), std::string::npos)
       << error;
   EXPECT_GT(size, 1124u);
 
   std::ofstream(dir.path() / "not.c3d", std::ios::binary) << std::string(600, 'x');
-  error = error_of([&] { read_markers(dir.path() / "not.c3d"); });
+  error = testing::error_message([&] { read_markers(dir.path() / "not.c3d"); });
   EXPECT_NE(error.find("not.c3d: byte 1: expected the C3D key 0x50 (80), found 120"), std::string::npos) << error;
 }
 

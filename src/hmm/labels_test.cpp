@@ -31,16 +31,6 @@ std::string slurp(const fs::path& path) {
   return s.str();
 }
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(HtkLab, PhoneLevelRoundTrip) {
   testing::TempDir dir;
   const std::vector<Label> labels = {{0, 2500000, "sil"}, {2500000, 3100000, "HH"}, {3100000, 4000000, "AH0"},
@@ -119,12 +109,12 @@ TEST(HtkLab, MalformedLinesNameFileLineAndWhatWasExpected) {
   };
   for (const Case& c : cases) {
     const fs::path path = write(dir.path() / "bad.lab", c.text);
-    const std::string message = error_of([&] { read_htk_lab(path); });
+    const std::string message = testing::error_message([&] { read_htk_lab(path); });
     EXPECT_NE(message.find(path.string() + c.where), std::string::npos) << c.text << " -> " << message;
     EXPECT_NE(message.find(c.says), std::string::npos) << c.text << " -> " << message;
   }
   const fs::path empty = write(dir.path() / "empty.lab", " \n\n");
-  const std::string message = error_of([&] { read_htk_lab(empty); });
+  const std::string message = testing::error_message([&] { read_htk_lab(empty); });
   EXPECT_NE(message.find(empty.string()), std::string::npos) << message;
   EXPECT_NE(message.find("no labels"), std::string::npos) << message;
 }
@@ -274,18 +264,18 @@ TEST(TextGrid, ErrorsSayWhatIsMissing) {
   std::string no_phones = kShortTextGrid;
   no_phones.replace(no_phones.find("\"phones\""), 8, "\"syllables\"");
   const fs::path a = write(dir.path() / "a.TextGrid", no_phones);
-  std::string message = error_of([&] { read_textgrid_phones(a); });
+  std::string message = testing::error_message([&] { read_textgrid_phones(a); });
   EXPECT_NE(message.find(a.string()), std::string::npos) << message;
   EXPECT_NE(message.find("\"words\", \"events\", \"syllables\""), std::string::npos) << message;
 
   const std::string cut_text = std::string(kLongTextGrid).substr(0, std::string(kLongTextGrid).find("text = \" EY1"));
   const fs::path cut = write(dir.path() / "cut.TextGrid", cut_text);
-  message = error_of([&] { read_textgrid_phones(cut); });
+  message = testing::error_message([&] { read_textgrid_phones(cut); });
   EXPECT_NE(message.find(cut.string() + ":"), std::string::npos) << message;
   EXPECT_NE(message.find("file ends early"), std::string::npos) << message;
 
   const fs::path lab_like = write(dir.path() / "lab.TextGrid", "0 100000 sil\n");
-  message = error_of([&] { read_textgrid_phones(lab_like); });
+  message = testing::error_message([&] { read_textgrid_phones(lab_like); });
   EXPECT_NE(message.find(lab_like.string() + ":1"), std::string::npos) << message;
 }
 
@@ -308,9 +298,9 @@ TEST(ReadLabels, DispatchesOnTheExtension) {
   EXPECT_EQ(read_labels(write(dir.path() / "b.lab", "0 100000 k\n")), (std::vector<Label>{{0, 100000, "k"}}));
   EXPECT_EQ(read_labels(write(dir.path() / "c.textgrid", kShortTextGrid)), kGridPhones);
   const fs::path wav = write(dir.path() / "d.wav", "RIFF");
-  EXPECT_NE(error_of([&] { read_labels(wav); }).find(wav.string()), std::string::npos);
+  EXPECT_NE(testing::error_message([&] { read_labels(wav); }).find(wav.string()), std::string::npos);
   const fs::path empty = write(dir.path() / "e.txt", "\n");
-  EXPECT_NE(error_of([&] { read_labels(empty); }).find("no phones"), std::string::npos);
+  EXPECT_NE(testing::error_message([&] { read_labels(empty); }).find("no phones"), std::string::npos);
 }
 
 TEST(FoldStress, DropsOnlyArpabetStressDigits) {

@@ -60,15 +60,6 @@ HeadGeometry cube_rig() {
   return g;
 }
 
-std::unique_ptr<vk::Context> context_or_null(std::string* why) {
-  try {
-    return std::make_unique<vk::Context>();
-  } catch (const Error& e) {
-    *why = e.what();
-    return nullptr;
-  }
-}
-
 Lighting simple_lighting() {
   Lighting l;
   scene::Light key;
@@ -108,7 +99,7 @@ TEST(HeadGeometry, ValidateRejectsOutOfRangeIndices) {
 
 TEST(HeadRenderer, GpuDeformMatchesTheCpuOnRandomWeights) {
   std::string why;
-  auto ctx = context_or_null(&why);
+  auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   const HeadGeometry g = cube_rig();
   scene::RenderSettings settings;
@@ -132,7 +123,7 @@ TEST(HeadRenderer, GpuDeformMatchesTheCpuOnRandomWeights) {
 
 TEST(HeadRenderer, RendersTheCubeDeterministicallyWithAovs) {
   std::string why;
-  auto ctx = context_or_null(&why);
+  auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   const HeadGeometry g = cube_rig();
   scene::RenderSettings settings;
@@ -165,7 +156,7 @@ TEST(HeadRenderer, RendersTheCubeDeterministicallyWithAovs) {
 
 TEST(HeadRenderer, RefusesSampleCountsTheDeviceLacks) {
   std::string why;
-  auto ctx = context_or_null(&why);
+  auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   scene::RenderSettings settings;
   settings.samples = 3;

@@ -9,13 +9,8 @@
 namespace speechface::render {
 
 TEST(TestScene, SphereIsLitAndDeterministic) {
-  std::unique_ptr<vk::Context> ctx;
   std::string why;
-  try {
-    ctx = std::make_unique<vk::Context>();
-  } catch (const Error& e) {
-    why = e.what();
-  }
+  std::unique_ptr<vk::Context> ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
 
   const Image a = render_test_scene(*ctx, 64, 48);

@@ -39,15 +39,6 @@ Mesh cube() {
   return m;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(ReadObj, PolygonsGroupsUvsAndRelativeIndices) {
   TempDir dir;
   const auto path = write_text(dir, "a.obj",
@@ -89,7 +80,7 @@ TEST(ReadObj, ErrorsNameFileAndLine) {
   const auto expect_error = [&](const std::string& text, const std::string& where,
                                 const std::string& what) {
     const auto path = write_text(dir, "bad.obj", text);
-    const std::string message = error_of([&] { read_obj(path); });
+    const std::string message = testing::error_message([&] { read_obj(path); });
     const std::string place = path.string() + (where.empty() ? "" : ":" + where) + ": ";
     EXPECT_EQ(message.rfind(place, 0), 0u) << message;
     EXPECT_NE(message.find(what), std::string::npos) << message;
@@ -106,7 +97,7 @@ TEST(ReadObj, ErrorsNameFileAndLine) {
   expect_error(tri + "vt 0 0\nf 1/1 2/2 3/1\n", "5", "texture index 2 is beyond");
   expect_error("# nothing\n", "", "no faces");
   EXPECT_NE(
-      error_of([&] { read_obj(dir.path() / "missing.obj"); }).find("missing.obj: cannot open"),
+      testing::error_message([&] { read_obj(dir.path() / "missing.obj"); }).find("missing.obj: cannot open"),
       std::string::npos);
 }
 
@@ -140,7 +131,7 @@ TEST(WriteObj, RefusesInconsistentMeshAndLeavesNothing) {
   m.face_vertices[5] = 8;
   const auto path = dir.path() / "bad.obj";
   EXPECT_NE(
-      error_of([&] { write_obj(path, m); }).find("face_vertices[5] = 8 is outside the 8 positions"),
+      testing::error_message([&] { write_obj(path, m); }).find("face_vertices[5] = 8 is outside the 8 positions"),
       std::string::npos);
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
@@ -234,7 +225,7 @@ TEST(Extract, RenumbersVerticesAndMapsBack) {
 
   const std::vector<std::string> unknown = {"lid"};
   EXPECT_NE(
-      error_of([&] { extract_groups(m, unknown); }).find("no group \"lid\" (groups: bottom, rest)"),
+      testing::error_message([&] { extract_groups(m, unknown); }).find("no group \"lid\" (groups: bottom, rest)"),
       std::string::npos);
 }
 

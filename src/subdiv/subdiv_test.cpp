@@ -69,15 +69,6 @@ std::vector<Eigen::Vector3f> refined_positions(const Refined& r,
   return out;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 // Catmull-Clark on a closed all-quad mesh: V' = V + E + F, E' = 2E + 4F, F' = 4F.
 TEST(Refine, CubeCountsFollowTheRefinementRecurrence) {
   long vertices = 8, edges = 12, faces = 6;
@@ -296,7 +287,7 @@ TEST(Normals, GatherPointsOutwardAndIsFlatOnAPlane) {
   for (const auto& normal : fn)
     EXPECT_EQ(normal, Eigen::Vector3f(0, 0, 1)) << "counter-clockwise in xy";
   std::vector<Eigen::Vector3f> wrong(3);
-  EXPECT_NE(error_of([&] { gather_normals_cpu(flat, fp, wrong); }).find("expected"),
+  EXPECT_NE(testing::error_message([&] { gather_normals_cpu(flat, fp, wrong); }).find("expected"),
             std::string::npos);
 }
 
@@ -384,25 +375,25 @@ TEST(Refine, BoundaryModeDecidesWhetherOpenCornersArePinned) {
 }
 
 TEST(Refine, RefusesBadInputClearly) {
-  EXPECT_NE(error_of([] { refine(cube(), 5); }).find("level 5 is outside 0..4"), std::string::npos);
+  EXPECT_NE(testing::error_message([] { refine(cube(), 5); }).find("level 5 is outside 0..4"), std::string::npos);
   Mesh fin;
   fin.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
   fin.face_vertices = {0, 1, 2, 1, 0, 3, 0, 1, 4};
   fin.face_sizes = {3, 3, 3};
   fin.face_group = {0, 0, 0};
   fin.groups = {"fin"};
-  EXPECT_NE(error_of([&] { refine(fin, 1); }).find("1 non-manifold edges"), std::string::npos);
+  EXPECT_NE(testing::error_message([&] { refine(fin, 1); }).find("1 non-manifold edges"), std::string::npos);
   Mesh extra = cube();
   extra.positions.emplace_back(9.f, 9.f, 9.f);
-  EXPECT_NE(error_of([&] { refine(extra, 1); }).find("1 vertices belong to no face"),
+  EXPECT_NE(testing::error_message([&] { refine(extra, 1); }).find("1 vertices belong to no face"),
             std::string::npos);
   Options options;
   options.creases.push_back({0, 7, 2.f});
-  EXPECT_NE(error_of([&] { refine(cube(), 1, options); }).find("crease 0 (0-7) is not an edge"),
+  EXPECT_NE(testing::error_message([&] { refine(cube(), 1, options); }).find("crease 0 (0-7) is not an edge"),
             std::string::npos);
   const Refined r = refine(cube(), 1);
   std::vector<Eigen::Vector3f> too_few(3), out(26);
-  EXPECT_NE(error_of([&] { apply_stencils_cpu(r, too_few, out); }).find("expected 8 and 26"),
+  EXPECT_NE(testing::error_message([&] { apply_stencils_cpu(r, too_few, out); }).find("expected 8 and 26"),
             std::string::npos);
 }
 

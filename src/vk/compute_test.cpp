@@ -11,18 +11,9 @@
 
 namespace speechface::vk {
 
-static std::unique_ptr<Context> try_context(std::string* why) {
-  try {
-    return std::make_unique<Context>();
-  } catch (const Error& e) {
-    *why = e.what();
-    return nullptr;
-  }
-}
-
 TEST(Context, FindsADeviceWithAName) {
   std::string why;
-  auto ctx = try_context(&why);
+  auto ctx = testing::try_create<Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   EXPECT_FALSE(ctx->info().name.empty());
   EXPECT_GE(VK_API_VERSION_MINOR(ctx->info().api_version), 3u) << ctx->info().api_version_string();
@@ -30,7 +21,7 @@ TEST(Context, FindsADeviceWithAName) {
 
 TEST(ComputePipeline, ScalesABufferLikeTheCpu) {
   std::string why;
-  auto ctx = try_context(&why);
+  auto ctx = testing::try_create<Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
 
   const uint32_t n = 10007;  // not a multiple of the work-group size: the tail must be handled
@@ -59,7 +50,7 @@ TEST(ComputePipeline, ScalesABufferLikeTheCpu) {
 
 TEST(ComputePipeline, UnknownShaderIsAClearError) {
   std::string why;
-  auto ctx = try_context(&why);
+  auto ctx = testing::try_create<Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   try {
     ComputePipeline p(*ctx, "no_such.comp", 1, 0);

@@ -120,13 +120,8 @@ class Golden : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Golden, MatchesItsReferences) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  std::unique_ptr<vk::Context> probe;
   std::string why;
-  try {
-    probe = std::make_unique<vk::Context>();
-  } catch (const Error& e) {
-    why = e.what();
-  }
+  std::unique_ptr<vk::Context> probe = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
   probe.reset();
 

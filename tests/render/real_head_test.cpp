@@ -20,15 +20,6 @@ namespace speechface {
 namespace fs = std::filesystem;
 
 namespace {
-std::unique_ptr<vk::Context> context_or_null(std::string* why) {
-  try {
-    return std::make_unique<vk::Context>();
-  } catch (const Error& e) {
-    *why = e.what();
-    return nullptr;
-  }
-}
-
 std::string bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;
@@ -40,7 +31,7 @@ std::string bytes(const fs::path& p) {
 TEST(RealHead, GpuDeformationMatchesOpenSubdivOnTheCpu) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
   std::string why;
-  auto ctx = context_or_null(&why);
+  auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   const rig::Rig rig = testing::makehuman_head_rig(data);
   const int level = 2;
@@ -89,7 +80,7 @@ TEST(RealHead, GpuDeformationMatchesOpenSubdivOnTheCpu) {
 TEST(RealHead, TheSameSceneTwiceGivesTheSameBytes) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
   std::string why;
-  auto ctx = context_or_null(&why);
+  auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   ctx.reset();
   testing::TempDir dir;
@@ -115,7 +106,7 @@ namespace speechface {
 TEST(RealHead, AnAnimatedSceneRunsForTheAnimationsLength) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
   std::string why;
-  auto ctx = context_or_null(&why);
+  auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   ctx.reset();
   testing::TempDir dir;

@@ -62,13 +62,8 @@ TEST(RigHeads, TheDefaultHeadsLipsNeverCross) {
 
 TEST(RigHeads, TheMakeHumanHeadRigsAndRendersAtLevelTwo) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  std::unique_ptr<vk::Context> ctx;
   std::string why;
-  try {
-    ctx = std::make_unique<vk::Context>();
-  } catch (const Error& e) {
-    why = e.what();
-  }
+  std::unique_ptr<vk::Context> ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   const rig::Mesh body = rig::read_obj(data / "makehuman" / "base.obj");
   const std::string groups[] = {"body", "helper-l-eye", "helper-r-eye", "helper-upper-teeth", "helper-lower-teeth",
