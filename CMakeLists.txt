@@ -38,10 +38,6 @@ speechface_module(corpus DEPS speechface_core Eigen3::Eigen tomlplusplus::tomlpl
 speechface_module(face   DEPS speechface_core Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 speechface_module(rig    DEPS speechface_face Eigen3::Eigen tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json TEST_LABEL unit)
-if(TARGET test_rig)
-  # The rig tests compare the committed assets/ with what the generator writes.
-  target_compile_definitions(test_rig PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
 speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)

@@ -2,6 +2,8 @@
 add_library(speechface_testing STATIC testing.cpp)
 target_include_directories(speechface_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(speechface_testing PUBLIC speechface_core GTest::gtest)
+# Tests read the committed assets/ (shipped model, heads) from the source tree.
+target_compile_definitions(speechface_testing PUBLIC SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # e2e: the real binary, as a user runs it.
 add_test(NAME e2e.help COMMAND speechface --help)
@@ -31,8 +33,7 @@ speechface_warnings(speechface_fixtures)
 add_executable(test_render_golden render/golden_test.cpp render/real_head_test.cpp)
 target_link_libraries(test_render_golden PRIVATE speechface_render speechface_fixtures speechface_testing
                       GTest::gtest_main)
-target_compile_definitions(test_render_golden PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           SPEECHFACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_compile_definitions(test_render_golden PRIVATE SPEECHFACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 speechface_warnings(test_render_golden)
 gtest_discover_tests(test_render_golden PROPERTIES LABELS gpu
                      ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
@@ -84,7 +85,6 @@ set_tests_properties(e2e.animate_missing_model PROPERTIES LABELS e2e WILL_FAIL T
 # Rigging both heads (the default one and MakeHuman's) from the shipped face model.
 add_executable(test_rig_heads rig/rig_heads_test.cpp)
 target_link_libraries(test_rig_heads PRIVATE speechface_render speechface_rig speechface_testing GTest::gtest_main)
-target_compile_definitions(test_rig_heads PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 speechface_warnings(test_rig_heads)
 gtest_discover_tests(test_rig_heads PROPERTIES LABELS gpu
                      ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)

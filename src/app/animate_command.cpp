@@ -76,9 +76,8 @@ void animate(const AnimateArgs& a) {
   const SpeechFaceModel model = load_speechface_model(a.model);
   const hmm::HmmSet& set = model.phones.hmms;
 
-  const std::vector<float> samples = audio::read_speech(a.wav);
-  const double duration = static_cast<double>(samples.size()) / audio::kSampleRate;
-  const Eigen::MatrixXf features = audio::compute_features(samples);
+  // Streamed: a long recording is never held as samples, only as its 100 Hz features.
+  const auto [features, duration] = audio::read_features(a.wav);
 
   StatePath path;
   if (features.rows() > 0) {

@@ -120,8 +120,7 @@ void recognize(const RecognizeOptions& o) {
   if (o.lm_scale) model.decode.lm_scale = *o.lm_scale;
   if (o.insertion_penalty) model.decode.insertion_penalty = *o.insertion_penalty;
   for (const fs::path& wav : o.wavs) {
-    const std::vector<float> samples = audio::read_speech(wav);
-    const Eigen::MatrixXf features = audio::compute_features(samples);
+    const Eigen::MatrixXf features = audio::read_features(wav).features;
     const hmm::DecodedPath path = hmm::recognize_path(model.hmms, model.bigram, features, model.decode);
     const fs::path lab = o.out / (wav.stem().string() + ".lab");
     hmm::write_htk_lab(lab, state_labels(model.hmms, path, o.level == "state"));

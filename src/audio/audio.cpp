@@ -61,70 +61,120 @@ void reject_truncation(SNDFILE* file, const std::filesystem::path& path) {
   }
 }
 
-std::vector<float> mix_to_mono(const std::vector<float>& interleaved, int channels) {
-  if (channels == 1) return interleaved;
-  const size_t frames = interleaved.size() / static_cast<size_t>(channels);
-  std::vector<float> mono(frames);
-  for (size_t i = 0; i < frames; ++i) {
-    float sum = 0.0f;
-    for (int c = 0; c < channels; ++c) sum += interleaved[i * static_cast<size_t>(channels) + static_cast<size_t>(c)];
-    mono[i] = sum / static_cast<float>(channels);
-  }
-  return mono;
-}
+struct ResamplerCloser {
+  void operator()(SRC_STATE* state) const { src_delete(state); }
+};
 
-std::vector<float> resample(const std::vector<float>& in, int from_rate, const std::filesystem::path& path) {
-  if (from_rate == kSampleRate) return in;
-  const double ratio = static_cast<double>(kSampleRate) / from_rate;
-  // The exact output length is round(N * ratio); libsamplerate may produce one less at
-  // the very end, so the buffer has room for a few more and is trimmed to what it made.
-  std::vector<float> out(static_cast<size_t>(static_cast<double>(in.size()) * ratio) + 16);
-  SRC_DATA data{};
-  data.data_in = in.data();
-  data.input_frames = static_cast<long>(in.size());
-  data.data_out = out.data();
-  data.output_frames = static_cast<long>(out.size());
-  data.src_ratio = ratio;
-  if (const int err = src_simple(&data, SRC_SINC_BEST_QUALITY, 1); err != 0) {
-    fail_in_file(path, std::string("resampling to 16 kHz failed: ") + src_strerror(err));
-  }
-  out.resize(static_cast<size_t>(data.output_frames_gen));
-  return out;
-}
+constexpr sf_count_t kBlockFrames = 4096;
 
 }  // namespace
 
-std::vector<float> read_speech(const std::filesystem::path& path) {
-  SF_INFO info;
-  SndfileHandle file = open_sound(path, info);
-  reject_truncation(file.get(), path);
-  if (info.frames <= 0) fail_in_file(path, "contains no samples");
+struct SpeechReader::State {
+  std::filesystem::path path;
+  SF_INFO info{};
+  SndfileHandle file;
+  std::unique_ptr<SRC_STATE, ResamplerCloser> resampler;  // null for a 16 kHz file
+  std::vector<float> interleaved, mono;
+  sf_count_t decoded = 0;
+  bool input_done = false, finished = false;
 
+  // Next block of mono samples at the file's rate; empty at the end of the file.
+  void decode_block() {
+    const auto channels = static_cast<size_t>(info.channels);
+    interleaved.resize(static_cast<size_t>(kBlockFrames) * channels);
+    const sf_count_t n = sf_readf_float(file.get(), interleaved.data(), kBlockFrames);
+    mono.resize(static_cast<size_t>(std::max<sf_count_t>(n, 0)));
+    for (size_t i = 0; i < mono.size(); ++i) {
+      // The mean of the channels: keeps a mono file's level and cannot clip.
+      float sum = 0.0f;
+      for (size_t c = 0; c < channels; ++c) sum += interleaved[i * channels + c];
+      mono[i] = channels == 1 ? sum : sum / static_cast<float>(channels);
+    }
+    if (n > 0) decoded += n;
+    if (n <= 0) input_done = true;
+  }
+
+  void check_complete() {
+    const bool decode_error = sf_error(file.get()) != SF_ERR_NO_ERROR;
+    const bool estimated_length = (info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG;
+    if (decode_error || (decoded < info.frames && !estimated_length)) {
+      // FLAC/OGG cut short are found here (the WAV case in the constructor, from the
+      // header): the stream ends, or loses sync, before the frame count its header gives.
+      fail_in_file(path, "truncated or damaged: " + std::to_string(decoded) + " of the " +
+                             std::to_string(info.frames) + " sample frames the header promises could be decoded" +
+                             (decode_error ? std::string(" (libsndfile: ") + sf_strerror(file.get()) + ")" : ""));
+    }
+    if (decoded == 0) fail_in_file(path, "contains no samples");
+  }
+};
+
+SpeechReader::SpeechReader(const std::filesystem::path& path) : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.path = path;
+  s.file = open_sound(path, s.info);
+  reject_truncation(s.file.get(), path);
+  if (s.info.frames <= 0) fail_in_file(path, "contains no samples");
+  if (s.info.samplerate != kSampleRate) {
+    int err = 0;
+    s.resampler.reset(src_new(SRC_SINC_BEST_QUALITY, 1, &err));
+    if (!s.resampler) fail_in_file(path, std::string("resampling to 16 kHz failed: ") + src_strerror(err));
+  }
+}
+
+SpeechReader::~SpeechReader() = default;
+
+const std::filesystem::path& SpeechReader::path() const { return state_->path; }
+
+bool SpeechReader::read(std::vector<float>& block) {
+  State& s = *state_;
+  block.clear();
   // Read to the end rather than trusting the header's count: for MP3 without a Xing
   // header libsndfile can only estimate it.
-  const auto channels = static_cast<size_t>(info.channels);
-  std::vector<float> interleaved;
-  interleaved.reserve(static_cast<size_t>(info.frames) * channels);
-  std::vector<float> block(4096 * channels);
-  sf_count_t got = 0;
-  for (sf_count_t n; (n = sf_readf_float(file.get(), block.data(), 4096)) > 0; got += n) {
-    interleaved.insert(interleaved.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(n * info.channels));
+  while (block.empty() && !s.finished) {
+    if (!s.input_done) s.decode_block();
+    if (s.input_done) s.check_complete();
+    if (!s.resampler) {
+      block.swap(s.mono);
+      s.finished = s.input_done;
+      continue;
+    }
+    // libsamplerate keeps its filter state between calls, so block boundaries do not
+    // show in the output; after the last input it is called until it has flushed.
+    const double ratio = static_cast<double>(kSampleRate) / s.info.samplerate;
+    block.resize(static_cast<size_t>(static_cast<double>(s.mono.size()) * ratio) + 256);
+    SRC_DATA data{};
+    data.data_in = s.mono.data();
+    data.input_frames = static_cast<long>(s.mono.size());
+    data.src_ratio = ratio;
+    data.end_of_input = s.input_done ? 1 : 0;
+    size_t made = 0;
+    for (;;) {
+      data.data_out = block.data() + made;
+      data.output_frames = static_cast<long>(block.size() - made);
+      if (const int err = src_process(s.resampler.get(), &data); err != 0)
+        fail_in_file(s.path, std::string("resampling to 16 kHz failed: ") + src_strerror(err));
+      made += static_cast<size_t>(data.output_frames_gen);
+      data.data_in += data.input_frames_used;
+      data.input_frames -= data.input_frames_used;
+      if (data.input_frames > 0 || (s.input_done && data.output_frames_gen > 0)) {
+        if (block.size() - made < 256) block.resize(block.size() + 4096);
+        continue;
+      }
+      break;
+    }
+    block.resize(made);
+    if (s.input_done) s.finished = true;
   }
-  const bool decode_error = sf_error(file.get()) != SF_ERR_NO_ERROR;
-  const bool estimated_length = (info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG;
-  if (decode_error || (got < info.frames && !estimated_length)) {
-    // FLAC/OGG cut short are found here (the WAV case above, from the header): the
-    // stream ends, or loses sync, before the frame count its header gives.
-    fail_in_file(path, "truncated or damaged: " + std::to_string(got) + " of the " + std::to_string(info.frames) +
-                           " sample frames the header promises could be decoded" +
-                           (decode_error ? std::string(" (libsndfile: ") + sf_strerror(file.get()) + ")" : ""));
-  }
-  if (got == 0) fail_in_file(path, "contains no samples");
-
-  std::vector<float> speech = resample(mix_to_mono(interleaved, info.channels), info.samplerate, path);
   // Float files may exceed full scale and the sinc filter rings slightly past it; the
   // contract is [-1, 1].
-  for (float& s : speech) s = std::clamp(s, -1.0f, 1.0f);
+  for (float& x : block) x = std::clamp(x, -1.0f, 1.0f);
+  return !block.empty() || !s.finished;
+}
+
+std::vector<float> read_speech(const std::filesystem::path& path) {
+  SpeechReader reader(path);
+  std::vector<float> speech, block;
+  while (reader.read(block)) speech.insert(speech.end(), block.begin(), block.end());
   return speech;
 }
 

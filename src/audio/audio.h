@@ -2,6 +2,7 @@
 // any sample rate and channel count, becomes mono 16 kHz float samples in [-1, 1].
 #pragma once
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 namespace speechface::audio {
@@ -13,6 +14,25 @@ constexpr int kSampleRate = 16000;
 // libsamplerate (SRC_SINC_BEST_QUALITY). Throws Error naming the file when it is missing,
 // empty, truncated or not audio.
 std::vector<float> read_speech(const std::filesystem::path& path);
+
+// The same samples as read_speech, a block at a time, so that an hour of audio needs no
+// more memory than a block (the file is decoded, mixed and resampled as it is read).
+class SpeechReader {
+ public:
+  explicit SpeechReader(const std::filesystem::path& path);  // errors as read_speech
+  ~SpeechReader();
+  SpeechReader(const SpeechReader&) = delete;
+  SpeechReader& operator=(const SpeechReader&) = delete;
+
+  // Replaces `block` with the next samples (a few thousand); false, with `block` empty,
+  // once the file is done. A stream that ends before its header says is an Error here.
+  bool read(std::vector<float>& block);
+  const std::filesystem::path& path() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Length of the recording in seconds, from the header alone (no decoding; for MP3 without
 // a Xing header that is libsndfile's estimate). A WAV truncated on disk is an Error here too.

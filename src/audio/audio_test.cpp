@@ -1,6 +1,7 @@
 #include "audio/audio.h"
 
 #include <gtest/gtest.h>
+#include <samplerate.h>
 #include <sndfile.h>
 
 #include <cmath>
@@ -75,6 +76,43 @@ TEST(Audio, ReadsRealSpeechAsIs) {
   EXPECT_GT(peak, 0.1);  // real speech, not silence
   EXPECT_LE(peak, 1.0);
   EXPECT_NEAR(duration_seconds(wav), static_cast<double>(raw.size()) / kSampleRate, 1e-9);
+}
+
+// The reader resamples block by block; libsamplerate carries its filter state across
+// blocks, so the result must be the one-shot conversion of the whole signal.
+TEST(Audio, StreamedResamplingEqualsOneShotConversion) {
+  testing::TempDir dir;
+  const fs::path wav = dir.path() / "chirp44k.wav";
+  const int rate = 44100, count = 3 * rate + 777;  // many reader blocks, a ragged end
+  std::vector<float> signal(static_cast<size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const double t = static_cast<double>(i) / rate;
+    signal[static_cast<size_t>(i)] = static_cast<float>(0.4 * std::sin(2.0 * std::numbers::pi * (200.0 + 900.0 * t) * t));
+  }
+  write_sound(wav, signal, rate, 1, SF_FORMAT_WAV | SF_FORMAT_FLOAT);
+
+  std::vector<float> whole(static_cast<size_t>(count) * kSampleRate / rate + 64);
+  SRC_DATA data{};
+  data.data_in = signal.data();
+  data.input_frames = count;
+  data.data_out = whole.data();
+  data.output_frames = static_cast<long>(whole.size());
+  data.src_ratio = static_cast<double>(kSampleRate) / rate;
+  ASSERT_EQ(src_simple(&data, SRC_SINC_BEST_QUALITY, 1), 0);
+  whole.resize(static_cast<size_t>(data.output_frames_gen));
+
+  SpeechReader reader(wav);
+  std::vector<float> streamed, block;
+  int blocks = 0;
+  while (reader.read(block)) streamed.insert(streamed.end(), block.begin(), block.end()), ++blocks;
+  EXPECT_GT(blocks, 10);
+  ASSERT_NEAR(static_cast<double>(streamed.size()), static_cast<double>(whole.size()), 1.0);
+  double worst = 0.0;
+  for (size_t i = 0; i < std::min(streamed.size(), whole.size()); ++i)
+    worst = std::max(worst, static_cast<double>(std::abs(streamed[i] - whole[i])));
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_FALSE(reader.read(block));  // stays at the end
+  EXPECT_TRUE(block.empty());
 }
 
 TEST(Audio, ResamplesStereo44kKeepingFrequencyAndLength) {

@@ -89,57 +89,127 @@ void check(const FeatureOptions& o) {
 
 }  // namespace
 
-Eigen::MatrixXf compute_features(std::span<const float> samples) { return compute_features(samples, FeatureOptions{}); }
-
-Eigen::MatrixXf compute_features(std::span<const float> samples, const FeatureOptions& o) {
-  check(o);
-  const auto n = static_cast<std::ptrdiff_t>(samples.size());
-  const int frames = static_cast<int>((n + kFrameShift - 1) / kFrameShift);
-  Eigen::MatrixXf out(frames, kFeatureDim);
-  if (frames == 0) return out;
-
-  std::vector<float> hamming(kFrameLength);
-  for (int i = 0; i < kFrameLength; ++i) {
-    hamming[i] = static_cast<float>(0.54 - 0.46 * std::cos(2.0 * std::numbers::pi * i / (kFrameLength - 1)));
-  }
-  const Eigen::MatrixXf bank = mel_filterbank(o);
-  const Eigen::MatrixXf dct = liftered_dct(o);
-
+struct FeatureExtractor::State {
+  FeatureOptions options;
+  std::vector<float> hamming;
+  Eigen::MatrixXf bank, dct;
   Eigen::FFT<float> fft;
-  std::vector<float> frame(kFftSize);
+  std::vector<float> frame;
   std::vector<std::complex<float>> spectrum;
-  Eigen::VectorXf magnitude(kFftSize / 2 + 1);
-  Eigen::MatrixXf cepstra(frames, kCepstra);
-  Eigen::VectorXd log_energy(frames);
-  for (int t = 0; t < frames; ++t) {
-    const std::ptrdiff_t begin = static_cast<std::ptrdiff_t>(t) * kFrameShift;
+  Eigen::VectorXf magnitude;
+
+  std::vector<float> pending;   // samples from pending_start on, not yet consumed by every frame
+  long pending_start = 0;       // sample index of pending[0]
+  long samples_in = 0;
+  std::vector<float> cepstra;   // kCepstra per analysed frame
+  std::vector<double> log_energy;
+  bool finished = false;
+
+  explicit State(const FeatureOptions& o)
+      : options(o), hamming(kFrameLength), bank(mel_filterbank(o)), dct(liftered_dct(o)), frame(kFftSize),
+        magnitude(kFftSize / 2 + 1) {
+    for (int i = 0; i < kFrameLength; ++i) {
+      hamming[i] = static_cast<float>(0.54 - 0.46 * std::cos(2.0 * std::numbers::pi * i / (kFrameLength - 1)));
+    }
+  }
+
+  long frames() const { return static_cast<long>(log_energy.size()); }
+
+  // Frame t = samples [t*kFrameShift, t*kFrameShift + kFrameLength); those past the end of
+  // the audio (only at finish) are zeros.
+  void analyse_next_frame() {
+    const long begin = frames() * kFrameShift;
     double energy = 0.0;  // raw: before pre-emphasis and window, as HTK's RAWENERGY
     for (int i = 0; i < kFftSize; ++i) {
-      const std::ptrdiff_t s = begin + i;
-      frame[i] = i < kFrameLength && s < n ? samples[s] : 0.0f;
+      const long s = begin + i;
+      frame[i] = i < kFrameLength && s < samples_in ? pending[static_cast<size_t>(s - pending_start)] : 0.0f;
       energy += static_cast<double>(frame[i]) * frame[i];
     }
     // Pre-emphasis inside the frame, its first sample scaled by 1 - a, exactly as HTK's
     // HCopy and SPTK's mfcc do (so models trained on their features fit ours); filtering
     // the whole signal instead would change the frame's edge sample and nothing better.
-    for (int i = kFrameLength - 1; i > 0; --i) frame[i] -= o.pre_emphasis * frame[i - 1];
-    frame[0] *= 1.0f - o.pre_emphasis;
+    for (int i = kFrameLength - 1; i > 0; --i) frame[i] -= options.pre_emphasis * frame[i - 1];
+    frame[0] *= 1.0f - options.pre_emphasis;
     for (int i = 0; i < kFrameLength; ++i) frame[i] *= hamming[i];
-    log_energy[t] = std::log(std::max(energy, 1e-30));
+    log_energy.push_back(std::log(std::max(energy, 1e-30)));
     fft.fwd(spectrum, frame);
     for (int k = 0; k <= kFftSize / 2; ++k) magnitude[k] = std::abs(spectrum[k]);
     const Eigen::VectorXf log_mel = (bank * magnitude).cwiseMax(kFilterbankFloor).array().log().matrix();
-    cepstra.row(t) = (dct * log_mel).transpose();
+    const Eigen::VectorXf c = dct * log_mel;
+    cepstra.insert(cepstra.end(), c.data(), c.data() + kCepstra);
   }
 
+  // Drops the samples no later frame reads, once they are a good part of the buffer.
+  void compact() {
+    const long keep_from = frames() * kFrameShift;
+    const long drop = std::min(keep_from, samples_in) - pending_start;
+    if (drop < 16 * kFrameShift) return;
+    pending.erase(pending.begin(), pending.begin() + drop);
+    pending_start += drop;
+  }
+};
+
+FeatureExtractor::FeatureExtractor() : FeatureExtractor(FeatureOptions{}) {}
+FeatureExtractor::FeatureExtractor(const FeatureOptions& options) {
+  check(options);
+  state_ = std::make_unique<State>(options);
+}
+FeatureExtractor::~FeatureExtractor() = default;
+FeatureExtractor::FeatureExtractor(FeatureExtractor&&) noexcept = default;
+FeatureExtractor& FeatureExtractor::operator=(FeatureExtractor&&) noexcept = default;
+
+long FeatureExtractor::frames_so_far() const { return state_->frames(); }
+long FeatureExtractor::samples_so_far() const { return state_->samples_in; }
+
+void FeatureExtractor::push(std::span<const float> samples) {
+  State& s = *state_;
+  if (s.finished) throw Error("features: push after finish");
+  s.pending.insert(s.pending.end(), samples.begin(), samples.end());
+  s.samples_in += static_cast<long>(samples.size());
+  while (s.frames() * kFrameShift + kFrameLength <= s.samples_in) s.analyse_next_frame();
+  s.compact();
+}
+
+Eigen::MatrixXf FeatureExtractor::finish() {
+  State& s = *state_;
+  if (s.finished) throw Error("features: finish called twice");
+  s.finished = true;
+  const long total = (s.samples_in + kFrameShift - 1) / kFrameShift;
+  while (s.frames() < total) s.analyse_next_frame();
+  const auto frames = static_cast<Eigen::Index>(total);
+  Eigen::MatrixXf out(frames, kFeatureDim);
+  if (frames == 0) return out;
+
+  const Eigen::MatrixXf cepstra =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(s.cepstra.data(), frames,
+                                                                                              kCepstra);
+  const Eigen::VectorXd log_energy = Eigen::Map<const Eigen::VectorXd>(s.log_energy.data(), frames);
   const double floor = log_energy.maxCoeff() - kEnergyFloorDb / 10.0 * std::log(10.0);
   const Eigen::MatrixXf energy_column = log_energy.cwiseMax(floor).cast<float>();
 
+  const FeatureOptions& o = s.options;
   out.leftCols(kCepstra) = cepstra;
   if (o.mean_normalise) out.leftCols(kCepstra).rowwise() -= cepstra.colwise().mean();
   out.middleCols(kCepstra, kCepstra) = regression_deltas(cepstra, o.delta_window);
   out.col(2 * kCepstra) = regression_deltas(energy_column, o.delta_window).col(0);
   return out;
+}
+
+Eigen::MatrixXf compute_features(std::span<const float> samples) { return compute_features(samples, FeatureOptions{}); }
+
+Eigen::MatrixXf compute_features(std::span<const float> samples, const FeatureOptions& o) {
+  FeatureExtractor extractor(o);
+  extractor.push(samples);
+  return extractor.finish();
+}
+
+RecordingFeatures read_features(const std::filesystem::path& path, const FeatureOptions& options) {
+  FeatureExtractor extractor(options);
+  SpeechReader reader(path);
+  std::vector<float> block;
+  while (reader.read(block)) extractor.push(block);
+  const double seconds = static_cast<double>(extractor.samples_so_far()) / kSampleRate;
+  return {extractor.finish(), seconds};
 }
 
 double frame_time(int t) {

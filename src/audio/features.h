@@ -3,7 +3,10 @@
 // numbers (pre-emphasis, filterbank, liftering, delta window, mean normalisation) is in
 // docs/features.md.
 #pragma once
+#include <filesystem>
+#include <memory>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -32,6 +35,37 @@ struct FeatureOptions {
 // Columns: 0..11 c1..c12, 12..23 their deltas, 24 delta log power.
 Eigen::MatrixXf compute_features(std::span<const float> samples);
 Eigen::MatrixXf compute_features(std::span<const float> samples, const FeatureOptions& options);
+
+// The same features from samples that arrive in pieces: each frame is analysed as soon
+// as its 512 samples are in, and only 13 numbers per frame are kept until finish() adds
+// what needs the whole utterance (cepstral mean, energy floor, deltas). Results are
+// identical to compute_features on the concatenated samples, however they are split.
+class FeatureExtractor {
+ public:
+  FeatureExtractor();
+  explicit FeatureExtractor(const FeatureOptions& options);
+  ~FeatureExtractor();
+  FeatureExtractor(FeatureExtractor&&) noexcept;
+  FeatureExtractor& operator=(FeatureExtractor&&) noexcept;
+
+  void push(std::span<const float> samples);
+  long frames_so_far() const;
+  long samples_so_far() const;
+  // Zero-pads the last frames, then normalises and appends the deltas. Call once.
+  Eigen::MatrixXf finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// A recording straight to features (audio/audio.h's SpeechReader into a FeatureExtractor):
+// the samples are never held whole, so memory grows by ~5 kB per second of audio.
+struct RecordingFeatures {
+  Eigen::MatrixXf features;
+  double seconds = 0.0;  // the 16 kHz samples read, in seconds
+};
+RecordingFeatures read_features(const std::filesystem::path& path, const FeatureOptions& options = {});
 
 // Centre of frame t in seconds: t*10 ms + 16 ms, the instant the frame describes (what
 // 100 Hz face markers are matched to).

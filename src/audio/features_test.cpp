@@ -112,6 +112,31 @@ TEST(Features, EveryLjspeechClip) {
               seconds_computing, seconds_computing / seconds_of_audio);
 }
 
+// However the samples arrive, the extractor gives the features of the whole, bit for bit.
+TEST(Features, StreamedInPiecesEqualsWholeUtterance) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const fs::path wav = data / "ljspeech" / "wav" / "LJ001-0001.wav";
+  const std::vector<float> speech = read_speech(wav);
+  const Eigen::MatrixXf whole = compute_features(speech);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<size_t> piece(1, 3000);
+  FeatureExtractor extractor;
+  for (size_t at = 0; at < speech.size();) {
+    const size_t n = std::min(piece(rng), speech.size() - at);
+    extractor.push(std::span(speech).subspan(at, n));
+    at += n;
+  }
+  EXPECT_EQ(extractor.samples_so_far(), static_cast<long>(speech.size()));
+  const Eigen::MatrixXf pieces = extractor.finish();
+  ASSERT_EQ(pieces.rows(), whole.rows());
+  EXPECT_TRUE(pieces == whole);
+  EXPECT_THROW(extractor.finish(), Error);
+
+  const RecordingFeatures read = read_features(wav);  // reader -> extractor, never the whole file
+  EXPECT_TRUE(read.features == whole);
+  EXPECT_DOUBLE_EQ(read.seconds, static_cast<double>(speech.size()) / kSampleRate);
+}
+
 TEST(Features, RejectsImpossibleOptions) {
   const std::vector<float> s = noise(1600, 0.1f, 3);
   FeatureOptions few;

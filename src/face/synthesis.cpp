@@ -1,7 +1,5 @@
 #include "face/synthesis.h"
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <algorithm>
 
 #include "core/error.h"
@@ -88,34 +86,52 @@ Eigen::MatrixXd mlpg(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& varianc
   // The windows of dynamic_features(): offsets -1, 0, +1, edge frames repeated (so a window
   // reaching past an end adds its coefficient to the edge frame, as training did).
   constexpr double kWindows[3][3] = {{0, 1, 0}, {-0.5, 0, 0.5}, {1, -2, 1}};
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-  std::vector<Eigen::Triplet<double>> triplets;
+  // W' P W is symmetric with bandwidth 2 (windows span three frames), so it is kept as its
+  // three upper diagonals and factored as L D L' in O(n): a few numbers per frame, which
+  // matters for a 30-minute recording (a general sparse solver needed ~40 kB per second).
+  const auto size = static_cast<std::size_t>(n);
+  std::vector<double> d0(size), d1(size), d2(size), rhs(size), l1(size), l2(size), diag(size), x(size);
   for (Eigen::Index q = 0; q < k; ++q) {
-    triplets.clear();
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+    std::fill(d0.begin(), d0.end(), 0.0), std::fill(d1.begin(), d1.end(), 0.0), std::fill(d2.begin(), d2.end(), 0.0);
+    std::fill(rhs.begin(), rhs.end(), 0.0);
     for (Eigen::Index t = 0; t < n; ++t)
       for (int w = 0; w < 3; ++w) {
-        double coef[3];   // the window row, folded at the edges: frames t-1, t, t+1
-        Eigen::Index at[3];
-        for (int o = 0; o < 3; ++o) {
-          at[o] = std::clamp<Eigen::Index>(t + o - 1, 0, n - 1);
-          coef[o] = kWindows[w][o];
-        }
+        std::size_t at[3];  // the window row, folded at the edges: frames t-1, t, t+1
+        for (int o = 0; o < 3; ++o) at[o] = static_cast<std::size_t>(std::clamp<Eigen::Index>(t + o - 1, 0, n - 1));
         const double precision = 1.0 / variance(t, w * k + q);
         const double mu = mean(t, w * k + q);
         for (int a = 0; a < 3; ++a) {
-          if (coef[a] == 0) continue;
-          rhs(at[a]) += precision * mu * coef[a];
-          for (int b = 0; b < 3; ++b)
-            if (coef[b] != 0) triplets.emplace_back(at[a], at[b], precision * coef[a] * coef[b]);
+          if (kWindows[w][a] == 0) continue;
+          rhs[at[a]] += precision * mu * kWindows[w][a];
+          for (int b = 0; b < 3; ++b) {
+            if (kWindows[w][b] == 0 || at[b] < at[a]) continue;  // upper triangle only
+            const double v = precision * kWindows[w][a] * kWindows[w][b];
+            (at[b] == at[a] ? d0[at[a]] : at[b] == at[a] + 1 ? d1[at[a]] : d2[at[a]]) += v;
+          }
         }
       }
-    Eigen::SparseMatrix<double> system(n, n);
-    system.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
-    if (q == 0) solver.analyzePattern(system);
-    solver.factorize(system);
-    if (solver.info() != Eigen::Success) throw Error("MLPG: the banded system is not positive definite");
-    out.col(q) = solver.solve(rhs);
+    // (Pairs with at[b] < at[a] are the lower triangle, the mirror of what was added.)
+    for (std::size_t i = 0; i < size; ++i) {
+      double di = d0[i];
+      if (i >= 1) di -= l1[i - 1] * l1[i - 1] * diag[i - 1];
+      if (i >= 2) di -= l2[i - 2] * l2[i - 2] * diag[i - 2];
+      if (!(di > 0.0)) throw Error("MLPG: the banded system is not positive definite");
+      diag[i] = di;
+      l1[i] = (d1[i] - (i >= 1 ? l2[i - 1] * l1[i - 1] * diag[i - 1] : 0.0)) / di;
+      l2[i] = d2[i] / di;
+    }
+    for (std::size_t i = 0; i < size; ++i) {  // L y = rhs, then D z = y
+      double y = rhs[i];
+      if (i >= 1) y -= l1[i - 1] * x[i - 1];
+      if (i >= 2) y -= l2[i - 2] * x[i - 2];
+      x[i] = y;
+    }
+    for (std::size_t i = 0; i < size; ++i) x[i] /= diag[i];
+    for (std::size_t i = size; i-- > 0;) {  // L' x = z
+      if (i + 1 < size) x[i] -= l1[i] * x[i + 1];
+      if (i + 2 < size) x[i] -= l2[i] * x[i + 2];
+      out(static_cast<Eigen::Index>(i), q) = x[i];
+    }
   }
   return out;
 }

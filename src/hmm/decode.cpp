@@ -1,6 +1,8 @@
 #include "hmm/decode.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/error.h"
 #include "hmm/sequence_graph.h"
@@ -67,6 +69,54 @@ struct PhoneLoop {
   int size() const { return first.back(); }
 };
 
+// The frame before `back` in a back pointer (see decode_loop); -1 at the utterance start.
+int predecessor(int back) { return back >= 0 ? back : back <= -2 ? -back - 2 : -1; }
+
+// Back-pointer columns of the frames [first_frame, first_frame + columns) whose states
+// are not decided yet; decided frames are dropped from the front.
+class UndecidedFrames {
+ public:
+  explicit UndecidedFrames(int states) : states_(states) {}
+  int first_frame() const { return first_; }
+  void add_frame() { back_.resize(back_.size() + static_cast<std::size_t>(states_), -1); }
+  int& at(int state, int frame) {
+    return back_[static_cast<std::size_t>(frame - first_) * static_cast<std::size_t>(states_) +
+                 static_cast<std::size_t>(state)];
+  }
+  void drop_until(int frame) {
+    const auto n = static_cast<std::ptrdiff_t>(frame - first_) * states_;
+    back_.erase(back_.begin(), back_.begin() + n);
+    first_ = frame;
+  }
+  // The state at `frame` on the path that ends in `state` at `last`.
+  int ancestor(int state, int last, int frame) {
+    for (int t = last; t > frame; --t) state = predecessor(at(state, t));
+    return state;
+  }
+  // The latest frame where every live hypothesis at `last` (score above kLogZero) runs
+  // through one state: {state, frame}, or {-1, -1} when they have not merged since
+  // first_frame.
+  std::pair<int, int> merge_point(const std::vector<double>& score, int last) {
+    live_.clear();
+    for (int s = 0; s < states_; ++s)
+      if (score[static_cast<std::size_t>(s)] != kLogZero) live_.push_back(s);
+    for (int t = last; t >= first_; --t) {
+      if (live_.size() == 1) return {live_[0], t};
+      if (t == first_) break;
+      for (int& s : live_) s = predecessor(at(s, t));
+      std::sort(live_.begin(), live_.end());
+      live_.erase(std::unique(live_.begin(), live_.end()), live_.end());
+    }
+    return {-1, -1};
+  }
+
+ private:
+  int states_;
+  int first_ = 0;
+  std::vector<int> back_;
+  std::vector<int> live_;
+};
+
 Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
                     const DecodeOptions& opt) {
   if (features.cols() != set.dimension())
@@ -90,13 +140,29 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
       enter(p, q) = opt.lm_scale * bigram.log_prob(p == models ? PhoneBigram::kBoundary : p, q) + opt.insertion_penalty;
 
   // back(s, t): >= 0 predecessor state inside the same phone; -1 utterance start;
-  // <= -2 entered from the exit of state (-back - 2), i.e. a phone boundary.
-  Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic> back(states, frames);
+  // <= -2 entered from the exit of state (-back - 2), i.e. a phone boundary. Only the
+  // columns of undecided frames are kept (UndecidedFrames); decided ones go to `out`.
+  UndecidedFrames back(states);
+  Aligned out;
+  std::vector<char> starts_phone;  // per decided frame: the frame enters a new phone
+  const auto decide = [&](int state, int last_frame) {
+    const auto first = static_cast<int>(out.states.size());
+    out.states.resize(static_cast<std::size_t>(last_frame) + 1);
+    starts_phone.resize(out.states.size());
+    for (int t = last_frame; t >= first; --t) {
+      out.states[static_cast<std::size_t>(t)] = state;
+      const int b = back.at(state, t);
+      starts_phone[static_cast<std::size_t>(t)] = b < 0;
+      state = predecessor(b);
+    }
+    back.drop_until(last_frame + 1);
+  };
   std::vector<double> score(static_cast<std::size_t>(states), kLogZero), next(score);
   std::vector<double> exit_score(static_cast<std::size_t>(models));
   std::vector<int> exit_state(static_cast<std::size_t>(models));
   double best_prev = 0.0;
   for (int t = 0; t < frames; ++t) {
+    back.add_frame();
     const double threshold = best_prev - opt.beam;
     // Best way out of each model at the previous frame.
     for (int p = 0; p < models; ++p) {
@@ -110,6 +176,7 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
       }
     }
     double best = kLogZero;
+    int best_state = -1;
     for (int q = 0; q < models; ++q) {
       double entry = kLogZero;
       int entry_from = -1;
@@ -141,13 +208,25 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
         }
         v += scorer.log_likelihood(loop.pdf[base + j], x.row(t).data());
         next[base + j] = v;
-        back(base + j, t) = from;
-        if (v > best) best = v;
+        back.at(base + j, t) = from;
+        if (v > best) best = v, best_state = base + j;
       }
     }
     if (best == kLogZero) throw Error("recognition: every path was pruned at frame " + std::to_string(t));
     score.swap(next);
     best_prev = best;
+
+    if (t + 1 < frames && (t + 1) % std::max(opt.traceback_interval, 1) == 0) {
+      if (const auto [state, frame] = back.merge_point(score, t); frame >= 0) decide(state, frame);
+    }
+    if (t + 1 - back.first_frame() > std::max(opt.max_undecided_frames, 2)) {
+      // No merge for far too long: the best hypothesis decides the older half.
+      const int frame = t - std::max(opt.max_undecided_frames, 2) / 2;
+      const int state = back.ancestor(best_state, t, frame);
+      for (int s = 0; s < states; ++s)
+        if (score[s] != kLogZero && back.ancestor(s, t, frame) != state) score[s] = kLogZero;
+      decide(state, frame);
+    }
   }
   // Best way out at the last frame, weighted by P(</s> | phone).
   double final_score = kLogZero;
@@ -161,24 +240,12 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
     }
   }
   if (s < 0) throw Error("recognition: no path reaches the end of the audio");
-  Aligned out;
   out.log_likelihood = final_score;
-  out.states.resize(static_cast<std::size_t>(frames));
-  std::vector<int> starts;
-  for (int t = frames - 1; t >= 0; --t) {
-    out.states[static_cast<std::size_t>(t)] = s;
-    const int b = back(s, t);
-    if (b >= 0) {
-      s = b;
-    } else {
-      starts.push_back(t);
-      if (b <= -2) s = -b - 2;
-    }
-  }
-  for (auto it = starts.rbegin(); it != starts.rend(); ++it) {
-    const int begin = *it;
-    const int end = (it + 1 == starts.rend()) ? frames : *(it + 1);
-    out.segments.push_back({loop.model_of[out.states[static_cast<std::size_t>(begin)]], begin, end});
+  decide(s, frames - 1);
+  for (int t = 0; t < frames; ++t) {
+    if (!starts_phone[static_cast<std::size_t>(t)]) continue;
+    if (!out.segments.empty()) out.segments.back().end = t;
+    out.segments.push_back({loop.model_of[out.states[static_cast<std::size_t>(t)]], t, frames});
   }
   for (int& st : out.states) st = loop.state_of[st];
   return out;

@@ -21,6 +21,14 @@ struct DecodeOptions {
   double lm_scale = 5.0;            // weight of the bigram's log-probabilities
   double insertion_penalty = 0.0;   // added (log domain) for every phone entered
   double beam = 250.0;              // log-likelihood below the frame's best that is pruned
+  // Recognition keeps back pointers only for the frames whose state is still undecided:
+  // every `traceback_interval` frames it traces all live hypotheses back, and the part
+  // where they have merged is final (partial traceback; the result equals full Viterbi).
+  // Should they not merge within `max_undecided_frames` (30 s, which real speech never
+  // needs), the best hypothesis decides and the others are dropped, so memory stays
+  // bounded for recordings of any length.
+  int traceback_interval = 50;
+  int max_undecided_frames = 3000;
 };
 
 // One phone of a decoded path: frames [begin, end).

@@ -4,8 +4,11 @@
 
 #include <cstdlib>
 
+#include "audio/features.h"
 #include "core/error.h"
+#include "hmm/phone_model.h"
 #include "hmm/synthetic_test_data.h"
+#include "testing.h"
 
 namespace speechface::hmm {
 namespace {
@@ -105,6 +108,54 @@ TEST(Recognize, IsDeterministicAndKeepsNoStateBetweenCalls) {
   EXPECT_EQ(first, after_other);
   EXPECT_NE(other.size(), 0u);
   EXPECT_THROW(recognize(set, bigram, Eigen::MatrixXf(0, set.dimension()), opt), Error);
+}
+
+// Partial traceback decides frames as soon as every live hypothesis agrees on them; on
+// real speech with the shipped recogniser that must give exactly the full-Viterbi path.
+TEST(Recognize, PartialTracebackEqualsFullViterbiOnRealSpeech) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const PhoneModel model = load_phone_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets" / "model");
+  const Eigen::MatrixXf features = audio::read_features(data / "ljspeech" / "wav" / "LJ001-0001.wav").features;
+  DecodeOptions full = model.decode, eager = model.decode;
+  full.traceback_interval = full.max_undecided_frames = 1 << 30;  // decide only at the end
+  eager.traceback_interval = 1;
+  const DecodedPath a = recognize_path(model.hmms, model.bigram, features, full);
+  const DecodedPath b = recognize_path(model.hmms, model.bigram, features, eager);
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(a.phones, b.phones);
+  EXPECT_EQ(a.log_likelihood, b.log_likelihood);
+  EXPECT_GT(a.phones.size(), 40u);  // a real sentence, not a silence
+}
+
+// When hypotheses stay apart longer than max_undecided_frames, the best one decides: the
+// path stays one valid, contiguous path, and close to the unbounded one.
+TEST(Recognize, BoundedUndecidedFramesStillGiveOneContiguousPath) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const PhoneModel model = load_phone_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets" / "model");
+  const Eigen::MatrixXf features = audio::read_features(data / "ljspeech" / "wav" / "LJ001-0009.wav").features;
+  DecodeOptions bounded = model.decode;
+  bounded.max_undecided_frames = 6;  // absurdly short, to force decisions everywhere
+  const DecodedPath a = recognize_path(model.hmms, model.bigram, features, model.decode);
+  const DecodedPath b = recognize_path(model.hmms, model.bigram, features, bounded);
+  ASSERT_EQ(b.frames.size(), static_cast<size_t>(features.rows()));
+  ASSERT_FALSE(b.phones.empty());
+  EXPECT_EQ(b.phones.front().begin, 0);
+  EXPECT_EQ(b.phones.back().end, features.rows());
+  for (size_t i = 0; i < b.phones.size(); ++i) {
+    if (i > 0) {
+      EXPECT_EQ(b.phones[i].begin, b.phones[i - 1].end);
+    }
+    for (int t = b.phones[i].begin; t < b.phones[i].end; ++t) {
+      EXPECT_EQ(b.frames[static_cast<size_t>(t)].model, b.phones[i].model);
+      if (t > b.phones[i].begin) {  // left to right inside a phone
+        EXPECT_GE(b.frames[static_cast<size_t>(t)].state, b.frames[static_cast<size_t>(t) - 1].state);
+      }
+    }
+  }
+  EXPECT_LE(b.log_likelihood, a.log_likelihood);  // a constrained search cannot beat Viterbi
+  int same = 0;
+  for (size_t t = 0; t < a.frames.size(); ++t) same += a.frames[t] == b.frames[t];
+  EXPECT_GT(same, static_cast<int>(0.5 * static_cast<double>(a.frames.size())));
 }
 
 TEST(PhoneBigram, SmoothedAndNormalised) {

@@ -104,8 +104,7 @@ std::vector<TrainingUtterance> load_utterances(const DataFolder& folder, int thr
   parallel_for(count, threads, [&](std::size_t i) {
         TrainingUtterance& u = out[i];
         u.name = folder.names[i];
-        const std::vector<float> samples = audio::read_speech(folder.wavs[i]);
-        u.features = audio::compute_features(samples);
+        u.features = audio::read_features(folder.wavs[i]).features;
         for (const Label& l : read_labels(folder.labels[i])) {
           if (l.state > 0 && !u.phones.empty()) {  // later states of a state-level label
             if (l.end >= 0) u.segments.back().second = htk_frame(l.end);
