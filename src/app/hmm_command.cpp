@@ -3,7 +3,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <iterator>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "app/commands.h"
 #include "audio/audio.h"
@@ -20,7 +23,8 @@ namespace fs = std::filesystem;
 namespace {
 
 struct TrainOptions {
-  fs::path data, out;
+  std::vector<fs::path> data;  // several folders train one model (e.g. real speech + a generated corpus)
+  fs::path out;
   int mixtures = 16;  // best %Acc on ljspeech (docs/benchmarks.md); 32 is no better
   int iterations = 6;
   int threads = 0;
@@ -64,9 +68,18 @@ std::vector<hmm::Label> state_labels(const hmm::HmmSet& set, const hmm::DecodedP
 }
 
 void train(const TrainOptions& o) {
-  const hmm::DataFolder folder = hmm::find_data(o.data, o.list);
-  std::fprintf(stderr, "reading %zu utterances from %s\n", folder.names.size(), o.data.c_str());
-  const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(folder, o.threads);
+  std::vector<hmm::TrainingUtterance> data;
+  std::vector<std::string> silence_phones;
+  for (const fs::path& dir : o.data) {
+    const hmm::DataFolder folder = hmm::find_data(dir, o.list);
+    if (!silence_phones.empty() && folder.silence_phones != silence_phones)
+      throw Error(dir.string() + ": its silence phones differ from those of " + o.data.front().string() +
+                  " (corpus.toml silence_phones); one model needs one silence set");
+    silence_phones = folder.silence_phones;
+    std::fprintf(stderr, "reading %zu utterances from %s\n", folder.names.size(), dir.c_str());
+    std::vector<hmm::TrainingUtterance> part = hmm::load_utterances(folder, o.threads);
+    data.insert(data.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
+  }
   hmm::RecipeOptions recipe;
   recipe.training.mixtures = o.mixtures;
   recipe.training.iterations = o.iterations;
@@ -74,7 +87,7 @@ void train(const TrainOptions& o) {
   // corpus.toml's silence_phones: the first is the leading / trailing silence; the short
   // pause is "sp" when listed (["silB", "silE", "sp"] keeps silE an ordinary model), else
   // the last entry.
-  const auto& sil = folder.silence_phones;
+  const auto& sil = silence_phones;
   if (!sil.empty()) recipe.training.silence = sil.front();
   if (std::find(sil.begin(), sil.end(), "sp") == sil.end() && sil.size() > 1) recipe.training.short_pause = sil.back();
   // One progress step per Baum-Welch iteration (the note carries the likelihood).
@@ -92,7 +105,9 @@ void train(const TrainOptions& o) {
   recipe.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   hmm::PhoneModel model = hmm::train_phone_model(data, recipe);
   progress.finish();
-  model.info["data"] = fs::absolute(o.data).string();
+  nlohmann::json sources = nlohmann::json::array();
+  for (const fs::path& dir : o.data) sources.push_back(fs::absolute(dir).lexically_normal().string());
+  model.info["data"] = sources.size() == 1 ? sources[0] : sources;
   hmm::save_phone_model(o.out, model);
   std::printf("%s: %d phone models, %d mixtures, LM scale %.1f, insertion penalty %.1f\n", o.out.c_str(),
               model.hmms.model_count(), o.mixtures, model.decode.lm_scale, model.decode.insertion_penalty);
@@ -133,7 +148,8 @@ void recognize(const RecognizeOptions& o) {
 void add_hmm_commands(CLI::App& hmm) {
   auto t = std::make_shared<TrainOptions>();
   CLI::App* train_cmd = hmm.add_subcommand("train", "Train phone HMMs (flat start or from timed labels) and a phone bigram");
-  train_cmd->add_option("--data", t->data, "Corpus folder (corpus.toml) or wav/ + phones/ folder")->required();
+  train_cmd->add_option("--data", t->data, "Corpus folder (corpus.toml) or wav/ + phones/ folder; repeat to train on several")
+      ->required();
   train_cmd->add_option("--out", t->out, "Model folder to write")->required();
   train_cmd->add_option("--mixtures", t->mixtures, "Gaussians per state")->check(CLI::Range(1, 256))->capture_default_str();
   train_cmd->add_option("--iterations", t->iterations, "Baum-Welch iterations per mixture stage")
