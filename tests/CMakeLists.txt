@@ -29,10 +29,17 @@ target_include_directories(speechface_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(speechface_fixtures PUBLIC speechface_rig)
 speechface_warnings(speechface_fixtures)
 
+# Golden-image comparison (tests/golden.h), for the render goldens and the e2e goldens.
+add_library(speechface_golden STATIC golden.cpp)
+target_include_directories(speechface_golden PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(speechface_golden PUBLIC speechface_core sf::openimageio tomlplusplus::tomlplusplus GTest::gtest)
+target_compile_definitions(speechface_golden PRIVATE SPEECHFACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+speechface_warnings(speechface_golden)
+
 # Golden images: tests/render/<case>/{scene.toml, ref/*.exr}; tools/bless-goldens re-blesses.
 add_executable(test_render_golden render/golden_test.cpp render/real_head_test.cpp)
-target_link_libraries(test_render_golden PRIVATE speechface_render speechface_fixtures speechface_testing
-                      GTest::gtest_main)
+target_link_libraries(test_render_golden PRIVATE speechface_render speechface_fixtures speechface_golden
+                      speechface_testing GTest::gtest_main)
 target_compile_definitions(test_render_golden PRIVATE SPEECHFACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 speechface_warnings(test_render_golden)
 gtest_discover_tests(test_render_golden PROPERTIES LABELS gpu
@@ -94,6 +101,16 @@ add_test(NAME e2e.audio_driven_scene
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_audio
                  -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/audio_scene.cmake)
 set_tests_properties(e2e.audio_driven_scene PROPERTIES LABELS "e2e;gpu")
+
+# Lip sync seen in the pictures: generated speech -> animate -> render (the binary) ->
+# the mouth open on vowels, closed on bilabials, frames against tests/e2e/mouth/ref.
+add_executable(test_e2e_mouth e2e/mouth_test.cpp)
+target_link_libraries(test_e2e_mouth PRIVATE speechface_corpus speechface_render speechface_golden speechface_testing
+                      GTest::gtest_main)
+target_compile_definitions(test_e2e_mouth PRIVATE SPEECHFACE_EXE="$<TARGET_FILE:speechface>")
+add_dependencies(test_e2e_mouth speechface)
+speechface_warnings(test_e2e_mouth)
+gtest_discover_tests(test_e2e_mouth PROPERTIES LABELS "e2e;gpu" DISCOVERY_TIMEOUT 60)
 
 # Real speech meets modelled motion: LJ Speech clips aligned with the shipped HMMs drive
 # the articulatory model; the corpus must pass corpus check.

@@ -44,20 +44,6 @@ int64_t to_corpus_rate(int64_t espeak_sample, int espeak_rate) {
   return static_cast<int64_t>(std::llround(static_cast<double>(espeak_sample) * kCorpusSampleRate / espeak_rate));
 }
 
-void write_wav(const fs::path& path, const std::vector<int16_t>& samples, int rate) {
-  AtomicFile file(path);
-  SF_INFO info{};
-  info.samplerate = rate;
-  info.channels = 1;
-  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-  SNDFILE* sf = sf_open(file.temp_path().c_str(), SFM_WRITE, &info);
-  if (sf == nullptr) fail_in_file(path, std::string("cannot write WAV: ") + sf_strerror(nullptr));
-  const sf_count_t written = sf_write_short(sf, samples.data(), static_cast<sf_count_t>(samples.size()));
-  const int close_err = sf_close(sf);
-  if (written != static_cast<sf_count_t>(samples.size()) || close_err != 0)
-    fail_in_file(path, "writing the WAV samples failed (disk full?)");
-  file.commit();
-}
 
 std::string toml_string_array(const std::vector<std::string>& items) {
   std::string out = "[";
@@ -114,6 +100,21 @@ GeneratedUtterance generate_utterance(Language language, const std::string& text
 
   out.markers = animate_face(language, out.phones, kCorpusSampleRate, total, speaker.face, utterance_seed);
   return out;
+}
+
+void write_wav(const fs::path& path, const std::vector<int16_t>& samples, int rate) {
+  AtomicFile file(path);
+  SF_INFO info{};
+  info.samplerate = rate;
+  info.channels = 1;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* sf = sf_open(file.temp_path().c_str(), SFM_WRITE, &info);
+  if (sf == nullptr) fail_in_file(path, std::string("cannot write WAV: ") + sf_strerror(nullptr));
+  const sf_count_t written = sf_write_short(sf, samples.data(), static_cast<sf_count_t>(samples.size()));
+  const int close_err = sf_close(sf);
+  if (written != static_cast<sf_count_t>(samples.size()) || close_err != 0)
+    fail_in_file(path, "writing the WAV samples failed (disk full?)");
+  file.commit();
 }
 
 std::string htk_labels(const std::vector<TimedPhone>& phones, int sample_rate) {

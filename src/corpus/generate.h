@@ -37,6 +37,9 @@ struct GeneratedUtterance {
 GeneratedUtterance generate_utterance(Language language, const std::string& text,
                                       const SyntheticSpeaker& speaker, uint64_t utterance_seed);
 
+// Mono 16-bit PCM WAV, written atomically (Error naming the file when it cannot be).
+void write_wav(const std::filesystem::path& path, const std::vector<int16_t>& samples, int rate);
+
 // HTK label text: "start end phone" a line, times in 100 ns units.
 std::string htk_labels(const std::vector<TimedPhone>& phones, int sample_rate);
 

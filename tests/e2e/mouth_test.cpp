@@ -1,0 +1,188 @@
+// End to end, as a user runs it: a generated utterance (espeak-ng speech whose phone times
+// are known) -> `speechface animate` with the shipped model -> `speechface render` of 10
+// frames at low resolution with the default head -> EXRs. Then the rendered pictures must
+// show what the speech says: the mouth open on open vowels, closed on bilabials (p, b, m),
+// measured on the rendered object ids (teeth and tongue show only through an open mouth);
+// and the frames must match their golden images (tests/e2e/mouth/ref, tools/bless-goldens).
+#include <OpenImageIO/imagebuf.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+
+#include "corpus/generate.h"
+#include "golden.h"
+#include "render/head_loader.h"
+#include "render/render_job.h"
+#include "scene/scene.h"
+#include "testing.h"
+
+namespace speechface {
+namespace fs = std::filesystem;
+namespace {
+
+const fs::path kSource = SPEECHFACE_SOURCE_DIR;
+const fs::path kCase = kSource / "tests" / "e2e" / "mouth";
+constexpr double kFps = 25.0;
+
+// The model's own training speaker (assets/model: corpus seed 1), saying words it has
+// not trained on in a sentence: in-domain speech, unseen content.
+constexpr const char* kText = "Bob and mama pop a map";
+
+int run(const std::string& command) {
+  const int rc = std::system((command + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+struct Shot {
+  int frame;
+  bool closed;  // bilabial (expected closed) or open vowel (expected open)
+  std::string phone;
+};
+
+// Spearman's rank correlation (no ties expected in real measurements; ties get the mean).
+double rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto ranks = [](const std::vector<double>& v) {
+    std::vector<double> r(v.size());
+    for (size_t i = 0; i < v.size(); ++i) {
+      double below = 0, equal = 0;
+      for (double x : v) below += x < v[i], equal += x == v[i];
+      r[i] = below + (equal + 1) / 2;
+    }
+    return r;
+  };
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size()), mean = (n + 1) / 2;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    sab += (ra[i] - mean) * (rb[i] - mean), saa += (ra[i] - mean) * (ra[i] - mean), sbb += (rb[i] - mean) * (rb[i] - mean);
+  return sab / std::sqrt(saa * sbb);
+}
+
+// Mid-points of bilabials and of open vowels, as video frames; 5 of each, spread over
+// the utterance, never two on one frame.
+std::vector<Shot> pick_shots(const std::vector<corpus::TimedPhone>& phones) {
+  const std::set<std::string> bilabial{"P", "B", "M"}, open{"AA", "AE", "AH", "AO", "AW", "AY"};
+  std::vector<Shot> closed, opened;
+  for (const corpus::TimedPhone& p : phones) {
+    const bool is_closed = bilabial.count(p.phone) > 0;
+    if (!is_closed && open.count(p.phone) == 0) continue;
+    const double mid = 0.5 * static_cast<double>(p.start + p.end) / corpus::kCorpusSampleRate;
+    (is_closed ? closed : opened).push_back({static_cast<int>(std::lround(mid * kFps)), is_closed, p.phone});
+  }
+  std::vector<Shot> out;
+  for (auto* list : {&closed, &opened})
+    for (size_t i = 0; i < list->size() && i < 5; ++i) out.push_back((*list)[i * list->size() / std::min<size_t>(5, list->size())]);
+  std::sort(out.begin(), out.end(), [](const Shot& a, const Shot& b) { return a.frame < b.frame; });
+  out.erase(std::unique(out.begin(), out.end(), [](const Shot& a, const Shot& b) { return a.frame == b.frame; }),
+            out.end());
+  return out;
+}
+
+// Pixels showing teeth, tongue or palate: only an open mouth lets the camera see them.
+int inner_mouth_pixels(const fs::path& exr, const std::set<float>& inner_ids) {
+  OIIO::ImageBuf image(exr.string());
+  if (!image.read()) throw Error("cannot read " + exr.string());
+  const int id = image.spec().channelindex("id");
+  if (id < 0) throw Error(exr.string() + ": no id channel");
+  int count = 0;
+  for (OIIO::ImageBuf::ConstIterator<float> p(image); !p.done(); ++p) count += inner_ids.count(p[id]) > 0;
+  return count;
+}
+
+TEST(EndToEnd, TheRenderedMouthOpensOnVowelsAndClosesOnBilabials) {
+  std::string why;
+  std::unique_ptr<vk::Context> probe = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
+  probe.reset();
+
+  testing::TempDir dir;
+  const corpus::SyntheticSpeaker speaker = corpus::make_synthetic_speaker(corpus::Language::english, 1);
+  const corpus::GeneratedUtterance utt = corpus::generate_utterance(corpus::Language::english, kText, speaker, 7);
+  corpus::write_wav(dir.path() / "speech.wav", utt.samples, corpus::kCorpusSampleRate);
+
+  const std::string exe = SPEECHFACE_EXE;
+  ASSERT_EQ(run(exe + " animate " + (dir.path() / "speech.wav").string() + " --model " + (kSource / "assets/model").string() +
+                " --fps 25 --out " + (dir.path() / "anim.json").string()),
+            0);
+
+  std::vector<Shot> shots = pick_shots(utt.phones);
+  ASSERT_GE(shots.size(), 8u) << "the sentence should give 5 bilabials and 5 open vowels";
+  // And one frame of the leading silence: the face at rest, whose lips may be parted a little.
+  const int rest_frame = static_cast<int>(0.5 * static_cast<double>(utt.phones.front().end) / corpus::kCorpusSampleRate * kFps);
+  shots.insert(shots.begin(), {rest_frame, true, "sil"});
+  std::ofstream(dir.path() / "scene.toml") << R"([output]
+folder = "frames"
+width = 96
+height = 72
+fps = 25
+aovs = ["beauty", "id"]
+[camera]
+position = [0, 0, 170]
+target = [0, -2, 0]
+fov = 25
+[[light]]
+type = "directional"
+direction = [-0.4, 0.4, 0.8]
+intensity = 1.2
+[head]
+rig = ")" << (kSource / "assets/head/rig/rig.json").string() << R"("
+[animation]
+file = "anim.json"
+[render]
+subdivision = 1
+samples = 1
+)";
+  for (const Shot& s : shots)
+    ASSERT_EQ(run(exe + " render " + (dir.path() / "scene.toml").string() + " --frames " + std::to_string(s.frame)), 0)
+        << "frame " << s.frame;
+
+  const render::HeadGeometry head = render::load_head(kSource / "assets/head/rig/rig.json", 0);
+  std::set<float> inner_ids;
+  for (size_t i = 0; i < head.objects.size(); ++i) {
+    const std::string kind = render::material_key(head.objects[i]);
+    if (kind == "teeth" || kind == "tongue" || kind == "palate") inner_ids.insert(static_cast<float>(i + 1));
+  }
+  ASSERT_FALSE(inner_ids.empty()) << "the default head has no teeth or tongue";
+
+  // The truth: the generator's lip gap (upper to lower lip marker) at each shot's time.
+  const int upper = utt.markers.marker_index("lip_upper"), lower = utt.markers.marker_index("lip_lower");
+  ASSERT_GE(upper, 0);
+  ASSERT_GE(lower, 0);
+  std::vector<double> rendered_opening, true_gap, closed, open;
+  std::string report;
+  double rest = 0;
+  for (const Shot& s : shots) {
+    const fs::path exr = dir.path() / "frames" / scene::frame_file_name(scene::OutputSettings{}.pattern, s.frame);
+    ASSERT_TRUE(fs::exists(exr)) << exr;
+    const double pixels = inner_mouth_pixels(exr, inner_ids);
+    const int m = std::clamp(static_cast<int>(std::lround(s.frame / kFps * utt.markers.rate)), 0, utt.markers.frames - 1);
+    const double gap = (utt.markers.at(m, upper) - utt.markers.at(m, lower)).norm();
+    report += "\n  frame " + std::to_string(s.frame) + " (" + s.phone + "): " + std::to_string(static_cast<int>(pixels)) +
+              " px, true lip gap " + std::to_string(gap) + " mm";
+    if (s.phone == "sil") {
+      rest = pixels;
+      continue;
+    }
+    rendered_opening.push_back(pixels);
+    true_gap.push_back(gap);
+    (s.closed ? closed : open).push_back(pixels);
+  }
+  std::printf("inner-mouth pixels per frame:%s\n", report.c_str());
+  std::sort(closed.begin(), closed.end());
+  std::sort(open.begin(), open.end());
+  const double closed_median = closed[closed.size() / 2] - rest, open_median = open[open.size() / 2] - rest;
+  // Lip sync on recognised (not forced) phones, smoothed by MLPG: most, not all, frames
+  // agree, so medians and ranks are checked rather than every frame.
+  EXPECT_GT(open_median, 20) << "open vowels should show teeth or tongue beyond the rest pose:" << report;
+  EXPECT_LT(closed_median, 0.5 * open_median) << "bilabials should close the mouth:" << report;
+  EXPECT_GT(rank_correlation(rendered_opening, true_gap), 0.5) << "the rendered mouth should follow the true lips:" << report;
+
+  testing::expect_matches_goldens(dir.path() / "frames", kCase, "e2e_mouth");
+}
+
+}  // namespace
+}  // namespace speechface
