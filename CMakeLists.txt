@@ -46,13 +46,20 @@ speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_L
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
+speechface_module(export DEPS speechface_render TinyGLTF::TinyGLTF TEST_LABEL unit)
+if(TARGET test_export)
+  # The exporter's tests load back the default head (assets/) and the MakeHuman test rig.
+  target_link_libraries(test_export PRIVATE speechface_fixtures)
+  target_compile_definitions(test_export PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp
   src/app/markers_command.cpp src/app/corpus_command.cpp src/app/corpus_make_command.cpp
   src/app/hmm_score_command.cpp src/app/hmm_command.cpp
   src/app/model_command.cpp src/app/head_command.cpp src/app/rig_command.cpp
-  src/app/face_pipeline.cpp src/app/face_command.cpp src/app/animate_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
+  src/app/face_pipeline.cpp src/app/face_command.cpp src/app/animate_command.cpp
+  src/app/export_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)

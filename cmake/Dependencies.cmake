@@ -11,6 +11,9 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Imath CONFIG REQUIRED)  # half floats of the render targets (comes with OpenEXR)
 find_package(tinyobjloader CONFIG REQUIRED)
+# glTF export (src/export). Debian builds tinygltf as a shared library (README.Debian), so
+# no TINYGLTF_IMPLEMENTATION here and its bundled-JSON/stb choices stay inside it.
+find_package(TinyGLTF CONFIG REQUIRED)
 
 # Audio in (libsndfile: WAV/FLAC/OGG headers and samples) and resampling (libsamplerate).
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)

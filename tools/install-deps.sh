@@ -12,6 +12,7 @@ packages=(
   # audio, text front end, file formats, command line
   libsndfile1-dev libsamplerate0-dev libespeak-ng-dev espeak-ng
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtinyobjloader-dev
+  libtinygltf-dev  # `export gltf` (src/export)
   # tests, benchmarks, reference tools, previews
   libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)

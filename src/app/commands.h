@@ -20,6 +20,8 @@ void add_hmm_commands(CLI::App& hmm);
 void add_face_command(CLI::App& root);
 // `animate WAV --model MODEL --out ANIM` (src/app/animate_command.cpp).
 void add_animate_command(CLI::App& root);
+// `export gltf` (src/app/export_command.cpp).
+void add_export_command(CLI::App& root);
 // `corpus make`, registered on the `corpus` subcommand add_corpus_command creates.
 void add_corpus_make_command(CLI::App& corpus);
 

@@ -2,6 +2,8 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
+
 #include "core/error.h"
 
 namespace speechface::render {
@@ -44,6 +46,13 @@ std::vector<float> target_shares(const HeadGeometry& head, std::span<const float
     if (w < 0.0f && head.weight_min[q] < 0.0f) shares[2 * q + 1] = w / head.weight_min[q];
   }
   return shares;
+}
+
+float jaw_radians_from_weights(const HeadGeometry& head, std::span<const float> weights) {
+  double degrees = 0.0;
+  for (size_t q = 0; q < std::min(weights.size(), head.jaw_degrees_per_weight.size()); ++q)
+    degrees += head.jaw_degrees_per_weight[q] * weights[q];
+  return static_cast<float>(degrees * 3.14159265358979323846 / 180.0);
 }
 
 void build_vertex_faces(HeadGeometry& head) {

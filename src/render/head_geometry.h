@@ -47,6 +47,10 @@ struct HeadGeometry {
 // w < 0 -> share of PCA'q- = w / min (both >= 0). Size 2 * components.
 std::vector<float> target_shares(const HeadGeometry& head, std::span<const float> weights);
 
+// The jaw angle that follows from a frame's weights, for animations without a jaw track:
+// sum_q jaw_degrees_per_weight[q] * w_q, in radians (the jaw as the rig measured it).
+float jaw_radians_from_weights(const HeadGeometry& head, std::span<const float> weights);
+
 // Fills vertex_face_offsets / vertex_faces from triangles (ascending triangle order).
 void build_vertex_faces(HeadGeometry& head);
 

@@ -112,12 +112,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     }
     scene::FaceState face =
         animation ? animation->at_time(static_cast<double>(frame) / scene.output.fps) : scene.animation.constant;
-    if (animation && !animation->has_jaw) {
-      double degrees = 0.0;  // the jaw follows the face parameters, as the rig measured it
-      for (size_t q = 0; q < std::min(face.weights.size(), head.jaw_degrees_per_weight.size()); ++q)
-        degrees += head.jaw_degrees_per_weight[q] * face.weights[q];
-      face.jaw_radians = static_cast<float>(degrees * 3.14159265358979323846 / 180.0);
-    }
+    if (animation && !animation->has_jaw) face.jaw_radians = jaw_radians_from_weights(head, face.weights);
     Image full = renderer.render(scene.camera, lighting, face);
     const StageTimings& t = renderer.timings();
     StageTimings& m = result.mean_timings;

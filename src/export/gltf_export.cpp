@@ -1,0 +1,360 @@
+#include "export/gltf_export.h"
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "render/head_loader.h"
+#include "render/render_job.h"
+#include "rig/rig_file.h"
+
+namespace speechface::exporter {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Everything goes into buffer 0, which a .glb stores as its BIN chunk.
+class BinaryBuilder {
+ public:
+  explicit BinaryBuilder(tinygltf::Model& model) : model_(model) { model_.buffers.emplace_back(); }
+
+  // A buffer view over a copy of `bytes`, 4-byte aligned (every component type we use
+  // is at most 4 bytes wide). target 0: none (animation data, sparse parts, matrices).
+  int view(const void* bytes, size_t size, int target) {
+    std::vector<unsigned char>& data = model_.buffers[0].data;
+    data.resize((data.size() + 3) / 4 * 4, 0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = data.size();
+    v.byteLength = size;
+    v.target = target;
+    const auto* b = static_cast<const unsigned char*>(bytes);
+    data.insert(data.end(), b, b + size);
+    model_.bufferViews.push_back(v);
+    return static_cast<int>(model_.bufferViews.size() - 1);
+  }
+  template <class T>
+  int view(const std::vector<T>& values, int target) {
+    return view(values.data(), values.size() * sizeof(T), target);
+  }
+
+  int accessor(int buffer_view, int component_type, int type, size_t count) {
+    tinygltf::Accessor a;
+    a.bufferView = buffer_view;
+    a.componentType = component_type;
+    a.type = type;
+    a.count = count;
+    model_.accessors.push_back(a);
+    return static_cast<int>(model_.accessors.size() - 1);
+  }
+
+  // A VEC3 float accessor with min/max (POSITION needs them, morph targets included).
+  // Morph-target deltas are mostly zero (a shape moves the face, not the skull): stored
+  // sparse when that is smaller, and with no data at all when every value is zero.
+  int vec3(const std::vector<glm::vec3>& values, bool is_delta) {
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+    std::vector<uint32_t> nonzero;
+    for (size_t i = 0; i < values.size(); ++i) {
+      lo = glm::min(lo, values[i]);
+      hi = glm::max(hi, values[i]);
+      if (values[i] != glm::vec3(0.0f)) nonzero.push_back(static_cast<uint32_t>(i));
+    }
+    int id = 0;
+    if (!is_delta) {
+      id = accessor(view(values, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                    values.size());
+    } else if (nonzero.empty()) {
+      id = accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, values.size());  // all zeros
+    } else if (nonzero.size() * (sizeof(uint32_t) + sizeof(glm::vec3)) < values.size() * sizeof(glm::vec3)) {
+      std::vector<glm::vec3> moved;
+      for (uint32_t i : nonzero) moved.push_back(values[i]);
+      id = accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, values.size());
+      tinygltf::Accessor& a = model_.accessors[static_cast<size_t>(id)];
+      a.sparse.isSparse = true;
+      a.sparse.count = static_cast<int>(nonzero.size());
+      a.sparse.indices.bufferView = view(nonzero, 0);
+      a.sparse.indices.byteOffset = 0;  // tinygltf leaves the sparse fields uninitialised
+      a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+      a.sparse.values.bufferView = view(moved, 0);
+      a.sparse.values.byteOffset = 0;
+    } else {
+      id = accessor(view(values, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                    values.size());
+    }
+    tinygltf::Accessor& a = model_.accessors[static_cast<size_t>(id)];
+    a.minValues = {lo.x, lo.y, lo.z};
+    a.maxValues = {hi.x, hi.y, hi.z};
+    return id;
+  }
+
+ private:
+  tinygltf::Model& model_;
+};
+
+// Refined value r = sum of stencil weights * control values (what the GPU stencil pass does).
+template <class T>
+std::vector<T> refine(const render::HeadGeometry& head, const std::vector<T>& control) {
+  std::vector<T> out(head.refined_count(), T(0.0f));
+  for (size_t r = 0; r < out.size(); ++r)
+    for (uint32_t k = head.stencil_offsets[r]; k < head.stencil_offsets[r + 1]; ++k)
+      out[r] += head.stencil_weights[k] * control[head.stencil_indices[k]];
+  return out;
+}
+
+// Area-weighted vertex normals, like the renderer's normal pass.
+std::vector<glm::vec3> vertex_normals(const render::HeadGeometry& head, const std::vector<glm::vec3>& p) {
+  std::vector<glm::vec3> n(p.size(), glm::vec3(0.0f));
+  for (size_t t = 0; t < head.triangle_count(); ++t) {
+    const uint32_t a = head.triangles[3 * t], b = head.triangles[3 * t + 1], c = head.triangles[3 * t + 2];
+    const glm::vec3 face = glm::cross(p[b] - p[a], p[c] - p[a]);
+    n[a] += face, n[b] += face, n[c] += face;
+  }
+  for (glm::vec3& v : n) {
+    const float len = glm::length(v);
+    v = len > 0.0f ? v / len : glm::vec3(0.0f);
+  }
+  return n;
+}
+
+// Control-cage delta of target t (PCA'q+ at t = 2q, PCA'q- at t = 2q + 1), dense.
+std::vector<glm::vec3> control_delta(const render::HeadGeometry& head, int target) {
+  std::vector<glm::vec3> d(head.base.size(), glm::vec3(0.0f));
+  for (size_t v = 0; v < head.base.size(); ++v)
+    for (uint32_t i = head.delta_offsets[v]; i < head.delta_offsets[v + 1]; ++i)
+      if (static_cast<int>(head.deltas[i].w) == target) d[v] += glm::vec3(head.deltas[i]);
+  return d;
+}
+
+std::string target_name(int t) { return "PCA" + std::to_string(t / 2 + 1) + (t % 2 == 0 ? "+" : "-"); }
+
+tinygltf::Material material(const std::string& name, const scene::Material& m) {
+  tinygltf::Material out;
+  out.name = name;
+  out.pbrMetallicRoughness.baseColorFactor = {m.base_colour.r, m.base_colour.g, m.base_colour.b, 1.0};
+  out.pbrMetallicRoughness.metallicFactor = 0.0;
+  out.pbrMetallicRoughness.roughnessFactor = m.roughness;
+  return out;
+}
+
+}  // namespace
+
+double metres_per_unit(const std::string& units) {
+  if (units == "mm") return 0.001;
+  if (units == "cm") return 0.01;
+  if (units == "dm") return 0.1;
+  if (units == "m") return 1.0;
+  throw Error("unknown units \"" + units + "\" (expected mm, cm, dm or m)");
+}
+
+ExportHead load_export_head(const fs::path& rig_path, int level) {
+  const fs::path path = fs::is_directory(rig_path) ? rig_path / "rig.json" : rig_path;
+  if (!fs::exists(path)) fail_in_file(path, "no such rig (expected a rig folder, its rig.json, or an OBJ mesh)");
+  ExportHead head;
+  if (path.extension() != ".json") {
+    head.geometry = render::load_head(path, level);  // an OBJ, in mm like every cage
+    return head;
+  }
+  const rig::Rig rig = rig::read_rig(path);
+  try {
+    head.metres_per_unit = metres_per_unit(rig.units);
+    head.geometry = render::head_from_rig(rig, level);
+  } catch (const Error& e) {
+    fail_in_file(path, e.what());
+  }
+  return head;
+}
+
+std::string gltf_binary(const ExportHead& export_head, const scene::Animation& anim, GltfStats* stats) {
+  const render::HeadGeometry& head = export_head.geometry;
+  head.validate();
+  if (anim.frames.empty()) throw Error("the animation has no frames");
+  if (anim.components > head.components)
+    throw Error("the animation has " + std::to_string(anim.components) + " components, the rig " +
+                std::to_string(head.components));
+  const float scale = static_cast<float>(export_head.metres_per_unit);
+  const int targets = 2 * head.components;
+
+  // The refined surface at rest and at every target's full share, in metres.
+  std::vector<glm::vec3> rest = refine(head, head.base);
+  for (glm::vec3& p : rest) p *= scale;
+  const std::vector<glm::vec3> rest_normals = vertex_normals(head, rest);
+  std::vector<std::vector<glm::vec3>> position_delta, normal_delta;
+  for (int t = 0; t < targets; ++t) {
+    std::vector<glm::vec3> d = refine(head, control_delta(head, t));
+    for (glm::vec3& v : d) v *= scale;
+    std::vector<glm::vec3> moved = rest;
+    for (size_t r = 0; r < moved.size(); ++r) moved[r] += d[r];
+    std::vector<glm::vec3> n = vertex_normals(head, moved);
+    for (size_t r = 0; r < n.size(); ++r) n[r] -= rest_normals[r];
+    position_delta.push_back(std::move(d));
+    normal_delta.push_back(std::move(n));
+  }
+  // Skinning weights: the jaw weight refined like positions, so a refined vertex between
+  // the chin and the cheek turns partly with the jaw.
+  const std::vector<float> jaw_weight = refine(head, head.jaw_weight);
+
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = std::string("speechface ") + kVersion;
+  BinaryBuilder bin(model);
+
+  const std::vector<scene::Material> materials = render::materials_for(head, scene::HeadSettings{});
+  tinygltf::Mesh mesh;
+  mesh.name = "head";
+  GltfStats s;
+  for (uint32_t object = 0; object < head.objects.size(); ++object) {
+    // The object's refined vertices in ascending order, renumbered from 0.
+    std::vector<bool> used(head.refined_count(), false);
+    for (size_t t = 0; t < head.triangle_count(); ++t)
+      if (head.triangle_object[t] == object)
+        for (int k = 0; k < 3; ++k) used[head.triangles[3 * t + static_cast<size_t>(k)]] = true;
+    std::vector<uint32_t> local(head.refined_count(), 0), global, indices;
+    for (uint32_t r = 0; r < used.size(); ++r)
+      if (used[r]) local[r] = static_cast<uint32_t>(global.size()), global.push_back(r);
+    if (global.empty()) continue;
+    for (size_t t = 0; t < head.triangle_count(); ++t)
+      if (head.triangle_object[t] == object)
+        for (int k = 0; k < 3; ++k) indices.push_back(local[head.triangles[3 * t + static_cast<size_t>(k)]]);
+
+    auto gather = [&](const std::vector<glm::vec3>& all) {
+      std::vector<glm::vec3> out;
+      for (uint32_t r : global) out.push_back(all[r]);
+      return out;
+    };
+    std::vector<glm::vec2> uv;
+    std::vector<uint8_t> joints;
+    std::vector<float> weights;
+    for (uint32_t r : global) {
+      uv.emplace_back(head.uvs[r].x, 1.0f - head.uvs[r].y);  // OBJ's v points up, glTF's down
+      const float w = std::clamp(jaw_weight[r], 0.0f, 1.0f);
+      joints.insert(joints.end(), {0, 1, 0, 0});
+      weights.insert(weights.end(), {1.0f - w, w, 0.0f, 0.0f});
+    }
+
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = bin.vec3(gather(rest), false);
+    prim.attributes["NORMAL"] = bin.vec3(gather(rest_normals), false);
+    prim.attributes["TEXCOORD_0"] = bin.accessor(bin.view(uv, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, uv.size());
+    prim.attributes["JOINTS_0"] = bin.accessor(bin.view(joints, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, global.size());
+    prim.attributes["WEIGHTS_0"] = bin.accessor(bin.view(weights, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, global.size());
+    prim.indices = bin.accessor(bin.view(indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
+    for (int t = 0; t < targets; ++t)
+      prim.targets.push_back({{"POSITION", bin.vec3(gather(position_delta[static_cast<size_t>(t)]), true)},
+                              {"NORMAL", bin.vec3(gather(normal_delta[static_cast<size_t>(t)]), true)}});
+    prim.material = static_cast<int>(model.materials.size());
+    model.materials.push_back(material(head.objects[object], materials[object]));
+    mesh.primitives.push_back(std::move(prim));
+    s.vertices += global.size();
+    s.triangles += indices.size() / 3;
+  }
+  tinygltf::Value::Array names;
+  for (int t = 0; t < targets; ++t) names.emplace_back(target_name(t));
+  if (targets > 0) {
+    mesh.weights.assign(static_cast<size_t>(targets), 0.0);
+    mesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
+  }
+  model.meshes.push_back(std::move(mesh));
+
+  // Nodes: 0 the head's root joint, 1 the jaw joint at the pivot (its child), 2 the
+  // skinned mesh (at the scene root: glTF ignores a skinned mesh node's own transform).
+  const glm::vec3 pivot = head.jaw_pivot * scale;
+  const glm::vec3 axis = glm::normalize(head.jaw_axis);
+  tinygltf::Node root, jaw, face;
+  root.name = "head_root";
+  root.children = {1};
+  jaw.name = "jaw";
+  jaw.translation = {pivot.x, pivot.y, pivot.z};
+  face.name = "head";
+  face.mesh = 0;
+  face.skin = 0;
+  model.nodes = {root, jaw, face};
+  tinygltf::Scene scene;
+  scene.name = "speechface";
+  scene.nodes = {0, 2};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+
+  std::vector<float> inverse_bind(32, 0.0f);  // column-major 4x4: identity, translate(-pivot)
+  for (int k = 0; k < 4; ++k) inverse_bind[static_cast<size_t>(5 * k)] = inverse_bind[static_cast<size_t>(16 + 5 * k)] = 1.0f;
+  inverse_bind[28] = -pivot.x, inverse_bind[29] = -pivot.y, inverse_bind[30] = -pivot.z;
+  tinygltf::Skin skin;
+  skin.name = "head_skin";
+  skin.joints = {0, 1};
+  skin.skeleton = 0;
+  skin.inverseBindMatrices = bin.accessor(bin.view(inverse_bind, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 2);
+  model.skins.push_back(skin);
+
+  // One key per ANIM frame at n / fps; LINEAR like Animation::at_time between frames.
+  std::vector<float> times, shares, rotations;
+  for (size_t n = 0; n < anim.frames.size(); ++n) {
+    const scene::FaceState& f = anim.frames[n];
+    times.push_back(static_cast<float>(static_cast<double>(n) / anim.fps));
+    const std::vector<float> share = render::target_shares(head, f.weights);
+    shares.insert(shares.end(), share.begin(), share.end());
+    const float angle = anim.has_jaw ? f.jaw_radians : render::jaw_radians_from_weights(head, f.weights);
+    const glm::quat q = glm::angleAxis(angle, axis);
+    rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
+  }
+  const int input = bin.accessor(bin.view(times, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, times.size());
+  model.accessors[static_cast<size_t>(input)].minValues = {times.front()};
+  model.accessors[static_cast<size_t>(input)].maxValues = {times.back()};
+  tinygltf::Animation animation;
+  animation.name = "speech";
+  auto channel = [&](int node, const char* path, const std::vector<float>& values, int type, size_t count) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input;
+    sampler.output = bin.accessor(bin.view(values, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, type, count);
+    sampler.interpolation = "LINEAR";
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel c;
+    c.sampler = static_cast<int>(animation.samplers.size() - 1);
+    c.target_node = node;
+    c.target_path = path;
+    animation.channels.push_back(c);
+  };
+  if (targets > 0) channel(2, "weights", shares, TINYGLTF_TYPE_SCALAR, shares.size());
+  channel(1, "rotation", rotations, TINYGLTF_TYPE_VEC4, times.size());
+  model.animations.push_back(std::move(animation));
+  model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4, 0);
+
+  std::ostringstream glb;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, glb, false, true)) throw Error("tinygltf could not serialise the model");
+  std::string bytes = glb.str();
+  s.bytes = bytes.size();
+  s.primitives = static_cast<int>(model.meshes[0].primitives.size());
+  s.targets = targets;
+  s.frames = static_cast<int>(anim.frames.size());
+  if (stats) *stats = s;
+  return bytes;
+}
+
+GltfStats export_gltf(const fs::path& rig, const fs::path& anim_path, const fs::path& out, int level) {
+  if (out.extension() != ".glb") fail_in_file(out, "expected a .glb output (binary glTF)");
+  const ExportHead head = load_export_head(rig, level);
+  const scene::Animation anim = scene::read_animation(anim_path);
+  if (anim.frames.empty()) fail_in_file(anim_path, "the animation has no frames");
+  if (anim.components > head.geometry.components)
+    fail_in_file(anim_path, std::to_string(anim.components) + " components, but the rig " + rig.string() + " has " +
+                                std::to_string(head.geometry.components));
+  GltfStats stats;
+  const std::string bytes = gltf_binary(head, anim, &stats);
+  write_file_atomic(out, bytes);
+  return stats;
+}
+
+}  // namespace speechface::exporter

@@ -1,0 +1,301 @@
+// The exporter checked the way a user's tool sees its file: parsed back by tinygltf's
+// loader, evaluated like a glTF viewer (morph, then skin), and compared with the
+// renderer's own CPU reference (deform_control_cpu, then the stencils).
+#include "export/gltf_export.h"
+
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cstring>
+#include <fstream>
+#include <map>
+
+#include "core/error.h"
+#include "fixtures/makehuman_rig.h"
+#include "render/head_loader.h"
+#include "testing.h"
+
+namespace speechface {
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kSource = SPEECHFACE_SOURCE_DIR;
+
+tinygltf::Model parse_glb(const std::string& bytes) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                   static_cast<unsigned int>(bytes.size())))
+    throw Error("tinygltf could not load the export: " + err);
+  EXPECT_EQ(warn, "");
+  return model;
+}
+
+double component(const unsigned char* p, int type) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float f;
+      std::memcpy(&f, p, 4);
+      return f;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t u;
+      std::memcpy(&u, p, 2);
+      return u;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      uint32_t u;
+      std::memcpy(&u, p, 4);
+      return u;
+    }
+    default: throw Error("unexpected component type " + std::to_string(type));
+  }
+}
+
+// An accessor's values, count * components of its type: zeros without a buffer view,
+// then the dense data, then the sparse substitutions (glTF 2.0, 3.6.2.3).
+std::vector<double> values(const tinygltf::Model& m, int index) {
+  const tinygltf::Accessor& a = m.accessors.at(static_cast<size_t>(index));
+  const size_t nc = static_cast<size_t>(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type)));
+  const size_t size = static_cast<size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType)));
+  std::vector<double> out(a.count * nc, 0.0);
+  if (a.bufferView >= 0) {
+    const tinygltf::BufferView& v = m.bufferViews.at(static_cast<size_t>(a.bufferView));
+    const unsigned char* base = m.buffers.at(static_cast<size_t>(v.buffer)).data.data() + v.byteOffset + a.byteOffset;
+    const size_t stride = static_cast<size_t>(a.ByteStride(v));
+    for (size_t i = 0; i < a.count; ++i)
+      for (size_t c = 0; c < nc; ++c) out[i * nc + c] = component(base + i * stride + c * size, a.componentType);
+  }
+  if (a.sparse.isSparse) {
+    const tinygltf::BufferView& iv = m.bufferViews.at(static_cast<size_t>(a.sparse.indices.bufferView));
+    const tinygltf::BufferView& vv = m.bufferViews.at(static_cast<size_t>(a.sparse.values.bufferView));
+    const unsigned char* ib = m.buffers.at(static_cast<size_t>(iv.buffer)).data.data() + iv.byteOffset +
+                              static_cast<size_t>(a.sparse.indices.byteOffset);
+    const unsigned char* vb = m.buffers.at(static_cast<size_t>(vv.buffer)).data.data() + vv.byteOffset +
+                              static_cast<size_t>(a.sparse.values.byteOffset);
+    const size_t isize =
+        static_cast<size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.sparse.indices.componentType)));
+    for (size_t k = 0; k < static_cast<size_t>(a.sparse.count); ++k) {
+      const size_t i = static_cast<size_t>(component(ib + k * isize, a.sparse.indices.componentType));
+      for (size_t c = 0; c < nc; ++c) out[i * nc + c] = component(vb + (k * nc + c) * size, a.componentType);
+    }
+  }
+  return out;
+}
+
+std::vector<glm::vec3> vec3s(const tinygltf::Model& m, int index) {
+  const std::vector<double> v = values(m, index);
+  std::vector<glm::vec3> out;
+  for (size_t i = 0; i + 2 < v.size(); i += 3)
+    out.emplace_back(static_cast<float>(v[i]), static_cast<float>(v[i + 1]), static_cast<float>(v[i + 2]));
+  return out;
+}
+
+// The output of the animation channel on (node, path) at key n.
+std::vector<double> key(const tinygltf::Model& m, int node, const std::string& path, size_t n) {
+  for (const tinygltf::AnimationChannel& c : m.animations.at(0).channels) {
+    if (c.target_node != node || c.target_path != path) continue;
+    const tinygltf::AnimationSampler& s = m.animations[0].samplers.at(static_cast<size_t>(c.sampler));
+    const std::vector<double> out = values(m, s.output);
+    const size_t keys = m.accessors.at(static_cast<size_t>(s.input)).count;
+    const size_t per_key = out.size() / keys;
+    return {out.begin() + static_cast<std::ptrdiff_t>(n * per_key),
+            out.begin() + static_cast<std::ptrdiff_t>((n + 1) * per_key)};
+  }
+  return {};
+}
+
+// A node's world matrix with the animation's key n applied to rotations and translations.
+glm::mat4 world(const tinygltf::Model& m, int node, size_t n) {
+  const tinygltf::Node& nd = m.nodes.at(static_cast<size_t>(node));
+  glm::mat4 local(1.0f);
+  std::vector<double> t = key(m, node, "translation", n), r = key(m, node, "rotation", n);
+  if (t.empty()) t = nd.translation;
+  if (r.empty()) r = nd.rotation;
+  if (t.size() == 3)
+    local = glm::translate(local, glm::vec3(static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2])));
+  if (r.size() == 4)
+    local *= glm::mat4_cast(glm::quat(static_cast<float>(r[3]), static_cast<float>(r[0]), static_cast<float>(r[1]),
+                                      static_cast<float>(r[2])));
+  EXPECT_TRUE(nd.scale.empty() && nd.matrix.empty()) << "node " << nd.name << " has a scale or matrix";
+  for (size_t p = 0; p < m.nodes.size(); ++p)
+    for (int child : m.nodes[p].children)
+      if (child == node) return world(m, static_cast<int>(p), n) * local;
+  return local;
+}
+
+// Per primitive, the vertex positions at key n as a glTF viewer computes them: base plus
+// weighted morph-target deltas, then linear-blend skinning with the joints at key n.
+std::vector<std::vector<glm::vec3>> gltf_frame(const tinygltf::Model& m, size_t n) {
+  int mesh_node = -1;
+  for (size_t i = 0; i < m.nodes.size(); ++i)
+    if (m.nodes[i].mesh == 0) mesh_node = static_cast<int>(i);
+  const tinygltf::Node& node = m.nodes.at(static_cast<size_t>(mesh_node));
+  std::vector<double> weights = key(m, mesh_node, "weights", n);
+  if (weights.empty()) weights = m.meshes[0].weights;
+  const tinygltf::Skin& skin = m.skins.at(static_cast<size_t>(node.skin));
+  const std::vector<double> ibm = values(m, skin.inverseBindMatrices);
+  std::vector<glm::mat4> joint;
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    float f[16];
+    for (size_t k = 0; k < 16; ++k) f[k] = static_cast<float>(ibm[16 * j + k]);
+    joint.push_back(world(m, skin.joints[j], n) * glm::make_mat4(f));
+  }
+  std::vector<std::vector<glm::vec3>> out;
+  for (const tinygltf::Primitive& p : m.meshes[0].primitives) {
+    std::vector<glm::vec3> pos = vec3s(m, p.attributes.at("POSITION"));
+    for (size_t t = 0; t < p.targets.size(); ++t) {
+      const std::vector<glm::vec3> d = vec3s(m, p.targets[t].at("POSITION"));
+      for (size_t v = 0; v < pos.size(); ++v) pos[v] += static_cast<float>(weights.at(t)) * d[v];
+    }
+    const std::vector<double> joints = values(m, p.attributes.at("JOINTS_0")), w = values(m, p.attributes.at("WEIGHTS_0"));
+    for (size_t v = 0; v < pos.size(); ++v) {
+      glm::mat4 blend(0.0f);
+      for (size_t k = 0; k < 4; ++k) blend += static_cast<float>(w[4 * v + k]) * joint.at(static_cast<size_t>(joints[4 * v + k]));
+      pos[v] = glm::vec3(blend * glm::vec4(pos[v], 1.0f));
+    }
+    out.push_back(std::move(pos));
+  }
+  return out;
+}
+
+// The renderer's refined surface for a face state: morph + jaw on the cage, then stencils.
+std::vector<glm::vec3> renderer_frame(const render::HeadGeometry& head, const scene::FaceState& face) {
+  const std::vector<glm::vec3> control = render::deform_control_cpu(head, face.weights, face.jaw_radians);
+  std::vector<glm::vec3> refined(head.refined_count(), glm::vec3(0.0f));
+  for (size_t r = 0; r < refined.size(); ++r)
+    for (uint32_t k = head.stencil_offsets[r]; k < head.stencil_offsets[r + 1]; ++k)
+      refined[r] += head.stencil_weights[k] * control[head.stencil_indices[k]];
+  return refined;
+}
+
+// An animation that sweeps every component through both signs, with or without a jaw track.
+scene::Animation sweep(const render::HeadGeometry& head, int frames, bool with_jaw) {
+  scene::Animation a;
+  a.components = head.components;
+  a.has_jaw = with_jaw;
+  for (int n = 0; n < frames; ++n) {
+    scene::FaceState f;
+    for (int q = 0; q < head.components; ++q) {
+      const float phase = static_cast<float>(n + q) / static_cast<float>(frames);
+      f.weights.push_back(phase < 0.5f ? 2.0f * phase * head.weight_max[static_cast<size_t>(q)]
+                                       : 2.0f * (phase - 0.5f) * head.weight_min[static_cast<size_t>(q)]);
+    }
+    if (with_jaw) f.jaw_radians = 0.2f * static_cast<float>(n) / static_cast<float>(frames);
+    a.frames.push_back(f);
+  }
+  return a;
+}
+
+// Where glTF's jaw and the renderer's can differ. The renderer turns every cage vertex
+// i by angle a * w_i about the pivot, then refines: r = sum_i s_i R(a w_i) q_i (q about the
+// pivot). glTF refines first and blends the root and jaw transforms with the refined
+// weight w = sum_i s_i w_i: g = ((1 - w) I + w R(a)) q, q = sum_i s_i q_i. Per refined
+// vertex |r - g| <= |a| sum |s_i| |w_i - w| |q_i - q|      (cage weights that differ)
+//                 + a^2 / 2 (sum |s_i| (w_i - w)^2 + w (1 - w)) |q|   (blend vs rotation),
+// zero where the stencil's cage vertices share one weight of 0 or 1 (rigid parts).
+std::vector<double> skinning_bound(const render::HeadGeometry& head, const scene::FaceState& face) {
+  const std::vector<glm::vec3> morphed = render::deform_control_cpu(head, face.weights, 0.0f);
+  const double a = std::abs(static_cast<double>(face.jaw_radians));
+  std::vector<double> bound(head.refined_count(), 0.0);
+  for (size_t r = 0; r < bound.size(); ++r) {
+    double w = 0.0;
+    glm::dvec3 q(0.0);
+    for (uint32_t k = head.stencil_offsets[r]; k < head.stencil_offsets[r + 1]; ++k) {
+      w += head.stencil_weights[k] * head.jaw_weight[head.stencil_indices[k]];
+      q += static_cast<double>(head.stencil_weights[k]) * glm::dvec3(morphed[head.stencil_indices[k]] - head.jaw_pivot);
+    }
+    double first = 0.0, spread = 0.0;
+    for (uint32_t k = head.stencil_offsets[r]; k < head.stencil_offsets[r + 1]; ++k) {
+      const double s = std::abs(static_cast<double>(head.stencil_weights[k]));
+      const double dw = head.jaw_weight[head.stencil_indices[k]] - w;
+      first += s * std::abs(dw) * glm::length(glm::dvec3(morphed[head.stencil_indices[k]] - head.jaw_pivot) - q);
+      spread += s * dw * dw;
+    }
+    bound[r] = a * first + 0.5 * a * a * (spread + std::max(0.0, w * (1.0 - w))) * glm::length(q);
+  }
+  return bound;
+}
+
+struct FrameComparison {
+  double head_size = 0.0;        // diagonal of the frame's bounding box, metres
+  double rigid_error = 0.0;      // largest error where the jaw turns the cage rigidly (bound 0)
+  double max_error = 0.0;        // largest error anywhere
+  double max_over_bound = 0.0;   // largest error - skinning bound (float noise only)
+  size_t vertices = 0, rigid = 0;
+};
+
+// Compares key n of the export with the renderer's frame n, vertex by vertex (primitive
+// vertices are matched to refined vertices through the index buffers).
+FrameComparison compare_frame(const exporter::ExportHead& head, const scene::Animation& anim, size_t n) {
+  const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, anim));
+  scene::FaceState face = anim.frames.at(n);
+  if (!anim.has_jaw) face.jaw_radians = render::jaw_radians_from_weights(head.geometry, face.weights);
+  const std::vector<glm::vec3> want = renderer_frame(head.geometry, face);
+  const std::vector<double> bound = skinning_bound(head.geometry, face);
+  const std::vector<std::vector<glm::vec3>> got = gltf_frame(m, n);
+  const render::HeadGeometry& g = head.geometry;
+  const double unit = head.metres_per_unit;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const glm::vec3& p : want) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  FrameComparison c;
+  c.head_size = glm::length(hi - lo) * unit;
+  EXPECT_EQ(got.size(), g.objects.size());
+  std::vector<bool> seen(g.refined_count(), false);
+  for (size_t p = 0; p < std::min(got.size(), g.objects.size()); ++p) {
+    const std::vector<double> local = values(m, m.meshes[0].primitives[p].indices);
+    std::vector<uint32_t> refined;
+    for (size_t t = 0; t < g.triangle_count(); ++t)
+      if (g.triangle_object[t] == p)
+        for (size_t k = 0; k < 3; ++k) refined.push_back(g.triangles[3 * t + k]);
+    EXPECT_EQ(local.size(), refined.size()) << "primitive " << p << " (" << g.objects[p] << ")";
+    for (size_t k = 0; k < std::min(local.size(), refined.size()); ++k) {
+      const uint32_t r = refined[k];
+      const double error = glm::length(got[p].at(static_cast<size_t>(local[k])) - want[r] * static_cast<float>(unit));
+      c.max_error = std::max(c.max_error, error);
+      c.max_over_bound = std::max(c.max_over_bound, error - bound[r] * unit);
+      if (bound[r] == 0.0) c.rigid_error = std::max(c.rigid_error, error);
+      if (!seen[r]) c.rigid += bound[r] == 0.0, seen[r] = true;
+    }
+    c.vertices += got[p].size();
+  }
+  return c;
+}
+
+}  // namespace
+
+void expect_frames_match(const exporter::ExportHead& head, const char* what) {
+  for (bool with_jaw : {false, true}) {
+    const scene::Animation anim = sweep(head.geometry, 6, with_jaw);
+    for (size_t n : {size_t{1}, size_t{5}}) {
+      const FrameComparison c = compare_frame(head, anim, n);
+      std::printf("%s, %s, frame %zu: %zu of %zu vertices rigid (max error %.2g m), max error %.2g m, head %.3g m\n", what,
+                  with_jaw ? "jaw track" : "jaw from weights", n, c.rigid, c.vertices, c.rigid_error, c.max_error,
+                  c.head_size);
+      EXPECT_GT(c.rigid, 0u);
+      EXPECT_LT(c.rigid_error, 1e-4 * c.head_size) << what << ", frame " << n;
+      EXPECT_LT(c.max_over_bound, 1e-4 * c.head_size) << what << ", frame " << n;
+    }
+  }
+}
+
+TEST(GltfExport, DefaultHeadFramesMatchTheRenderer) {
+  expect_frames_match(exporter::load_export_head(kSource / "assets/head/rig", 1), "default head");
+}
+
+TEST(GltfExport, MakeHumanHeadFramesMatchTheRenderer) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const rig::Rig rig = testing::makehuman_head_rig(data);
+  exporter::ExportHead head;
+  head.metres_per_unit = exporter::metres_per_unit(rig.units);
+  head.geometry = render::head_from_rig(rig, 2);
+  expect_frames_match(head, "MakeHuman head");
+}
+
+}  // namespace speechface
