@@ -10,6 +10,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -17,6 +19,7 @@
 #include "core/error.h"
 #include "fixtures/makehuman_rig.h"
 #include "render/head_loader.h"
+#include "scene/animation.h"
 #include "testing.h"
 
 namespace speechface {
@@ -296,6 +299,153 @@ TEST(GltfExport, MakeHumanHeadFramesMatchTheRenderer) {
   head.metres_per_unit = exporter::metres_per_unit(rig.units);
   head.geometry = render::head_from_rig(rig, 2);
   expect_frames_match(head, "MakeHuman head");
+}
+
+TEST(GltfExport, AccessorsDescribeTheirData) {
+  const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 1);
+  const render::HeadGeometry& g = head.geometry;
+  scene::Animation anim = sweep(g, 7, true);
+  anim.fps = 30.0;
+  exporter::GltfStats stats;
+  const std::string bytes = exporter::gltf_binary(head, anim, &stats);
+  const tinygltf::Model m = parse_glb(bytes);
+  EXPECT_EQ(stats.bytes, bytes.size());
+  EXPECT_EQ(m.asset.version, "2.0");
+  ASSERT_EQ(m.meshes.size(), 1u);
+  ASSERT_EQ(m.meshes[0].primitives.size(), g.objects.size());
+  EXPECT_EQ(m.materials.size(), g.objects.size());
+  const int targets = 2 * g.components;
+  ASSERT_EQ(targets, 10);
+
+  size_t triangles = 0, vertices = 0;
+  for (size_t p = 0; p < g.objects.size(); ++p) {
+    const tinygltf::Primitive& prim = m.meshes[0].primitives[p];
+    EXPECT_EQ(m.materials.at(static_cast<size_t>(prim.material)).name, g.objects[p]);
+    const tinygltf::Accessor& pos = m.accessors.at(static_cast<size_t>(prim.attributes.at("POSITION")));
+    for (const char* attribute : {"NORMAL", "TEXCOORD_0", "JOINTS_0", "WEIGHTS_0"})
+      EXPECT_EQ(m.accessors.at(static_cast<size_t>(prim.attributes.at(attribute))).count, pos.count) << attribute;
+    const size_t object_triangles = static_cast<size_t>(std::count(g.triangle_object.begin(), g.triangle_object.end(), p));
+    EXPECT_EQ(m.accessors.at(static_cast<size_t>(prim.indices)).count, 3 * object_triangles);
+    triangles += object_triangles;
+    vertices += pos.count;
+
+    // min/max are the data's own bounds, for the base and for every morph target.
+    std::vector<int> with_bounds = {prim.attributes.at("POSITION")};
+    ASSERT_EQ(prim.targets.size(), static_cast<size_t>(targets));
+    for (const auto& target : prim.targets) with_bounds.push_back(target.at("POSITION"));
+    for (int id : with_bounds) {
+      const tinygltf::Accessor& a = m.accessors.at(static_cast<size_t>(id));
+      ASSERT_EQ(a.minValues.size(), 3u);
+      ASSERT_EQ(a.maxValues.size(), 3u);
+      glm::dvec3 lo(1e30), hi(-1e30);
+      for (const glm::vec3& v : vec3s(m, id)) lo = glm::min(lo, glm::dvec3(v)), hi = glm::max(hi, glm::dvec3(v));
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(a.minValues[static_cast<size_t>(k)], lo[k]);
+        EXPECT_EQ(a.maxValues[static_cast<size_t>(k)], hi[k]);
+      }
+    }
+    // The skin: weights sum to 1 over (root, jaw); normals are unit.
+    const std::vector<double> w = values(m, prim.attributes.at("WEIGHTS_0"));
+    for (size_t v = 0; v < pos.count; ++v) EXPECT_NEAR(w[4 * v] + w[4 * v + 1], 1.0, 1e-6);
+    for (const glm::vec3& n : vec3s(m, prim.attributes.at("NORMAL"))) EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+  }
+  EXPECT_EQ(triangles, g.triangle_count());
+  EXPECT_EQ(vertices, stats.vertices);
+  EXPECT_LE(vertices, g.refined_count());  // refined vertices no triangle uses are left out
+
+  const tinygltf::Value& names = m.meshes[0].extras.Get("targetNames");
+  ASSERT_TRUE(names.IsArray());
+  ASSERT_EQ(names.ArrayLen(), static_cast<size_t>(targets));
+  EXPECT_EQ(names.Get(0).Get<std::string>(), "PCA1+");
+  EXPECT_EQ(names.Get(9).Get<std::string>(), "PCA5-");
+
+  // The jaw joint sits at the pivot, in metres; the skeleton is (root, jaw).
+  ASSERT_EQ(m.skins.size(), 1u);
+  ASSERT_EQ(m.skins[0].joints.size(), 2u);
+  const tinygltf::Node& jaw = m.nodes.at(static_cast<size_t>(m.skins[0].joints[1]));
+  ASSERT_EQ(jaw.translation.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(jaw.translation[static_cast<size_t>(k)], g.jaw_pivot[k] * 0.001, 1e-7);
+
+  // One key per frame at n / fps: the target shares, and the jaw's turn about its axis.
+  ASSERT_EQ(m.animations.size(), 1u);
+  ASSERT_EQ(m.animations[0].channels.size(), 2u);
+  const std::vector<double> times = values(m, m.animations[0].samplers[0].input);
+  ASSERT_EQ(times.size(), anim.frames.size());
+  const glm::vec3 axis = glm::normalize(g.jaw_axis);
+  for (size_t n = 0; n < anim.frames.size(); ++n) {
+    EXPECT_NEAR(times[n], static_cast<double>(n) / 30.0, 1e-6);
+    const int mesh_node = 2, jaw_node = m.skins[0].joints[1];
+    const std::vector<double> shares = key(m, mesh_node, "weights", n);
+    const std::vector<float> want = render::target_shares(g, anim.frames[n].weights);
+    ASSERT_EQ(shares.size(), want.size());
+    for (size_t t = 0; t < want.size(); ++t) EXPECT_EQ(shares[t], want[t]);
+    const std::vector<double> q = key(m, jaw_node, "rotation", n);
+    ASSERT_EQ(q.size(), 4u);
+    EXPECT_NEAR(2.0 * std::acos(std::clamp(q[3], -1.0, 1.0)), anim.frames[n].jaw_radians, 1e-5);
+    if (anim.frames[n].jaw_radians > 0.01f) {
+      EXPECT_NEAR(glm::dot(glm::normalize(glm::vec3(glm::dvec3(q[0], q[1], q[2]))), axis), 1.0f, 1e-5f);
+    }
+  }
+}
+
+TEST(GltfExport, ARigWithoutShapesExportsWithoutMorphTargets) {
+  testing::TempDir dir;
+  const fs::path obj = dir.path() / "cube.obj";
+  std::ofstream(obj) << "g skin\nv -50 -50 -50\nv 50 -50 -50\nv -50 50 -50\nv 50 50 -50\n"
+                        "v -50 -50 50\nv 50 -50 50\nv -50 50 50\nv 50 50 50\n"
+                        "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\ng eye_left\nf 2 4 8 6\n";
+  scene::Animation anim;
+  anim.frames.resize(3);
+  scene::write_animation_json(dir.path() / "still.json", anim);
+  const fs::path out = dir.path() / "cube.glb";
+  const exporter::GltfStats stats = exporter::export_gltf(obj, dir.path() / "still.json", out, 2);
+  EXPECT_EQ(stats.primitives, 2);
+  EXPECT_EQ(stats.targets, 0);
+  EXPECT_EQ(stats.triangles, 6u * 16u * 2u);  // 6 quads, 16 each at level 2, 2 triangles a quad
+  EXPECT_EQ(fs::file_size(out), stats.bytes);
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model m;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&m, &err, &warn, out.string())) << err;
+  EXPECT_TRUE(m.meshes[0].primitives[0].targets.empty());
+  ASSERT_EQ(m.animations[0].channels.size(), 1u);  // no morph weights to animate, only the jaw
+  EXPECT_EQ(m.animations[0].channels[0].target_path, "rotation");
+  const tinygltf::Accessor& pos = m.accessors.at(static_cast<size_t>(m.meshes[0].primitives[0].attributes.at("POSITION")));
+  EXPECT_LE(pos.maxValues[0], 0.05 + 1e-7);  // mm -> m: the cube's half width is 50 mm
+  EXPECT_GT(pos.maxValues[0], 0.03);
+}
+
+TEST(GltfExport, BadInputIsReportedWithTheFileAndNothingIsWritten) {
+  testing::TempDir dir;
+  const fs::path rig = kSource / "assets/head/rig";
+  scene::Animation anim;
+  anim.components = 7;
+  anim.frames.assign(2, scene::FaceState{std::vector<float>(7, 0.0f), 0.0f});
+  scene::write_animation_json(dir.path() / "seven.json", anim);
+  const fs::path out = dir.path() / "head.glb";
+
+  std::string e = testing::error_message([&] { exporter::export_gltf(dir.path() / "no-rig", dir.path() / "seven.json", out, 0); });
+  EXPECT_NE(e.find("no-rig: no such rig"), std::string::npos) << e;
+  fs::create_directory(dir.path() / "empty-rig");
+  e = testing::error_message([&] { exporter::export_gltf(dir.path() / "empty-rig", dir.path() / "seven.json", out, 0); });
+  EXPECT_NE(e.find("empty-rig/rig.json: no such rig"), std::string::npos) << e;
+  e = testing::error_message([&] { exporter::export_gltf(rig, dir.path() / "seven.json", out, 0); });
+  EXPECT_NE(e.find("seven.json: 7 components, but the rig"), std::string::npos) << e;
+  EXPECT_NE(e.find("has 5"), std::string::npos) << e;
+  e = testing::error_message([&] { exporter::export_gltf(rig, dir.path() / "missing.json", out, 0); });
+  EXPECT_NE(e.find("missing.json"), std::string::npos) << e;
+  e = testing::error_message([&] { exporter::export_gltf(rig, dir.path() / "seven.json", dir.path() / "head.gltf", 0); });
+  EXPECT_NE(e.find("head.gltf: expected a .glb"), std::string::npos) << e;
+  anim.components = 5;
+  anim.frames.clear();
+  scene::write_animation_json(dir.path() / "empty.json", anim);
+  e = testing::error_message([&] { exporter::export_gltf(rig, dir.path() / "empty.json", out, 0); });
+  EXPECT_NE(e.find("empty.json: the animation has no frames"), std::string::npos) << e;
+  e = testing::error_message([] { exporter::metres_per_unit("inch"); });
+  EXPECT_NE(e.find("unknown units \"inch\""), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    EXPECT_TRUE(entry.path().extension() == ".json" || entry.is_directory()) << entry.path();
 }
 
 }  // namespace speechface
