@@ -16,6 +16,7 @@ packages=(
   # tests, benchmarks, reference tools, previews
   libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)
+  assimp-utils  # an independent glTF reader for the export e2e test
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
 )
 

@@ -208,8 +208,11 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   BinaryBuilder bin(model);
 
   const std::vector<scene::Material> materials = render::materials_for(head, scene::HeadSettings{});
-  tinygltf::Mesh mesh;
-  mesh.name = "head";
+  // glTF gives every primitive of a mesh the same morph targets, so the objects no shape
+  // moves (eyes, teeth, palate ... in our rigs) go to a second mesh without any.
+  tinygltf::Mesh morphing, rigid;
+  morphing.name = "head";
+  rigid.name = "head_rigid";
   GltfStats s;
   for (uint32_t object = 0; object < head.objects.size(); ++object) {
     // The object's refined vertices in ascending order, renumbered from 0.
@@ -252,39 +255,52 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, global.size());
     prim.indices = bin.accessor(bin.view(indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
                                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
-    for (int t = 0; t < targets; ++t)
-      prim.targets.push_back({{"POSITION", bin.vec3(gather(position_delta[static_cast<size_t>(t)]), true)},
-                              {"NORMAL", bin.vec3(gather(normal_delta[static_cast<size_t>(t)]), true)}});
+    bool morphs = false;
+    for (size_t t = 0; t < position_delta.size(); ++t)
+      for (uint32_t r : global) morphs = morphs || position_delta[t][r] != glm::vec3(0.0f) || normal_delta[t][r] != glm::vec3(0.0f);
+    if (morphs)
+      for (size_t t = 0; t < position_delta.size(); ++t)
+        prim.targets.push_back({{"POSITION", bin.vec3(gather(position_delta[t]), true)},
+                                {"NORMAL", bin.vec3(gather(normal_delta[t]), true)}});
     prim.material = static_cast<int>(model.materials.size());
     model.materials.push_back(material(head.objects[object], materials[object]));
-    mesh.primitives.push_back(std::move(prim));
+    (morphs ? morphing : rigid).primitives.push_back(std::move(prim));
+    ++s.primitives;
     s.vertices += global.size();
     s.triangles += indices.size() / 3;
   }
   tinygltf::Value::Array names;
   for (int t = 0; t < targets; ++t) names.emplace_back(target_name(t));
-  if (targets > 0) {
-    mesh.weights.assign(static_cast<size_t>(targets), 0.0);
-    mesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
+  if (!morphing.primitives.empty()) {
+    morphing.weights.assign(static_cast<size_t>(targets), 0.0);
+    morphing.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
   }
-  model.meshes.push_back(std::move(mesh));
 
-  // Nodes: 0 the head's root joint, 1 the jaw joint at the pivot (its child), 2 the
-  // skinned mesh (at the scene root: glTF ignores a skinned mesh node's own transform).
+  // Nodes: 0 the head's root joint, 1 the jaw joint at the pivot (its child), then one
+  // skinned node per mesh (at the scene root: glTF ignores a skinned node's own transform).
   const glm::vec3 pivot = head.jaw_pivot * scale;
   const glm::vec3 axis = glm::normalize(head.jaw_axis);
-  tinygltf::Node root, jaw, face;
+  tinygltf::Node root, jaw;
   root.name = "head_root";
   root.children = {1};
   jaw.name = "jaw";
   jaw.translation = {pivot.x, pivot.y, pivot.z};
-  face.name = "head";
-  face.mesh = 0;
-  face.skin = 0;
-  model.nodes = {root, jaw, face};
+  model.nodes = {root, jaw};
   tinygltf::Scene scene;
   scene.name = "speechface";
-  scene.nodes = {0, 2};
+  scene.nodes = {0};
+  int morphing_node = -1;
+  for (tinygltf::Mesh* mesh : {&morphing, &rigid}) {
+    if (mesh->primitives.empty()) continue;
+    tinygltf::Node node;
+    node.name = mesh->name;
+    node.mesh = static_cast<int>(model.meshes.size());
+    node.skin = 0;
+    if (mesh == &morphing) morphing_node = static_cast<int>(model.nodes.size());
+    scene.nodes.push_back(static_cast<int>(model.nodes.size()));
+    model.nodes.push_back(node);
+    model.meshes.push_back(std::move(*mesh));
+  }
   model.scenes.push_back(scene);
   model.defaultScene = 0;
 
@@ -326,7 +342,7 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
     c.target_path = path;
     animation.channels.push_back(c);
   };
-  if (targets > 0) channel(2, "weights", shares, TINYGLTF_TYPE_SCALAR, shares.size());
+  if (morphing_node >= 0) channel(morphing_node, "weights", shares, TINYGLTF_TYPE_SCALAR, shares.size());
   channel(1, "rotation", rotations, TINYGLTF_TYPE_VEC4, times.size());
   model.animations.push_back(std::move(animation));
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4, 0);
@@ -336,8 +352,7 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   if (!writer.WriteGltfSceneToStream(&model, glb, false, true)) throw Error("tinygltf could not serialise the model");
   std::string bytes = glb.str();
   s.bytes = bytes.size();
-  s.primitives = static_cast<int>(model.meshes[0].primitives.size());
-  s.targets = targets;
+  s.targets = morphing_node >= 0 ? targets : 0;
   s.frames = static_cast<int>(anim.frames.size());
   if (stats) *stats = s;
   return bytes;

@@ -133,37 +133,45 @@ glm::mat4 world(const tinygltf::Model& m, int node, size_t n) {
   return local;
 }
 
-// Per primitive, the vertex positions at key n as a glTF viewer computes them: base plus
+struct PrimitiveFrame {
+  const tinygltf::Primitive* primitive = nullptr;
+  std::string object;  // the material's name is the object's
+  std::vector<glm::vec3> positions;
+};
+
+// Every primitive's vertex positions at key n as a glTF viewer computes them: base plus
 // weighted morph-target deltas, then linear-blend skinning with the joints at key n.
-std::vector<std::vector<glm::vec3>> gltf_frame(const tinygltf::Model& m, size_t n) {
-  int mesh_node = -1;
-  for (size_t i = 0; i < m.nodes.size(); ++i)
-    if (m.nodes[i].mesh == 0) mesh_node = static_cast<int>(i);
-  const tinygltf::Node& node = m.nodes.at(static_cast<size_t>(mesh_node));
-  std::vector<double> weights = key(m, mesh_node, "weights", n);
-  if (weights.empty()) weights = m.meshes[0].weights;
-  const tinygltf::Skin& skin = m.skins.at(static_cast<size_t>(node.skin));
-  const std::vector<double> ibm = values(m, skin.inverseBindMatrices);
-  std::vector<glm::mat4> joint;
-  for (size_t j = 0; j < skin.joints.size(); ++j) {
-    float f[16];
-    for (size_t k = 0; k < 16; ++k) f[k] = static_cast<float>(ibm[16 * j + k]);
-    joint.push_back(world(m, skin.joints[j], n) * glm::make_mat4(f));
-  }
-  std::vector<std::vector<glm::vec3>> out;
-  for (const tinygltf::Primitive& p : m.meshes[0].primitives) {
-    std::vector<glm::vec3> pos = vec3s(m, p.attributes.at("POSITION"));
-    for (size_t t = 0; t < p.targets.size(); ++t) {
-      const std::vector<glm::vec3> d = vec3s(m, p.targets[t].at("POSITION"));
-      for (size_t v = 0; v < pos.size(); ++v) pos[v] += static_cast<float>(weights.at(t)) * d[v];
+std::vector<PrimitiveFrame> gltf_frame(const tinygltf::Model& m, size_t n) {
+  std::vector<PrimitiveFrame> out;
+  for (size_t node_index = 0; node_index < m.nodes.size(); ++node_index) {
+    const tinygltf::Node& node = m.nodes[node_index];
+    if (node.mesh < 0) continue;
+    const tinygltf::Mesh& mesh = m.meshes.at(static_cast<size_t>(node.mesh));
+    std::vector<double> weights = key(m, static_cast<int>(node_index), "weights", n);
+    if (weights.empty()) weights = mesh.weights;
+    const tinygltf::Skin& skin = m.skins.at(static_cast<size_t>(node.skin));
+    const std::vector<double> ibm = values(m, skin.inverseBindMatrices);
+    std::vector<glm::mat4> joint;
+    for (size_t j = 0; j < skin.joints.size(); ++j) {
+      float f[16];
+      for (size_t k = 0; k < 16; ++k) f[k] = static_cast<float>(ibm[16 * j + k]);
+      joint.push_back(world(m, skin.joints[j], n) * glm::make_mat4(f));
     }
-    const std::vector<double> joints = values(m, p.attributes.at("JOINTS_0")), w = values(m, p.attributes.at("WEIGHTS_0"));
-    for (size_t v = 0; v < pos.size(); ++v) {
-      glm::mat4 blend(0.0f);
-      for (size_t k = 0; k < 4; ++k) blend += static_cast<float>(w[4 * v + k]) * joint.at(static_cast<size_t>(joints[4 * v + k]));
-      pos[v] = glm::vec3(blend * glm::vec4(pos[v], 1.0f));
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      std::vector<glm::vec3> pos = vec3s(m, p.attributes.at("POSITION"));
+      for (size_t t = 0; t < p.targets.size(); ++t) {
+        const std::vector<glm::vec3> d = vec3s(m, p.targets[t].at("POSITION"));
+        for (size_t v = 0; v < pos.size(); ++v) pos[v] += static_cast<float>(weights.at(t)) * d[v];
+      }
+      const std::vector<double> joints = values(m, p.attributes.at("JOINTS_0")), w = values(m, p.attributes.at("WEIGHTS_0"));
+      for (size_t v = 0; v < pos.size(); ++v) {
+        glm::mat4 blend(0.0f);
+        for (size_t k = 0; k < 4; ++k)
+          blend += static_cast<float>(w[4 * v + k]) * joint.at(static_cast<size_t>(joints[4 * v + k]));
+        pos[v] = glm::vec3(blend * glm::vec4(pos[v], 1.0f));
+      }
+      out.push_back({&p, m.materials.at(static_cast<size_t>(p.material)).name, std::move(pos)});
     }
-    out.push_back(std::move(pos));
   }
   return out;
 }
@@ -242,7 +250,7 @@ FrameComparison compare_frame(const exporter::ExportHead& head, const scene::Ani
   if (!anim.has_jaw) face.jaw_radians = render::jaw_radians_from_weights(head.geometry, face.weights);
   const std::vector<glm::vec3> want = renderer_frame(head.geometry, face);
   const std::vector<double> bound = skinning_bound(head.geometry, face);
-  const std::vector<std::vector<glm::vec3>> got = gltf_frame(m, n);
+  const std::vector<PrimitiveFrame> got = gltf_frame(m, n);
   const render::HeadGeometry& g = head.geometry;
   const double unit = head.metres_per_unit;
   glm::vec3 lo(1e30f), hi(-1e30f);
@@ -251,22 +259,24 @@ FrameComparison compare_frame(const exporter::ExportHead& head, const scene::Ani
   c.head_size = glm::length(hi - lo) * unit;
   EXPECT_EQ(got.size(), g.objects.size());
   std::vector<bool> seen(g.refined_count(), false);
-  for (size_t p = 0; p < std::min(got.size(), g.objects.size()); ++p) {
-    const std::vector<double> local = values(m, m.meshes[0].primitives[p].indices);
+  for (const PrimitiveFrame& p : got) {
+    const size_t object = static_cast<size_t>(std::find(g.objects.begin(), g.objects.end(), p.object) - g.objects.begin());
+    EXPECT_LT(object, g.objects.size()) << p.object;
+    const std::vector<double> local = values(m, p.primitive->indices);
     std::vector<uint32_t> refined;
     for (size_t t = 0; t < g.triangle_count(); ++t)
-      if (g.triangle_object[t] == p)
+      if (g.triangle_object[t] == object)
         for (size_t k = 0; k < 3; ++k) refined.push_back(g.triangles[3 * t + k]);
-    EXPECT_EQ(local.size(), refined.size()) << "primitive " << p << " (" << g.objects[p] << ")";
+    EXPECT_EQ(local.size(), refined.size()) << p.object;
     for (size_t k = 0; k < std::min(local.size(), refined.size()); ++k) {
       const uint32_t r = refined[k];
-      const double error = glm::length(got[p].at(static_cast<size_t>(local[k])) - want[r] * static_cast<float>(unit));
+      const double error = glm::length(p.positions.at(static_cast<size_t>(local[k])) - want[r] * static_cast<float>(unit));
       c.max_error = std::max(c.max_error, error);
       c.max_over_bound = std::max(c.max_over_bound, error - bound[r] * unit);
       if (bound[r] == 0.0) c.rigid_error = std::max(c.rigid_error, error);
       if (!seen[r]) c.rigid += bound[r] == 0.0, seen[r] = true;
     }
-    c.vertices += got[p].size();
+    c.vertices += p.positions.size();
   }
   return c;
 }
@@ -311,16 +321,25 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   const tinygltf::Model m = parse_glb(bytes);
   EXPECT_EQ(stats.bytes, bytes.size());
   EXPECT_EQ(m.asset.version, "2.0");
-  ASSERT_EQ(m.meshes.size(), 1u);
-  ASSERT_EQ(m.meshes[0].primitives.size(), g.objects.size());
+  // The skin morphs; the eyes, teeth, palate and tongue of the default head do not.
+  ASSERT_EQ(m.meshes.size(), 2u);
+  ASSERT_EQ(m.meshes[0].name, "head");
+  ASSERT_EQ(m.meshes[0].primitives.size(), 1u);
+  EXPECT_EQ(m.materials.at(static_cast<size_t>(m.meshes[0].primitives[0].material)).name, "skin");
+  EXPECT_EQ(m.meshes[1].primitives.size() + 1, g.objects.size());
+  EXPECT_EQ(stats.primitives, static_cast<int>(g.objects.size()));
   EXPECT_EQ(m.materials.size(), g.objects.size());
   const int targets = 2 * g.components;
   ASSERT_EQ(targets, 10);
 
   size_t triangles = 0, vertices = 0;
-  for (size_t p = 0; p < g.objects.size(); ++p) {
-    const tinygltf::Primitive& prim = m.meshes[0].primitives[p];
-    EXPECT_EQ(m.materials.at(static_cast<size_t>(prim.material)).name, g.objects[p]);
+  std::vector<std::string> objects;
+  for (size_t mesh = 0; mesh < m.meshes.size(); ++mesh)
+  for (const tinygltf::Primitive& prim : m.meshes[mesh].primitives) {
+    const std::string object = m.materials.at(static_cast<size_t>(prim.material)).name;
+    objects.push_back(object);
+    const size_t p = static_cast<size_t>(std::find(g.objects.begin(), g.objects.end(), object) - g.objects.begin());
+    ASSERT_LT(p, g.objects.size()) << object;
     const tinygltf::Accessor& pos = m.accessors.at(static_cast<size_t>(prim.attributes.at("POSITION")));
     for (const char* attribute : {"NORMAL", "TEXCOORD_0", "JOINTS_0", "WEIGHTS_0"})
       EXPECT_EQ(m.accessors.at(static_cast<size_t>(prim.attributes.at(attribute))).count, pos.count) << attribute;
@@ -331,7 +350,7 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
 
     // min/max are the data's own bounds, for the base and for every morph target.
     std::vector<int> with_bounds = {prim.attributes.at("POSITION")};
-    ASSERT_EQ(prim.targets.size(), static_cast<size_t>(targets));
+    ASSERT_EQ(prim.targets.size(), mesh == 0 ? static_cast<size_t>(targets) : 0u) << object;
     for (const auto& target : prim.targets) with_bounds.push_back(target.at("POSITION"));
     for (int id : with_bounds) {
       const tinygltf::Accessor& a = m.accessors.at(static_cast<size_t>(id));
@@ -349,6 +368,10 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
     for (size_t v = 0; v < pos.count; ++v) EXPECT_NEAR(w[4 * v] + w[4 * v + 1], 1.0, 1e-6);
     for (const glm::vec3& n : vec3s(m, prim.attributes.at("NORMAL"))) EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
   }
+  std::sort(objects.begin(), objects.end());
+  std::vector<std::string> want_objects = g.objects;
+  std::sort(want_objects.begin(), want_objects.end());
+  EXPECT_EQ(objects, want_objects);  // one primitive per object
   EXPECT_EQ(triangles, g.triangle_count());
   EXPECT_EQ(vertices, stats.vertices);
   EXPECT_LE(vertices, g.refined_count());  // refined vertices no triangle uses are left out
@@ -374,7 +397,8 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   const glm::vec3 axis = glm::normalize(g.jaw_axis);
   for (size_t n = 0; n < anim.frames.size(); ++n) {
     EXPECT_NEAR(times[n], static_cast<double>(n) / 30.0, 1e-6);
-    const int mesh_node = 2, jaw_node = m.skins[0].joints[1];
+    const int mesh_node = 2, jaw_node = m.skins[0].joints[1];  // node 2: the morphing mesh
+    ASSERT_EQ(m.nodes[mesh_node].mesh, 0);
     const std::vector<double> shares = key(m, mesh_node, "weights", n);
     const std::vector<float> want = render::target_shares(g, anim.frames[n].weights);
     ASSERT_EQ(shares.size(), want.size());

@@ -1,0 +1,37 @@
+# `speechface export gltf` on the default head's rig with a small CSV animation (no jaw
+# column: the jaw follows the weights): a binary glTF comes out, and where assimp is
+# installed an independent importer reads its meshes, joints and animation. Then an
+# animation with more components than the rig fails, naming the file, and writes nothing.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+file(WRITE ${OUT}/anim.csv "frame,time,w1,w2,w3,w4,w5
+0,0,0,0,0,0,0
+1,0.04,6,-2,1,0,0
+2,0.08,12,-4,2,1,-1
+3,0.12,-3,1,0,0,2
+")
+execute_process(COMMAND ${SPEECHFACE} export gltf --rig ${SOURCE}/assets/head/rig --anim ${OUT}/anim.csv
+                        --out ${OUT}/head.glb --level 1
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "head.glb: [0-9]+ bytes, 7 primitives, .* 10 morph targets, 4 frames")
+  message(FATAL_ERROR "export gltf failed (${rc}): ${out}${err}")
+endif()
+file(READ ${OUT}/head.glb magic LIMIT 8 HEX)
+if(NOT magic STREQUAL "676c544602000000")  # "glTF", version 2
+  message(FATAL_ERROR "head.glb does not start with the glTF magic: '${magic}'")
+endif()
+if(ASSIMP)
+  execute_process(COMMAND ${ASSIMP} info ${OUT}/head.glb RESULT_VARIABLE rc OUTPUT_VARIABLE info ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT info MATCHES "Meshes: +7\n" OR NOT info MATCHES "Animations: +1\n"
+     OR NOT info MATCHES "\\(head\\): \\[[0-9]+ / 2 / [0-9]+")
+    message(FATAL_ERROR "assimp could not read head.glb as expected (${rc}):\n${info}${err}")
+  endif()
+endif()
+
+file(WRITE ${OUT}/seven.csv "frame,time,w1,w2,w3,w4,w5,w6,w7\n0,0,0,0,0,0,0,0,0\n")
+execute_process(COMMAND ${SPEECHFACE} export gltf --rig ${SOURCE}/assets/head/rig --anim ${OUT}/seven.csv
+                        --out ${OUT}/seven.glb --level 0
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "seven.csv: 7 components, but the rig .* has 5" OR EXISTS ${OUT}/seven.glb)
+  message(FATAL_ERROR "a mismatched animation was not refused clearly (${rc}): ${err}")
+endif()
