@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -145,6 +146,145 @@ tinygltf::Material material(const std::string& name, const scene::Material& m) {
   return out;
 }
 
+// The refined surface at rest and at every target's full share, in metres, and the
+// refined jaw weights: what each object's primitive takes its slice of.
+struct RefinedHead {
+  std::vector<glm::vec3> rest, rest_normals;
+  std::vector<std::vector<glm::vec3>> position_delta, normal_delta;  // per target
+  std::vector<float> jaw_weight;
+};
+
+RefinedHead refine_head(const render::HeadGeometry& head, float scale) {
+  RefinedHead out;
+  out.rest = refine(head, head.base);
+  for (glm::vec3& p : out.rest) p *= scale;
+  out.rest_normals = vertex_normals(head, out.rest);
+  for (int t = 0; t < 2 * head.components; ++t) {
+    std::vector<glm::vec3> d = refine(head, control_delta(head, t));
+    for (glm::vec3& v : d) v *= scale;
+    std::vector<glm::vec3> moved = out.rest;
+    for (size_t r = 0; r < moved.size(); ++r) moved[r] += d[r];
+    std::vector<glm::vec3> n = vertex_normals(head, moved);
+    for (size_t r = 0; r < n.size(); ++r) n[r] -= out.rest_normals[r];
+    out.position_delta.push_back(std::move(d));
+    out.normal_delta.push_back(std::move(n));
+  }
+  // Refined like positions, so a refined vertex between the chin and the cheek turns
+  // partly with the jaw.
+  out.jaw_weight = refine(head, head.jaw_weight);
+  return out;
+}
+
+// One object's triangles as a primitive over its own vertices (ascending refined order,
+// renumbered from 0), with morph targets when any shape moves it. Empty: no triangles.
+std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const render::HeadGeometry& head,
+                                                    const RefinedHead& refined, uint32_t object) {
+  std::vector<bool> used(head.refined_count(), false);
+  for (size_t t = 0; t < head.triangle_count(); ++t)
+    if (head.triangle_object[t] == object)
+      for (size_t k = 0; k < 3; ++k) used[head.triangles[3 * t + k]] = true;
+  std::vector<uint32_t> local(head.refined_count(), 0), global, indices;
+  for (uint32_t r = 0; r < used.size(); ++r)
+    if (used[r]) local[r] = static_cast<uint32_t>(global.size()), global.push_back(r);
+  if (global.empty()) return std::nullopt;
+  for (size_t t = 0; t < head.triangle_count(); ++t)
+    if (head.triangle_object[t] == object)
+      for (size_t k = 0; k < 3; ++k) indices.push_back(local[head.triangles[3 * t + k]]);
+
+  auto slice = [&](const std::vector<glm::vec3>& all) {
+    std::vector<glm::vec3> out;
+    for (uint32_t r : global) out.push_back(all[r]);
+    return out;
+  };
+  std::vector<glm::vec2> uv;
+  std::vector<uint8_t> joints;
+  std::vector<float> weights;
+  for (uint32_t r : global) {
+    uv.emplace_back(head.uvs[r].x, 1.0f - head.uvs[r].y);  // OBJ's v points up, glTF's down
+    const float w = std::clamp(refined.jaw_weight[r], 0.0f, 1.0f);
+    joints.insert(joints.end(), {0, 1, 0, 0});  // (head_root, jaw)
+    weights.insert(weights.end(), {1.0f - w, w, 0.0f, 0.0f});
+  }
+
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = bin.vec3(slice(refined.rest), false);
+  prim.attributes["NORMAL"] = bin.vec3(slice(refined.rest_normals), false);
+  prim.attributes["TEXCOORD_0"] = bin.accessor(bin.view(uv, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, uv.size());
+  prim.attributes["JOINTS_0"] = bin.accessor(bin.view(joints, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, global.size());
+  prim.attributes["WEIGHTS_0"] = bin.accessor(bin.view(weights, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                              TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, global.size());
+  prim.indices = bin.accessor(bin.view(indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
+  bool morphs = false;
+  for (size_t t = 0; t < refined.position_delta.size(); ++t)
+    for (uint32_t r : global)
+      morphs = morphs || refined.position_delta[t][r] != glm::vec3(0.0f) || refined.normal_delta[t][r] != glm::vec3(0.0f);
+  if (morphs)
+    for (size_t t = 0; t < refined.position_delta.size(); ++t)
+      prim.targets.push_back({{"POSITION", bin.vec3(slice(refined.position_delta[t]), true)},
+                              {"NORMAL", bin.vec3(slice(refined.normal_delta[t]), true)}});
+  return prim;
+}
+
+// Joint 0 the head's root at the origin, joint 1 the jaw at the pivot (its child).
+void add_skeleton(tinygltf::Model& model, BinaryBuilder& bin, const glm::vec3& pivot) {
+  tinygltf::Node root, jaw;
+  root.name = "head_root";
+  root.children = {1};
+  jaw.name = "jaw";
+  jaw.translation = {pivot.x, pivot.y, pivot.z};
+  model.nodes = {root, jaw};
+  std::vector<float> inverse_bind(32, 0.0f);  // column-major 4x4: identity, translate(-pivot)
+  for (size_t k = 0; k < 4; ++k) inverse_bind[5 * k] = inverse_bind[16 + 5 * k] = 1.0f;
+  inverse_bind[28] = -pivot.x, inverse_bind[29] = -pivot.y, inverse_bind[30] = -pivot.z;
+  tinygltf::Skin skin;
+  skin.name = "head_skin";
+  skin.joints = {0, 1};
+  skin.skeleton = 0;
+  skin.inverseBindMatrices = bin.accessor(bin.view(inverse_bind, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 2);
+  model.skins.push_back(skin);
+}
+
+// One key per ANIM frame at n / fps, LINEAR like Animation::at_time between frames: the
+// target shares on the morphing node (if any), the jaw's turn on node 1.
+void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const render::HeadGeometry& head,
+                   const scene::Animation& anim, int morphing_node) {
+  const glm::vec3 axis = glm::normalize(head.jaw_axis);
+  std::vector<float> times, shares, rotations;
+  for (size_t n = 0; n < anim.frames.size(); ++n) {
+    const scene::FaceState& f = anim.frames[n];
+    times.push_back(static_cast<float>(static_cast<double>(n) / anim.fps));
+    const std::vector<float> share = render::target_shares(head, f.weights);
+    shares.insert(shares.end(), share.begin(), share.end());
+    const float angle = anim.has_jaw ? f.jaw_radians : render::jaw_radians_from_weights(head, f.weights);
+    const glm::quat q = glm::angleAxis(angle, axis);
+    rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
+  }
+  const int input = bin.accessor(bin.view(times, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, times.size());
+  model.accessors[static_cast<size_t>(input)].minValues = {times.front()};
+  model.accessors[static_cast<size_t>(input)].maxValues = {times.back()};
+  tinygltf::Animation animation;
+  animation.name = "speech";
+  auto channel = [&](int node, const char* path, const std::vector<float>& values, int type, size_t count) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input;
+    sampler.output = bin.accessor(bin.view(values, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, type, count);
+    sampler.interpolation = "LINEAR";
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel c;
+    c.sampler = static_cast<int>(animation.samplers.size() - 1);
+    c.target_node = node;
+    c.target_path = path;
+    animation.channels.push_back(c);
+  };
+  if (morphing_node >= 0) channel(morphing_node, "weights", shares, TINYGLTF_TYPE_SCALAR, shares.size());
+  channel(1, "rotation", rotations, TINYGLTF_TYPE_VEC4, times.size());
+  model.animations.push_back(std::move(animation));
+}
+
 }  // namespace
 
 double metres_per_unit(const std::string& units) {
@@ -182,110 +322,39 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
                 std::to_string(head.components));
   const float scale = static_cast<float>(export_head.metres_per_unit);
   const int targets = 2 * head.components;
-
-  // The refined surface at rest and at every target's full share, in metres.
-  std::vector<glm::vec3> rest = refine(head, head.base);
-  for (glm::vec3& p : rest) p *= scale;
-  const std::vector<glm::vec3> rest_normals = vertex_normals(head, rest);
-  std::vector<std::vector<glm::vec3>> position_delta, normal_delta;
-  for (int t = 0; t < targets; ++t) {
-    std::vector<glm::vec3> d = refine(head, control_delta(head, t));
-    for (glm::vec3& v : d) v *= scale;
-    std::vector<glm::vec3> moved = rest;
-    for (size_t r = 0; r < moved.size(); ++r) moved[r] += d[r];
-    std::vector<glm::vec3> n = vertex_normals(head, moved);
-    for (size_t r = 0; r < n.size(); ++r) n[r] -= rest_normals[r];
-    position_delta.push_back(std::move(d));
-    normal_delta.push_back(std::move(n));
-  }
-  // Skinning weights: the jaw weight refined like positions, so a refined vertex between
-  // the chin and the cheek turns partly with the jaw.
-  const std::vector<float> jaw_weight = refine(head, head.jaw_weight);
+  const RefinedHead refined = refine_head(head, scale);
 
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = std::string("speechface ") + kVersion;
   BinaryBuilder bin(model);
+  add_skeleton(model, bin, head.jaw_pivot * scale);
 
-  const std::vector<scene::Material> materials = render::materials_for(head, scene::HeadSettings{});
   // glTF gives every primitive of a mesh the same morph targets, so the objects no shape
   // moves (eyes, teeth, palate ... in our rigs) go to a second mesh without any.
   tinygltf::Mesh morphing, rigid;
   morphing.name = "head";
   rigid.name = "head_rigid";
+  const std::vector<scene::Material> materials = render::materials_for(head, scene::HeadSettings{});
   GltfStats s;
   for (uint32_t object = 0; object < head.objects.size(); ++object) {
-    // The object's refined vertices in ascending order, renumbered from 0.
-    std::vector<bool> used(head.refined_count(), false);
-    for (size_t t = 0; t < head.triangle_count(); ++t)
-      if (head.triangle_object[t] == object)
-        for (int k = 0; k < 3; ++k) used[head.triangles[3 * t + static_cast<size_t>(k)]] = true;
-    std::vector<uint32_t> local(head.refined_count(), 0), global, indices;
-    for (uint32_t r = 0; r < used.size(); ++r)
-      if (used[r]) local[r] = static_cast<uint32_t>(global.size()), global.push_back(r);
-    if (global.empty()) continue;
-    for (size_t t = 0; t < head.triangle_count(); ++t)
-      if (head.triangle_object[t] == object)
-        for (int k = 0; k < 3; ++k) indices.push_back(local[head.triangles[3 * t + static_cast<size_t>(k)]]);
-
-    auto gather = [&](const std::vector<glm::vec3>& all) {
-      std::vector<glm::vec3> out;
-      for (uint32_t r : global) out.push_back(all[r]);
-      return out;
-    };
-    std::vector<glm::vec2> uv;
-    std::vector<uint8_t> joints;
-    std::vector<float> weights;
-    for (uint32_t r : global) {
-      uv.emplace_back(head.uvs[r].x, 1.0f - head.uvs[r].y);  // OBJ's v points up, glTF's down
-      const float w = std::clamp(jaw_weight[r], 0.0f, 1.0f);
-      joints.insert(joints.end(), {0, 1, 0, 0});
-      weights.insert(weights.end(), {1.0f - w, w, 0.0f, 0.0f});
-    }
-
-    tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = bin.vec3(gather(rest), false);
-    prim.attributes["NORMAL"] = bin.vec3(gather(rest_normals), false);
-    prim.attributes["TEXCOORD_0"] = bin.accessor(bin.view(uv, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, uv.size());
-    prim.attributes["JOINTS_0"] = bin.accessor(bin.view(joints, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, global.size());
-    prim.attributes["WEIGHTS_0"] = bin.accessor(bin.view(weights, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, global.size());
-    prim.indices = bin.accessor(bin.view(indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
-    bool morphs = false;
-    for (size_t t = 0; t < position_delta.size(); ++t)
-      for (uint32_t r : global) morphs = morphs || position_delta[t][r] != glm::vec3(0.0f) || normal_delta[t][r] != glm::vec3(0.0f);
-    if (morphs)
-      for (size_t t = 0; t < position_delta.size(); ++t)
-        prim.targets.push_back({{"POSITION", bin.vec3(gather(position_delta[t]), true)},
-                                {"NORMAL", bin.vec3(gather(normal_delta[t]), true)}});
-    prim.material = static_cast<int>(model.materials.size());
+    std::optional<tinygltf::Primitive> prim = object_primitive(bin, head, refined, object);
+    if (!prim) continue;
+    prim->material = static_cast<int>(model.materials.size());
     model.materials.push_back(material(head.objects[object], materials[object]));
-    (morphs ? morphing : rigid).primitives.push_back(std::move(prim));
     ++s.primitives;
-    s.vertices += global.size();
-    s.triangles += indices.size() / 3;
+    s.vertices += model.accessors[static_cast<size_t>(prim->attributes.at("POSITION"))].count;
+    s.triangles += model.accessors[static_cast<size_t>(prim->indices)].count / 3;
+    (prim->targets.empty() ? rigid : morphing).primitives.push_back(std::move(*prim));
   }
-  tinygltf::Value::Array names;
-  for (int t = 0; t < targets; ++t) names.emplace_back(target_name(t));
   if (!morphing.primitives.empty()) {
+    tinygltf::Value::Array names;
+    for (int t = 0; t < targets; ++t) names.emplace_back(target_name(t));
     morphing.weights.assign(static_cast<size_t>(targets), 0.0);
     morphing.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
   }
 
-  // Nodes: 0 the head's root joint, 1 the jaw joint at the pivot (its child), then one
-  // skinned node per mesh (at the scene root: glTF ignores a skinned node's own transform).
-  const glm::vec3 pivot = head.jaw_pivot * scale;
-  const glm::vec3 axis = glm::normalize(head.jaw_axis);
-  tinygltf::Node root, jaw;
-  root.name = "head_root";
-  root.children = {1};
-  jaw.name = "jaw";
-  jaw.translation = {pivot.x, pivot.y, pivot.z};
-  model.nodes = {root, jaw};
+  // One skinned node per mesh, at the scene root (glTF ignores a skinned node's own transform).
   tinygltf::Scene scene;
   scene.name = "speechface";
   scene.nodes = {0};
@@ -303,48 +372,7 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   }
   model.scenes.push_back(scene);
   model.defaultScene = 0;
-
-  std::vector<float> inverse_bind(32, 0.0f);  // column-major 4x4: identity, translate(-pivot)
-  for (int k = 0; k < 4; ++k) inverse_bind[static_cast<size_t>(5 * k)] = inverse_bind[static_cast<size_t>(16 + 5 * k)] = 1.0f;
-  inverse_bind[28] = -pivot.x, inverse_bind[29] = -pivot.y, inverse_bind[30] = -pivot.z;
-  tinygltf::Skin skin;
-  skin.name = "head_skin";
-  skin.joints = {0, 1};
-  skin.skeleton = 0;
-  skin.inverseBindMatrices = bin.accessor(bin.view(inverse_bind, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 2);
-  model.skins.push_back(skin);
-
-  // One key per ANIM frame at n / fps; LINEAR like Animation::at_time between frames.
-  std::vector<float> times, shares, rotations;
-  for (size_t n = 0; n < anim.frames.size(); ++n) {
-    const scene::FaceState& f = anim.frames[n];
-    times.push_back(static_cast<float>(static_cast<double>(n) / anim.fps));
-    const std::vector<float> share = render::target_shares(head, f.weights);
-    shares.insert(shares.end(), share.begin(), share.end());
-    const float angle = anim.has_jaw ? f.jaw_radians : render::jaw_radians_from_weights(head, f.weights);
-    const glm::quat q = glm::angleAxis(angle, axis);
-    rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
-  }
-  const int input = bin.accessor(bin.view(times, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, times.size());
-  model.accessors[static_cast<size_t>(input)].minValues = {times.front()};
-  model.accessors[static_cast<size_t>(input)].maxValues = {times.back()};
-  tinygltf::Animation animation;
-  animation.name = "speech";
-  auto channel = [&](int node, const char* path, const std::vector<float>& values, int type, size_t count) {
-    tinygltf::AnimationSampler sampler;
-    sampler.input = input;
-    sampler.output = bin.accessor(bin.view(values, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, type, count);
-    sampler.interpolation = "LINEAR";
-    animation.samplers.push_back(sampler);
-    tinygltf::AnimationChannel c;
-    c.sampler = static_cast<int>(animation.samplers.size() - 1);
-    c.target_node = node;
-    c.target_path = path;
-    animation.channels.push_back(c);
-  };
-  if (morphing_node >= 0) channel(morphing_node, "weights", shares, TINYGLTF_TYPE_SCALAR, shares.size());
-  channel(1, "rotation", rotations, TINYGLTF_TYPE_VEC4, times.size());
-  model.animations.push_back(std::move(animation));
+  add_animation(model, bin, head, anim, morphing_node);
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4, 0);
 
   std::ostringstream glb;

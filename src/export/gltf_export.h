@@ -1,7 +1,8 @@
 // The head and its animation as one glTF 2.0 binary (.glb) that Blender, three.js and
 // other tools play: the refined surface the renderer draws, one primitive per object
-// (those no shape moves in a second mesh), the difference shapes as morph targets, the jaw as a joint of a two-joint skin, and
-// the animation as morph-weight and jaw-rotation channels. Format: docs/export-format.md.
+// (those no shape moves in a second mesh), the difference shapes as morph targets, the
+// jaw as a joint of a two-joint skin, and the animation as morph-weight and jaw-rotation
+// channels. Format: docs/export-format.md.
 #pragma once
 #include <cstddef>
 #include <filesystem>
