@@ -89,11 +89,14 @@ speechface_warnings(test_rig_heads)
 gtest_discover_tests(test_rig_heads PROPERTIES LABELS gpu
                      ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
 
-# glTF export of the default head (docs/export-format.md); assimp, where installed, reads it back.
+# glTF export of the default head (docs/export-format.md); assimp and Blender, where
+# installed, read it back (neither is a dependency).
 find_program(SPEECHFACE_ASSIMP assimp)
+find_program(SPEECHFACE_BLENDER blender)
 add_test(NAME e2e.export_gltf
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_gltf
-                 -DSOURCE=${PROJECT_SOURCE_DIR} -DASSIMP=${SPEECHFACE_ASSIMP} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/export_gltf.cmake)
+                 -DSOURCE=${PROJECT_SOURCE_DIR} -DASSIMP=${SPEECHFACE_ASSIMP} -DBLENDER=${SPEECHFACE_BLENDER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/export_gltf.cmake)
 set_tests_properties(e2e.export_gltf PROPERTIES LABELS e2e)
 
 # Audio-driven scenes: speech -> animation -> frames with the shipped model and rig.

@@ -137,6 +137,18 @@ std::vector<glm::vec3> control_delta(const render::HeadGeometry& head, int targe
 
 std::string target_name(int t) { return "PCA" + std::to_string(t / 2 + 1) + (t % 2 == 0 ? "+" : "-"); }
 
+// Per target, the largest share the animation asks for, at least 1. Blender (shape-key
+// sliders) and other tools clamp morph weights to [0, 1], so a target is stored at this
+// share and its weights divided by it: a weight beyond the rig's range still plays.
+std::vector<float> target_reach(const render::HeadGeometry& head, const scene::Animation& anim) {
+  std::vector<float> reach(2 * static_cast<size_t>(head.components), 1.0f);
+  for (const scene::FaceState& f : anim.frames) {
+    const std::vector<float> shares = render::target_shares(head, f.weights);
+    for (size_t t = 0; t < reach.size(); ++t) reach[t] = std::max(reach[t], shares[t]);
+  }
+  return reach;
+}
+
 tinygltf::Material material(const std::string& name, const scene::Material& m) {
   tinygltf::Material out;
   out.name = name;
@@ -146,7 +158,7 @@ tinygltf::Material material(const std::string& name, const scene::Material& m) {
   return out;
 }
 
-// The refined surface at rest and at every target's full share, in metres, and the
+// The refined surface at rest and at every target's reach (target_reach), in metres, and the
 // refined jaw weights: what each object's primitive takes its slice of.
 struct RefinedHead {
   std::vector<glm::vec3> rest, rest_normals;
@@ -154,14 +166,14 @@ struct RefinedHead {
   std::vector<float> jaw_weight;
 };
 
-RefinedHead refine_head(const render::HeadGeometry& head, float scale) {
+RefinedHead refine_head(const render::HeadGeometry& head, float scale, const std::vector<float>& reach) {
   RefinedHead out;
   out.rest = refine(head, head.base);
   for (glm::vec3& p : out.rest) p *= scale;
   out.rest_normals = vertex_normals(head, out.rest);
   for (int t = 0; t < 2 * head.components; ++t) {
     std::vector<glm::vec3> d = refine(head, control_delta(head, t));
-    for (glm::vec3& v : d) v *= scale;
+    for (glm::vec3& v : d) v *= scale * reach[static_cast<size_t>(t)];
     std::vector<glm::vec3> moved = out.rest;
     for (size_t r = 0; r < moved.size(); ++r) moved[r] += d[r];
     std::vector<glm::vec3> n = vertex_normals(head, moved);
@@ -251,14 +263,14 @@ void add_skeleton(tinygltf::Model& model, BinaryBuilder& bin, const glm::vec3& p
 // One key per ANIM frame at n / fps, LINEAR like Animation::at_time between frames: the
 // target shares on the morphing node (if any), the jaw's turn on node 1.
 void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const render::HeadGeometry& head,
-                   const scene::Animation& anim, int morphing_node) {
+                   const scene::Animation& anim, const std::vector<float>& reach, int morphing_node) {
   const glm::vec3 axis = glm::normalize(head.jaw_axis);
   std::vector<float> times, shares, rotations;
   for (size_t n = 0; n < anim.frames.size(); ++n) {
     const scene::FaceState& f = anim.frames[n];
     times.push_back(static_cast<float>(static_cast<double>(n) / anim.fps));
     const std::vector<float> share = render::target_shares(head, f.weights);
-    shares.insert(shares.end(), share.begin(), share.end());
+    for (size_t t = 0; t < share.size(); ++t) shares.push_back(share[t] / reach[t]);
     const float angle = anim.has_jaw ? f.jaw_radians : render::jaw_radians_from_weights(head, f.weights);
     const glm::quat q = glm::angleAxis(angle, axis);
     rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
@@ -322,7 +334,8 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
                 std::to_string(head.components));
   const float scale = static_cast<float>(export_head.metres_per_unit);
   const int targets = 2 * head.components;
-  const RefinedHead refined = refine_head(head, scale);
+  const std::vector<float> reach = target_reach(head, anim);
+  const RefinedHead refined = refine_head(head, scale, reach);
 
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -348,10 +361,17 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
     (prim->targets.empty() ? rigid : morphing).primitives.push_back(std::move(*prim));
   }
   if (!morphing.primitives.empty()) {
-    tinygltf::Value::Array names;
-    for (int t = 0; t < targets; ++t) names.emplace_back(target_name(t));
+    // targetWeights: the PCA weight each target shows at morph weight 1.
+    tinygltf::Value::Array names, weights;
+    for (int t = 0; t < targets; ++t) {
+      const size_t q = static_cast<size_t>(t / 2);
+      names.emplace_back(target_name(t));
+      weights.emplace_back(static_cast<double>((t % 2 == 0 ? head.weight_max[q] : head.weight_min[q]) *
+                                               reach[static_cast<size_t>(t)]));
+    }
     morphing.weights.assign(static_cast<size_t>(targets), 0.0);
-    morphing.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
+    morphing.extras = tinygltf::Value(
+        tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}, {"targetWeights", tinygltf::Value(weights)}});
   }
 
   // One skinned node per mesh, at the scene root (glTF ignores a skinned node's own transform).
@@ -372,7 +392,7 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   }
   model.scenes.push_back(scene);
   model.defaultScene = 0;
-  add_animation(model, bin, head, anim, morphing_node);
+  add_animation(model, bin, head, anim, reach, morphing_node);
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4, 0);
 
   std::ostringstream glb;

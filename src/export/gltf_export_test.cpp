@@ -186,7 +186,8 @@ std::vector<glm::vec3> renderer_frame(const render::HeadGeometry& head, const sc
   return refined;
 }
 
-// An animation that sweeps every component through both signs, with or without a jaw track.
+// An animation that sweeps every component through both signs within the rig's range,
+// with or without a jaw track.
 scene::Animation sweep(const render::HeadGeometry& head, int frames, bool with_jaw) {
   scene::Animation a;
   a.components = head.components;
@@ -194,7 +195,7 @@ scene::Animation sweep(const render::HeadGeometry& head, int frames, bool with_j
   for (int n = 0; n < frames; ++n) {
     scene::FaceState f;
     for (int q = 0; q < head.components; ++q) {
-      const float phase = static_cast<float>(n + q) / static_cast<float>(frames);
+      const float phase = std::fmod(static_cast<float>(n + q) / static_cast<float>(frames), 1.0f);
       f.weights.push_back(phase < 0.5f ? 2.0f * phase * head.weight_max[static_cast<size_t>(q)]
                                        : 2.0f * (phase - 0.5f) * head.weight_min[static_cast<size_t>(q)]);
     }
@@ -381,6 +382,10 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   ASSERT_EQ(names.ArrayLen(), static_cast<size_t>(targets));
   EXPECT_EQ(names.Get(0).Get<std::string>(), "PCA1+");
   EXPECT_EQ(names.Get(9).Get<std::string>(), "PCA5-");
+  const tinygltf::Value& reached = m.meshes[0].extras.Get("targetWeights");
+  ASSERT_EQ(reached.ArrayLen(), static_cast<size_t>(targets));
+  EXPECT_FLOAT_EQ(static_cast<float>(reached.Get(0).GetNumberAsDouble()), g.weight_max[0]);
+  EXPECT_FLOAT_EQ(static_cast<float>(reached.Get(9).GetNumberAsDouble()), g.weight_min[4]);
 
   // The jaw joint sits at the pivot, in metres; the skeleton is (root, jaw).
   ASSERT_EQ(m.skins.size(), 1u);
@@ -402,13 +407,37 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
     const std::vector<double> shares = key(m, mesh_node, "weights", n);
     const std::vector<float> want = render::target_shares(g, anim.frames[n].weights);
     ASSERT_EQ(shares.size(), want.size());
-    for (size_t t = 0; t < want.size(); ++t) EXPECT_EQ(shares[t], want[t]);
+    for (size_t t = 0; t < want.size(); ++t) EXPECT_EQ(shares[t], want[t]);  // in the rig's range: reach 1
     const std::vector<double> q = key(m, jaw_node, "rotation", n);
     ASSERT_EQ(q.size(), 4u);
     EXPECT_NEAR(2.0 * std::acos(std::clamp(q[3], -1.0, 1.0)), anim.frames[n].jaw_radians, 1e-5);
     if (anim.frames[n].jaw_radians > 0.01f) {
       EXPECT_NEAR(glm::dot(glm::normalize(glm::vec3(glm::dvec3(q[0], q[1], q[2]))), axis), 1.0f, 1e-5f);
     }
+  }
+}
+
+TEST(GltfExport, WeightsBeyondTheRigsRangeStayWithinOne) {
+  // Blender clamps shape-key values to [0, 1]: a weight three times the rig's range must
+  // come out as a morph weight of 1 on a target stored three times as far, and the frame
+  // must still be the renderer's.
+  const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 0);
+  const render::HeadGeometry& g = head.geometry;
+  scene::Animation anim = sweep(g, 4, true);
+  anim.frames[2].weights[0] = 3.0f * g.weight_max[0];
+  anim.frames[3].weights[1] = 2.0f * g.weight_min[1];
+  const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, anim));
+  double largest = 0.0;
+  for (size_t n = 0; n < anim.frames.size(); ++n)
+    for (double share : key(m, 2, "weights", n)) largest = std::max(largest, share);
+  EXPECT_NEAR(largest, 1.0, 1e-6);
+  EXPECT_NEAR(m.meshes[0].extras.Get("targetWeights").Get(0).GetNumberAsDouble(), 3.0 * g.weight_max[0], 1e-4);
+  EXPECT_NEAR(m.meshes[0].extras.Get("targetWeights").Get(3).GetNumberAsDouble(), 2.0 * g.weight_min[1], 1e-4);
+  EXPECT_NEAR(key(m, 2, "weights", 2)[0], 1.0, 1e-6);
+  EXPECT_NEAR(key(m, 2, "weights", 3)[3], 1.0, 1e-6);
+  for (size_t n : {size_t{1}, size_t{2}, size_t{3}}) {
+    const FrameComparison c = compare_frame(head, anim, n);
+    EXPECT_LT(c.max_over_bound, 1e-4 * c.head_size) << "frame " << n;
   }
 }
 

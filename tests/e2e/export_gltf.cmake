@@ -1,7 +1,9 @@
 # `speechface export gltf` on the default head's rig with a small CSV animation (no jaw
-# column: the jaw follows the weights): a binary glTF comes out, and where assimp is
-# installed an independent importer reads its meshes, joints and animation. Then an
-# animation with more components than the rig fails, naming the file, and writes nothing.
+# column: the jaw follows the weights; frame 3's w1 lies beyond the rig's range): a binary
+# glTF comes out. Where assimp is installed, an independent importer reads its meshes,
+# joints and animation; where Blender is, it plays frames 2 and 3 and its meshes must be
+# the glTF's (gltf_blender_check.py). Then an animation with more components than the rig
+# fails, naming the file, and writes nothing.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 file(WRITE ${OUT}/anim.csv "frame,time,w1,w2,w3,w4,w5
@@ -26,6 +28,19 @@ if(ASSIMP)
      OR NOT info MATCHES "\\(head\\): \\[[0-9]+ / 2 / [0-9]+")
     message(FATAL_ERROR "assimp could not read head.glb as expected (${rc}):\n${info}${err}")
   endif()
+endif()
+if(BLENDER)
+  foreach(frame 2 3)
+    execute_process(COMMAND ${BLENDER} -b --factory-startup --python-exit-code 1
+                            --python ${CMAKE_CURRENT_LIST_DIR}/gltf_blender_check.py -- ${OUT}/head.glb ${frame} 25
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(out MATCHES "blender-check: skipped")
+      message(STATUS "Blender check skipped: Blender's Python has no NumPy")
+    elseif(NOT rc EQUAL 0 OR NOT out MATCHES "blender-check: head frame ${frame}:"
+           OR NOT out MATCHES "blender-check: head_rigid frame ${frame}:")
+      message(FATAL_ERROR "Blender did not play head.glb as glTF defines it (frame ${frame}, ${rc}):\n${out}${err}")
+    endif()
+  endforeach()
 endif()
 
 file(WRITE ${OUT}/seven.csv "frame,time,w1,w2,w3,w4,w5,w6,w7\n0,0,0,0,0,0,0,0,0\n")
