@@ -417,6 +417,25 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   }
 }
 
+TEST(GltfExport, WithoutAJawTrackTheJawFollowsTheWeights) {
+  // The rig's degrees per weight, summed here by hand: the reference frames above use
+  // render::jaw_radians_from_weights themselves, so this is what checks that function.
+  const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 0);
+  const render::HeadGeometry& g = head.geometry;
+  ASSERT_EQ(g.jaw_degrees_per_weight.size(), 5u);
+  const scene::Animation anim = sweep(g, 5, false);
+  const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, anim));
+  for (size_t n = 0; n < anim.frames.size(); ++n) {
+    double degrees = 0.0;
+    for (size_t q = 0; q < 5; ++q) degrees += double{g.jaw_degrees_per_weight[q]} * anim.frames[n].weights[q];
+    const std::vector<double> q = key(m, 1, "rotation", n);
+    ASSERT_EQ(q.size(), 4u);
+    const double sign = glm::dot(glm::dvec3(q[0], q[1], q[2]), glm::dvec3(g.jaw_axis)) < 0.0 ? -1.0 : 1.0;
+    EXPECT_NEAR(sign * 2.0 * std::acos(std::clamp(q[3], -1.0, 1.0)) * 180.0 / 3.14159265358979323846, degrees, 1e-3)
+        << "frame " << n;
+  }
+}
+
 TEST(GltfExport, WeightsBeyondTheRigsRangeStayWithinOne) {
   // Blender clamps shape-key values to [0, 1]: a weight three times the rig's range must
   // come out as a morph weight of 1 on a target stored three times as far, and the frame
