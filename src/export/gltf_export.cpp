@@ -121,7 +121,9 @@ std::vector<glm::vec3> vertex_normals(const render::HeadGeometry& head, const st
   }
   for (glm::vec3& v : n) {
     const float len = glm::length(v);
-    v = len > 0.0f ? v / len : glm::vec3(0.0f);
+    // glTF requires unit normals; a vertex whose triangles have no area gets +z (the
+    // renderer's zero would not validate).
+    v = len > 0.0f ? v / len : glm::vec3(0.0f, 0.0f, 1.0f);
   }
   return n;
 }
