@@ -216,7 +216,8 @@ std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const re
   for (uint32_t r : global) {
     uv.emplace_back(head.uvs[r].x, 1.0f - head.uvs[r].y);  // OBJ's v points up, glTF's down
     const float w = std::clamp(refined.jaw_weight[r], 0.0f, 1.0f);
-    joints.insert(joints.end(), {0, 1, 0, 0});  // (head_root, jaw)
+    // (head_root, jaw); a zero weight names joint 0, as the glTF validator wants.
+    joints.insert(joints.end(), {0, static_cast<uint8_t>(w > 0.0f ? 1 : 0), 0, 0});
     weights.insert(weights.end(), {1.0f - w, w, 0.0f, 0.0f});
   }
 
