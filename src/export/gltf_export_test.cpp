@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <map>
 
 #include "core/error.h"
 #include "fixtures/makehuman_rig.h"
@@ -374,6 +373,9 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   std::sort(want_objects.begin(), want_objects.end());
   EXPECT_EQ(objects, want_objects);  // one primitive per object
   EXPECT_EQ(triangles, g.triangle_count());
+  // The skin's deltas are stored sparse (the frame comparisons decode them).
+  EXPECT_GT(std::count_if(m.accessors.begin(), m.accessors.end(), [](const tinygltf::Accessor& a) { return a.sparse.isSparse; }),
+            0);
   EXPECT_EQ(vertices, stats.vertices);
   EXPECT_LE(vertices, g.refined_count());  // refined vertices no triangle uses are left out
 
