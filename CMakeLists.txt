@@ -46,7 +46,6 @@ speechface_module(export DEPS speechface_render TinyGLTF::TinyGLTF TEST_LABEL un
 if(TARGET test_export)
   # The exporter's tests load back the default head (assets/) and the MakeHuman test rig.
   target_link_libraries(test_export PRIVATE speechface_fixtures)
-  target_compile_definitions(test_export PRIVATE SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_command.cpp
