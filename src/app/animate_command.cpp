@@ -30,7 +30,7 @@ namespace {
 
 struct AnimateArgs {
   fs::path wav, model, out;
-  std::string method = "psv-mlpg";
+  std::string method = "psv-mlpg";  // closes bilabials best in the rendered e2e check (docs/results.md)
   double fps = 25;
   std::string format;  // json | csv; empty: from the extension of --out (json otherwise)
 };
@@ -144,7 +144,7 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("WAV", a->wav, "Speech file (any rate, any channels)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--model", a->model, "Model folder from `speechface face train`")->required();
   cmd->add_option("--out", a->out, "Animation file to write")->required();
-  cmd->add_option("--method", a->method, "v, sv, psv, v-mlpg, sv-mlpg or psv-mlpg")->capture_default_str();
+  cmd->add_option("--method", a->method, "v, sv, psv (the paper), v-mlpg, sv-mlpg, psv-mlpg, v-mge, sv-mge, psv-mge (docs/face-model.md)")->capture_default_str();
   cmd->add_option("--fps", a->fps, "Output frame rate")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   cmd->add_option("--format", a->format, "json or csv (default: from --out's extension)")
       ->check(CLI::IsMember({"json", "csv"}));

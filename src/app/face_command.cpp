@@ -39,6 +39,7 @@ struct FaceTrainArgs {
   int components = 5;
   double min_contribution = 0;
   int min_count = 1;
+  double mge_ridge = face::GenerationTrainingOptions{}.ridge;
   int threads = 0;
 };
 
@@ -100,6 +101,7 @@ void train(const FaceTrainArgs& a) {
   options.pca.min_contribution = a.min_contribution;
   options.mapping.silence_phones = corpus.silence_phones;
   options.mapping.min_count = a.min_count;
+  options.generation->ridge = a.mge_ridge;
   options.marker_names = corpus.face_markers;
   const face::FaceModelFile model = face::train_face_model(utterances, options);
 
@@ -174,12 +176,13 @@ EvaluatedList evaluate_list(const SpeechFaceModel& model, const corpus::Corpus& 
 }
 
 // PCA1-3 over time of one utterance: the recording (projected markers) against V, PSV and
-// psv-mlpg from the decoded path, like the paper's figures 7 and 8; drawn by gnuplot.
+// ours (psv-mlpg, v-mge) from the decoded path, like the paper's figures 7 and 8; drawn by gnuplot.
 void plot(const SpeechFaceModel& model, const face::EvalUtterance& u, const fs::path& png) {
   const face::FaceModel& pca = model.face.pca;
   if (pca.num_components() < 3) throw Error("--plot needs a model with at least 3 components");
   const Eigen::MatrixXd recording = pca.project_frames(u.markers);
-  const std::vector<face::Method> methods{face::Method::v, face::Method::psv, face::Method::psv_mlpg};
+  const std::vector<face::Method> methods{face::Method::v, face::Method::psv, face::Method::psv_mlpg, face::Method::v_mge};
+  const char* const colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e"};
   std::vector<Eigen::MatrixXd> curves;
   for (face::Method m : methods) curves.push_back(face::synthesize(model.face.tables, u.phone, u.state, m));
 
@@ -204,12 +207,14 @@ void plot(const SpeechFaceModel& model, const face::EvalUtterance& u, const fs::
      << "set multiplot layout 3,1 title 'utterance " << u.name << ": face parameters over time (decoded from the audio)'\n"
      << "set grid\nset key outside right\n";
   for (int q = 0; q < 3; ++q) {
-    const int base = 2 + q * 4;  // columns: time, then per component recording, v, psv, psv-mlpg
+    // Columns: time, then per component the recording and every method.
+    const int base = 2 + q * static_cast<int>(1 + methods.size());
     gp << "set ylabel 'PCA" << q + 1 << "'\n" << (q == 2 ? "set xlabel 'time (s)'\n" : "unset xlabel\n")
-       << "plot '" << data_file.string() << "' using 1:" << base << " with lines lw 2 lc rgb 'black' title 'recording', "
-       << "'' using 1:" << base + 1 << " with lines lc rgb '#1f77b4' title 'v', "
-       << "'' using 1:" << base + 2 << " with lines lc rgb '#d62728' title 'psv', "
-       << "'' using 1:" << base + 3 << " with lines lw 2 lc rgb '#2ca02c' title 'psv-mlpg'\n";
+       << "plot '" << data_file.string() << "' using 1:" << base << " with lines lw 2 lc rgb 'black' title 'recording'";
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      gp << ", '' using 1:" << base + 1 + static_cast<int>(m) << " with lines" << (m >= 2 ? " lw 2" : "") << " lc rgb '"
+         << colours[m] << "' title '" << face::to_string(methods[m]) << "'";
+    gp << "\n";
   }
   gp << "unset multiplot\nset output\n";
   write_file_atomic(script_file, gp.str());
@@ -282,6 +287,10 @@ void add_face_command(CLI::App& root) {
                         "Contexts with fewer training frames back off (PSV -> SV -> V; docs/face-model.md)")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  train_cmd->add_option("--mge-ridge", t->mge_ridge,
+                        "Pull of the *-mge means towards the ML means, in frames (docs/face-model.md)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   train_cmd->add_option("--threads", t->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
   train_cmd->callback([t] { train(*t); });
 
@@ -290,7 +299,7 @@ void add_face_command(CLI::App& root) {
   eval_cmd->add_option("--model", e->model, "Model folder from `speechface face train`")->required();
   eval_cmd->add_option("--corpus", e->corpus, "Corpus folder")->required();
   eval_cmd->add_option("--format", e->format, "Output format")->check(CLI::IsMember({"json", "md"}))->capture_default_str();
-  eval_cmd->add_option("--plot", e->plot_utterance, "Utterance to plot (PCA1-3 over time: recording, v, psv, psv-mlpg)");
+  eval_cmd->add_option("--plot", e->plot_utterance, "Utterance to plot (PCA1-3 over time: recording, v, psv, psv-mlpg, v-mge)");
   eval_cmd->add_option("--plot-out", e->plot_out, "PNG file for --plot");
   eval_cmd->add_option("--threads", e->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
   eval_cmd->callback([e] { eval(*e); });

@@ -63,6 +63,9 @@ struct ParameterStats {
   int count = 0;
   Eigen::VectorXd mean;      // 3K
   Eigen::VectorXd variance;  // 3K, diagonal, floored
+  // 3K means trained for minimum generation error (face/generation_training.h), used by
+  // the *-mge methods; empty when not trained.
+  Eigen::VectorXd generation_mean;
   bool operator==(const ParameterStats&) const = default;
 };
 

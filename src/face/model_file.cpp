@@ -21,7 +21,9 @@ namespace {
 ordered vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 ordered stats_json(const ParameterStats& s) {
-  return {{"count", s.count}, {"mean", vector_json(s.mean)}, {"variance", vector_json(s.variance)}};
+  ordered j = {{"count", s.count}, {"mean", vector_json(s.mean)}, {"variance", vector_json(s.variance)}};
+  if (s.generation_mean.size()) j["generation_mean"] = vector_json(s.generation_mean);
+  return j;
 }
 
 ordered table_json(const std::map<ContextKey, ParameterStats>& table) {
@@ -93,6 +95,8 @@ ParameterStats read_stats(const Reader& r, const json& j, const std::string& whe
   s.mean = r.vector(r.field(j, "mean", where), Reader::join(where, "mean"), dim);
   s.variance = r.vector(r.field(j, "variance", where), Reader::join(where, "variance"), dim);
   if ((s.variance.array() <= 0).any()) r.fail(Reader::join(where, "variance"), "expected positive variances");
+  if (j.contains("generation_mean"))  // optional: models trained without MGE have none
+    s.generation_mean = r.vector(j.at("generation_mean"), Reader::join(where, "generation_mean"), dim);
   return s;
 }
 

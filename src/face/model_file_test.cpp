@@ -55,6 +55,7 @@ TEST(ModelFile, RoundTripsExactly) {
   testing::TempDir dir;
   const FaceModelFile model = small_model();
   ASSERT_GT(model.tables.psv.size(), 20u);
+  ASSERT_EQ(model.tables.psv.begin()->second.generation_mean.size(), 3 * model.tables.components);  // MGE means travel too
   write_face_model(dir.path() / "MODEL", model);
   const FaceModelFile back = read_face_model(dir.path() / "MODEL");
   expect_same(model, back);

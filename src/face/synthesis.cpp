@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "face/mlpg.h"
 
 namespace speechface::face {
 
@@ -11,20 +12,25 @@ struct MethodName {
   Method method;
   const char* name;
 };
-constexpr MethodName kMethods[] = {{Method::v, "v"},           {Method::sv, "sv"},
-                                   {Method::psv, "psv"},       {Method::v_mlpg, "v-mlpg"},
-                                   {Method::sv_mlpg, "sv-mlpg"}, {Method::psv_mlpg, "psv-mlpg"}};
+constexpr MethodName kMethods[] = {{Method::v, "v"},           {Method::sv, "sv"},           {Method::psv, "psv"},
+                                   {Method::v_mlpg, "v-mlpg"}, {Method::sv_mlpg, "sv-mlpg"}, {Method::psv_mlpg, "psv-mlpg"},
+                                   {Method::v_mge, "v-mge"},   {Method::sv_mge, "sv-mge"},   {Method::psv_mge, "psv-mge"}};
 
 BackoffLevel start_level(Method m) {
   switch (m) {
     case Method::psv:
-    case Method::psv_mlpg: return BackoffLevel::psv;
+    case Method::psv_mlpg:
+    case Method::psv_mge: return BackoffLevel::psv;
     case Method::sv:
-    case Method::sv_mlpg: return BackoffLevel::sv;
+    case Method::sv_mlpg:
+    case Method::sv_mge: return BackoffLevel::sv;
     default: return BackoffLevel::v;
   }
 }
-bool uses_mlpg(Method m) { return m == Method::v_mlpg || m == Method::sv_mlpg || m == Method::psv_mlpg; }
+bool uses_generation_means(Method m) { return m == Method::v_mge || m == Method::sv_mge || m == Method::psv_mge; }
+bool uses_mlpg(Method m) {
+  return m == Method::v_mlpg || m == Method::sv_mlpg || m == Method::psv_mlpg || uses_generation_means(m);
+}
 }  // namespace
 
 const char* to_string(Method method) {
@@ -36,7 +42,9 @@ const char* to_string(Method method) {
 Method parse_method(const std::string& name) {
   for (const MethodName& m : kMethods)
     if (name == m.name) return m.method;
-  throw Error("unknown synthesis method '" + name + "' (expected v, sv, psv, v-mlpg, sv-mlpg or psv-mlpg)");
+  std::string names;
+  for (const MethodName& m : kMethods) names += std::string(names.empty() ? "" : ", ") + m.name;
+  throw Error("unknown synthesis method '" + name + "' (expected one of " + names + ")");
 }
 
 std::vector<Method> all_methods() {
@@ -58,7 +66,8 @@ Synthesis synthesize_detailed(const MappingTables& tables, const std::vector<std
     const std::size_t i = static_cast<std::size_t>(t);
     const MappingTables::Lookup found =
         tables.lookup(phone[i], state[i], ctx[i].prev_viseme, ctx[i].next_viseme, start_level(method));
-    mean.row(t) = found.stats->mean.transpose();
+    const bool generation = uses_generation_means(method) && found.stats->generation_mean.size() == 3 * k;
+    mean.row(t) = (generation ? found.stats->generation_mean : found.stats->mean).transpose();
     variance.row(t) = found.stats->variance.transpose();
     // Forced silence is the closed mouth even for a silence phone never seen in training.
     if (closed_silence && tables.is_silence(phone[i])) mean.row(t).setZero();
@@ -82,56 +91,14 @@ Eigen::MatrixXd mlpg(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& varianc
   if (n == 0) return out;
   if ((variance.array() <= 0).any() || !variance.allFinite() || !mean.allFinite())
     throw Error("MLPG: variances must be positive and finite, means finite");
-
-  // The windows of dynamic_features(): offsets -1, 0, +1, edge frames repeated (so a window
-  // reaching past an end adds its coefficient to the edge frame, as training did).
-  constexpr double kWindows[3][3] = {{0, 1, 0}, {-0.5, 0, 0.5}, {1, -2, 1}};
-  // W' P W is symmetric with bandwidth 2 (windows span three frames), so it is kept as its
-  // three upper diagonals and factored as L D L' in O(n): a few numbers per frame, which
-  // matters for a 30-minute recording (a general sparse solver needed ~40 kB per second).
-  const auto size = static_cast<std::size_t>(n);
-  std::vector<double> d0(size), d1(size), d2(size), rhs(size), l1(size), l2(size), diag(size), x(size);
+  Eigen::MatrixXd precision(n, 3), stream_mean(n, 3);
   for (Eigen::Index q = 0; q < k; ++q) {
-    std::fill(d0.begin(), d0.end(), 0.0), std::fill(d1.begin(), d1.end(), 0.0), std::fill(d2.begin(), d2.end(), 0.0);
-    std::fill(rhs.begin(), rhs.end(), 0.0);
-    for (Eigen::Index t = 0; t < n; ++t)
-      for (int w = 0; w < 3; ++w) {
-        std::size_t at[3];  // the window row, folded at the edges: frames t-1, t, t+1
-        for (int o = 0; o < 3; ++o) at[o] = static_cast<std::size_t>(std::clamp<Eigen::Index>(t + o - 1, 0, n - 1));
-        const double precision = 1.0 / variance(t, w * k + q);
-        const double mu = mean(t, w * k + q);
-        for (int a = 0; a < 3; ++a) {
-          if (kWindows[w][a] == 0) continue;
-          rhs[at[a]] += precision * mu * kWindows[w][a];
-          for (int b = 0; b < 3; ++b) {
-            if (kWindows[w][b] == 0 || at[b] < at[a]) continue;  // upper triangle only
-            const double v = precision * kWindows[w][a] * kWindows[w][b];
-            (at[b] == at[a] ? d0[at[a]] : at[b] == at[a] + 1 ? d1[at[a]] : d2[at[a]]) += v;
-          }
-        }
-      }
-    // (Pairs with at[b] < at[a] are the lower triangle, the mirror of what was added.)
-    for (std::size_t i = 0; i < size; ++i) {
-      double di = d0[i];
-      if (i >= 1) di -= l1[i - 1] * l1[i - 1] * diag[i - 1];
-      if (i >= 2) di -= l2[i - 2] * l2[i - 2] * diag[i - 2];
-      if (!(di > 0.0)) throw Error("MLPG: the banded system is not positive definite");
-      diag[i] = di;
-      l1[i] = (d1[i] - (i >= 1 ? l2[i - 1] * l1[i - 1] * diag[i - 1] : 0.0)) / di;
-      l2[i] = d2[i] / di;
+    for (int w = 0; w < 3; ++w) {
+      precision.col(w) = variance.col(w * k + q).cwiseInverse();
+      stream_mean.col(w) = mean.col(w * k + q);
     }
-    for (std::size_t i = 0; i < size; ++i) {  // L y = rhs, then D z = y
-      double y = rhs[i];
-      if (i >= 1) y -= l1[i - 1] * x[i - 1];
-      if (i >= 2) y -= l2[i - 2] * x[i - 2];
-      x[i] = y;
-    }
-    for (std::size_t i = 0; i < size; ++i) x[i] /= diag[i];
-    for (std::size_t i = size; i-- > 0;) {  // L' x = z
-      if (i + 1 < size) x[i] -= l1[i] * x[i + 1];
-      if (i + 2 < size) x[i] -= l2[i] * x[i + 2];
-      out(static_cast<Eigen::Index>(i), q) = x[i];
-    }
+    const MlpgSystem system(precision);
+    out.col(q) = system.solve(system.weighted_means(stream_mean));
   }
   return out;
 }

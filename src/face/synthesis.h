@@ -2,7 +2,9 @@
 // its (phone, state, context) in the mapping tables. The paper's methods v / sv / psv give
 // the table means (piecewise constant per state); the *-mlpg methods (beyond the paper) run
 // Tokuda et al.'s maximum-likelihood parameter generation on the same lookups, using the
-// static, delta and delta-delta means and variances, which gives smooth trajectories.
+// static, delta and delta-delta means and variances, which gives smooth trajectories; the
+// *-mge methods run the same MLPG on means trained for minimum generation error
+// (face/generation_training.h), falling back to the ML means where none were trained.
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -13,8 +15,8 @@
 
 namespace speechface::face {
 
-enum class Method { v, sv, psv, v_mlpg, sv_mlpg, psv_mlpg };
-const char* to_string(Method method);          // "v", "sv", "psv", "v-mlpg", "sv-mlpg", "psv-mlpg"
+enum class Method { v, sv, psv, v_mlpg, sv_mlpg, psv_mlpg, v_mge, sv_mge, psv_mge };
+const char* to_string(Method method);          // "v", "sv", "psv", "v-mlpg", ..., "psv-mge"
 Method parse_method(const std::string& name);  // throws Error listing the names
 std::vector<Method> all_methods();
 

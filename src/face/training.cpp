@@ -60,6 +60,9 @@ FaceModelFile train_face_model(const std::vector<TrainingUtterance>& utterances,
                        out.pca.project_frames(markers[u])});
   }
   out.tables = train_mapping(aligned, options.mapping);
+  if (options.generation)
+    for (BackoffLevel level : {BackoffLevel::v, BackoffLevel::sv, BackoffLevel::psv})
+      train_generation_means(out.tables, level, aligned, *options.generation);
   out.pca_subsample = options.pca.subsample;
   out.training_utterances = static_cast<int>(utterances.size());
   out.training_frames = static_cast<long>(total);

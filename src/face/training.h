@@ -1,12 +1,14 @@
 // Training the face part of a model from plain data: per utterance a state alignment (from
 // the HMMs' forced alignment) and the head-stabilised markers at the same 100 Hz rate.
-// Steps: closed-mouth base face -> PCA -> projection -> visemes -> V / SV / PSV tables.
+// Steps: closed-mouth base face -> PCA -> projection -> visemes -> V / SV / PSV tables
+// -> their minimum-generation-error means.
 #pragma once
 #include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "face/generation_training.h"
 #include "face/mapping.h"
 #include "face/model_file.h"
 #include "face/pca.h"
@@ -23,6 +25,8 @@ struct TrainingUtterance {
 struct FaceTrainOptions {
   PcaOptions pca;
   MappingOptions mapping;
+  // Minimum-generation-error means for the *-mge methods (V, then SV, then PSV); none if unset.
+  std::optional<GenerationTrainingOptions> generation = GenerationTrainingOptions{};
   std::vector<std::string> marker_names;  // N names, or empty
   std::optional<Eigen::VectorXd> base;    // else: mean of every utterance's leading silence
   int base_skip_tail_frames = 0;  // leave out the last frames of each leading silence (anticipation)
