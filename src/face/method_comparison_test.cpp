@@ -40,8 +40,9 @@ TEST_F(Coarticulated, ContextsLowerTheErrorInThePapersOrder) {
   for (const auto* set : {&corpus_->train, &corpus_->test}) {
     const auto e = evaluate_set(model_->pca, model_->tables, test::as_eval_set(*set), all_methods());
     const char* name = set == &corpus_->train ? "closed" : "open";
-    std::printf("%s: V %.3f  SV %.3f  PSV %.3f  psv-mlpg %.3f  sv-mlpg %.3f  v-mlpg %.3f mm\n", name, e.at("v"),
-                e.at("sv"), e.at("psv"), e.at("psv-mlpg"), e.at("sv-mlpg"), e.at("v-mlpg"));
+    std::printf("%s: V %.3f  SV %.3f  PSV %.3f  psv-mlpg %.3f  sv-mlpg %.3f  v-mlpg %.3f  psv-mge %.3f  sv-mge %.3f  v-mge %.3f mm\n",
+                name, e.at("v"), e.at("sv"), e.at("psv"), e.at("psv-mlpg"), e.at("sv-mlpg"), e.at("v-mlpg"), e.at("psv-mge"),
+                e.at("sv-mge"), e.at("v-mge"));
     EXPECT_GT(e.at("v"), e.at("sv")) << name;
     EXPECT_GT(e.at("sv"), e.at("psv")) << name;
     EXPECT_LE(e.at("psv-mlpg"), e.at("psv")) << name;

@@ -292,9 +292,11 @@ std::string summarize(const FaceModelFile& model) {
   auto table_line = [&](const char* name, const std::map<ContextKey, ParameterStats>& table, int possible) {
     int usable = 0;
     for (const auto& [key, stats] : table) usable += stats.count >= t.min_count ? 1 : 0;
+    int generation = 0;  // entries with MGE means (the *-mge methods)
+    for (const auto& [key, stats] : table) generation += stats.generation_mean.size() ? 1 : 0;
     out << "  " << name << std::string(14 - std::char_traits<char>::length(name), ' ') << table.size()
         << " contexts seen (" << usable << " with >= " << t.min_count << " frames) of "
-        << possible << " possible\n";
+        << possible << " possible; " << generation << " with MGE means\n";
   };
   out << "tables          [static | delta | delta-delta] means and variances per context\n";
   const int states = static_cast<int>(t.v.size());
