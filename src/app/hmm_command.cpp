@@ -25,7 +25,8 @@ namespace {
 struct TrainOptions {
   std::vector<fs::path> data;  // several folders train one model (e.g. real speech + a generated corpus)
   fs::path out;
-  int mixtures = 16;  // best %Acc on ljspeech (docs/benchmarks.md); 32 is no better
+  int mixtures = hmm::TrainingOptions{}.mixtures;
+  double min_frames = hmm::TrainingOptions{}.min_frames_per_component;
   int iterations = 6;
   int threads = 0;
   std::string list = "train";
@@ -82,6 +83,7 @@ void train(const TrainOptions& o) {
   }
   hmm::RecipeOptions recipe;
   recipe.training.mixtures = o.mixtures;
+  recipe.training.min_frames_per_component = o.min_frames;
   recipe.training.iterations = o.iterations;
   recipe.training.threads = o.threads;
   // corpus.toml's silence_phones: the first is the leading / trailing silence; the short
@@ -151,7 +153,11 @@ void add_hmm_commands(CLI::App& hmm) {
   train_cmd->add_option("--data", t->data, "Corpus folder (corpus.toml) or wav/ + phones/ folder; repeat to train on several")
       ->required();
   train_cmd->add_option("--out", t->out, "Model folder to write")->required();
-  train_cmd->add_option("--mixtures", t->mixtures, "Gaussians per state")->check(CLI::Range(1, 256))->capture_default_str();
+  train_cmd->add_option("--mixtures", t->mixtures, "Most Gaussians per state")->check(CLI::Range(1, 256))->capture_default_str();
+  train_cmd->add_option("--min-frames-per-component", t->min_frames,
+                        "A state splits only while each Gaussian keeps this many training frames (0: always)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   train_cmd->add_option("--iterations", t->iterations, "Baum-Welch iterations per mixture stage")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();

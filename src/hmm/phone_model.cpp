@@ -181,6 +181,7 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
                 {"frames", frames},
                 {"heldout_utterances", heldout.size()},
                 {"mixtures", options.training.mixtures},
+                {"min_frames_per_component", options.training.min_frames_per_component},
                 {"iterations_per_stage", options.training.iterations},
                 {"variance_floor_fraction", options.training.variance_floor_fraction},
                 {"training_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},

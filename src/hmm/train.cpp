@@ -259,7 +259,9 @@ ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingU
   Accumulators total(set);
   for (const Accumulators& p : partial) total.add(p);
   update(set, total);
-  return {total.log_likelihood, total.frames, total.utterances};
+  ReestimationResult result{total.log_likelihood, total.frames, total.utterances, {}};
+  for (const Eigen::VectorXd& occ : total.occupancy) result.state_occupancy.push_back(occ.sum());
+  return result;
 }
 
 void viterbi_initialise(HmmSet& set, const std::vector<TrainingUtterance>& data, int iterations) {
@@ -384,9 +386,16 @@ HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOpti
   if (timed) viterbi_initialise(set, data);
   std::vector<int> stages{1};
   while (stages.back() < options.mixtures) stages.push_back(std::min(stages.back() * 2, options.mixtures));
+  std::vector<double> occupancy;  // per state, from the last iteration
   for (int mixtures : stages) {
     if (mixtures > 1)
-      for (std::size_t s = 0; s < set.states().size(); ++s) split_mixtures(set.state(static_cast<int>(s)).gmm, mixtures);
+      for (std::size_t s = 0; s < set.states().size(); ++s) {
+        Gmm& gmm = set.state(static_cast<int>(s)).gmm;
+        int target = mixtures;
+        if (options.min_frames_per_component > 0 && s < occupancy.size())
+          target = std::clamp(static_cast<int>(occupancy[s] / options.min_frames_per_component), gmm.size(), mixtures);
+        split_mixtures(gmm, target);
+      }
     // Flat start needs a few more passes before the alignment settles.
     const int iterations = (mixtures == 1 && !timed) ? options.iterations + 2 : options.iterations;
     const bool realign = mixtures == 1 && !timed && options.realign;
@@ -394,6 +403,7 @@ HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOpti
       if (realign && it == iterations + 1) realign_and_initialise(set, data, options.threads);
       const auto t0 = std::chrono::steady_clock::now();
       const ReestimationResult r = baum_welch_iteration(set, data, options.threads);
+      occupancy = r.state_occupancy;
       if (options.progress) {
         IterationReport rep;
         rep.stage = mixtures > 1 ? "mixtures" : timed ? "viterbi-init" : it > iterations ? "realigned" : "flat-start";

@@ -34,13 +34,18 @@ struct IterationReport {
 };
 
 struct TrainingOptions {
-  int mixtures = 16;            // final components per state (1, 2, 4, ... up to this)
+  int mixtures = 32;            // most components per state (1, 2, 4, ... up to this)
   int iterations = 6;           // Baum-Welch iterations per stage
   int threads = 0;              // 0 = all hardware threads
   double variance_floor_fraction = 0.01;  // of the global variance (HCompV -f 0.01)
   // After the single-Gaussian flat-start passes: force-align, re-initialise every model
   // from its aligned segments (HInit-style), and re-estimate again at one Gaussian.
   bool realign = true;
+  // Mixture splitting stops for a state once it would have fewer than this many expected
+  // training frames per component (0: every state gets `mixtures`). Rare phones then keep
+  // few, well-estimated Gaussians while frequent ones get many. 32 / 40 were chosen on the
+  // held-out tenth of the LJ Speech training clips (docs/benchmarks.md), not on its test.
+  double min_frames_per_component = 40.0;
   std::string silence = "sil";
   std::string short_pause = "sp";
   std::function<void(const IterationReport&)> progress;  // called after every iteration
@@ -58,6 +63,7 @@ struct ReestimationResult {
   double log_likelihood = 0.0;  // total, of the model before the update
   long frames = 0;
   int utterances = 0;
+  std::vector<double> state_occupancy;  // per pool state, expected frames (of the model before the update)
 };
 
 // One embedded Baum-Welch iteration over all utterances (E-step on `threads`).

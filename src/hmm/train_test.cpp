@@ -39,6 +39,39 @@ TEST(Train, ResultDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(format_mmf(one), format_mmf(three));
 }
 
+TEST(Train, MixtureSplittingFollowsEachStatesOccupancy) {
+  const HmmSet truth = testdata::true_models();
+  const auto data = testdata::corpus(truth, 24, 3);
+  auto component_counts = [&](double min_frames) {
+    TrainingOptions opt;
+    opt.mixtures = 8;
+    opt.iterations = 2;
+    opt.min_frames_per_component = min_frames;
+    HmmSet set = train_hmms(data, opt);
+    std::vector<int> counts;
+    for (const StateEntry& s : set.states()) counts.push_back(s.gmm.size());
+    // The occupancy that the splitting saw (one more pass counts it; its update is dropped).
+    return std::pair{counts, baum_welch_iteration(set, data, 2).state_occupancy};
+  };
+  for (int n : component_counts(0).first) EXPECT_EQ(n, 8);     // off: every state gets all
+  for (int n : component_counts(1e9).first) EXPECT_EQ(n, 1);   // nothing has the frames to split
+  // In between: a state has more than one component only with the frames for them (up to
+  // the factor 2 of one split stage, and the drift of the occupancy between iterations),
+  // and better-seen states get at least as many as the least-seen.
+  constexpr double min_frames = 20;
+  const auto [counts, occupancy] = component_counts(min_frames);
+  ASSERT_EQ(counts.size(), occupancy.size());
+  std::size_t most = 0, least = 0;
+  for (std::size_t s = 0; s < counts.size(); ++s) {
+    if (counts[s] > 1) {
+      EXPECT_GE(occupancy[s], 0.4 * min_frames * counts[s]) << "state " << s;
+    }
+    if (occupancy[s] > occupancy[most]) most = s;
+    if (occupancy[s] < occupancy[least]) least = s;
+  }
+  EXPECT_GT(counts[most], counts[least]);
+}
+
 TEST(Train, TimedLabelsRecoverTheTrueMeans) {
   const HmmSet truth = testdata::true_models();
   const auto data = testdata::corpus(truth, 30, 11);

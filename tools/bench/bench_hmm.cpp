@@ -53,12 +53,14 @@ int main(int argc, char** argv) {
     const std::size_t train_count = std::stoul(arg_value(argc, argv, "--train", "100"));
     const std::size_t test_count = std::stoul(arg_value(argc, argv, "--test", "13"));
     hmm::RecipeOptions recipe;
-    recipe.training.mixtures = std::stoi(arg_value(argc, argv, "--mixtures", "16"));
+    const hmm::TrainingOptions defaults;
+    recipe.training.mixtures = std::stoi(arg_value(argc, argv, "--mixtures", std::to_string(defaults.mixtures)));
     recipe.training.iterations = std::stoi(arg_value(argc, argv, "--iterations", "6"));
     recipe.training.variance_floor_fraction = std::stod(arg_value(argc, argv, "--floor", "0.01"));
     recipe.heldout_fraction = std::stod(arg_value(argc, argv, "--heldout", "0.1"));
     recipe.retrain_on_all = arg_value(argc, argv, "--retrain", "0") == "1";
     recipe.training.realign = arg_value(argc, argv, "--realign", "1") == "1";
+    recipe.training.min_frames_per_component = std::stod(arg_value(argc, argv, "--min-frames", std::to_string(defaults.min_frames_per_component)));
     const std::string out_json = arg_value(argc, argv, "--benchmark_out", "");
     const fs::path hyp_dir = arg_value(argc, argv, "--hyp-out", "");
     if (!fs::is_directory(data_dir)) {
