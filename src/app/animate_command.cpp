@@ -30,7 +30,7 @@ namespace {
 
 struct AnimateArgs {
   fs::path wav, model, out;
-  std::string method = "psv-mlpg";  // closes bilabials best in the rendered e2e check (docs/results.md)
+  std::string method = "psv-mge";  // lowest lip-closure error, E below psv-mlpg (docs/results.md)
   double fps = 25;
   std::string format;  // json | csv; empty: from the extension of --out (json otherwise)
 };

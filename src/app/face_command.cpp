@@ -246,6 +246,8 @@ void eval(const FaceEvalArgs& a) {
   if (!closed.forced.empty()) table.closed_forced = face::evaluate_set(pca, tables, closed.forced, methods);
   if (!open.decoded.empty()) table.open = face::evaluate_set(pca, tables, open.decoded, methods);
   if (!open.forced.empty()) table.open_forced = face::evaluate_set(pca, tables, open.forced, methods);
+  table.closure_closed = face::evaluate_lip_closure(pca, tables, closed.decoded, methods);
+  if (!open.decoded.empty()) table.closure_open = face::evaluate_lip_closure(pca, tables, open.decoded, methods);
   table.components = pca.num_components();
   table.contribution = pca.contribution;
   // The paper's recogniser is judged on unseen speech: the open set when there is one.

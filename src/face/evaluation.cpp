@@ -61,6 +61,38 @@ std::map<std::string, double> evaluate_set(const FaceModel& model, const Mapping
   return out;
 }
 
+std::map<std::string, double> evaluate_lip_closure(const FaceModel& model, const MappingTables& tables,
+                                                   const std::vector<EvalUtterance>& set,
+                                                   const std::vector<Method>& methods, const LipClosureOptions& options) {
+  const auto index = [&](const char* name) -> Eigen::Index {
+    for (std::size_t i = 0; i < model.marker_names.size(); ++i)
+      if (model.marker_names[i] == name) return static_cast<Eigen::Index>(i);
+    return -1;
+  };
+  const Eigen::Index upper = index("lip_upper"), lower = index("lip_lower");
+  if (upper < 0 || lower < 0) return {};
+  auto gap = [&](const auto& frame) { return (frame.segment(3 * upper, 3) - frame.segment(3 * lower, 3)).norm(); };
+  const double base_gap = gap(model.base);
+  std::map<std::string, double> out;
+  for (Method m : methods) {
+    double sum = 0;
+    long count = 0;
+    for (const EvalUtterance& u : set) {
+      const Eigen::MatrixXd synthesized = model.reconstruct_frames(synthesize(tables, u.phone, u.state, m));
+      const Eigen::Index n = std::min(synthesized.rows(), u.markers.rows());
+      for (Eigen::Index t = 0; t < n; ++t) {
+        if (tables.is_silence(u.phone[static_cast<std::size_t>(t)])) continue;
+        const double recorded = gap(u.markers.row(t).transpose());
+        if (!std::isfinite(recorded) || recorded > base_gap + options.shut_margin_mm) continue;
+        sum += std::abs(gap(synthesized.row(t).transpose()) - recorded);
+        ++count;
+      }
+    }
+    out[to_string(m)] = count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
+}
+
 nlohmann::json TableResult::to_json() const {
   nlohmann::json j;
   auto put = [&](const char* key, const std::map<std::string, double>& m) {
@@ -72,6 +104,12 @@ nlohmann::json TableResult::to_json() const {
   put("open", open);
   put("closed_forced", closed_forced);
   put("open_forced", open_forced);
+  if (!closure_closed.empty() || !closure_open.empty()) {
+    nlohmann::json c = nlohmann::json::object();
+    for (const auto& [name, mm] : closure_closed) c["closed"][name] = mm;
+    for (const auto& [name, mm] : closure_open) c["open"][name] = mm;
+    j["lip_closure"] = c;
+  }
   j["components"] = components;
   j["contribution"] = contribution;
   if (phone_accuracy >= 0) j["phone_accuracy"] = phone_accuracy;
@@ -92,11 +130,15 @@ std::string TableResult::to_markdown() const {
     else
       md << ' ' << std::setprecision(2) << it->second << " |";
   };
-  md << "| method | closed E (mm) | open E (mm) | closed, forced (mm) | open, forced (mm) |\n"
-     << "| --- | --- | --- | --- | --- |\n";
+  const bool closure = !closure_closed.empty() || !closure_open.empty();
+  md << "| method | closed E (mm) | open E (mm) | closed, forced (mm) | open, forced (mm) |"
+     << (closure ? " lip gap at closures, closed (mm) | open (mm) |" : "") << "\n"
+     << "| --- | --- | --- | --- | --- |" << (closure ? " --- | --- |" : "") << "\n";
   for (const std::string& name : names) {
     md << "| " << name << " |";
     for (const auto* m : {&closed, &open, &closed_forced, &open_forced}) cell(*m, name);
+    if (closure)
+      for (const auto* m : {&closure_closed, &closure_open}) cell(*m, name);
     md << '\n';
   }
   md << '\n' << components << " components, contribution" << std::setprecision(3);

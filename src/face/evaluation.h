@@ -39,10 +39,23 @@ struct EvalUtterance {
 std::map<std::string, double> evaluate_set(const FaceModel& model, const MappingTables& tables,
                                            const std::vector<EvalUtterance>& set, const std::vector<Method>& methods);
 
+// Beyond the paper's E: lip closure, which E averages away (a bilabial lasts a few frames).
+// At the speech frames (not silence in the state path) where the recording's lips are shut
+// (the lip_upper-lip_lower distance at most `shut_margin_mm` above the base face's), the
+// mean |synthesized gap - recorded gap| in mm. Method name -> mm; empty when the model has
+// no markers named lip_upper and lip_lower.
+struct LipClosureOptions {
+  double shut_margin_mm = 1.0;
+};
+std::map<std::string, double> evaluate_lip_closure(const FaceModel& model, const MappingTables& tables,
+                                                   const std::vector<EvalUtterance>& set,
+                                                   const std::vector<Method>& methods, const LipClosureOptions& options = {});
+
 // Table 1: closed (training list) and open (test list) sets x methods, from the decoded state
 // path; the *_forced maps hold E with the forced alignment (mapping error alone).
 struct TableResult {
   std::map<std::string, double> closed, open, closed_forced, open_forced;
+  std::map<std::string, double> closure_closed, closure_open;  // evaluate_lip_closure, decoded path
   int components = 0;
   std::vector<double> contribution;
   double phone_accuracy = -1;  // percent; < 0: not measured

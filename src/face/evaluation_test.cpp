@@ -31,6 +31,34 @@ TEST(Evaluation, ErrorIsTheMeanEuclideanDistancePerMarkerAndFrame) {
   EXPECT_EQ(marker_error(model, recorded, weights).count, 7);
 }
 
+// Two markers, lip_upper at the origin and lip_lower 1 mm below it at rest; the one weight
+// opens the lower lip by 1 mm per unit. "AA" opens 8 mm, "IY" 4 mm, "B" shuts.
+TEST(Evaluation, LipClosureIsTheGapErrorWhereTheRecordingIsShut) {
+  FaceModel model;
+  model.base = (Eigen::VectorXd(6) << 0, 0, 0, 0, -1, 0).finished();
+  model.components = (Eigen::MatrixXd(6, 1) << 0, 0, 0, 0, -1, 0).finished();
+  model.marker_names = {"lip_upper", "lip_lower"};
+  const std::vector<std::string> phones{"sil", "sil", "AA", "AA", "AA", "B", "B", "IY", "IY", "sil"};
+  const std::vector<int> states(phones.size(), 0);
+  Eigen::MatrixXd weights = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(phones.size()), 1);
+  for (std::size_t t = 0; t < phones.size(); ++t) weights(static_cast<Eigen::Index>(t), 0) = phones[t] == "AA" ? 8.0 : phones[t] == "IY" ? 4.0 : 0.0;
+  const MappingTables tables = train_mapping({{phones, states, weights}}, MappingOptions{});
+  const EvalUtterance u{"u", model.reconstruct_frames(weights), phones, states};
+
+  // HMM-V gives every frame its phone's mean: the shut B frames come out shut.
+  EXPECT_NEAR(evaluate_lip_closure(model, tables, {u}, {Method::v}).at("v"), 0.0, 1e-9);
+  // A mouth that never shuts: B left 2 mm open is 2 mm wrong at both B frames; the silences
+  // (shut too) are not counted, nor are the open frames.
+  MappingTables open_b = tables;
+  for (auto* level : {&open_b.v, &open_b.sv, &open_b.psv})
+    for (auto& [key, stats] : *level)
+      if (key.phone == "B") stats.mean[0] = 2.0;
+  EXPECT_NEAR(evaluate_lip_closure(model, open_b, {u}, {Method::v}).at("v"), 2.0, 1e-9);
+  // Without lip markers there is nothing to measure.
+  model.marker_names = {"a", "b"};
+  EXPECT_TRUE(evaluate_lip_closure(model, tables, {u}, {Method::v}).empty());
+}
+
 TEST(Evaluation, LengthsMayDifferOnlyByAFewFrames) {
   const FaceModel model = identity_model(1);
   EXPECT_EQ(marker_error(model, Eigen::MatrixXd::Zero(10, 3), Eigen::MatrixXd::Zero(12, 3)).count, 10);

@@ -83,7 +83,7 @@ struct AnimationSettings {
   // Audio-driven: the render synthesizes the animation from this speech with this model
   // (`speechface animate`) and caches it as `file` in the output folder.
   std::filesystem::path audio, model;
-  std::string method = "psv-mlpg";  // face::Method names; why this one: docs/results.md
+  std::string method = "psv-mge";  // face::Method names; why this one: docs/results.md
   FaceState constant;          // used when `file` is empty
 };
 

@@ -338,7 +338,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.file = f.path("file");
     scene.animation.audio = f.path("audio");
     scene.animation.model = f.path("model");
-    scene.animation.method = f.choice("method", "psv-mlpg", {"v", "sv", "psv", "v-mlpg", "sv-mlpg", "psv-mlpg", "v-mge", "sv-mge", "psv-mge"});
+    scene.animation.method = f.choice("method", "psv-mge", {"v", "sv", "psv", "v-mlpg", "sv-mlpg", "psv-mlpg", "v-mge", "sv-mge", "psv-mge"});
     if (!scene.animation.audio.empty() && scene.animation.model.empty())
       f.fail(*t->get("audio"), "audio", "an audio-driven scene also needs model = \"MODEL\"");
     if (!scene.animation.audio.empty() && !scene.animation.file.empty())
