@@ -181,10 +181,17 @@ void plot(const SpeechFaceModel& model, const face::EvalUtterance& u, const fs::
   const face::FaceModel& pca = model.face.pca;
   if (pca.num_components() < 3) throw Error("--plot needs a model with at least 3 components");
   const Eigen::MatrixXd recording = pca.project_frames(u.markers);
-  const std::vector<face::Method> methods{face::Method::v, face::Method::psv, face::Method::psv_mlpg, face::Method::v_mge};
-  const char* const colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e"};
+  struct Curve {
+    face::Method method;
+    const char* colour;
+    bool bold;  // ours
+  };
+  const std::vector<Curve> methods{{face::Method::v, "#1f77b4", false},
+                                   {face::Method::psv, "#d62728", false},
+                                   {face::Method::psv_mlpg, "#2ca02c", true},
+                                   {face::Method::v_mge, "#ff7f0e", true}};
   std::vector<Eigen::MatrixXd> curves;
-  for (face::Method m : methods) curves.push_back(face::synthesize(model.face.tables, u.phone, u.state, m));
+  for (const Curve& c : methods) curves.push_back(face::synthesize(model.face.tables, u.phone, u.state, c.method));
 
   const fs::path dir = fs::absolute(png).parent_path();
   fs::create_directories(dir);
@@ -212,8 +219,8 @@ void plot(const SpeechFaceModel& model, const face::EvalUtterance& u, const fs::
     gp << "set ylabel 'PCA" << q + 1 << "'\n" << (q == 2 ? "set xlabel 'time (s)'\n" : "unset xlabel\n")
        << "plot '" << data_file.string() << "' using 1:" << base << " with lines lw 2 lc rgb 'black' title 'recording'";
     for (std::size_t m = 0; m < methods.size(); ++m)
-      gp << ", '' using 1:" << base + 1 + static_cast<int>(m) << " with lines" << (m >= 2 ? " lw 2" : "") << " lc rgb '"
-         << colours[m] << "' title '" << face::to_string(methods[m]) << "'";
+      gp << ", '' using 1:" << base + 1 + static_cast<int>(m) << " with lines" << (methods[m].bold ? " lw 2" : "")
+         << " lc rgb '" << methods[m].colour << "' title '" << face::to_string(methods[m].method) << "'";
     gp << "\n";
   }
   gp << "unset multiplot\nset output\n";

@@ -11,16 +11,6 @@ namespace speechface::face {
 
 namespace {
 
-std::map<ContextKey, ParameterStats>& table_of(MappingTables& tables, BackoffLevel level) {
-  switch (level) {
-    case BackoffLevel::psv: return tables.psv;
-    case BackoffLevel::sv: return tables.sv;
-    case BackoffLevel::v: return tables.v;
-    case BackoffLevel::fallback: break;
-  }
-  throw Error("MGE training: the fallback has no table to train");
-}
-
 // What one frame looks up: an unknown (index into the trained entries) or a fixed mean.
 struct FrameLookup {
   int unknown = -1;                    // >= 0: index of the entry being trained
@@ -37,15 +27,17 @@ const Eigen::VectorXd& fixed_mean(const ParameterStats& s) {
 void train_generation_means(MappingTables& tables, BackoffLevel level, const std::vector<AlignedUtterance>& utterances,
                             const GenerationTrainingOptions& options) {
   if (!(options.ridge > 0)) throw Error("MGE training: the ridge must be > 0");
-  std::map<ContextKey, ParameterStats>& table = table_of(tables, level);
+  if (level == BackoffLevel::fallback) throw Error("MGE training: the fallback has no table to train");
+  std::map<ContextKey, ParameterStats>& table = tables.table(level);
   const Eigen::Index k = tables.components;
   const bool closed_silence = tables.silence == SilencePolicy::closed_mouth;
 
   // Every frame's lookup, and the entries of this level's table that frames reach.
-  std::map<const ParameterStats*, ParameterStats*> writable;  // lookup() answers const
-  for (auto& entry : table) writable[&entry.second] = &entry.second;
+  using Entry = std::pair<const ContextKey, ParameterStats>;
+  std::map<const ParameterStats*, Entry*> entry_of;  // lookup() answers const stats
+  for (Entry& entry : table) entry_of[&entry.second] = &entry;
   std::map<const ParameterStats*, int> index;
-  std::vector<ParameterStats*> entries;
+  std::vector<Entry*> entries;
   std::vector<std::vector<FrameLookup>> lookups(utterances.size());
   for (std::size_t u = 0; u < utterances.size(); ++u) {
     const AlignedUtterance& a = utterances[u];
@@ -57,7 +49,7 @@ void train_generation_means(MappingTables& tables, BackoffLevel level, const std
       FrameLookup f{-1, found.stats, closed_silence && tables.is_silence(a.phone[t])};
       if (found.level == level && !f.closed_mouth) {
         const auto [it, added] = index.try_emplace(found.stats, static_cast<int>(entries.size()));
-        if (added) entries.push_back(writable.at(found.stats));
+        if (added) entries.push_back(entry_of.at(found.stats));
         f.unknown = it->second;
       }
       lookups[u].push_back(f);
@@ -69,23 +61,15 @@ void train_generation_means(MappingTables& tables, BackoffLevel level, const std
   // better-observed parent; V entries, and entries whose parent was not trained, towards
   // their own ML means.
   std::vector<const Eigen::VectorXd*> prior(entries.size());
-  std::map<const ParameterStats*, ContextKey> key_of;
-  for (auto& [key, stats] : table) key_of.emplace(&stats, key);
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    prior[i] = &entries[i]->mean;
-    ContextKey parent = key_of.at(entries[i]);
+    const auto& [key, stats] = *entries[i];
+    prior[i] = &stats.mean;
     if (level == BackoffLevel::v) continue;
-    const std::map<ContextKey, ParameterStats>* parent_table = &tables.v;
-    if (level == BackoffLevel::psv) {
-      parent.prev_viseme = -1;
-      parent_table = &tables.sv;
-    } else {
-      parent.next_viseme = -1;
-    }
-    const auto it = parent_table->find(parent);
-    if (it != parent_table->end() && it->second.generation_mean.size() == 3 * k) prior[i] = &it->second.generation_mean;
+    const auto& parents = tables.table(static_cast<BackoffLevel>(static_cast<int>(level) + 1));  // psv -> sv -> v
+    const auto it = parents.find(parent_key(key));
+    if (it != parents.end() && it->second.generation_mean.size() == 3 * k) prior[i] = &it->second.generation_mean;
   }
-  for (ParameterStats* e : entries) e->generation_mean = e->mean;
+  for (Entry* e : entries) e->second.generation_mean = e->second.mean;
 
   // Per face parameter q: unknowns (entry, window) -> 3 * entry + window. For every
   // utterance, B's column for an unknown is the trajectory MLPG makes from a mean of 1 there
@@ -146,7 +130,7 @@ void train_generation_means(MappingTables& tables, BackoffLevel level, const std
     const Eigen::VectorXd m = solver.solve(rhs);
     if (!m.allFinite()) throw Error("MGE training: the solution is not finite");
     for (Eigen::Index i = 0; i < unknowns; ++i)
-      entries[static_cast<std::size_t>(i / 3)]->generation_mean[(i % 3) * k + q] = m[i];
+      entries[static_cast<std::size_t>(i / 3)]->second.generation_mean[(i % 3) * k + q] = m[i];
   }
 }
 

@@ -79,7 +79,7 @@ TEST_F(GenerationTraining, AStrongRidgeKeepsEveryLevelAtItsParent) {
     train_generation_means(t, level, *aligned_, {1e12});
   for (const auto& [key, s] : t.v) EXPECT_LT((s.generation_mean - s.mean).cwiseAbs().maxCoeff(), 1e-6) << key.phone;
   for (const auto& [key, s] : t.psv) {
-    const ParameterStats& parent = t.sv.at({key.phone, key.state, -1, key.next_viseme});
+    const ParameterStats& parent = t.sv.at(parent_key(key));
     EXPECT_LT((s.generation_mean - parent.generation_mean).cwiseAbs().maxCoeff(), 1e-6) << key.phone;
   }
 }

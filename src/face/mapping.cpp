@@ -1,6 +1,7 @@
 #include "face/mapping.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "core/error.h"
 
@@ -71,6 +72,25 @@ Eigen::MatrixXd dynamic_features(const Eigen::MatrixXd& weights) {
   return out;
 }
 
+ContextKey parent_key(ContextKey key) {
+  (key.prev_viseme >= 0 ? key.prev_viseme : key.next_viseme) = -1;
+  return key;
+}
+
+const std::map<ContextKey, ParameterStats>& MappingTables::table(BackoffLevel level) const {
+  switch (level) {
+    case BackoffLevel::psv: return psv;
+    case BackoffLevel::sv: return sv;
+    case BackoffLevel::v: return v;
+    case BackoffLevel::fallback: break;
+  }
+  throw Error("face mapping: the fallback has no context table");
+}
+
+std::map<ContextKey, ParameterStats>& MappingTables::table(BackoffLevel level) {
+  return const_cast<std::map<ContextKey, ParameterStats>&>(std::as_const(*this).table(level));
+}
+
 bool MappingTables::is_silence(const std::string& phone) const {
   return std::find(silence_phones.begin(), silence_phones.end(), phone) != silence_phones.end();
 }
@@ -81,12 +101,12 @@ MappingTables::Lookup MappingTables::lookup(const std::string& phone, int state,
     const auto it = table.find(key);
     return it != table.end() && it->second.count >= min_count ? &it->second : nullptr;
   };
-  if (start == BackoffLevel::psv)
-    if (const ParameterStats* s = usable(psv, {phone, state, prev_viseme, next_viseme})) return {s, BackoffLevel::psv};
-  if (start <= BackoffLevel::sv)
-    if (const ParameterStats* s = usable(sv, {phone, state, -1, next_viseme})) return {s, BackoffLevel::sv};
-  if (start <= BackoffLevel::v)
-    if (const ParameterStats* s = usable(v, {phone, state, -1, -1})) return {s, BackoffLevel::v};
+  ContextKey key{phone, state, prev_viseme, next_viseme};
+  for (BackoffLevel level : {BackoffLevel::psv, BackoffLevel::sv, BackoffLevel::v}) {
+    if (start <= level)
+      if (const ParameterStats* s = usable(table(level), key)) return {s, level};
+    key = parent_key(key);
+  }
   return {&fallback, BackoffLevel::fallback};
 }
 
@@ -179,10 +199,10 @@ MappingTables train_mapping(const std::vector<AlignedUtterance>& utterances, con
     s.variance = acc.variance().cwiseMax(floor);
     return s;
   };
-  for (auto* level : {&v, &sv, &psv}) {
-    auto& out = level == &v ? tables.v : level == &sv ? tables.sv : tables.psv;
-    for (const auto& [key, acc] : *level) out[key] = finish(acc, closed_silence && tables.is_silence(key.phone));
-  }
+  for (const auto& [level, accumulated] :
+       {std::pair{BackoffLevel::v, &v}, std::pair{BackoffLevel::sv, &sv}, std::pair{BackoffLevel::psv, &psv}})
+    for (const auto& [key, acc] : *accumulated)
+      tables.table(level)[key] = finish(acc, closed_silence && tables.is_silence(key.phone));
   tables.fallback = finish(global, true);
   return tables;
 }

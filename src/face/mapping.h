@@ -56,6 +56,9 @@ struct ContextKey {
   int next_viseme = -1;
   auto operator<=>(const ContextKey&) const = default;
 };
+// The next coarser context of the backoff: a PSV key without its preceding viseme is the
+// SV key, an SV key without its succeeding viseme the V key.
+ContextKey parent_key(ContextKey key);
 
 // Statistics of the 3K-dimensional observation [static | delta | delta-delta] of the face
 // parameters (see dynamic_features) over the frames of one context.
@@ -86,6 +89,9 @@ struct MappingTables {
   // context with fewer than min_count training frames.
   Lookup lookup(const std::string& phone, int state, int prev_viseme, int next_viseme, BackoffLevel start) const;
   bool is_silence(const std::string& phone) const;
+  // The table of a level (psv, sv or v); throws Error for the fallback, which has none.
+  std::map<ContextKey, ParameterStats>& table(BackoffLevel level);
+  const std::map<ContextKey, ParameterStats>& table(BackoffLevel level) const;
 };
 
 // Per frame: the viseme of the preceding phone instance's last state and of the succeeding

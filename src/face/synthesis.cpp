@@ -89,8 +89,7 @@ Eigen::MatrixXd mlpg(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& varianc
   const Eigen::Index n = mean.rows(), k = mean.cols() / 3;
   Eigen::MatrixXd out(n, k);
   if (n == 0) return out;
-  if ((variance.array() <= 0).any() || !variance.allFinite() || !mean.allFinite())
-    throw Error("MLPG: variances must be positive and finite, means finite");
+  // MlpgSystem checks the precisions and weighted_means the means.
   Eigen::MatrixXd precision(n, 3), stream_mean(n, 3);
   for (Eigen::Index q = 0; q < k; ++q) {
     for (int w = 0; w < 3; ++w) {
