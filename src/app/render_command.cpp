@@ -28,6 +28,13 @@ struct RenderOptions {
   int test_frames = 1;
 };
 
+// A --frames number: digits only (the regex), at most 2^31 - 1 (frame numbers are ints).
+int frame_number(const std::string& digits) {
+  if (digits.size() > 10 || std::stoll(digits) > 2147483647LL)
+    throw Error("--frames: frame " + digits + " is out of range (at most 2147483647)");
+  return static_cast<int>(std::stoll(digits));
+}
+
 void render_test_scene(const RenderOptions& o) {
   vk::Context ctx;
   const std::filesystem::path out = o.out.empty() ? "out/render" : o.out;
@@ -67,8 +74,8 @@ void add_render_command(CLI::App& root) {
       static const std::regex range(R"((\d+)(?:-(\d+))?)");
       if (!std::regex_match(o->frames, m, range))
         throw Error("--frames: expected A-B or N, got \"" + o->frames + "\"");
-      job.first_frame = std::stoi(m[1]);
-      job.last_frame = m[2].matched ? std::stoi(m[2]) : *job.first_frame;
+      job.first_frame = frame_number(m[1].str());
+      job.last_frame = m[2].matched ? frame_number(m[2].str()) : *job.first_frame;
     }
     if (!o->out.empty()) job.out = o->out;
     job.resume = o->resume;
@@ -79,7 +86,8 @@ void add_render_command(CLI::App& root) {
       scene.animation.file = folder / "animation.json";
       if (!(o->resume && std::filesystem::exists(scene.animation.file)))
         animate_speech(scene.animation.audio, scene.animation.model, scene.animation.method, scene.output.fps,
-                       scene.animation.file);
+                       scene.animation.file, script_text(scene.animation.text, scene.animation.text_file),
+                       scene.animation.language);
     }
     install_interrupt_handler();
     const render::RenderJobResult r = render::run_render_job(scene, job);

@@ -1,4 +1,5 @@
 #include "audio/features.h"
+#include "core/subprocess.h"
 
 #include <gtest/gtest.h>
 
@@ -149,7 +150,7 @@ TEST(Features, RejectsImpossibleOptions) {
 
 // ---- against SPTK (Debian's sptk 3.9), an implementation nobody here wrote ----------
 
-bool sptk_available() { return std::system("command -v sptk > /dev/null 2>&1") == 0; }
+bool sptk_available() { return speechface::run_program({"sh", "-c", "command -v sptk > /dev/null 2>&1"}) == 0; }
 
 double correlation(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
   const Eigen::ArrayXd x = a.cast<double>().array() - a.cast<double>().mean();
@@ -182,7 +183,8 @@ TEST(Features, MatchesSptkMfccOnRealSpeech) {
                                 "' | sptk mfcc -l 512 -L 512 -m 12 -n 24 -c 22 -a 0.97 -e 1 -s 16" +
                                 " | sptk delta -l 12 -r 1 2 > '" +
                                 out.string() + "'";
-    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    // A fixed pipeline of our own temporary paths (quoted): sh joins the three SPTK tools.
+    ASSERT_EQ(speechface::run_program({"sh", "-c", command}), 0) << command;
 
     std::ifstream in(out, std::ios::binary);
     std::vector<float> values(static_cast<size_t>(fs::file_size(out) / sizeof(float)));

@@ -143,6 +143,7 @@ class Checker {
     }
     try {
       const LabelFacts labels = read_label_facts(corpus_.lab(name));
+      if (labels.phones.empty()) throw Error(corpus_.lab(name).string() + ": no phones in the label file");
       summary.label_end_seconds = labels.end_seconds;
       phones_[set].insert(labels.phones.begin(), labels.phones.end());
       for (const std::string& phone : labels.phones) phone_users_[set][phone].insert(name);

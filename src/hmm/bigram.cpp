@@ -77,6 +77,10 @@ PhoneBigram PhoneBigram::from_json(const nlohmann::json& j, const HmmSet& set, c
       const std::string name = phones[static_cast<std::size_t>(i)].get<std::string>();
       index[static_cast<std::size_t>(i)] = set.find(name);
       if (index[static_cast<std::size_t>(i)] < 0) fail_in_file(file, "phone \"" + name + "\" has no HMM");
+      for (int k = 0; k < i; ++k)
+        if (index[static_cast<std::size_t>(k)] == index[static_cast<std::size_t>(i)])
+          fail_in_file(file, "\"phones\" lists \"" + name + "\" twice (at index " + std::to_string(k) + " and " +
+                                 std::to_string(i) + "); expected every HMM once");
     }
     if (static_cast<int>(rows.size()) != n + 1) fail_in_file(file, "\"log_probs\" needs " + std::to_string(n + 1) + " rows");
     PhoneBigram b;
@@ -85,9 +89,13 @@ PhoneBigram PhoneBigram::from_json(const nlohmann::json& j, const HmmSet& set, c
       const auto& row = rows[static_cast<std::size_t>(r)];
       if (static_cast<int>(row.size()) != n + 1)
         fail_in_file(file, "\"log_probs\" row " + std::to_string(r + 1) + " needs " + std::to_string(n + 1) + " numbers");
-      for (int c = 0; c <= n; ++c)
-        b.log_probs_(index[static_cast<std::size_t>(r)], index[static_cast<std::size_t>(c)]) =
-            row[static_cast<std::size_t>(c)].get<double>();
+      for (int c = 0; c <= n; ++c) {
+        const double v = row[static_cast<std::size_t>(c)].get<double>();
+        if (!(v <= 0))
+          fail_in_file(file, "\"log_probs\" row " + std::to_string(r + 1) + " column " + std::to_string(c + 1) +
+                                 ": expected a log-probability <= 0, got " + std::to_string(v));
+        b.log_probs_(index[static_cast<std::size_t>(r)], index[static_cast<std::size_t>(c)]) = v;
+      }
     }
     return b;
   } catch (const nlohmann::json::exception& e) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/file.h"
 #include "core/error.h"
 
 namespace speechface::hmm {
@@ -16,15 +17,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kHtkUnitsPerSecond = 1e7;  // HTK label times count 100 ns
-
-std::string read_text(const fs::path& path) {
-  if (!fs::exists(path)) fail_in_file(path, "no such file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot be opened for reading");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> split_words(const std::string& line) {
   std::istringstream in(line);
@@ -58,7 +50,7 @@ std::optional<int> htk_state_number(const std::string& name) {
 }  // namespace
 
 std::vector<Label> read_htk_lab(const fs::path& path) {
-  const std::string text = read_text(path);
+  const std::string text = read_file(path, "the label file");
   std::vector<std::pair<int, std::vector<std::string>>> lines;  // (line number, words)
   {
     std::istringstream in(text);
@@ -92,10 +84,13 @@ std::vector<Label> read_htk_lab(const fs::path& path) {
     const FileLoc where{path.string(), number};
     Label label;
     size_t rest = 0;  // index of the first word after the name
-    if (w.size() == 1 && !is_number(w[0])) {
+    // HLabel's grammar: [start [end]] name [score] [auxname [auxscore] ...]. Two leading
+    // numbers are times and the third word is the name whatever it looks like (espeak-ng's
+    // phone "3", Kaldi's integer phones); a line of one word is a name.
+    if (w.size() == 1 || (!is_number(w[0]) && w.size() >= 1)) {
       label.name = w[0];
       rest = 1;
-    } else if (w.size() >= 3 && is_number(w[0]) && is_number(w[1]) && !is_number(w[2])) {
+    } else if (w.size() >= 3 && is_number(w[0]) && is_number(w[1])) {
       label.start = to_units(w[0]);
       label.end = to_units(w[1]);
       label.name = w[2];
@@ -309,7 +304,7 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 std::vector<Label> read_textgrid_phones(const fs::path& path) {
-  TokenReader in(path, textgrid_tokens(path, to_utf8(read_text(path))));
+  TokenReader in(path, textgrid_tokens(path, to_utf8(read_file(path, "the label file"))));
   if (in.string("the file type") != "ooTextFile") {
     throw Error(FileLoc{path.string(), in.line()}, "not a Praat text file; expected File type = \"ooTextFile\"");
   }
@@ -375,7 +370,7 @@ std::vector<Label> read_textgrid_phones(const fs::path& path) {
 }
 
 std::vector<std::string> read_phone_sequence(const fs::path& path) {
-  std::vector<std::string> phones = split_words(read_text(path));
+  std::vector<std::string> phones = split_words(read_file(path, "the label file"));
   if (phones.empty()) fail_in_file(path, "no phones; expected whitespace-separated phone names");
   return phones;
 }

@@ -85,6 +85,17 @@ TEST(HtkLab, ScoresAuxLabelsBlankLinesAndMlfTerminator) {
   EXPECT_EQ(read_htk_lab(path), expected);
 }
 
+TEST(HtkLab, ANameMayLookLikeANumberAsInHLabel) {
+  // espeak-ng's phone "3" (bird), Kaldi-style integer phones, a name-only line with a score.
+  testing::TempDir dir;
+  const fs::path timed = write(dir.path() / "n.lab", "0 3000000 3\n3000000 5000000 17 -3.5\n5000000 6000000 sil\n");
+  const std::vector<Label> expected = {{0, 3000000, "3"}, {3000000, 5000000, "17"}, {5000000, 6000000, "sil"}};
+  EXPECT_EQ(read_htk_lab(timed), expected);
+  const fs::path names = write(dir.path() / "u.lab", "sil\n3\n42\n");
+  const std::vector<Label> untimed = {{-1, -1, "sil"}, {-1, -1, "3"}, {-1, -1, "42"}};
+  EXPECT_EQ(read_htk_lab(names), untimed);
+}
+
 TEST(HtkLab, TimesInSecondsAreConverted) {
   testing::TempDir dir;
   const fs::path path = write(dir.path() / "sec.lab", "0 0.45 sil\n0.45 1 a\n1 1.25 sil\n");
@@ -100,12 +111,12 @@ TEST(HtkLab, MalformedLinesNameFileLineAndWhatWasExpected) {
     const char* says;
   } cases[] = {
       {"0 100 a\n300 200 b\n", ":2: ", "start > end"},
-      {"0 100 a\n100 200 b c d\n200\n", ":3: ", "unknown line"},
+      {"0 100 a\n100 200 b c d\n200\n", ":3: ", "mixes labels with and without times"},
+      {"0 100 a\n100 200\n", ":2: ", "unknown line"},
       {"0 100 a\n50 200 b\n", ":2: ", "before the previous label ends"},
       {"a\n0 100 b\n", ":2: ", "mixes labels with and without times"},
       {"0 100 s2\n", ":1: ", "without a phone"},
       {"-5 100 a\n", ":1: ", "negative start"},
-      {"0 100 200\n", ":1: ", "unknown line"},
   };
   for (const Case& c : cases) {
     const fs::path path = write(dir.path() / "bad.lab", c.text);

@@ -52,5 +52,22 @@ TEST(PhoneModel, BrokenFolderNamesTheFile) {
   }
 }
 
+TEST(PhoneModel, ABigramListingAPhoneTwiceOrAPositiveLogProbIsRefused) {
+  const HmmSet set = testdata::true_models();
+  const PhoneBigram uniform = PhoneBigram::uniform(set.model_count());
+  nlohmann::json j = uniform.to_json(set);
+  ASSERT_GE(j["phones"].size(), 2u);
+  nlohmann::json twice = j;
+  twice["phones"][1] = twice["phones"][0];
+  const std::string m = testing::error_message([&] { PhoneBigram::from_json(twice, set, "b.json"); });
+  EXPECT_NE(m.find("b.json"), std::string::npos) << m;
+  EXPECT_NE(m.find("twice (at index 0 and 1)"), std::string::npos) << m;
+  nlohmann::json positive = j;
+  positive["log_probs"][0][0] = 0.5;
+  const std::string p = testing::error_message([&] { PhoneBigram::from_json(positive, set, "b.json"); });
+  EXPECT_NE(p.find("expected a log-probability <= 0"), std::string::npos) << p;
+  EXPECT_NO_THROW(PhoneBigram::from_json(j, set, "b.json"));
+}
+
 }  // namespace
 }  // namespace speechface::hmm
