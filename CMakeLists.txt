@@ -14,6 +14,12 @@ option(SPEECHFACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanit
 option(SPEECHFACE_TESTS "Build the GoogleTest suites" ON)
 option(SPEECHFACE_BENCH "Build the Google Benchmark programs" ON)
 
+# ccache (from tools/install-deps.sh) makes the rebuild after a pull or a branch switch cheap.
+find_program(SPEECHFACE_CCACHE ccache)
+if(SPEECHFACE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SPEECHFACE_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(Warnings)
@@ -40,9 +46,12 @@ speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders
 speechface_module(rig    DEPS speechface_face Eigen3::Eigen tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
-speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
+speechface_module(scene  DEPS speechface_core speechface_face glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
 speechface_module(export DEPS speechface_render TinyGLTF::TinyGLTF TEST_LABEL unit)
+# The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
+# speech and face modules and scene/, below app/.
+speechface_module(pipeline DEPS speechface_corpus speechface_hmm speechface_face speechface_scene TEST_LABEL unit)
 if(TARGET test_export)
   # The exporter's tests load back the default head (assets/) and the MakeHuman test rig.
   target_link_libraries(test_export PRIVATE speechface_fixtures)
@@ -52,9 +61,9 @@ add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_com
   src/app/markers_command.cpp src/app/corpus_command.cpp src/app/corpus_make_command.cpp
   src/app/hmm_score_command.cpp src/app/hmm_command.cpp
   src/app/model_command.cpp src/app/head_command.cpp src/app/rig_command.cpp
-  src/app/face_pipeline.cpp src/app/face_command.cpp src/app/animate_command.cpp
+  src/app/face_command.cpp src/app/animate_command.cpp
   src/app/export_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
+target_link_libraries(speechface PRIVATE speechface_pipeline speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)

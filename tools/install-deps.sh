@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  g++ cmake ninja-build pkg-config make git
+  g++ cmake ninja-build pkg-config make git ccache
   # design card: Vulkan (lavapipe), glslang, GLM, OpenSubdiv, OpenImageIO, Eigen
   mesa-vulkan-drivers libvulkan-dev vulkan-tools glslang-tools glslang-dev spirv-tools
   libglm-dev libosd-dev libopenimageio-dev openimageio-tools libeigen3-dev

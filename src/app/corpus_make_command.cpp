@@ -7,7 +7,8 @@
 #include <cmath>
 
 #include "app/commands.h"
-#include "app/face_pipeline.h"
+#include "core/parallel.h"
+#include "hmm/phone_model.h"
 #include "audio/audio.h"
 #include "audio/features.h"
 #include "core/error.h"

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "core/phones.h"
 #include "corpus/gaps.h"
 #include "corpus/head_motion.h"
 #include "corpus/markers.h"
@@ -143,7 +144,7 @@ Corpus load_corpus(const fs::path& dir) {
   if (!fs::is_directory(dir)) fail_in_file(dir, "expected a corpus folder (corpus.toml, wav/, lab/, markers/, train.list)");
   Corpus corpus;
   corpus.root = dir;
-  corpus.silence_phones = {"sil", "sp"};
+  corpus.silence_phones = default_silence_phones();
   const fs::path toml_file = dir / "corpus.toml";
   if (!fs::exists(toml_file)) fail_in_file(toml_file, "missing: every corpus folder describes itself in corpus.toml");
   read_toml(toml_file, corpus);

@@ -33,6 +33,7 @@ const std::map<std::string, std::vector<std::string>, std::less<>> kEnglishMap =
     {"D", {"DH"}}, {"s", {"S"}}, {"z", {"Z"}}, {"S", {"SH"}}, {"Z", {"ZH"}}, {"h", {"HH"}},
     {"tS", {"CH"}}, {"dZ", {"JH"}}, {"m", {"M"}}, {"n", {"N"}}, {"N", {"NG"}}, {"l", {"L"}},
     {"r", {"R"}}, {"w", {"W"}}, {"j", {"Y"}}, {"x", {"K"}},
+    {"r-", {"R"}},  // an r espeak marks as syllable-final in running text ("printing")
     {"n-", {"AH", "N"}}, {"@L", {"AH", "L"}}, {"l-", {"AH", "L"}}, {"m-", {"AH", "M"}},
     {"i:", {"IY"}}, {"i", {"IY"}}, {"I", {"IH"}}, {"I2", {"IH"}}, {"I#", {"IH"}},
     {"eI", {"EY"}}, {"E", {"EH"}}, {"a", {"AE"}}, {"aa", {"AE"}}, {"0", {"AA"}},

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/file.h"
 #include "core/error.h"
 #include "corpus/markers.h"
 #include "corpus/text_fields.h"
@@ -18,14 +19,6 @@ struct Line {
   std::string_view text;
   int number = 0;  // 1-based
 };
-
-std::string read_whole_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot open for reading");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
 
 std::vector<Line> split_lines(std::string_view text) {
   std::vector<Line> lines;
@@ -57,7 +50,7 @@ int column_of(std::string_view line, std::string_view field) {
 }  // namespace
 
 MarkerData read_trc(const std::filesystem::path& path) {
-  const std::string text = read_whole_file(path);
+  const std::string text = read_file(path, "the TRC file");
   const std::vector<Line> lines = split_lines(detail::strip_bom(text));
   if (lines.size() < 5)
     fail_at(path, static_cast<int>(lines.size()) + 1,

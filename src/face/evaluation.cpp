@@ -113,6 +113,11 @@ nlohmann::json TableResult::to_json() const {
   j["components"] = components;
   j["contribution"] = contribution;
   if (phone_accuracy >= 0) j["phone_accuracy"] = phone_accuracy;
+  if (!default_method.empty()) j["default_method"] = default_method;
+  if (!selection.method.empty())
+    j["cross_validation"] = {{"method", selection.method},       {"folds", selection.folds},
+                             {"error_mm", selection.error_mm},   {"closure_mm", selection.closure_mm},
+                             {"shrinkage", selection.shrinkage}, {"ridge", selection.ridge}};
   return j;
 }
 

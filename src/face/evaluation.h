@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "face/cross_validation.h"
 #include "face/pca.h"
 #include "face/synthesis.h"
 
@@ -59,6 +60,8 @@ struct TableResult {
   int components = 0;
   std::vector<double> contribution;
   double phone_accuracy = -1;  // percent; < 0: not measured
+  std::string default_method;  // what animate uses with this model (empty: not reported)
+  MethodSelection selection;   // the model's cross-validated choice, if it has one
   nlohmann::json to_json() const;
   std::string to_markdown() const;
 };

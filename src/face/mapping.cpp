@@ -110,6 +110,31 @@ MappingTables::Lookup MappingTables::lookup(const std::string& phone, int state,
   return {&fallback, BackoffLevel::fallback};
 }
 
+MappingTables shrunk_tables(const MappingTables& tables) {
+  MappingTables out = tables;
+  const double tau = tables.shrinkage;
+  if (!(tau > 0)) return out;
+  // Shrinks `child` towards `parent`: the posterior mean under a prior worth tau frames, and
+  // the matching second moment, so a rare context's variance also leans on its parent's.
+  auto shrink = [tau](ParameterStats& child, const ParameterStats& parent) {
+    const double n = child.count;
+    const Eigen::ArrayXd m = (n * child.mean.array() + tau * parent.mean.array()) / (n + tau);
+    const Eigen::ArrayXd second = (n * (child.variance.array() + child.mean.array().square()) +
+                                   tau * (parent.variance.array() + parent.mean.array().square())) / (n + tau);
+    child.variance = (second - m.square()).cwiseMax(child.variance.array().min(parent.variance.array())).matrix();
+    child.mean = m.matrix();
+  };
+  for (auto& [key, stats] : out.sv) {
+    const auto parent = out.v.find(parent_key(key));
+    if (parent != out.v.end()) shrink(stats, parent->second);
+  }
+  for (auto& [key, stats] : out.psv) {
+    const auto parent = out.sv.find(parent_key(key));  // already shrunk
+    if (parent != out.sv.end()) shrink(stats, parent->second);
+  }
+  return out;
+}
+
 namespace {
 
 struct Accumulator {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/phones.h"
 #include "face/viseme.h"
 
 namespace speechface::face {
@@ -37,7 +38,7 @@ const char* to_string(SilencePolicy policy);
 SilencePolicy parse_silence_policy(const std::string& name);  // "own-means" | "closed-mouth"
 
 struct MappingOptions {
-  std::vector<std::string> silence_phones{"sil", "sp", "silB", "silE"};
+  std::vector<std::string> silence_phones = default_silence_phones();
   SilencePolicy silence = SilencePolicy::own_means;
   VisemeRule viseme_rule = VisemeRule::tertiles;
   int min_count = 1;             // a context with fewer training frames counts as unseen
@@ -78,6 +79,10 @@ struct MappingTables {
   std::vector<std::string> silence_phones;
   SilencePolicy silence = SilencePolicy::own_means;
   int min_count = 1;
+  // Hierarchical shrinkage (MAP) of the *-map methods, in frames: an SV entry seen in n
+  // frames becomes (n mean + tau parent) / (n + tau) of its V parent, a PSV entry the same of
+  // its shrunk SV parent (second moments likewise). 0: the *-map methods equal the plain ones.
+  double shrinkage = 0;
   std::map<ContextKey, ParameterStats> v, sv, psv;  // every context seen, with its count
   ParameterStats fallback;  // unknown phones: the closed mouth (zero), pooled variances
 
@@ -93,6 +98,12 @@ struct MappingTables {
   std::map<ContextKey, ParameterStats>& table(BackoffLevel level);
   const std::map<ContextKey, ParameterStats>& table(BackoffLevel level) const;
 };
+
+// The tables with every SV / PSV entry's mean and variance shrunk towards its parent by
+// `tables.shrinkage` frames (see MappingTables::shrinkage); V, the fallback and the MGE
+// means are left as they are. Entries seen 1000 times stay near their own means; once, near
+// their parent's.
+MappingTables shrunk_tables(const MappingTables& tables);
 
 // Per frame: the viseme of the preceding phone instance's last state and of the succeeding
 // one's first state (the paper's 3rd and 1st states); at an utterance edge the closed mouth's.

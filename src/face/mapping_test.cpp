@@ -125,6 +125,38 @@ TEST(Mapping, ClosedMouthSilencePolicyZeroesSilence) {
   EXPECT_TRUE(w.isZero());
 }
 
+TEST(Mapping, ShrinkageMovesARareContextToItsParentAndKeepsAFrequentOne) {
+  // A hand-made table: V parent at mean 0, an SV child seen once at 10, another seen 1000
+  // times at 10; shrinkage of 30 frames.
+  MappingTables t;
+  t.components = 1;
+  auto stats = [](int count, double mean) {
+    ParameterStats s;
+    s.count = count;
+    s.mean = Eigen::VectorXd::Constant(3, mean);
+    s.variance = Eigen::VectorXd::Constant(3, 1.0);
+    return s;
+  };
+  t.v[{"a", 0, -1, -1}] = stats(1001, 0.0);
+  t.sv[{"a", 0, -1, 1}] = stats(1, 10.0);
+  t.sv[{"a", 0, -1, 2}] = stats(1000, 10.0);
+  t.psv[{"a", 0, 0, 1}] = stats(1, -5.0);
+  t.shrinkage = 30;
+  const MappingTables s = shrunk_tables(t);
+  const double once = s.sv.at({"a", 0, -1, 1}).mean[0], often = s.sv.at({"a", 0, -1, 2}).mean[0];
+  EXPECT_NEAR(once, 10.0 / 31.0, 1e-12);     // (1 x 10 + 30 x 0) / 31: almost the parent
+  EXPECT_NEAR(often, 10000.0 / 1030.0, 1e-12);  // stays near its own 10
+  EXPECT_LT(std::abs(once), 0.05 * 10.0);
+  EXPECT_GT(often, 0.97 * 10.0);
+  // PSV shrinks towards the shrunk SV, not the raw one.
+  EXPECT_NEAR(s.psv.at({"a", 0, 0, 1}).mean[0], (-5.0 + 30 * once) / 31.0, 1e-12);
+  // The rare entry's spread now includes its distance from the parent.
+  EXPECT_GT(s.sv.at({"a", 0, -1, 1}).variance[0], 1.0);
+  EXPECT_EQ(s.v, t.v);  // V is the root
+  t.shrinkage = 0;
+  EXPECT_EQ(shrunk_tables(t).sv, t.sv);  // no shrinkage: the plain tables
+}
+
 TEST(Mapping, VariancesAreFlooredAndPositive) {
   const MappingTables t = train_mapping(context_training_set(), MappingOptions{});
   for (const auto* table : {&t.v, &t.sv, &t.psv})

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/file.h"
+#include "face/synthesis.h"
 #include "core/error.h"
 
 namespace speechface::face {
@@ -129,7 +131,7 @@ std::string face_model_to_json(const FaceModelFile& model) {
   ordered states = ordered::array();
   for (const auto& [key, mean] : t.visemes.pca1_mean)
     states.push_back({{"phone", key.first}, {"state", key.second}, {"pca1", mean}, {"class", t.visemes.of(key.first, key.second)}});
-  const ordered j = {
+  ordered j = {
       {"format", kFaceFormat},
       {"version", kFaceFormatVersion},
       {"frame_rate", model.frame_rate},
@@ -159,6 +161,18 @@ std::string face_model_to_json(const FaceModelFile& model) {
         {"psv", table_json(t.psv)},
         {"fallback", stats_json(t.fallback)}}},
   };
+  // Optional keys (version 1 stays readable both ways): absent in models trained before them.
+  if (t.shrinkage > 0) j["mapping"]["shrinkage"] = t.shrinkage;
+  if (!model.selection.method.empty()) {
+    const MethodSelection& s = model.selection;
+    ordered rows = ordered::array();
+    for (const CvCandidate& c : s.candidates)
+      rows.push_back({{"method", c.method}, {"shrinkage", c.shrinkage}, {"ridge", c.ridge},
+                      {"error_mm", c.error_mm}, {"closure_mm", c.closure_mm}});
+    j["selection"] = {{"method", s.method}, {"shrinkage", s.shrinkage}, {"ridge", s.ridge},
+                      {"folds", s.folds},   {"error_mm", s.error_mm},   {"closure_mm", s.closure_mm},
+                      {"candidates", rows}};
+  }
   return j.dump(1) + "\n";
 }
 
@@ -251,6 +265,35 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
   t.sv = read_table(r, mapping, "sv", false, true, obs);
   t.psv = read_table(r, mapping, "psv", true, true, obs);
   t.fallback = read_stats(r, r.field(mapping, "fallback", "mapping"), "mapping.fallback", obs);
+  if (mapping.contains("shrinkage")) {
+    t.shrinkage = r.number(mapping.at("shrinkage"), "mapping.shrinkage");
+    if (t.shrinkage < 0) r.fail("mapping.shrinkage", "expected a number >= 0 (frames)");
+  }
+  if (j.contains("selection")) {
+    const json& sel = j.at("selection");
+    MethodSelection& s = m.selection;
+    s.method = r.text(r.field(sel, "method", "selection"), "selection.method");
+    try {
+      parse_method(s.method);
+    } catch (const Error& e) {
+      r.fail("selection.method", e.what());
+    }
+    s.shrinkage = r.number(r.field(sel, "shrinkage", "selection"), "selection.shrinkage");
+    s.ridge = r.number(r.field(sel, "ridge", "selection"), "selection.ridge");
+    s.folds = static_cast<int>(r.integer(r.field(sel, "folds", "selection"), "selection.folds", 0, 1000000));
+    s.error_mm = r.number(r.field(sel, "error_mm", "selection"), "selection.error_mm");
+    s.closure_mm = r.number(r.field(sel, "closure_mm", "selection"), "selection.closure_mm");
+    const json& rows = r.field(sel, "candidates", "selection");
+    if (!rows.is_array()) r.fail("selection.candidates", "expected an array");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string at = Reader::index("selection.candidates", i);
+      s.candidates.push_back({r.text(r.field(rows[i], "method", at), at + ".method"),
+                              r.number(r.field(rows[i], "shrinkage", at), at + ".shrinkage"),
+                              r.number(r.field(rows[i], "ridge", at), at + ".ridge"),
+                              r.number(r.field(rows[i], "error_mm", at), at + ".error_mm"),
+                              r.number(r.field(rows[i], "closure_mm", at), at + ".closure_mm")});
+    }
+  }
   return m;
 }
 
@@ -303,6 +346,16 @@ std::string summarize(const FaceModelFile& model) {
   table_line("HMM-V", t.v, states);
   table_line("HMM-SV", t.sv, states * kVisemeClasses);
   table_line("HMM-PSV", t.psv, states * kVisemeClasses * kVisemeClasses);
+  if (t.shrinkage > 0) out << "shrinkage       " << std::setprecision(0) << t.shrinkage << " frames (the *-map methods)\n";
+  const MethodSelection& s = model.selection;
+  if (s.method.empty()) {
+    out << "default method  psv-mge (no cross-validated selection in this model)\n";
+  } else {
+    out << "default method  " << s.method << ", chosen by " << s.folds << "-fold cross-validation over "
+        << s.candidates.size() << " candidates: CV E " << std::setprecision(3) << s.error_mm << " mm";
+    if (s.closure_mm >= 0) out << ", lip closure " << s.closure_mm << " mm";
+    out << "\n";
+  }
   return out.str();
 }
 
@@ -312,11 +365,8 @@ void write_face_model(const std::filesystem::path& model_dir, const FaceModelFil
 
 FaceModelFile read_face_model(const std::filesystem::path& model_dir) {
   const std::filesystem::path path = model_dir / kFaceFileName;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot open the face model (is " + model_dir.string() + " a speechface model folder?)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return face_model_from_json(text.str(), path.string());
+  const std::string what = "the face model (is " + model_dir.string() + " a speechface model folder?)";
+  return face_model_from_json(read_file(path, what), path.string());
 }
 
 }  // namespace speechface::face

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "face/cross_validation.h"
 #include "face/mapping.h"
 #include "face/pca.h"
 
@@ -22,6 +23,9 @@ struct FaceModelFile {
   int pca_subsample = 10;
   int training_utterances = 0;
   long training_frames = 0;  // 100 Hz frames the tables were learned from
+  // The method chosen by cross-validation inside the training set, with the CV table
+  // (face.json "selection"; absent in models trained before it: method stays empty).
+  MethodSelection selection;
 };
 
 // Writes MODEL/face.json atomically (creating MODEL/); never leaves a half-written file.

@@ -1,6 +1,7 @@
 #include "face/synthesis.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "core/error.h"
 #include "face/mlpg.h"
@@ -11,27 +12,50 @@ namespace {
 struct MethodName {
   Method method;
   const char* name;
+  BackoffLevel level;
+  bool mlpg, generation, shrinkage;
+  const char* help;
 };
-constexpr MethodName kMethods[] = {{Method::v, "v"},           {Method::sv, "sv"},           {Method::psv, "psv"},
-                                   {Method::v_mlpg, "v-mlpg"}, {Method::sv_mlpg, "sv-mlpg"}, {Method::psv_mlpg, "psv-mlpg"},
-                                   {Method::v_mge, "v-mge"},   {Method::sv_mge, "sv-mge"},   {Method::psv_mge, "psv-mge"}};
+using L = BackoffLevel;
+constexpr MethodName kMethods[] = {
+    {Method::v, "v", L::v, false, false, false, "HMM-V, the paper: per-state means"},
+    {Method::sv, "sv", L::sv, false, false, false, "HMM-SV, the paper: + succeeding viseme"},
+    {Method::psv, "psv", L::psv, false, false, false, "HMM-PSV, the paper: + both neighbours' visemes"},
+    {Method::v_mlpg, "v-mlpg", L::v, true, false, false, "V means, smoothed by MLPG with their deltas"},
+    {Method::sv_mlpg, "sv-mlpg", L::sv, true, false, false, "SV means through MLPG"},
+    {Method::psv_mlpg, "psv-mlpg", L::psv, true, false, false, "PSV means through MLPG"},
+    {Method::v_mge, "v-mge", L::v, true, true, false, "MLPG on minimum-generation-error V means"},
+    {Method::sv_mge, "sv-mge", L::sv, true, true, false, "MLPG on MGE SV means"},
+    {Method::psv_mge, "psv-mge", L::psv, true, true, false, "MLPG on MGE PSV means"},
+    {Method::sv_map, "sv-map", L::sv, false, false, true, "SV shrunk towards V by the model's shrinkage"},
+    {Method::psv_map, "psv-map", L::psv, false, false, true, "PSV shrunk towards shrunk SV"},
+    {Method::sv_map_mlpg, "sv-map-mlpg", L::sv, true, false, true, "shrunk SV through MLPG"},
+    {Method::psv_map_mlpg, "psv-map-mlpg", L::psv, true, false, true, "shrunk PSV through MLPG"},
+};
 
-BackoffLevel start_level(Method m) {
-  switch (m) {
-    case Method::psv:
-    case Method::psv_mlpg:
-    case Method::psv_mge: return BackoffLevel::psv;
-    case Method::sv:
-    case Method::sv_mlpg:
-    case Method::sv_mge: return BackoffLevel::sv;
-    default: return BackoffLevel::v;
-  }
-}
-bool uses_generation_means(Method m) { return m == Method::v_mge || m == Method::sv_mge || m == Method::psv_mge; }
-bool uses_mlpg(Method m) {
-  return m == Method::v_mlpg || m == Method::sv_mlpg || m == Method::psv_mlpg || uses_generation_means(m);
+const MethodName& entry(Method m) {
+  for (const MethodName& e : kMethods)
+    if (e.method == m) return e;
+  throw Error("face synthesis: unknown method value");
 }
 }  // namespace
+
+BackoffLevel start_level(Method m) { return entry(m).level; }
+bool uses_generation_means(Method m) { return entry(m).generation; }
+bool uses_mlpg(Method m) { return entry(m).mlpg; }
+bool uses_shrinkage(Method m) { return entry(m).shrinkage; }
+
+std::vector<std::string> method_names() {
+  std::vector<std::string> out;
+  for (const MethodName& m : kMethods) out.emplace_back(m.name);
+  return out;
+}
+
+std::string method_help() {
+  std::string out;
+  for (const MethodName& m : kMethods) out += std::string(m.name) + ": " + m.help + "\n";
+  return out;
+}
 
 const char* to_string(Method method) {
   for (const MethodName& m : kMethods)
@@ -53,8 +77,12 @@ std::vector<Method> all_methods() {
   return out;
 }
 
-Synthesis synthesize_detailed(const MappingTables& tables, const std::vector<std::string>& phone,
+Synthesis synthesize_detailed(const MappingTables& plain, const std::vector<std::string>& phone,
                               const std::vector<int>& state, Method method) {
+  // The *-map methods read the shrunk tables (cheap to derive: one pass over the entries).
+  std::optional<MappingTables> shrunk;
+  if (uses_shrinkage(method)) shrunk = shrunk_tables(plain);
+  const MappingTables& tables = shrunk ? *shrunk : plain;
   const std::vector<FrameContext> ctx = frame_contexts(tables.visemes, phone, state);  // checks lengths
   const Eigen::Index n = static_cast<Eigen::Index>(phone.size());
   const Eigen::Index k = tables.components;

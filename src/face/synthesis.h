@@ -4,7 +4,12 @@
 // Tokuda et al.'s maximum-likelihood parameter generation on the same lookups, using the
 // static, delta and delta-delta means and variances, which gives smooth trajectories; the
 // *-mge methods run the same MLPG on means trained for minimum generation error
-// (face/generation_training.h), falling back to the ML means where none were trained.
+// (face/generation_training.h), falling back to the ML means where none were trained; the
+// *-map methods look up the tables shrunk towards their parent contexts by the model's
+// shrinkage (face/mapping.h shrunk_tables), with or without MLPG.
+//
+// This is the one registry of method names: the CLI's help, scene validation and
+// evaluation all list methods from here.
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -15,10 +20,20 @@
 
 namespace speechface::face {
 
-enum class Method { v, sv, psv, v_mlpg, sv_mlpg, psv_mlpg, v_mge, sv_mge, psv_mge };
-const char* to_string(Method method);          // "v", "sv", "psv", "v-mlpg", ..., "psv-mge"
+enum class Method {
+  v, sv, psv, v_mlpg, sv_mlpg, psv_mlpg, v_mge, sv_mge, psv_mge,
+  sv_map, psv_map, sv_map_mlpg, psv_map_mlpg
+};
+const char* to_string(Method method);          // "v", "sv", "psv", "v-mlpg", ..., "psv-map-mlpg"
 Method parse_method(const std::string& name);  // throws Error listing the names
 std::vector<Method> all_methods();
+std::vector<std::string> method_names();
+// One line per method: "name: what it does" (for --help and docs).
+std::string method_help();
+BackoffLevel start_level(Method method);
+bool uses_mlpg(Method method);
+bool uses_generation_means(Method method);
+bool uses_shrinkage(Method method);
 
 // The 100 Hz debug track: what every frame looked up and where the answer came from.
 struct FrameDebug {

@@ -59,10 +59,16 @@ FaceModelFile train_face_model(const std::vector<TrainingUtterance>& utterances,
                        std::vector<int>(utterances[u].state.begin(), utterances[u].state.begin() + n),
                        out.pca.project_frames(markers[u])});
   }
+  std::optional<GenerationTrainingOptions> generation = options.generation;
+  if (options.selection) {
+    out.selection = select_method(out.pca, aligned, markers, options.mapping, *options.selection);
+    if (generation && out.selection.ridge > 0) generation->ridge = out.selection.ridge;
+  }
   out.tables = train_mapping(aligned, options.mapping);
-  if (options.generation)
+  out.tables.shrinkage = out.selection.shrinkage;
+  if (generation)
     for (BackoffLevel level : {BackoffLevel::v, BackoffLevel::sv, BackoffLevel::psv})
-      train_generation_means(out.tables, level, aligned, *options.generation);
+      train_generation_means(out.tables, level, aligned, *generation);
   out.pca_subsample = options.pca.subsample;
   out.training_utterances = static_cast<int>(utterances.size());
   out.training_frames = static_cast<long>(total);

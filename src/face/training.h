@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "face/cross_validation.h"
 #include "face/generation_training.h"
 #include "face/mapping.h"
 #include "face/model_file.h"
@@ -27,6 +28,9 @@ struct FaceTrainOptions {
   MappingOptions mapping;
   // Minimum-generation-error means for the *-mge methods (V, then SV, then PSV); none if unset.
   std::optional<GenerationTrainingOptions> generation = GenerationTrainingOptions{};
+  // K-fold cross-validation over the training utterances picks the method, the shrinkage
+  // and the MGE ridge (face/cross_validation.h); none if unset (the options above are kept).
+  std::optional<SelectionOptions> selection;
   std::vector<std::string> marker_names;  // N names, or empty
   std::optional<Eigen::VectorXd> base;    // else: mean of every utterance's leading silence
   int base_skip_tail_frames = 0;  // leave out the last frames of each leading silence (anticipation)

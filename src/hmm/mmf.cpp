@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/file.h"
 #include "core/error.h"
 
 namespace speechface::hmm {
@@ -393,11 +394,7 @@ void put_transp(std::string& out, const Eigen::MatrixXd& a) {
 HmmSet parse_mmf(std::string_view text, const std::string& file_name) { return Parser(text, file_name).parse(); }
 
 HmmSet read_mmf(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot open the HMM definition file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_mmf(ss.str(), path.string());
+  return parse_mmf(read_file(path, "the HMM definition file"), path.string());
 }
 
 std::string format_mmf(const HmmSet& set) {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/file.h"
 #include "core/error.h"
 #include "hmm/mmf.h"
 #include "hmm/score.h"
@@ -21,11 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot open (is this a model folder written by `speechface hmm train`?)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_file(path, "the phone model file (is this a model folder written by `speechface hmm train`?)");
 }
 
 nlohmann::json parse_json(const fs::path& path) {

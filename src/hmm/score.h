@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/phones.h"
 #include "hmm/labels.h"
 
 namespace speechface::hmm {
@@ -28,7 +29,7 @@ ScoreResult score_sequences(const std::vector<std::string>& ref, const std::vect
 // State-level labels count once per phone (the first state's label).
 std::vector<std::string> normalise_for_scoring(
     const std::vector<Label>& labels,
-    const std::vector<std::string>& ignore = {"sil", "sp", "silB", "silE", "SIL", "spn"});
+    const std::vector<std::string>& ignore = silence_spellings());
 
 // Scores every reference label file in `ref_dir` (.lab, .txt, .TextGrid) against the
 // hypothesis file of the same stem in `hyp_dir` (any of those extensions), both through

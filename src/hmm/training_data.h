@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/phones.h"
 #include "hmm/train.h"
 
 namespace speechface::hmm {
@@ -13,7 +14,7 @@ namespace speechface::hmm {
 struct DataFolder {
   std::vector<std::string> names;      // utterances, in list (or sorted) order
   std::vector<std::filesystem::path> wavs, labels;
-  std::vector<std::string> silence_phones{"sil", "sp"};  // from corpus.toml when given
+  std::vector<std::string> silence_phones = default_silence_phones();  // corpus.toml's when given
   bool corpus = false;                 // corpus folder (true) or ljspeech layout
 };
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/file.h"
 #include "core/error.h"
 
 namespace speechface::scene {
@@ -15,14 +16,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr const char* kFormat = "speechface-anim";
 constexpr int kVersion = 1;
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot open the animation file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 Animation parse_json(const std::filesystem::path& path, const std::string& text) {
   nlohmann::json j;
@@ -113,7 +106,7 @@ FaceState Animation::at_time(double seconds) const {
 }
 
 Animation read_animation(const std::filesystem::path& path) {
-  const std::string text = read_text(path);
+  const std::string text = read_file(path, "the animation file");
   const std::string ext = path.extension().string();
   if (ext == ".json") return parse_json(path, text);
   if (ext == ".csv") return parse_csv(path, text);

@@ -83,7 +83,11 @@ struct AnimationSettings {
   // Audio-driven: the render synthesizes the animation from this speech with this model
   // (`speechface animate`) and caches it as `file` in the output folder.
   std::filesystem::path audio, model;
-  std::string method = "psv-mge";  // face::Method names; why this one: docs/results.md
+  std::string method;          // a face::Method name; empty: the model's cross-validated choice
+  // The script, when known: the audio is force-aligned to its phones (pipeline/script.h).
+  std::string text;
+  std::filesystem::path text_file;
+  std::string language = "en";
   FaceState constant;          // used when `file` is empty
 };
 

@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/file.h"
+#include "face/synthesis.h"
 #include "core/error.h"
 
 namespace speechface::scene {
@@ -338,7 +340,14 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.file = f.path("file");
     scene.animation.audio = f.path("audio");
     scene.animation.model = f.path("model");
-    scene.animation.method = f.choice("method", "psv-mge", {"v", "sv", "psv", "v-mlpg", "sv-mlpg", "psv-mlpg", "v-mge", "sv-mge", "psv-mge"});
+    if (t->contains("method")) scene.animation.method = f.choice("method", "", face::method_names());
+    scene.animation.text = f.string("text", "");
+    scene.animation.text_file = f.path("text_file");
+    scene.animation.language = f.choice("language", "en", {"en", "ja"});
+    if (!scene.animation.text.empty() && !scene.animation.text_file.empty())
+      f.fail(*t->get("text_file"), "text_file", "give text or text_file, not both");
+    if ((!scene.animation.text.empty() || !scene.animation.text_file.empty()) && scene.animation.audio.empty())
+      f.fail(*t->get(scene.animation.text.empty() ? "text_file" : "text"), "text", "a script needs audio = \"WAV\" to align it to");
     if (!scene.animation.audio.empty() && scene.animation.model.empty())
       f.fail(*t->get("audio"), "audio", "an audio-driven scene also needs model = \"MODEL\"");
     if (!scene.animation.audio.empty() && !scene.animation.file.empty())
@@ -367,11 +376,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
 }
 
 Scene load_scene(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot open the scene file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_scene(s.str(), path);
+  return parse_scene(read_file(path, "the scene file"), path);
 }
 
 }  // namespace speechface::scene

@@ -1,27 +1,11 @@
-#include "app/face_pipeline.h"
-
-#include <algorithm>
-#include <atomic>
-#include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include "pipeline/alignment.h"
 
 #include "audio/audio.h"
 #include "audio/features.h"
 #include "core/error.h"
 #include "face/resample.h"
 
-namespace speechface::app {
-namespace fs = std::filesystem;
-
-SpeechFaceModel load_speechface_model(const fs::path& dir) {
-  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a folder (expected a model folder from `face train`)");
-  SpeechFaceModel model;
-  model.face = face::read_face_model(dir);
-  model.phones = hmm::load_phone_model(dir);
-  return model;
-}
+namespace speechface::pipeline {
 
 StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameState>& frames) {
   StatePath path;
@@ -32,6 +16,14 @@ StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameStat
     path.state.push_back(f.state);
   }
   return path;
+}
+
+StatePath force_align(const hmm::PhoneModel& phones, const hmm::TrainingUtterance& u) {
+  try {
+    return to_state_path(phones.hmms, hmm::force_align(phones.hmms, u.features, u.phones));
+  } catch (const Error& e) {
+    throw Error(u.name + ": " + e.what());
+  }
 }
 
 Eigen::MatrixXd face_markers_on_feature_frames(const corpus::Corpus& corpus, const std::string& utt,
@@ -55,5 +47,4 @@ Eigen::MatrixXd face_markers_on_feature_frames(const corpus::Corpus& corpus, con
   return face::resample(frames, data.rate, kFeatureRate, options);
 }
 
-
-}  // namespace speechface::app
+}  // namespace speechface::pipeline

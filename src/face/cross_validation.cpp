@@ -1,0 +1,128 @@
+#include "face/cross_validation.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "face/evaluation.h"
+#include "face/synthesis.h"
+
+namespace speechface::face {
+
+namespace {
+
+// Pooled sums of one candidate over the folds (frames weigh every fold's mean).
+struct Pool {
+  double error = 0, closure = 0, frames = 0, closure_frames = 0;
+};
+
+std::vector<Method> methods_where(bool generation, bool shrinkage) {
+  std::vector<Method> out;
+  for (Method m : all_methods())
+    if (uses_generation_means(m) == generation && uses_shrinkage(m) == shrinkage) out.push_back(m);
+  return out;
+}
+
+}  // namespace
+
+MethodSelection select_method(const FaceModel& pca, const std::vector<AlignedUtterance>& aligned,
+                              const std::vector<Eigen::MatrixXd>& markers, const MappingOptions& mapping,
+                              const SelectionOptions& options) {
+  if (aligned.size() != markers.size()) throw Error("cross-validation: utterances and markers differ in number");
+  const int k = std::min<int>(options.folds, static_cast<int>(aligned.size()));
+  if (k < 2) throw Error("cross-validation needs at least 2 training utterances (has " + std::to_string(aligned.size()) + ")");
+  const std::vector<Method> plain = methods_where(false, false), mge = methods_where(true, false),
+                            shrunk = methods_where(false, true);
+
+  // Per fold: candidate key -> (E, closure, frames). Folds are independent: run them in parallel.
+  using Key = std::tuple<std::string, double, double>;
+  std::vector<std::map<Key, Pool>> per_fold(static_cast<std::size_t>(k));
+  parallel_for(static_cast<std::size_t>(k), options.threads, [&](std::size_t fold) {
+    std::vector<AlignedUtterance> train;
+    std::vector<EvalUtterance> held_out;
+    double frames = 0;
+    for (std::size_t u = 0; u < aligned.size(); ++u) {
+      if (u % static_cast<std::size_t>(k) == fold) {
+        held_out.push_back({std::to_string(u), markers[u], aligned[u].phone, aligned[u].state});
+        frames += static_cast<double>(aligned[u].phone.size());
+      } else {
+        train.push_back(aligned[u]);
+      }
+    }
+    std::map<Key, Pool>& pools = per_fold[fold];
+    auto score = [&](const MappingTables& tables, const std::vector<Method>& methods, double shrinkage, double ridge) {
+      const auto e = evaluate_set(pca, tables, held_out, methods);
+      const auto c = evaluate_lip_closure(pca, tables, held_out, methods);
+      for (Method m : methods) {
+        Pool& p = pools[{to_string(m), shrinkage, ridge}];
+        p.error += e.at(to_string(m)) * frames;
+        p.frames += frames;
+        const auto it = c.find(to_string(m));
+        if (it != c.end() && std::isfinite(it->second)) {
+          p.closure += it->second * frames;
+          p.closure_frames += frames;
+        }
+      }
+    };
+    MappingTables tables = train_mapping(train, mapping);
+    score(tables, plain, 0, 0);
+    for (double tau : options.shrinkages) {
+      tables.shrinkage = tau;
+      score(tables, shrunk, tau, 0);
+    }
+    tables.shrinkage = 0;
+    for (double ridge : options.ridges) {
+      MappingTables with_mge = tables;
+      for (BackoffLevel level : {BackoffLevel::v, BackoffLevel::sv, BackoffLevel::psv})
+        train_generation_means(with_mge, level, train, GenerationTrainingOptions{ridge});
+      score(with_mge, mge, 0, ridge);
+    }
+  });
+
+  std::map<Key, Pool> pooled;
+  for (const auto& fold : per_fold)
+    for (const auto& [key, p] : fold) {
+      Pool& q = pooled[key];
+      q.error += p.error;
+      q.frames += p.frames;
+      q.closure += p.closure;
+      q.closure_frames += p.closure_frames;
+    }
+  MethodSelection out;
+  out.folds = k;
+  for (const auto& [key, p] : pooled)
+    out.candidates.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), p.error / p.frames,
+                              p.closure_frames > 0 ? p.closure / p.closure_frames : -1.0});
+  double psv_closure = -1;
+  for (const CvCandidate& c : out.candidates)
+    if (c.method == "psv") psv_closure = c.closure_mm;
+  const CvCandidate* best = nullptr;
+  for (bool need_closure : {true, false}) {
+    for (const CvCandidate& c : out.candidates) {
+      if (need_closure && psv_closure >= 0 && !(c.closure_mm >= 0 && c.closure_mm <= psv_closure)) continue;
+      if (!best || c.error_mm < best->error_mm) best = &c;
+    }
+    if (best) break;
+  }
+  out.method = best->method;
+  out.error_mm = best->error_mm;
+  out.closure_mm = best->closure_mm;
+  // The model stores one shrinkage and one ridge: the selected candidate's, and for the other
+  // family its own CV-best, so every method in the model is at its best setting.
+  auto best_of = [&](bool generation) {
+    const CvCandidate* b = nullptr;
+    for (const CvCandidate& c : out.candidates) {
+      const Method m = parse_method(c.method);
+      if ((generation ? uses_generation_means(m) : uses_shrinkage(m)) && (!b || c.error_mm < b->error_mm)) b = &c;
+    }
+    return b;
+  };
+  const Method selected = parse_method(best->method);
+  out.shrinkage = uses_shrinkage(selected) ? best->shrinkage : (best_of(false) ? best_of(false)->shrinkage : 0.0);
+  out.ridge = uses_generation_means(selected) ? best->ridge : (best_of(true) ? best_of(true)->ridge : 0.0);
+  return out;
+}
+
+}  // namespace speechface::face

@@ -1,0 +1,147 @@
+#include "pipeline/animate.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "audio/features.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "face/resample.h"
+#include "hmm/decode.h"
+#include "pipeline/alignment.h"
+
+namespace speechface::pipeline {
+namespace fs = std::filesystem;
+
+face::Method resolve_method(const face::FaceModelFile& model, const std::string& requested) {
+  if (!requested.empty()) return face::parse_method(requested);
+  if (!model.selection.method.empty()) return face::parse_method(model.selection.method);
+  return face::Method::psv_mge;  // lowest lip-closure error on the generated corpora (docs/results.md)
+}
+
+AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, const SpeechFaceModel& model,
+                        const AnimateOptions& options, const std::string& where) {
+  if (!(options.fps > 0) || !std::isfinite(options.fps)) throw Error(where + ": the frame rate must be positive");
+  AnimationResult result;
+  result.method = resolve_method(model.face, options.method);
+  result.duration_s = duration_s;
+  result.frame_rate = model.face.frame_rate;
+  const hmm::HmmSet& set = model.phones.hmms;
+
+  StatePath path;
+  if (features.rows() > 0) {
+    try {
+      if (options.script_phones) {
+        // Pauses at punctuation are optional, and only where the recogniser has a pause model.
+        std::vector<std::string> script = *options.script_phones;
+        if (set.short_pause_model() < 0) std::erase(script, set.short_pause_name);
+        const std::vector<hmm::FrameState> aligned = hmm::force_align(set, features, script);
+        const std::vector<hmm::FrameState> recognised =
+            hmm::recognize(set, model.phones.bigram, features, model.phones.decode);
+        result.script_check = check_script(set, features, aligned, recognised, options.script_check);
+        if (!result.script_check.matches) {
+          char why[200];
+          std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
+                        "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
+                        result.script_check.break_time_s, result.script_check.worst_gap,
+                        options.script_check.max_window_gap);
+          throw Error(why);
+        }
+        path = to_state_path(set, aligned);
+        result.source = "script";
+      } else {
+        path = to_state_path(set, hmm::recognize(set, model.phones.bigram, features, model.phones.decode));
+        result.source = "recognised";
+      }
+    } catch (const Error& e) {
+      if (features.rows() >= kShortAudioFrames) throw Error(where + ": " + e.what());
+      std::fprintf(stderr, "animate: %s is %.0f ms long, too short to %s: closed mouth\n", where.c_str(),
+                   1000 * duration_s, options.script_phones ? "align" : "recognise");
+    }
+  }
+  if (path.phone.empty() && features.rows() > 0) {
+    // Too short: every frame is the leading silence, whose mean is the closed mouth.
+    path.phone.assign(static_cast<std::size_t>(features.rows()), set.silence_name);
+    path.state.assign(static_cast<std::size_t>(features.rows()), 0);
+    result.source = "too-short";
+  }
+  const int k = model.face.pca.num_components();
+  if (!path.phone.empty())
+    result.synthesis = face::synthesize_detailed(model.face.tables, path.phone, path.state, result.method);
+
+  // 100 Hz -> fps. Feature frame t is centred at frame_time(t); output frame j shows j / fps.
+  const long frames = std::lround(duration_s * options.fps);
+  Eigen::MatrixXd weights = Eigen::MatrixXd::Zero(frames, k);  // no audio frames: the closed mouth
+  if (result.synthesis.weights.rows() > 0) {
+    face::ResampleOptions resample;
+    resample.output_start_s = -audio::frame_time(0);
+    resample.output_frames = frames;
+    weights = face::resample(result.synthesis.weights, model.face.frame_rate, options.fps, resample);
+  }
+  scene::Animation& anim = result.animation;
+  anim.fps = options.fps;
+  anim.components = k;
+  anim.has_jaw = false;
+  for (Eigen::Index j = 0; j < weights.rows(); ++j) {
+    scene::FaceState state;
+    for (int q = 0; q < k; ++q) state.weights.push_back(static_cast<float>(weights(j, q)));
+    anim.frames.push_back(std::move(state));
+  }
+  return result;
+}
+
+AnimationResult animate_file(const fs::path& wav, const SpeechFaceModel& model, const AnimateOptions& options) {
+  const auto [features, duration] = audio::read_features(wav);
+  return animate(features, duration, model, options, wav.string());
+}
+
+nlohmann::json debug_json(const AnimationResult& result) {
+  const face::Synthesis& s = result.synthesis;
+  nlohmann::json phone = nlohmann::json::array(), state = nlohmann::json::array(), prev = nlohmann::json::array(),
+                 next = nlohmann::json::array(), level = nlohmann::json::array();
+  for (const face::FrameDebug& f : s.track) {
+    phone.push_back(f.phone);
+    state.push_back(f.state);
+    prev.push_back(f.prev_viseme);
+    next.push_back(f.next_viseme);
+    level.push_back(face::to_string(f.level));
+  }
+  nlohmann::json counts = nlohmann::json::object();
+  for (int l = 0; l < 4; ++l)
+    counts[face::to_string(static_cast<face::BackoffLevel>(l))] = s.level_counts[static_cast<std::size_t>(l)];
+  return {{"rate", result.frame_rate}, {"first_frame_time", audio::frame_time(0)},
+          {"phone", phone},            {"state", state},
+          {"prev_viseme", prev},       {"next_viseme", next},
+          {"backoff", level},          {"backoff_counts", counts}};
+}
+
+std::string debug_csv(const face::Synthesis& s) {
+  std::ostringstream csv;
+  csv << "frame,time,phone,state,prev_viseme,next_viseme,backoff\n";
+  for (std::size_t t = 0; t < s.track.size(); ++t) {
+    const face::FrameDebug& f = s.track[t];
+    csv << t << ',' << audio::frame_time(static_cast<int>(t)) << ',' << f.phone << ',' << f.state << ','
+        << f.prev_viseme << ',' << f.next_viseme << ',' << face::to_string(f.level) << '\n';
+  }
+  return csv.str();
+}
+
+void write_animation(const fs::path& out, const AnimationResult& result, std::string format) {
+  if (format.empty()) format = out.extension() == ".csv" ? "csv" : "json";
+  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
+  if (format == "csv") {
+    scene::write_animation_csv(out, result.animation);
+    write_file_atomic(fs::path(out.string() + ".debug.csv"), debug_csv(result.synthesis));
+  } else if (format == "json") {
+    nlohmann::json j = scene::animation_to_json(result.animation);
+    j["debug"] = debug_json(result);
+    write_file_atomic(out, j.dump(1) + "\n");
+  } else {
+    throw Error(out.string() + ": unknown animation format '" + format + "' (expected json or csv)");
+  }
+}
+
+}  // namespace speechface::pipeline

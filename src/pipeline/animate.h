@@ -1,0 +1,63 @@
+// The animate job: speech (a file or its 100 Hz features) -> face weights per video frame.
+// The state path comes from free phone recognition (content unknown, the paper's test) or,
+// when the script is known, from forced alignment to its phones (pipeline/script.h); every
+// frame then looks its (phone, state, context) up in the model's tables, and the 100 Hz
+// track is resampled to the video rate without aliasing (face/resample.h). The jaw is left
+// to the renderer, which derives it from the weights with the rig (has_jaw = false).
+#pragma once
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "face/synthesis.h"
+#include "pipeline/model_folder.h"
+#include "pipeline/script.h"
+#include "scene/animation.h"
+
+namespace speechface::pipeline {
+
+// Below this many feature frames (100 ms) a failed recognition means "too short to say
+// anything", and the face stays closed; a longer utterance that fails is a real error.
+inline constexpr Eigen::Index kShortAudioFrames = 10;
+
+struct AnimateOptions {
+  std::string method;  // a face::Method name; empty: the model's selected method (resolve_method)
+  double fps = 25;
+  // The script's phones (model names, silences allowed), when known: forced alignment instead
+  // of recognition. See pipeline/script.h for text -> phones and the mismatch check.
+  std::optional<std::vector<std::string>> script_phones;
+  ScriptCheckOptions script_check;
+};
+
+struct AnimationResult {
+  scene::Animation animation;
+  face::Synthesis synthesis;  // the 100 Hz weights and debug track
+  face::Method method = face::Method::psv_mge;
+  double duration_s = 0;
+  double frame_rate = 100;    // of the debug track
+  std::string source;         // "recognised", "script" or "too-short"
+  ScriptCheck script_check;   // with a script: how well it matched the audio
+};
+
+// The method a job uses: `requested` when given, else the one the model selected by
+// cross-validation (face.json "selection"), else psv-mge (models trained before selection).
+face::Method resolve_method(const face::FaceModelFile& model, const std::string& requested);
+
+// `where` names the audio in errors. Throws Error.
+AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, const SpeechFaceModel& model,
+                        const AnimateOptions& options, const std::string& where);
+// Streamed: a long recording is never held as samples, only as its 100 Hz features.
+AnimationResult animate_file(const std::filesystem::path& wav, const SpeechFaceModel& model,
+                             const AnimateOptions& options);
+
+// The ANIM file (docs/animation-format.md) with the debug track: JSON with a "debug" key,
+// or CSV with the track beside it as OUT.debug.csv. `format` json | csv | "" (by extension).
+void write_animation(const std::filesystem::path& out, const AnimationResult& result, std::string format = "");
+nlohmann::json debug_json(const AnimationResult& result);
+std::string debug_csv(const face::Synthesis& synthesis);
+
+}  // namespace speechface::pipeline

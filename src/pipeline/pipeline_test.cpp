@@ -1,0 +1,230 @@
+// The pipeline's jobs on a tiny generated corpus (espeak-ng speech + articulatory markers):
+// train_face with cross-validation, animate (recognised and script-guided), evaluate.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "audio/features.h"
+#include "corpus/corpus.h"
+#include "corpus/generate.h"
+#include "hmm/phone_model.h"
+#include "pipeline/alignment.h"
+#include "pipeline/animate.h"
+#include "pipeline/corpus_speech.h"
+#include "pipeline/evaluate.h"
+#include "pipeline/model_folder.h"
+#include "pipeline/plot.h"
+#include "pipeline/script.h"
+#include "pipeline/train_face.h"
+#include "testing.h"
+
+namespace speechface::pipeline {
+namespace {
+namespace fs = std::filesystem;
+
+class PipelineTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    corpus::CorpusMakeOptions make;
+    make.out = dir_->path() / "corpus";
+    make.train = 24;
+    make.test = 6;
+    corpus::make_corpus(make);
+    corpus_ = new corpus::Corpus(corpus::load_corpus(make.out));
+    hmm::RecipeOptions recipe;
+    recipe.training.mixtures = 1;
+    recipe.training.iterations = 2;
+    recipe.final_iterations = 1;
+    recipe.heldout_fraction = 0;  // every phone of the tiny corpus must get a model
+    const auto speech = load_speech(*corpus_, corpus_->train);
+    hmm::save_phone_model(dir_->path() / "hmm", hmm::train_phone_model(speech, recipe));
+    TrainFaceOptions options = default_train_face_options();
+    options.face.selection->folds = 3;
+    const face::FaceModelFile face = train_face(*corpus_, hmm::load_phone_model(dir_->path() / "hmm"), options);
+    save_model(dir_->path() / "model", face, dir_->path() / "hmm");
+    model_ = new SpeechFaceModel(load_model(dir_->path() / "model"));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete corpus_;
+    delete dir_;
+  }
+  static testing::TempDir* dir_;
+  static corpus::Corpus* corpus_;
+  static SpeechFaceModel* model_;
+};
+testing::TempDir* PipelineTest::dir_ = nullptr;
+corpus::Corpus* PipelineTest::corpus_ = nullptr;
+SpeechFaceModel* PipelineTest::model_ = nullptr;
+
+TEST_F(PipelineTest, TrainFaceRecordsTheCrossValidatedChoice) {
+  const face::MethodSelection& s = model_->face.selection;
+  ASSERT_FALSE(s.method.empty());
+  EXPECT_EQ(s.folds, 3);
+  EXPECT_NO_THROW(face::parse_method(s.method));
+  // Every candidate family was scored, and the winner is the lowest E among those allowed.
+  bool map = false, mge = false, plain = false;
+  for (const face::CvCandidate& c : s.candidates) {
+    EXPECT_GT(c.error_mm, 0) << c.method;
+    map = map || c.method.find("-map") != std::string::npos;
+    mge = mge || c.method.find("-mge") != std::string::npos;
+    plain = plain || c.method == "psv";
+  }
+  EXPECT_TRUE(map && mge && plain);
+  double psv_closure = -1;
+  for (const face::CvCandidate& c : s.candidates)
+    if (c.method == "psv") psv_closure = c.closure_mm;
+  for (const face::CvCandidate& c : s.candidates) {
+    if (psv_closure < 0 || (c.closure_mm >= 0 && c.closure_mm <= psv_closure)) {
+      EXPECT_GE(c.error_mm, s.error_mm - 1e-12) << c.method;
+    }
+  }
+  // The model folder round-trips the selection and the shrinkage.
+  EXPECT_EQ(face::face_model_from_json(face::face_model_to_json(model_->face), "x").selection, s);
+  EXPECT_EQ(model_->face.tables.shrinkage, s.shrinkage);
+  EXPECT_EQ(resolve_method(model_->face, ""), face::parse_method(s.method));
+  EXPECT_EQ(resolve_method(model_->face, "v"), face::Method::v);
+}
+
+TEST_F(PipelineTest, TrainingNeverReadsTheTestList) {
+  // A copy of the corpus whose open-set files are all garbage trains the same model.
+  const fs::path copy = dir_->path() / "corpus-broken-test";
+  fs::copy(corpus_->root, copy, fs::copy_options::recursive);
+  for (const std::string& u : corpus_->test) {
+    for (const fs::path& f : {copy / "wav" / (u + ".wav"), copy / "lab" / (u + ".lab")}) {
+      std::ofstream(f, std::ios::trunc) << "not what it claims to be";
+    }
+    std::ofstream(copy / "markers" / (u + ".trc"), std::ios::trunc) << "junk";
+  }
+  const corpus::Corpus broken = corpus::load_corpus(copy);
+  TrainFaceOptions options = default_train_face_options();
+  options.face.selection->folds = 3;
+  const face::FaceModelFile again = train_face(broken, model_->phones, options);
+  EXPECT_EQ(face::face_model_to_json(again), face::face_model_to_json(model_->face));
+}
+
+TEST_F(PipelineTest, AnimateRecognisedSpeech) {
+  const std::string utt = corpus_->test.front();
+  AnimateOptions options;
+  options.fps = 25;
+  const AnimationResult r = animate_file(corpus_->wav(utt), *model_, options);
+  EXPECT_EQ(r.source, "recognised");
+  EXPECT_EQ(r.method, face::parse_method(model_->face.selection.method));
+  EXPECT_EQ(static_cast<long>(r.animation.frames.size()), std::lround(r.duration_s * 25));
+  EXPECT_EQ(r.animation.components, model_->face.pca.num_components());
+  ASSERT_GT(r.synthesis.track.size(), 0u);
+  // The mouth moves during the word and rests at the closed mouth before it.
+  double speech = 0;
+  for (const scene::FaceState& f : r.animation.frames) speech = std::max<double>(speech, std::abs(f.weights[0]));
+  EXPECT_GT(speech, 0.5);
+  EXPECT_LT(std::abs(r.animation.frames.front().weights[0]), 0.5 * speech);
+}
+
+TEST_F(PipelineTest, ScriptGuidedAnimationFollowsTheScript) {
+  const std::string utt = corpus_->test.front();
+  const auto speech = load_speech(*corpus_, {utt});
+  AnimateOptions options;
+  options.script_phones = speech.front().phones;  // the corpus's own phones
+  options.method = "v";
+  const AnimationResult r = animate_file(corpus_->wav(utt), *model_, options);
+  EXPECT_EQ(r.source, "script");
+  EXPECT_TRUE(r.script_check.matches) << r.script_check.worst_gap;
+  std::printf("correct script: worst window median gap %.2f, mean gap %.2f\n", r.script_check.worst_gap, r.script_check.mean_gap);
+  // The debug track's phone sequence is the script's (silences aside).
+  std::vector<std::string> seen;
+  for (const face::FrameDebug& f : r.synthesis.track)
+    if ((seen.empty() || seen.back() != f.phone)) seen.push_back(f.phone);
+  std::vector<std::string> expected;
+  for (const std::string& p : speech.front().phones) if (p != "sp") expected.push_back(p);
+  std::vector<std::string> got;
+  for (const std::string& p : seen) if (p != "sp") got.push_back(p);
+  EXPECT_EQ(got, expected);
+}
+
+TEST_F(PipelineTest, AWrongScriptIsRefusedWithTheTimeWhereItBreaks) {
+  // The longest test word's audio against a script of other, unrelated words.
+  const std::string utt = corpus_->test.back();
+  AnimateOptions options;
+  options.script_phones = phones_of_text("zoo, zoo, zoo, zoo, zoo, zoo", "en");
+  const std::string message = testing::error_message([&] { animate_file(corpus_->wav(utt), *model_, options); });
+  EXPECT_NE(message.find("does not match the audio from"), std::string::npos) << message;
+  EXPECT_NE(message.find(corpus_->wav(utt).string()), std::string::npos) << message;
+}
+
+TEST(Script, EmptyOrUnpronounceableTextIsAnError) {
+  EXPECT_NE(testing::error_message([] { phones_of_text("  \n", "en"); }).find("empty"), std::string::npos);
+  const std::string dots = testing::error_message([] { phones_of_text("...", "en"); });
+  EXPECT_NE(dots.find("nothing espeak-ng can pronounce"), std::string::npos) << dots;
+  EXPECT_NE(testing::error_message([] { phones_of_text(" ", "en"); }).find("empty"),
+            std::string::npos);
+  const std::vector<std::string> phones = phones_of_text("Map the mouth.", "en");
+  EXPECT_EQ(phones.front(), "sil");
+  EXPECT_EQ(phones.back(), "sil");
+  EXPECT_EQ(std::vector<std::string>(phones.begin() + 1, phones.begin() + 4), (std::vector<std::string>{"M", "AE", "P"}));
+}
+
+TEST_F(PipelineTest, EvaluateReportsTheDefaultMethodAndEveryMethod) {
+  const Evaluation e = evaluate(*model_, *corpus_);
+  EXPECT_EQ(e.closed.names, corpus_->train);
+  EXPECT_EQ(e.open.names, corpus_->test);
+  for (const face::Method m : face::all_methods()) {
+    EXPECT_GT(e.table.closed.at(face::to_string(m)), 0);
+    EXPECT_GT(e.table.open.at(face::to_string(m)), 0);
+  }
+  EXPECT_EQ(e.table.default_method, model_->face.selection.method);
+  const auto j = e.table.to_json();
+  EXPECT_EQ(j.at("default_method"), model_->face.selection.method);
+  EXPECT_GT(j.at("cross_validation").at("error_mm").get<double>(), 0);
+}
+
+TEST_F(PipelineTest, WriteAnimationIsJsonWithTheDebugTrackOrCsvBesideIt) {
+  AnimateOptions options;
+  const AnimationResult r = animate_file(corpus_->wav(corpus_->train.front()), *model_, options);
+  write_animation(dir_->path() / "a.json", r);
+  write_animation(dir_->path() / "a.csv", r);
+  EXPECT_EQ(scene::read_animation(dir_->path() / "a.json").frames.size(), r.animation.frames.size());
+  EXPECT_EQ(scene::read_animation(dir_->path() / "a.csv").frames.size(), r.animation.frames.size());
+  EXPECT_TRUE(fs::exists(dir_->path() / "a.csv.debug.csv"));
+}
+
+TEST(Plot, GnuplotQuotingKeepsNamesAsData) {
+  EXPECT_EQ(gnuplot_quote("x';system(\"touch${IFS}pwned\");a='"), "'x'';system(\"touch${IFS}pwned\");a='''");
+  EXPECT_EQ(gnuplot_quote("a\nb\\c$(id)"), "'a?b\\c$(id)'");
+}
+
+TEST_F(PipelineTest, PlotWithAHostileUtteranceNameRunsNothing) {
+  if (!fs::exists("/usr/bin/gnuplot")) GTEST_SKIP() << "gnuplot not installed";
+  const Evaluation e = evaluate(*model_, *corpus_);
+  face::EvalUtterance u = e.open.decoded.front();
+  const fs::path out = dir_->path() / "plots $(touch pwned2) 'q'";
+  fs::create_directories(out);
+  for (const std::string name : {"x';system(\"touch${IFS}pwned\");a='", "a\"b\\c\n$(touch pwned3)"}) {
+    u.name = name;
+    plot_utterance(*model_, u, out / "p.png");
+    EXPECT_TRUE(fs::exists(out / "p.png"));
+  }
+  for (const fs::path& where : {fs::current_path(), out, dir_->path()})
+    for (const char* f : {"pwned", "pwned2", "pwned3"}) EXPECT_FALSE(fs::exists(where / f)) << where / f;
+}
+
+}  // namespace
+}  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+namespace {
+
+TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
+  const SpeechFaceModel model = load_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model");
+  if (model.face.selection.method.empty()) {
+    EXPECT_EQ(resolve_method(model.face, ""), face::Method::psv_mge);  // the default before selection existed
+    EXPECT_EQ(model.face.tables.shrinkage, 0);
+  }
+  // 0.3 s of silence: recognised as silence, the face stays at the closed mouth.
+  const Eigen::MatrixXf features = audio::compute_features(std::vector<float>(4800, 0.0f));
+  const AnimationResult r = animate(features, 0.3, model, {}, "silence");
+  EXPECT_EQ(r.animation.frames.size(), 8u);
+}
+
+}  // namespace
+}  // namespace speechface::pipeline

@@ -1,0 +1,44 @@
+// Transcript-guided animation: when the script is known (the usual case for an animator),
+// its phones come from espeak-ng (the corpus generator's phone mapping) and the audio is
+// force-aligned to them instead of recognised. A script that does not belong to the audio
+// is caught by comparing the aligned path's acoustic log-likelihood with free recognition's,
+// frame by frame: where the text and speech part, the forced path is dragged through wrong
+// phones and falls far below what the recogniser finds.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "hmm/decode.h"
+#include "hmm/hmm_set.h"
+
+namespace speechface::pipeline {
+
+// The phones espeak-ng reads in `text` (UTF-8; numbers and punctuation as espeak reads
+// them; a pause at punctuation becomes "sp"), with "sil" at both ends. `language` en | ja.
+// Throws Error for an empty or unpronounceable text.
+std::vector<std::string> phones_of_text(const std::string& text, const std::string& language);
+
+struct ScriptCheckOptions {
+  // Median per-frame log-likelihood gap (recognised - aligned, nats) in a window above which
+  // the script is taken not to match. Chosen on 30 LJ Speech clips of ../shared (the shipped
+  // model's training voice) with their own and with another clip's text: own texts peak at
+  // 0-5.0, other texts at 11.4-24.7 (docs/benchmarks.md); 8 sits between. The two own texts
+  // over it really differ from the speech ("e.g." read as "for example", "Messrs.").
+  double max_window_gap = 8.0;
+  int window_frames = 50;  // 0.5 s
+};
+
+struct ScriptCheck {
+  bool matches = true;
+  double mean_gap = 0;       // over the whole utterance, nats per frame
+  double worst_gap = 0;      // of the worst window
+  double break_time_s = -1;  // start of the first window over the limit; < 0 when none
+};
+
+// `aligned` and `recognised`: the state per frame of the same features.
+ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features,
+                         const std::vector<hmm::FrameState>& aligned, const std::vector<hmm::FrameState>& recognised,
+                         const ScriptCheckOptions& options = {});
+
+}  // namespace speechface::pipeline
