@@ -23,7 +23,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# The demo needs one binary: build only it (make test builds the rest).
+demo: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target speechface
 	@bash tools/run-demo.sh $(SPEECHFACE)
 
 test: build

@@ -8,23 +8,20 @@ cd "$(dirname "$0")/.."
 sf=$(realpath "${1:-build/speechface}")
 out=out/demo
 rm -rf "$out"
-mkdir -p "$out/png"
+mkdir -p "$out"
 
 sentence="Speech goes in, and a talking face comes out. Map the mouth, open the jaw, and close the lips."
 espeak-ng -v en-us -s 140 -w "$out/speech.wav" "$sentence"
 "$sf" render scenes/demo.toml   # audio-driven: animates the speech, then renders it
 
-# Previews: tone-map each frame to sRGB, then H.264 with the audio, and a contact sheet.
+# Previews straight from the EXRs, one ffmpeg process each (no process per frame): its EXR
+# reader applies the sRGB transfer curve to the linear beauty (-apply_trc), then H.264 with
+# the audio, and a contact sheet of every 10th frame (5 across, 1600 px wide).
 frames=("$out"/frames/frame_*.exr)
-for f in "${frames[@]}"; do
-  oiiotool "$f" --ch R,G,B --colorconvert linear sRGB -d uint8 -o "$out/png/$(basename "${f%.exr}").png"
-done
-ffmpeg -loglevel error -y -framerate 25 -i "$out/png/frame_%04d.png" -i "$out/speech.wav" \
+ffmpeg -loglevel error -y -apply_trc iec61966_2_1 -framerate 25 -i "$out/frames/frame_%04d.exr" -i "$out/speech.wav" \
   -c:v libx264 -pix_fmt yuv420p -crf 18 -c:a aac -shortest "$out/preview.mp4"
-sheet=()
-for ((i = 0; i < ${#frames[@]}; i += 10)); do sheet+=("$out/png/frame_$(printf %04d "$i").png"); done
 cols=5
-rows=$(( (${#sheet[@]} + cols - 1) / cols ))
-oiiotool "${sheet[@]}" --mosaic "${cols}x${rows}" --resize 1600x0 -o "$out/contact_sheet.png"
-rm -rf "$out/png"
+rows=$(( ((${#frames[@]} + 9) / 10 + cols - 1) / cols ))
+ffmpeg -loglevel error -y -apply_trc iec61966_2_1 -i "$out/frames/frame_%04d.exr" \
+  -vf "select='not(mod(n\\,10))',scale=320:-2,format=rgb24,tile=${cols}x${rows}" -frames:v 1 "$out/contact_sheet.png"
 echo "demo: ${#frames[@]} frames in $out/frames, $out/preview.mp4, $out/contact_sheet.png"
