@@ -105,6 +105,7 @@ LabelFacts read_textgrid_phones(const fs::path& path) {
     }
   }
   if (!found) fail_in_file(path, "expected an interval tier named \"phones\" (Praat long text format)");
+  if (facts.phones.empty()) fail_in_file(path, "no labels: the \"phones\" tier has no interval with a phone in it");
   return facts;
 }
 

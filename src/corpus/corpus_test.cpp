@@ -208,20 +208,38 @@ TEST(CorpusCheck, FindsMismatchesUnknownPhonesAndGaps) {
   EXPECT_EQ(report.to_json()["gap_entries"], 31);
 }
 
+// A Praat long-form TextGrid of 0..1 s whose one "phones" tier holds `intervals`.
+std::string long_textgrid(int count, const std::string& intervals) {
+  return "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = 1\ntiers? <exists>\nsize = 1\n"
+         "item []:\n    item [1]:\n        class = \"IntervalTier\"\n        name = \"phones\"\n        xmin = 0\n"
+         "        xmax = 1\n        intervals: size = " + std::to_string(count) + "\n" + intervals;
+}
+
 TEST(CorpusCheck, ReadsTextGridPhones) {
   testing::TempDir dir;
   make_corpus(dir.path(), 1, 0);
   fs::remove(dir.path() / "lab" / "utt0.lab");
   write_text(dir.path() / "lab" / "utt0.TextGrid",
-             "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = 1\ntiers? <exists>\nsize = 1\n"
-             "item []:\n    item [1]:\n        class = \"IntervalTier\"\n        name = \"phones\"\n        xmin = 0\n"
-             "        xmax = 1\n        intervals: size = 2\n        intervals [1]:\n            xmin = 0\n"
-             "            xmax = 0.3\n            text = \"sil\"\n        intervals [2]:\n            xmin = 0.3\n"
-             "            xmax = 1\n            text = \"o\"\n");
+             long_textgrid(2, "        intervals [1]:\n            xmin = 0\n"
+                              "            xmax = 0.3\n            text = \"sil\"\n        intervals [2]:\n            xmin = 0.3\n"
+                              "            xmax = 1\n            text = \"o\"\n"));
   const CheckReport report = check_corpus(load_corpus(dir.path()));
   EXPECT_TRUE(report.ok()) << report.to_text();
   EXPECT_EQ(report.training_phones, (std::vector<std::string>{"o", "sil"}));
   EXPECT_DOUBLE_EQ(report.utterances[0].label_end_seconds, 1.0);
+}
+
+TEST(CorpusCheck, ATextGridWithOnlyAnEmptyIntervalIsAnErrorNotACrash) {
+  // Issue 19's crash: a valid long-form TextGrid whose phones tier holds one empty interval.
+  testing::TempDir dir;
+  make_corpus(dir.path(), 1, 0);
+  fs::remove(dir.path() / "lab" / "utt0.lab");
+  write_text(dir.path() / "lab" / "utt0.TextGrid",
+             long_textgrid(1, "        intervals [1]:\n            xmin = 0\n            xmax = 1\n            text = \"\"\n"));
+  const CheckReport report = check_corpus(load_corpus(dir.path()));
+  EXPECT_FALSE(report.ok());
+  ASSERT_FALSE(report.errors.empty());
+  EXPECT_NE(report.errors.front().find("utt0.TextGrid: no labels"), std::string::npos) << report.to_text();
 }
 
 }  // namespace

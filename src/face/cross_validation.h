@@ -1,7 +1,8 @@
 // Choosing the synthesis method and its smoothing by K-fold cross-validation inside the
 // training set (never the test set): the training utterances are split into K folds; for
-// each, the tables are trained on the other K-1 and every candidate (method x shrinkage x
-// MGE ridge) synthesises the held-out fold from its forced alignment. The candidate with the
+// each, visemes and tables are trained on the other K-1 (the PCA basis is shared) and every
+// candidate (method x shrinkage x MGE ridge) synthesises the held-out fold from its forced
+// alignment. The candidate with the
 // lowest held-out E whose lip-closure error is no worse than plain PSV's wins (E alone if
 // none qualifies). docs/face-model.md says why these candidates.
 #pragma once
