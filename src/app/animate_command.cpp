@@ -25,6 +25,7 @@ struct AnimateArgs {
   std::string text;
   fs::path text_file;
   std::string language = "en";
+  std::string adapt = pipeline::kDefaultAdaptation;
 };
 
 void animate(const AnimateArgs& a) {
@@ -32,6 +33,7 @@ void animate(const AnimateArgs& a) {
   pipeline::AnimateOptions options;
   options.method = a.method;
   options.fps = a.fps;
+  options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
   const std::string script = script_text(a.text, a.text_file);
   if (!script.empty() || !a.text_file.empty()) {
     try {
@@ -46,6 +48,7 @@ void animate(const AnimateArgs& a) {
   std::printf("%s: %zu frames at %g fps (%.2f s), method %s, %s; 100 Hz lookups: %d psv, %d sv, %d v, %d fallback\n",
               a.out.c_str(), result.animation.frames.size(), a.fps, result.duration_s, face::to_string(result.method),
               result.source.c_str(), c[0], c[1], c[2], c[3]);
+  if (!result.adaptation.empty()) std::printf("%s: speaker adaptation: %s\n", a.out.c_str(), result.adaptation.c_str());
   if (options.script_phones)
     std::printf("%s: script matches the audio (worst 0.5 s window: median %.2f nats/frame below recognition)\n",
                 a.out.c_str(), result.script_check.worst_gap);
@@ -59,10 +62,12 @@ std::string script_text(const std::string& text, const fs::path& text_file) {
 }
 
 void animate_speech(const fs::path& wav, const fs::path& model, const std::string& method, double fps,
-                    const fs::path& out, const std::string& script, const std::string& language) {
+                    const fs::path& out, const std::string& script, const std::string& language,
+                    const std::string& adapt) {
   pipeline::AnimateOptions options;
   options.method = method;
   options.fps = fps;
+  options.speaker.adaptation = pipeline::parse_adaptation(adapt.empty() ? pipeline::kDefaultAdaptation : adapt);
   if (!script.empty()) options.script_phones = pipeline::phones_of_text(script, language);
   pipeline::write_animation(out, pipeline::animate_file(wav, pipeline::load_model(model), options));
 }
@@ -82,6 +87,10 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("--text", a->text, "The script (what is said): forced alignment instead of recognition");
   cmd->add_option("--text-file", a->text_file, "The script from a UTF-8 text file");
   cmd->add_option("--lang", a->language, "Language of the script (en, ja)")->check(CLI::IsMember({"en", "ja"}))
+      ->capture_default_str();
+  cmd->add_option("--adapt", a->adapt,
+                  "Speaker adaptation of the recognition: on (VTLN + MLLR), vtln, mllr, off (docs/benchmarks.md)")
+      ->check(CLI::IsMember(pipeline::adaptation_names()))
       ->capture_default_str();
   cmd->callback([a] { animate(*a); });
 }

@@ -9,7 +9,7 @@ namespace speechface::app {
 // scenes run before they render). `script`: the text when known (forced alignment).
 void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,
                     double fps, const std::filesystem::path& out, const std::string& script = "",
-                    const std::string& language = "en");
+                    const std::string& language = "en", const std::string& adapt = "");
 
 // --text / --text-file (or a scene's text / text_file): the script's text, "" when none.
 std::string script_text(const std::string& text, const std::filesystem::path& text_file);

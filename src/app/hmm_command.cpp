@@ -13,6 +13,7 @@
 #include "audio/features.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "pipeline/speaker.h"
 #include "hmm/labels.h"
 #include "hmm/phone_model.h"
 #include "hmm/training_data.h"
@@ -43,6 +44,8 @@ struct RecognizeOptions {
   std::vector<fs::path> wavs;
   std::string level = "state";
   std::optional<double> lm_scale, insertion_penalty;
+  std::string adapt = "off";
+  double adapt_ridge = hmm::AdaptationOptions{}.ridge_frames;
 };
 
 // HTK label times: 100 ns units, 10 ms frames.
@@ -137,8 +140,17 @@ void recognize(const RecognizeOptions& o) {
   if (o.lm_scale) model.decode.lm_scale = *o.lm_scale;
   if (o.insertion_penalty) model.decode.insertion_penalty = *o.insertion_penalty;
   for (const fs::path& wav : o.wavs) {
-    const Eigen::MatrixXf features = audio::read_features(wav).features;
-    const hmm::DecodedPath path = hmm::recognize_path(model.hmms, model.bigram, features, model.decode);
+    hmm::DecodedPath path;
+    if (o.adapt != "off") {
+      pipeline::SpeakerOptions speaker;
+      speaker.adaptation = pipeline::parse_adaptation(o.adapt);
+      speaker.mllr.ridge_frames = o.adapt_ridge;
+      const pipeline::SpeakerRecognition r = pipeline::recognize_speaker(model, audio::read_speech(wav), speaker);
+      std::fprintf(stderr, "hmm recognize: %s: %s\n", wav.c_str(), r.note.c_str());
+      path = r.path;
+    } else {
+      path = hmm::recognize_path(model.hmms, model.bigram, audio::read_features(wav).features, model.decode);
+    }
     const fs::path lab = o.out / (wav.stem().string() + ".lab");
     hmm::write_htk_lab(lab, state_labels(model.hmms, path, o.level == "state"));
     std::printf("%s\n", lab.c_str());
@@ -181,6 +193,12 @@ void add_hmm_commands(CLI::App& hmm) {
   rec_cmd->add_option("--level", r->level, "Label level")->check(CLI::IsMember({"state", "phone"}))->capture_default_str();
   rec_cmd->add_option("--lm-scale", r->lm_scale, "Override the model's tuned LM scale")->check(CLI::Range(0.0, 100.0));
   rec_cmd->add_option("--insertion-penalty", r->insertion_penalty, "Override the model's tuned insertion penalty");
+  rec_cmd->add_option("--adapt", r->adapt, "Unsupervised speaker adaptation: vtln (filterbank warp), mllr (mean transform), on (both), off")
+      ->check(CLI::IsMember(pipeline::adaptation_names()))
+      ->capture_default_str();
+  rec_cmd->add_option("--adapt-ridge", r->adapt_ridge, "Prior of the MLLR transform towards identity, in frames")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   rec_cmd->add_option("wavs", r->wavs, "Speech files")->required()->check(CLI::ExistingFile);
   rec_cmd->callback([r] { recognize(*r); });
 }

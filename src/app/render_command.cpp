@@ -87,7 +87,7 @@ void add_render_command(CLI::App& root) {
       if (!(o->resume && std::filesystem::exists(scene.animation.file)))
         animate_speech(scene.animation.audio, scene.animation.model, scene.animation.method, scene.output.fps,
                        scene.animation.file, script_text(scene.animation.text, scene.animation.text_file),
-                       scene.animation.language);
+                       scene.animation.language, scene.animation.adapt);
     }
     install_interrupt_handler();
     const render::RenderJobResult r = render::run_render_job(scene, job);

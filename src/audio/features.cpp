@@ -36,8 +36,14 @@ Eigen::MatrixXf mel_filterbank(const FeatureOptions& o) {
   const double low = hz_to_mel(o.low_hz), high = hz_to_mel(o.high_hz);
   const double spacing = (high - low) / (channels + 1);
   Eigen::MatrixXf bank = Eigen::MatrixXf::Zero(channels, kFftSize / 2 + 1);
+  const double nyquist = kSampleRate / 2.0, alpha = o.warp;
+  // HTK's cut-off: the warp is linear up to 0.85 of Nyquist (scaled so alpha f stays below it).
+  const double cut = 0.85 * nyquist * std::min(1.0, 1.0 / alpha);
+  auto warped = [&](double f) {
+    return f <= cut ? alpha * f : alpha * cut + (nyquist - alpha * cut) * (f - cut) / (nyquist - cut);
+  };
   for (int k = 1; k < kFftSize / 2; ++k) {
-    const double mel = hz_to_mel(static_cast<double>(k) * kSampleRate / kFftSize);
+    const double mel = hz_to_mel(warped(static_cast<double>(k) * kSampleRate / kFftSize));
     for (int j = 0; j < channels; ++j) {
       const double centre = low + (j + 1) * spacing;
       const double weight = 1.0 - std::abs(mel - centre) / spacing;
@@ -80,6 +86,7 @@ Eigen::MatrixXf regression_deltas(const Eigen::MatrixXf& x, int window) {
 }
 
 void check(const FeatureOptions& o) {
+  if (!(o.warp >= 0.7f && o.warp <= 1.4f)) throw Error("features: warp must lie in [0.7, 1.4]");
   if (o.mel_channels < kCepstra + 1) throw Error("features: mel_channels must be at least 13 for 12 cepstra");
   if (!(o.low_hz >= 0.0f && o.low_hz < o.high_hz && o.high_hz <= kSampleRate / 2.0f)) {
     throw Error("features: filterbank range must satisfy 0 <= low_hz < high_hz <= 8000");

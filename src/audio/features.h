@@ -27,6 +27,10 @@ struct FeatureOptions {
   float high_hz = 8000.0f;        // (Nyquist at 16 kHz)
   int lifter = 22;                // HTK sinusoidal lifter L; 0 or 1 = none
   int delta_window = 2;           // regression deltas over +-2 frames (HTK DELTAWINDOW)
+  // Vocal tract length normalisation: the frequency axis under the filterbank is scaled by
+  // this factor (HTK's WARPFREQ, piecewise linear: alpha f up to a cut-off, then a straight
+  // line to Nyquist so the band stays covered). 1 = none; speakers' factors lie in ~0.85-1.15.
+  float warp = 1.0f;
 };
 
 // Frames of 16 kHz samples -> one row per frame, kFeatureDim columns.

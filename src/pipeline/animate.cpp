@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "audio/audio.h"
 #include "audio/features.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -23,7 +24,7 @@ face::Method resolve_method(const face::FaceModelFile& model, const std::string&
 }
 
 AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, const SpeechFaceModel& model,
-                        const AnimateOptions& options, const std::string& where) {
+                        const AnimateOptions& options, const std::string& where, std::span<const float> samples) {
   if (!(options.fps > 0) || !std::isfinite(options.fps)) throw Error(where + ": the frame rate must be positive");
   AnimationResult result;
   result.method = resolve_method(model.face, options.method);
@@ -52,6 +53,11 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         }
         path = to_state_path(set, aligned);
         result.source = "script";
+      } else if (options.speaker.adaptation != Adaptation::off && !samples.empty()) {
+        const SpeakerRecognition r = recognize_speaker(model.phones, samples, options.speaker);
+        path = to_state_path(set, r.path.frames);
+        result.adaptation = r.note;
+        result.source = "recognised";
       } else {
         path = to_state_path(set, hmm::recognize(set, model.phones.bigram, features, model.phones.decode));
         result.source = "recognised";
@@ -94,6 +100,11 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
 }
 
 AnimationResult animate_file(const fs::path& wav, const SpeechFaceModel& model, const AnimateOptions& options) {
+  if (options.speaker.adaptation != Adaptation::off && !options.script_phones) {
+    const std::vector<float> samples = audio::read_speech(wav);
+    return animate(audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate, model,
+                   options, wav.string(), samples);
+  }
   const auto [features, duration] = audio::read_features(wav);
   return animate(features, duration, model, options, wav.string());
 }

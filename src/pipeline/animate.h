@@ -16,6 +16,7 @@
 #include "face/synthesis.h"
 #include "pipeline/model_folder.h"
 #include "pipeline/script.h"
+#include "pipeline/speaker.h"
 #include "scene/animation.h"
 
 namespace speechface::pipeline {
@@ -31,6 +32,8 @@ struct AnimateOptions {
   // of recognition. See pipeline/script.h for text -> phones and the mismatch check.
   std::optional<std::vector<std::string>> script_phones;
   ScriptCheckOptions script_check;
+  // Speaker adaptation of the recognition (pipeline/speaker.h); not used with a script.
+  SpeakerOptions speaker;
 };
 
 struct AnimationResult {
@@ -41,6 +44,7 @@ struct AnimationResult {
   double frame_rate = 100;    // of the debug track
   std::string source;         // "recognised", "script" or "too-short"
   ScriptCheck script_check;   // with a script: how well it matched the audio
+  std::string adaptation;     // what speaker adaptation did (empty: none asked for)
 };
 
 // The method a job uses: `requested` when given, else the one the model selected by
@@ -48,9 +52,11 @@ struct AnimationResult {
 face::Method resolve_method(const face::FaceModelFile& model, const std::string& requested);
 
 // `where` names the audio in errors. Throws Error.
+// `samples` (16 kHz) are needed only for speaker adaptation (VTLN recomputes the features).
 AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, const SpeechFaceModel& model,
-                        const AnimateOptions& options, const std::string& where);
-// Streamed: a long recording is never held as samples, only as its 100 Hz features.
+                        const AnimateOptions& options, const std::string& where, std::span<const float> samples = {});
+// Streamed: a long recording is never held as samples, only as its 100 Hz features
+// (except with speaker adaptation, which needs the samples).
 AnimationResult animate_file(const std::filesystem::path& wav, const SpeechFaceModel& model,
                              const AnimateOptions& options);
 

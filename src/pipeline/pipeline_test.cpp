@@ -228,3 +228,45 @@ TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
 
 }  // namespace
 }  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+namespace {
+
+TEST(Speaker, AdaptationOnASecondOfAudioFallsBackToTheUnadaptedModelAndSaysSo) {
+  const SpeechFaceModel model = load_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model");
+  const corpus::SyntheticSpeaker speaker = corpus::make_synthetic_speaker(corpus::Language::english, 3);
+  const corpus::GeneratedUtterance word = corpus::generate_utterance(corpus::Language::english, "pie", speaker, 1);
+  std::vector<float> samples;
+  for (const int16_t s : word.samples) samples.push_back(static_cast<float>(s) / 32768.0f);
+  SpeakerOptions options;
+  options.adaptation = Adaptation::on;
+  const SpeakerRecognition r = recognize_speaker(model.phones, samples, options);
+  EXPECT_NE(r.note.find("no VTLN"), std::string::npos) << r.note;
+  EXPECT_NE(r.note.find("no MLLR"), std::string::npos) << r.note;
+  EXPECT_EQ(r.warp, 1.0f);
+  const hmm::DecodedPath plain =
+      hmm::recognize_path(model.phones.hmms, model.phones.bigram, audio::compute_features(samples), model.phones.decode);
+  EXPECT_EQ(r.path.frames, plain.frames);
+  EXPECT_THROW(parse_adaptation("auto-ish"), Error);
+}
+
+TEST(Speaker, VtlnAndMllrAdaptToASentenceAndKeepTheWarpOfTheTrainingVoice) {
+  // A sentence of the shipped model's own kind of speech (espeak-ng en-us): enough speech to
+  // adapt, and VTLN should find no better warp than about 1.
+  const SpeechFaceModel model = load_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model");
+  const corpus::SyntheticSpeaker speaker = corpus::make_synthetic_speaker(corpus::Language::english, 1);
+  const corpus::GeneratedUtterance s = corpus::generate_utterance(
+      corpus::Language::english, "Map the mouth, open the jaw, and close the lips before the vowels.", speaker, 2);
+  std::vector<float> samples;
+  for (const int16_t x : s.samples) samples.push_back(static_cast<float>(x) / 32768.0f);
+  SpeakerOptions options;
+  options.adaptation = Adaptation::on;
+  const SpeakerRecognition r = recognize_speaker(model.phones, samples, options);
+  EXPECT_TRUE(r.mllr.adapted) << r.note;
+  EXPECT_GT(r.mllr.log_likelihood_after, r.mllr.log_likelihood_before) << r.note;
+  EXPECT_NEAR(r.warp, 1.0f, 0.061f) << r.note;
+  EXPECT_NE(r.note.find("VTLN warp"), std::string::npos) << r.note;
+}
+
+}  // namespace
+}  // namespace speechface::pipeline

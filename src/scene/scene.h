@@ -88,6 +88,7 @@ struct AnimationSettings {
   std::string text;
   std::filesystem::path text_file;
   std::string language = "en";
+  std::string adapt;  // speaker adaptation (pipeline/speaker.h names); empty: the default
   FaceState constant;          // used when `file` is empty
 };
 

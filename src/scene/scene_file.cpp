@@ -344,6 +344,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.text = f.string("text", "");
     scene.animation.text_file = f.path("text_file");
     scene.animation.language = f.choice("language", "en", {"en", "ja"});
+    if (t->contains("adapt")) scene.animation.adapt = f.choice("adapt", "", {"off", "vtln", "mllr", "on"});
     if (!scene.animation.text.empty() && !scene.animation.text_file.empty())
       f.fail(*t->get("text_file"), "text_file", "give text or text_file, not both");
     if ((!scene.animation.text.empty() || !scene.animation.text_file.empty()) && scene.animation.audio.empty())

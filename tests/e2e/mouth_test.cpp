@@ -105,8 +105,12 @@ TEST(EndToEnd, TheRenderedMouthOpensOnVowelsAndClosesOnBilabials) {
   corpus::write_wav(dir.path() / "speech.wav", utt.samples, corpus::kCorpusSampleRate);
 
   const std::string exe = SPEECHFACE_EXE;
+  // The references were rendered from the unadapted recognition; this test is about the
+  // chain from a state path to pixels, so it pins that path (adaptation has its own tests
+  // and benchmark). With --adapt on the semantic checks below hold as well (checked
+  // 2026-12-16); only the goldens differ.
   ASSERT_EQ(run(exe + " animate " + (dir.path() / "speech.wav").string() + " --model " + (kSource / "assets/model").string() +
-                " --fps 25 --out " + (dir.path() / "anim.json").string()),
+                " --adapt off --fps 25 --out " + (dir.path() / "anim.json").string()),
             0);
 
   std::vector<Shot> shots = pick_shots(utt.phones);

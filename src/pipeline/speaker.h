@@ -1,0 +1,48 @@
+// Recognition that adapts to the speaker (unsupervised: the content is unknown).
+//   vtln: vocal tract length normalisation. Recognise, then pick the filterbank warp whose
+//         features give the recognised phones the highest forced-alignment likelihood
+//         (HTK's VTLN search over a grid of factors), and recognise the warped features.
+//   mllr: recognise, adapt the means to that path by MLLR (hmm/adaptation.h), recognise again.
+//   on:   both, VTLN first.
+// Too little speech for either leaves the unadapted result, with the reason in the report.
+#pragma once
+#include <Eigen/Core>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hmm/adaptation.h"
+#include "hmm/phone_model.h"
+
+namespace speechface::pipeline {
+
+enum class Adaptation { off, vtln, mllr, on };
+// What `animate` and audio-driven scenes use unless told otherwise; why: docs/benchmarks.md.
+inline constexpr const char* kDefaultAdaptation = "on";
+Adaptation parse_adaptation(const std::string& name);  // "off" | "vtln" | "mllr" | "on"
+std::vector<std::string> adaptation_names();
+
+struct SpeakerOptions {
+  Adaptation adaptation = Adaptation::off;
+  // VTLN searches coarse then fine: the coarse grid, then +-fine_step around its best.
+  std::vector<float> warps{0.88f, 0.94f, 1.0f, 1.06f, 1.12f};
+  float fine_step = 0.02f;
+  // The warp is chosen on at most this much of the recording (a speaker's warp does not
+  // change within it), so its cost does not grow with the recording's length.
+  double vtln_seconds = 15.0;
+  hmm::AdaptationOptions mllr;
+};
+
+struct SpeakerRecognition {
+  hmm::DecodedPath path;
+  Eigen::MatrixXf features;  // what the path was decoded from (warped when VTLN chose so)
+  float warp = 1.0f;
+  hmm::AdaptationReport mllr;
+  std::string note;          // one line for the user: what was adapted, or why not
+};
+
+// `samples`: 16 kHz mono speech.
+SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
+                                     const SpeakerOptions& options);
+
+}  // namespace speechface::pipeline
