@@ -48,6 +48,14 @@ struct RecognizeOptions {
   double adapt_ridge = hmm::AdaptationOptions{}.ridge_frames;
 };
 
+struct AdaptOptions {
+  fs::path model, data, out;
+  std::vector<fs::path> wavs;
+  std::string list = "train";
+  double ridge = hmm::AdaptationOptions{}.ridge_frames;
+  int threads = 0;
+};
+
 // HTK label times: 100 ns units, 10 ms frames.
 constexpr int64_t kFrameUnits = 100000;
 
@@ -118,6 +126,29 @@ void train(const TrainOptions& o) {
               model.hmms.model_count(), o.mixtures, model.decode.lm_scale, model.decode.insertion_penalty);
 }
 
+// One speaker's recordings -> an adapted model folder (the face model beside it is kept).
+void adapt(const AdaptOptions& o) {
+  if (o.data.empty() == o.wavs.empty()) throw Error("hmm adapt: give --data DIR (with labels) or WAV files, not both");
+  const hmm::PhoneModel model = hmm::load_phone_model(o.model);
+  std::vector<hmm::TrainingUtterance> speech;
+  if (!o.data.empty()) {
+    speech = hmm::load_utterances(hmm::find_data(o.data, o.list), o.threads);
+  } else {
+    for (const fs::path& wav : o.wavs) speech.push_back({wav.stem().string(), audio::read_features(wav).features, {}, {}});
+  }
+  hmm::AdaptationOptions options;
+  options.ridge_frames = o.ridge;
+  hmm::AdaptationReport report;
+  const hmm::PhoneModel adapted = pipeline::adapt_to_speaker(model, speech, options, &report);
+  if (!report.adapted) throw Error("hmm adapt: not adapted: " + report.reason + " (nothing written)");
+  hmm::save_phone_model(o.out, adapted);
+  if (fs::exists(o.model / "face.json") && !fs::equivalent(o.model, o.out))
+    fs::copy_file(o.model / "face.json", o.out / "face.json", fs::copy_options::overwrite_existing);
+  std::printf("%s: means adapted (%s) on %ld frames of %zu recordings: log-likelihood/frame %.2f -> %.2f\n",
+              o.out.c_str(), o.data.empty() ? "unsupervised" : "supervised", report.frames, speech.size(),
+              report.log_likelihood_before, report.log_likelihood_after);
+}
+
 void align(const AlignOptions& o) {
   const hmm::PhoneModel model = hmm::load_phone_model(o.model);
   const hmm::DataFolder folder = hmm::find_data(o.data, o.list);
@@ -185,6 +216,19 @@ void add_hmm_commands(CLI::App& hmm) {
   align_cmd->add_option("--list", a->list, "Corpus list to align (<list>.list)")->capture_default_str();
   align_cmd->add_option("--threads", a->threads, "Feature threads (0: all cores)")->check(CLI::Range(0, 1024));
   align_cmd->callback([a] { align(*a); });
+
+  auto d = std::make_shared<AdaptOptions>();
+  CLI::App* adapt_cmd = hmm.add_subcommand("adapt", "MLLR speaker adaptation of a model to one speaker's recordings");
+  adapt_cmd->add_option("--model", d->model, "Model folder (from `hmm train` or `face train`)")->required();
+  adapt_cmd->add_option("--data", d->data, "The speaker's corpus folder or wav/ + phones/ folder (supervised)");
+  adapt_cmd->add_option("--out", d->out, "Adapted model folder to write")->required();
+  adapt_cmd->add_option("--list", d->list, "Corpus list to use (<list>.list)")->capture_default_str();
+  adapt_cmd->add_option("--ridge", d->ridge, "Prior of the transform towards identity, in frames")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  adapt_cmd->add_option("--threads", d->threads, "Feature threads (0: all cores)")->check(CLI::Range(0, 1024));
+  adapt_cmd->add_option("wavs", d->wavs, "The speaker's recordings without labels (unsupervised)")->check(CLI::ExistingFile);
+  adapt_cmd->callback([d] { adapt(*d); });
 
   auto r = std::make_shared<RecognizeOptions>();
   CLI::App* rec_cmd = hmm.add_subcommand("recognize", "Free phone recognition (content unknown) to .lab files");

@@ -16,6 +16,7 @@
 #include "pipeline/plot.h"
 #include "pipeline/script.h"
 #include "pipeline/train_face.h"
+#include "hmm/synthetic_test_data.h"
 #include "testing.h"
 
 namespace speechface::pipeline {
@@ -266,6 +267,38 @@ TEST(Speaker, VtlnAndMllrAdaptToASentenceAndKeepTheWarpOfTheTrainingVoice) {
   EXPECT_GT(r.mllr.log_likelihood_after, r.mllr.log_likelihood_before) << r.note;
   EXPECT_NEAR(r.warp, 1.0f, 0.061f) << r.note;
   EXPECT_NE(r.note.find("VTLN warp"), std::string::npos) << r.note;
+}
+
+}  // namespace
+}  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+namespace {
+
+TEST(Speaker, AdaptToSpeakerPoolsRecordingsSupervisedOrNot) {
+  const hmm::HmmSet set = hmm::testdata::true_models();
+  hmm::HmmSet shifted = set;  // another speaker: every mean moved by +1.5
+  for (std::size_t s = 0; s < shifted.states().size(); ++s)
+    for (hmm::Gaussian& g : shifted.state(static_cast<int>(s)).gmm.components) g.mean.array() += 1.5;
+  hmm::PhoneModel model{set, hmm::PhoneBigram::uniform(set.model_count()), {}, {}};
+  std::vector<hmm::TrainingUtterance> labelled, unlabelled;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    hmm::TrainingUtterance u = hmm::testdata::draw(shifted, {"sil", "a", "b", "c", "d", "sil"}, seed).utterance;
+    u.segments.clear();
+    labelled.push_back(u);
+    u.phones.clear();
+    unlabelled.push_back(u);
+  }
+  hmm::AdaptationOptions options;
+  options.blocks = {{0, 4}};
+  for (const auto* speech : {&labelled, &unlabelled}) {
+    hmm::AdaptationReport report;
+    const hmm::PhoneModel adapted = adapt_to_speaker(model, *speech, options, &report);
+    ASSERT_TRUE(report.adapted) << report.reason;
+    EXPECT_GT(report.log_likelihood_after, report.log_likelihood_before + 0.5);
+    const Eigen::VectorXd moved = adapted.hmms.states()[4].gmm.components[0].mean - set.states()[4].gmm.components[0].mean;
+    EXPECT_NEAR(moved.mean(), 1.5, 0.3);
+  }
 }
 
 }  // namespace

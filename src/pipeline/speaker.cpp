@@ -117,3 +117,26 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
 }
 
 }  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+
+hmm::PhoneModel adapt_to_speaker(const hmm::PhoneModel& model, const std::vector<hmm::TrainingUtterance>& speech,
+                                 const hmm::AdaptationOptions& options, hmm::AdaptationReport* report) {
+  std::vector<const Eigen::MatrixXf*> features;
+  std::vector<std::vector<hmm::FrameState>> paths;
+  for (const hmm::TrainingUtterance& u : speech) {
+    try {
+      paths.push_back(u.phones.empty()
+                          ? hmm::recognize(model.hmms, model.bigram, u.features, model.decode)
+                          : hmm::force_align(model.hmms, u.features, u.phones));
+    } catch (const Error& e) {
+      throw Error(u.name + ": " + e.what());
+    }
+    features.push_back(&u.features);
+  }
+  hmm::PhoneModel out = model;
+  out.hmms = hmm::adapt_means(model.hmms, features, paths, options, report);
+  return out;
+}
+
+}  // namespace speechface::pipeline

@@ -13,6 +13,7 @@
 
 #include "hmm/adaptation.h"
 #include "hmm/phone_model.h"
+#include "hmm/train.h"
 
 namespace speechface::pipeline {
 
@@ -44,5 +45,16 @@ struct SpeakerRecognition {
 // `samples`: 16 kHz mono speech.
 SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
                                      const SpeakerOptions& options);
+
+}  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+
+// One speaker's recordings -> the model's means adapted to them by MLLR (pooled over all
+// recordings: more data than one clip, so a stronger transform). Supervised when every
+// utterance has phones (forced alignment), else unsupervised (recognition). Returns the
+// model unchanged, with the reason in the report, when there is too little speech.
+hmm::PhoneModel adapt_to_speaker(const hmm::PhoneModel& model, const std::vector<hmm::TrainingUtterance>& speech,
+                                 const hmm::AdaptationOptions& options, hmm::AdaptationReport* report = nullptr);
 
 }  // namespace speechface::pipeline
