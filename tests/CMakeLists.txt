@@ -51,6 +51,12 @@ if(EXISTS ${SPEECHFACE_C3D_DIR}/Qualisys.c3d)
   add_test(NAME e2e.markers_info_qualisys COMMAND speechface markers info ${SPEECHFACE_C3D_DIR}/Qualisys.c3d --format json)
   set_tests_properties(e2e.markers_info_qualisys PROPERTIES LABELS e2e
     PASS_REGULAR_EXPRESSION "\"markers\": 55,[ \n]+\"rate\": 200.0,[ \n]+\"frames\": 340,[ \n]+\"first_frame\": 705")
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)  # damages a copy of a real C3D
+  add_test(NAME e2e.markers_info_bad_utf8
+           COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DPYTHON=${Python3_EXECUTABLE}
+                   -DC3D=${SPEECHFACE_C3D_DIR}/Qualisys.c3d -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_bad_utf8
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/markers_bad_utf8.cmake)
+  set_tests_properties(e2e.markers_info_bad_utf8 PROPERTIES LABELS e2e)
   add_test(NAME e2e.markers_info_optotrak COMMAND speechface markers info ${SPEECHFACE_C3D_DIR}/Optotrak.c3d)
   set_tests_properties(e2e.markers_info_optotrak PROPERTIES LABELS e2e
     PASS_REGULAR_EXPRESSION "markers: 54\nrate: 30.0\n.*declared_frames: 1149")

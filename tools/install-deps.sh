@@ -14,7 +14,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtinyobjloader-dev
   libtinygltf-dev  # `export gltf` (src/export)
   # tests, benchmarks, reference tools, previews
-  libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc
+  libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc python3
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)
   assimp-utils  # an independent glTF reader for the export e2e test
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm

@@ -30,7 +30,8 @@ void add_corpus_command(CLI::App& root) {
       ->capture_default_str();
   check->callback([opts] {
     const corpus::CheckReport report = corpus::check_corpus(corpus::load_corpus(opts->dir), opts->check);
-    if (opts->format == "json") std::printf("%s\n", report.to_json().dump(2).c_str());
+    if (opts->format == "json")
+      std::printf("%s\n", report.to_json().dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     else std::printf("%s", report.to_text().c_str());
     std::fflush(stdout);
     if (!report.ok())

@@ -60,13 +60,14 @@ void print_info(const MarkersInfoOptions& opts) {
   info["labels"] = data.labels;
   for (const auto& [key, value] : c3d_facts.items()) info[key] = value;
   if (opts.format == "json") {
-    std::printf("%s\n", info.dump(2).c_str());
+    // Labels from other vendors may hold bytes that are not UTF-8: shown as U+FFFD, not a crash.
+    std::printf("%s\n", info.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return;
   }
   std::printf("file: %s\n", opts.file.c_str());
   for (const auto& [key, value] : info.items()) {
     if (key == "labels") continue;
-    std::printf("%s: %s\n", key.c_str(), value.is_string() ? value.get<std::string>().c_str() : value.dump().c_str());
+    std::printf("%s: %s\n", key.c_str(), value.is_string() ? value.get<std::string>().c_str() : value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   }
   std::string labels;
   for (const std::string& l : data.labels) labels += (labels.empty() ? "" : " ") + l;

@@ -182,6 +182,8 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw Error(source + ": not valid JSON (at byte " + std::to_string(e.byte) + "): " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number too large for a double (1e999999)
+    throw Error(source + ": not readable JSON: " + e.what());
   }
   const Reader r(source);
   if (!j.is_object()) r.fail("(top level)", "expected a JSON object");

@@ -126,6 +126,18 @@ TEST(ModelFile, BadFilesSayWhereAndWhat) {
   }
   testing::TempDir dir;
   EXPECT_THROW(read_face_model(dir.path()), Error);
+  // Issue 19: a number beyond a double's range was an "internal error" naming nothing.
+  std::string text = face_model_to_json(small_model());
+  text.replace(text.find("\"frame_rate\": 100"), 18, "\"frame_rate\": 1e999999");
+  try {
+    face_model_from_json(text, "MODEL/face.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("MODEL/face.json: not"), std::string::npos) << e.what();
+  }
+  // The selection, when present, must name a method that exists.
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["selection"] = {{"method", "psv-magic"}}; }).find("selection.method"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -58,14 +58,20 @@ void HmmSet::validate() const {
       const Gaussian& c = g.components[m];
       if (c.mean.size() != dimension_ || c.variance.size() != dimension_)
         throw Error(where + ": vector size differs from the set's " + std::to_string(dimension_));
-      if ((c.variance.array() <= 0.0).any()) throw Error(where + ": a variance is not positive");
+      // Written so that NaN fails too: NaN compares false with everything.
+      if (!(c.variance.array() > 0.0).all() || !c.variance.allFinite())
+        throw Error(where + ": a variance is not a positive finite number");
+      if (!c.mean.allFinite()) throw Error(where + ": a mean is not a finite number");
+      if (!std::isfinite(c.gconst)) throw Error(where + ": GCONST is not a finite number");
+      if (!(g.weights[m] >= 0.0 && g.weights[m] <= 1.0))
+        throw Error(where + ": mixture weight " + std::to_string(m + 1) + " is not in [0, 1]");
     }
     if (std::abs(sum - 1.0) > 1e-3) throw Error(where + ": mixture weights sum to " + std::to_string(sum));
   }
   for (const HmmModel& m : models_) {
     const Eigen::MatrixXd& a = transitions_[m.transition].probs;
     for (Eigen::Index r = 0; r + 1 < a.rows(); ++r) {
-      if ((a.row(r).array() < 0.0).any() || std::abs(a.row(r).sum() - 1.0) > 1e-3)
+      if (!(a.row(r).array() >= 0.0).all() || !(std::abs(a.row(r).sum() - 1.0) <= 1e-3))
         throw Error("HMM set: model \"" + m.name + "\": transition row " + std::to_string(r + 1) +
                     " does not sum to 1");
     }

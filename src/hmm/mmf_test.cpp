@@ -143,6 +143,14 @@ TEST(Mmf, BadInputNamesTheLineAndWhatWasExpected) {
   EXPECT_NE(error_of(head + "~h \"a\"\n<BEGINHMM>\n<NUMSTATES> 3\n<STATE> 2\n<MEAN> 2\n 1 2\n<VARIANCE> 2\n 1 -1\n")
                 .find("positive variances"),
             std::string::npos);
+  // Issue 19: NaN variances, means and weights were accepted and changed the recognised phones.
+  for (const char* body : {"<MEAN> 2\n 1 2\n<VARIANCE> 2\n 1 nan\n", "<MEAN> 2\n nan 2\n<VARIANCE> 2\n 1 1\n",
+                           "<MEAN> 2\n 1 2\n<VARIANCE> 2\n 1 inf\n"}) {
+    const std::string m = error_of(head + "~h \"a\"\n<BEGINHMM>\n<NUMSTATES> 3\n<STATE> 2\n" + body +
+                                   "<TRANSP> 3\n 0 1 0\n 0 0.5 0.5\n 0 0 0\n<ENDHMM>\n");
+    EXPECT_NE(m.find("bad.mmf"), std::string::npos) << body << " -> " << m;
+    EXPECT_TRUE(m.find("finite") != std::string::npos || m.find("positive") != std::string::npos) << body << " -> " << m;
+  }
   EXPECT_NE(error_of("").find("no <VECSIZE>"), std::string::npos);
   EXPECT_THROW(read_mmf("/nonexistent/hmmdefs"), Error);
 }

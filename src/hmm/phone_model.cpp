@@ -28,7 +28,7 @@ std::string read_text(const fs::path& path) {
 nlohmann::json parse_json(const fs::path& path) {
   try {
     return nlohmann::json::parse(read_text(path));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of a double's range
     fail_in_file(path, std::string("not valid JSON: ") + e.what());
   }
 }

@@ -21,7 +21,7 @@ Animation parse_json(const std::filesystem::path& path, const std::string& text)
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of a double's range
     fail_in_file(path, std::string("not valid JSON: ") + e.what());
   }
   auto need = [&](const char* key) -> const nlohmann::json& {

@@ -53,7 +53,9 @@ class Fields {
     if (!n) return fallback;
     std::optional<double> v = n->value<double>();
     if (!v) fail(*n, key, "expected a number");
-    if (*v < lo || *v > hi)
+    if (!std::isfinite(*v)) fail(*n, key, "expected a finite number, got " + trim(*v));
+    // Written so that NaN fails too (every comparison with NaN is false).
+    if (!(*v >= lo && *v <= hi))
       fail(*n, key, "expected a value in [" + trim(lo) + ", " + trim(hi) + "], got " + trim(*v));
     return *v;
   }
@@ -105,6 +107,7 @@ class Fields {
     for (size_t i = 0; i < 3; ++i) {
       std::optional<double> x = (*a)[i].value<double>();
       if (!x) fail((*a)[i], key, "expected a number");
+      if (!std::isfinite(*x) || std::abs(*x) > 1e30) fail((*a)[i], key, "expected a finite number");
       v[static_cast<int>(i)] = static_cast<float>(*x);
     }
     return v;
@@ -118,6 +121,7 @@ class Fields {
     for (const toml::node& e : *a) {
       std::optional<double> x = e.value<double>();
       if (!x) fail(e, key, "expected a number");
+      if (!std::isfinite(*x) || std::abs(*x) > 1e30) fail(e, key, "expected a finite number");
       out.push_back(static_cast<float>(*x));
     }
     return out;

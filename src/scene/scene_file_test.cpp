@@ -119,6 +119,27 @@ TEST(SceneFile, WrongTypesAndRangesSayWhatWasExpected) {
             std::string::npos);
 }
 
+TEST(SceneFile, NanAndInfinityAreRefusedWithTheKey) {
+  // Issue 19: NaN slipped through `v < lo || v > hi` and rendered empty or NaN frames.
+  struct Case {
+    const char* text;
+    const char* says;
+  } cases[] = {
+      {"[camera]\nfov = nan\n", "[camera] fov: expected a finite number"},
+      {"[camera]\nnear = inf\n", "[camera] near: expected a finite number"},
+      {"[camera]\nposition = [0, nan, 700]\n", "[camera] position: expected a finite number"},
+      {"[[light]]\nintensity = nan\n", "intensity: expected a finite number"},
+      {"[[light]]\ndirection = [nan, 1, 1]\n", "direction: expected a finite number"},
+      {"[animation]\njaw_degrees = nan\n", "jaw_degrees: expected a finite number"},
+      {"[animation]\nweights = [1, nan]\n", "weights: expected a finite number"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = error_of(std::string("[head]\nrig = \"x\"\n") + c.text);
+    EXPECT_NE(message.find("test.toml:"), std::string::npos) << c.text << " -> " << message;
+    EXPECT_NE(message.find(c.says), std::string::npos) << c.text << " -> " << message;
+  }
+}
+
 TEST(SceneFile, BrokenTomlAndMissingHeadAreClear) {
   EXPECT_NE(error_of("[head\nrig = 1").find("test.toml:1:"), std::string::npos);
   EXPECT_NE(error_of("[camera]\nfov = 30\n").find("no [head] table"), std::string::npos);
