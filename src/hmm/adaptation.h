@@ -23,7 +23,7 @@ struct AdaptationOptions {
   int min_class_frames = 300;
   // Pull towards the identity transform, in frames (a prior worth this many frames).
   double ridge_frames = 50;
-  int passes = 2;  // unsupervised: recognise -> adapt -> recognise, this many adapt steps
+  int passes = 1;  // unsupervised: recognise -> adapt -> recognise, this many adapt steps
   // Feature blocks [begin, end) adapted with their own square part of A.
   std::vector<std::pair<int, int>> blocks{{0, 12}, {12, 24}, {24, 25}};
 };

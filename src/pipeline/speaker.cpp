@@ -85,7 +85,23 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
         audio::FeatureOptions f;
         f.warp = out.warp;
         out.features = audio::compute_features(samples, f);
-        out.path = hmm::recognize_path(set, model.bigram, out.features, model.decode);
+        // With MLLR to follow, the recognised phones re-aligned to the warped features are
+        // enough to estimate it from (one recognition saved); without, recognise again.
+        const std::vector<std::string> all = [&] {
+          std::vector<std::string> p;
+          for (const hmm::PhoneSegment& s : out.path.phones) p.push_back(set.model_name(s.model));
+          return p;
+        }();
+        hmm::DecodedPath realigned;
+        bool aligned = false;
+        if (mllr) {
+          try {
+            realigned = hmm::force_align_path(set, out.features, all);
+            aligned = true;
+          } catch (const Error&) {
+          }
+        }
+        out.path = aligned ? std::move(realigned) : hmm::recognize_path(set, model.bigram, out.features, model.decode);
       }
       char note[64];
       std::snprintf(note, sizeof note, "VTLN warp %.2f", out.warp);

@@ -30,7 +30,7 @@ struct SpeakerOptions {
   float fine_step = 0.02f;
   // The warp is chosen on at most this much of the recording (a speaker's warp does not
   // change within it), so its cost does not grow with the recording's length.
-  double vtln_seconds = 15.0;
+  double vtln_seconds = 6.0;
   hmm::AdaptationOptions mllr;
 };
 
