@@ -26,6 +26,8 @@ struct CorpusMakeArgs {
   uint64_t seed = 1;
   bool sentences = false;
   bool force = false;
+  std::string variation = "none";
+  int repeats = 1;
   std::filesystem::path audio_from, hmm;
 };
 
@@ -83,6 +85,12 @@ void add_corpus_make_command(CLI::App& corpus) {
   cmd->add_option("--seed", args->seed, "Speaker (voice, pitch, rate, face) and motion seed")->capture_default_str();
   cmd->add_flag("--sentences", args->sentences, "Speak the sentence list instead of the word list");
   cmd->add_flag("--force", args->force, "Write into a folder that is not empty");
+  cmd->add_option("--variation", args->variation,
+                  "none: every token of a word alike; speech: token-to-token variation of rate, effort, targets and "
+                  "timing (docs/corpus-model.md)")
+      ->check(CLI::IsMember({"none", "speech"}))
+      ->capture_default_str();
+  cmd->add_option("--repeat", args->repeats, "Tokens of every training prompt")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_option("--audio-from", args->audio_from,
                   "Recorded speech instead of espeak-ng: DIR/wav/*.wav + DIR/phones/*.txt (e.g. ../shared/data/ljspeech)")
       ->check(CLI::ExistingDirectory);
@@ -96,6 +104,8 @@ void add_corpus_make_command(CLI::App& corpus) {
     options.seed = args->seed;
     options.sentences = args->sentences;
     options.force = args->force;
+    options.variation = args->variation;
+    options.repeats = args->repeats;
     const auto t0 = std::chrono::steady_clock::now();
     corpus::CorpusSummary s;
     if (!args->audio_from.empty()) {

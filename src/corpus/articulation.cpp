@@ -246,9 +246,28 @@ SpeakerFace make_speaker_face(uint64_t seed) {
   return s;
 }
 
+// Moves every gesture's target and centre by its token's draw, and scales the whole
+// utterance's gestures by its effort (around the rest posture: zero for every parameter).
+void vary(std::vector<Gesture>& gestures, const TokenVariation& v, uint64_t seed) {
+  detail::Rng rng(seed, 0x7a71a7);
+  const double effort = std::max(0.3, 1.0 + v.effort_sd * rng.normal());
+  for (Gesture& g : gestures) {
+    Articulation a = from_array(g.target);
+    const bool shut = a.lip_gap_mm <= 0;  // a closure stays a closure, however it is said
+    a.jaw = std::max(0.0, effort * a.jaw + v.jaw_sd * rng.normal());
+    if (!shut) a.lip_gap_mm = std::max(0.5, effort * a.lip_gap_mm + v.lip_gap_sd_mm * rng.normal());
+    a.spread = std::clamp(effort * a.spread + v.shape_sd * rng.normal(), 0.0, 1.0);
+    a.round = std::clamp(effort * a.round + v.shape_sd * rng.normal(), 0.0, 1.0);
+    g.target = as_array(a);
+    g.centre += v.timing_sd_s * rng.normal();
+  }
+}
+
 std::vector<Articulation> articulate(Language language, const std::vector<TimedPhone>& phones,
-                                     int sample_rate, const std::vector<double>& times) {
-  const std::vector<Gesture> gestures = gestures_of(language, phones, sample_rate);
+                                     int sample_rate, const std::vector<double>& times,
+                                     const TokenVariation& variation, uint64_t variation_seed) {
+  std::vector<Gesture> gestures = gestures_of(language, phones, sample_rate);
+  if (variation.any()) vary(gestures, variation, variation_seed);
   std::vector<Articulation> out;
   out.reserve(times.size());
   for (double t : times) out.push_back(blend(gestures, t));
@@ -262,7 +281,7 @@ MarkerData animate_face(Language language, const std::vector<TimedPhone>& phones
   const int frames = static_cast<int>(std::ceil(duration * options.rate - 1e-9));
   std::vector<double> times(static_cast<size_t>(frames));
   for (int f = 0; f < frames; ++f) times[static_cast<size_t>(f)] = f / options.rate;
-  const std::vector<Articulation> track = articulate(language, phones, sample_rate, times);
+  const std::vector<Articulation> track = articulate(language, phones, sample_rate, times, options.variation, motion_seed);
 
   MarkerData data;
   data.labels = face_marker_names();

@@ -45,16 +45,30 @@ struct SpeakerFace {
 SpeakerFace average_speaker_face();
 SpeakerFace make_speaker_face(uint64_t seed);
 
+// Token-to-token variation: a speaker never says a word twice the same way. All zero (the
+// default) gives the deterministic model of earlier corpora; docs/corpus-model.md gives
+// the magnitudes `corpus make --variation speech` uses and where they come from.
+struct TokenVariation {
+  double effort_sd = 0;     // per utterance: every gesture's size scaled by N(1, sd)
+  double jaw_sd = 0;        // per phone token: jaw target + N(0, sd) (units of the widest opening)
+  double lip_gap_sd_mm = 0; // per open phone token: lip-gap target + N(0, sd) mm (closures stay shut)
+  double shape_sd = 0;      // per phone token: spread and rounding targets + N(0, sd)
+  double timing_sd_s = 0;   // per phone token: its gesture's centre moves by N(0, sd) seconds
+  bool any() const { return effort_sd > 0 || jaw_sd > 0 || lip_gap_sd_mm > 0 || shape_sd > 0 || timing_sd_s > 0; }
+};
+
 struct AnimationOptions {
   double rate = 100;               // frames per second (OPTOTRAK's 100 Hz)
   double noise_limit_mm = 0.15;    // measurement noise: normal, sigma = limit / 3, truncated
   bool head_motion = true;         // small rigid head motion applied to all markers
+  TokenVariation variation;        // drawn from the motion seed
 };
 
 // The blended parameters at `times` (seconds) for `phones` whose sample ranges are at
 // `sample_rate`. Phones of an unknown symbol throw Error.
 std::vector<Articulation> articulate(Language language, const std::vector<TimedPhone>& phones,
-                                     int sample_rate, const std::vector<double>& times);
+                                     int sample_rate, const std::vector<double>& times,
+                                     const TokenVariation& variation = {}, uint64_t variation_seed = 0);
 
 // Marker trajectories for an utterance of `duration_samples` at `sample_rate`: enough
 // frames to cover the audio (frames = ceil(duration * rate)). `motion_seed` draws the

@@ -31,11 +31,20 @@ struct GeneratedUtterance {
   MarkerData markers;              // face + head markers, 100 Hz
 };
 
+// How variable the generated speaker is (docs/corpus-model.md, "Token-to-token variation").
+struct SpeechVariation {
+  TokenVariation tokens;  // articulation, per utterance and per phone token
+  double rate_sd = 0;     // per utterance: espeak-ng's speaking rate x N(1, sd)
+};
+// "none" (every token of a word the same: earlier corpora, byte for byte) or "speech".
+SpeechVariation speech_variation(const std::string& name);
+
 // Speaks `text` and moves the face with it. The leading silence (0.45-0.55 s, closed
 // mouth) and trailing silence are the generator's; `utterance_seed` draws their length,
 // the dither, the head motion and the marker noise.
 GeneratedUtterance generate_utterance(Language language, const std::string& text,
-                                      const SyntheticSpeaker& speaker, uint64_t utterance_seed);
+                                      const SyntheticSpeaker& speaker, uint64_t utterance_seed,
+                                      const SpeechVariation& variation = {});
 
 // Mono 16-bit PCM WAV, written atomically (Error naming the file when it cannot be).
 void write_wav(const std::filesystem::path& path, const std::vector<int16_t>& samples, int rate);
@@ -51,6 +60,8 @@ struct CorpusMakeOptions {
   uint64_t seed = 1;
   bool sentences = false;  // speak the sentence list instead of the word list
   bool force = false;      // write into a folder that is not empty
+  std::string variation = "none";  // speech_variation()
+  int repeats = 1;         // tokens of every training prompt (each its own utterance)
 };
 
 struct CorpusSummary {

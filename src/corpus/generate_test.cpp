@@ -345,6 +345,38 @@ TEST(ArticulatoryModel, BilabialClosesEvenBetweenOpenVowels) {
   EXPECT_LT(lip_distance(m, 20), 0.5) << "the closed mouth of the silence";
 }
 
+TEST(ArticulatoryModel, TokensOfAWordVaryButClosuresStayShut) {
+  // Two tokens of /aba/ under --variation speech: the vowel's opening differs from token to
+  // token by about the published spread, the /b/ still closes, and no variation is the
+  // deterministic model (the same bytes as before the option existed).
+  std::vector<TimedPhone> timed;
+  int64_t t = 0;
+  for (const auto& [phone, seconds] : std::vector<std::pair<std::string, double>>{
+           {"sil", 0.5}, {"AA", 0.15}, {"B", 0.06}, {"AA", 0.15}, {"sil", 0.3}}) {
+    const auto d = static_cast<int64_t>(seconds * 16000);
+    timed.push_back({phone, t, t + d});
+    t += d;
+  }
+  AnimationOptions still{.noise_limit_mm = 0, .head_motion = false};
+  AnimationOptions varied = still;
+  varied.variation = speech_variation("speech").tokens;
+  const MarkerData plain = animate_face(Language::english, timed, 16000, t, average_speaker_face(), 1, still);
+  EXPECT_EQ(animate_face(Language::english, timed, 16000, t, average_speaker_face(), 1, still).positions, plain.positions);
+  std::vector<double> vowel_openings;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    const MarkerData m = animate_face(Language::english, timed, 16000, t, average_speaker_face(), seed, varied);
+    EXPECT_LT(lip_distance(m, 68), 1.0) << "the /b/ of token " << seed;
+    vowel_openings.push_back(lip_distance(m, 57));
+  }
+  double mean = 0, var = 0;
+  for (double v : vowel_openings) mean += v / static_cast<double>(vowel_openings.size());
+  for (double v : vowel_openings) var += (v - mean) * (v - mean) / static_cast<double>(vowel_openings.size() - 1);
+  EXPECT_GT(std::sqrt(var), 0.4) << "tokens should differ";
+  EXPECT_LT(std::sqrt(var), 3.0) << "but not beyond what speakers do";
+  EXPECT_NEAR(mean, lip_distance(plain, 57), 2.0);
+  EXPECT_THROW(speech_variation("wild"), Error);
+}
+
 TEST(ArticulatoryModel, SpeakersDiffer) {
   const SpeakerFace a = make_speaker_face(1), b = make_speaker_face(2);
   ASSERT_EQ(a.rest.size(), 18u);
