@@ -1,4 +1,4 @@
-// Frame parameters shared by the raster shaders (std430, mirrored in render/gpu_types.h).
+// Frame parameters shared by the raster shaders (std430, mirrored by GpuFrame in render/head_renderer.cpp).
 struct Light {
   vec4 position_type;   // xyz: direction TO the light (directional) or position (point); w: 0 dir, 1 point
   vec4 colour;          // rgb: colour * intensity (radiance scale); a: casts the shadow (1) or not

@@ -45,6 +45,17 @@ speechface_warnings(test_render_golden)
 gtest_discover_tests(test_render_golden PROPERTIES LABELS gpu
                      ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
 
+# One golden case again with the Khronos validation layer on (SPEECHFACE_VK_VALIDATION=1,
+# vk/context.h): it must match its references and the layer must report nothing. The
+# pass expression wants both the gtest summary and the layer's "0 message(s)"; any
+# warning or error line fails it.
+add_test(NAME gpu.validation_layer_golden
+         COMMAND test_render_golden --gtest_filter=Cases/Golden.MatchesItsReferences/open_jaw)
+set_tests_properties(gpu.validation_layer_golden PROPERTIES LABELS gpu
+  ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared;SPEECHFACE_VK_VALIDATION=1"
+  PASS_REGULAR_EXPRESSION "PASSED  \\] 1 test.*vulkan validation: 0 message|vulkan validation: 0 message.*PASSED  \\] 1 test"
+  FAIL_REGULAR_EXPRESSION "vulkan validation (error|warning)|FAILED|Skipped")
+
 # Marker files and corpus folders (src/corpus). The real C3D files live in ../shared/data.
 set(SPEECHFACE_C3D_DIR ${PROJECT_SOURCE_DIR}/../shared/data/c3d)
 if(EXISTS ${SPEECHFACE_C3D_DIR}/Qualisys.c3d)

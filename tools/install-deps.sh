@@ -8,6 +8,7 @@ packages=(
   g++ cmake ninja-build pkg-config make git ccache
   # design card: Vulkan (lavapipe), glslang, GLM, OpenSubdiv, OpenImageIO, Eigen
   mesa-vulkan-drivers libvulkan-dev vulkan-tools glslang-tools glslang-dev spirv-tools
+  vulkan-validationlayers  # SPEECHFACE_VK_VALIDATION=1 and its CI test
   libglm-dev libosd-dev libopenimageio-dev openimageio-tools libeigen3-dev
   # audio, text front end, file formats, command line
   libsndfile1-dev libsamplerate0-dev libespeak-ng-dev espeak-ng

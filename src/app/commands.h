@@ -10,11 +10,11 @@ void add_render_command(CLI::App& root);
 void add_head_command(CLI::App& root);
 void add_markers_command(CLI::App& root);
 void add_corpus_command(CLI::App& root);
-// Registers `score` (and later train/align/recognize) on the `hmm` subcommand.
+// Registers `score` on the `hmm` subcommand.
 void add_hmm_score_command(CLI::App& hmm);
 void add_model_command(CLI::App& root);
 void add_rig_command(CLI::App& root);
-// Registers `train`, `align` and `recognize` on the `hmm` subcommand.
+// Registers `train`, `adapt`, `align` and `recognize` on the `hmm` subcommand.
 void add_hmm_commands(CLI::App& hmm);
 // `face train` and `face eval` (src/app/face_command.cpp).
 void add_face_command(CLI::App& root);

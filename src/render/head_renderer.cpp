@@ -13,6 +13,7 @@
 #include "vk/compute.h"
 #include "vk/graphics.h"
 #include "vk/image.h"
+#include "vk/query_pool.h"
 
 namespace speechface::render {
 
@@ -156,7 +157,8 @@ struct HeadRenderer::Impl {
   vk::Sampler shadow_sampler;
   std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, aov_pipeline, flat_pipeline;
   std::vector<std::unique_ptr<vk::Buffer>> readback;
-  VkQueryPool queries = VK_NULL_HANDLE;
+  // The instants a frame's stages end at, and the raster floor's pass (bench_render).
+  std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
 
   Impl(const vk::Context& c, const HeadGeometry& head, const scene::RenderSettings& s)
       : ctx(c),
@@ -248,27 +250,22 @@ struct HeadRenderer::Impl {
     aov_pipeline = std::make_unique<vk::GraphicsPipeline>(c, aov_desc);
     aov_pipeline->bind_resources(raster_buffers, {});
 
-    VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-    q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    q.queryCount = 8;
-    vk::check(vkCreateQueryPool(c.device(), &q, nullptr, &queries), "vkCreateQueryPool");
-  }
-
-  ~Impl() {
-    if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
+    frame_clock = std::make_unique<vk::TimestampQueries>(
+        c, std::vector<std::string>{"start", "morph", "jaw", "stencil", "normals", "shadow", "raster", "readback"});
+    floor_clock = std::make_unique<vk::TimestampQueries>(c, std::vector<std::string>{"start", "end"});
   }
 
   void record_deform(VkCommandBuffer cmd, bool timestamps) {
-    auto stamp = [&](uint32_t i) {
-      if (timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, i);
+    auto stamp = [&](const char* instant) {
+      if (timestamps) frame_clock->write(cmd, instant);
     };
     const uint32_t nc = static_cast<uint32_t>(control_count), nr = static_cast<uint32_t>(refined_count);
-    if (timestamps) vkCmdResetQueryPool(cmd, queries, 0, 8);
-    stamp(0);
+    if (timestamps) frame_clock->reset(cmd);
+    stamp("start");
     const vk::Buffer* morph_io[] = {&base, &delta_offsets, &deltas, &shares, &morphed};
     morph.dispatch(cmd, morph_io, &nc, groups(nc));
     vk::compute_to_compute_barrier(cmd);
-    stamp(1);
+    stamp("morph");
     struct {
       glm::vec4 pivot, axis_angle;
       uint32_t count;
@@ -276,17 +273,17 @@ struct HeadRenderer::Impl {
     const vk::Buffer* jaw_io[] = {&morphed, &jaw_weight, &deformed};
     jaw.dispatch(cmd, jaw_io, &jaw_params, groups(nc));
     vk::compute_to_compute_barrier(cmd);
-    stamp(2);
+    stamp("jaw");
     const vk::Buffer* stencil_io[] = {&deformed, &stencil_offsets, &stencil_indices, &stencil_weights, &refined};
     stencil.dispatch(cmd, stencil_io, &nr, groups(nr));
     vk::compute_to_compute_barrier(cmd);
-    stamp(3);
+    stamp("stencil");
     const vk::Buffer* normal_io[] = {&refined, &triangles, &vertex_face_offsets, &vertex_faces, &normals};
     normal_pass.dispatch(cmd, normal_io, &nr, groups(nr));
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
                        VK_PIPELINE_STAGE_HOST_BIT);
-    stamp(4);
+    stamp("normals");
   }
 
   void upload_face(const scene::FaceState& face) {
@@ -322,21 +319,18 @@ double HeadRenderer::raster_floor_ms() {
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
   const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
   r.ctx.run_commands([&](VkCommandBuffer cmd) {
-    vkCmdResetQueryPool(cmd, r.queries, 0, 2);
+    r.floor_clock->reset(cmd);
     vk::Image& target = msaa ? *r.msaa_targets[0] : *r.resolved[0];
     target.transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, r.queries, 0);
+    r.floor_clock->write(cmd, "start", VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
     const VkRenderingAttachmentInfo colour = colour_attachment(target.view());
     draw_pass(cmd, r.flat_pipeline.get(), r.triangles, static_cast<uint32_t>(r.triangle_count * 3), w, h, {&colour, 1},
               depth_attachment(r.depth->view(), false));
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 1);
+    r.floor_clock->write(cmd, "end");
   });
-  uint64_t ts[2] = {};
-  vk::check(vkGetQueryPoolResults(r.ctx.device(), r.queries, 0, 2, sizeof ts, ts, sizeof(uint64_t),
-                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
-            "vkGetQueryPoolResults");
-  return static_cast<double>(ts[1] - ts[0]) * static_cast<double>(r.ctx.limits().timestampPeriod) * 1e-6;
+  r.floor_clock->read();
+  return r.floor_clock->elapsed_ms("start", "end");
 }
 
 std::vector<glm::vec3> HeadRenderer::deform(const scene::FaceState& face) {
@@ -432,7 +426,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     draw_pass(cmd, has_shadow ? r.shadow_pipeline.get() : nullptr, r.triangles, tri_indices, sm, sm, {},
               depth_attachment(r.shadow_map->view(), true));
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 5);
+    r.frame_clock->write(cmd, "shadow");
 
     // Main pass: the beauty, MSAA-resolved into a single-sample image.
     const glm::vec4 bg = r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
@@ -459,7 +453,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.aov_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     draw_pass(cmd, r.aov_pipeline.get(), r.triangles, tri_indices, w, h, aovs,
               depth_attachment(r.aov_depth->view(), false));
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 6);
+    r.frame_clock->write(cmd, "raster");
 
     for (size_t i = 0; i < r.resolved.size(); ++i) {
       r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
@@ -470,16 +464,13 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
                              r.readback[i]->handle(), 1, &copy);
     }
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r.queries, 7);
+    r.frame_clock->write(cmd, "readback");
   });
 
-  uint64_t ts[8] = {};
-  vk::check(vkGetQueryPoolResults(r.ctx.device(), r.queries, 0, 8, sizeof ts, ts, sizeof(uint64_t),
-                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
-            "vkGetQueryPoolResults");
-  const double period_ms = static_cast<double>(r.ctx.limits().timestampPeriod) * 1e-6;
-  auto ms = [&](int a, int b) { return static_cast<double>(ts[b] - ts[a]) * period_ms; };
-  timings_ = {ms(0, 1), ms(1, 2), ms(2, 3), ms(3, 4), ms(4, 5), ms(5, 6), ms(6, 7)};
+  r.frame_clock->read();
+  auto ms = [&](const char* from, const char* to) { return r.frame_clock->elapsed_ms(from, to); };
+  timings_ = {ms("start", "morph"),   ms("morph", "jaw"),    ms("jaw", "stencil"),      ms("stencil", "normals"),
+              ms("normals", "shadow"), ms("shadow", "raster"), ms("raster", "readback")};
 
   // Interleave the targets into one multi-channel image.
   const auto cpu_start = std::chrono::steady_clock::now();

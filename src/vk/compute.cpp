@@ -65,15 +65,8 @@ ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, 
 ComputePipeline::~ComputePipeline() { release(); }
 
 void ComputePipeline::release() noexcept {
-  if (pool_) vkDestroyDescriptorPool(device_, pool_, nullptr);
-  if (pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
-  if (layout_) vkDestroyPipelineLayout(device_, layout_, nullptr);
-  if (set_layout_) vkDestroyDescriptorSetLayout(device_, set_layout_, nullptr);
+  destroy_pipeline_objects(device_, pool_, pipeline_, layout_, set_layout_);
   if (module_) vkDestroyShaderModule(device_, module_, nullptr);
-  pool_ = VK_NULL_HANDLE;
-  pipeline_ = VK_NULL_HANDLE;
-  layout_ = VK_NULL_HANDLE;
-  set_layout_ = VK_NULL_HANDLE;
   module_ = VK_NULL_HANDLE;
 }
 

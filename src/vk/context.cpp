@@ -1,6 +1,7 @@
 #include "vk/context.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 
 
@@ -65,7 +66,34 @@ constexpr const char* kNoDeviceHelp =
     "lavapipe CPU device; tools/install-deps.sh does this) or point VK_DRIVER_FILES at an "
     "ICD file such as /usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
 
-VkInstance create_instance() {
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+bool validation_requested() {
+  const char* v = std::getenv("SPEECHFACE_VK_VALIDATION");
+  return v && std::string(v) != "0" && std::string(v) != "";
+}
+
+bool layer_available(const char* name) {
+  uint32_t count = 0;
+  vkEnumerateInstanceLayerProperties(&count, nullptr);
+  std::vector<VkLayerProperties> layers(count);
+  vkEnumerateInstanceLayerProperties(&count, layers.data());
+  for (const VkLayerProperties& l : layers)
+    if (std::string(l.layerName) == name) return true;
+  return false;
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                     VkDebugUtilsMessageTypeFlagsEXT,
+                                                     const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+  ++*static_cast<int*>(user);
+  std::fprintf(stderr, "vulkan validation %s: %s\n",
+               severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning",
+               data && data->pMessage ? data->pMessage : "(no message)");
+  return VK_FALSE;
+}
+
+VkInstance create_instance(bool validation) {
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "speechface";
   app.applicationVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
@@ -73,6 +101,17 @@ VkInstance create_instance() {
   app.apiVersion = VK_API_VERSION_1_3;
   VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   info.pApplicationInfo = &app;
+  const char* layer = kValidationLayer;
+  const char* extension = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+  if (validation) {
+    if (!layer_available(kValidationLayer))
+      throw Error(std::string("Vulkan: SPEECHFACE_VK_VALIDATION is set but the layer ") + kValidationLayer +
+                  " is not installed (Debian: vulkan-validationlayers; tools/install-deps.sh installs it)");
+    info.enabledLayerCount = 1;
+    info.ppEnabledLayerNames = &layer;
+    info.enabledExtensionCount = 1;
+    info.ppEnabledExtensionNames = &extension;
+  }
   VkInstance instance = VK_NULL_HANDLE;
   VkResult r = vkCreateInstance(&info, nullptr, &instance);
   if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED)
@@ -118,8 +157,20 @@ int universal_queue_family(VkPhysicalDevice device) {
 
 }  // namespace
 
+void destroy_pipeline_objects(VkDevice device, VkDescriptorPool& pool, VkPipeline& pipeline, VkPipelineLayout& layout,
+                              VkDescriptorSetLayout& set_layout) noexcept {
+  if (pool) vkDestroyDescriptorPool(device, pool, nullptr);
+  if (pipeline) vkDestroyPipeline(device, pipeline, nullptr);
+  if (layout) vkDestroyPipelineLayout(device, layout, nullptr);
+  if (set_layout) vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
+  pool = VK_NULL_HANDLE;
+  pipeline = VK_NULL_HANDLE;
+  layout = VK_NULL_HANDLE;
+  set_layout = VK_NULL_HANDLE;
+}
+
 std::vector<DeviceInfo> list_devices() {
-  VkInstance instance = create_instance();
+  VkInstance instance = create_instance(false);
   std::vector<DeviceInfo> out;
   for (VkPhysicalDevice d : physical_devices(instance)) out.push_back(describe(d));
   vkDestroyInstance(instance, nullptr);
@@ -128,8 +179,21 @@ std::vector<DeviceInfo> list_devices() {
 }
 
 Context::Context() {
-  instance_ = create_instance();
+  const bool validation = validation_requested();
+  instance_ = create_instance(validation);
   try {
+    if (validation) {
+      VkDebugUtilsMessengerCreateInfoEXT m{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+      m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+      m.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                      VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+      m.pfnUserCallback = on_validation_message;
+      m.pUserData = &validation_messages_;
+      const auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+          vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+      if (!create) throw Error("Vulkan: the validation layer offers no debug messenger");
+      check(create(instance_, &m, nullptr, &messenger_), "vkCreateDebugUtilsMessengerEXT");
+    }
     std::vector<VkPhysicalDevice> devices = physical_devices(instance_);
     if (devices.empty()) throw Error(std::string("Vulkan: ") + kNoDeviceHelp);
 
@@ -166,8 +230,18 @@ Context::Context() {
                   "; speechface needs 1.3 (dynamic rendering)");
     VkPhysicalDeviceVulkan13Features features13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     features13.dynamicRendering = VK_TRUE;
+    // The fragment shaders read gl_PrimitiveID (the id and AOV passes), which SPIR-V ties to
+    // the Geometry capability: the device must have, and we must enable, geometryShader
+    // (the validation layer reports VUID-VkShaderModuleCreateInfo-pCode-01091 otherwise).
+    VkPhysicalDeviceFeatures supported{};
+    vkGetPhysicalDeviceFeatures(physical_, &supported);
+    if (!supported.geometryShader)
+      throw Error("Vulkan: " + info_.name + " lacks the geometryShader feature the fragment shaders need (gl_PrimitiveID)");
+    VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    features.features.geometryShader = VK_TRUE;
+    features.pNext = &features13;
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-    device_info.pNext = &features13;
+    device_info.pNext = &features;
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
     check(vkCreateDevice(physical_, &device_info, nullptr, &device_), "vkCreateDevice");
@@ -179,9 +253,18 @@ Context::Context() {
     check(vkCreateCommandPool(device_, &pool_info, nullptr, &command_pool_), "vkCreateCommandPool");
   } catch (...) {
     if (device_) vkDestroyDevice(device_, nullptr);
+    destroy_messenger();
     vkDestroyInstance(instance_, nullptr);
     throw;
   }
+}
+
+void Context::destroy_messenger() {
+  if (!messenger_) return;
+  const auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+      vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+  if (destroy) destroy(instance_, messenger_, nullptr);
+  messenger_ = VK_NULL_HANDLE;
 }
 
 Context::~Context() {
@@ -190,6 +273,8 @@ Context::~Context() {
     vkDestroyCommandPool(device_, command_pool_, nullptr);
     vkDestroyDevice(device_, nullptr);
   }
+  if (messenger_) std::fprintf(stderr, "vulkan validation: %d message(s)\n", validation_messages_);
+  destroy_messenger();
   vkDestroyInstance(instance_, nullptr);
 }
 

@@ -14,6 +14,11 @@ namespace speechface::vk {
 
 // Throws Error("<what>: <VkResult name>") unless result is VK_SUCCESS.
 void check(VkResult result, const char* what);
+
+// Destroys what every pipeline owns (compute.h, graphics.h), each handle only if set, and
+// clears them: the one teardown for both kinds, safe to call twice.
+void destroy_pipeline_objects(VkDevice device, VkDescriptorPool& pool, VkPipeline& pipeline, VkPipelineLayout& layout,
+                              VkDescriptorSetLayout& set_layout) noexcept;
 const char* result_name(VkResult result);
 
 struct DeviceInfo {
@@ -53,8 +58,16 @@ class Context {
   // Records commands with `record` into a fresh command buffer, submits and waits.
   void run_commands(const std::function<void(VkCommandBuffer)>& record) const;
 
+  // SPEECHFACE_VK_VALIDATION=1: the Khronos validation layer is on and every warning or
+  // error it reports is printed to stderr ("vulkan validation: ...") and counted here.
+  bool validation() const { return messenger_ != VK_NULL_HANDLE; }
+  int validation_messages() const { return validation_messages_; }
+
  private:
+  void destroy_messenger();
   VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  int validation_messages_ = 0;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;

@@ -119,16 +119,7 @@ GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDes
 
 GraphicsPipeline::~GraphicsPipeline() { release(); }
 
-void GraphicsPipeline::release() noexcept {
-  if (pool_) vkDestroyDescriptorPool(device_, pool_, nullptr);
-  if (pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
-  if (layout_) vkDestroyPipelineLayout(device_, layout_, nullptr);
-  if (set_layout_) vkDestroyDescriptorSetLayout(device_, set_layout_, nullptr);
-  pool_ = VK_NULL_HANDLE;
-  pipeline_ = VK_NULL_HANDLE;
-  layout_ = VK_NULL_HANDLE;
-  set_layout_ = VK_NULL_HANDLE;
-}
+void GraphicsPipeline::release() noexcept { destroy_pipeline_objects(device_, pool_, pipeline_, layout_, set_layout_); }
 
 void GraphicsPipeline::bind_resources(const std::vector<const Buffer*>& buffers,
                                       const std::vector<std::pair<VkImageView, VkSampler>>& images) {
