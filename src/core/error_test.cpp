@@ -25,3 +25,21 @@ TEST(Error, FailInFileNamesTheFile) {
 }
 
 }  // namespace speechface
+
+#include "core/toml_place.h"
+
+namespace speechface {
+namespace {
+
+TEST(TomlPlace, DidYouMeanSuggestsOnlyCloseKeys) {
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(did_you_mean("silence_phone", {"silence_phones", "units"}), " (did you mean 'silence_phones'?)");
+  EXPECT_EQ(did_you_mean("colour", {"position", "target"}), "");
+  const toml::table t = toml::parse("a = 1\n  b = 2\n");
+  const FileLoc at = toml_place("x.toml", t.get("b")->source());
+  EXPECT_EQ(at.str(), "x.toml:2:7");
+}
+
+}  // namespace
+}  // namespace speechface

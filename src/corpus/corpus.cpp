@@ -6,6 +6,7 @@
 #include <set>
 #include <toml++/toml.h>
 
+#include "core/toml_place.h"
 #include "core/error.h"
 #include "core/phones.h"
 #include "corpus/gaps.h"
@@ -36,9 +37,7 @@ fs::path Corpus::markers(const std::string& utt) const {
 
 namespace {
 
-FileLoc where(const fs::path& file, const toml::source_region& region) {
-  return {file.string(), static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)};
-}
+FileLoc where(const fs::path& file, const toml::source_region& region) { return toml_place(file, region); }
 
 std::string read_string(const fs::path& file, const toml::node& node, const std::string& key) {
   const auto* value = node.as_string();
@@ -95,7 +94,9 @@ void read_toml(const fs::path& file, Corpus& corpus) {
     } else {
       throw Error(where(file, key.source()),
                   "unknown key '" + k +
-                      "': expected name, language, units, face_markers, head_markers, silence_phones or base_face");
+                      "': expected name, language, units, face_markers, head_markers, silence_phones or base_face" +
+                      did_you_mean(k, {"name", "language", "units", "face_markers", "head_markers", "silence_phones",
+                                       "base_face"}));
     }
   }
   const auto require = [&](bool present, const char* key) {

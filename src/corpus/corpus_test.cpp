@@ -127,6 +127,11 @@ TEST(Corpus, TomlErrorsNameTheLineAndColumn) {
       << load_error(dir.path());
   write_text(dir.path() / "corpus.toml", "name = \"tiny\"\nface_markers = [\"a\"]\nhead_markers = [\"b\", \"c\", \"d\"]\n");
   EXPECT_NE(load_error(dir.path()).find("missing key 'language'"), std::string::npos) << load_error(dir.path());
+  // A typo gets the key it was meant to be, as scene files do.
+  write_text(dir.path() / "corpus.toml",
+             "name = \"tiny\"\nlanguage = \"en\"\nface_markers = [\"a\"]\nhead_markers = [\"b\", \"c\", \"d\"]\n"
+             "silence_phone = [\"sil\"]\n");
+  EXPECT_NE(load_error(dir.path()).find("(did you mean 'silence_phones'?)"), std::string::npos) << load_error(dir.path());
 }
 
 TEST(Corpus, ListErrorsNameTheListAndLine) {

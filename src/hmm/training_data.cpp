@@ -12,6 +12,7 @@
 
 #include "audio/audio.h"
 #include "audio/features.h"
+#include "core/toml_place.h"
 #include "core/error.h"
 #include "hmm/labels.h"
 
@@ -60,9 +61,7 @@ DataFolder find_data(const fs::path& dir, const std::string& list) {
           if (const auto s = v.value<std::string>()) out.silence_phones.push_back(*s);
       }
     } catch (const toml::parse_error& e) {
-      throw Error(FileLoc{(dir / "corpus.toml").string(), static_cast<int>(e.source().begin.line),
-                          static_cast<int>(e.source().begin.column)},
-                  std::string(e.description()));
+      throw Error(toml_place(dir / "corpus.toml", e.source()), std::string(e.description()));
     }
     const fs::path list_file = dir / (list + ".list");
     if (fs::exists(list_file)) {

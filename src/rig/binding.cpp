@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "core/atomic_file.h"
+#include "core/toml_place.h"
 #include "core/error.h"
 
 namespace speechface::rig {
@@ -54,9 +55,7 @@ Eigen::Vector3f point_of(const Mesh& mesh, const std::array<int, 3>& v, const Ei
          mesh.positions[static_cast<size_t>(v[2])] * w[2];
 }
 
-FileLoc loc_of(const std::filesystem::path& path, const toml::source_region& region) {
-  return FileLoc{path.string(), static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)};
-}
+FileLoc loc_of(const std::filesystem::path& path, const toml::source_region& region) { return toml_place(path, region); }
 
 }  // namespace
 
@@ -143,7 +142,8 @@ std::vector<MarkerBinding> read_binding(const std::filesystem::path& path, const
       if (!markers) fail(node.source(), "markers must be a table of marker tables");
     } else {
       fail(key.source(), "unknown key \"" + std::string(k) +
-                             "\" (expected format, version, units, side, mesh, snap_groups, markers)");
+                             "\" (expected format, version, units, side, mesh, snap_groups, markers)" +
+                             did_you_mean(k, {"format", "version", "units", "side", "mesh", "snap_groups", "markers"}));
     }
   }
   if (!markers) fail_in_file(path, "no [markers] table: a binding places at least one marker");
@@ -155,7 +155,8 @@ std::vector<MarkerBinding> read_binding(const std::filesystem::path& path, const
   for (const auto& [key, node] : *markers) {
     const std::string name(key.str());
     if (!known.count(name))
-      fail(key.source(), "unknown marker \"" + name + "\" (expected one of the paper's layout: lip_upper ... head_4)");
+      fail(key.source(), "unknown marker \"" + name + "\" (expected one of the paper's layout: lip_upper ... head_4)" +
+                             did_you_mean(name, std::vector<std::string>(known.begin(), known.end())));
     const toml::table* marker = node.as_table();
     if (!marker) fail(node.source(), "marker " + name + " must be a table with position or face + barycentric");
     const toml::node* position = nullptr;
@@ -169,7 +170,8 @@ std::vector<MarkerBinding> read_binding(const std::filesystem::path& path, const
       else if (mk.str() == "triangle") triangle = &mv;
       else
         fail(mk.source(), "unknown key \"" + std::string(mk.str()) + "\" in marker " + name +
-                              " (expected position, or face + barycentric [+ triangle])");
+                              " (expected position, or face + barycentric [+ triangle])" +
+                              did_you_mean(mk.str(), {"position", "face", "barycentric", "triangle"}));
     }
     MarkerBinding binding;
     if (face || barycentric || triangle) {

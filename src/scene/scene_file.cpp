@@ -11,6 +11,7 @@
 
 #include "core/file.h"
 #include "face/synthesis.h"
+#include "core/toml_place.h"
 #include "core/error.h"
 
 namespace speechface::scene {
@@ -18,24 +19,7 @@ namespace speechface::scene {
 namespace {
 namespace fs = std::filesystem;
 
-size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-FileLoc loc(const fs::path& file, const toml::source_region& r) {
-  return FileLoc{file.string(), static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
-}
+FileLoc loc(const fs::path& file, const toml::source_region& r) { return toml_place(file, r); }
 
 // Reads one table's keys, remembers which were asked for, and rejects the rest.
 class Fields {
@@ -165,16 +149,7 @@ class Fields {
     return s.str();
   }
   static std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
-    std::string best;
-    size_t best_d = 3;  // only close matches are worth suggesting
-    for (const auto& c : candidates) {
-      const size_t d = edit_distance(word, c);
-      if (d < best_d) {
-        best_d = d;
-        best = c;
-      }
-    }
-    return best.empty() ? "" : " (did you mean '" + best + "'?)";
+    return did_you_mean(word, candidates);
   }
 
   const toml::table& table_;
