@@ -103,12 +103,9 @@ void train(const TrainOptions& o) {
   const auto& sil = silence_phones;
   if (!sil.empty()) recipe.training.silence = sil.front();
   if (std::find(sil.begin(), sil.end(), "sp") == sil.end() && sil.size() > 1) recipe.training.short_pause = sil.back();
-  // One progress step per Baum-Welch iteration (the note carries the likelihood).
-  const bool timed = std::any_of(data.begin(), data.end(), [](const auto& u) { return !u.segments.empty(); });
-  int steps = timed ? o.iterations : 2 * o.iterations + 2;  // flat start: +2 passes, then realigned passes
-  for (int m = 1; m < o.mixtures; m = std::min(2 * m, o.mixtures)) steps += o.iterations;
-  if (data.size() >= 10) steps += recipe.final_iterations;
-  Progress progress("hmm train", static_cast<size_t>(steps), "iterations");
+  // One progress step per Baum-Welch iteration (the note carries the likelihood); the
+  // recipe says how many it will make.
+  Progress progress("hmm train", static_cast<size_t>(hmm::recipe_steps(data, recipe)), "iterations");
   recipe.training.progress = [&](const hmm::IterationReport& r) {
     char note[160];
     std::snprintf(note, sizeof note, "%s, %d mix, iteration %d/%d: log-likelihood/frame %.3f (%.1f s)", r.stage.c_str(),

@@ -115,6 +115,26 @@ double phone_accuracy(const HmmSet& set, const PhoneBigram& bigram, const std::v
   return total.accuracy();
 }
 
+namespace {
+// Every k-th utterance is held out to tune the decoder, when there are enough to spare.
+bool held_out(std::size_t i, std::size_t count, const RecipeOptions& options) {
+  const int k = options.heldout_fraction > 0.0 ? static_cast<int>(std::lround(1.0 / options.heldout_fraction)) : 0;
+  return k > 1 && count >= 10 && i % static_cast<std::size_t>(k) == static_cast<std::size_t>(k - 1);
+}
+}  // namespace
+
+int recipe_steps(const std::vector<TrainingUtterance>& data, const RecipeOptions& options) {
+  std::vector<TrainingUtterance> train;
+  bool any_held_out = false;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (held_out(i, data.size(), options)) any_held_out = true;
+    else train.push_back(data[i]);
+  }
+  int steps = training_steps(train, options.training);
+  if (any_held_out) steps += options.retrain_on_all ? training_steps(data, options.training) : options.final_iterations;
+  return steps;
+}
+
 PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const RecipeOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   auto log = [&](const std::string& line) {
@@ -122,10 +142,7 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
   };
   // Hold out every k-th utterance when there are enough to spare.
   std::vector<TrainingUtterance> train, heldout;
-  const int k = options.heldout_fraction > 0.0 ? static_cast<int>(std::lround(1.0 / options.heldout_fraction)) : 0;
-  for (std::size_t i = 0; i < data.size(); ++i)
-    (k > 1 && data.size() >= 10 && i % static_cast<std::size_t>(k) == static_cast<std::size_t>(k - 1) ? heldout : train)
-        .push_back(data[i]);
+  for (std::size_t i = 0; i < data.size(); ++i) (held_out(i, data.size(), options) ? heldout : train).push_back(data[i]);
 
   PhoneModel model;
   nlohmann::json iterations = nlohmann::json::array();

@@ -45,6 +45,9 @@ struct RecipeOptions {
 // data, decoder tuned on the held-out part (%Acc, HResults style).
 PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const RecipeOptions& options);
 
+// How many progress reports train_phone_model makes on `data` (for a progress bar).
+int recipe_steps(const std::vector<TrainingUtterance>& data, const RecipeOptions& options);
+
 // Model names of the best path through each utterance's transcript (with the optional
 // silences the aligner chose): what the bigram is counted from.
 std::vector<std::vector<int>> aligned_model_sequences(const HmmSet& set, const std::vector<TrainingUtterance>& data,

@@ -37,6 +37,28 @@ TEST(PhoneModel, TrainSaveLoadDecodesTheSame) {
   EXPECT_GT(phone_accuracy(model.hmms, model.bigram, data, model.decode, 2), 90.0);
 }
 
+TEST(PhoneModel, RecipeStepsCountEveryProgressReport) {
+  // The progress bar of `hmm train` is sized by recipe_steps: it must equal the reports.
+  const HmmSet truth = testdata::true_models();
+  for (const bool timed : {false, true}) {
+    for (const std::size_t count : {std::size_t{6}, std::size_t{20}}) {
+      auto data = testdata::corpus(truth, static_cast<int>(count), 5);
+      if (!timed)
+        for (auto& u : data) u.segments.clear();
+      RecipeOptions opt;
+      opt.training.mixtures = 3;
+      opt.training.iterations = 1;
+      opt.lm_scales = {3.0};
+      opt.insertion_penalties = {0.0};
+      int reports = 0;
+      opt.training.progress = [&](const IterationReport&) { ++reports; };
+      const int expected = recipe_steps(data, opt);
+      train_phone_model(data, opt);
+      EXPECT_EQ(reports, expected) << (timed ? "timed" : "flat") << ", " << count << " utterances";
+    }
+  }
+}
+
 TEST(PhoneModel, BrokenFolderNamesTheFile) {
   testing::TempDir dir;
   EXPECT_THROW(load_phone_model(dir.path() / "nothing"), Error);

@@ -378,14 +378,43 @@ void realign_and_initialise(HmmSet& set, const std::vector<TrainingUtterance>& d
 }
 }  // namespace
 
+namespace {
+
+// The recipe's schedule, shared by train_hmms and training_steps so a progress bar sized
+// from one can never disagree with the other.
+bool has_times(const std::vector<TrainingUtterance>& data) {
+  return std::any_of(data.begin(), data.end(), [](const auto& u) { return !u.segments.empty(); });
+}
+std::vector<int> mixture_stages(const TrainingOptions& options) {
+  std::vector<int> stages{1};
+  while (stages.back() < options.mixtures) stages.push_back(std::min(stages.back() * 2, options.mixtures));
+  return stages;
+}
+// Flat start needs a few more passes before the alignment settles; the realigned passes follow.
+int stage_iterations(int mixtures, bool timed, const TrainingOptions& options) {
+  return (mixtures == 1 && !timed) ? options.iterations + 2 : options.iterations;
+}
+bool stage_realigns(int mixtures, bool timed, const TrainingOptions& options) {
+  return mixtures == 1 && !timed && options.realign;
+}
+
+}  // namespace
+
+int training_steps(const std::vector<TrainingUtterance>& data, const TrainingOptions& options) {
+  const bool timed = has_times(data);
+  int steps = 0;
+  for (int mixtures : mixture_stages(options))
+    steps += stage_iterations(mixtures, timed, options) + (stage_realigns(mixtures, timed, options) ? options.iterations : 0);
+  return steps;
+}
+
 HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOptions& options) {
   if (options.mixtures < 1) throw Error("--mixtures must be at least 1");
   if (options.iterations < 1) throw Error("--iterations must be at least 1");
   HmmSet set = flat_start(data, options);
-  const bool timed = std::any_of(data.begin(), data.end(), [](const auto& u) { return !u.segments.empty(); });
+  const bool timed = has_times(data);
   if (timed) viterbi_initialise(set, data);
-  std::vector<int> stages{1};
-  while (stages.back() < options.mixtures) stages.push_back(std::min(stages.back() * 2, options.mixtures));
+  const std::vector<int> stages = mixture_stages(options);
   std::vector<double> occupancy;  // per state, from the last iteration
   for (int mixtures : stages) {
     if (mixtures > 1)
@@ -396,9 +425,8 @@ HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOpti
           target = std::clamp(static_cast<int>(occupancy[s] / options.min_frames_per_component), gmm.size(), mixtures);
         split_mixtures(gmm, target);
       }
-    // Flat start needs a few more passes before the alignment settles.
-    const int iterations = (mixtures == 1 && !timed) ? options.iterations + 2 : options.iterations;
-    const bool realign = mixtures == 1 && !timed && options.realign;
+    const int iterations = stage_iterations(mixtures, timed, options);
+    const bool realign = stage_realigns(mixtures, timed, options);
     for (int it = 1; it <= iterations + (realign ? options.iterations : 0); ++it) {
       if (realign && it == iterations + 1) realign_and_initialise(set, data, options.threads);
       const auto t0 = std::chrono::steady_clock::now();

@@ -74,4 +74,7 @@ ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingU
 // up to `options.mixtures` components.
 HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOptions& options);
 
+// How many iterations (progress reports) train_hmms makes on `data`.
+int training_steps(const std::vector<TrainingUtterance>& data, const TrainingOptions& options);
+
 }  // namespace speechface::hmm
