@@ -50,6 +50,9 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   // the stamp is SOURCE_DATE_EPOCH (the reproducible-builds convention), else 1970.
   spec.attribute("DateTime", reproducible_date_time());
   for (const auto& [key, value] : options.metadata) spec.attribute(key, value);
+  for (const auto& [key, m] : options.matrices)
+    spec.attribute(key, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::MATRIX44), m.data());
+  for (const auto& [key, value] : options.floats) spec.attribute(key, value);
 
   AtomicFile file(path);
   // The temporary name does not end in .exr, so name the format explicitly.

@@ -1,6 +1,7 @@
 // Frames out (and back in, for tests and goldens) as OpenEXR through OpenImageIO.
 // Writes are atomic: a hidden temporary file renamed into place when complete.
 #pragma once
+#include <array>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -26,6 +27,8 @@ struct ExrOptions {
   // Channels stored as 32-bit float (depth needs the precision); all others are half.
   std::vector<std::string> float_channels = {"Z"};
   std::vector<std::pair<std::string, std::string>> metadata;  // string attributes
+  std::vector<std::pair<std::string, std::array<float, 16>>> matrices;  // M44f attributes (row-major)
+  std::vector<std::pair<std::string, float>> floats;                    // float attributes
 };
 
 void write_exr(const std::filesystem::path& path, const Image& image, const ExrOptions& options = {});

@@ -1,3 +1,4 @@
+#include "render/camera_metadata.h"
 #include "render/render_job.h"
 
 #include <chrono>
@@ -124,6 +125,12 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                     {"speechface:scene_hash", scene.hash},
                     {"vulkan:device", ctx.info().name},
                     {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}};
+    const CameraMetadata cam = camera_metadata(scene.camera, scene.render.width, scene.render.height);
+    exr.matrices = {{"worldToCamera", exr_matrix(cam.world_to_camera)}, {"worldToNDC", exr_matrix(cam.world_to_ndc)}};
+    exr.floats = {{"camera:focal_length_mm", cam.focal_length_mm},
+                  {"camera:aperture_horizontal_mm", cam.aperture_mm[0]},
+                  {"camera:aperture_vertical_mm", cam.aperture_mm[1]},
+                  {"camera:fov_vertical_degrees", scene.camera.fov_y_degrees}};
     writer.submit(path, select_aovs(full, scene.output.aovs), exr);
     ++result.rendered;
     if (!options.quiet) progress.advance(1);
