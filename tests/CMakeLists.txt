@@ -139,6 +139,14 @@ add_dependencies(test_e2e_mouth speechface)
 speechface_warnings(test_e2e_mouth)
 gtest_discover_tests(test_e2e_mouth PROPERTIES LABELS "e2e;gpu" DISCOVERY_TIMEOUT 60)
 
+# Faults against the real binary: SIGKILL + --resume, stale partials, two renders at once.
+add_executable(test_e2e_faults e2e/faults_test.cpp)
+target_link_libraries(test_e2e_faults PRIVATE speechface_core speechface_testing GTest::gtest_main)
+target_compile_definitions(test_e2e_faults PRIVATE SPEECHFACE_EXE="$<TARGET_FILE:speechface>")
+add_dependencies(test_e2e_faults speechface)
+speechface_warnings(test_e2e_faults)
+gtest_discover_tests(test_e2e_faults PROPERTIES LABELS "e2e;gpu" DISCOVERY_TIMEOUT 60)
+
 # Real speech meets modelled motion: LJ Speech clips aligned with the shipped HMMs drive
 # the articulatory model; the corpus must pass corpus check.
 if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/ljspeech/wav)

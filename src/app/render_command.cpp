@@ -36,9 +36,11 @@ int frame_number(const std::string& digits) {
 }
 
 void render_test_scene(const RenderOptions& o) {
-  vk::Context ctx;
   const std::filesystem::path out = o.out.empty() ? "out/render" : o.out;
+  render::prepare_output_folder(out, o.resume);
+  vk::Context ctx;
   for (int f = 0; f < o.test_frames; ++f) {
+    if (o.resume && std::filesystem::exists(out / scene::frame_file_name("frame_{:04d}.exr", f))) continue;
     render::Image image = render::render_test_scene(ctx, o.width, o.height, static_cast<float>(f) / 25.0f);
     const std::filesystem::path path = out / scene::frame_file_name("frame_{:04d}.exr", f);
     render::write_exr(path, image,

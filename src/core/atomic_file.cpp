@@ -1,6 +1,11 @@
 #include "core/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
 
 #include <atomic>
 #include <fstream>
@@ -59,6 +64,25 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
 bool is_partial_output(const std::filesystem::path& path) {
   const std::string name = path.filename().string();
   return !name.empty() && name.front() == '.' && name.find(kPartialMarker) != std::string::npos;
+}
+
+int remove_stale_partials(const std::filesystem::path& folder, double min_age_s) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return 0;
+  int removed = 0;
+  const auto now = fs::file_time_type::clock::now();
+  for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+    if (!is_partial_output(e.path())) continue;
+    const std::string name = e.path().filename().string();
+    const std::size_t at = name.find(kPartialMarker) + kPartialMarker.size();
+    const long pid = std::strtol(name.c_str() + at, nullptr, 10);
+    if (pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)) continue;  // still writing
+    const auto written = fs::last_write_time(e.path(), ec);
+    if (ec || std::chrono::duration<double>(now - written).count() < min_age_s) continue;
+    if (fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace speechface

@@ -1,13 +1,19 @@
-#include "render/camera_metadata.h"
 #include "render/render_job.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <cmath>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/progress.h"
 #include "core/version.h"
+#include "render/camera_metadata.h"
 #include "render/frame_writer.h"
 #include "render/head_loader.h"
 #include "scene/animation.h"
@@ -67,6 +73,19 @@ std::vector<scene::Material> materials_for(const HeadGeometry& head, const scene
   return out;
 }
 
+void prepare_output_folder(const fs::path& folder, bool resume, bool quiet) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) fail_in_file(folder, "cannot create the output folder: " + ec.message());
+  if (::access(folder.c_str(), W_OK) != 0)
+    fail_in_file(folder, std::string("the output folder is not writable: ") + std::strerror(errno) + "; nothing rendered");
+  if (resume) {
+    const int stale = remove_stale_partials(folder);
+    if (stale > 0 && !quiet)
+      std::fprintf(stderr, "render: removed %d partial file(s) a killed render left in %s\n", stale, folder.c_str());
+  }
+}
+
 RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::optional<scene::Animation> animation;
@@ -83,6 +102,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   const int last = options.last_frame.value_or(scene_last);
   if (last < first) throw Error("render: frame range " + std::to_string(first) + "-" + std::to_string(last) + " is empty");
   const fs::path folder = options.out.value_or(scene.output.folder);
+  prepare_output_folder(folder, options.resume, options.quiet);
 
   vk::Context ctx;
   const HeadGeometry head = load_head(scene.head.rig, scene.render.subdivision_level);

@@ -28,6 +28,10 @@ struct RenderJobResult {
 // The face state of every frame comes from the scene's animation (file or constant).
 RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions& options);
 
+// Before any GPU work: creates `folder`, refuses it when it is not writable, and with
+// `resume` removes the partial files a killed render left (core/atomic_file.h). Throws Error.
+void prepare_output_folder(const std::filesystem::path& folder, bool resume, bool quiet = false);
+
 // Materials for each object of `head`, by its kind (skin, teeth, tongue, palate, eyes),
 // from the scene's [head.materials.*] with built-in defaults.
 std::vector<scene::Material> materials_for(const HeadGeometry& head, const scene::HeadSettings& settings);
