@@ -52,6 +52,8 @@ speechface_module(export DEPS speechface_render TinyGLTF::TinyGLTF TEST_LABEL un
 # The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
 # speech and face modules and scene/, below app/.
 speechface_module(pipeline DEPS speechface_corpus speechface_hmm speechface_face speechface_scene TEST_LABEL unit)
+# Job templates for render farms (Slurm arrays, Open Job Description) and the frame scan.
+speechface_module(farm DEPS speechface_scene sf::openimageio TEST_LABEL unit)
 if(TARGET test_export)
   # The exporter's tests load back the default head (assets/) and the MakeHuman test rig.
   target_link_libraries(test_export PRIVATE speechface_fixtures)
@@ -62,8 +64,8 @@ add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_com
   src/app/hmm_score_command.cpp src/app/hmm_command.cpp
   src/app/model_command.cpp src/app/head_command.cpp src/app/rig_command.cpp
   src/app/face_command.cpp src/app/animate_command.cpp
-  src/app/export_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_pipeline speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
+  src/app/export_command.cpp src/app/farm_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_farm speechface_pipeline speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)

@@ -147,6 +147,15 @@ add_dependencies(test_e2e_faults speechface)
 speechface_warnings(test_e2e_faults)
 gtest_discover_tests(test_e2e_faults PROPERTIES LABELS "e2e;gpu" DISCOVERY_TIMEOUT 60)
 
+# A real single-node Slurm (munged + slurmctld + slurmd as root in a temporary folder)
+# renders an audio-driven scene as 3 chunks, byte-identical to one process, also after a
+# cancelled chunk; skips with a message where Slurm is missing and CI is unset.
+add_test(NAME e2e.slurm_farm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/slurm_farm.sh $<TARGET_FILE:speechface> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/e2e_slurm)
+set_tests_properties(e2e.slurm_farm PROPERTIES LABELS "e2e;gpu" TIMEOUT 600 RUN_SERIAL TRUE
+                     PASS_REGULAR_EXPRESSION "PASSED:|SKIPPED:" FAIL_REGULAR_EXPRESSION "FAILED:")
+
 # Real speech meets modelled motion: LJ Speech clips aligned with the shipped HMMs drive
 # the articulatory model; the corpus must pass corpus check.
 if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/ljspeech/wav)

@@ -19,6 +19,8 @@ packages=(
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)
   assimp-utils  # an independent glTF reader for the export e2e test
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
+  pocketsphinx-testdata  # other speakers' recordings for tools/bench/other_voices.sh
+  slurm-wlm munge  # `farm slurm` and its single-node cluster test (tests/e2e/slurm_farm.sh)
 )
 
 missing=()

@@ -22,6 +22,8 @@ void add_face_command(CLI::App& root);
 void add_animate_command(CLI::App& root);
 // `export gltf` (src/app/export_command.cpp).
 void add_export_command(CLI::App& root);
+// `farm slurm` and `farm status` (src/app/farm_command.cpp).
+void add_farm_command(CLI::App& root);
 // `corpus make`, registered on the `corpus` subcommand add_corpus_command creates.
 void add_corpus_make_command(CLI::App& corpus);
 

@@ -11,4 +11,7 @@ namespace speechface {
 // Returns its exit status (128 + signal when killed). Throws Error when it cannot start.
 int run_program(const std::vector<std::string>& argv, const std::filesystem::path& working_dir = {});
 
+// The same, with the program's standard output returned in *output.
+int run_program_output(const std::vector<std::string>& argv, std::string* output);
+
 }  // namespace speechface
