@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include <atomic>
+#include <cctype>
 #include <fstream>
 #include <system_error>
 
@@ -18,10 +19,24 @@ namespace speechface {
 namespace {
 constexpr std::string_view kPartialMarker = ".partial-";
 
+// This machine's name as it goes into partial names (letters, digits, '.', '_' only).
+const std::string& host_tag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    if (gethostname(name, sizeof name - 1) != 0) return std::string("host");
+    std::string t;
+    for (const char* c = name; *c; ++c)
+      t += std::isalnum(static_cast<unsigned char>(*c)) || *c == '.' || *c == '_' ? *c : '_';
+    return t.empty() ? std::string("host") : t;
+  }();
+  return tag;
+}
+
 std::filesystem::path make_temp_name(const std::filesystem::path& final_path) {
-  // pid + a per-process counter: writer threads and concurrent farm jobs never collide.
+  // host + pid + a per-process counter: writer threads and concurrent farm jobs on any node
+  // never collide, and a later run can tell whether the writer is still alive.
   static std::atomic<unsigned> counter{0};
-  std::string name = "." + final_path.filename().string() + std::string(kPartialMarker) +
+  std::string name = "." + final_path.filename().string() + std::string(kPartialMarker) + host_tag() + "-" +
                      std::to_string(::getpid()) + "-" + std::to_string(counter++);
   return final_path.parent_path() / name;
 }
@@ -74,12 +89,21 @@ int remove_stale_partials(const std::filesystem::path& folder, double min_age_s)
   const auto now = fs::file_time_type::clock::now();
   for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
     if (!is_partial_output(e.path())) continue;
+    // NAME.partial-HOST-PID-N: a writer on this machine is checked by its pid; one on another
+    // machine (or an old name without a host) only by the file's age.
     const std::string name = e.path().filename().string();
-    const std::size_t at = name.find(kPartialMarker) + kPartialMarker.size();
-    const long pid = std::strtol(name.c_str() + at, nullptr, 10);
-    if (pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)) continue;  // still writing
-    const auto written = fs::last_write_time(e.path(), ec);
-    if (ec || std::chrono::duration<double>(now - written).count() < min_age_s) continue;
+    const std::string tail = name.substr(name.find(kPartialMarker) + kPartialMarker.size());
+    const std::size_t counter_dash = tail.rfind('-');
+    const std::size_t pid_dash = counter_dash == std::string::npos || counter_dash == 0 ? std::string::npos
+                                                                                          : tail.rfind('-', counter_dash - 1);
+    const std::string host = pid_dash == std::string::npos ? "" : tail.substr(0, pid_dash);
+    const long pid = pid_dash == std::string::npos ? 0 : std::strtol(tail.c_str() + pid_dash + 1, nullptr, 10);
+    const bool here = !host.empty() && host == host_tag();
+    if (here && pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)) continue;  // still writing
+    if (!here) {
+      const auto written = fs::last_write_time(e.path(), ec);
+      if (ec || std::chrono::duration<double>(now - written).count() < min_age_s) continue;
+    }
     if (fs::remove(e.path(), ec)) ++removed;
   }
   return removed;

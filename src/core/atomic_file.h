@@ -30,9 +30,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
 // True when `path` is a temporary file an interrupted AtomicFile left behind.
 bool is_partial_output(const std::filesystem::path& path);
 
-// Removes the partial outputs in `folder` that a killed process left: the writer's pid (in
-// the name) is not alive on this machine and the file is older than `min_age_s` (a live
-// writer on another machine of a farm finishes a frame in far less). Returns how many.
+// Removes the partial outputs in `folder` that a killed process left. The temporary name
+// carries the writer's host and pid: one written on this machine goes when that pid is not
+// alive; one from another machine of a farm when it is older than `min_age_s` (a live writer
+// finishes a frame in far less). Returns how many were removed.
 int remove_stale_partials(const std::filesystem::path& folder, double min_age_s = 60.0);
 
 }  // namespace speechface

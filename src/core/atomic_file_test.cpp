@@ -1,5 +1,7 @@
 #include "core/atomic_file.h"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -40,4 +42,28 @@ TEST(AtomicFile, CommitReplacesAnOldFile) {
   EXPECT_FALSE(is_partial_output(target));
 }
 
+}  // namespace speechface
+
+namespace speechface {
+namespace {
+
+TEST(AtomicFile, StalePartialsOfDeadWritersHereAreRemovedOthersKept) {
+  testing::TempDir dir;
+  AtomicFile live(dir.path() / "frame.exr");  // ours: this host, a live pid
+  std::ofstream(live.temp_path()) << "writing";
+  const std::string ours = live.temp_path().filename().string();
+  const std::string pid = std::to_string(::getpid());
+  // The same host with a pid that cannot exist, and another host with the same pid.
+  std::string dead = ours, other = ours;
+  dead.replace(dead.rfind(pid), pid.size(), "999999999");
+  other.replace(other.find(".partial-") + 9, 0, "otherhost_");
+  std::ofstream(dir.path() / dead) << "";
+  std::ofstream(dir.path() / other) << "";
+  EXPECT_EQ(remove_stale_partials(dir.path()), 1);
+  EXPECT_TRUE(std::filesystem::exists(live.temp_path()));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / dead));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / other)) << "a fresh partial of another machine may be live";
+}
+
+}  // namespace
 }  // namespace speechface
