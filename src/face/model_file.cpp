@@ -225,6 +225,19 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
   p.eigenvalues = r.vector(r.field(pca, "eigenvalues", "pca"), "pca.eigenvalues", dim);
   const Eigen::VectorXd contribution = r.vector(r.field(pca, "contribution", "pca"), "pca.contribution", k);
   p.contribution.assign(contribution.data(), contribution.data() + k);
+  // PCA writes eigenvalues in descending order and contribution = eigenvalue / their sum
+  // (face/pca.cpp): a file that says otherwise was edited or damaged.
+  const double scale = std::max(1e-300, p.eigenvalues.cwiseAbs().maxCoeff());
+  for (long i = 1; i < dim; ++i)
+    if (p.eigenvalues(i) > p.eigenvalues(i - 1) + 1e-9 * scale)
+      r.fail(Reader::index("pca.eigenvalues", static_cast<std::size_t>(i)), "expected eigenvalues in descending order");
+  const double total = p.eigenvalues.sum();
+  for (long q = 0; q < k; ++q) {
+    const double expected = total > 0 ? p.eigenvalues(q) / total : 0.0;
+    if (std::abs(contribution(q) - expected) > 1e-6)
+      r.fail(Reader::index("pca.contribution", static_cast<std::size_t>(q)),
+             "does not match the eigenvalues (expected " + std::to_string(expected) + ")");
+  }
   p.weight_min = r.vector(r.field(pca, "weight_min", "pca"), "pca.weight_min", k);
   p.weight_max = r.vector(r.field(pca, "weight_max", "pca"), "pca.weight_max", k);
   if ((p.weight_min.array() > p.weight_max.array()).any()) r.fail("pca.weight_min", "expected weight_min <= weight_max");

@@ -135,6 +135,14 @@ TEST(ModelFile, BadFilesSayWhereAndWhat) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("MODEL/face.json: not"), std::string::npos) << e.what();
   }
+  // Eigenvalues out of order and a contribution that does not match them (issue 19).
+  EXPECT_NE(error_of([](nlohmann::json& j) {
+              auto& e = j["pca"]["eigenvalues"];
+              std::swap(e[0], e[1]);
+            }).find("pca.eigenvalues[1]: expected eigenvalues in descending order"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["pca"]["contribution"][0] = 0.9999; }).find("pca.contribution[0]: does not match"),
+            std::string::npos);
   // The selection, when present, must name a method that exists.
   EXPECT_NE(error_of([](nlohmann::json& j) { j["selection"] = {{"method", "psv-magic"}}; }).find("selection.method"),
             std::string::npos);
