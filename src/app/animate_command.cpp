@@ -72,6 +72,16 @@ void animate_speech(const fs::path& wav, const fs::path& model, const std::strin
   pipeline::write_animation(out, pipeline::animate_file(wav, pipeline::load_model(model), options));
 }
 
+bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse) {
+  if (scene.animation.audio.empty()) return false;
+  scene.animation.file = folder / "animation.json";
+  if (reuse && fs::exists(scene.animation.file)) return false;
+  const scene::AnimationSettings& a = scene.animation;
+  animate_speech(a.audio, a.model, a.method, scene.output.fps, a.file, script_text(a.text, a.text_file), a.language,
+                 a.adapt);
+  return true;
+}
+
 void add_animate_command(CLI::App& root) {
   auto a = std::make_shared<AnimateArgs>();
   CLI::App* cmd = root.add_subcommand("animate", "Speech -> face parameters per video frame (ANIM, JSON or CSV)");

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <string>
 
+#include "scene/scene.h"
+
 namespace speechface::app {
 
 // `speechface animate`: speech in `wav` -> an ANIM file at `fps` (what audio-driven
@@ -10,6 +12,12 @@ namespace speechface::app {
 void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,
                     double fps, const std::filesystem::path& out, const std::string& script = "",
                     const std::string& language = "en", const std::string& adapt = "");
+
+// An audio-driven scene's animation, made once into FOLDER/animation.json at the scene's fps
+// (frame n = time n / fps) and set as the scene's animation file; with `reuse`, an existing
+// one is kept (render --resume, every farm chunk). Returns whether it was made now. A scene
+// without audio is left as it is.
+bool animate_scene_audio(scene::Scene& scene, const std::filesystem::path& folder, bool reuse);
 
 // --text / --text-file (or a scene's text / text_file): the script's text, "" when none.
 std::string script_text(const std::string& text, const std::filesystem::path& text_file);

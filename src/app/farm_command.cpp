@@ -49,18 +49,9 @@ std::string ranges_text(const std::vector<int>& frames) {
 
 // The scene's frames: synthesising the animation once (audio-driven scenes) into OUT.
 farm::FrameRange frames_of(scene::Scene& scene, const fs::path& out) {
-  double seconds = 0;
-  if (!scene.animation.audio.empty()) {
-    const fs::path anim = out / "animation.json";
-    if (!fs::exists(anim)) {
-      std::fprintf(stderr, "farm: animating %s once for every chunk\n", scene.animation.audio.c_str());
-      animate_speech(scene.animation.audio, scene.animation.model, scene.animation.method, scene.output.fps, anim,
-                     script_text(scene.animation.text, scene.animation.text_file), scene.animation.language,
-                     scene.animation.adapt);
-    }
-    scene.animation.file = anim;
-  }
-  if (!scene.animation.file.empty()) seconds = scene::read_animation(scene.animation.file).duration();
+  if (animate_scene_audio(scene, out, true))
+    std::fprintf(stderr, "farm: animated %s once for every chunk\n", scene.animation.audio.c_str());
+  const double seconds = scene.animation.file.empty() ? 0.0 : scene::read_animation(scene.animation.file).duration();
   return farm::scene_frames(scene, seconds);
 }
 

@@ -81,16 +81,8 @@ void add_render_command(CLI::App& root) {
     }
     if (!o->out.empty()) job.out = o->out;
     job.resume = o->resume;
-    if (!scene.animation.audio.empty()) {
-      // Audio-driven: synthesize at the scene's fps (frame n = time n / fps) and cache the
-      // animation beside the frames; --resume reuses the cache.
-      const std::filesystem::path folder = job.out.value_or(scene.output.folder);
-      scene.animation.file = folder / "animation.json";
-      if (!(o->resume && std::filesystem::exists(scene.animation.file)))
-        animate_speech(scene.animation.audio, scene.animation.model, scene.animation.method, scene.output.fps,
-                       scene.animation.file, script_text(scene.animation.text, scene.animation.text_file),
-                       scene.animation.language, scene.animation.adapt);
-    }
+    // Audio-driven: the animation is cached beside the frames; --resume reuses it.
+    animate_scene_audio(scene, job.out.value_or(scene.output.folder), o->resume);
     install_interrupt_handler();
     const render::RenderJobResult r = render::run_render_job(scene, job);
     std::printf("rendered %d frames (%d skipped) in %.2f s\n", r.rendered, r.skipped, r.seconds);

@@ -120,8 +120,10 @@ MethodSelection select_method(const FaceModel& pca, const std::vector<AlignedUtt
     return b;
   };
   const Method selected = parse_method(best->method);
-  out.shrinkage = uses_shrinkage(selected) ? best->shrinkage : (best_of(false) ? best_of(false)->shrinkage : 0.0);
-  out.ridge = uses_generation_means(selected) ? best->ridge : (best_of(true) ? best_of(true)->ridge : 0.0);
+  const CvCandidate* best_shrunk = uses_shrinkage(selected) ? best : best_of(false);
+  const CvCandidate* best_mge = uses_generation_means(selected) ? best : best_of(true);
+  out.shrinkage = best_shrunk ? best_shrunk->shrinkage : 0.0;
+  out.ridge = best_mge ? best_mge->ridge : 0.0;
   return out;
 }
 

@@ -1,6 +1,5 @@
 #include "farm/farm.h"
 
-#include <cmath>
 #include <sstream>
 
 #include <OpenImageIO/imageio.h>
@@ -142,13 +141,7 @@ FrameStatus scan_frames(const fs::path& out, const std::string& pattern, int fir
 }
 
 FrameRange scene_frames(const scene::Scene& scene, double animation_seconds) {
-  const int first = scene.output.first_frame;
-  int last = scene.output.last_frame;
-  if (last < 0)
-    last = animation_seconds > 0
-               ? std::max(first, static_cast<int>(std::ceil(animation_seconds * scene.output.fps - 1e-9)) - 1)
-               : first;
-  return {first, last};
+  return {scene.output.first_frame, scene::last_frame(scene.output, animation_seconds)};
 }
 
 }  // namespace speechface::farm

@@ -55,8 +55,7 @@ struct FrameStatus {
 };
 FrameStatus scan_frames(const std::filesystem::path& out, const std::string& pattern, int first, int last);
 
-// The frame range a scene renders: [output] first/last, or without last_frame the length
-// of its animation at the scene's fps (as render does).
+// The frame range a scene renders (scene::last_frame, the rule render uses).
 FrameRange scene_frames(const scene::Scene& scene, double animation_seconds);
 
 }  // namespace speechface::farm

@@ -209,14 +209,21 @@ TEST_F(PipelineTest, PlotWithAHostileUtteranceNameRunsNothing) {
     for (const char* f : {"pwned", "pwned2", "pwned3"}) EXPECT_FALSE(fs::exists(where / f)) << where / f;
 }
 
-}  // namespace
-}  // namespace speechface::pipeline
 
-namespace speechface::pipeline {
-namespace {
+
+SpeechFaceModel shipped_model() { return load_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model"); }
+
+// 16 kHz float samples of `text` said by generated speaker `speaker_seed`.
+std::vector<float> generated_speech(const std::string& text, uint64_t speaker_seed, uint64_t utterance_seed) {
+  const corpus::SyntheticSpeaker speaker = corpus::make_synthetic_speaker(corpus::Language::english, speaker_seed);
+  const corpus::GeneratedUtterance u = corpus::generate_utterance(corpus::Language::english, text, speaker, utterance_seed);
+  std::vector<float> samples;
+  for (const int16_t x : u.samples) samples.push_back(static_cast<float>(x) / 32768.0f);
+  return samples;
+}
 
 TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
-  const SpeechFaceModel model = load_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model");
+  const SpeechFaceModel model = shipped_model();
   if (model.face.selection.method.empty()) {
     EXPECT_EQ(resolve_method(model.face, ""), face::Method::psv_mge);  // the default before selection existed
     EXPECT_EQ(model.face.tables.shrinkage, 0);
@@ -227,18 +234,11 @@ TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
   EXPECT_EQ(r.animation.frames.size(), 8u);
 }
 
-}  // namespace
-}  // namespace speechface::pipeline
 
-namespace speechface::pipeline {
-namespace {
 
 TEST(Speaker, AdaptationOnASecondOfAudioFallsBackToTheUnadaptedModelAndSaysSo) {
-  const SpeechFaceModel model = load_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model");
-  const corpus::SyntheticSpeaker speaker = corpus::make_synthetic_speaker(corpus::Language::english, 3);
-  const corpus::GeneratedUtterance word = corpus::generate_utterance(corpus::Language::english, "pie", speaker, 1);
-  std::vector<float> samples;
-  for (const int16_t s : word.samples) samples.push_back(static_cast<float>(s) / 32768.0f);
+  const SpeechFaceModel model = shipped_model();
+  const std::vector<float> samples = generated_speech("pie", 3, 1);
   SpeakerOptions options;
   options.adaptation = Adaptation::on;
   const SpeakerRecognition r = recognize_speaker(model.phones, samples, options);
@@ -254,12 +254,9 @@ TEST(Speaker, AdaptationOnASecondOfAudioFallsBackToTheUnadaptedModelAndSaysSo) {
 TEST(Speaker, VtlnAndMllrAdaptToASentenceAndKeepTheWarpOfTheTrainingVoice) {
   // A sentence of the shipped model's own kind of speech (espeak-ng en-us): enough speech to
   // adapt, and VTLN should find no better warp than about 1.
-  const SpeechFaceModel model = load_model(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model");
-  const corpus::SyntheticSpeaker speaker = corpus::make_synthetic_speaker(corpus::Language::english, 1);
-  const corpus::GeneratedUtterance s = corpus::generate_utterance(
-      corpus::Language::english, "Map the mouth, open the jaw, and close the lips before the vowels.", speaker, 2);
-  std::vector<float> samples;
-  for (const int16_t x : s.samples) samples.push_back(static_cast<float>(x) / 32768.0f);
+  const SpeechFaceModel model = shipped_model();
+  const std::vector<float> samples =
+      generated_speech("Map the mouth, open the jaw, and close the lips before the vowels.", 1, 2);
   SpeakerOptions options;
   options.adaptation = Adaptation::on;
   const SpeakerRecognition r = recognize_speaker(model.phones, samples, options);
@@ -269,11 +266,7 @@ TEST(Speaker, VtlnAndMllrAdaptToASentenceAndKeepTheWarpOfTheTrainingVoice) {
   EXPECT_NE(r.note.find("VTLN warp"), std::string::npos) << r.note;
 }
 
-}  // namespace
-}  // namespace speechface::pipeline
 
-namespace speechface::pipeline {
-namespace {
 
 TEST(Speaker, AdaptToSpeakerPoolsRecordingsSupervisedOrNot) {
   const hmm::HmmSet set = hmm::testdata::true_models();

@@ -55,9 +55,9 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
   for (std::size_t t = 0; t + w <= n; t += std::max<std::size_t>(1, w / 5)) {
     window.assign(gap.begin() + static_cast<std::ptrdiff_t>(t), gap.begin() + static_cast<std::ptrdiff_t>(t + w));
     std::nth_element(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(w / 2), window.end());
-    const double mean = window[w / 2];
-    if (mean > out.worst_gap) out.worst_gap = mean;
-    if (mean > options.max_window_gap && out.break_time_s < 0) {
+    const double median = window[w / 2];
+    if (median > out.worst_gap) out.worst_gap = median;
+    if (median > options.max_window_gap && out.break_time_s < 0) {
       out.matches = false;
       out.break_time_s = audio::frame_time(static_cast<int>(t));
     }

@@ -39,6 +39,50 @@ std::vector<std::string> adaptation_names() {
   return out;
 }
 
+namespace {
+
+// The model names of a decoded path's phones, in order.
+std::vector<std::string> phone_names(const hmm::HmmSet& set, const hmm::DecodedPath& path) {
+  std::vector<std::string> out;
+  out.reserve(path.phones.size());
+  for (const hmm::PhoneSegment& p : path.phones) out.push_back(set.model_name(p.model));
+  return out;
+}
+
+// HTK's VTLN search: the warp whose features give the recognised phones of the first
+// `options.vtln_seconds` the highest forced-alignment likelihood; coarse grid, then
+// +-fine_step around its best. 1 when no warp's features can carry the phones.
+float choose_warp(const hmm::HmmSet& set, std::span<const float> samples, const hmm::DecodedPath& path,
+                  const std::vector<std::string>& phones, const SpeakerOptions& options) {
+  const int limit = static_cast<int>(options.vtln_seconds * 100);
+  std::size_t count = 0;
+  int end_frame = 0;
+  while (count < path.phones.size() && (count == 0 || path.phones[count].end <= limit))
+    end_frame = path.phones[count++].end;
+  const std::vector<std::string> prefix_phones(phones.begin(), phones.begin() + static_cast<std::ptrdiff_t>(count));
+  const std::span<const float> prefix =
+      samples.first(std::min(samples.size(), static_cast<std::size_t>(end_frame) * audio::kFrameShift));
+  float best = 1.0f;
+  double best_aligned = -1e300;
+  auto score = [&](float warp) {
+    audio::FeatureOptions f;
+    f.warp = warp;
+    try {
+      const double ll = hmm::force_align_path(set, audio::compute_features(prefix, f), prefix_phones).log_likelihood;
+      if (ll > best_aligned) best_aligned = ll, best = warp;
+    } catch (const Error&) {
+      // This warp's features cannot carry the phones (too short): not a candidate.
+    }
+  };
+  for (const float warp : options.warps) score(warp);
+  const float coarse = best;
+  for (const float warp : {coarse - options.fine_step, coarse + options.fine_step})
+    if (warp >= 0.7f && warp <= 1.4f) score(warp);
+  return best;
+}
+
+}  // namespace
+
 SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
                                      const SpeakerOptions& options) {
   const hmm::HmmSet& set = model.hmms;
@@ -49,59 +93,27 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
   const bool mllr = options.adaptation == Adaptation::mllr || options.adaptation == Adaptation::on;
   if (vtln) {
     const long speech = speech_frames(set, out.path);
-    // The phones of the first vtln_seconds, and the samples they cover.
-    const int limit = static_cast<int>(options.vtln_seconds * 100);
-    std::vector<std::string> phones;
-    int end_frame = 0;
-    for (const hmm::PhoneSegment& p : out.path.phones) {
-      if (p.end > limit && !phones.empty()) break;
-      phones.push_back(set.model_name(p.model));
-      end_frame = p.end;
-    }
-    const std::size_t prefix = std::min(samples.size(), static_cast<std::size_t>(end_frame) * audio::kFrameShift);
+    const std::vector<std::string> phones = phone_names(set, out.path);
     if (speech < kMinVtlnSpeechFrames || phones.empty()) {
       out.note = "no VTLN (" + std::to_string(speech) + " speech frames, fewer than " +
                  std::to_string(kMinVtlnSpeechFrames) + ")";
     } else {
-      double best_aligned = -1e300;
-      auto score = [&](float warp) {
-        audio::FeatureOptions f;
-        f.warp = warp;
-        try {
-          const double ll = hmm::force_align_path(set, audio::compute_features(samples.first(prefix), f), phones).log_likelihood;
-          if (ll > best_aligned) {
-            best_aligned = ll;
-            out.warp = warp;
-          }
-        } catch (const Error&) {
-          // This warp's features cannot carry the phones (too short): not a candidate.
-        }
-      };
-      for (const float warp : options.warps) score(warp);
-      const float coarse = out.warp;
-      for (const float warp : {coarse - options.fine_step, coarse + options.fine_step})
-        if (warp >= 0.7f && warp <= 1.4f) score(warp);
+      out.warp = choose_warp(set, samples, out.path, phones, options);
       if (out.warp != 1.0f) {
         audio::FeatureOptions f;
         f.warp = out.warp;
         out.features = audio::compute_features(samples, f);
         // With MLLR to follow, the recognised phones re-aligned to the warped features are
         // enough to estimate it from (one recognition saved); without, recognise again.
-        const std::vector<std::string> all = [&] {
-          std::vector<std::string> p;
-          for (const hmm::PhoneSegment& s : out.path.phones) p.push_back(set.model_name(s.model));
-          return p;
-        }();
-        hmm::DecodedPath realigned;
         bool aligned = false;
         if (mllr) {
           try {
-            realigned = hmm::force_align_path(set, out.features, all);
+            out.path = hmm::force_align_path(set, out.features, phones);
             aligned = true;
           } catch (const Error&) {
           }
         }
-        out.path = aligned ? std::move(realigned) : hmm::recognize_path(set, model.bigram, out.features, model.decode);
+        if (!aligned) out.path = hmm::recognize_path(set, model.bigram, out.features, model.decode);
       }
       char note[64];
       std::snprintf(note, sizeof note, "VTLN warp %.2f", out.warp);
@@ -109,22 +121,16 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
     }
   }
   if (mllr) {
-    hmm::HmmSet adapted;
     hmm::AdaptationReport report;
-    hmm::DecodedPath path = out.path;
     for (int pass = 0; pass < options.mllr.passes; ++pass) {
       hmm::AdaptationReport step;
-      hmm::HmmSet next = hmm::adapt_means(set, {&out.features}, {path.frames}, options.mllr, &step);
-      if (!step.adapted) {
-        if (pass == 0) report = step;
-        break;
-      }
+      const hmm::HmmSet adapted = hmm::adapt_means(set, {&out.features}, {out.path.frames}, options.mllr, &step);
       if (pass == 0) report = step;
+      if (!step.adapted) break;
       report.log_likelihood_after = step.log_likelihood_after;
-      path = hmm::recognize_path(next, model.bigram, out.features, model.decode);
+      out.path = hmm::recognize_path(adapted, model.bigram, out.features, model.decode);
     }
     out.mllr = report;
-    out.path = std::move(path);
     const std::string m = report.adapted ? "MLLR on " + std::to_string(report.frames) + " frames"
                                          : "no MLLR (" + report.reason + ")";
     out.note = out.note.empty() ? m : out.note + ", " + m;
@@ -132,9 +138,6 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
   return out;
 }
 
-}  // namespace speechface::pipeline
-
-namespace speechface::pipeline {
 
 hmm::PhoneModel adapt_to_speaker(const hmm::PhoneModel& model, const std::vector<hmm::TrainingUtterance>& speech,
                                  const hmm::AdaptationOptions& options, hmm::AdaptationReport* report) {

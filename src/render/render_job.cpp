@@ -93,11 +93,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
 
   // Without a last frame, an animated scene runs for the animation's length at the
   // scene's fps (frame n shows time n / fps), a still for one frame.
-  int scene_last = scene.output.last_frame;
-  if (scene_last < 0)
-    scene_last = animation ? std::max(scene.output.first_frame,
-                                      static_cast<int>(std::ceil(animation->duration() * scene.output.fps - 1e-9)) - 1)
-                           : scene.output.first_frame;
+  const int scene_last = scene::last_frame(scene.output, animation ? animation->duration() : 0.0);
   const int first = options.first_frame.value_or(scene.output.first_frame);
   const int last = options.last_frame.value_or(scene_last);
   if (last < first) throw Error("render: frame range " + std::to_string(first) + "-" + std::to_string(last) + " is empty");

@@ -108,4 +108,9 @@ struct Scene {
 // Formats `pattern` for a frame number; throws Error for a pattern without {} or {:0Nd}.
 std::string frame_file_name(const std::string& pattern, int frame);
 
+// The last frame a scene renders: [output] last_frame, or without one the length of its
+// animation (`animation_seconds`, 0 for none) at the scene's fps, frame n showing n / fps;
+// a still renders first_frame only. The one rule for render and the farm's chunking.
+int last_frame(const OutputSettings& output, double animation_seconds);
+
 }  // namespace speechface::scene

@@ -189,6 +189,12 @@ uint64_t fnv1a(std::string_view bytes) {
 
 }  // namespace
 
+int last_frame(const OutputSettings& output, double animation_seconds) {
+  if (output.last_frame >= 0) return output.last_frame;
+  if (!(animation_seconds > 0)) return output.first_frame;
+  return std::max(output.first_frame, static_cast<int>(std::ceil(animation_seconds * output.fps - 1e-9)) - 1);
+}
+
 std::string frame_file_name(const std::string& pattern, int frame) {
   const size_t open = pattern.find('{');
   const size_t close = pattern.find('}', open == std::string::npos ? 0 : open);
