@@ -39,16 +39,21 @@ configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.
 speechface_module(core   DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(audio  DEPS speechface_core Eigen3::Eigen PkgConfig::SNDFILE PkgConfig::SAMPLERATE TEST_LABEL unit)
 speechface_module(hmm    DEPS speechface_audio Eigen3::Eigen TEST_LABEL unit)
-speechface_module(corpus DEPS speechface_core Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+# Marker files (TRC, C3D, CSV), gap filling, head-motion removal: no espeak-ng.
+speechface_module(markers DEPS speechface_core Eigen3::Eigen TEST_LABEL unit)
+speechface_module(corpus DEPS speechface_markers speechface_core Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                          PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::ESPEAK TEST_LABEL unit)
 speechface_module(face   DEPS speechface_core Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
-speechface_module(rig    DEPS speechface_face Eigen3::Eigen tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json TEST_LABEL unit)
-speechface_module(subdiv DEPS speechface_rig sf::opensubdiv Eigen3::Eigen TEST_LABEL unit)
+# The CPU half of the deformable head: meshes (OBJ), OpenSubdiv refinement, rig.json and
+# HeadGeometry with its CPU morph; no Vulkan, no OpenImageIO, no face model.
+speechface_module(head   DEPS speechface_core Eigen3::Eigen glm::glm tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json
+                         sf::opensubdiv TEST_LABEL unit)
+speechface_module(rig    DEPS speechface_head speechface_face Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
-speechface_module(scene  DEPS speechface_core speechface_face glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
-speechface_module(render DEPS speechface_vk speechface_scene speechface_subdiv sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
-speechface_module(export DEPS speechface_render TinyGLTF::TinyGLTF TEST_LABEL unit)
+speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
+speechface_module(render DEPS speechface_vk speechface_scene speechface_head sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
+speechface_module(export DEPS speechface_head speechface_scene TinyGLTF::TinyGLTF TEST_LABEL unit)
 # The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
 # speech and face modules and scene/, below app/.
 speechface_module(pipeline DEPS speechface_corpus speechface_hmm speechface_face speechface_scene TEST_LABEL unit)

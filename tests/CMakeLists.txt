@@ -6,6 +6,10 @@ target_link_libraries(speechface_testing PUBLIC speechface_core GTest::gtest)
 target_compile_definitions(speechface_testing PUBLIC SPEECHFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # e2e: the real binary, as a user runs it.
+# Every module includes only the modules it links (CMakeLists.txt DEPS): e.g. export/ and
+# head/ reach neither Vulkan, OpenImageIO nor the face model; markers/ not espeak-ng.
+add_test(NAME unit.layering COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_layering.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(unit.layering PROPERTIES LABELS unit)
 add_test(NAME e2e.help COMMAND speechface --help)
 set_tests_properties(e2e.help PROPERTIES LABELS e2e PASS_REGULAR_EXPRESSION "doctor.*render|render.*doctor")
 add_test(NAME e2e.version COMMAND speechface --version)
@@ -21,6 +25,13 @@ add_test(NAME e2e.render_scene
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/render_scene.cmake)
 set_tests_properties(e2e.render_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
+# The method a scene names is checked against the face model's registry (app/, not scene/)
+# before any work, with the scene's file:line and a suggestion.
+add_test(NAME e2e.scene_bad_method COMMAND sh -c
+  "sed -e 's/^model = .*/&\\nmethod = \"psv-mgee\"/' -e 's|\"[.][.]/|\"${PROJECT_SOURCE_DIR}/|g' ${PROJECT_SOURCE_DIR}/scenes/demo.toml > bad_method.toml && $<TARGET_FILE:speechface> render bad_method.toml"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(e2e.scene_bad_method PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "bad_method.toml:40:10: \\[animation\\] method: .*got \"psv-mgee\" \\(did you mean 'psv-mge'\\?\\)")
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
 
 # Rigs made from real third-party data, for tests that need a real head.

@@ -1,5 +1,6 @@
 // `speechface animate WAV --model MODEL --out ANIM`: option parsing and printing around
 // pipeline::animate (pipeline/animate.h has the job itself).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -9,8 +10,11 @@
 #include "app/face_pipeline.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/toml_place.h"
+#include "face/synthesis.h"
 #include "pipeline/animate.h"
 #include "pipeline/script.h"
+#include "scene/scene_file.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;
@@ -70,6 +74,19 @@ void animate_speech(const fs::path& wav, const fs::path& model, const std::strin
   options.speaker.adaptation = pipeline::parse_adaptation(adapt.empty() ? pipeline::kDefaultAdaptation : adapt);
   if (!script.empty()) options.script_phones = pipeline::phones_of_text(script, language);
   pipeline::write_animation(out, pipeline::animate_file(wav, pipeline::load_model(model), options));
+}
+
+scene::Scene load_render_scene(const fs::path& path) {
+  scene::Scene scene = scene::load_scene(path);
+  const std::string& method = scene.animation.method;
+  const std::vector<std::string> names = face::method_names();
+  if (!method.empty() && std::find(names.begin(), names.end(), method) == names.end()) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw Error(scene.animation.method_place, "[animation] method: expected one of " + list + ", got \"" + method +
+                                                  "\"" + did_you_mean(method, names));
+  }
+  return scene;
 }
 
 bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse) {

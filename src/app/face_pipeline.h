@@ -7,6 +7,10 @@
 
 namespace speechface::app {
 
+// scene::load_scene, then what scene/ cannot check without the face model: the
+// [animation] method name, against face/synthesis.h's registry (error at its file:line).
+scene::Scene load_render_scene(const std::filesystem::path& path);
+
 // `speechface animate`: speech in `wav` -> an ANIM file at `fps` (what audio-driven
 // scenes run before they render). `script`: the text when known (forced alignment).
 void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,

@@ -56,7 +56,7 @@ farm::FrameRange frames_of(scene::Scene& scene, const fs::path& out) {
 }
 
 void slurm(const SlurmArgs& a) {
-  scene::Scene scene = scene::load_scene(a.scene);
+  scene::Scene scene = load_render_scene(a.scene);
   const fs::path out = fs::absolute(a.out.empty() ? scene.output.folder : a.out).lexically_normal();
   fs::create_directories(out);
   const farm::FrameRange all = frames_of(scene, out);
@@ -110,7 +110,7 @@ int status(const StatusArgs& a) {
   int first = 0, last = -1;
   std::string pattern = "frame_{:04d}.exr";
   if (!a.scene.empty()) {
-    scene::Scene scene = scene::load_scene(a.scene);
+    scene::Scene scene = load_render_scene(a.scene);
     pattern = scene.output.pattern;
     const fs::path anim = a.out / "animation.json";
     if (!scene.animation.audio.empty() && fs::exists(anim)) scene.animation.file = anim;

@@ -13,10 +13,11 @@
 #include "audio/features.h"
 #include "core/error.h"
 #include "core/progress.h"
-#include "pipeline/speaker.h"
 #include "hmm/labels.h"
 #include "hmm/phone_model.h"
 #include "hmm/training_data.h"
+#include "pipeline/corpus_speech.h"
+#include "pipeline/speaker.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;
@@ -83,7 +84,7 @@ void train(const TrainOptions& o) {
   std::vector<hmm::TrainingUtterance> data;
   std::vector<std::string> silence_phones;
   for (const fs::path& dir : o.data) {
-    const hmm::DataFolder folder = hmm::find_data(dir, o.list);
+    const hmm::UtteranceFiles folder = pipeline::find_speech(dir, o.list);
     if (!silence_phones.empty() && folder.silence_phones != silence_phones)
       throw Error(dir.string() + ": its silence phones differ from those of " + o.data.front().string() +
                   " (corpus.toml silence_phones); one model needs one silence set");
@@ -129,7 +130,7 @@ void adapt(const AdaptOptions& o) {
   const hmm::PhoneModel model = hmm::load_phone_model(o.model);
   std::vector<hmm::TrainingUtterance> speech;
   if (!o.data.empty()) {
-    speech = hmm::load_utterances(hmm::find_data(o.data, o.list), o.threads);
+    speech = hmm::load_utterances(pipeline::find_speech(o.data, o.list), o.threads);
   } else {
     for (const fs::path& wav : o.wavs) speech.push_back({wav.stem().string(), audio::read_features(wav).features, {}, {}});
   }
@@ -148,7 +149,7 @@ void adapt(const AdaptOptions& o) {
 
 void align(const AlignOptions& o) {
   const hmm::PhoneModel model = hmm::load_phone_model(o.model);
-  const hmm::DataFolder folder = hmm::find_data(o.data, o.list);
+  const hmm::UtteranceFiles folder = pipeline::find_speech(o.data, o.list);
   const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(folder, o.threads);
   Progress progress("hmm align", data.size(), "utterances");
   for (const hmm::TrainingUtterance& u : data) {
@@ -202,7 +203,7 @@ void add_hmm_commands(CLI::App& hmm) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   train_cmd->add_option("--threads", t->threads, "E-step threads (0: all cores)")->check(CLI::Range(0, 1024));
-  train_cmd->add_option("--list", t->list, "Corpus list to train on (<list>.list)")->capture_default_str();
+  train_cmd->add_option("--list", t->list, "Corpus list to train on: train or test")->capture_default_str();
   train_cmd->callback([t] { train(*t); });
 
   auto a = std::make_shared<AlignOptions>();
@@ -210,7 +211,7 @@ void add_hmm_commands(CLI::App& hmm) {
   align_cmd->add_option("--model", a->model, "Model folder from `hmm train`")->required();
   align_cmd->add_option("--data", a->data, "Corpus folder or wav/ + phones/ folder")->required();
   align_cmd->add_option("--out", a->out, "Folder for NAME.lab")->required();
-  align_cmd->add_option("--list", a->list, "Corpus list to align (<list>.list)")->capture_default_str();
+  align_cmd->add_option("--list", a->list, "Corpus list to align: train or test")->capture_default_str();
   align_cmd->add_option("--threads", a->threads, "Feature threads (0: all cores)")->check(CLI::Range(0, 1024));
   align_cmd->callback([a] { align(*a); });
 
@@ -219,7 +220,7 @@ void add_hmm_commands(CLI::App& hmm) {
   adapt_cmd->add_option("--model", d->model, "Model folder (from `hmm train` or `face train`)")->required();
   adapt_cmd->add_option("--data", d->data, "The speaker's corpus folder or wav/ + phones/ folder (supervised)");
   adapt_cmd->add_option("--out", d->out, "Adapted model folder to write")->required();
-  adapt_cmd->add_option("--list", d->list, "Corpus list to use (<list>.list)")->capture_default_str();
+  adapt_cmd->add_option("--list", d->list, "Corpus list to use: train or test")->capture_default_str();
   adapt_cmd->add_option("--ridge", d->ridge, "Prior of the transform towards identity, in frames")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -10,10 +10,10 @@
 
 #include "app/commands.h"
 #include "core/error.h"
-#include "corpus/c3d.h"
-#include "corpus/gaps.h"
-#include "corpus/head_motion.h"
-#include "corpus/markers.h"
+#include "markers/c3d.h"
+#include "markers/gaps.h"
+#include "markers/head_motion.h"
+#include "markers/markers.h"
 
 namespace speechface::app {
 
@@ -31,13 +31,13 @@ struct MarkersInfoOptions {
 };
 
 void print_info(const MarkersInfoOptions& opts) {
-  corpus::MarkerData data;
+  markers::MarkerData data;
   nlohmann::ordered_json c3d_facts;
   if (is_c3d(opts.file)) {
     // Describe a truncated C3D instead of refusing it: say what it declares and holds.
-    const corpus::C3dInfo c3d = corpus::read_c3d_info(opts.file);
-    data = corpus::read_c3d(opts.file, {.keep_complete_frames = true});
-    c3d_facts["processor"] = corpus::c3d_processor_name(c3d.processor);
+    const markers::C3dInfo c3d = markers::read_c3d_info(opts.file);
+    data = markers::read_c3d(opts.file, {.keep_complete_frames = true});
+    c3d_facts["processor"] = markers::c3d_processor_name(c3d.processor);
     c3d_facts["storage"] = c3d.float_storage ? "float" : "integer";
     c3d_facts["declared_frames"] = c3d.declared_frames;
     c3d_facts["analog_values_per_frame"] = c3d.analog_values_per_frame;
@@ -45,7 +45,7 @@ void print_info(const MarkersInfoOptions& opts) {
       std::fprintf(stderr, "speechface: warning: %s: truncated: holds %d of the %d frames it declares\n",
                    opts.file.c_str(), c3d.complete_frames_in_file, c3d.declared_frames);
   } else {
-    data = corpus::read_markers(opts.file);
+    data = markers::read_markers(opts.file);
   }
   long gaps = 0;
   for (const Eigen::Vector3d& p : data.positions) gaps += p.hasNaN();
@@ -81,17 +81,17 @@ struct MarkersConvertOptions {
 };
 
 void convert(const MarkersConvertOptions& opts) {
-  corpus::MarkerData data = corpus::read_markers(opts.in);
+  markers::MarkerData data = markers::read_markers(opts.in);
   if (opts.fill_gaps_seconds > 0) {
     const int max_gap = std::max(1, static_cast<int>(std::lround(opts.fill_gaps_seconds * data.rate)));
-    const corpus::GapReport report = corpus::fill_gaps(data, max_gap);
+    const markers::GapReport report = markers::fill_gaps(data, max_gap);
     std::fprintf(stderr, "speechface: filled %d gaps (%d frames); %zu longer gaps left\n", report.filled_gaps,
                  report.filled_frames, report.unfilled.size());
   }
-  if (!opts.head_markers.empty()) corpus::remove_head_motion(data, opts.head_markers);
+  if (!opts.head_markers.empty()) markers::remove_head_motion(data, opts.head_markers);
   const std::string ext = opts.out.extension().string();
-  if (ext == ".trc") corpus::write_trc(opts.out, data);
-  else if (is_c3d(opts.out)) corpus::write_c3d(opts.out, data);
+  if (ext == ".trc") markers::write_trc(opts.out, data);
+  else if (is_c3d(opts.out)) markers::write_c3d(opts.out, data);
   else throw Error(opts.out.string() + ": expected an output name ending in .trc or .c3d");
   std::printf("%s\n", opts.out.c_str());
 }

@@ -69,7 +69,7 @@ void add_render_command(CLI::App& root) {
   cmd->callback([o] {
     if (o->test_scene) return render_test_scene(*o);
     if (o->scene.empty()) throw Error("render: give a scene file (or --test-scene)");
-    scene::Scene scene = scene::load_scene(o->scene);
+    scene::Scene scene = load_render_scene(o->scene);
     render::RenderJobOptions job;
     if (!o->frames.empty()) {
       std::smatch m;

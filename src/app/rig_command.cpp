@@ -8,7 +8,7 @@
 #include "face/model_file.h"
 #include "rig/binding.h"
 #include "rig/rig_builder.h"
-#include "rig/rig_file.h"
+#include "head/rig_file.h"
 
 namespace speechface::app {
 
@@ -23,13 +23,13 @@ struct BuildOptions {
 fs::path rig_json(const fs::path& p) { return fs::is_directory(p) ? p / "rig.json" : p; }
 
 void build(const BuildOptions& o) {
-  const rig::Mesh mesh = rig::read_obj(o.mesh);
+  const head::Mesh mesh = head::read_obj(o.mesh);
   std::vector<rig::BoundMarker> markers;
   for (const rig::MarkerBinding& b : rig::read_binding(o.binding, mesh)) markers.push_back({b.name, b.position, b.face});
   const face::FaceModelFile model = face::read_face_model(o.model);
   rig::RigBuildReport report;
-  const rig::Rig rig = rig::build_rig(mesh, markers, model.pca, o.rig, &report);
-  rig::write_rig(o.out, rig);
+  const head::Rig rig = rig::build_rig(mesh, markers, model.pca, o.rig, &report);
+  head::write_rig(o.out, rig);
   std::printf("rig: %s\n  %d components, %d skin vertices moved, model->mesh scale %.4f (alignment rms %.2f)\n",
               (o.out / "rig.json").c_str(), rig.components, report.moved_vertices, report.scale, report.alignment_rms);
   for (size_t q = 0; q < report.jaw_degrees.size(); ++q)
@@ -38,7 +38,7 @@ void build(const BuildOptions& o) {
 }
 
 void info(const fs::path& path) {
-  const rig::Rig rig = rig::read_rig(rig_json(path));
+  const head::Rig rig = head::read_rig(rig_json(path));
   std::printf("cage: %d vertices, %d faces, units %s\n", rig.cage.vertex_count(), rig.cage.face_count(),
               rig.units.c_str());
   for (const std::string& g : rig.cage.groups) {
@@ -46,14 +46,14 @@ void info(const fs::path& path) {
     const int gi = rig.cage.group_index(g);
     for (int f : rig.cage.face_group) faces += f == gi;
     int max_level = 4;
-    for (const rig::RigPart& p : rig.parts)
+    for (const head::RigPart& p : rig.parts)
       if (p.group == g) max_level = p.max_level;
     std::printf("  %-14s %6d faces, max level %d\n", g.c_str(), faces, max_level);
   }
   std::printf("components: %d\n", rig.components);
   for (int q = 0; q < rig.components; ++q) {
     size_t plus = 0, minus = 0;
-    for (const rig::Target& t : rig.targets)
+    for (const head::Target& t : rig.targets)
       if (t.component == q) (t.positive ? plus : minus) += t.vertices.size();
     std::printf("  PCA%d: [%.3f, %.3f], PCA'+ moves %zu vertices, PCA'- %zu, jaw %.3f deg per unit\n", q + 1,
                 rig.weight_min[static_cast<size_t>(q)], rig.weight_max[static_cast<size_t>(q)], plus, minus,

@@ -209,19 +209,16 @@ SpeakerFace average_speaker_face() {
       {24.0, -43.0, 88.0},   // lip_corner
       {12.0, -40.0, 96.0},   // lip_upper_side
       {12.0, -45.0, 95.0},   // lip_lower_side
-      {36.0, -28.0, 84.0},   // cheek_1: beside the nose wing, top of the nasolabial fold
-      {38.0, -46.0, 82.0},   // cheek_2: lateral to the corner
-      {28.0, -64.0, 88.0},   // cheek_3: chin, beside the mentolabial sulcus
-      {52.0, -32.0, 70.0},   // cheek_4: mid cheek
-      {50.0, -58.0, 70.0},   // cheek_5: lower cheek over the mandible
-      {55.0, -8.0, 72.0},    // cheek_6: over the cheekbone
-      {62.0, -50.0, 45.0},   // cheek_7: over the masseter, near the jaw angle
-      {18.0, 60.0, 95.0},    // forehead_1
-      {45.0, 55.0, 80.0},    // forehead_2
       {0.0, 85.0, 90.0},     // head_1..4: a rigid head band, not coplanar
       {65.0, 75.0, 30.0},
       {-65.0, 75.0, 30.0},
       {0.0, 105.0, -20.0}};
+  // cheek_1 ... forehead_2 from the one layout table, after the lips.
+  const Eigen::Vector3d stomion = s.rest[kLipUpper];
+  std::vector<Eigen::Vector3d> sites;
+  for (const MarkerSite& site : cheek_and_forehead_sites())
+    sites.push_back(stomion + Eigen::Vector3d(site.from_stomion[0], site.from_stomion[1], site.from_stomion[2]));
+  s.rest.insert(s.rest.begin() + kLipLowerSide + 1, sites.begin(), sites.end());
   s.jaw_pivot = {0.0, -25.0, 5.0};
   return s;
 }
@@ -274,7 +271,7 @@ std::vector<Articulation> articulate(Language language, const std::vector<TimedP
   return out;
 }
 
-MarkerData animate_face(Language language, const std::vector<TimedPhone>& phones, int sample_rate,
+markers::MarkerData animate_face(Language language, const std::vector<TimedPhone>& phones, int sample_rate,
                         int64_t duration_samples, const SpeakerFace& speaker, uint64_t motion_seed,
                         const AnimationOptions& options) {
   const double duration = static_cast<double>(duration_samples) / sample_rate;
@@ -283,7 +280,7 @@ MarkerData animate_face(Language language, const std::vector<TimedPhone>& phones
   for (int f = 0; f < frames; ++f) times[static_cast<size_t>(f)] = f / options.rate;
   const std::vector<Articulation> track = articulate(language, phones, sample_rate, times, options.variation, motion_seed);
 
-  MarkerData data;
+  markers::MarkerData data;
   data.labels = face_marker_names();
   data.labels.insert(data.labels.end(), head_marker_names().begin(), head_marker_names().end());
   data.rate = options.rate;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "corpus/generate_phones.h"
-#include "corpus/markers.h"
+#include "markers/markers.h"
 
 namespace speechface::corpus {
 
@@ -73,7 +73,7 @@ std::vector<Articulation> articulate(Language language, const std::vector<TimedP
 // Marker trajectories for an utterance of `duration_samples` at `sample_rate`: enough
 // frames to cover the audio (frames = ceil(duration * rate)). `motion_seed` draws the
 // head motion and the noise.
-MarkerData animate_face(Language language, const std::vector<TimedPhone>& phones, int sample_rate,
+markers::MarkerData animate_face(Language language, const std::vector<TimedPhone>& phones, int sample_rate,
                         int64_t duration_samples, const SpeakerFace& speaker, uint64_t motion_seed,
                         const AnimationOptions& options = {});
 

@@ -9,10 +9,10 @@
 #include "core/toml_place.h"
 #include "core/error.h"
 #include "core/phones.h"
-#include "corpus/gaps.h"
-#include "corpus/head_motion.h"
-#include "corpus/markers.h"
-#include "corpus/text_fields.h"
+#include "markers/gaps.h"
+#include "markers/head_motion.h"
+#include "markers/markers.h"
+#include "core/text_fields.h"
 
 namespace speechface::corpus {
 
@@ -77,7 +77,7 @@ void read_toml(const fs::path& file, Corpus& corpus) {
       has_language = true;
     } else if (k == "units") {
       corpus.units = read_string(file, node, k);
-      if (millimetres_per_unit(corpus.units) == 0)
+      if (markers::millimetres_per_unit(corpus.units) == 0)
         throw Error(where(file, node.source()), "units: expected \"mm\", \"cm\" or \"m\"");
     } else if (k == "face_markers") {
       corpus.face_markers = read_names(file, node, k);
@@ -121,7 +121,7 @@ std::vector<std::string> read_list(const fs::path& file, const Corpus& corpus) {
   std::set<std::string> seen;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    const std::string name(detail::trim(line));
+    const std::string name(text::trim(line));
     if (name.empty() || name.front() == '#') continue;  // blank lines and comments
     const FileLoc at{file.string(), number};
     if (name.find_first_of(" \t/\\") != std::string::npos)
@@ -157,10 +157,10 @@ Corpus load_corpus(const fs::path& dir) {
   return corpus;
 }
 
-MarkerData load_stabilised_markers(const Corpus& corpus, const std::string& utt, double max_gap_seconds) {
+markers::MarkerData load_stabilised_markers(const Corpus& corpus, const std::string& utt, double max_gap_seconds) {
   const fs::path path = corpus.markers(utt);
-  const MarkerData recorded = read_markers(path);
-  MarkerData data;
+  const markers::MarkerData recorded = markers::read_markers(path);
+  markers::MarkerData data;
   data.labels = corpus.face_markers;
   data.labels.insert(data.labels.end(), corpus.head_markers.begin(), corpus.head_markers.end());
   data.rate = recorded.rate;
@@ -173,9 +173,9 @@ MarkerData load_stabilised_markers(const Corpus& corpus, const std::string& utt,
     for (int f = 0; f < data.frames; ++f) data.at(f, m) = recorded.at(f, column);
   }
   // Fill first: a head marker interpolated over a few frames keeps those frames placeable.
-  fill_gaps(data, std::max(1, static_cast<int>(std::lround(max_gap_seconds * data.rate))));
+  markers::fill_gaps(data, std::max(1, static_cast<int>(std::lround(max_gap_seconds * data.rate))));
   try {
-    remove_head_motion(data, corpus.head_markers);
+    markers::remove_head_motion(data, corpus.head_markers);
   } catch (const Error& e) {
     fail_in_file(path, e.what());
   }

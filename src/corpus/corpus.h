@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "corpus/markers.h"
+#include "markers/markers.h"
 
 namespace speechface::corpus {
 
@@ -33,6 +33,6 @@ Corpus load_corpus(const std::filesystem::path& dir);
 // (face_markers, then head_markers, in corpus.toml order), gaps up to `max_gap_seconds`
 // interpolated, head motion removed. Throws Error naming the file when a corpus marker
 // is missing from it.
-MarkerData load_stabilised_markers(const Corpus& corpus, const std::string& utt, double max_gap_seconds = 0.1);
+markers::MarkerData load_stabilised_markers(const Corpus& corpus, const std::string& utt, double max_gap_seconds = 0.1);
 
 }  // namespace speechface::corpus

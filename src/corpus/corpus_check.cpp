@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "corpus/gaps.h"
-#include "corpus/markers.h"
-#include "corpus/text_fields.h"
+#include "markers/gaps.h"
+#include "markers/markers.h"
+#include "core/text_fields.h"
 
 namespace speechface::corpus {
 
@@ -55,14 +55,14 @@ LabelFacts read_htk_lab(const fs::path& path) {
   LabelFacts facts;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    const std::string_view text = detail::trim(line);
+    const std::string_view text = text::trim(line);
     if (text.empty()) continue;
     if (text == "///") break;  // alternative transcriptions follow: the first one counts
     std::istringstream fields{std::string(text)};
     std::string start_text, end_text, phone;
     fields >> start_text >> end_text >> phone;
-    const auto start = detail::parse_long(start_text);
-    const auto end = detail::parse_long(end_text);
+    const auto start = text::parse_long(start_text);
+    const auto end = text::parse_long(end_text);
     if (!start || !end || phone.empty())
       throw Error(FileLoc{path.string(), number}, "expected 'start end phone' with times in 100 ns units");
     if (*end < *start) throw Error(FileLoc{path.string(), number}, "the end time is before the start time");
@@ -87,7 +87,7 @@ LabelFacts read_textgrid_phones(const fs::path& path) {
   std::string line;
   bool in_phones = false, in_interval = false, found = false;
   for (int number = 1; std::getline(in, line); ++number) {
-    const std::string_view text = detail::trim(line);
+    const std::string_view text = text::trim(line);
     if (text.rfind("item [", 0) == 0) {
       in_phones = in_interval = false;
     } else if (text.rfind("name =", 0) == 0) {
@@ -96,7 +96,7 @@ LabelFacts read_textgrid_phones(const fs::path& path) {
     } else if (in_phones && text.rfind("intervals [", 0) == 0) {
       in_interval = true;
     } else if (in_phones && in_interval && text.rfind("xmax =", 0) == 0) {
-      const auto end = detail::parse_double(text.substr(6));
+      const auto end = text::parse_double(text.substr(6));
       if (!end) throw Error(FileLoc{path.string(), number}, "expected 'xmax = SECONDS'");
       facts.end_seconds = std::max(facts.end_seconds, *end);
     } else if (in_phones && in_interval && text.rfind("text =", 0) == 0) {
@@ -184,7 +184,7 @@ class Checker {
       if (u.marker_rate > 0) marker_rates.insert(u.marker_rate);
     if (marker_rates.size() > 1) {
       std::string rates;
-      for (double r : marker_rates) rates += (rates.empty() ? "" : ", ") + detail::format_exact(r) + " Hz";
+      for (double r : marker_rates) rates += (rates.empty() ? "" : ", ") + text::format_exact(r) + " Hz";
       warn("marker rates differ between utterances (" + rates + "): they are resampled to one rate");
     }
     const std::set<std::string>& train = phones_["train"];
@@ -211,12 +211,12 @@ class Checker {
 
   void check_markers(const std::string& name, UtteranceSummary& summary) {
     const fs::path path = corpus_.markers(name);
-    const MarkerData data = read_markers(path);
+    const markers::MarkerData data = markers::read_markers(path);
     summary.marker_rate = data.rate;
     summary.marker_frames = data.frames;
     summary.marker_seconds = data.duration();
     // Only the corpus's markers matter; a file may carry more.
-    MarkerData used;
+    markers::MarkerData used;
     used.rate = data.rate;
     std::vector<int> columns;
     std::string missing;
@@ -233,7 +233,7 @@ class Checker {
 
     const int max_gap = std::max(1, static_cast<int>(std::lround(options_.max_gap_seconds * data.rate)));
     size_t reported = 0;
-    for (const Gap& gap : find_gaps(used)) {
+    for (const markers::Gap& gap : markers::find_gaps(used)) {
       summary.gap_frames += gap.length;
       if (!gap.at_edge && gap.length <= max_gap) continue;
       ++summary.long_gaps;

@@ -7,9 +7,9 @@
 #include <fstream>
 
 #include "core/error.h"
-#include "corpus/c3d.h"
+#include "markers/c3d.h"
 #include "corpus/corpus_check.h"
-#include "corpus/markers.h"
+#include "markers/markers.h"
 #include "testing.h"
 
 namespace speechface::corpus {
@@ -38,8 +38,8 @@ void write_wav(const fs::path& path, double seconds, int rate = 16000) {
   sf_close(file);
 }
 
-MarkerData face_markers(int frames, double rate = 100) {
-  MarkerData data;
+markers::MarkerData face_markers(int frames, double rate = 100) {
+  markers::MarkerData data;
   data.labels = kFace;
   data.labels.insert(data.labels.end(), kHead.begin(), kHead.end());
   data.labels.push_back("extra");  // files may carry markers the corpus does not use
@@ -63,7 +63,7 @@ void make_corpus(const fs::path& dir, int train, int test) {
     (i < train ? train_list : test_list) += utt + "\n";
     write_wav(dir / "wav" / (utt + ".wav"), 1.0);
     write_text(dir / "lab" / (utt + ".lab"), "0 2000000 sil\n2000000 7000000 a\n7000000 10000000 sil\n");
-    write_trc(dir / "markers" / (utt + ".trc"), face_markers(100));
+    markers::write_trc(dir / "markers" / (utt + ".trc"), face_markers(100));
   }
   write_text(dir / "train.list", "# closed set\n" + train_list);
   write_text(dir / "test.list", test_list);
@@ -104,7 +104,7 @@ TEST(Corpus, FindsTextGridAndC3dAlternatives) {
   make_corpus(dir.path(), 1, 0);
   fs::rename(dir.path() / "lab" / "utt0.lab", dir.path() / "lab" / "utt0.TextGrid");
   fs::remove(dir.path() / "markers" / "utt0.trc");
-  write_c3d(dir.path() / "markers" / "utt0.c3d", face_markers(100));
+  markers::write_c3d(dir.path() / "markers" / "utt0.c3d", face_markers(100));
   const Corpus corpus = load_corpus(dir.path());
   EXPECT_EQ(corpus.lab("utt0").extension(), ".TextGrid");
   EXPECT_EQ(corpus.markers("utt0").extension(), ".c3d");
@@ -149,15 +149,15 @@ TEST(Corpus, ListErrorsNameTheListAndLine) {
 TEST(Corpus, LoadsStabilisedMarkersOfTheCorpusOnly) {
   testing::TempDir dir;
   make_corpus(dir.path(), 1, 0);
-  MarkerData moving = face_markers(100);
+  markers::MarkerData moving = face_markers(100);
   for (int f = 0; f < moving.frames; ++f) {
     const Eigen::Isometry3d head(Eigen::Translation3d(0.2 * f, -0.1 * f, 0) *
                                  Eigen::AngleAxisd(0.002 * f, Eigen::Vector3d::UnitY()));
     for (int m = 0; m < moving.marker_count(); ++m) moving.at(f, m) = head * moving.at(f, m);
   }
-  moving.at(50, 0) = gap_position();  // short: interpolated
-  write_trc(dir.path() / "markers" / "utt0.trc", moving);
-  const MarkerData data = load_stabilised_markers(load_corpus(dir.path()), "utt0");
+  moving.at(50, 0) = markers::gap_position();  // short: interpolated
+  markers::write_trc(dir.path() / "markers" / "utt0.trc", moving);
+  const markers::MarkerData data = load_stabilised_markers(load_corpus(dir.path()), "utt0");
   std::vector<std::string> expected = kFace;
   expected.insert(expected.end(), kHead.begin(), kHead.end());
   EXPECT_EQ(data.labels, expected);  // "extra" left out
@@ -187,16 +187,16 @@ TEST(CorpusCheck, PassesAWellFormedCorpus) {
 TEST(CorpusCheck, FindsMismatchesUnknownPhonesAndGaps) {
   testing::TempDir dir;
   make_corpus(dir.path(), 3, 2);
-  write_trc(dir.path() / "markers" / "utt0.trc", face_markers(150));                         // 1.5 s of markers
+  markers::write_trc(dir.path() / "markers" / "utt0.trc", face_markers(150));                         // 1.5 s of markers
   write_text(dir.path() / "lab" / "utt1.lab", "0 2000000 sil\n2000000 12000000 a\n");       // ends at 1.2 s
   write_text(dir.path() / "lab" / "utt3.lab", "0 2000000 sil\n2000000 10000000 zh\n");      // unseen phone
-  MarkerData gappy = face_markers(100);
-  for (int f = 30; f < 60; ++f) gappy.at(f, 1) = gap_position();                             // 0.3 s
-  gappy.at(70, 0) = gap_position();                                                          // short
-  write_trc(dir.path() / "markers" / "utt2.trc", gappy);
-  MarkerData lacking = face_markers(100);
+  markers::MarkerData gappy = face_markers(100);
+  for (int f = 30; f < 60; ++f) gappy.at(f, 1) = markers::gap_position();                             // 0.3 s
+  gappy.at(70, 0) = markers::gap_position();                                                          // short
+  markers::write_trc(dir.path() / "markers" / "utt2.trc", gappy);
+  markers::MarkerData lacking = face_markers(100);
   lacking.labels[4] = "nose";  // head_2 gone
-  write_trc(dir.path() / "markers" / "utt4.trc", lacking);
+  markers::write_trc(dir.path() / "markers" / "utt4.trc", lacking);
 
   const CheckReport report = check_corpus(load_corpus(dir.path()));
   EXPECT_FALSE(report.ok());

@@ -163,10 +163,10 @@ void check_output_folder(const CorpusMakeOptions& options) {
 
 // wav/, lab/ and markers/ of one utterance; returns its audio length in seconds.
 double write_utterance(const fs::path& out, const std::string& name, const std::vector<int16_t>& samples,
-                       const std::vector<TimedPhone>& phones, const MarkerData& markers) {
+                       const std::vector<TimedPhone>& phones, const markers::MarkerData& markers) {
   write_wav(out / "wav" / (name + ".wav"), samples, kCorpusSampleRate);
   write_file_atomic(out / "lab" / (name + ".lab"), htk_labels(phones, kCorpusSampleRate));
-  write_trc(out / "markers" / (name + ".trc"), markers);
+  markers::write_trc(out / "markers" / (name + ".trc"), markers);
   return static_cast<double>(samples.size()) / kCorpusSampleRate;
 }
 
@@ -262,7 +262,7 @@ CorpusSummary make_corpus_from_recordings(const CorpusMakeOptions& options, cons
   for (size_t i = 0; i < static_cast<size_t>(options.train + options.test); ++i) {
     const RecordedUtterance& r = recordings[i];
     const uint64_t motion_seed = detail::Rng(options.seed, 300'000 + static_cast<uint64_t>(i)).next();
-    MarkerData markers;
+    markers::MarkerData markers;
     try {
       markers = animate_face(options.language, r.phones, kCorpusSampleRate, static_cast<int64_t>(r.samples.size()),
                              face, motion_seed);

@@ -10,7 +10,7 @@
 #include "corpus/articulation.h"
 #include "corpus/espeak_speech.h"
 #include "corpus/generate_phones.h"
-#include "corpus/markers.h"
+#include "markers/markers.h"
 #include "corpus/wordlists.h"
 
 namespace speechface::corpus {
@@ -28,7 +28,7 @@ struct GeneratedUtterance {
   std::vector<int16_t> samples;    // mono, kCorpusSampleRate
   std::vector<TimedPhone> phones;  // sample ranges at kCorpusSampleRate; "sil" first and last,
                                    // the last ending at samples.size()
-  MarkerData markers;              // face + head markers, 100 Hz
+  markers::MarkerData markers;              // face + head markers, 100 Hz
 };
 
 // How variable the generated speaker is (docs/corpus-model.md, "Token-to-token variation").

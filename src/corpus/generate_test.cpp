@@ -61,17 +61,17 @@ double wav_seconds(const fs::path& path, int* rate = nullptr) {
   return static_cast<double>(info.frames) / info.samplerate;
 }
 
-Eigen::Vector3d marker(const MarkerData& m, int frame, const std::string& name) {
+Eigen::Vector3d marker(const markers::MarkerData& m, int frame, const std::string& name) {
   return m.at(frame, m.marker_index(name));
 }
-double lip_distance(const MarkerData& m, int frame) {
+double lip_distance(const markers::MarkerData& m, int frame) {
   return (marker(m, frame, "lip_upper") - marker(m, frame, "lip_lower")).norm();
 }
 // Chin to head band: a distance, so the rigid head motion does not change it.
-double chin_to_head(const MarkerData& m, int frame) {
+double chin_to_head(const markers::MarkerData& m, int frame) {
   return (marker(m, frame, "cheek_3") - marker(m, frame, "head_1")).norm();
 }
-int frame_at(const MarkerData& m, double t) {
+int frame_at(const markers::MarkerData& m, double t) {
   return std::clamp(static_cast<int>(std::lround(t * m.rate)), 0, m.frames - 1);
 }
 
@@ -129,7 +129,7 @@ TEST_P(GeneratedCorpus, LoadsAndPassesCorpusCheck) {
     EXPECT_NE(w.find("never occurs in the training labels"), std::string::npos) << w;
   // Head stabilisation leaves the face, whose rigid motion the generator added, with
   // the head band fixed: its markers stay within the noise of their mean position.
-  const MarkerData m = load_stabilised_markers(corpus, corpus.train[0]);
+  const markers::MarkerData m = load_stabilised_markers(corpus, corpus.train[0]);
   const int head = m.marker_index("head_1");
   ASSERT_GE(head, 0);
   for (int f = 0; f < m.frames; ++f)
@@ -153,7 +153,7 @@ TEST_P(GeneratedCorpus, LabelsAudioAndMarkersHaveTheSameDuration) {
       EXPECT_LT(labels[i].start, labels[i].end) << u << " label " << i;
     }
     EXPECT_GE(labels.front().end, 0.3) << u << ": the leading silence must hold the base face";
-    const MarkerData m = read_markers(c / "markers" / (u + ".trc"));
+    const markers::MarkerData m = markers::read_markers(c / "markers" / (u + ".trc"));
     EXPECT_EQ(m.rate, 100.0);
     EXPECT_EQ(m.marker_count(), 18);
     EXPECT_NEAR(m.duration(), audio, 0.01) << u;
@@ -173,7 +173,7 @@ TEST_P(GeneratedCorpus, BilabialsCloseTheLipsAtTheirCentre) {
   const std::set<std::string> bilabials = {"P", "B", "M", "p", "b", "m", "py", "by", "my"};
   int checked = 0;
   for (const std::string& u : utterances(c)) {
-    const MarkerData m = read_markers(c / "markers" / (u + ".trc"));
+    const markers::MarkerData m = markers::read_markers(c / "markers" / (u + ".trc"));
     for (const Label& l : read_lab(c / "lab" / (u + ".lab"))) {
       if (!bilabials.count(l.phone)) continue;
       const int f = frame_at(m, 0.5 * (l.start + l.end));
@@ -192,7 +192,7 @@ TEST_P(GeneratedCorpus, VowelsOpenTheJawMoreThanConsonants) {
   double vowel_sum = 0, consonant_sum = 0;
   int vowel_n = 0, consonant_n = 0;
   for (const std::string& u : utterances(c)) {
-    const MarkerData m = read_markers(c / "markers" / (u + ".trc"));
+    const markers::MarkerData m = markers::read_markers(c / "markers" / (u + ".trc"));
     const double rest = chin_to_head(m, 5);  // inside the leading silence
     for (const Label& l : read_lab(c / "lab" / (u + ".lab"))) {
       if (l.phone == "sil" || l.phone == "sp") continue;
@@ -216,7 +216,7 @@ TEST_P(GeneratedCorpus, VowelsOpenTheJawMoreThanConsonants) {
 TEST_P(GeneratedCorpus, TheLeadingSilenceHasAClosedMouth) {
   const fs::path c = corpus_dir(GetParam());
   for (const std::string& u : utterances(c)) {
-    const MarkerData m = read_markers(c / "markers" / (u + ".trc"));
+    const markers::MarkerData m = markers::read_markers(c / "markers" / (u + ".trc"));
     const std::vector<Label> labels = read_lab(c / "lab" / (u + ".lab"));
     // The first 300 ms: the generator's silence, before any anticipation of speech.
     const int last = frame_at(m, std::min(0.3, labels.front().end - 0.1));
@@ -304,7 +304,7 @@ TEST(CorpusMake, SentencesMakeACorpusWithPausesLabelled) {
 
 // Coarticulation, on the model itself (no noise, no head motion): the same phone in two
 // contexts, before and after, gives different marker positions at its centre.
-MarkerData animate(const std::vector<std::string>& phones, const std::vector<double>& durations) {
+markers::MarkerData animate(const std::vector<std::string>& phones, const std::vector<double>& durations) {
   std::vector<TimedPhone> timed;
   int64_t t = 0;
   for (size_t i = 0; i < phones.size(); ++i) {
@@ -318,8 +318,8 @@ MarkerData animate(const std::vector<std::string>& phones, const std::vector<dou
 
 TEST(ArticulatoryModel, CoarticulatesWithTheFollowingPhone) {
   // /k/ (0.65 - 0.73 s) before /i/ has spread corners, before /u/ rounded, protruded lips.
-  const MarkerData aki = animate({"sil", "AH", "K", "IY", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3});
-  const MarkerData aku = animate({"sil", "AH", "K", "UW", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3});
+  const markers::MarkerData aki = animate({"sil", "AH", "K", "IY", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3});
+  const markers::MarkerData aku = animate({"sil", "AH", "K", "UW", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3});
   const int f = 69;
   EXPECT_GT(marker(aki, f, "lip_corner").x() - marker(aku, f, "lip_corner").x(), 2.0) << "corner of /k/";
   EXPECT_GT(marker(aku, f, "lip_upper").z() - marker(aki, f, "lip_upper").z(), 1.0) << "protrusion of /k/";
@@ -327,19 +327,19 @@ TEST(ArticulatoryModel, CoarticulatesWithTheFollowingPhone) {
 
 TEST(ArticulatoryModel, CoarticulatesWithThePrecedingPhone) {
   // /k/ (0.70 - 0.78 s) after /i/ vs after /u/, the same /a/ after it.
-  const MarkerData ika = animate({"sil", "IY", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
-  const MarkerData uka = animate({"sil", "UW", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
+  const markers::MarkerData ika = animate({"sil", "IY", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
+  const markers::MarkerData uka = animate({"sil", "UW", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
   const int f = 74;
   EXPECT_GT(marker(ika, f, "lip_corner").x() - marker(uka, f, "lip_corner").x(), 1.0) << "corner of /k/";
   // Context shows less where the phone itself rules: the lips of /b/ close in both.
-  const MarkerData iba = animate({"sil", "IY", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
-  const MarkerData uba = animate({"sil", "UW", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
+  const markers::MarkerData iba = animate({"sil", "IY", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
+  const markers::MarkerData uba = animate({"sil", "UW", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
   EXPECT_LT(lip_distance(iba, f), 0.5);
   EXPECT_LT(lip_distance(uba, f), 0.5);
 }
 
 TEST(ArticulatoryModel, BilabialClosesEvenBetweenOpenVowels) {
-  const MarkerData m = animate({"sil", "AA", "B", "AA", "sil"}, {0.5, 0.15, 0.06, 0.15, 0.3});
+  const markers::MarkerData m = animate({"sil", "AA", "B", "AA", "sil"}, {0.5, 0.15, 0.06, 0.15, 0.3});
   EXPECT_LT(lip_distance(m, 68), 0.5) << "centre of /b/ in /aba/";
   EXPECT_GT(lip_distance(m, 57), 8.0) << "centre of the first /a/";
   EXPECT_LT(lip_distance(m, 20), 0.5) << "the closed mouth of the silence";
@@ -360,11 +360,11 @@ TEST(ArticulatoryModel, TokensOfAWordVaryButClosuresStayShut) {
   AnimationOptions still{.noise_limit_mm = 0, .head_motion = false};
   AnimationOptions varied = still;
   varied.variation = speech_variation("speech").tokens;
-  const MarkerData plain = animate_face(Language::english, timed, 16000, t, average_speaker_face(), 1, still);
+  const markers::MarkerData plain = animate_face(Language::english, timed, 16000, t, average_speaker_face(), 1, still);
   EXPECT_EQ(animate_face(Language::english, timed, 16000, t, average_speaker_face(), 1, still).positions, plain.positions);
   std::vector<double> vowel_openings;
   for (uint64_t seed = 1; seed <= 40; ++seed) {
-    const MarkerData m = animate_face(Language::english, timed, 16000, t, average_speaker_face(), seed, varied);
+    const markers::MarkerData m = animate_face(Language::english, timed, 16000, t, average_speaker_face(), seed, varied);
     EXPECT_LT(lip_distance(m, 68), 1.0) << "the /b/ of token " << seed;
     vowel_openings.push_back(lip_distance(m, 57));
   }

@@ -13,9 +13,9 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/version.h"
-#include "render/head_loader.h"
-#include "render/render_job.h"
-#include "rig/rig_file.h"
+#include "head/head_loader.h"
+#include "head/rig_file.h"
+#include "scene/materials.h"
 
 namespace speechface::exporter {
 
@@ -103,7 +103,7 @@ class BinaryBuilder {
 
 // Refined value r = sum of stencil weights * control values (what the GPU stencil pass does).
 template <class T>
-std::vector<T> refine(const render::HeadGeometry& head, const std::vector<T>& control) {
+std::vector<T> refine(const head::HeadGeometry& head, const std::vector<T>& control) {
   std::vector<T> out(head.refined_count(), T(0.0f));
   for (size_t r = 0; r < out.size(); ++r)
     for (uint32_t k = head.stencil_offsets[r]; k < head.stencil_offsets[r + 1]; ++k)
@@ -112,7 +112,7 @@ std::vector<T> refine(const render::HeadGeometry& head, const std::vector<T>& co
 }
 
 // Area-weighted vertex normals, like the renderer's normal pass.
-std::vector<glm::vec3> vertex_normals(const render::HeadGeometry& head, const std::vector<glm::vec3>& p) {
+std::vector<glm::vec3> vertex_normals(const head::HeadGeometry& head, const std::vector<glm::vec3>& p) {
   std::vector<glm::vec3> n(p.size(), glm::vec3(0.0f));
   for (size_t t = 0; t < head.triangle_count(); ++t) {
     const uint32_t a = head.triangles[3 * t], b = head.triangles[3 * t + 1], c = head.triangles[3 * t + 2];
@@ -129,7 +129,7 @@ std::vector<glm::vec3> vertex_normals(const render::HeadGeometry& head, const st
 }
 
 // Control-cage delta of target t (PCA'q+ at t = 2q, PCA'q- at t = 2q + 1), dense.
-std::vector<glm::vec3> control_delta(const render::HeadGeometry& head, int target) {
+std::vector<glm::vec3> control_delta(const head::HeadGeometry& head, int target) {
   std::vector<glm::vec3> d(head.base.size(), glm::vec3(0.0f));
   for (size_t v = 0; v < head.base.size(); ++v)
     for (uint32_t i = head.delta_offsets[v]; i < head.delta_offsets[v + 1]; ++i)
@@ -142,10 +142,10 @@ std::string target_name(int t) { return "PCA" + std::to_string(t / 2 + 1) + (t %
 // Per target, the largest share the animation asks for, at least 1. Blender (shape-key
 // sliders) and other tools clamp morph weights to [0, 1], so a target is stored at this
 // share and its weights divided by it: a weight beyond the rig's range still plays.
-std::vector<float> target_reach(const render::HeadGeometry& head, const scene::Animation& anim) {
+std::vector<float> target_reach(const head::HeadGeometry& head, const scene::Animation& anim) {
   std::vector<float> reach(2 * static_cast<size_t>(head.components), 1.0f);
   for (const scene::FaceState& f : anim.frames) {
-    const std::vector<float> shares = render::target_shares(head, f.weights);
+    const std::vector<float> shares = head::target_shares(head, f.weights);
     for (size_t t = 0; t < reach.size(); ++t) reach[t] = std::max(reach[t], shares[t]);
   }
   return reach;
@@ -168,7 +168,7 @@ struct RefinedHead {
   std::vector<float> jaw_weight;
 };
 
-RefinedHead refine_head(const render::HeadGeometry& head, float scale, const std::vector<float>& reach) {
+RefinedHead refine_head(const head::HeadGeometry& head, float scale, const std::vector<float>& reach) {
   RefinedHead out;
   out.rest = refine(head, head.base);
   for (glm::vec3& p : out.rest) p *= scale;
@@ -191,7 +191,7 @@ RefinedHead refine_head(const render::HeadGeometry& head, float scale, const std
 
 // One object's triangles as a primitive over its own vertices (ascending refined order,
 // renumbered from 0), with morph targets when any shape moves it. Empty: no triangles.
-std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const render::HeadGeometry& head,
+std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const head::HeadGeometry& head,
                                                     const RefinedHead& refined, uint32_t object) {
   std::vector<bool> used(head.refined_count(), false);
   for (size_t t = 0; t < head.triangle_count(); ++t)
@@ -265,16 +265,16 @@ void add_skeleton(tinygltf::Model& model, BinaryBuilder& bin, const glm::vec3& p
 
 // One key per ANIM frame at n / fps, LINEAR like Animation::at_time between frames: the
 // target shares on the morphing node (if any), the jaw's turn on node 1.
-void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const render::HeadGeometry& head,
+void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const head::HeadGeometry& head,
                    const scene::Animation& anim, const std::vector<float>& reach, int morphing_node) {
   const glm::vec3 axis = glm::normalize(head.jaw_axis);
   std::vector<float> times, shares, rotations;
   for (size_t n = 0; n < anim.frames.size(); ++n) {
     const scene::FaceState& f = anim.frames[n];
     times.push_back(static_cast<float>(static_cast<double>(n) / anim.fps));
-    const std::vector<float> share = render::target_shares(head, f.weights);
+    const std::vector<float> share = head::target_shares(head, f.weights);
     for (size_t t = 0; t < share.size(); ++t) shares.push_back(share[t] / reach[t]);
-    const float angle = anim.has_jaw ? f.jaw_radians : render::jaw_radians_from_weights(head, f.weights);
+    const float angle = anim.has_jaw ? f.jaw_radians : head::jaw_radians_from_weights(head, f.weights);
     const glm::quat q = glm::angleAxis(angle, axis);
     rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
   }
@@ -315,13 +315,13 @@ ExportHead load_export_head(const fs::path& rig_path, int level) {
   if (!fs::exists(path)) fail_in_file(path, "no such rig (expected a rig folder, its rig.json, or an OBJ mesh)");
   ExportHead head;
   if (path.extension() != ".json") {
-    head.geometry = render::load_head(path, level);  // an OBJ, in mm like every cage
+    head.geometry = head::load_head(path, level);  // an OBJ, in mm like every cage
     return head;
   }
-  const rig::Rig rig = rig::read_rig(path);
+  const head::Rig rig = head::read_rig(path);
   try {
     head.metres_per_unit = metres_per_unit(rig.units);
-    head.geometry = render::head_from_rig(rig, level);
+    head.geometry = head::head_from_rig(rig, level);
   } catch (const Error& e) {
     fail_in_file(path, e.what());
   }
@@ -329,7 +329,7 @@ ExportHead load_export_head(const fs::path& rig_path, int level) {
 }
 
 std::string gltf_binary(const ExportHead& export_head, const scene::Animation& anim, GltfStats* stats) {
-  const render::HeadGeometry& head = export_head.geometry;
+  const head::HeadGeometry& head = export_head.geometry;
   head.validate();
   if (anim.frames.empty()) throw Error("the animation has no frames");
   if (anim.components > head.components)
@@ -351,7 +351,7 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   tinygltf::Mesh morphing, rigid;
   morphing.name = "head";
   rigid.name = "head_rigid";
-  const std::vector<scene::Material> materials = render::materials_for(head, scene::HeadSettings{});
+  const std::vector<scene::Material> materials = scene::materials_for(head.objects, scene::HeadSettings{});
   GltfStats s;
   for (uint32_t object = 0; object < head.objects.size(); ++object) {
     std::optional<tinygltf::Primitive> prim = object_primitive(bin, head, refined, object);

@@ -8,14 +8,14 @@
 #include <filesystem>
 #include <string>
 
-#include "render/head_geometry.h"
+#include "head/head_geometry.h"
 #include "scene/animation.h"
 
 namespace speechface::exporter {
 
 // A head ready to export: the renderer's geometry and the length of one of its units.
 struct ExportHead {
-  render::HeadGeometry geometry;
+  head::HeadGeometry geometry;
   double metres_per_unit = 0.001;  // glTF is in metres; rigs are in mm unless they say
 };
 
@@ -33,7 +33,7 @@ struct GltfStats {
 
 // The .glb bytes. `anim` must have frames and at most the head's components (as the
 // renderer, missing components are 0); without a jaw track the jaw angle follows the
-// weights (render::jaw_radians_from_weights).
+// weights (head::jaw_radians_from_weights).
 std::string gltf_binary(const ExportHead& head, const scene::Animation& anim, GltfStats* stats = nullptr);
 
 // Reads RIG and ANIM, checks they fit, writes OUT (.glb) atomically.

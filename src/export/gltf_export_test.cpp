@@ -1,6 +1,6 @@
 // The exporter checked the way a user's tool sees its file: parsed back by tinygltf's
 // loader, evaluated like a glTF viewer (morph, then skin), and compared with the
-// renderer's own CPU reference (deform_control_cpu, then the stencils).
+// renderer's own CPU reference (head::deform_control_cpu, then the stencils).
 #include "export/gltf_export.h"
 
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@
 
 #include "core/error.h"
 #include "fixtures/makehuman_rig.h"
-#include "render/head_loader.h"
+#include "head/head_loader.h"
 #include "scene/animation.h"
 #include "testing.h"
 
@@ -176,8 +176,8 @@ std::vector<PrimitiveFrame> gltf_frame(const tinygltf::Model& m, size_t n) {
 }
 
 // The renderer's refined surface for a face state: morph + jaw on the cage, then stencils.
-std::vector<glm::vec3> renderer_frame(const render::HeadGeometry& head, const scene::FaceState& face) {
-  const std::vector<glm::vec3> control = render::deform_control_cpu(head, face.weights, face.jaw_radians);
+std::vector<glm::vec3> renderer_frame(const head::HeadGeometry& head, const scene::FaceState& face) {
+  const std::vector<glm::vec3> control = head::deform_control_cpu(head, face.weights, face.jaw_radians);
   std::vector<glm::vec3> refined(head.refined_count(), glm::vec3(0.0f));
   for (size_t r = 0; r < refined.size(); ++r)
     for (uint32_t k = head.stencil_offsets[r]; k < head.stencil_offsets[r + 1]; ++k)
@@ -187,7 +187,7 @@ std::vector<glm::vec3> renderer_frame(const render::HeadGeometry& head, const sc
 
 // An animation that sweeps every component through both signs within the rig's range,
 // with or without a jaw track.
-scene::Animation sweep(const render::HeadGeometry& head, int frames, bool with_jaw) {
+scene::Animation sweep(const head::HeadGeometry& head, int frames, bool with_jaw) {
   scene::Animation a;
   a.components = head.components;
   a.has_jaw = with_jaw;
@@ -211,8 +211,8 @@ scene::Animation sweep(const render::HeadGeometry& head, int frames, bool with_j
 // vertex |r - g| <= |a| sum |s_i| |w_i - w| |q_i - q|      (cage weights that differ)
 //                 + a^2 / 2 (sum |s_i| (w_i - w)^2 + w (1 - w)) |q|   (blend vs rotation),
 // zero where the stencil's cage vertices share one weight of 0 or 1 (rigid parts).
-std::vector<double> skinning_bound(const render::HeadGeometry& head, const scene::FaceState& face) {
-  const std::vector<glm::vec3> morphed = render::deform_control_cpu(head, face.weights, 0.0f);
+std::vector<double> skinning_bound(const head::HeadGeometry& head, const scene::FaceState& face) {
+  const std::vector<glm::vec3> morphed = head::deform_control_cpu(head, face.weights, 0.0f);
   const double a = std::abs(static_cast<double>(face.jaw_radians));
   std::vector<double> bound(head.refined_count(), 0.0);
   for (size_t r = 0; r < bound.size(); ++r) {
@@ -247,11 +247,11 @@ struct FrameComparison {
 FrameComparison compare_frame(const exporter::ExportHead& head, const scene::Animation& anim, size_t n) {
   const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, anim));
   scene::FaceState face = anim.frames.at(n);
-  if (!anim.has_jaw) face.jaw_radians = render::jaw_radians_from_weights(head.geometry, face.weights);
+  if (!anim.has_jaw) face.jaw_radians = head::jaw_radians_from_weights(head.geometry, face.weights);
   const std::vector<glm::vec3> want = renderer_frame(head.geometry, face);
   const std::vector<double> bound = skinning_bound(head.geometry, face);
   const std::vector<PrimitiveFrame> got = gltf_frame(m, n);
-  const render::HeadGeometry& g = head.geometry;
+  const head::HeadGeometry& g = head.geometry;
   const double unit = head.metres_per_unit;
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const glm::vec3& p : want) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -304,16 +304,16 @@ TEST(GltfExport, DefaultHeadFramesMatchTheRenderer) {
 
 TEST(GltfExport, MakeHumanHeadFramesMatchTheRenderer) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  const rig::Rig rig = testing::makehuman_head_rig(data);
+  const head::Rig rig = testing::makehuman_head_rig(data);
   exporter::ExportHead head;
   head.metres_per_unit = exporter::metres_per_unit(rig.units);
-  head.geometry = render::head_from_rig(rig, 2);
+  head.geometry = head::head_from_rig(rig, 2);
   expect_frames_match(head, "MakeHuman head");
 }
 
 TEST(GltfExport, AccessorsDescribeTheirData) {
   const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 1);
-  const render::HeadGeometry& g = head.geometry;
+  const head::HeadGeometry& g = head.geometry;
   scene::Animation anim = sweep(g, 7, true);
   anim.fps = 30.0;
   exporter::GltfStats stats;
@@ -407,7 +407,7 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
     const int mesh_node = 2, jaw_node = m.skins[0].joints[1];  // node 2: the morphing mesh
     ASSERT_EQ(m.nodes[mesh_node].mesh, 0);
     const std::vector<double> shares = key(m, mesh_node, "weights", n);
-    const std::vector<float> want = render::target_shares(g, anim.frames[n].weights);
+    const std::vector<float> want = head::target_shares(g, anim.frames[n].weights);
     ASSERT_EQ(shares.size(), want.size());
     for (size_t t = 0; t < want.size(); ++t) EXPECT_EQ(shares[t], want[t]);  // in the rig's range: reach 1
     const std::vector<double> q = key(m, jaw_node, "rotation", n);
@@ -421,9 +421,9 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
 
 TEST(GltfExport, WithoutAJawTrackTheJawFollowsTheWeights) {
   // The rig's degrees per weight, summed here by hand: the reference frames above use
-  // render::jaw_radians_from_weights themselves, so this is what checks that function.
+  // head::jaw_radians_from_weights themselves, so this is what checks that function.
   const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 0);
-  const render::HeadGeometry& g = head.geometry;
+  const head::HeadGeometry& g = head.geometry;
   ASSERT_EQ(g.jaw_degrees_per_weight.size(), 5u);
   const scene::Animation anim = sweep(g, 5, false);
   const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, anim));
@@ -443,7 +443,7 @@ TEST(GltfExport, WeightsBeyondTheRigsRangeStayWithinOne) {
   // come out as a morph weight of 1 on a target stored three times as far, and the frame
   // must still be the renderer's.
   const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 0);
-  const render::HeadGeometry& g = head.geometry;
+  const head::HeadGeometry& g = head.geometry;
   scene::Animation anim = sweep(g, 4, true);
   anim.frames[2].weights[0] = 3.0f * g.weight_max[0];
   anim.frames[3].weights[1] = 2.0f * g.weight_min[1];

@@ -27,7 +27,7 @@ std::vector<Method> methods_where(bool generation, bool shrinkage) {
 
 }  // namespace
 
-MethodSelection select_method(const FaceModel& pca, const std::vector<AlignedUtterance>& aligned,
+MethodSelection select_method(const PcaFaceBasis& pca, const std::vector<AlignedUtterance>& aligned,
                               const std::vector<Eigen::MatrixXd>& markers, const MappingOptions& mapping,
                               const SelectionOptions& options) {
   if (aligned.size() != markers.size()) throw Error("cross-validation: utterances and markers differ in number");

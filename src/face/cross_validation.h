@@ -43,7 +43,7 @@ struct SelectionOptions {
 
 // One training utterance as cross-validation needs it: the alignment and projected weights
 // (`aligned`) and the recorded markers at the same frames (for E).
-MethodSelection select_method(const FaceModel& pca, const std::vector<AlignedUtterance>& aligned,
+MethodSelection select_method(const PcaFaceBasis& pca, const std::vector<AlignedUtterance>& aligned,
                               const std::vector<Eigen::MatrixXd>& markers, const MappingOptions& mapping,
                               const SelectionOptions& options);
 

@@ -21,7 +21,7 @@ void ErrorSum::add(const ErrorSum& other) {
   count += other.count;
 }
 
-ErrorSum marker_error(const FaceModel& model, const Eigen::MatrixXd& recorded, const Eigen::MatrixXd& weights,
+ErrorSum marker_error(const PcaFaceBasis& model, const Eigen::MatrixXd& recorded, const Eigen::MatrixXd& weights,
                       int max_length_mismatch) {
   if (recorded.cols() != model.frame_size())
     throw Error("evaluation: recorded markers have " + std::to_string(recorded.cols()) +
@@ -44,7 +44,7 @@ ErrorSum marker_error(const FaceModel& model, const Eigen::MatrixXd& recorded, c
   return e;
 }
 
-std::map<std::string, double> evaluate_set(const FaceModel& model, const MappingTables& tables,
+std::map<std::string, double> evaluate_set(const PcaFaceBasis& model, const MappingTables& tables,
                                            const std::vector<EvalUtterance>& set, const std::vector<Method>& methods) {
   std::map<std::string, double> out;
   for (Method m : methods) {
@@ -61,7 +61,7 @@ std::map<std::string, double> evaluate_set(const FaceModel& model, const Mapping
   return out;
 }
 
-std::map<std::string, double> evaluate_lip_closure(const FaceModel& model, const MappingTables& tables,
+std::map<std::string, double> evaluate_lip_closure(const PcaFaceBasis& model, const MappingTables& tables,
                                                    const std::vector<EvalUtterance>& set,
                                                    const std::vector<Method>& methods, const LipClosureOptions& options) {
   const auto index = [&](const char* name) -> Eigen::Index {

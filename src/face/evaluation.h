@@ -24,7 +24,7 @@ struct ErrorSum {
 
 // recorded: frames x 3N markers; weights: frames x K. Compares the common length; lengths
 // may differ by at most max_length_mismatch frames (rounding of rates), else throws Error.
-ErrorSum marker_error(const FaceModel& model, const Eigen::MatrixXd& recorded, const Eigen::MatrixXd& weights,
+ErrorSum marker_error(const PcaFaceBasis& model, const Eigen::MatrixXd& recorded, const Eigen::MatrixXd& weights,
                       int max_length_mismatch = 2);
 
 // One utterance to evaluate: its recorded markers (100 Hz) and a state path for them, either
@@ -37,7 +37,7 @@ struct EvalUtterance {
 };
 
 // Method name -> E (mm) pooled over the set.
-std::map<std::string, double> evaluate_set(const FaceModel& model, const MappingTables& tables,
+std::map<std::string, double> evaluate_set(const PcaFaceBasis& model, const MappingTables& tables,
                                            const std::vector<EvalUtterance>& set, const std::vector<Method>& methods);
 
 // Beyond the paper's E: lip closure, which E averages away (a bilabial lasts a few frames).
@@ -48,7 +48,7 @@ std::map<std::string, double> evaluate_set(const FaceModel& model, const Mapping
 struct LipClosureOptions {
   double shut_margin_mm = 1.0;
 };
-std::map<std::string, double> evaluate_lip_closure(const FaceModel& model, const MappingTables& tables,
+std::map<std::string, double> evaluate_lip_closure(const PcaFaceBasis& model, const MappingTables& tables,
                                                    const std::vector<EvalUtterance>& set,
                                                    const std::vector<Method>& methods, const LipClosureOptions& options = {});
 

@@ -12,15 +12,15 @@
 namespace speechface::face {
 namespace {
 
-FaceModel identity_model(int markers) {
-  FaceModel m;
+PcaFaceBasis identity_model(int markers) {
+  PcaFaceBasis m;
   m.base = Eigen::VectorXd::Zero(3 * markers);
   m.components = Eigen::MatrixXd::Identity(3 * markers, 3 * markers);
   return m;
 }
 
 TEST(Evaluation, ErrorIsTheMeanEuclideanDistancePerMarkerAndFrame) {
-  const FaceModel model = identity_model(2);
+  const PcaFaceBasis model = identity_model(2);
   Eigen::MatrixXd recorded = Eigen::MatrixXd::Zero(4, 6);
   Eigen::MatrixXd weights = Eigen::MatrixXd::Zero(4, 6);
   weights.block(0, 0, 4, 3).rowwise() = Eigen::RowVector3d(3, 4, 0);  // marker 1 off by 5 mm
@@ -34,7 +34,7 @@ TEST(Evaluation, ErrorIsTheMeanEuclideanDistancePerMarkerAndFrame) {
 // Two markers, lip_upper at the origin and lip_lower 1 mm below it at rest; the one weight
 // opens the lower lip by 1 mm per unit. "AA" opens 8 mm, "IY" 4 mm, "B" shuts.
 TEST(Evaluation, LipClosureIsTheGapErrorWhereTheRecordingIsShut) {
-  FaceModel model;
+  PcaFaceBasis model;
   model.base = (Eigen::VectorXd(6) << 0, 0, 0, 0, -1, 0).finished();
   model.components = (Eigen::MatrixXd(6, 1) << 0, 0, 0, 0, -1, 0).finished();
   model.marker_names = {"lip_upper", "lip_lower"};
@@ -60,7 +60,7 @@ TEST(Evaluation, LipClosureIsTheGapErrorWhereTheRecordingIsShut) {
 }
 
 TEST(Evaluation, LengthsMayDifferOnlyByAFewFrames) {
-  const FaceModel model = identity_model(1);
+  const PcaFaceBasis model = identity_model(1);
   EXPECT_EQ(marker_error(model, Eigen::MatrixXd::Zero(10, 3), Eigen::MatrixXd::Zero(12, 3)).count, 10);
   EXPECT_THROW(marker_error(model, Eigen::MatrixXd::Zero(10, 3), Eigen::MatrixXd::Zero(20, 3)), Error);
   EXPECT_THROW(marker_error(model, Eigen::MatrixXd::Zero(10, 6), Eigen::MatrixXd::Zero(10, 3)), Error);

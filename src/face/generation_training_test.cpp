@@ -25,7 +25,7 @@ class GenerationTraining : public ::testing::Test {
     options.generation.reset();  // ML tables only; each test trains the generation means itself
     model_ = new FaceModelFile(train_face_model(corpus_->train, options));
     aligned_ = new std::vector<AlignedUtterance>;
-    for (const TrainingUtterance& u : corpus_->train)
+    for (const AlignedFaceUtterance& u : corpus_->train)
       aligned_->push_back({u.phone, u.state, model_->pca.project_frames(u.markers)});
   }
   static void TearDownTestSuite() {

@@ -51,7 +51,7 @@ TEST_F(Coarticulated, ContextsLowerTheErrorInThePapersOrder) {
 
 TEST_F(Coarticulated, MlpgIsSmootherThanPsv) {
   double psv = 0, ours = 0;
-  for (const TrainingUtterance& u : corpus_->test) {
+  for (const AlignedFaceUtterance& u : corpus_->test) {
     psv += mean_squared_second_difference(synthesize(model_->tables, u.phone, u.state, Method::psv));
     ours += mean_squared_second_difference(synthesize(model_->tables, u.phone, u.state, Method::psv_mlpg));
   }
@@ -61,7 +61,7 @@ TEST_F(Coarticulated, MlpgIsSmootherThanPsv) {
 
 TEST_F(Coarticulated, PsvUsesItsContextsOnTheOpenSet) {
   std::array<int, 4> levels{0, 0, 0, 0};
-  for (const TrainingUtterance& u : corpus_->test) {
+  for (const AlignedFaceUtterance& u : corpus_->test) {
     const Synthesis s = synthesize_detailed(model_->tables, u.phone, u.state, Method::psv);
     for (int l = 0; l < 4; ++l) levels[l] += s.level_counts[l];
   }

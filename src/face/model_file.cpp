@@ -124,7 +124,7 @@ std::map<ContextKey, ParameterStats> read_table(const Reader& r, const json& map
 }  // namespace
 
 std::string face_model_to_json(const FaceModelFile& model) {
-  const FaceModel& p = model.pca;
+  const PcaFaceBasis& p = model.pca;
   const MappingTables& t = model.tables;
   ordered components = ordered::array();
   for (int q = 0; q < p.num_components(); ++q) components.push_back(vector_json(p.components.col(q)));
@@ -203,7 +203,7 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
   m.training_frames = r.integer(r.field(training, "frames", "training"), "training.frames", 0, 1L << 40);
 
   // PCA: sizes follow from the base (3N) and the number of components (K).
-  FaceModel& p = m.pca;
+  PcaFaceBasis& p = m.pca;
   const json& pca = r.field(j, "pca", "");
   p.base = r.vector(r.field(pca, "base", "pca"), "pca.base", -1);
   const long dim = static_cast<long>(p.base.size());
@@ -313,7 +313,7 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
 }
 
 std::string summarize(const FaceModelFile& model) {
-  const FaceModel& p = model.pca;
+  const PcaFaceBasis& p = model.pca;
   const MappingTables& t = model.tables;
   std::ostringstream out;
   out << std::fixed;

@@ -16,7 +16,7 @@ inline constexpr int kFaceFormatVersion = 1;
 inline constexpr const char* kFaceFileName = "face.json";
 
 struct FaceModelFile {
-  FaceModel pca;
+  PcaFaceBasis pca;
   MappingTables tables;
   double frame_rate = 100;   // Hz of the state path / parameter stream the tables expect
   std::string units = "mm";  // of the marker coordinates

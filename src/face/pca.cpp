@@ -8,35 +8,35 @@
 
 namespace speechface::face {
 
-Eigen::VectorXd FaceModel::project(const Eigen::VectorXd& face) const {
+Eigen::VectorXd PcaFaceBasis::project(const Eigen::VectorXd& face) const {
   if (face.size() != base.size())
     throw Error("face frame has " + std::to_string(face.size()) + " values, the face model expects " +
                 std::to_string(base.size()));
   return components.transpose() * (face - base);
 }
 
-Eigen::VectorXd FaceModel::reconstruct(const Eigen::VectorXd& weights) const {
+Eigen::VectorXd PcaFaceBasis::reconstruct(const Eigen::VectorXd& weights) const {
   if (weights.size() != components.cols())
     throw Error("got " + std::to_string(weights.size()) + " face parameters, the face model has " +
                 std::to_string(components.cols()) + " components");
   return base + components * weights;
 }
 
-Eigen::MatrixXd FaceModel::project_frames(const Eigen::MatrixXd& frames) const {
+Eigen::MatrixXd PcaFaceBasis::project_frames(const Eigen::MatrixXd& frames) const {
   if (frames.cols() != base.size())
     throw Error("marker frames have " + std::to_string(frames.cols()) + " columns, the face model expects " +
                 std::to_string(base.size()));
   return (frames.rowwise() - base.transpose()) * components;
 }
 
-Eigen::MatrixXd FaceModel::reconstruct_frames(const Eigen::MatrixXd& weights) const {
+Eigen::MatrixXd PcaFaceBasis::reconstruct_frames(const Eigen::MatrixXd& weights) const {
   if (weights.cols() != components.cols())
     throw Error("face parameter track has " + std::to_string(weights.cols()) + " columns, the face model has " +
                 std::to_string(components.cols()) + " components");
   return (weights * components.transpose()).rowwise() + base.transpose();
 }
 
-Eigen::VectorXd FaceModel::extreme_face(int q, bool at_max) const {
+Eigen::VectorXd PcaFaceBasis::extreme_face(int q, bool at_max) const {
   if (q < 0 || q >= components.cols())
     throw Error("component " + std::to_string(q) + " does not exist (the face model has " +
                 std::to_string(components.cols()) + ")");
@@ -55,7 +55,7 @@ void require_finite(const Eigen::MatrixXd& frames) {
 
 }  // namespace
 
-FaceModel fit_pca(const Eigen::MatrixXd& frames, const Eigen::VectorXd& base, const PcaOptions& options) {
+PcaFaceBasis fit_pca(const Eigen::MatrixXd& frames, const Eigen::VectorXd& base, const PcaOptions& options) {
   const Eigen::Index dim = frames.cols();
   if (dim == 0 || dim % 3 != 0)
     throw Error("marker frames must have 3 values per marker, got " + std::to_string(dim) + " columns");
@@ -76,7 +76,7 @@ FaceModel fit_pca(const Eigen::MatrixXd& frames, const Eigen::VectorXd& base, co
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(scatter);
   if (solver.info() != Eigen::Success) throw Error("PCA eigen-decomposition did not converge");
 
-  FaceModel model;
+  PcaFaceBasis model;
   model.base = base;
   model.training_frames = static_cast<int>(used);
   model.eigenvalues = solver.eigenvalues().reverse().cwiseMax(0.0);  // descending; clamp round-off

@@ -8,7 +8,7 @@
 
 namespace speechface::face {
 
-struct FaceModel {
+struct PcaFaceBasis {
   Eigen::VectorXd base;               // mu_f: the 3N closed-mouth face (not the average)
   Eigen::MatrixXd components;         // 3N x K, orthonormal columns U (signed: mean weight >= 0)
   Eigen::VectorXd eigenvalues;        // all 3N eigenvalues of dF^T dF, descending
@@ -37,7 +37,7 @@ struct PcaOptions {
 // frames: rows = frames (all training frames, concatenated), cols = 3N. The decomposition
 // uses every options.subsample-th row; weight_min/max cover every row. Throws Error on
 // non-finite values, size mismatches or fewer frames than needed.
-FaceModel fit_pca(const Eigen::MatrixXd& frames, const Eigen::VectorXd& base, const PcaOptions& options);
+PcaFaceBasis fit_pca(const Eigen::MatrixXd& frames, const Eigen::VectorXd& base, const PcaOptions& options);
 
 // The closed-mouth base face: the mean of the first leading_frames[u] rows of every
 // utterance's frames[u] (the frames inside its leading silence). Throws Error when no

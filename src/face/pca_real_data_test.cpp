@@ -85,7 +85,7 @@ TEST(PcaRealData, MakeHumanMouthTargetsAreRecoveredAroundTheClosedMouth) {
 
   PcaOptions options;
   options.min_contribution = 0.999999;
-  const FaceModel model = fit_pca(rec, base, options);
+  const PcaFaceBasis model = fit_pca(rec, base, options);
   EXPECT_EQ(model.num_components(), 3) << "three targets, three components";
   EXPECT_LT((model.reconstruct_frames(model.project_frames(rec)) - rec).cwiseAbs().maxCoeff(), 1e-6);
   // The components span exactly the targets' displacements.

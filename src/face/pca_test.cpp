@@ -23,7 +23,7 @@ TEST(Pca, AllComponentsReconstructTrainingFrames) {
   const Eigen::VectorXd base = frames.row(0).transpose();
   PcaOptions options;
   options.components = 12;  // all of them; the eigen-decomposition still uses every 10th frame
-  const FaceModel model = fit_pca(frames, base, options);
+  const PcaFaceBasis model = fit_pca(frames, base, options);
   EXPECT_EQ(model.training_frames, 30);
   const Eigen::MatrixXd back = model.reconstruct_frames(model.project_frames(frames));
   EXPECT_LT((back - frames).cwiseAbs().maxCoeff(), 1e-6);
@@ -33,7 +33,7 @@ TEST(Pca, AllComponentsReconstructTrainingFrames) {
 
 TEST(Pca, ComponentsAreOrthonormalAndEigenvaluesDescend) {
   const Eigen::MatrixXd frames = random_frames(400, 15, 2);
-  const FaceModel model = fit_pca(frames, frames.colwise().mean().transpose(), PcaOptions{});
+  const PcaFaceBasis model = fit_pca(frames, frames.colwise().mean().transpose(), PcaOptions{});
   ASSERT_EQ(model.num_components(), 5);
   const Eigen::MatrixXd gram = model.components.transpose() * model.components;
   EXPECT_LT((gram - Eigen::MatrixXd::Identity(5, 5)).cwiseAbs().maxCoeff(), 1e-10);
@@ -57,7 +57,7 @@ TEST(Pca, ComponentsFollowTheDataDirectionsWithDeterministicSign) {
     frames.row(r) = (base + (5 + 5 * normal(rng)) * d1 + (1 + normal(rng)) * d2).transpose();
   PcaOptions options;
   options.components = 2;
-  const FaceModel model = fit_pca(frames, base, options);
+  const PcaFaceBasis model = fit_pca(frames, base, options);
   // Both components lie in span{d1, d2}; the larger variance (d1) comes first.
   for (int q = 0; q < 2; ++q) {
     const double a = model.components.col(q).dot(d1), b = model.components.col(q).dot(d2);
@@ -75,7 +75,7 @@ TEST(Pca, MinContributionPicksTheSmallestEnoughK) {
   const Eigen::MatrixXd frames = random_frames(600, 12, 4);
   PcaOptions options;
   options.min_contribution = 0.8;
-  const FaceModel model = fit_pca(frames, frames.row(1).transpose(), options);
+  const PcaFaceBasis model = fit_pca(frames, frames.row(1).transpose(), options);
   const int k = model.num_components();
   const double total = model.eigenvalues.sum();
   const double with_k = model.eigenvalues.head(k).sum() / total;
@@ -87,7 +87,7 @@ TEST(Pca, MinContributionPicksTheSmallestEnoughK) {
 TEST(Pca, WeightRangeCoversEveryFrameNotOnlyTheSubsample) {
   Eigen::MatrixXd frames = random_frames(100, 6, 5);
   frames.row(5) *= 50.0;  // an extreme frame the every-10th subsample skips
-  const FaceModel model = fit_pca(frames, frames.row(0).transpose(), PcaOptions{});
+  const PcaFaceBasis model = fit_pca(frames, frames.row(0).transpose(), PcaOptions{});
   const Eigen::VectorXd w = model.project(frames.row(5).transpose());
   for (int q = 0; q < model.num_components(); ++q) {
     EXPECT_LE(model.weight_min(q), w(q) + 1e-9);
@@ -139,7 +139,7 @@ TEST(Pca, BaseIsTheClosedMouthMeanNotTheAverage) {
   for (int u = 0; u < 4; ++u) all.middleRows(40 * u, 40) = utterances[u];
   PcaOptions options;
   options.components = 1;
-  const FaceModel model = fit_pca(all, base, options);
+  const PcaFaceBasis model = fit_pca(all, base, options);
   EXPECT_LT(std::abs(model.project(utterances[0].row(0).transpose())(0)), 0.5);
   EXPECT_GT(std::abs(model.project(utterances[0].row(20).transpose())(0)), 7.0);
 }

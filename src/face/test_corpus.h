@@ -31,7 +31,7 @@ struct SyntheticOptions {
 };
 
 struct SyntheticCorpus {
-  std::vector<TrainingUtterance> train, test;
+  std::vector<AlignedFaceUtterance> train, test;
   Eigen::VectorXd closed_face;  // 3N
   std::vector<std::string> phones;  // speech phones
 };
@@ -66,7 +66,7 @@ inline SyntheticCorpus make_synthetic_corpus(const SyntheticOptions& o) {
     seq.push_back(-1);
     auto tgt = [&](int p, int s) -> Eigen::Vector3d { return p < 0 ? Eigen::Vector3d::Zero() : target[p][s]; };
 
-    TrainingUtterance u;
+    AlignedFaceUtterance u;
     u.name = name;
     std::vector<Eigen::Vector3d> latent;
     constexpr double pull_prev[3] = {0.6, 0.3, 0.1}, pull_next[3] = {0.1, 0.3, 0.6};
@@ -115,9 +115,9 @@ inline SyntheticCorpus make_synthetic_corpus(const SyntheticOptions& o) {
 }
 
 // The test set as evaluation input, with its true state path (a perfect recogniser).
-inline std::vector<EvalUtterance> as_eval_set(const std::vector<TrainingUtterance>& utterances) {
+inline std::vector<EvalUtterance> as_eval_set(const std::vector<AlignedFaceUtterance>& utterances) {
   std::vector<EvalUtterance> out;
-  for (const TrainingUtterance& u : utterances) out.push_back({u.name, u.markers, u.phone, u.state});
+  for (const AlignedFaceUtterance& u : utterances) out.push_back({u.name, u.markers, u.phone, u.state});
   return out;
 }
 

@@ -7,14 +7,14 @@
 
 namespace speechface::face {
 
-FaceModelFile train_face_model(const std::vector<TrainingUtterance>& utterances, const FaceTrainOptions& options) {
+FaceModelFile train_face_model(const std::vector<AlignedFaceUtterance>& utterances, const FaceTrainOptions& options) {
   if (utterances.empty()) throw Error("face training: no training utterances");
   // Alignment and markers come from different files and rates: cut the few frames one has
   // more than the other, refuse anything that looks like a different utterance.
   std::vector<Eigen::MatrixXd> markers;
   std::vector<int> leading;
   Eigen::Index total = 0;
-  for (const TrainingUtterance& u : utterances) {
+  for (const AlignedFaceUtterance& u : utterances) {
     if (u.phone.size() != u.state.size())
       throw Error("face training: utterance '" + u.name + "': " + std::to_string(u.phone.size()) +
                   " phone labels but " + std::to_string(u.state.size()) + " states");

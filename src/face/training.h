@@ -16,7 +16,7 @@
 
 namespace speechface::face {
 
-struct TrainingUtterance {
+struct AlignedFaceUtterance {
   std::string name;                 // for error messages
   std::vector<std::string> phone;   // per 100 Hz frame
   std::vector<int> state;           // per frame, 0-based HMM state
@@ -37,6 +37,6 @@ struct FaceTrainOptions {
   int max_length_mismatch = 2;    // frames of markers vs alignment that may be cut off the end
 };
 
-FaceModelFile train_face_model(const std::vector<TrainingUtterance>& utterances, const FaceTrainOptions& options);
+FaceModelFile train_face_model(const std::vector<AlignedFaceUtterance>& utterances, const FaceTrainOptions& options);
 
 }  // namespace speechface::face

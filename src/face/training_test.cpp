@@ -8,7 +8,7 @@
 namespace speechface::face {
 namespace {
 
-std::vector<TrainingUtterance> corpus() {
+std::vector<AlignedFaceUtterance> corpus() {
   test::SyntheticOptions o;
   o.train_utterances = 20;
   o.test_utterances = 0;
@@ -16,7 +16,7 @@ std::vector<TrainingUtterance> corpus() {
   return test::make_synthetic_corpus(o).train;
 }
 
-std::string error_of(std::vector<TrainingUtterance> set, const FaceTrainOptions& options) {
+std::string error_of(std::vector<AlignedFaceUtterance> set, const FaceTrainOptions& options) {
   try {
     train_face_model(set, options);
   } catch (const Error& e) {
@@ -42,7 +42,7 @@ TEST(Training, OneCallFromMarkersAndAlignmentsToAModel) {
 }
 
 TEST(Training, CutsAFewSurplusFramesButRefusesMismatchedUtterances) {
-  std::vector<TrainingUtterance> set = corpus();
+  std::vector<AlignedFaceUtterance> set = corpus();
   set[3].markers.conservativeResize(set[3].markers.rows() + 2, Eigen::NoChange);
   set[3].markers.bottomRows(2).setZero();
   const FaceModelFile m = train_face_model(set, FaceTrainOptions{});
@@ -55,7 +55,7 @@ TEST(Training, CutsAFewSurplusFramesButRefusesMismatchedUtterances) {
 }
 
 TEST(Training, ExplicitBaseAndMarkerNames) {
-  const std::vector<TrainingUtterance> set = corpus();
+  const std::vector<AlignedFaceUtterance> set = corpus();
   FaceTrainOptions options;
   options.base = Eigen::VectorXd::Zero(18);
   EXPECT_TRUE(train_face_model(set, options).pca.base.isZero());
@@ -65,7 +65,7 @@ TEST(Training, ExplicitBaseAndMarkerNames) {
 
 TEST(Training, SkippingTheEndOfTheLeadingSilenceChangesTheBase) {
   // Mark the last leading-silence frame of every utterance with a wide-open mouth.
-  std::vector<TrainingUtterance> set = corpus();
+  std::vector<AlignedFaceUtterance> set = corpus();
   for (auto& u : set) {
     const int lead = leading_silence_frames(u.phone, {"sil"});
     u.markers.row(lead - 1).array() += 30.0;

@@ -1,19 +1,9 @@
 #include "hmm/training_data.h"
 
-#include "core/parallel.h"
-
-#include <algorithm>
-#include <atomic>
-#include <exception>
-#include <fstream>
-#include <thread>
-
-#include <toml++/toml.h>
-
 #include "audio/audio.h"
 #include "audio/features.h"
-#include "core/toml_place.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "hmm/labels.h"
 
 namespace speechface::hmm {
@@ -24,80 +14,15 @@ namespace {
 // HTK's convention (what HVite writes and we write): frame t is [t, t+1) x 100000 units.
 int htk_frame(int64_t units) { return static_cast<int>((units + 50000) / 100000); }
 
-std::vector<std::string> read_list(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) fail_in_file(path, "cannot read the utterance list");
-  std::vector<std::string> names;
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto b = line.find_first_not_of(" \t\r");
-    if (b == std::string::npos || line[b] == '#') continue;
-    const auto e = line.find_last_not_of(" \t\r");
-    names.push_back(line.substr(b, e - b + 1));
-  }
-  return names;
-}
-
-fs::path first_existing(const fs::path& dir, const std::string& stem, std::initializer_list<const char*> exts) {
-  for (const char* e : exts) {
-    const fs::path p = dir / (stem + e);
-    if (fs::exists(p)) return p;
-  }
-  return {};
-}
-
 }  // namespace
 
-DataFolder find_data(const fs::path& dir, const std::string& list) {
-  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a folder");
-  DataFolder out;
-  if (fs::exists(dir / "corpus.toml")) {
-    out.corpus = true;
-    try {
-      const toml::table t = toml::parse_file((dir / "corpus.toml").string());
-      if (const auto* sil = t["silence_phones"].as_array()) {
-        out.silence_phones.clear();
-        for (const auto& v : *sil)
-          if (const auto s = v.value<std::string>()) out.silence_phones.push_back(*s);
-      }
-    } catch (const toml::parse_error& e) {
-      throw Error(toml_place(dir / "corpus.toml", e.source()), std::string(e.description()));
-    }
-    const fs::path list_file = dir / (list + ".list");
-    if (fs::exists(list_file)) {
-      out.names = read_list(list_file);
-    } else {
-      for (const auto& e : fs::directory_iterator(dir / "wav"))
-        if (e.path().extension() == ".wav") out.names.push_back(e.path().stem().string());
-      std::sort(out.names.begin(), out.names.end());
-    }
-    for (const std::string& n : out.names) {
-      const fs::path wav = first_existing(dir / "wav", n, {".wav", ".flac", ".ogg"});
-      if (wav.empty()) throw Error((dir / "wav" / (n + ".wav")).string() + ": missing (listed in " + list + ".list)");
-      const fs::path lab = first_existing(dir / "lab", n, {".lab", ".TextGrid", ".textgrid", ".txt"});
-      if (lab.empty()) throw Error((dir / "lab" / (n + ".lab")).string() + ": missing label file for " + n);
-      out.wavs.push_back(wav);
-      out.labels.push_back(lab);
-    }
-  } else if (fs::is_directory(dir / "phones") && fs::is_directory(dir / "wav")) {
-    for (const auto& e : fs::directory_iterator(dir / "wav")) {
-      if (e.path().extension() != ".wav") continue;
-      const std::string n = e.path().stem().string();
-      if (fs::exists(dir / "phones" / (n + ".txt"))) out.names.push_back(n);
-    }
-    std::sort(out.names.begin(), out.names.end());
-    for (const std::string& n : out.names) {
-      out.wavs.push_back(dir / "wav" / (n + ".wav"));
-      out.labels.push_back(dir / "phones" / (n + ".txt"));
-    }
-  } else {
-    throw Error(dir.string() + ": neither a corpus folder (corpus.toml) nor wav/ + phones/ folders");
-  }
-  if (out.names.empty()) throw Error(dir.string() + ": no utterances found");
-  return out;
+void UtteranceFiles::add(std::string name, fs::path wav, fs::path label) {
+  names.push_back(std::move(name));
+  wavs.push_back(std::move(wav));
+  labels.push_back(std::move(label));
 }
 
-std::vector<TrainingUtterance> load_utterances(const DataFolder& folder, int threads) {
+std::vector<TrainingUtterance> load_utterances(const UtteranceFiles& folder, int threads) {
   const std::size_t count = folder.names.size();
   std::vector<TrainingUtterance> out(count);
   parallel_for(count, threads, [&](std::size_t i) {

@@ -1,6 +1,7 @@
-// Training material from disk: a corpus folder (corpus.toml + train.list + wav/ + lab/,
-// see ARCHITECTURE.md) or a folder laid out like ljspeech (wav/NAME.wav + phones/NAME.txt
-// sequences without times). Features are the 25-dim front end; stress digits folded.
+// Training material for the HMMs: a list of utterances (audio + label files) read into
+// 25-dim features and phone sequences, stress digits folded. Which files make a corpus is
+// not hmm's business: pipeline/corpus_speech.h reads corpus folders (and the LJ Speech
+// layout) and hands the list here.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -11,20 +12,17 @@
 
 namespace speechface::hmm {
 
-struct DataFolder {
-  std::vector<std::string> names;      // utterances, in list (or sorted) order
+struct UtteranceFiles {
+  std::vector<std::string> names;  // utterances, in list order
   std::vector<std::filesystem::path> wavs, labels;
-  std::vector<std::string> silence_phones = default_silence_phones();  // corpus.toml's when given
-  bool corpus = false;                 // corpus folder (true) or ljspeech layout
+  std::vector<std::string> silence_phones = default_silence_phones();  // the corpus's
+
+  size_t size() const { return names.size(); }
+  void add(std::string name, std::filesystem::path wav, std::filesystem::path label);
 };
 
-// `list` = "train" or "test" picks CORPUS/<list>.list (all utterances when absent);
-// the ljspeech layout has no lists: every wav/NAME.wav with a phones/NAME.txt.
-// Throws Error naming what is missing.
-DataFolder find_data(const std::filesystem::path& dir, const std::string& list = "train");
-
-// Reads audio and labels of every utterance of `folder` and
-// computes features, on `threads` threads. Labels with times become frame segments.
-std::vector<TrainingUtterance> load_utterances(const DataFolder& folder, int threads = 0);
+// Reads audio and labels of every utterance and computes features, on `threads` threads.
+// Labels with times become frame segments. Errors name the file.
+std::vector<TrainingUtterance> load_utterances(const UtteranceFiles& files, int threads = 0);
 
 }  // namespace speechface::hmm

@@ -30,21 +30,18 @@ void write_wav(const fs::path& path, double seconds, int rate = 16000) {
 
 void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
-TEST(TrainingData, ReadsACorpusFolderWithTimedLabels) {
+TEST(TrainingData, ReadsAudioAndTimedLabels) {
   testing::TempDir dir;
   fs::create_directories(dir.path() / "wav");
   fs::create_directories(dir.path() / "lab");
-  write_text(dir.path() / "corpus.toml", "name = \"t\"\nsilence_phones = [\"silB\", \"pau\"]\n");
-  write_text(dir.path() / "train.list", "u1\n\nu2\n");
   write_wav(dir.path() / "wav/u1.wav", 1.0);
   write_wav(dir.path() / "wav/u2.wav", 0.5, 8000);
   // 100 ns units: silB 0-0.2 s, a 0.2-0.6 s, silB 0.6-1.0 s.
   write_text(dir.path() / "lab/u1.lab", "0 2000000 silB\n2000000 6000000 AH1\n6000000 10000000 silB\n");
   write_text(dir.path() / "lab/u2.lab", "0 5000000 AH0\n");
-  const DataFolder folder = find_data(dir.path());
-  EXPECT_TRUE(folder.corpus);
-  ASSERT_EQ(folder.names, (std::vector<std::string>{"u1", "u2"}));
-  EXPECT_EQ(folder.silence_phones.front(), "silB");
+  UtteranceFiles folder;
+  folder.add("u1", dir.path() / "wav/u1.wav", dir.path() / "lab/u1.lab");
+  folder.add("u2", dir.path() / "wav/u2.wav", dir.path() / "lab/u2.lab");
   const auto data = load_utterances(folder, 2);
   ASSERT_EQ(data.size(), 2u);
   EXPECT_EQ(data[0].phones, (std::vector<std::string>{"silB", "AH", "silB"}));  // stress folded
@@ -60,28 +57,28 @@ TEST(TrainingData, LabelsLongerThanTheAudioAreAnError) {
   testing::TempDir dir;
   fs::create_directories(dir.path() / "wav");
   fs::create_directories(dir.path() / "lab");
-  write_text(dir.path() / "corpus.toml", "name = \"t\"\n");
   write_wav(dir.path() / "wav/u1.wav", 0.5);
   write_text(dir.path() / "lab/u1.lab", "0 20000000 a\n");
+  UtteranceFiles folder;
+  folder.add("u1", dir.path() / "wav/u1.wav", dir.path() / "lab/u1.lab");
   try {
-    load_utterances(find_data(dir.path()));
+    load_utterances(folder);
     FAIL() << "no error";
   } catch (const Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("u1.lab"), std::string::npos) << m;
     EXPECT_NE(m.find("the labels end at frame 200"), std::string::npos) << m;
   }
-  EXPECT_THROW(find_data(dir.path() / "missing"), Error);
-  write_text(dir.path() / "train.list", "u1\nu9\n");
-  EXPECT_THROW(find_data(dir.path()), Error);  // u9 listed but has no audio
+  folder.add("u9", dir.path() / "wav/u9.wav", dir.path() / "lab/u1.lab");
+  EXPECT_THROW(load_utterances(folder), Error);  // u9 has no audio
 }
 
 // Baum-Welch on real speech: a handful of ljspeech clips, flat start, a few passes.
 TEST(TrainingData, BaumWelchIncreasesTheLikelihoodOnRealSpeech) {
   SPEECHFACE_REQUIRE_SHARED_DATA(shared);
-  DataFolder folder = find_data(shared / "ljspeech");
-  ASSERT_GE(folder.names.size(), 6u);
-  folder.names.resize(6), folder.wavs.resize(6), folder.labels.resize(6);
+  UtteranceFiles folder;  // the first 6 clips of the LJ Speech layout
+  for (const char* n : {"LJ001-0001", "LJ001-0009", "LJ001-0012", "LJ001-0035", "LJ001-0045", "LJ001-0049"})
+    folder.add(n, shared / "ljspeech/wav" / (std::string(n) + ".wav"), shared / "ljspeech/phones" / (std::string(n) + ".txt"));
   const auto data = load_utterances(folder);
   HmmSet set = flat_start(data, {});
   EXPECT_GE(set.model_count(), 30);  // ARPAbet phones found in the labels, plus sil / sp

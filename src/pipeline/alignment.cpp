@@ -28,7 +28,7 @@ StatePath force_align(const hmm::PhoneModel& phones, const hmm::TrainingUtteranc
 
 Eigen::MatrixXd face_markers_on_feature_frames(const corpus::Corpus& corpus, const std::string& utt,
                                                long feature_frames) {
-  const corpus::MarkerData data = corpus::load_stabilised_markers(corpus, utt);
+  const markers::MarkerData data = corpus::load_stabilised_markers(corpus, utt);
   if (data.rate <= 0) throw Error(corpus.markers(utt).string() + ": marker rate is not positive");
   const auto n = static_cast<Eigen::Index>(corpus.face_markers.size());
   Eigen::MatrixXd frames(data.frames, 3 * n);

@@ -1,20 +1,57 @@
 #include "pipeline/corpus_speech.h"
 
-#include "hmm/training_data.h"
+#include <algorithm>
+
+#include "core/error.h"
 
 namespace speechface::pipeline {
+namespace fs = std::filesystem;
+
+namespace {
+
+hmm::UtteranceFiles ljspeech_files(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir / "wav")) {
+    if (e.path().extension() != ".wav") continue;
+    const std::string n = e.path().stem().string();
+    if (fs::exists(dir / "phones" / (n + ".txt"))) names.push_back(n);
+  }
+  std::sort(names.begin(), names.end());
+  hmm::UtteranceFiles files;
+  for (const std::string& n : names) files.add(n, dir / "wav" / (n + ".wav"), dir / "phones" / (n + ".txt"));
+  return files;
+}
+
+}  // namespace
+
+hmm::UtteranceFiles corpus_speech_files(const corpus::Corpus& corpus, const std::vector<std::string>& names) {
+  hmm::UtteranceFiles files;
+  files.silence_phones = corpus.silence_phones;
+  for (const std::string& n : names) files.add(n, corpus.wav(n), corpus.lab(n));
+  return files;
+}
+
+hmm::UtteranceFiles find_speech(const fs::path& dir, const std::string& list) {
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a folder");
+  hmm::UtteranceFiles files;
+  if (fs::exists(dir / "corpus.toml")) {
+    if (list != "train" && list != "test")
+      throw Error(dir.string() + ": unknown list \"" + list + "\"; expected train or test");
+    const corpus::Corpus corpus = corpus::load_corpus(dir);
+    files = corpus_speech_files(corpus, list == "train" ? corpus.train : corpus.test);
+    if (files.names.empty()) throw Error((dir / (list + ".list")).string() + ": no utterances listed");
+  } else if (fs::is_directory(dir / "phones") && fs::is_directory(dir / "wav")) {
+    files = ljspeech_files(dir);
+    if (files.names.empty()) throw Error(dir.string() + ": no wav/NAME.wav with a phones/NAME.txt");
+  } else {
+    throw Error(dir.string() + ": neither a corpus folder (corpus.toml) nor the LJ Speech layout (wav/ + phones/)");
+  }
+  return files;
+}
 
 std::vector<hmm::TrainingUtterance> load_speech(const corpus::Corpus& corpus, const std::vector<std::string>& names,
                                                 int threads) {
-  hmm::DataFolder folder;
-  folder.corpus = true;
-  folder.silence_phones = corpus.silence_phones;
-  for (const std::string& n : names) {
-    folder.names.push_back(n);
-    folder.wavs.push_back(corpus.wav(n));
-    folder.labels.push_back(corpus.lab(n));
-  }
-  return hmm::load_utterances(folder, threads);
+  return hmm::load_utterances(corpus_speech_files(corpus, names), threads);
 }
 
 }  // namespace speechface::pipeline

@@ -1,14 +1,25 @@
-// A corpus folder's speech for the HMMs: the audio features and labelled phones of listed
-// utterances, read through the one corpus reader (corpus::load_corpus), so face training and
-// evaluation see exactly the files `corpus check` checked.
+// Speech for the HMMs from folders, the one place that knows which files make one: a corpus
+// folder through the one corpus reader (corpus::load_corpus), so HMM and face training see
+// exactly the files `corpus check` checked, and the LJ Speech layout (wav/NAME.wav +
+// phones/NAME.txt, phone sequences without times) as an adapter beside it.
 #pragma once
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "corpus/corpus.h"
 #include "hmm/train.h"
+#include "hmm/training_data.h"
 
 namespace speechface::pipeline {
+
+// The wav and label files of `names` (from corpus.train or corpus.test).
+hmm::UtteranceFiles corpus_speech_files(const corpus::Corpus& corpus, const std::vector<std::string>& names);
+
+// `dir` is a corpus folder (corpus.toml; `list` = "train" or "test" picks its list) or the
+// LJ Speech layout (every wav/NAME.wav with a phones/NAME.txt, sorted; no lists). Throws
+// Error naming what is missing or malformed.
+hmm::UtteranceFiles find_speech(const std::filesystem::path& dir, const std::string& list = "train");
 
 // `names` from corpus.train or corpus.test; on `threads` threads. Errors name the file.
 std::vector<hmm::TrainingUtterance> load_speech(const corpus::Corpus& corpus, const std::vector<std::string>& names,

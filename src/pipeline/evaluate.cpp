@@ -66,7 +66,7 @@ Evaluation evaluate(const SpeechFaceModel& model, const corpus::Corpus& corpus, 
   out.closed = evaluate_list(model, corpus, "train", options);
   if (!corpus.test.empty()) out.open = evaluate_list(model, corpus, "test", options);
   const std::vector<face::Method> methods = face::all_methods();
-  const face::FaceModel& pca = model.face.pca;
+  const face::PcaFaceBasis& pca = model.face.pca;
   const face::MappingTables& tables = model.face.tables;
   face::TableResult& table = out.table;
   table.closed = face::evaluate_set(pca, tables, out.closed.decoded, methods);

@@ -2,9 +2,11 @@
 // train_face with cross-validation, animate (recognised and script-guided), evaluate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "audio/features.h"
+#include "core/error.h"
 #include "corpus/corpus.h"
 #include "corpus/generate.h"
 #include "hmm/phone_model.h"
@@ -187,6 +189,44 @@ TEST_F(PipelineTest, WriteAnimationIsJsonWithTheDebugTrackOrCsvBesideIt) {
   EXPECT_EQ(scene::read_animation(dir_->path() / "a.json").frames.size(), r.animation.frames.size());
   EXPECT_EQ(scene::read_animation(dir_->path() / "a.csv").frames.size(), r.animation.frames.size());
   EXPECT_TRUE(fs::exists(dir_->path() / "a.csv.debug.csv"));
+}
+
+TEST_F(PipelineTest, FindSpeechReadsACorpusFolderThroughTheCorpusReader) {
+  const hmm::UtteranceFiles train = find_speech(corpus_->root, "train");
+  EXPECT_EQ(train.names, corpus_->train);
+  EXPECT_EQ(train.silence_phones, corpus_->silence_phones);
+  ASSERT_EQ(train.wavs.size(), train.size());
+  EXPECT_EQ(train.labels.front(), corpus_->lab(corpus_->train.front()));
+  EXPECT_EQ(find_speech(corpus_->root, "test").names, corpus_->test);
+  EXPECT_THROW(find_speech(corpus_->root, "dev"), Error);
+  EXPECT_THROW(find_speech(corpus_->root / "missing"), Error);
+}
+
+TEST(CorpusSpeech, ACorpusFolderWithAMissingMarkerFileIsRefusedAsCorpusCheckWould) {
+  // Strict like corpus::load_corpus: the same folder cannot train HMMs and fail face training.
+  testing::TempDir dir;
+  corpus::CorpusMakeOptions make;
+  make.out = dir.path() / "c";
+  make.train = 3;
+  make.test = 1;
+  corpus::make_corpus(make);
+  const corpus::Corpus corpus = corpus::load_corpus(make.out);
+  fs::remove(corpus.markers(corpus.train.front()));
+  try {
+    find_speech(make.out);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(corpus.train.front()), std::string::npos) << e.what();
+  }
+}
+
+TEST(CorpusSpeech, TheLjSpeechLayoutIsReadAsAnAdapter) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(shared);
+  const hmm::UtteranceFiles files = find_speech(shared / "ljspeech");
+  ASSERT_GE(files.size(), 100u);
+  EXPECT_TRUE(std::is_sorted(files.names.begin(), files.names.end()));
+  EXPECT_EQ(files.labels.front(), shared / "ljspeech/phones" / (files.names.front() + ".txt"));
+  EXPECT_EQ(files.silence_phones, default_silence_phones());
 }
 
 TEST(Plot, GnuplotQuotingKeepsNamesAsData) {

@@ -23,7 +23,7 @@ std::string gnuplot_quote(const std::string& text) {
 }
 
 void plot_utterance(const SpeechFaceModel& model, const face::EvalUtterance& u, const fs::path& png) {
-  const face::FaceModel& pca = model.face.pca;
+  const face::PcaFaceBasis& pca = model.face.pca;
   if (pca.num_components() < 3) throw Error("--plot needs a model with at least 3 components");
   const Eigen::MatrixXd recording = pca.project_frames(u.markers);
   struct Curve {

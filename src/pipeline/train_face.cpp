@@ -21,7 +21,7 @@ face::FaceModelFile train_face(const corpus::Corpus& corpus, const hmm::PhoneMod
     throw Error((corpus.root / "corpus.toml").string() + ": base_face '" + corpus.base_face +
                 "' is not supported by face train (expected \"leading-silence\")");
   const std::vector<hmm::TrainingUtterance> data = load_speech(corpus, corpus.train, options.threads);
-  std::vector<face::TrainingUtterance> utterances(data.size());
+  std::vector<face::AlignedFaceUtterance> utterances(data.size());
   std::mutex mutex;
   std::size_t done = 0;
   parallel_for(data.size(), options.threads, [&](std::size_t i) {

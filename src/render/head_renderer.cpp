@@ -143,7 +143,7 @@ struct HeadRenderer::Impl {
   scene::RenderSettings settings;
   size_t control_count, refined_count, triangle_count;
   int components;
-  HeadGeometry meta;  // sizes, ranges, jaw, object centres (the big arrays live on the GPU)
+  head::HeadGeometry meta;  // sizes, ranges, jaw, object centres (the big arrays live on the GPU)
   glm::vec3 bounds_centre{0.0f};
   float bounds_radius = 1.0f;
 
@@ -160,7 +160,7 @@ struct HeadRenderer::Impl {
   // The instants a frame's stages end at, and the raster floor's pass (bench_render).
   std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
 
-  Impl(const vk::Context& c, const HeadGeometry& head, const scene::RenderSettings& s)
+  Impl(const vk::Context& c, const head::HeadGeometry& head, const scene::RenderSettings& s)
       : ctx(c),
         settings(s),
         control_count(head.base.size()),
@@ -287,7 +287,7 @@ struct HeadRenderer::Impl {
   }
 
   void upload_face(const scene::FaceState& face) {
-    const std::vector<float> s = target_shares(meta, face.weights);
+    const std::vector<float> s = head::target_shares(meta, face.weights);
     if (!s.empty()) shares.upload<float>(s);
     jaw_angle = face.jaw_radians;
   }
@@ -295,7 +295,7 @@ struct HeadRenderer::Impl {
   float jaw_angle = 0.0f;
 };
 
-HeadRenderer::HeadRenderer(const vk::Context& ctx, const HeadGeometry& head, const scene::RenderSettings& settings) {
+HeadRenderer::HeadRenderer(const vk::Context& ctx, const head::HeadGeometry& head, const scene::RenderSettings& settings) {
   head.validate();
   if (settings.width <= 0 || settings.height <= 0 || settings.width > 16384 || settings.height > 16384)
     throw Error("render: image size must be 1..16384 pixels a side");
@@ -361,7 +361,7 @@ glm::mat4 light_matrix(const scene::Light& key, glm::vec3 centre, float radius) 
 }
 
 GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, const scene::RenderSettings& settings,
-                      const HeadGeometry& meta, glm::vec3 centre, float radius) {
+                      const head::HeadGeometry& meta, glm::vec3 centre, float radius) {
   GpuFrame f{};
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(camera.fov_y_degrees), aspect, camera.near_clip,

@@ -11,7 +11,7 @@
 
 #include "render/environment.h"
 #include "render/exr.h"
-#include "render/head_geometry.h"
+#include "head/head_geometry.h"
 #include "scene/scene.h"
 #include "vk/context.h"
 
@@ -19,7 +19,7 @@ namespace speechface::render {
 
 struct Lighting {
   std::vector<scene::Light> lights;        // at most 4
-  std::vector<scene::Material> materials;  // one per HeadGeometry object
+  std::vector<scene::Material> materials;  // one per head::HeadGeometry object
   std::optional<ShCoefficients> environment;  // replaces the flat ambient when set
 };
 
@@ -34,7 +34,7 @@ const std::vector<std::string>& aov_channels();  // R G B A Z N.X N.Y N.Z albedo
 
 class HeadRenderer {
  public:
-  HeadRenderer(const vk::Context& ctx, const HeadGeometry& head, const scene::RenderSettings& settings);
+  HeadRenderer(const vk::Context& ctx, const head::HeadGeometry& head, const scene::RenderSettings& settings);
   ~HeadRenderer();
   HeadRenderer(const HeadRenderer&) = delete;
   HeadRenderer& operator=(const HeadRenderer&) = delete;

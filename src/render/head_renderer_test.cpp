@@ -15,8 +15,8 @@ namespace speechface::render {
 
 namespace {
 
-HeadGeometry cube_rig() {
-  HeadGeometry g;
+head::HeadGeometry cube_rig() {
+  head::HeadGeometry g;
   for (int i = 0; i < 8; ++i)
     g.base.push_back(glm::vec3((i & 1) ? 50.0f : -50.0f, (i & 2) ? 50.0f : -50.0f, (i & 4) ? 50.0f : -50.0f));
   // Quads, counter-clockwise from outside.
@@ -56,7 +56,7 @@ HeadGeometry cube_rig() {
   g.uvs.assign(8, glm::vec2(0.5f));
   g.objects = {"skin"};
   g.object_centre = {glm::vec3(0.0f)};
-  build_vertex_faces(g);
+  head::build_vertex_faces(g);
   return g;
 }
 
@@ -81,9 +81,9 @@ scene::Camera front_camera() {
 }  // namespace
 
 TEST(HeadGeometry, SharesFollowTheSignOfEachWeight) {
-  const HeadGeometry g = cube_rig();
+  const head::HeadGeometry g = cube_rig();
   const float w[] = {1.5f, -0.5f};
-  const std::vector<float> s = target_shares(g, w);
+  const std::vector<float> s = head::target_shares(g, w);
   ASSERT_EQ(s.size(), 4u);
   EXPECT_FLOAT_EQ(s[0], 0.5f);   // 1.5 / max 3
   EXPECT_FLOAT_EQ(s[1], 0.0f);
@@ -92,7 +92,7 @@ TEST(HeadGeometry, SharesFollowTheSignOfEachWeight) {
 }
 
 TEST(HeadGeometry, ValidateRejectsOutOfRangeIndices) {
-  HeadGeometry g = cube_rig();
+  head::HeadGeometry g = cube_rig();
   g.triangles[5] = 99;
   EXPECT_THROW(g.validate(), Error);
 }
@@ -101,7 +101,7 @@ TEST(HeadRenderer, GpuDeformMatchesTheCpuOnRandomWeights) {
   std::string why;
   auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
-  const HeadGeometry g = cube_rig();
+  const head::HeadGeometry g = cube_rig();
   scene::RenderSettings settings;
   settings.width = 32;
   settings.height = 32;
@@ -112,7 +112,7 @@ TEST(HeadRenderer, GpuDeformMatchesTheCpuOnRandomWeights) {
   for (int trial = 0; trial < 20; ++trial) {
     scene::FaceState face{{u(rng) * 3.0f, u(rng) * 1.5f}, u(rng) * 0.4f};
     const std::vector<glm::vec3> gpu = renderer.deform(face);
-    const std::vector<glm::vec3> cpu = deform_control_cpu(g, face.weights, face.jaw_radians);
+    const std::vector<glm::vec3> cpu = head::deform_control_cpu(g, face.weights, face.jaw_radians);
     ASSERT_EQ(gpu.size(), cpu.size());
     for (size_t v = 0; v < cpu.size(); ++v)
       for (int k = 0; k < 3; ++k)
@@ -125,7 +125,7 @@ TEST(HeadRenderer, RendersTheCubeDeterministicallyWithAovs) {
   std::string why;
   auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
-  const HeadGeometry g = cube_rig();
+  const head::HeadGeometry g = cube_rig();
   scene::RenderSettings settings;
   settings.width = 96;
   settings.height = 64;

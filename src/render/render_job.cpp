@@ -15,63 +15,14 @@
 #include "core/version.h"
 #include "render/camera_metadata.h"
 #include "render/frame_writer.h"
-#include "render/head_loader.h"
+#include "head/head_loader.h"
 #include "scene/animation.h"
+#include "scene/materials.h"
 #include "scene/scene_file.h"
 
 namespace speechface::render {
 
 namespace fs = std::filesystem;
-
-std::string material_key(const std::string& object_name) {
-  auto has = [&](const char* s) { return object_name.find(s) != std::string::npos; };
-  if (has("teeth") || has("tooth")) return "teeth";
-  if (has("tongue")) return "tongue";
-  if (has("palate") || has("gum") || has("mouth") || has("cavity")) return "palate";
-  if (has("eye")) return "eyes";
-  return "skin";
-}
-
-std::vector<scene::Material> materials_for(const HeadGeometry& head, const scene::HeadSettings& settings) {
-  static const std::map<std::string, scene::Material> defaults = [] {
-    std::map<std::string, scene::Material> d;
-    scene::Material skin;
-    skin.base_colour = {0.62f, 0.43f, 0.34f};
-    skin.roughness = 0.5f;
-    skin.specular = 0.028f;  // skin's index of refraction ~1.4
-    skin.subsurface = 0.55f;
-    skin.wrap = 0.35f;
-    d["skin"] = skin;
-    scene::Material teeth;
-    teeth.base_colour = {0.80f, 0.76f, 0.66f};
-    teeth.roughness = 0.25f;
-    teeth.specular = 0.05f;
-    d["teeth"] = teeth;
-    scene::Material tongue;
-    tongue.base_colour = {0.55f, 0.20f, 0.20f};
-    tongue.roughness = 0.35f;
-    tongue.subsurface = 0.5f;
-    tongue.wrap = 0.3f;
-    d["tongue"] = tongue;
-    scene::Material palate = tongue;
-    palate.base_colour = {0.45f, 0.15f, 0.15f};
-    d["palate"] = palate;
-    scene::Material eyes;
-    eyes.eye = true;
-    eyes.roughness = 0.08f;
-    eyes.specular = 0.025f;
-    d["eyes"] = eyes;
-    return d;
-  }();
-  std::vector<scene::Material> out;
-  for (const std::string& object : head.objects) {
-    const std::string key = material_key(object);
-    auto it = settings.materials.find(object);  // an exact object name wins over its kind
-    if (it == settings.materials.end()) it = settings.materials.find(key);
-    out.push_back(it != settings.materials.end() ? it->second : defaults.at(key));
-  }
-  return out;
-}
 
 void prepare_output_folder(const fs::path& folder, bool resume, bool quiet) {
   std::error_code ec;
@@ -101,12 +52,12 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   prepare_output_folder(folder, options.resume, options.quiet);
 
   vk::Context ctx;
-  const HeadGeometry head = load_head(scene.head.rig, scene.render.subdivision_level);
+  const head::HeadGeometry head = head::load_head(scene.head.rig, scene.render.subdivision_level);
   if (animation && animation->components > head.components && head.components > 0)
     throw Error(scene.animation.file.string() + ": " + std::to_string(animation->components) +
                 " components, but the rig has " + std::to_string(head.components));
   HeadRenderer renderer(ctx, head, scene.render);
-  Lighting lighting{scene.lights, materials_for(head, scene.head), std::nullopt};
+  Lighting lighting{scene.lights, scene::materials_for(head.objects, scene.head), std::nullopt};
   if (!scene.environment.empty()) lighting.environment = load_environment(scene.environment, scene.environment_intensity);
   FrameWriter writer(options.writer_threads, 2);
   ExrOptions exr;
@@ -129,7 +80,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     }
     scene::FaceState face =
         animation ? animation->at_time(static_cast<double>(frame) / scene.output.fps) : scene.animation.constant;
-    if (animation && !animation->has_jaw) face.jaw_radians = jaw_radians_from_weights(head, face.weights);
+    if (animation && !animation->has_jaw) face.jaw_radians = head::jaw_radians_from_weights(head, face.weights);
     Image full = renderer.render(scene.camera, lighting, face);
     const StageTimings& t = renderer.timings();
     StageTimings& m = result.mean_timings;

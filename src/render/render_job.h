@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "render/head_geometry.h"
+#include "head/head_geometry.h"
 #include "render/head_renderer.h"
 #include "scene/scene.h"
 
@@ -31,12 +31,5 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
 // Before any GPU work: creates `folder`, refuses it when it is not writable, and with
 // `resume` removes the partial files a killed render left (core/atomic_file.h). Throws Error.
 void prepare_output_folder(const std::filesystem::path& folder, bool resume, bool quiet = false);
-
-// Materials for each object of `head`, by its kind (skin, teeth, tongue, palate, eyes),
-// from the scene's [head.materials.*] with built-in defaults.
-std::vector<scene::Material> materials_for(const HeadGeometry& head, const scene::HeadSettings& settings);
-
-// "skin", "teeth", "tongue", "palate" or "eyes" for an object (group) name.
-std::string material_key(const std::string& object_name);
 
 }  // namespace speechface::render

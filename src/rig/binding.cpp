@@ -50,7 +50,7 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   return {1 - v - w, v, w};
 }
 
-Eigen::Vector3f point_of(const Mesh& mesh, const std::array<int, 3>& v, const Eigen::Vector3f& w) {
+Eigen::Vector3f point_of(const head::Mesh& mesh, const std::array<int, 3>& v, const Eigen::Vector3f& w) {
   return mesh.positions[static_cast<size_t>(v[0])] * w[0] + mesh.positions[static_cast<size_t>(v[1])] * w[1] +
          mesh.positions[static_cast<size_t>(v[2])] * w[2];
 }
@@ -59,7 +59,7 @@ FileLoc loc_of(const std::filesystem::path& path, const toml::source_region& reg
 
 }  // namespace
 
-MarkerBinding nearest_surface_point(const Mesh& mesh, const Eigen::Vector3f& p, std::span<const int> groups) {
+MarkerBinding nearest_surface_point(const head::Mesh& mesh, const Eigen::Vector3f& p, std::span<const int> groups) {
   const std::vector<int> offsets = mesh.face_offsets();
   MarkerBinding best;
   double best_d2 = std::numeric_limits<double>::infinity();
@@ -89,7 +89,7 @@ MarkerBinding nearest_surface_point(const Mesh& mesh, const Eigen::Vector3f& p, 
   return best;
 }
 
-std::vector<MarkerBinding> read_binding(const std::filesystem::path& path, const Mesh& mesh) {
+std::vector<MarkerBinding> read_binding(const std::filesystem::path& path, const head::Mesh& mesh) {
   toml::table root;
   try {
     root = toml::parse_file(path.string());

@@ -12,7 +12,7 @@
 #include "core/marker_layout.h"
 #include <vector>
 
-#include "rig/mesh.h"
+#include "head/mesh.h"
 
 namespace speechface::rig {
 
@@ -22,10 +22,10 @@ using speechface::head_marker_names;
 
 struct MarkerBinding {
   std::string name;
-  int face = -1;                     // polygon index into Mesh::face_sizes
+  int face = -1;                     // polygon index into head::Mesh::face_sizes
   Eigen::Vector3f barycentric{1, 0, 0};  // weights of `vertices`, summing to 1
   // The triangle of the face the weights refer to: corners 0, t+1, t+2 of the face's fan
-  // (the fan rig::Mesh faces are triangulated with everywhere), as mesh vertex indices.
+  // (the fan head::Mesh faces are triangulated with everywhere), as mesh vertex indices.
   std::array<int, 3> vertices{0, 0, 0};
   Eigen::Vector3f position{0, 0, 0};  // the resolved point on the surface
 };
@@ -34,10 +34,10 @@ struct MarkerBinding {
 // point of the faces in the file's `snap_groups` (all faces when absent). Errors name
 // file:line:column: unknown or repeated markers, unknown keys, faces out of range,
 // barycentric weights that are negative or do not sum to 1.
-std::vector<MarkerBinding> read_binding(const std::filesystem::path& path, const Mesh& mesh);
+std::vector<MarkerBinding> read_binding(const std::filesystem::path& path, const head::Mesh& mesh);
 
 // The nearest point to `p` on the faces of the given group indices (all faces when empty).
-MarkerBinding nearest_surface_point(const Mesh& mesh, const Eigen::Vector3f& p,
+MarkerBinding nearest_surface_point(const head::Mesh& mesh, const Eigen::Vector3f& p,
                                     std::span<const int> groups = {});
 
 struct MarkerPlacement {

@@ -13,8 +13,8 @@ namespace speechface::rig {
 namespace {
 
 // A 2 x 2 grid of unit quads in the z = 0 plane plus a triangle in group "other" above it.
-Mesh small_mesh() {
-  Mesh m;
+head::Mesh small_mesh() {
+  head::Mesh m;
   for (int y = 0; y <= 2; ++y)
     for (int x = 0; x <= 2; ++x) m.positions.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
   m.groups = {"skin", "other"};
@@ -40,7 +40,7 @@ std::filesystem::path write(const testing::TempDir& dir, const std::string& text
   return path;
 }
 
-std::string error_of(const std::filesystem::path& path, const Mesh& mesh) {
+std::string error_of(const std::filesystem::path& path, const head::Mesh& mesh) {
   try {
     read_binding(path, mesh);
   } catch (const Error& e) {
@@ -79,7 +79,7 @@ TEST(Binding, FaceAndBarycentricGiveThatPoint) {
 
 TEST(Binding, ErrorsNameFileLineAndColumn) {
   testing::TempDir dir;
-  const Mesh mesh = small_mesh();
+  const head::Mesh mesh = small_mesh();
   const auto check = [&](const std::string& text, const std::string& where, const std::string& what) {
     const auto path = write(dir, text);
     const std::string e = error_of(path, mesh);
@@ -122,7 +122,7 @@ TEST(Binding, MakeHumanBindingSitsOnTheRealHead) {
   const auto mesh_path = data / "makehuman" / "base.obj";
   SPEECHFACE_REQUIRE(std::filesystem::exists(mesh_path), mesh_path << " is missing");
   const auto binding = std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets" / "makehuman" / "binding.toml";
-  const Mesh mesh = read_obj(mesh_path);
+  const head::Mesh mesh = head::read_obj(mesh_path);
   const std::vector<MarkerBinding> bound = read_binding(binding, mesh);
   ASSERT_EQ(bound.size(), 18u);
 

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/marker_layout.h"
 
 namespace speechface::rig {
 
@@ -149,9 +150,9 @@ struct Chart {
 };
 
 // ---------------------------------------------------------------------------------------
-// Mesh assembly helpers.
+// head::Mesh assembly helpers.
 struct Builder {
-  Mesh mesh;
+  head::Mesh mesh;
   int add_vertex(const V3& p) {
     // Rounded to 1/1024 mm so the file does not carry the last bits of libm's answers.
     const auto r = [](double v) { return static_cast<float>(std::round(v * 1024.0) / 1024.0); };
@@ -275,125 +276,129 @@ void add_teeth(Builder& b, const std::string& group, double front_z, double bend
 
 }  // namespace
 
-GeneratedHead generate_head(const HeadOptions& options) {
-  const int M = options.meridians;
-  if (M < 16 || M % 4 != 0)
-    throw Error("head generator: meridians must be a multiple of 4 and at least 16, not " + std::to_string(M));
-  Chart chart;
-  // Scale the chart so the mouth corners end up 50 mm apart.
-  {
-    double lo = 0.05, hi = 0.8;
-    for (int i = 0; i < 30; ++i) {
-      chart.scale = 0.5 * (lo + hi);
-      const V3 corner = cast(kCentre, chart.direction(1.0, 0.0));
-      (2.0 * corner.x() < 50.0 ? lo : hi) = chart.scale;
-    }
-  }
-  const double step = 2.0 * kPi / M;  // in log rho: square quads
-  const int half = M / 2;
+namespace {
 
-  // Outer rings: k = 0 is the mouth line, rings grow until one lies on the neck below the jaw.
-  std::vector<std::vector<V3>> outer;
-  constexpr double kNeckStart = -95.0, kNeckCut = -145.0;
-  constexpr int kRelaxPasses = 6;
+using Rings = std::vector<std::vector<V3>>;
+
+// The rays of a ring that are computed: the subject's left half and the two midline ones.
+// The right half mirrors them exactly (vertex j and M/2 - j are mirror images).
+bool computed_ray(int j, int M, double step) {
+  const bool midline = (j == M / 4 || j == 3 * M / 4);
+  return midline || std::cos(j * step) >= 0.0;
+}
+bool midline_ray(int j, int M) { return j == M / 4 || j == 3 * M / 4; }
+
+void mirror_left_half(std::vector<V3>& ring, int M, double step) {
+  const int half = M / 2;
+  for (int j = 0; j < M; ++j) {
+    if (computed_ray(j, M, step)) continue;
+    const V3& src = ring[static_cast<size_t>((half - j + M) % M)];
+    ring[static_cast<size_t>(j)] = V3(-src.x(), src.y(), src.z());
+  }
+}
+
+// The chart scaled so the mouth corners end up 50 mm apart (bisection).
+Chart chart_for_mouth_width() {
+  Chart chart;
+  double lo = 0.05, hi = 0.8;
+  for (int i = 0; i < 30; ++i) {
+    chart.scale = 0.5 * (lo + hi);
+    const V3 corner = cast(kCentre, chart.direction(1.0, 0.0));
+    (2.0 * corner.x() < 50.0 ? lo : hi) = chart.scale;
+  }
+  return chart;
+}
+
+constexpr double kNeckStart = -95.0, kNeckCut = -145.0;
+
+// Outer rings: k = 0 is the mouth line, rings grow until one lies on the neck below the jaw.
+Rings outer_rings(const Chart& chart, int M, double step) {
+  Rings outer;
   for (int k = 0;; ++k) {
     const double rho = std::exp(k * step);
-    // Rays only for the subject's left half and the midline; the right half mirrors it
-    // exactly (vertex j and M/2 - j are mirror images).
     std::vector<V3> ring(static_cast<size_t>(M));
     for (int j = 0; j < M; ++j) {
-      const bool midline = (j == M / 4 || j == 3 * M / 4);
-      if (!midline && std::cos(j * step) < 0.0) continue;
+      if (!computed_ray(j, M, step)) continue;
       V3 p = cast(kCentre, chart.direction(rho, j * step));
-      if (midline) p.x() = 0.0;
+      if (midline_ray(j, M)) p.x() = 0.0;
       ring[static_cast<size_t>(j)] = p;
     }
-    for (int j = 0; j < M; ++j) {
-      const bool midline = (j == M / 4 || j == 3 * M / 4);
-      if (midline || std::cos(j * step) >= 0.0) continue;
-      const V3& src = ring[static_cast<size_t>((half - j + M) % M)];
-      ring[static_cast<size_t>(j)] = V3(-src.x(), src.y(), src.z());
-    }
+    mirror_left_half(ring, M, step);
     outer.push_back(std::move(ring));
     double highest = -1e9;
     for (const V3& p : outer.back()) highest = std::max(highest, p.y());
     if (highest < kNeckStart) break;
     if (k > 400) throw Error("head generator: the rings never reached the neck");
   }
-  // The neck: rays from the centre meet the neck cylinder at grazing angles, so below the
-  // jaw each meridian is re-spaced evenly down to a flat cut, each vertex on the neck
-  // surface straight out from the neck's axis.
-  {
-    const int last = static_cast<int>(outer.size()) - 1;
-    for (int j = 0; j < M; ++j) {
-      int k0 = last;
-      while (k0 > 0 && outer[static_cast<size_t>(k0 - 1)][static_cast<size_t>(j)].y() < kNeckStart) --k0;
-      if (k0 >= last) continue;
-      const double y0 = outer[static_cast<size_t>(k0)][static_cast<size_t>(j)].y();
-      for (int k = k0 + 1; k <= last; ++k) {
-        V3& p = outer[static_cast<size_t>(k)][static_cast<size_t>(j)];
-        const double t = static_cast<double>(k - k0) / (last - k0);
-        const double y = y0 + (kNeckCut - y0) * t;
-        const V3 axis(0.0, y, -kNeckAxisZ);
-        V3 out(p.x(), 0.0, p.z() + kNeckAxisZ);
-        if (out.norm() < 1e-9) out = V3(0, 0, 1);
-        p = cast(axis, out.normalized());
-        p.y() = y;
-      }
-    }
-  }
-  // Relax: rays from one centre sample the surface unevenly where it turns away from them
-  // (under the chin, beside the nose). Each pass moves every free vertex halfway to the
-  // average of its four grid neighbours, then back onto the surface along the field's
-  // gradient. The mouth line, the lip rows next to it and the neck cut stay where they are.
-  {
-    const auto project = [](V3 p) {
-      for (int i = 0; i < 6; ++i) {
-        const double h = 0.05, d = head_sdf(p);
-        const V3 g((head_sdf(p + V3(h, 0, 0)) - head_sdf(p - V3(h, 0, 0))) / (2 * h),
-                   (head_sdf(p + V3(0, h, 0)) - head_sdf(p - V3(0, h, 0))) / (2 * h),
-                   (head_sdf(p + V3(0, 0, h)) - head_sdf(p - V3(0, 0, h))) / (2 * h));
-        if (g.squaredNorm() < 1e-12) break;
-        p -= g * (d / g.squaredNorm());
-      }
-      return p;
-    };
-    const int last = static_cast<int>(outer.size()) - 1;
-    for (int pass = 0; pass < kRelaxPasses; ++pass) {
-      std::vector<std::vector<V3>> next = outer;
-      for (int k = 3; k < last; ++k)
-        for (int j = 0; j < M; ++j) {
-          const bool midline = (j == M / 4 || j == 3 * M / 4);
-          if (!midline && std::cos(j * step) < 0.0) continue;
-          const V3& c = outer[static_cast<size_t>(k)][static_cast<size_t>(j)];
-          if (c.y() < kNeckStart) continue;  // the neck is already even
-          const V3 average = (outer[static_cast<size_t>(k - 1)][static_cast<size_t>(j)] +
-                              outer[static_cast<size_t>(k + 1)][static_cast<size_t>(j)] +
-                              outer[static_cast<size_t>(k)][static_cast<size_t>((j + 1) % M)] +
-                              outer[static_cast<size_t>(k)][static_cast<size_t>((j + M - 1) % M)]) / 4.0;
-          V3 p = project(c + (average - c) * 0.5);
-          if (midline) p.x() = 0.0;
-          next[static_cast<size_t>(k)][static_cast<size_t>(j)] = p;
-        }
-      for (auto& ring : next)
-        for (int j = 0; j < M; ++j) {
-          const bool midline = (j == M / 4 || j == 3 * M / 4);
-          if (midline || std::cos(j * step) >= 0.0) continue;
-          const V3& src = ring[static_cast<size_t>((half - j + M) % M)];
-          ring[static_cast<size_t>(j)] = V3(-src.x(), src.y(), src.z());
-        }
-      outer = std::move(next);
-    }
-  }
-  // Close the mouth: the lips on the mouth line press together, 0.2 mm either side.
-  std::vector<V3>& line = outer[0];
-  for (int j = 1; j < M; ++j) {
-    if (j == half) continue;
-    line[static_cast<size_t>(j)].y() += (j < half) ? 0.2 : -0.2;
-  }
+  return outer;
+}
 
-  // Inner rings, from the mouth line inward: the lips' pressed inner edge, their inner
-  // faces, then the oral cavity widening behind the teeth and closing to the pole.
+// The neck: rays from the centre meet the neck cylinder at grazing angles, so below the
+// jaw each meridian is re-spaced evenly down to a flat cut, each vertex on the neck
+// surface straight out from the neck's axis.
+void even_out_neck(Rings& outer, int M) {
+  const int last = static_cast<int>(outer.size()) - 1;
+  for (int j = 0; j < M; ++j) {
+    int k0 = last;
+    while (k0 > 0 && outer[static_cast<size_t>(k0 - 1)][static_cast<size_t>(j)].y() < kNeckStart) --k0;
+    if (k0 >= last) continue;
+    const double y0 = outer[static_cast<size_t>(k0)][static_cast<size_t>(j)].y();
+    for (int k = k0 + 1; k <= last; ++k) {
+      V3& p = outer[static_cast<size_t>(k)][static_cast<size_t>(j)];
+      const double t = static_cast<double>(k - k0) / (last - k0);
+      const double y = y0 + (kNeckCut - y0) * t;
+      const V3 axis(0.0, y, -kNeckAxisZ);
+      V3 out(p.x(), 0.0, p.z() + kNeckAxisZ);
+      if (out.norm() < 1e-9) out = V3(0, 0, 1);
+      p = cast(axis, out.normalized());
+      p.y() = y;
+    }
+  }
+}
+
+// p moved onto the head's surface along the field's gradient (Newton steps).
+V3 project_to_surface(V3 p) {
+  for (int i = 0; i < 6; ++i) {
+    const double h = 0.05, d = head_sdf(p);
+    const V3 g((head_sdf(p + V3(h, 0, 0)) - head_sdf(p - V3(h, 0, 0))) / (2 * h),
+               (head_sdf(p + V3(0, h, 0)) - head_sdf(p - V3(0, h, 0))) / (2 * h),
+               (head_sdf(p + V3(0, 0, h)) - head_sdf(p - V3(0, 0, h))) / (2 * h));
+    if (g.squaredNorm() < 1e-12) break;
+    p -= g * (d / g.squaredNorm());
+  }
+  return p;
+}
+
+// Relax: rays from one centre sample the surface unevenly where it turns away from them
+// (under the chin, beside the nose). Each pass moves every free vertex halfway to the
+// average of its four grid neighbours, then back onto the surface. The mouth line, the lip
+// rows next to it and the neck cut stay where they are.
+void relax_rings(Rings& outer, int M, double step) {
+  constexpr int kRelaxPasses = 6;
+  const int last = static_cast<int>(outer.size()) - 1;
+  for (int pass = 0; pass < kRelaxPasses; ++pass) {
+    Rings next = outer;
+    for (int k = 3; k < last; ++k)
+      for (int j = 0; j < M; ++j) {
+        if (!computed_ray(j, M, step)) continue;
+        const V3& c = outer[static_cast<size_t>(k)][static_cast<size_t>(j)];
+        if (c.y() < kNeckStart) continue;  // the neck is already even
+        const V3 average = (outer[static_cast<size_t>(k - 1)][static_cast<size_t>(j)] +
+                            outer[static_cast<size_t>(k + 1)][static_cast<size_t>(j)] +
+                            outer[static_cast<size_t>(k)][static_cast<size_t>((j + 1) % M)] +
+                            outer[static_cast<size_t>(k)][static_cast<size_t>((j + M - 1) % M)]) / 4.0;
+        V3 p = project_to_surface(c + (average - c) * 0.5);
+        if (midline_ray(j, M)) p.x() = 0.0;
+        next[static_cast<size_t>(k)][static_cast<size_t>(j)] = p;
+      }
+    for (auto& ring : next) mirror_left_half(ring, M, step);
+    outer = std::move(next);
+  }
+}
+
+// Inner rings, from the deepest outward: the oral cavity closing to the pole behind the
+// teeth, then the lips' inner faces and their pressed inner edge next to the mouth line.
+Rings mouth_rings(const std::vector<V3>& line, int M, double step) {
   struct CavityRing { double half_width, half_height, centre_y, z, arch; };
   const CavityRing cavity[] = {
       {24.0, 15.0, 3.0, -10.0, 1.0 / 40.0},
@@ -402,7 +407,7 @@ GeneratedHead generate_head(const HeadOptions& options) {
       {26.0, 16.0, 1.0, -67.0, 0.0},
       {12.0, 8.0, 1.0, -77.0, 0.0},
   };
-  std::vector<std::vector<V3>> rings;  // from the deepest cavity ring outward
+  Rings rings;
   for (int c = static_cast<int>(std::size(cavity)) - 1; c >= 0; --c) {
     const CavityRing& r = cavity[c];
     std::vector<V3> ring(static_cast<size_t>(M));
@@ -413,24 +418,24 @@ GeneratedHead generate_head(const HeadOptions& options) {
     }
     rings.push_back(std::move(ring));
   }
-  {
-    std::vector<V3> open(static_cast<size_t>(M)), pressed(static_cast<size_t>(M));
-    for (int j = 0; j < M; ++j) {
-      const V3& p = line[static_cast<size_t>(j)];
-      const double s = std::sin(j * step);
-      pressed[static_cast<size_t>(j)] = V3(p.x() * 0.96, p.y(), p.z() - 3.0);
-      open[static_cast<size_t>(j)] = V3(p.x() * 0.9, p.y() + 3.5 * s, p.z() - 7.0);
-    }
-    rings.push_back(open);
-    rings.push_back(pressed);
+  std::vector<V3> open(static_cast<size_t>(M)), pressed(static_cast<size_t>(M));
+  for (int j = 0; j < M; ++j) {
+    const V3& p = line[static_cast<size_t>(j)];
+    const double s = std::sin(j * step);
+    pressed[static_cast<size_t>(j)] = V3(p.x() * 0.96, p.y(), p.z() - 3.0);
+    open[static_cast<size_t>(j)] = V3(p.x() * 0.9, p.y() + 3.5 * s, p.z() - 7.0);
   }
-  const int cavity_rings = static_cast<int>(rings.size());
-  for (auto& ring : outer) rings.push_back(ring);
+  rings.push_back(std::move(open));
+  rings.push_back(std::move(pressed));
+  return rings;
+}
 
-  Builder b;
+// The skin: a pole deep in the mouth, then the rings row-major as quads. UVs: u around the
+// mouth with the seam on the lower midline (chin, throat), v by ring. Records the mouth line
+// (ring `line_ring`) in `head`.
+void add_skin(Builder& b, const Rings& rings, int line_ring, int M, GeneratedHead& head) {
   b.begin_group("skin");
-  GeneratedHead head;
-  // Pole (deep in the mouth) then the rings, row-major.
+  const int half = M / 2;
   const int pole = b.add_vertex(V3(0.0, 1.0, -80.0));
   const int ring_count = static_cast<int>(rings.size());
   std::vector<int> first(static_cast<size_t>(ring_count));
@@ -439,7 +444,6 @@ GeneratedHead generate_head(const HeadOptions& options) {
     for (const V3& p : rings[static_cast<size_t>(r)]) b.add_vertex(p);
   }
   const auto vid = [&](int r, int j) { return first[static_cast<size_t>(r)] + (j % M); };
-  // UVs: u around the mouth, the seam on the lower midline (chin, throat); v by ring.
   const int seam = 3 * M / 4;
   std::vector<int> uv_first(static_cast<size_t>(ring_count));
   for (int r = 0; r < ring_count; ++r) {
@@ -447,36 +451,29 @@ GeneratedHead generate_head(const HeadOptions& options) {
     for (int i = 0; i <= M; ++i) b.add_uv(static_cast<double>(i) / M, (r + 1.0) / ring_count);
   }
   const int pole_uv = b.add_uv(0.5, 0.0);
-  const auto uid = [&](int r, int j) {
-    const int i = ((j - seam) % M + M) % M;
-    const int column = (i == 0 && j != seam) ? M : i;
-    return uv_first[static_cast<size_t>(r)] + column;
-  };
-  const auto uid_quad = [&](int r, int j, int next) {  // the seam column closes at u = 1
+  const auto uid_edge = [&](int r, int j, int next) {  // the seam column closes at u = 1
     const int i = ((j - seam) % M + M) % M;
     const int i_next = ((next - seam) % M + M) % M;
     return std::pair(uv_first[static_cast<size_t>(r)] + i, uv_first[static_cast<size_t>(r)] + (i_next == 0 ? M : i_next));
   };
-  (void)uid;
   // The pole: M/2 quads fanned around it, each spanning two ring edges.
   for (int j = 0; j < M; j += 2) {
-    const auto [u0, u1] = uid_quad(0, j, j + 1);
-    const auto [u1b, u2] = uid_quad(0, j + 1, j + 2);
-    (void)u1b;
+    const auto [u0, u1] = uid_edge(0, j, j + 1);
+    const int u2 = uid_edge(0, j + 1, j + 2).second;
     b.add_face({pole, vid(0, j), vid(0, j + 1), vid(0, j + 2)}, {pole_uv, u0, u1, u2});
   }
   for (int r = 0; r + 1 < ring_count; ++r)
     for (int j = 0; j < M; ++j) {
-      const auto [a0, a1] = uid_quad(r, j, j + 1);
-      const auto [b0, b1] = uid_quad(r + 1, j, j + 1);
+      const auto [a0, a1] = uid_edge(r, j, j + 1);
+      const auto [b0, b1] = uid_edge(r + 1, j, j + 1);
       b.add_face({vid(r, j), vid(r + 1, j), vid(r + 1, j + 1), vid(r, j + 1)}, {a0, b0, b1, a1});
     }
-  const int line_ring = cavity_rings;
   head.mouth_corner_left = vid(line_ring, 0);
   head.mouth_corner_right = vid(line_ring, half);
   for (int j = 1; j < half; ++j) head.mouth_line.emplace_back(vid(line_ring, j), vid(line_ring, M - j));
+}
 
-  // Eyes, teeth, palate, tongue.
+void add_eyes_teeth_palate_tongue(Builder& b) {
   add_ball(b, "eye_left", kLand.eye_centre, V3::Constant(kLand.eye_radius), 6);
   add_ball(b, "eye_right", V3(-kLand.eye_centre.x(), kLand.eye_centre.y(), kLand.eye_centre.z()),
            V3::Constant(kLand.eye_radius), 6);
@@ -484,48 +481,73 @@ GeneratedHead generate_head(const HeadOptions& options) {
   add_teeth(b, "teeth_lower", -17.5, 15.0, -0.8, -1.0, 0.96);
   add_ball(b, "palate", V3(0.0, 12.0, -42.0), V3(18.0, 4.0, 23.0), 4);
   add_ball(b, "tongue", V3(0.0, -6.5, -47.0), V3(20.0, 8.0, 25.0), 5);
+}
 
-  head.mesh = std::move(b.mesh);
-
+// The paper's marker layout on the skin (group 0), face markers on the subject's left half.
+void place_markers(GeneratedHead& head) {
   // The paper's marker layout, face markers on the subject's left half (+x): each is the
   // point of the head's surface seen from the centre in the direction of an anatomical
   // target, then snapped onto the control cage (where rigging reads it).
-  struct Target { const char* name; V3 aim; const char* note; };
-  const Target targets[] = {
+  struct Target { std::string name; V3 aim; std::string note; };
+  std::vector<Target> targets = {
       {"lip_upper", V3(0, 4.5, 5), "upper lip, midline, on the vermilion"},
       {"lip_lower", V3(0, -6, 4), "lower lip, midline, on the vermilion"},
       {"lip_corner", V3(), "left mouth corner (commissure)"},
       {"lip_upper_side", V3(12, 4.2, 2), "upper lip, halfway to the left corner"},
       {"lip_lower_side", V3(11, -5.5, 1.5), "lower lip, halfway to the left corner"},
-      // Cheeks and forehead as the corpus layout defines them (docs/corpus-model.md), as
-      // offsets from the mouth, so a model trained on that corpus aligns with this head.
-      {"cheek_1", V3(36, 14, -16), "beside the nose wing, top of the nasolabial fold"},
-      {"cheek_2", V3(38, -4, -18), "lateral to the left mouth corner"},
-      {"cheek_3", V3(28, -22, -12), "chin, beside the mentolabial sulcus"},
-      {"cheek_4", V3(52, 10, -30), "mid cheek"},
-      {"cheek_5", V3(50, -16, -30), "lower cheek over the mandible"},
-      {"cheek_6", V3(55, 34, -28), "over the cheekbone"},
-      {"cheek_7", V3(62, -8, -55), "over the masseter, near the jaw angle"},
-      {"forehead_1", V3(18, 102, -5), "forehead, above the left brow, inner"},
-      {"forehead_2", V3(45, 97, -20), "forehead, above the left brow, outer"},
       {"head_1", V3(0, 132, -10), "forehead top, midline (rigid)"},
       {"head_2", V3(64, 84, -40), "left temple (rigid)"},
       {"head_3", V3(-64, 84, -40), "right temple (rigid)"},
       {"head_4", V3(0, 72, 0), "nose bridge between the eyes (nasion, rigid)"},
   };
+  // Cheeks and forehead where the corpus layout puts them (core/marker_layout.h), from the
+  // mouth at this head's origin, so a model trained on a generated corpus aligns with it.
+  std::vector<Target> sites;
+  for (const MarkerSite& site : cheek_and_forehead_sites())
+    sites.push_back({site.name, V3(site.from_stomion[0], site.from_stomion[1], site.from_stomion[2]), site.where});
+  targets.insert(targets.begin() + 5, sites.begin(), sites.end());
   const int skin[] = {0};
   for (const Target& t : targets) {
-    const std::string name = t.name;
+    const std::string& name = t.name;
     V3 point = name == "lip_corner" ? head.mesh.positions[static_cast<size_t>(head.mouth_corner_left)].cast<double>()
                                     : cast(kCentre, (t.aim - kCentre).normalized());
     const MarkerBinding snapped = nearest_surface_point(head.mesh, point.cast<float>(), skin);
     head.markers.push_back({name, snapped.position, t.note});
   }
+}
+
+}  // namespace
+
+GeneratedHead generate_head(const HeadOptions& options) {
+  const int M = options.meridians;
+  if (M < 16 || M % 4 != 0)
+    throw Error("head generator: meridians must be a multiple of 4 and at least 16, not " + std::to_string(M));
+  const double step = 2.0 * kPi / M;  // in log rho: square quads
+  const Chart chart = chart_for_mouth_width();
+  Rings outer = outer_rings(chart, M, step);
+  even_out_neck(outer, M);
+  relax_rings(outer, M, step);
+  // Close the mouth: the lips on the mouth line press together, 0.2 mm either side.
+  std::vector<V3>& line = outer[0];
+  for (int j = 1; j < M; ++j) {
+    if (j == M / 2) continue;
+    line[static_cast<size_t>(j)].y() += (j < M / 2) ? 0.2 : -0.2;
+  }
+  Rings rings = mouth_rings(line, M, step);
+  const int line_ring = static_cast<int>(rings.size());
+  for (auto& ring : outer) rings.push_back(std::move(ring));
+
+  GeneratedHead head;
+  Builder b;
+  add_skin(b, rings, line_ring, M, head);
+  add_eyes_teeth_palate_tongue(b);
+  head.mesh = std::move(b.mesh);
+  place_markers(head);
   return head;
 }
 
 void write_head(const GeneratedHead& head, const std::filesystem::path& folder) {
-  write_obj(folder / "head.obj", head.mesh);
+  head::write_obj(folder / "head.obj", head.mesh);
   BindingHeader header;
   header.comment =
       "Marker binding of the default head (head.obj), written by `speechface head make`.\n"

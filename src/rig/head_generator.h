@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "rig/binding.h"
-#include "rig/mesh.h"
+#include "head/mesh.h"
 
 namespace speechface::rig {
 
@@ -21,7 +21,7 @@ struct GeneratedHead {
   // Groups: skin, eye_left, eye_right, teeth_upper, teeth_lower, palate, tongue.
   // Frame: x to the subject's left, y up, z forward (the face looks along +z); origin at
   // the middle of the closed mouth line (stomion); units mm.
-  Mesh mesh;
+  head::Mesh mesh;
   // Skin vertices along the closed mouth line: (upper lip, lower lip) pairs from the
   // subject's left corner to the right one, corners excluded; and the two corners.
   std::vector<std::pair<int, int>> mouth_line;

@@ -29,7 +29,7 @@ const GeneratedHead& head() {
 }
 
 // Vertices used by the faces of one group.
-std::set<int> group_vertices(const Mesh& mesh, const std::string& group) {
+std::set<int> group_vertices(const head::Mesh& mesh, const std::string& group) {
   const int g = mesh.group_index(group);
   const std::vector<int> offsets = mesh.face_offsets();
   std::set<int> vertices;
@@ -69,7 +69,7 @@ TEST(HeadGenerator, HasEveryGroup) {
 }
 
 TEST(HeadGenerator, HasAnAdultsDimensions) {
-  const Mesh& mesh = head().mesh;
+  const head::Mesh& mesh = head().mesh;
   // Chin to vertex: the skin above the neck (the chin is the lowest point in front of the throat).
   float top = -1e9f, chin = 1e9f;
   for (int v : group_vertices(mesh, "skin")) {
@@ -93,13 +93,13 @@ TEST(HeadGenerator, HasAnAdultsDimensions) {
 }
 
 TEST(HeadGenerator, SkinIsAllQuadsAndRefinable) {
-  const Mesh& mesh = head().mesh;
+  const head::Mesh& mesh = head().mesh;
   const int skin = mesh.group_index("skin");
   for (int f = 0; f < mesh.face_count(); ++f)
     if (mesh.face_group[static_cast<size_t>(f)] == skin) {
       ASSERT_EQ(mesh.face_sizes[static_cast<size_t>(f)], 4) << f;
     }
-  const MeshCheck check = check_mesh(mesh);
+  const head::MeshCheck check = head::check_mesh(mesh);
   EXPECT_TRUE(check.refinable()) << check.summary();
   EXPECT_EQ(check.unreferenced_vertices, 0);
   // The only hole is the neck cut: one loop.
@@ -112,7 +112,7 @@ TEST(HeadGenerator, SkinIsAllQuadsAndRefinable) {
 // teeth (a tooth turned inside out would still be a consistent mesh). The skin faces out
 // too: the face normal at the forehead points forward.
 TEST(HeadGenerator, SurfacesFaceOutward) {
-  const Mesh& mesh = head().mesh;
+  const head::Mesh& mesh = head().mesh;
   const std::vector<int> offsets = mesh.face_offsets();
   const auto face_volume = [&](int f) {
     double v = 0;
@@ -162,7 +162,7 @@ TEST(HeadGenerator, SurfacesFaceOutward) {
 }
 
 TEST(HeadGenerator, OnlyThePolesHaveHighValence) {
-  const Mesh& mesh = head().mesh;
+  const head::Mesh& mesh = head().mesh;
   std::map<int, std::set<int>> neighbours;
   const std::vector<int> offsets = mesh.face_offsets();
   for (int f = 0; f < mesh.face_count(); ++f) {
@@ -185,7 +185,7 @@ TEST(HeadGenerator, OnlyThePolesHaveHighValence) {
 }
 
 TEST(HeadGenerator, LipsAreClosedAtRest) {
-  const Mesh& mesh = head().mesh;
+  const head::Mesh& mesh = head().mesh;
   ASSERT_GE(head().mouth_line.size(), 10u);
   for (const auto& [upper, lower] : head().mouth_line) {
     const Eigen::Vector3f& u = mesh.positions[static_cast<size_t>(upper)];
@@ -202,7 +202,7 @@ TEST(HeadGenerator, LipsAreClosedAtRest) {
 }
 
 TEST(HeadGenerator, IsMirrorSymmetric) {
-  const Mesh& mesh = head().mesh;
+  const head::Mesh& mesh = head().mesh;
   std::multiset<std::tuple<float, float, float>> points, mirrored;
   for (int v : group_vertices(mesh, "skin")) {
     const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(v)];
@@ -215,7 +215,7 @@ TEST(HeadGenerator, IsMirrorSymmetric) {
 TEST(HeadGenerator, BindingResolvesOntoTheSurface) {
   testing::TempDir dir;
   write_head(head(), dir.path());
-  const Mesh mesh = read_obj(dir.path() / "head.obj");
+  const head::Mesh mesh = head::read_obj(dir.path() / "head.obj");
   const std::vector<MarkerBinding> bound = read_binding(dir.path() / "binding.toml", mesh);
   ASSERT_EQ(bound.size(), face_marker_names().size() + head_marker_names().size());
   std::map<std::string, Eigen::Vector3f> stated;

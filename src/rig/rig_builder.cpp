@@ -47,7 +47,7 @@ struct SkinGraph {
   std::vector<bool> in_skin;
 };
 
-SkinGraph skin_graph(const Mesh& mesh, const std::vector<std::string>& groups) {
+SkinGraph skin_graph(const head::Mesh& mesh, const std::vector<std::string>& groups) {
   std::set<int> wanted;
   for (const std::string& g : groups)
     if (int i = mesh.group_index(g); i >= 0) wanted.insert(i);
@@ -72,7 +72,7 @@ SkinGraph skin_graph(const Mesh& mesh, const std::vector<std::string>& groups) {
 
 // Where a surface point enters the vertex graph: its face's corners when the face is
 // known, else its few nearest skin vertices; each with its straight-line distance.
-std::vector<std::pair<float, int>> entry_vertices(const Mesh& mesh, const SkinGraph& graph, const Eigen::Vector3f& p,
+std::vector<std::pair<float, int>> entry_vertices(const head::Mesh& mesh, const SkinGraph& graph, const Eigen::Vector3f& p,
                                                   int face) {
   std::vector<std::pair<float, int>> nearest;
   if (face >= 0) {
@@ -93,7 +93,7 @@ std::vector<std::pair<float, int>> entry_vertices(const Mesh& mesh, const SkinGr
 
 // Geodesic distance (Dijkstra along cage edges) from entry vertices to every skin vertex
 // within `cutoff`.
-std::vector<float> geodesic_from(const Mesh& mesh, const SkinGraph& graph,
+std::vector<float> geodesic_from(const head::Mesh& mesh, const SkinGraph& graph,
                                  const std::vector<std::pair<float, int>>& entries, float cutoff) {
   std::vector<float> dist(mesh.positions.size(), std::numeric_limits<float>::infinity());
   using Item = std::pair<float, int>;
@@ -146,7 +146,7 @@ RotationFit fit_rotation(const Eigen::Matrix3Xd& before, const Eigen::Matrix3Xd&
   return fit;
 }
 
-Rig build_rig(const Mesh& cage, const std::vector<BoundMarker>& markers, const face::FaceModel& model,
+head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& markers, const face::PcaFaceBasis& model,
               const RigBuildOptions& options, RigBuildReport* report) {
   const int n = static_cast<int>(model.marker_names.size());
   if (n * 3 != model.frame_size()) throw Error("rig build: the face model has no marker names");
@@ -211,7 +211,7 @@ Rig build_rig(const Mesh& cage, const std::vector<BoundMarker>& markers, const f
     if (model.marker_names[static_cast<size_t>(sites[static_cast<size_t>(s)].marker)].rfind("lip", 0) == 0)
       for (size_t v = 0; v < lip.size(); ++v) lip[v] = lip[v] || geo[static_cast<size_t>(s)][v] < 1.5f * sigma;
 
-  Rig rig;
+  head::Rig rig;
   rig.cage = cage;
   rig.components = model.num_components();
   for (int q = 0; q < rig.components; ++q) {
@@ -247,7 +247,7 @@ Rig build_rig(const Mesh& cage, const std::vector<BoundMarker>& markers, const f
         }
         delta.swap(smoothed);
       }
-      Target target;
+      head::Target target;
       target.component = q;
       target.positive = positive;
       for (size_t v = 0; v < delta.size(); ++v)

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "face/pca.h"
-#include "rig/mesh.h"
-#include "rig/rig_file.h"
+#include "head/mesh.h"
+#include "head/rig_file.h"
 
 namespace speechface::rig {
 
@@ -59,7 +59,7 @@ struct RigBuildReport {
 
 // Throws Error when a model marker is not bound, or the bound markers cannot fix the
 // model-to-mesh alignment.
-Rig build_rig(const Mesh& cage, const std::vector<BoundMarker>& markers, const face::FaceModel& model,
+head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& markers, const face::PcaFaceBasis& model,
               const RigBuildOptions& options, RigBuildReport* report = nullptr);
 
 }  // namespace speechface::rig

@@ -14,7 +14,7 @@ namespace {
 // A 200 x 160 mm sheet of quads (10 mm) with a 100 mm slit along y = 0 -- a mouth whose
 // lips touch: the rows above and below the slit use separate vertices there.
 struct Sheet {
-  Mesh mesh;
+  head::Mesh mesh;
   std::map<std::pair<int, int>, int> upper, lower;  // grid (i, j) -> vertex; lower differs on the slit
   int face_above(int i) const { return face_of.at({i, 0}); }
   int face_below(int i) const { return face_of.at({i, -1}); }
@@ -51,9 +51,9 @@ Sheet make_sheet() {
 
 // A face model in its own frame (rotated, scaled, shifted from the mesh's), with two
 // components: 1 opens the lips (upper up, lower down), 2 spreads the corner.
-face::FaceModel sheet_model(const std::vector<Eigen::Vector3d>& mesh_points, const Eigen::Matrix3d& rot,
+face::PcaFaceBasis sheet_model(const std::vector<Eigen::Vector3d>& mesh_points, const Eigen::Matrix3d& rot,
                             double scale, const Eigen::Vector3d& shift) {
-  face::FaceModel m;
+  face::PcaFaceBasis m;
   const int n = static_cast<int>(mesh_points.size());
   m.marker_names = {"lip_upper", "lip_lower", "lip_corner", "cheek_1"};
   m.base.resize(3 * n);
@@ -105,18 +105,18 @@ TEST(BuildRig, MarkersFollowThePcaModelAndTheLipsStayApart) {
                                             {"lip_corner", {60, 0, 0}, -1},
                                             {"cheek_1", {50, 50, 0}, -1}};
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
-  const face::FaceModel model = sheet_model(points, rot, 0.5, Eigen::Vector3d(3, -7, 20));
+  const face::PcaFaceBasis model = sheet_model(points, rot, 0.5, Eigen::Vector3d(3, -7, 20));
   RigBuildOptions options;
   options.mirror = false;
   options.lip_smoothing_passes = 0;
   RigBuildReport report;
-  const Rig rig = build_rig(sheet.mesh, markers, model, options, &report);
+  const head::Rig rig = build_rig(sheet.mesh, markers, model, options, &report);
   EXPECT_NEAR(report.scale, 0.5, 1e-6);  // model coordinates are twice the mesh's
   EXPECT_LT(report.alignment_rms, 1e-6);
 
   auto deformed = [&](const Eigen::Vector2d& w, int v) {
     Eigen::Vector3f p = sheet.mesh.positions[static_cast<size_t>(v)];
-    for (const Target& t : rig.targets) {
+    for (const head::Target& t : rig.targets) {
       const double wq = w[t.component];
       const double share = t.positive ? (wq > 0 ? wq / model.weight_max[t.component] : 0.0)
                                       : (wq < 0 ? wq / model.weight_min[t.component] : 0.0);
@@ -149,7 +149,7 @@ TEST(BuildRig, MarkersFollowThePcaModelAndTheLipsStayApart) {
 
 TEST(BuildRig, AnUnboundModelMarkerIsAnError) {
   const Sheet sheet = make_sheet();
-  const face::FaceModel model = sheet_model({{0, 0, 0}, {0, 0, 0}, {60, 0, 0}, {50, 50, 0}}, Eigen::Matrix3d::Identity(),
+  const face::PcaFaceBasis model = sheet_model({{0, 0, 0}, {0, 0, 0}, {60, 0, 0}, {50, 50, 0}}, Eigen::Matrix3d::Identity(),
                                             1.0, Eigen::Vector3d::Zero());
   try {
     build_rig(sheet.mesh, {{"lip_upper", {0, 0, 0}, -1}}, model, {});

@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include "core/file.h"
-#include "face/synthesis.h"
 #include "core/toml_place.h"
 #include "core/error.h"
 
@@ -325,7 +324,10 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.file = f.path("file");
     scene.animation.audio = f.path("audio");
     scene.animation.model = f.path("model");
-    if (t->contains("method")) scene.animation.method = f.choice("method", "", face::method_names());
+    if (const toml::node* m = t->get("method")) {
+      scene.animation.method = f.string("method", "");
+      scene.animation.method_place = loc(path, m->source());
+    }
     scene.animation.text = f.string("text", "");
     scene.animation.text_file = f.path("text_file");
     scene.animation.language = f.choice("language", "en", {"en", "ja"});

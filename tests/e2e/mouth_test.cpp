@@ -15,8 +15,9 @@
 
 #include "corpus/generate.h"
 #include "golden.h"
-#include "render/head_loader.h"
+#include "head/head_loader.h"
 #include "render/render_job.h"
+#include "scene/materials.h"
 #include "scene/scene.h"
 #include "testing.h"
 
@@ -144,10 +145,10 @@ samples = 1
     ASSERT_EQ(run(exe + " render " + (dir.path() / "scene.toml").string() + " --frames " + std::to_string(s.frame)), 0)
         << "frame " << s.frame;
 
-  const render::HeadGeometry head = render::load_head(kSource / "assets/head/rig/rig.json", 0);
+  const head::HeadGeometry head = head::load_head(kSource / "assets/head/rig/rig.json", 0);
   std::set<float> inner_ids;
   for (size_t i = 0; i < head.objects.size(); ++i) {
-    const std::string kind = render::material_key(head.objects[i]);
+    const std::string kind = scene::material_key(head.objects[i]);
     if (kind == "teeth" || kind == "tongue" || kind == "palate") inner_ids.insert(static_cast<float>(i + 1));
   }
   ASSERT_FALSE(inner_ids.empty()) << "the default head has no teeth or tongue";

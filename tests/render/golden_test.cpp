@@ -33,7 +33,7 @@ const fs::path& rig_dir(const fs::path& data) {
   static testing::TempDir dir;
   static bool built = false;
   if (!built) {
-    rig::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+    head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
     built = true;
   }
   return dir.path();

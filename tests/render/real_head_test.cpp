@@ -8,12 +8,12 @@
 #include <sstream>
 
 #include "fixtures/makehuman_rig.h"
-#include "render/head_loader.h"
+#include "head/head_loader.h"
 #include "render/head_renderer.h"
 #include "render/render_job.h"
 #include "scene/animation.h"
 #include "scene/scene_file.h"
-#include "subdiv/subdiv.h"
+#include "head/subdiv.h"
 #include "testing.h"
 
 namespace speechface {
@@ -33,9 +33,9 @@ TEST(RealHead, GpuDeformationMatchesOpenSubdivOnTheCpu) {
   std::string why;
   auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
-  const rig::Rig rig = testing::makehuman_head_rig(data);
+  const head::Rig rig = testing::makehuman_head_rig(data);
   const int level = 2;
-  const render::HeadGeometry head = render::head_from_rig(rig, level);
+  const head::HeadGeometry head = head::head_from_rig(rig, level);
   scene::RenderSettings settings;
   settings.width = 16;
   settings.height = 16;
@@ -43,27 +43,27 @@ TEST(RealHead, GpuDeformationMatchesOpenSubdivOnTheCpu) {
   render::HeadRenderer renderer(*ctx, head, settings);
 
   // The same parts, refined on the CPU by OpenSubdiv itself.
-  std::vector<subdiv::Refined> parts;
-  for (const rig::RigPart& p : rig.parts) {
+  std::vector<head::Refined> parts;
+  for (const head::RigPart& p : rig.parts) {
     const std::string names[] = {p.group};
-    parts.push_back(subdiv::refine(rig::extract_groups(rig.cage, names).mesh, std::min(level, p.max_level)));
+    parts.push_back(head::refine(head::extract_groups(rig.cage, names).mesh, std::min(level, p.max_level)));
   }
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (int trial = 0; trial < 5; ++trial) {
     const scene::FaceState face{{u(rng), u(rng)}, 0.25f * std::abs(u(rng))};
     const std::vector<glm::vec3> gpu = renderer.deform(face);
-    const std::vector<glm::vec3> cage = render::deform_control_cpu(head, face.weights, face.jaw_radians);
+    const std::vector<glm::vec3> cage = head::deform_control_cpu(head, face.weights, face.jaw_radians);
     size_t control0 = 0, refined0 = 0;
     double worst = 0.0;
-    for (const subdiv::Refined& r : parts) {
+    for (const head::Refined& r : parts) {
       std::vector<Eigen::Vector3f> control(static_cast<size_t>(r.control_vertices));
       for (size_t i = 0; i < control.size(); ++i) {
         const glm::vec3& c = cage[control0 + i];
         control[i] = Eigen::Vector3f(c.x, c.y, c.z);
       }
       std::vector<Eigen::Vector3f> cpu(static_cast<size_t>(r.refined_vertices));
-      subdiv::apply_stencils_cpu(r, control, cpu);
+      head::apply_stencils_cpu(r, control, cpu);
       for (size_t i = 0; i < cpu.size(); ++i)
         for (int k = 0; k < 3; ++k) {
           const double rel = std::abs(gpu[refined0 + i][k] - cpu[i][k]) / std::max(1.0f, std::abs(cpu[i][k]));
@@ -84,7 +84,7 @@ TEST(RealHead, TheSameSceneTwiceGivesTheSameBytes) {
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   ctx.reset();
   testing::TempDir dir;
-  rig::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
   fs::create_directories(dir.path() / "case");
   fs::copy_file(fs::path(SPEECHFACE_SOURCE_DIR) / "tests/render/transparent_aovs/scene.toml",
                 dir.path() / "case" / "scene.toml", fs::copy_options::overwrite_existing);
@@ -110,7 +110,7 @@ TEST(RealHead, AnAnimatedSceneRunsForTheAnimationsLength) {
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   ctx.reset();
   testing::TempDir dir;
-  rig::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
   // 0.96 s at 50 fps, no jaw track: the renderer derives the jaw from the rig.
   scene::Animation anim;
   anim.fps = 50;

@@ -3,9 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "face/model_file.h"
-#include "render/head_loader.h"
+#include "head/head_loader.h"
 #include "render/head_renderer.h"
 #include "render/render_job.h"
+#include "scene/materials.h"
 #include "rig/binding.h"
 #include "rig/rig_builder.h"
 #include "testing.h"
@@ -23,12 +24,12 @@ std::vector<rig::BoundMarker> bound(const std::vector<rig::MarkerBinding>& bindi
 }
 
 // The bound point of `name` after applying component q's shape at `share` (+ or -).
-Eigen::Vector3f moved_marker(const rig::Rig& rig, const rig::MarkerBinding& b, int q, bool positive, float share) {
+Eigen::Vector3f moved_marker(const head::Rig& rig, const rig::MarkerBinding& b, int q, bool positive, float share) {
   Eigen::Vector3f p = Eigen::Vector3f::Zero();
   for (int k = 0; k < 3; ++k) {
     const int v = b.vertices[static_cast<size_t>(k)];
     Eigen::Vector3f pv = rig.cage.positions[static_cast<size_t>(v)];
-    for (const rig::Target& t : rig.targets)
+    for (const head::Target& t : rig.targets)
       if (t.component == q && t.positive == positive)
         for (size_t i = 0; i < t.vertices.size(); ++i)
           if (t.vertices[i] == v) pv += share * t.deltas[i];
@@ -39,11 +40,11 @@ Eigen::Vector3f moved_marker(const rig::Rig& rig, const rig::MarkerBinding& b, i
 }  // namespace
 
 TEST(RigHeads, TheDefaultHeadsLipsNeverCross) {
-  const rig::Mesh mesh = rig::read_obj(kSource / "assets/head/head.obj");
+  const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
   const std::vector<rig::MarkerBinding> binding = rig::read_binding(kSource / "assets/head/binding.toml", mesh);
   const face::FaceModelFile model = face::read_face_model(kSource / "assets/model");
   rig::RigBuildReport report;
-  const rig::Rig rig = rig::build_rig(mesh, bound(binding), model.pca, {}, &report);
+  const head::Rig rig = rig::build_rig(mesh, bound(binding), model.pca, {}, &report);
   EXPECT_LT(report.alignment_rms, 10.0) << "the head's markers do not match the model's layout";
   auto find = [&](const std::string& name) {
     for (const auto& b : binding)
@@ -65,10 +66,10 @@ TEST(RigHeads, TheMakeHumanHeadRigsAndRendersAtLevelTwo) {
   std::string why;
   std::unique_ptr<vk::Context> ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
-  const rig::Mesh body = rig::read_obj(data / "makehuman" / "base.obj");
+  const head::Mesh body = head::read_obj(data / "makehuman" / "base.obj");
   const std::string groups[] = {"body", "helper-l-eye", "helper-r-eye", "helper-upper-teeth", "helper-lower-teeth",
                                 "helper-tongue"};
-  const rig::Mesh head = rig::extract_groups(body, groups, [](const Eigen::Vector3f& p) { return p.y() > 6.0f; }).mesh;
+  const head::Mesh head = head::extract_groups(body, groups, [](const Eigen::Vector3f& p) { return p.y() > 6.0f; }).mesh;
   const std::vector<rig::MarkerBinding> binding = rig::read_binding(kSource / "assets/makehuman/binding.toml", head);
   const face::FaceModelFile model = face::read_face_model(kSource / "assets/model");
   rig::RigBuildOptions options;
@@ -77,12 +78,12 @@ TEST(RigHeads, TheMakeHumanHeadRigsAndRendersAtLevelTwo) {
   options.cluster_sigma = 0.14f;  // the mesh is in decimetres
   options.midline = 0.03f;
   rig::RigBuildReport report;
-  const rig::Rig rig = rig::build_rig(head, bound(binding), model.pca, options, &report);
+  const head::Rig rig = rig::build_rig(head, bound(binding), model.pca, options, &report);
   EXPECT_NEAR(report.scale, 0.01, 0.005) << "mm -> dm";
   EXPECT_LT(report.alignment_rms, 0.1) << "the binding does not follow the model's marker layout (dm)";
   EXPECT_GT(report.moved_vertices, 200);
 
-  const render::HeadGeometry geometry = render::head_from_rig(rig, 2);
+  const head::HeadGeometry geometry = head::head_from_rig(rig, 2);
   scene::RenderSettings settings;
   settings.width = 64;
   settings.height = 48;
@@ -97,7 +98,7 @@ TEST(RigHeads, TheMakeHumanHeadRigsAndRendersAtLevelTwo) {
   scene::Light key;
   key.direction = {-0.5f, 0.5f, 1};
   key.shadow = true;
-  const render::Image img = renderer.render(camera, {{key}, render::materials_for(geometry, {}), std::nullopt},
+  const render::Image img = renderer.render(camera, {{key}, scene::materials_for(geometry.objects, {}), std::nullopt},
                                             {std::vector<float>(static_cast<size_t>(rig.components), 1.0f), 0.1f});
   EXPECT_GT(img.at(32, 24, img.channel_index("id")), 0.0f) << "the head is not in the middle of the frame";
 }

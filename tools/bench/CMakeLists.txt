@@ -4,9 +4,9 @@ target_link_libraries(bench_render PRIVATE speechface_render speechface_fixtures
 speechface_warnings(bench_render)
 
 add_executable(bench_subdiv bench_subdiv.cpp)
-target_link_libraries(bench_subdiv PRIVATE speechface_subdiv benchmark::benchmark)
+target_link_libraries(bench_subdiv PRIVATE speechface_head benchmark::benchmark)
 speechface_warnings(bench_subdiv)
 # Phone HMMs on real speech (a plain program: one training run is the measurement).
 add_executable(bench_hmm bench_hmm.cpp)
-target_link_libraries(bench_hmm PRIVATE speechface_hmm)
+target_link_libraries(bench_hmm PRIVATE speechface_pipeline)
 speechface_warnings(bench_hmm)

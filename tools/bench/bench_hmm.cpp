@@ -20,6 +20,7 @@
 #include "hmm/phone_model.h"
 #include "hmm/score.h"
 #include "hmm/training_data.h"
+#include "pipeline/corpus_speech.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -28,8 +29,8 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-hmm::DataFolder slice(const hmm::DataFolder& all, std::size_t begin, std::size_t end) {
-  hmm::DataFolder out = all;
+hmm::UtteranceFiles slice(const hmm::UtteranceFiles& all, std::size_t begin, std::size_t end) {
+  hmm::UtteranceFiles out = all;
   out.names.assign(all.names.begin() + static_cast<long>(begin), all.names.begin() + static_cast<long>(end));
   out.wavs.assign(all.wavs.begin() + static_cast<long>(begin), all.wavs.begin() + static_cast<long>(end));
   out.labels.assign(all.labels.begin() + static_cast<long>(begin), all.labels.begin() + static_cast<long>(end));
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_hmm: %s is missing: skipped\n", data_dir.c_str());
       return 0;
     }
-    const hmm::DataFolder all = hmm::find_data(data_dir);
+    const hmm::UtteranceFiles all = pipeline::find_speech(data_dir);
     if (all.names.size() < train_count + test_count) {
       std::fprintf(stderr, "bench_hmm: %s has %zu clips, need %zu\n", data_dir.c_str(), all.names.size(),
                    train_count + test_count);

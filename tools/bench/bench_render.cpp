@@ -10,18 +10,19 @@
 #include "fixtures/makehuman_rig.h"
 #include "render/exr.h"
 #include "render/frame_writer.h"
-#include "render/head_loader.h"
+#include "head/head_loader.h"
 #include "render/head_renderer.h"
 #include "render/render_job.h"
+#include "scene/materials.h"
 #include "render/test_scene.h"
-#include "subdiv/subdiv.h"
+#include "head/subdiv.h"
 #include "testing.h"
 
 namespace {
 using namespace speechface;
 
-const rig::Rig& head_rig() {
-  static const rig::Rig rig = testing::makehuman_head_rig(testing::shared_data_dir());
+const head::Rig& head_rig() {
+  static const head::Rig rig = testing::makehuman_head_rig(testing::shared_data_dir());
   return rig;
 }
 
@@ -33,7 +34,7 @@ scene::Camera camera() {
   return c;
 }
 
-render::Lighting lighting(const render::HeadGeometry& head) {
+render::Lighting lighting(const head::HeadGeometry& head) {
   scene::Light key;
   key.direction = {-0.6f, 0.55f, 0.8f};
   key.intensity = 2.2f;
@@ -42,14 +43,14 @@ render::Lighting lighting(const render::HeadGeometry& head) {
   fill.type = scene::Light::Type::point;
   fill.position = {500, 700, 600};
   fill.intensity = 250000;
-  return {{key, fill}, render::materials_for(head, {})};
+  return {{key, fill}, scene::materials_for(head.objects, {})};
 }
 
 void BM_HeadFrame(benchmark::State& state) {
   if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
   vk::Context ctx;
   const int level = static_cast<int>(state.range(0));
-  const render::HeadGeometry head = render::head_from_rig(head_rig(), level);
+  const head::HeadGeometry head = head::head_from_rig(head_rig(), level);
   scene::RenderSettings settings;
   settings.width = 1280;
   settings.height = 720;
@@ -81,7 +82,7 @@ BENCHMARK(BM_HeadFrame)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealT
 void BM_HeadFramesWithWriter(benchmark::State& state) {
   if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
   vk::Context ctx;
-  const render::HeadGeometry head = render::head_from_rig(head_rig(), static_cast<int>(state.range(0)));
+  const head::HeadGeometry head = head::head_from_rig(head_rig(), static_cast<int>(state.range(0)));
   scene::RenderSettings settings;
   settings.width = 1280;
   settings.height = 720;
@@ -104,18 +105,18 @@ BENCHMARK(BM_HeadFramesWithWriter)->Arg(2)->Unit(benchmark::kMillisecond)->UseRe
 
 void BM_CpuMorphAndStencils(benchmark::State& state) {
   if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
-  const rig::Rig& rig = head_rig();
-  const render::HeadGeometry head = render::head_from_rig(rig, static_cast<int>(state.range(0)));
-  // The CPU reference per frame: morph + jaw (render::deform_control_cpu) then the skin's
+  const head::Rig& rig = head_rig();
+  const head::HeadGeometry head = head::head_from_rig(rig, static_cast<int>(state.range(0)));
+  // The CPU reference per frame: morph + jaw (head::deform_control_cpu) then the skin's
   // OpenSubdiv stencils through Far::StencilTable::UpdateValues.
   const std::string skin[] = {"skin"};
-  const rig::Extracted e = rig::extract_groups(rig.cage, skin);
-  const subdiv::Refined refined = subdiv::refine(e.mesh, static_cast<int>(state.range(0)));
+  const head::Extracted e = head::extract_groups(rig.cage, skin);
+  const head::Refined refined = head::refine(e.mesh, static_cast<int>(state.range(0)));
   std::vector<Eigen::Vector3f> control(e.mesh.positions.size()), out(static_cast<size_t>(refined.refined_vertices));
   for (auto _ : state) {
-    const std::vector<glm::vec3> cage = render::deform_control_cpu(head, std::vector<float>{0.5f, 0.3f}, 0.1f);
+    const std::vector<glm::vec3> cage = head::deform_control_cpu(head, std::vector<float>{0.5f, 0.3f}, 0.1f);
     for (size_t i = 0; i < control.size(); ++i) control[i] = Eigen::Vector3f(cage[i].x, cage[i].y, cage[i].z);
-    subdiv::apply_stencils_cpu(refined, control, out);
+    head::apply_stencils_cpu(refined, control, out);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["refined_vertices"] = static_cast<double>(refined.refined_vertices);

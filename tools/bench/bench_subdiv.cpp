@@ -6,28 +6,28 @@
 #include <cstdlib>
 #include <optional>
 
-#include "rig/mesh.h"
-#include "subdiv/subdiv.h"
+#include "head/mesh.h"
+#include "head/subdiv.h"
 
 namespace {
 using namespace speechface;
 
 // The head cage, read once; empty when the shared data folder is missing.
-const std::optional<rig::Mesh>& head_cage() {
-  static const std::optional<rig::Mesh> cage = []() -> std::optional<rig::Mesh> {
+const std::optional<head::Mesh>& head_cage() {
+  static const std::optional<head::Mesh> cage = []() -> std::optional<head::Mesh> {
     const char* env = std::getenv("SPEECHFACE_SHARED");
     const std::filesystem::path obj =
         std::filesystem::path(env ? env : "../shared") / "data" / "makehuman" / "base.obj";
     if (!std::filesystem::exists(obj)) return std::nullopt;
     const std::vector<std::string> body = {"body"};
-    return rig::extract_groups(rig::read_obj(obj), body,
+    return head::extract_groups(head::read_obj(obj), body,
                                [](const Eigen::Vector3f& p) { return p.y() > 6.0f; })
         .mesh;
   }();
   return cage;
 }
 
-void set_counters(benchmark::State& state, const subdiv::Refined& r) {
+void set_counters(benchmark::State& state, const head::Refined& r) {
   state.counters["control_vertices"] = r.control_vertices;
   state.counters["refined_vertices"] = r.refined_vertices;
   state.counters["triangles"] = static_cast<double>(r.triangles.size() / 3);
@@ -38,8 +38,8 @@ void BM_Refine(benchmark::State& state) {
   const auto& cage = head_cage();
   if (!cage) return state.SkipWithError("../shared/data/makehuman/base.obj is missing");
   const int level = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(subdiv::refine(*cage, level));
-  set_counters(state, subdiv::refine(*cage, level));
+  for (auto _ : state) benchmark::DoNotOptimize(head::refine(*cage, level));
+  set_counters(state, head::refine(*cage, level));
 }
 BENCHMARK(BM_Refine)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
@@ -47,10 +47,10 @@ BENCHMARK(BM_Refine)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 void BM_ApplyStencilsCpu(benchmark::State& state) {
   const auto& cage = head_cage();
   if (!cage) return state.SkipWithError("../shared/data/makehuman/base.obj is missing");
-  const subdiv::Refined r = subdiv::refine(*cage, static_cast<int>(state.range(0)));
+  const head::Refined r = head::refine(*cage, static_cast<int>(state.range(0)));
   std::vector<Eigen::Vector3f> out(static_cast<std::size_t>(r.refined_vertices));
   for (auto _ : state) {
-    subdiv::apply_stencils_cpu(r, cage->positions, out);
+    head::apply_stencils_cpu(r, cage->positions, out);
     benchmark::ClobberMemory();
   }
   set_counters(state, r);
@@ -63,7 +63,7 @@ BENCHMARK(BM_ApplyStencilsCpu)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 void BM_ApplyStencilsCsr(benchmark::State& state) {
   const auto& cage = head_cage();
   if (!cage) return state.SkipWithError("../shared/data/makehuman/base.obj is missing");
-  const subdiv::Refined r = subdiv::refine(*cage, static_cast<int>(state.range(0)));
+  const head::Refined r = head::refine(*cage, static_cast<int>(state.range(0)));
   std::vector<Eigen::Vector3f> out(static_cast<std::size_t>(r.refined_vertices));
   for (auto _ : state) {
     for (std::size_t v = 0; v < out.size(); ++v) {
@@ -83,12 +83,12 @@ BENCHMARK(BM_ApplyStencilsCsr)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 void BM_GatherNormalsCpu(benchmark::State& state) {
   const auto& cage = head_cage();
   if (!cage) return state.SkipWithError("../shared/data/makehuman/base.obj is missing");
-  const subdiv::Refined r = subdiv::refine(*cage, static_cast<int>(state.range(0)));
+  const head::Refined r = head::refine(*cage, static_cast<int>(state.range(0)));
   std::vector<Eigen::Vector3f> positions(static_cast<std::size_t>(r.refined_vertices)),
       normals(positions.size());
-  subdiv::apply_stencils_cpu(r, cage->positions, positions);
+  head::apply_stencils_cpu(r, cage->positions, positions);
   for (auto _ : state) {
-    subdiv::gather_normals_cpu(r, positions, normals);
+    head::gather_normals_cpu(r, positions, normals);
     benchmark::ClobberMemory();
   }
   set_counters(state, r);

@@ -1,0 +1,27 @@
+// Small text helpers of the line-oriented readers (TRC, CSV markers, corpus lists):
+// fields, trimming, BOMs, exact numbers.
+#pragma once
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace speechface::text {
+
+// Splits on every `sep`, keeping empty fields ("a,,b" -> "a", "", "b").
+std::vector<std::string_view> split_fields(std::string_view line, char sep);
+
+// Leading/trailing spaces, tabs and a trailing '\r' removed.
+std::string_view trim(std::string_view s);
+
+// `text` without a leading UTF-8 byte-order mark (spreadsheet exports start with one).
+std::string_view strip_bom(std::string_view text);
+
+// The whole (trimmed) field as a number, or nothing when it is not one.
+std::optional<double> parse_double(std::string_view field);
+std::optional<long> parse_long(std::string_view field);
+
+// The shortest decimal text that reads back as exactly `value`.
+std::string format_exact(double value);
+
+}  // namespace speechface::text

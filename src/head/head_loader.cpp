@@ -1,0 +1,117 @@
+#include "head/head_loader.h"
+
+#include "core/error.h"
+#include "head/subdiv.h"
+
+namespace speechface::head {
+
+HeadGeometry build_head(const std::vector<HeadPart>& parts) {
+  HeadGeometry head;
+  head.stencil_offsets.push_back(0);
+  for (const HeadPart& part : parts) {
+    const head::Refined r = head::refine(part.cage, part.level);
+    const uint32_t control0 = static_cast<uint32_t>(head.base.size());
+    const uint32_t refined0 = static_cast<uint32_t>(head.refined_count());
+    const uint32_t object = static_cast<uint32_t>(head.objects.size());
+
+    glm::vec3 centre(0.0f);
+    for (const Eigen::Vector3f& p : part.cage.positions) {
+      head.base.emplace_back(p.x(), p.y(), p.z());
+      centre += glm::vec3(p.x(), p.y(), p.z());
+    }
+    head.objects.push_back(part.name);
+    head.object_centre.push_back(centre / static_cast<float>(std::max<size_t>(part.cage.positions.size(), 1)));
+
+    const uint32_t stencil0 = static_cast<uint32_t>(head.stencil_indices.size());
+    for (size_t v = 1; v < r.stencil_offsets.size(); ++v) head.stencil_offsets.push_back(stencil0 + r.stencil_offsets[v]);
+    for (uint32_t i : r.stencil_indices) head.stencil_indices.push_back(control0 + i);
+    head.stencil_weights.insert(head.stencil_weights.end(), r.stencil_weights.begin(), r.stencil_weights.end());
+    for (uint32_t v : r.triangles) head.triangles.push_back(refined0 + v);
+    head.triangle_object.insert(head.triangle_object.end(), r.triangles.size() / 3, object);
+
+    // UVs are face-varying in OpenSubdiv; the renderer reads one per refined vertex, so a
+    // vertex on a UV seam takes the UV of its first corner. (No texture reads them yet.)
+    std::vector<glm::vec2> uv(static_cast<size_t>(r.refined_vertices), glm::vec2(0.0f));
+    std::vector<bool> set(uv.size(), false);
+    for (size_t c = 0; c < r.triangle_uv_indices.size(); ++c) {
+      const uint32_t v = r.triangles[c];
+      if (!set[v]) {
+        const Eigen::Vector2f& t = r.uvs[r.triangle_uv_indices[c]];
+        uv[v] = glm::vec2(t.x(), t.y());
+        set[v] = true;
+      }
+    }
+    head.uvs.insert(head.uvs.end(), uv.begin(), uv.end());
+  }
+  head.jaw_weight.assign(head.base.size(), 0.0f);
+  head.delta_offsets.assign(head.base.size() + 1, 0);
+  build_vertex_faces(head);
+  head.validate();
+  return head;
+}
+
+HeadGeometry head_from_rig(const head::Rig& rig, int level) {
+  std::vector<head::RigPart> wanted = rig.parts;
+  if (wanted.empty())
+    for (const std::string& g : rig.cage.groups) wanted.push_back({g, 4});
+  std::vector<HeadPart> parts;
+  for (const head::RigPart& p : wanted) {
+    const std::string names[] = {p.group};
+    head::Extracted e = head::extract_groups(rig.cage, names);
+    if (e.mesh.face_count() == 0) continue;
+    parts.push_back({p.group, std::move(e.mesh), std::min(level, p.max_level), std::move(e.original_vertex)});
+  }
+  if (parts.empty()) throw Error("the rig has no faces");
+  if (parts.size() > 8) throw Error(std::to_string(parts.size()) + " parts; the renderer draws at most 8 objects");
+  HeadGeometry head = build_head(parts);
+
+  // Every copy of a rig vertex (parts may share vertices) moves with it.
+  std::vector<std::vector<uint32_t>> copies(static_cast<size_t>(rig.cage.vertex_count()));
+  uint32_t offset = 0;
+  for (const HeadPart& part : parts) {
+    for (size_t i = 0; i < part.source_vertex.size(); ++i)
+      copies[static_cast<size_t>(part.source_vertex[i])].push_back(offset + static_cast<uint32_t>(i));
+    offset += static_cast<uint32_t>(part.cage.positions.size());
+  }
+  head.components = rig.components;
+  head.weight_min = rig.weight_min;
+  head.weight_max = rig.weight_max;
+  std::vector<std::vector<glm::vec4>> per_vertex(head.base.size());
+  for (const head::Target& t : rig.targets) {
+    const float target = static_cast<float>(2 * t.component + (t.positive ? 0 : 1));
+    for (size_t k = 0; k < t.vertices.size(); ++k)
+      for (uint32_t g : copies[static_cast<size_t>(t.vertices[k])])
+        per_vertex[g].push_back(glm::vec4(t.deltas[k].x(), t.deltas[k].y(), t.deltas[k].z(), target));
+  }
+  head.deltas.clear();
+  head.delta_offsets.assign(1, 0);
+  for (const auto& list : per_vertex) {
+    head.deltas.insert(head.deltas.end(), list.begin(), list.end());
+    head.delta_offsets.push_back(static_cast<uint32_t>(head.deltas.size()));
+  }
+  head.jaw_pivot = glm::vec3(rig.jaw.pivot.x(), rig.jaw.pivot.y(), rig.jaw.pivot.z());
+  head.jaw_axis = glm::vec3(rig.jaw.axis.x(), rig.jaw.axis.y(), rig.jaw.axis.z());
+  head.jaw_degrees_per_weight = rig.jaw.degrees_per_weight;
+  for (size_t k = 0; k < rig.jaw.vertices.size(); ++k)
+    for (uint32_t g : copies[static_cast<size_t>(rig.jaw.vertices[k])]) head.jaw_weight[g] = rig.jaw.weights[k];
+  head.validate();
+  return head;
+}
+
+HeadGeometry load_head(const std::filesystem::path& path, int level) {
+  head::Rig rig;
+  if (path.extension() == ".json") {
+    rig = head::read_rig(path);
+  } else if (path.extension() == ".obj") {
+    rig.cage = head::read_obj(path);
+  } else {
+    fail_in_file(path, "expected a rig (rig.json) or an OBJ mesh");
+  }
+  try {
+    return head_from_rig(rig, level);
+  } catch (const Error& e) {
+    fail_in_file(path, e.what());
+  }
+}
+
+}  // namespace speechface::head

@@ -1,0 +1,151 @@
+#include "head/rig_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/file.h"
+
+namespace speechface::head {
+
+namespace {
+constexpr const char* kFormat = "speechface-rig";
+constexpr int kVersion = 1;
+using nlohmann::json;
+
+json vec3(const Eigen::Vector3f& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+Eigen::Vector3f to_vec3(const json& j, const std::filesystem::path& path, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) fail_in_file(path, what + ": expected [x, y, z]");
+  for (const json& x : j)
+    if (!x.is_number() || !(std::abs(x.get<double>()) <= 1e30)) fail_in_file(path, what + ": expected finite numbers");
+  return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+}
+
+// A JSON integer, not 3.5 silently read as 3 (issue 19).
+int integer(const json& j, const std::filesystem::path& path, const std::string& what) {
+  if (!j.is_number_integer()) fail_in_file(path, what + ": expected an integer, got " + j.dump());
+  const auto v = j.get<long long>();
+  if (v < -2147483647LL || v > 2147483647LL) fail_in_file(path, what + ": " + j.dump() + " is out of range");
+  return static_cast<int>(v);
+}
+
+std::vector<int> integers(const json& j, const std::filesystem::path& path, const std::string& what) {
+  if (!j.is_array()) fail_in_file(path, what + ": expected an array of integers");
+  std::vector<int> out;
+  out.reserve(j.size());
+  for (const json& x : j) out.push_back(integer(x, path, what));
+  return out;
+}
+
+std::vector<float> finite_floats(const json& j, const std::filesystem::path& path, const std::string& what) {
+  if (!j.is_array()) fail_in_file(path, what + ": expected an array of numbers");
+  std::vector<float> out;
+  out.reserve(j.size());
+  for (const json& x : j) {
+    if (!x.is_number() || !(std::abs(x.get<double>()) <= 3e38)) fail_in_file(path, what + ": expected finite numbers");
+    out.push_back(x.get<float>());
+  }
+  return out;
+}
+}  // namespace
+
+void Rig::validate(const std::string& what) const {
+  head::validate(cage, what);
+  auto fail = [&](const std::string& m) { throw Error(what + ": " + m); };
+  if (static_cast<int>(weight_min.size()) != components || static_cast<int>(weight_max.size()) != components)
+    fail("weight_min / weight_max must have one value per component");
+  for (int q = 0; q < components; ++q)
+    if (!(weight_min[q] < 0.0f && weight_max[q] > 0.0f)) fail("component " + std::to_string(q + 1) + ": expects min < 0 < max");
+  for (const Target& t : targets) {
+    if (t.component < 0 || t.component >= components) fail("a target names component " + std::to_string(t.component + 1));
+    if (t.vertices.size() != t.deltas.size()) fail("a target's vertices and deltas differ in count");
+    for (int v : t.vertices)
+      if (v < 0 || v >= cage.vertex_count()) fail("a target moves vertex " + std::to_string(v) + ", not in the cage");
+  }
+  if (jaw.vertices.size() != jaw.weights.size()) fail("jaw vertices and weights differ in count");
+  for (int v : jaw.vertices)
+    if (v < 0 || v >= cage.vertex_count()) fail("the jaw moves vertex " + std::to_string(v) + ", not in the cage");
+  if (!jaw.degrees_per_weight.empty() && static_cast<int>(jaw.degrees_per_weight.size()) != components)
+    fail("jaw degrees_per_weight must have one value per component");
+  for (const RigPart& p : parts) {
+    if (cage.group_index(p.group) < 0) fail("part '" + p.group + "' is not a group of the cage");
+    if (p.max_level < 0 || p.max_level > 4) fail("part '" + p.group + "': max_level must be in [0, 4]");
+  }
+  if (units != "mm" && units != "cm" && units != "dm" && units != "m")
+    fail("units \"" + units + "\" (expected mm, cm, dm or m)");
+}
+
+Rig read_rig(const std::filesystem::path& rig_json) {
+  json j;
+  try {
+    j = json::parse(read_file(rig_json, "the rig file"));
+  } catch (const json::exception& e) {
+    fail_in_file(rig_json, std::string("not valid JSON: ") + e.what());
+  }
+  try {
+    if (j.value("format", "") != kFormat) fail_in_file(rig_json, std::string("\"format\" must be \"") + kFormat + "\"");
+    if (j.value("version", 0) > kVersion) fail_in_file(rig_json, "written by a newer speechface");
+    Rig rig;
+    rig.cage = read_obj(rig_json.parent_path() / j.at("cage").get<std::string>());
+    rig.units = j.value("units", "mm");
+    for (const json& p : j.value("parts", json::array()))
+      rig.parts.push_back({p.at("group"), p.contains("max_level") ? integer(p["max_level"], rig_json, "part max_level") : 4});
+    rig.components = j.contains("components") ? integer(j["components"], rig_json, "components") : 0;
+    rig.weight_min = finite_floats(j.value("weight_min", json::array()), rig_json, "weight_min");
+    rig.weight_max = finite_floats(j.value("weight_max", json::array()), rig_json, "weight_max");
+    for (const json& t : j.value("targets", json::array())) {
+      Target target;
+      target.component = integer(t.at("component"), rig_json, "target component") - 1;  // 1-based, like PCA_1
+      const std::string sign = t.at("sign");
+      if (sign != "+" && sign != "-") fail_in_file(rig_json, "a target's sign must be \"+\" or \"-\"");
+      target.positive = sign == "+";
+      target.vertices = integers(t.at("vertices"), rig_json, "target vertices");
+      for (const json& d : t.at("deltas")) target.deltas.push_back(to_vec3(d, rig_json, "target delta"));
+      rig.targets.push_back(std::move(target));
+    }
+    if (j.contains("jaw")) {
+      const json& jaw = j["jaw"];
+      rig.jaw.pivot = to_vec3(jaw.at("pivot"), rig_json, "jaw pivot");
+      rig.jaw.axis = to_vec3(jaw.at("axis"), rig_json, "jaw axis").normalized();
+      rig.jaw.vertices = integers(jaw.value("vertices", json::array()), rig_json, "jaw vertices");
+      rig.jaw.weights = finite_floats(jaw.value("weights", json::array()), rig_json, "jaw weights");
+      rig.jaw.degrees_per_weight = finite_floats(jaw.value("degrees_per_weight", json::array()), rig_json, "jaw degrees_per_weight");
+    }
+    rig.validate(rig_json.string());
+    return rig;
+  } catch (const json::exception& e) {
+    fail_in_file(rig_json, std::string("malformed rig: ") + e.what());
+  }
+}
+
+void write_rig(const std::filesystem::path& dir, const Rig& rig) {
+  rig.validate((dir / "rig.json").string());
+  json j;
+  j["format"] = kFormat;
+  j["version"] = kVersion;
+  j["cage"] = "cage.obj";
+  j["units"] = rig.units;
+  j["parts"] = json::array();
+  for (const RigPart& p : rig.parts) j["parts"].push_back({{"group", p.group}, {"max_level", p.max_level}});
+  j["components"] = rig.components;
+  j["weight_min"] = rig.weight_min;
+  j["weight_max"] = rig.weight_max;
+  j["targets"] = json::array();
+  for (const Target& t : rig.targets) {
+    json d = json::array();
+    for (const Eigen::Vector3f& v : t.deltas) d.push_back(vec3(v));
+    j["targets"].push_back({{"component", t.component + 1}, {"sign", t.positive ? "+" : "-"},
+                            {"vertices", t.vertices}, {"deltas", d}});
+  }
+  j["jaw"] = {{"pivot", vec3(rig.jaw.pivot)}, {"axis", vec3(rig.jaw.axis)}, {"vertices", rig.jaw.vertices},
+              {"weights", rig.jaw.weights}, {"degrees_per_weight", rig.jaw.degrees_per_weight}};
+  write_obj(dir / "cage.obj", rig.cage);
+  write_file_atomic(dir / "rig.json", j.dump(1) + "\n");
+}
+
+}  // namespace speechface::head

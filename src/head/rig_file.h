@@ -1,0 +1,53 @@
+// A rig: the control cage with its objects, the difference shapes PCA'q+ / PCA'q- as
+// sparse deltas, and the jaw. On disk: RIG/rig.json + the cage OBJ beside it
+// (docs/rig-format.md). Built by `speechface rig build`, read by the renderer.
+#pragma once
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "head/mesh.h"
+
+namespace speechface::head {
+
+struct RigPart {
+  std::string group;   // a group of the cage
+  int max_level = 4;   // refined at min(scene level, max_level): small parts need less
+};
+
+struct Target {         // one difference shape: cage[v] + delta at full share
+  int component = 0;    // q, 0-based
+  bool positive = true; // PCA'q+ (reached at weight_max[q]) or PCA'q- (at weight_min[q])
+  std::vector<int> vertices;
+  std::vector<Eigen::Vector3f> deltas;
+};
+
+struct Jaw {
+  Eigen::Vector3f pivot = Eigen::Vector3f::Zero();
+  Eigen::Vector3f axis = Eigen::Vector3f::UnitX();  // unit; positive rotation opens the mouth
+  std::vector<int> vertices;                          // non-zero weights only
+  std::vector<float> weights;
+  std::vector<float> degrees_per_weight;              // per component: jaw angle = sum_q c_q w_q
+};
+
+struct Rig {
+  Mesh cage;
+  std::string units = "mm";
+  std::vector<RigPart> parts;   // empty: every group at the scene's level
+  int components = 0;
+  std::vector<float> weight_min, weight_max;
+  std::vector<Target> targets;
+  Jaw jaw;
+
+  // Throws Error("what: ...") when sizes or indices disagree.
+  void validate(const std::string& what) const;
+};
+
+// rig_json: RIG/rig.json; the cage file is named inside it, relative to it.
+Rig read_rig(const std::filesystem::path& rig_json);
+// Writes RIG/rig.json and RIG/cage.obj (atomically, deterministic bytes).
+void write_rig(const std::filesystem::path& dir, const Rig& rig);
+
+}  // namespace speechface::head

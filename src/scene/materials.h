@@ -1,0 +1,19 @@
+// Materials per object of a head: the built-in defaults by object kind (skin, teeth,
+// tongue, palate, eyes) and the scene's [head.materials.*] overriding them, by exact
+// object name first, then by kind. The renderer and the glTF exporter read them here.
+#pragma once
+#include <span>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace speechface::scene {
+
+// "skin", "teeth", "tongue", "palate" or "eyes" for an object (group) name.
+std::string material_key(const std::string& object_name);
+
+// One material per object name, in order.
+std::vector<Material> materials_for(std::span<const std::string> objects, const HeadSettings& settings);
+
+}  // namespace speechface::scene
