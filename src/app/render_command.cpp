@@ -85,7 +85,8 @@ void add_render_command(CLI::App& root) {
     animate_scene_audio(scene, job.out.value_or(scene.output.folder), o->resume);
     install_interrupt_handler();
     const render::RenderJobResult r = render::run_render_job(scene, job);
-    std::printf("rendered %d frames (%d skipped) in %.2f s\n", r.rendered, r.skipped, r.seconds);
+    std::printf("rendered %d frames (%d skipped) in %.2f s (set-up %.2f s)\n", r.rendered, r.skipped, r.seconds,
+                r.setup_seconds);
   });
 }
 

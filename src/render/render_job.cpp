@@ -65,6 +65,8 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   exr.float_channels = {"Z", "id"};
 
   RenderJobResult result;
+  // What every farm chunk pays before its first frame (docs/benchmarks.md sizes chunks by it).
+  result.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Progress progress("render", static_cast<size_t>(last - first + 1));
   for (int frame = first; frame <= last; ++frame) {
     if (interrupt_requested()) {

@@ -22,7 +22,8 @@ struct RenderJobOptions {
 struct RenderJobResult {
   int rendered = 0, skipped = 0;
   StageTimings mean_timings;  // per rendered frame
-  double seconds = 0.0;
+  double seconds = 0.0;        // the whole job
+  double setup_seconds = 0.0;  // of which before the first frame: animation, Vulkan, head refinement, pipelines
 };
 
 // The face state of every frame comes from the scene's animation (file or constant).

@@ -17,63 +17,10 @@ for tool in slurmctld slurmd munged sbatch squeue scancel espeak-ng; do
 done
 [ "$(id -u)" -eq 0 ] || { [ "${CI:-}" = "true" ] && { echo "FAILED: the Slurm test needs root"; exit 1; }; skip "not root: a single-node Slurm needs root"; }
 
-rm -rf "$work"; mkdir -p "$work"/{state,spool,log}; chmod 755 "$work"
+source "$(dirname "$0")/slurm_cluster.sh"
+slurm_cluster_up "$work"
 t=$work
-cleanup() {
-  local pids=()
-  for f in "$t/slurmd.pid" "$t/slurmctld.pid" "$t/munged.pid"; do
-    [ -f "$f" ] && pids+=("$(cat "$f")")
-  done
-  [ ${#pids[@]} -eq 0 ] && return
-  kill "${pids[@]}" 2> /dev/null || true
-  for i in $(seq 1 50); do kill -0 "${pids[@]}" 2> /dev/null || return 0; sleep 0.2; done
-  kill -9 "${pids[@]}" 2> /dev/null || true
-}
-trap cleanup EXIT
-dd if=/dev/urandom of="$t/munge.key" bs=128 count=1 2> /dev/null; chmod 600 "$t/munge.key"
-munged --force -S "$t/munge.sock" --key-file="$t/munge.key" --pid-file="$t/munged.pid" \
-  --log-file="$t/log/munged.log" --seed-file="$t/munge.seed"
-host=$(hostname)
-port=$(( 20000 + RANDOM % 20000 ))
-cat > "$t/slurm.conf" <<CONF
-ClusterName=speechface-test
-SlurmctldHost=$host
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-AuthInfo=socket=$t/munge.sock
-CredType=cred/munge
-StateSaveLocation=$t/state
-SlurmdSpoolDir=$t/spool
-SlurmctldPidFile=$t/slurmctld.pid
-SlurmdPidFile=$t/slurmd.pid
-SlurmctldLogFile=$t/log/slurmctld.log
-SlurmdLogFile=$t/log/slurmd.log
-SlurmctldPort=$port
-SlurmdPort=$(( port + 1 ))
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SchedulerType=sched/backfill
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-ReturnToService=2
-MpiDefault=none
-JobCompType=jobcomp/none
-AccountingStorageType=accounting_storage/none
-SwitchType=switch/none
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
-PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
-CONF
-export SLURM_CONF=$t/slurm.conf
-slurmctld -f "$SLURM_CONF"
-slurmd -f "$SLURM_CONF"
-for i in $(seq 1 30); do sinfo -h -o %T 2> /dev/null | grep -q idle && break; sleep 1; done
-sinfo -h -o %T | grep -q idle || { echo "FAILED: the node never came up"; cat "$t/log/"*.log; exit 1; }
 
-wait_idle() {
-  for i in $(seq 1 180); do [ -z "$(squeue -h)" ] && return 0; sleep 1; done
-  echo "FAILED: jobs still queued after 3 minutes"; squeue; exit 1
-}
 same_frames() {
   local n=0
   for f in "$t/single"/frame_*.exr; do
@@ -92,7 +39,7 @@ sed -e "s|^folder = .*|folder = \"$t/frames\"|" -e 's/^width = .*/width = 96/' -
 
 # 1: three chunks of 4 frames.
 "$sf" farm slurm "$t/scene.toml" --out "$t/farm1" --chunk 4 --partition test
-wait_idle
+slurm_wait_idle
 same_frames "$t/farm1"
 [ -f "$t/farm1/preview.mp4" ] && [ -f "$t/farm1/contact_sheet.png" ] || { echo "FAILED: the final job wrote no preview"; exit 1; }
 
@@ -100,7 +47,7 @@ same_frames "$t/farm1"
 "$sf" farm slurm "$t/scene.toml" --out "$t/farm2" --chunk 4 --partition test > "$t/submit2.txt"
 job=$(sed -n 's/^submitted: array job \([0-9]*\),.*/\1/p' "$t/submit2.txt")
 scancel "${job}_1"
-wait_idle
+slurm_wait_idle
 if "$sf" farm status "$t/farm2" --scene "$t/scene.toml" > "$t/status2.txt" 2>&1; then
   # A very fast node may finish the chunk before the cancel lands; then there is no gap.
   echo "note: chunk 1 finished before scancel reached it"
@@ -109,7 +56,7 @@ else
 fi
 scancel -u root 2> /dev/null || true
 "$sf" farm slurm "$t/scene.toml" --out "$t/farm2" --chunk 4 --partition test
-wait_idle
+slurm_wait_idle
 "$sf" farm status "$t/farm2" --scene "$t/scene.toml"
 same_frames "$t/farm2"
 echo "PASSED: Slurm farm renders equal the single-process render, also after a cancelled chunk"
