@@ -321,12 +321,14 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   const tinygltf::Model m = parse_glb(bytes);
   EXPECT_EQ(stats.bytes, bytes.size());
   EXPECT_EQ(m.asset.version, "2.0");
-  // The skin morphs; the eyes, teeth, palate and tongue of the default head do not.
+  // The skin and the mouth's lining (rigged with it) morph; the eyes, teeth and tongue of
+  // the default head do not.
   ASSERT_EQ(m.meshes.size(), 2u);
   ASSERT_EQ(m.meshes[0].name, "head");
-  ASSERT_EQ(m.meshes[0].primitives.size(), 1u);
+  ASSERT_EQ(m.meshes[0].primitives.size(), 2u);
   EXPECT_EQ(m.materials.at(static_cast<size_t>(m.meshes[0].primitives[0].material)).name, "skin");
-  EXPECT_EQ(m.meshes[1].primitives.size() + 1, g.objects.size());
+  EXPECT_EQ(m.materials.at(static_cast<size_t>(m.meshes[0].primitives[1].material)).name, "mouth");
+  EXPECT_EQ(m.meshes[1].primitives.size() + 2, g.objects.size());
   EXPECT_EQ(stats.primitives, static_cast<int>(g.objects.size()));
   EXPECT_EQ(m.materials.size(), g.objects.size());
   const int targets = 2 * g.components;

@@ -546,14 +546,16 @@ GeneratedHead generate_head(const HeadOptions& options) {
   return head;
 }
 
-void write_head(const GeneratedHead& head, const std::filesystem::path& folder) {
+void write_head(const GeneratedHead& head, const std::filesystem::path& folder, const std::string& binding_comment) {
+  std::filesystem::create_directories(folder);
   head::write_obj(folder / "head.obj", head.mesh);
   BindingHeader header;
-  header.comment =
-      "Marker binding of the default head (head.obj), written by `speechface head make`.\n"
-      "The paper's layout: 14 face markers on the subject's left half (+x), mirrored to the\n"
-      "right by symmetry (x -> -x), and 4 head markers on rigid parts. Positions in mm in\n"
-      "head.obj's frame, on the control cage's skin surface. Format: docs/head-model.md.";
+  header.comment = !binding_comment.empty()
+                       ? binding_comment
+                       : "Marker binding of the default head (head.obj), written by `speechface head make`.\n"
+                         "The paper's layout: 14 face markers on the subject's left half (+x), mirrored to the\n"
+                         "right by symmetry (x -> -x), and 4 head markers on rigid parts. Positions in mm in\n"
+                         "head.obj's frame, on the control cage's skin surface. Format: docs/head-model.md.";
   header.units = "mm";
   header.side = "left";
   header.snap_groups = {"skin"};

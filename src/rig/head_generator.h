@@ -34,6 +34,7 @@ struct GeneratedHead {
 GeneratedHead generate_head(const HeadOptions& options = {});
 
 // Writes `folder`/head.obj and `folder`/binding.toml (atomically, creating the folder).
-void write_head(const GeneratedHead& head, const std::filesystem::path& folder);
+// head.obj + binding.toml (headed by `binding_comment`, the procedural head's when empty).
+void write_head(const GeneratedHead& head, const std::filesystem::path& folder, const std::string& binding_comment = "");
 
 }  // namespace speechface::rig

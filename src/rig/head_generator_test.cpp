@@ -51,16 +51,6 @@ TEST(HeadGenerator, SameCommandWritesTheSameBytes) {
   }
 }
 
-// assets/head/ is what `speechface head make --out assets/head/` writes, byte for byte.
-TEST(HeadGenerator, CommittedAssetsAreUpToDate) {
-  const std::filesystem::path assets = std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets" / "head";
-  testing::TempDir dir;
-  write_head(head(), dir.path());
-  for (const char* file : {"head.obj", "binding.toml"})
-    EXPECT_TRUE(read_bytes(assets / file) == read_bytes(dir.path() / file))
-        << (assets / file) << " differs from the generator's output: run speechface head make --out assets/head/";
-}
-
 TEST(HeadGenerator, HasEveryGroup) {
   for (const char* group : {"skin", "eye_left", "eye_right", "teeth_upper", "teeth_lower", "palate", "tongue"}) {
     EXPECT_GE(head().mesh.group_index(group), 0) << group;

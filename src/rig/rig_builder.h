@@ -30,7 +30,8 @@ struct RigBuildOptions {
   float cluster_cutoff = 3.0f;
   // Laplacian smoothing passes over the lip region (the paper smoothed it by hand).
   int lip_smoothing_passes = 2;
-  std::vector<std::string> skin_groups = {"skin"};
+  // "mouth": the oral cavity joined to the lips (rig/makehuman_head.h) moves with them.
+  std::vector<std::string> skin_groups = {"skin", "mouth"};
   std::vector<std::string> jaw_rigid_groups = {"teeth_lower", "tongue"};
   // Markers that ride on the jaw: their motion against the head gives the jaw's axis.
   std::vector<std::string> jaw_markers = {"lip_lower", "lip_lower_side"};

@@ -19,6 +19,7 @@
 #include "render/render_job.h"
 #include "scene/materials.h"
 #include "scene/scene.h"
+#include "scene/scene_file.h"
 #include "testing.h"
 
 namespace speechface {
@@ -187,6 +188,48 @@ samples = 1
   EXPECT_GT(rank_correlation(rendered_opening, true_gap), 0.5) << "the rendered mouth should follow the true lips:" << report;
 
   testing::expect_matches_goldens(dir.path() / "frames", kCase, "e2e_mouth");
+}
+
+
+// The demo's portrait: the whole head inside the frame, at rest and with the mouth fully
+// open (the rig's PCA1 at its maximum, its jaw with it); only the neck may leave at the
+// bottom. Measured on the id AOV at the demo's aspect ratio.
+TEST(EndToEnd, TheDemoSceneFramesTheWholeHead) {
+  std::string why;
+  std::unique_ptr<vk::Context> probe = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
+  probe.reset();
+  scene::Scene scene = scene::load_scene(kSource / "scenes/demo.toml");
+  testing::TempDir dir;
+  scene.animation = {};
+  scene.output.folder = dir.path();
+  scene.render.width = 160;
+  scene.render.height = 90;
+  scene.output.aovs = {"id"};
+  scene.render.shadow_map_size = 256;
+  const head::HeadGeometry head = head::load_head(scene.head.rig, 0);
+  for (const bool open : {false, true}) {
+    scene.animation.constant.weights.assign(static_cast<size_t>(head.components), 0.0f);
+    if (open) scene.animation.constant.weights[0] = head.weight_max[0];
+    scene.animation.constant.jaw_radians = head::jaw_radians_from_weights(head, scene.animation.constant.weights);
+    render::RenderJobOptions job;
+    job.quiet = true;
+    render::run_render_job(scene, job);
+    OIIO::ImageBuf image((dir.path() / scene::frame_file_name(scene.output.pattern, 0)).string());
+    ASSERT_TRUE(image.read());
+    const int id = image.spec().channelindex("id");
+    ASSERT_GE(id, 0);
+    int top = 0, left = 0, right = 0, head_pixels = 0;
+    for (int y = 0; y < 90; ++y)
+      for (int x = 0; x < 160; ++x) {
+        const bool on_head = image.getchannel(x, y, 0, id) > 0.0f;
+        head_pixels += on_head;
+        top += on_head && y == 0, left += on_head && x == 0, right += on_head && x == 159;
+      }
+    EXPECT_GT(head_pixels, 160 * 90 / 8) << "the head is too small in the frame";
+    EXPECT_EQ(top + left + right, 0) << (open ? "open" : "rest") << ": head pixels on the border: top " << top
+                                     << ", left " << left << ", right " << right;
+  }
 }
 
 }  // namespace

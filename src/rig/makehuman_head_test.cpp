@@ -1,0 +1,60 @@
+#include "rig/makehuman_head.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "head/mesh.h"
+#include "testing.h"
+
+namespace speechface::rig {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kSource = SPEECHFACE_SOURCE_DIR;
+
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// assets/head/ is what `speechface head make` writes from ../shared/data/makehuman, byte
+// for byte (tools/make-default-head), so the shipped head is reproducible from its source.
+TEST(MakeHumanHead, CommittedAssetsAreUpToDate) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  testing::TempDir dir;
+  const fs::path binding = kSource / "assets/makehuman/binding.toml";
+  write_makehuman_head(import_makehuman_head(data / "makehuman", binding), binding, dir.path());
+  for (const char* file : {"head.obj", "binding.toml", "PROVENANCE.md"})
+    EXPECT_TRUE(read_bytes(kSource / "assets/head" / file) == read_bytes(dir.path() / file))
+        << "assets/head/" << file << " differs from what head make writes: run tools/make-default-head";
+}
+
+TEST(MakeHumanHead, IsAHeadInMillimetresWithTheMouthAtTheOrigin) {
+  const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
+  for (const char* group : {"skin", "eye_left", "eye_right", "teeth_upper", "teeth_lower", "tongue"})
+    EXPECT_GE(mesh.group_index(group), 0) << group;
+  Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
+  for (const Eigen::Vector3f& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  // An adult head: about 150 mm wide at the ears, the crown 150-220 mm above the mouth.
+  EXPECT_GT(hi.x() - lo.x(), 130.0f);
+  EXPECT_LT(hi.x() - lo.x(), 260.0f);  // the neck's base may be wider than the head
+  EXPECT_GT(hi.y(), 150.0f);
+  EXPECT_LT(hi.y(), 220.0f);
+  EXPECT_LT(lo.y(), -60.0f) << "the neck is cut above the chin";
+  EXPECT_NEAR(hi.z(), 30.0f, 25.0f) << "the nose tip, in front of the mouth";
+  // Mirror-symmetric: as far to the left as to the right.
+  EXPECT_NEAR(hi.x(), -lo.x(), 2.0f);
+}
+
+TEST(MakeHumanHead, AFolderWithoutTheHelpersIsAClearError) {
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "base.obj") << "v 0 7 0\nv 1 7 0\nv 0 8 0\ng body\nf 1 2 3\n";
+  const std::string message = testing::error_message([&] { makehuman_head_region(dir.path()); });
+  EXPECT_NE(message.find("base.obj"), std::string::npos) << message;
+  EXPECT_NE(message.find("no group \"helper-l-eye\""), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace speechface::rig
