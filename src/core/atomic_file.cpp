@@ -1,11 +1,13 @@
 #include "core/atomic_file.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 
 #include <atomic>
 #include <cctype>
@@ -67,12 +69,23 @@ void AtomicFile::commit() {
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
   AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) fail_in_file(file.temp_path(), "write failed (disk full or no permission?)");
+  // POSIX calls rather than a stream: every short write and the final fsync report errno
+  // (a full disk says so), and the bytes are on the disk before the rename publishes them.
+  const int fd = ::open(file.temp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_in_file(path, std::string("cannot write: ") + std::strerror(errno));
+  const auto fail = [&](const char* what) {
+    const int error = errno;
+    ::close(fd);
+    fail_in_file(path, std::string(what) + std::strerror(error));
+  };
+  for (size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) fail("cannot write: ");
+    done += static_cast<size_t>(n);
   }
+  if (::fsync(fd) != 0) fail("cannot write (fsync): ");
+  if (::close(fd) != 0) fail_in_file(path, std::string("cannot write (close): ") + std::strerror(errno));
   file.commit();
 }
 

@@ -1,5 +1,6 @@
 #include "render/exr.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -54,16 +55,21 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
     spec.attribute(key, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::MATRIX44), m.data());
   for (const auto& [key, value] : options.floats) spec.attribute(key, value);
 
-  AtomicFile file(path);
-  // The temporary name does not end in .exr, so name the format explicitly.
+  // Encode in memory, then write the bytes ourselves: OpenEXR's stream writer can leave a
+  // short file without an error when the disk fills, and an error from write(2) names the
+  // cause (No space left on device). The file appears under its final name only whole.
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
   auto out = OIIO::ImageOutput::create("openexr");
   if (!out) throw Error("OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
-  if (!out->open(file.temp_path().string(), spec))
-    throw Error(FileLoc{path.string()}, "cannot open for writing: " + out->geterror());
+  if (!out->supports("ioproxy") || !out->set_ioproxy(&memory))
+    throw Error("OpenImageIO's OpenEXR writer cannot write to memory (an IOProxy)");
+  if (!out->open(path.filename().string(), spec))
+    throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
   if (!out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    throw Error(FileLoc{path.string()}, "write failed: " + out->geterror());
-  if (!out->close()) throw Error(FileLoc{path.string()}, "close failed: " + out->geterror());
-  file.commit();
+    throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
+  if (!out->close()) throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Image read_image(const std::filesystem::path& path) {
