@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <system_error>
 
 #include "core/error.h"
@@ -25,10 +24,17 @@ std::string read_file(const fs::path& path, std::string_view what, std::uintmax_
       fail_in_file(path, "is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
                              " this reader accepts");
   }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
+  // Read in pieces and stop at the bound, so a pipe or a device (a rig naming /dev/zero)
+  // ends in an error too, not in memory exhaustion.
+  std::string bytes;
+  char piece[1 << 16];
+  while (in.read(piece, sizeof piece) || in.gcount() > 0) {
+    bytes.append(piece, static_cast<size_t>(in.gcount()));
+    if (bytes.size() > max_bytes)
+      fail_in_file(path, "holds more than the " + std::to_string(max_bytes) + " bytes this reader accepts");
+  }
   if (in.bad()) fail_in_file(path, "read error: " + std::string(std::strerror(errno)));
-  return bytes.str();
+  return bytes;
 }
 
 }  // namespace speechface

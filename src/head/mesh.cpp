@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 
 namespace speechface::head {
 
@@ -254,11 +255,9 @@ struct ObjReader {
 }  // namespace
 
 Mesh read_obj(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) fail_in_file(path, "cannot open the OBJ file");
   ObjReader reader;
   reader.path = path;
-  reader.text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  reader.text = read_file(path, "the OBJ file");
   reader.index_lines();
   std::istringstream stream(reader.text);
   reader.stream = &stream;

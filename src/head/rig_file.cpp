@@ -91,7 +91,12 @@ Rig read_rig(const std::filesystem::path& rig_json) {
     if (j.value("format", "") != kFormat) fail_in_file(rig_json, std::string("\"format\" must be \"") + kFormat + "\"");
     if (j.value("version", 0) > kVersion) fail_in_file(rig_json, "written by a newer speechface");
     Rig rig;
-    rig.cage = read_obj(rig_json.parent_path() / j.at("cage").get<std::string>());
+    // A rig folder is self-contained: its cage is a file beside rig.json, never a path that
+    // leaves the folder (a shared rig must not make the reader open other files).
+    const std::filesystem::path cage = j.at("cage").get<std::string>();
+    if (cage.empty() || cage.is_absolute() || cage.has_parent_path() || cage == "." || cage == "..")
+      fail_in_file(rig_json, "\"cage\" must name a file in the rig's folder, got \"" + cage.string() + "\"");
+    rig.cage = read_obj(rig_json.parent_path() / cage);
     rig.units = j.value("units", "mm");
     for (const json& p : j.value("parts", json::array()))
       rig.parts.push_back({p.at("group"), p.contains("max_level") ? integer(p["max_level"], rig_json, "part max_level") : 4});

@@ -42,6 +42,9 @@ TEST_F(RigFile, NonsenseIsRefusedNamingTheFileAndTheField) {
       {[](nlohmann::json& j) { j["targets"][0]["vertices"][0] = 3.5; }, "target vertices: expected an integer"},
       {[](nlohmann::json& j) { j["weight_max"][0] = 1e39; }, "weight_max: expected finite numbers"},
       {[](nlohmann::json& j) { j["jaw"]["pivot"][1] = 1e39; }, "jaw pivot: expected finite numbers"},
+      // A shared rig must not make the reader open files outside its folder (or a device).
+      {[](nlohmann::json& j) { j["cage"] = "/dev/zero"; }, "\"cage\" must name a file in the rig's folder"},
+      {[](nlohmann::json& j) { j["cage"] = "../head.obj"; }, "\"cage\" must name a file in the rig's folder"},
   };
   for (const Case& c : cases) {
     const std::string m = error_after(c.damage);

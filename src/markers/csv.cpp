@@ -76,8 +76,10 @@ MarkerData read_csv(const std::filesystem::path& path) {
         }
         const auto v = text::parse_double(fields[i]);
         if (!v) fail(line_number, column(i), "expected a coordinate of marker '" + data.labels[m] + "', NaN or an empty field");
+        if (std::isinf(*v))
+          fail(line_number, column(i), "infinite coordinate of marker '" + data.labels[m] + "' (a gap is NaN or an empty field)");
         p[static_cast<Eigen::Index>(axis)] = *v;
-        if (!std::isfinite(*v)) gap = true;
+        if (std::isnan(*v)) gap = true;
       }
       data.positions.push_back(gap ? gap_position() : p);
     }
@@ -97,7 +99,11 @@ MarkerData read_csv(const std::filesystem::path& path) {
   // Round a rate read from rounded times (99.9999 Hz) to the whole number it stands for.
   if (std::abs(data.rate - std::round(data.rate)) < 1e-3 * data.rate) data.rate = std::round(data.rate);
   data.frames = static_cast<int>(times.size());
-  data.first_frame = static_cast<int>(std::lround(times.front() * data.rate)) + 1;
+  const double first_frame = std::round(times.front() * data.rate) + 1;
+  if (!(first_frame >= 0 && first_frame <= kMaxFirstFrame))
+    fail(time_lines[0], 1, "the first time makes frame " + text::format_exact(first_frame) + ", outside 0.." +
+                               std::to_string(kMaxFirstFrame));
+  data.first_frame = static_cast<int>(first_frame);
   data.units = "mm";
   return data;
 }

@@ -32,13 +32,36 @@ std::string lower(std::string_view s) {
 }
 }  // namespace
 
+namespace {
+
+// What no capture system writes, whatever the format allows: refused with the reason, so a
+// damaged or hostile file never reaches resampling (a rate of 1e30 Hz) or training (an
+// infinite coordinate). NaN stays a gap, as every format defines it.
+void check_plausible(const MarkerData& data, const std::filesystem::path& path) {
+  if (!(data.rate > 0.0 && data.rate <= kMaxMarkerRate))
+    fail_in_file(path, "a marker rate of " + std::to_string(data.rate) + " Hz is not plausible (expected 0 < rate <= " +
+                           std::to_string(static_cast<int>(kMaxMarkerRate)) + " Hz)");
+  if (data.first_frame < 0 || data.first_frame > kMaxFirstFrame)
+    fail_in_file(path, "first frame " + std::to_string(data.first_frame) + " is outside 0.." +
+                           std::to_string(kMaxFirstFrame));
+  for (size_t i = 0; i < data.positions.size(); ++i)
+    if (data.positions[i].array().isInf().any())
+      fail_in_file(path, "marker " + data.labels[i % data.labels.size()] + " in frame " +
+                             std::to_string(data.first_frame + static_cast<long>(i / data.labels.size())) +
+                             " has an infinite coordinate (a gap is written as an empty field or NaN)");
+}
+
+}  // namespace
+
 MarkerData read_markers(const std::filesystem::path& path) {
   const std::string ext = lower(path.extension().string());
-  if (ext == ".trc") return read_trc(path);
-  if (ext == ".c3d") return read_c3d(path);
-  if (ext == ".csv") return read_csv(path);
-  fail_in_file(path, "unknown marker file type '" + path.extension().string() +
-                         "': expected .trc, .c3d or .csv");
+  MarkerData data;
+  if (ext == ".trc") data = read_trc(path);
+  else if (ext == ".c3d") data = read_c3d(path);
+  else if (ext == ".csv") data = read_csv(path);
+  else fail_in_file(path, "unknown marker file type '" + path.extension().string() + "': expected .trc, .c3d or .csv");
+  check_plausible(data, path);
+  return data;
 }
 
 double millimetres_per_unit(std::string_view units) {

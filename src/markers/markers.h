@@ -38,7 +38,11 @@ struct MarkerData {
 Eigen::Vector3d gap_position();
 
 // Reads by extension: .trc, .c3d, .csv (case-insensitive). Errors name the file and
-// the place (line or byte offset) and say what was expected.
+// the place (line or byte offset) and say what was expected. Whatever the format, a rate
+// outside (0, kMaxMarkerRate] Hz, a first frame outside 0..kMaxFirstFrame or an infinite
+// coordinate is refused (NaN is a gap).
+inline constexpr double kMaxMarkerRate = 10000.0;  // Hz; capture systems run at up to a few kHz
+inline constexpr int kMaxFirstFrame = 100000000;
 MarkerData read_markers(const std::filesystem::path& path);
 
 MarkerData read_trc(const std::filesystem::path& path);

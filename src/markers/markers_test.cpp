@@ -164,6 +164,22 @@ TEST(Csv, RefusesUnevenTimesAndBadHeaders) {
       << error_of(dir.path() / "b.csv");
 }
 
+// Issue 19: absurd rates, frame numbers and infinite coordinates are refused, whatever the
+// format allowed; NaN stays a gap.
+TEST(ReadMarkers, RefusesImplausibleRatesFramesAndInfiniteCoordinates) {
+  testing::TempDir dir;
+  write_text(dir.path() / "fast.csv", "time,a_x,a_y,a_z\n0,1,2,3\n0.000001,1,2,3\n");
+  EXPECT_NE(error_of(dir.path() / "fast.csv").find("a marker rate of 1000000.000000 Hz is not plausible"),
+            std::string::npos)
+      << error_of(dir.path() / "fast.csv");
+  write_text(dir.path() / "late.csv", "time,a_x,a_y,a_z\n1e9,1,2,3\n1000000000.01,1,2,3\n");
+  EXPECT_NE(error_of(dir.path() / "late.csv").find("late.csv:2:1: the first time makes frame 100000000001, outside 0..100000000"), std::string::npos)
+      << error_of(dir.path() / "late.csv");
+  write_text(dir.path() / "inf.csv", "time,a_x,a_y,a_z\n0,1,2,3\n0.01,1,inf,3\n");
+  EXPECT_NE(error_of(dir.path() / "inf.csv").find("inf.csv:3:8: infinite coordinate of marker 'a'"), std::string::npos)
+      << error_of(dir.path() / "inf.csv");
+}
+
 TEST(ReadMarkers, RefusesUnknownExtensions) {
   EXPECT_NE(error_of("take.bvh").find("take.bvh: unknown marker file type '.bvh'"), std::string::npos);
 }

@@ -115,6 +115,8 @@ MarkerData read_trc(const std::filesystem::path& path) {
     const auto frame = text::parse_long(fields[0]);
     if (!frame) fail_at(path, line, fields[0], "expected a frame number");
     if (rows == 0) {
+      if (*frame < 0 || *frame > kMaxFirstFrame)
+        fail_at(path, line, fields[0], "expected a frame number in 0.." + std::to_string(kMaxFirstFrame));
       data.first_frame = static_cast<int>(*frame);
     } else if (*frame != previous_frame + 1) {
       fail_at(path, line, fields[0],
@@ -144,8 +146,10 @@ MarkerData read_trc(const std::filesystem::path& path) {
         }
         const auto v = text::parse_double(field);
         if (!v) fail_at(path, line, field, "expected a coordinate of marker '" + data.labels[m] + "' or an empty field");
+        if (std::isinf(*v))
+          fail_at(path, line, field, "infinite coordinate of marker '" + data.labels[m] + "' (a gap is an empty field)");
         p[static_cast<Eigen::Index>(axis)] = *v;
-        if (!std::isfinite(*v)) gap = true;
+        if (std::isnan(*v)) gap = true;
       }
       positions.push_back(gap ? gap_position() : p);
     }
