@@ -3,7 +3,8 @@
 # temporary folder, as root) renders a small audio-driven scene as 3 chunks with
 # `speechface farm slurm`; the frames must equal a single-process render byte for byte.
 # Then a chunk is cancelled midway (scancel), `farm status` reports the gap, a re-run of
-# `farm slurm` renders only what is missing, and the bytes are the same again.
+# `farm slurm` renders only what is missing, and the bytes are the same again. Last, a
+# drained node never starts its chunks: the gaps are reported, and a re-run fills them.
 # The daemons are stopped by pid at the end, always.
 # Usage: slurm_farm.sh SPEECHFACE SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -59,4 +60,22 @@ scancel -u root 2> /dev/null || true
 slurm_wait_idle
 "$sf" farm status "$t/farm2" --scene "$t/scene.toml"
 same_frames "$t/farm2"
-echo "PASSED: Slurm farm renders equal the single-process render, also after a cancelled chunk"
+# 3: a node that never starts its chunks (drained before the submission): nothing renders,
+# farm status reports every frame missing, the jobs are cancelled; once the node is back, a
+# re-run of farm slurm renders everything, byte for byte.
+host=$(hostname)
+scontrol update nodename="$host" state=drain reason=speechface-test
+"$sf" farm slurm "$t/scene.toml" --out "$t/farm3" --chunk 4 --partition test > /dev/null
+sleep 3
+if "$sf" farm status "$t/farm3" --scene "$t/scene.toml" > "$t/status3.txt" 2>&1; then
+  echo "FAILED: frames appeared while the node was drained"; cat "$t/status3.txt"; exit 1
+fi
+grep -q "missing: 0-11" "$t/status3.txt" || { echo "FAILED: farm status did not report frames 0-11 missing"; cat "$t/status3.txt"; exit 1; }
+scancel -u root
+scontrol update nodename="$host" state=resume
+for i in $(seq 1 30); do sinfo -h -o %T | grep -q idle && break; sleep 1; done
+slurm_wait_idle
+"$sf" farm slurm "$t/scene.toml" --out "$t/farm3" --chunk 4 --partition test > /dev/null
+slurm_wait_idle
+same_frames "$t/farm3"
+echo "PASSED: Slurm farm renders equal the single-process render, also after a cancelled chunk and a node that never started"
