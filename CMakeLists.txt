@@ -13,6 +13,7 @@ option(SPEECHFACE_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SPEECHFACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SPEECHFACE_TESTS "Build the GoogleTest suites" ON)
 option(SPEECHFACE_BENCH "Build the Google Benchmark programs" ON)
+option(SPEECHFACE_FUZZ "Build the libFuzzer targets (clang; tools/fuzz.sh)" OFF)
 
 # ccache (from tools/install-deps.sh) makes the rebuild after a pull or a branch switch cheap.
 find_program(SPEECHFACE_CCACHE ccache)
@@ -77,6 +78,9 @@ speechface_warnings(speechface)
 
 if(SPEECHFACE_TESTS)
   add_subdirectory(tests)
+endif()
+if(SPEECHFACE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SPEECHFACE_BENCH)
   add_subdirectory(tools/bench)

@@ -9,7 +9,7 @@ SANITIZE ?= OFF
 
 SPEECHFACE := $(BUILD_DIR)/speechface
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench fuzz clean
 
 all: build
 
@@ -34,5 +34,10 @@ test: build
 bench: build
 	@bash tools/run-bench.sh $(BUILD_DIR)
 
+# Every parser under libFuzzer with ASan + UBSan, FUZZ_SECONDS each (docs/reliability.md).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@bash tools/fuzz.sh $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD_DIR) out
+	rm -rf $(BUILD_DIR) build-fuzz out

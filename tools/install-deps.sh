@@ -21,6 +21,7 @@ packages=(
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
   pocketsphinx-testdata  # other speakers' recordings for tools/bench/other_voices.sh
   slurm-wlm munge  # `farm slurm` and its single-node cluster test (tests/e2e/slurm_farm.sh)
+  clang libclang-rt-14-dev  # make fuzz: libFuzzer with ASan + UBSan (tools/fuzz.sh)
 )
 
 missing=()

@@ -209,7 +209,11 @@ Parameters::Parameters(const Bytes& bytes, long section_start) : bytes_(bytes) {
     if (name_length == 0) break;
     const int group_id = bytes.i8(at + 1, "a group id");
     if (group_id == 0) bytes.fail(at + 1, "expected a non-zero group id");
-    const std::string name = upper(bytes.text(at + 2, name_length, "a parameter name"));
+    // Names are ASCII letters, digits and '_' by the format; other bytes (a damaged file)
+    // become '?' so that messages quoting the name stay readable, NULs included.
+    std::string name = upper(bytes.text(at + 2, name_length, "a parameter name"));
+    for (char& c : name)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
     const long offset_field = at + 2 + name_length;
     const int16_t next = bytes.i16(offset_field, "the offset to the next parameter");
     if (group_id < 0) {
@@ -220,7 +224,11 @@ Parameters::Parameters(const Bytes& bytes, long section_start) : bytes_(bytes) {
       p.type = bytes.i8(offset_field + 2, "a parameter type");
       if (p.type != -1 && p.type != 1 && p.type != 2 && p.type != 4)
         bytes.fail(offset_field + 2, "parameter " + name + ": expected type -1, 1, 2 or 4, found " + std::to_string(p.type));
+      // The C3D format allows up to 7 dimensions of up to 255 each, so counts fit a long;
+      // more (a damaged or hostile file) would overflow the element count.
       const int ndims = bytes.u8(offset_field + 3, "a dimension count");
+      if (ndims > 7)
+        bytes.fail(offset_field + 3, "parameter " + name + ": expected at most 7 dimensions, found " + std::to_string(ndims));
       for (int d = 0; d < ndims; ++d) p.dims.push_back(bytes.u8(offset_field + 4 + d, "a parameter dimension"));
       p.data_offset = offset_field + 4 + ndims;
       bytes.need(p.data_offset, p.count() * std::abs(p.type), "parameter data");

@@ -210,6 +210,15 @@ INSTANTIATE_TEST_SUITE_P(AllProcessorsAndStorage, C3dRoundTrip,
                                   (variant.param.float_storage ? "Float" : "Integer");
                          });
 
+// Inputs the fuzzer found (tests/fuzz/regressions/c3d/, docs/reliability.md), each now a
+// clear error instead of undefined behaviour.
+TEST(C3d, FuzzFindingsAreClearErrors) {
+  const std::filesystem::path dir = std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "tests/fuzz/regressions/c3d";
+  // 255 dimensions of up to 255 each overflowed the parameter's element count (UBSan).
+  const std::string m = testing::error_message([&] { read_c3d(dir / "parameter_dimensions_overflow.c3d"); });
+  EXPECT_NE(m.find("expected at most 7 dimensions"), std::string::npos) << m;
+}
+
 TEST(C3d, ConvertsUnitsToMillimetres) {
   testing::TempDir dir;
   MarkerData data = random_markers(3, 2, 4);
