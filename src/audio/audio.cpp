@@ -31,6 +31,12 @@ SndfileHandle open_sound(const std::filesystem::path& path, SF_INFO& info) {
                            "); expected WAV, FLAC, OGG, AIFF or another libsndfile format");
   }
   if (info.channels < 1 || info.samplerate < 1) fail_in_file(path, "header gives no channels or no sample rate");
+  // Below 4 kHz a recording holds no speech band worth analysing (telephone speech is 8 kHz),
+  // and libsamplerate cannot convert by more than a factor of 256 anyway; above 768 kHz no
+  // audio interface records. Such a header is damage, not a recording.
+  if (info.samplerate < kMinSampleRate || info.samplerate > kMaxSampleRate)
+    fail_in_file(path, "a sample rate of " + std::to_string(info.samplerate) + " Hz is not a speech recording's (expected " +
+                           std::to_string(kMinSampleRate) + ".." + std::to_string(kMaxSampleRate) + " Hz)");
   return file;
 }
 

@@ -10,9 +10,12 @@ namespace speechface::audio {
 // The rate the whole speech half works at (the paper's 16 kHz).
 constexpr int kSampleRate = 16000;
 
+// The file sample rates read_speech accepts, Hz.
+inline constexpr int kMinSampleRate = 4000, kMaxSampleRate = 768000;
+
 // Reads `path`, mixes the channels down to their mean and resamples to kSampleRate with
 // libsamplerate (SRC_SINC_BEST_QUALITY). Throws Error naming the file when it is missing,
-// empty, truncated or not audio.
+// empty, truncated, not audio or at a sample rate outside [kMinSampleRate, kMaxSampleRate].
 std::vector<float> read_speech(const std::filesystem::path& path);
 
 // The same samples as read_speech, a block at a time, so that an hour of audio needs no

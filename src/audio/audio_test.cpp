@@ -184,6 +184,15 @@ TEST(Audio, VeryShortFilesWork) {
   EXPECT_LE(got.size(), 5u);
 }
 
+// Issue 19: a header claiming 100 Hz is damage, not speech (and beyond libsamplerate's ratio).
+TEST(Audio, AbsurdSampleRatesAreRefusedNamingTheRate) {
+  testing::TempDir dir;
+  const fs::path path = dir.path() / "slow.wav";
+  write_sound(path, sine(10.0, 0.5, 100, 300), 100, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16);
+  const std::string m = error_of(path);
+  EXPECT_NE(m.find("slow.wav: a sample rate of 100 Hz is not a speech recording's"), std::string::npos) << m;
+}
+
 // The first half of a file, as a cut-off download or copy leaves it.
 fs::path write_first_half(const fs::path& whole, const fs::path& cut) {
   std::ifstream in(whole, std::ios::binary);
