@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -13,6 +14,14 @@
 
 namespace speechface::hmm {
 namespace {
+
+// Bounds on the counts a model file declares: generous for any HTK model (25-100 dims,
+// 3-7 states, up to hundreds of mixtures), small enough that no count becomes an absurd
+// allocation before the data that should follow it is found missing.
+constexpr int kMaxCount = 10000000;
+constexpr int kMaxVectorSize = 4096;
+constexpr int kMaxStates = 1000;
+constexpr int kMaxMixtures = 65536;
 
 struct Token {
   enum Kind { kEnd, kKeyword, kMacro, kWord } kind = kEnd;
@@ -58,10 +67,14 @@ class Lexer {
     advance();
     return v;
   }
-  int expect_int(const std::string& what, int min_value) {
+  // An integer in [min_value, max_value]: the bound keeps a hostile count (a vector size of
+  // 2.5e9, a 10^6-state model) from becoming an allocation, and the range check comes before
+  // the conversion, which is undefined for values an int cannot hold.
+  int expect_int(const std::string& what, int min_value, int max_value = kMaxCount) {
     const Token t = current_;
     const double v = expect_number(what);
-    if (v != static_cast<double>(static_cast<int>(v)) || v < min_value) fail(t, what);
+    if (!(v >= min_value && v <= max_value) || v != std::floor(v))
+      fail(t, what + " in " + std::to_string(min_value) + ".." + std::to_string(max_value));
     return static_cast<int>(v);
   }
 
@@ -186,10 +199,10 @@ class Parser {
       if (t.text == "STREAMINFO") {
         const Token at = lex_.peek();
         if (lex_.expect_int("a stream count", 1) != 1) lex_.fail(at, "a single stream (1)");
-        set_dimension(lex_.expect_int("the stream's vector size", 1), at);
+        set_dimension(lex_.expect_int("the stream's vector size", 1, kMaxVectorSize), at);
       } else if (t.text == "VECSIZE") {
         const Token at = lex_.peek();
-        set_dimension(lex_.expect_int("a vector size", 1), at);
+        set_dimension(lex_.expect_int("a vector size", 1, kMaxVectorSize), at);
       } else if (t.text == "HMMSETID") {
         lex_.expect_word("an HMM set identifier");
       } else if (t.text == "DIAGC" || t.text == "NULLD" || t.text == "INVDIAGC") {
@@ -210,7 +223,7 @@ class Parser {
 
   Eigen::VectorXd vector() {
     const Token at = lex_.peek();
-    const int n = lex_.expect_int("a vector size", 1);
+    const int n = lex_.expect_int("a vector size", 1, kMaxVectorSize);
     if (n != dimension_) lex_.fail(at, "vector size " + std::to_string(dimension_) + " (from <VECSIZE>)");
     Eigen::VectorXd v(n);
     for (int i = 0; i < n; ++i) v[i] = lex_.expect_number("a number (" + std::to_string(n) + " expected)");
@@ -224,7 +237,7 @@ class Parser {
       return set_.transitions().at(lookup(shared_transitions_, t)).probs;
     }
     lex_.expect_keyword("TRANSP");
-    const int n = lex_.expect_int("a matrix size", 3);
+    const int n = lex_.expect_int("a matrix size", 3, kMaxStates);
     Eigen::MatrixXd a(n, n);
     for (int r = 0; r < n; ++r)
       for (int c = 0; c < n; ++c) a(r, c) = lex_.expect_number("a transition probability");
@@ -260,7 +273,7 @@ class Parser {
     int declared = 1;
     if (lex_.at_keyword("NUMMIXES")) {
       lex_.next();
-      declared = lex_.expect_int("a mixture count", 1);
+      declared = lex_.expect_int("a mixture count", 1, kMaxMixtures);
     }
     if (lex_.at_keyword("SWEIGHTS")) lex_.fail(lex_.peek(), "a single-stream state (no <SWEIGHTS>)");
     if (declared == 1 && !lex_.at_keyword("MIXTURE")) {
@@ -271,7 +284,7 @@ class Parser {
     while (lex_.at_keyword("MIXTURE")) {
       lex_.next();
       const Token at = lex_.peek();
-      const int index = lex_.expect_int("a mixture index", 1);
+      const int index = lex_.expect_int("a mixture index", 1, kMaxMixtures);
       if (index > declared) lex_.fail(at, "a mixture index up to <NUMMIXES> " + std::to_string(declared));
       gmm.weights.push_back(lex_.expect_number("a mixture weight"));
       gmm.components.push_back(mixture_or_macro());
@@ -289,14 +302,14 @@ class Parser {
     lex_.expect_keyword("BEGINHMM");
     global_options();
     lex_.expect_keyword("NUMSTATES");
-    const int n = lex_.expect_int("a state count (at least 3)", 3);
+    const int n = lex_.expect_int("a state count (at least 3)", 3, kMaxStates);
     HmmModel model;
     model.name = name;
     model.states.assign(static_cast<std::size_t>(n - 2), -1);
     while (lex_.at_keyword("STATE")) {
       lex_.next();
       const Token st = lex_.peek();
-      const int index = lex_.expect_int("a state number", 2);
+      const int index = lex_.expect_int("a state number", 2, kMaxStates);
       if (index > n - 1) lex_.fail(st, "a state number from 2 to " + std::to_string(n - 1));
       int pool = -1;
       if (lex_.peek().kind == Token::kMacro && lex_.peek().text == "s") {

@@ -155,5 +155,15 @@ TEST(Mmf, BadInputNamesTheLineAndWhatWasExpected) {
   EXPECT_THROW(read_mmf("/nonexistent/hmmdefs"), Error);
 }
 
+// Inputs the fuzzer found (tests/fuzz/regressions/mmf/, docs/reliability.md), each now a
+// clear error instead of undefined behaviour or an absurd allocation.
+TEST(Mmf, FuzzFindingsAreClearErrors) {
+  const std::filesystem::path dir = std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "tests/fuzz/regressions/mmf";
+  // <STREAMINFO> 1 25028650e+02: a vector size beyond int was converted unchecked (UBSan).
+  const std::string m = testing::error_message([&] { read_mmf(dir / "vecsize_beyond_int.mmf"); });
+  EXPECT_NE(m.find("vecsize_beyond_int.mmf:2:"), std::string::npos) << m;
+  EXPECT_NE(m.find("the stream's vector size in 1..4096"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace speechface::hmm
