@@ -201,7 +201,8 @@ TEST(EndToEnd, TheDemoSceneFramesTheWholeHead) {
   probe.reset();
   scene::Scene scene = scene::load_scene(kSource / "scenes/demo.toml");
   testing::TempDir dir;
-  scene.animation = {};
+  scene.animation.audio.clear();  // constant face states below, no speech
+  scene.animation.file.clear();
   scene.output.folder = dir.path();
   scene.render.width = 160;
   scene.render.height = 90;
