@@ -80,12 +80,8 @@ scene::Scene load_render_scene(const fs::path& path) {
   scene::Scene scene = scene::load_scene(path);
   const std::string& method = scene.animation.method;
   const std::vector<std::string> names = face::method_names();
-  if (!method.empty() && std::find(names.begin(), names.end(), method) == names.end()) {
-    std::string list;
-    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw Error(scene.animation.method_place, "[animation] method: expected one of " + list + ", got \"" + method +
-                                                  "\"" + did_you_mean(method, names));
-  }
+  if (!method.empty() && std::find(names.begin(), names.end(), method) == names.end())
+    throw Error(scene.animation.method_place, "[animation] method: " + expected_one_of(method, names));
   return scene;
 }
 

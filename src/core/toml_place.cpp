@@ -36,4 +36,10 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
+std::string expected_one_of(std::string_view value, const std::vector<std::string>& allowed) {
+  std::string list;
+  for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  return "expected one of " + list + ", got \"" + std::string(value) + "\"" + did_you_mean(value, allowed);
+}
+
 }  // namespace speechface

@@ -30,9 +30,6 @@ std::string lower(std::string_view s) {
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
 }
-}  // namespace
-
-namespace {
 
 // What no capture system writes, whatever the format allows: refused with the reason, so a
 // damaged or hostile file never reaches resampling (a rate of 1e30 Hz) or training (an

@@ -68,11 +68,7 @@ class Fields {
   std::string choice(std::string_view key, const std::string& fallback, const std::vector<std::string>& allowed) {
     const toml::node* n = node(key);
     const std::string v = string(key, fallback);
-    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(*n, key, "expected one of " + list + ", got \"" + v + "\"" + suggestion(v, allowed));
-    }
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(*n, key, expected_one_of(v, allowed));
     return v;
   }
   fs::path path(std::string_view key) {
