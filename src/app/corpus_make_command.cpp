@@ -27,6 +27,7 @@ struct CorpusMakeArgs {
   bool sentences = false;
   bool force = false;
   std::string variation = "none";
+  std::string model = "cohen-massaro";
   int repeats = 1;
   std::filesystem::path audio_from, hmm;
 };
@@ -90,6 +91,11 @@ void add_corpus_make_command(CLI::App& corpus) {
                   "timing (docs/corpus-model.md)")
       ->check(CLI::IsMember({"none", "speech"}))
       ->capture_default_str();
+  cmd->add_option("--model", args->model,
+                  "Coarticulation model moving the markers: cohen-massaro (dominance functions) or ohman (vowel-to-vowel "
+                  "carrier + superposed consonants + second-order dynamics; docs/corpus-model.md)")
+      ->check(CLI::IsMember({"cohen-massaro", "ohman"}))
+      ->capture_default_str();
   cmd->add_option("--repeat", args->repeats, "Tokens of every training prompt")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_option("--audio-from", args->audio_from,
                   "Recorded speech instead of espeak-ng: DIR/wav/*.wav + DIR/phones/*.txt (e.g. ../shared/data/ljspeech)")
@@ -106,6 +112,7 @@ void add_corpus_make_command(CLI::App& corpus) {
     options.force = args->force;
     options.variation = args->variation;
     options.repeats = args->repeats;
+    options.model = corpus::coarticulation_model(args->model);
     const auto t0 = std::chrono::steady_clock::now();
     corpus::CorpusSummary s;
     if (!args->audio_from.empty()) {

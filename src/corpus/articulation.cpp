@@ -5,10 +5,16 @@
 #include <array>
 #include <cmath>
 
-#include "corpus/articulation_targets.h"
+#include "core/error.h"
+#include "corpus/articulation_gestures.h"
 #include "corpus/generate_random.h"
 
 namespace speechface::corpus {
+
+using detail::as_array;
+using detail::from_array;
+using detail::Gesture;
+using detail::kParams;
 
 namespace {
 
@@ -29,30 +35,18 @@ constexpr int kFaceMarkerCount = kHead1;
 constexpr std::array<double, kMarkerCount> kJawWeight = {
     0.0, 1.0, 0.5, 0.0, 0.95, 0.1, 0.5, 1.0, 0.3, 0.9, 0.03, 0.75, 0.0, 0.0, 0, 0, 0, 0};
 
-// The six parameters as an array, for the blending loop.
-constexpr int kParams = 6;
-std::array<double, kParams> as_array(const Articulation& a) {
-  return {a.jaw, a.lip_gap_mm, a.spread, a.round, a.labiodental, a.puff};
-}
-Articulation from_array(const std::array<double, kParams>& v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
+}  // namespace
 
-// One target in time: a phone (or half of a diphthong) with its dominance shape.
-struct Gesture {
-  double centre = 0;      // seconds
-  double half_width = 0;  // plateau half-width (silences), 0 for phones
-  std::array<double, kParams> target{};
-  std::array<double, kParams> alpha{};
-  double rate_before = 0;
-  double rate_after = 0;
-};
-
-std::vector<Gesture> gestures_of(Language language, const std::vector<TimedPhone>& phones, int sample_rate) {
+std::vector<Gesture> detail::gestures_of(Language language, const std::vector<TimedPhone>& phones, int sample_rate) {
   std::vector<Gesture> out;
   for (const TimedPhone& p : phones) {
     const detail::PhoneGesture& g = detail::phone_gesture(language, p.phone);
     const double start = static_cast<double>(p.start) / sample_rate;
     const double end = static_cast<double>(p.end) / sample_rate;
     Gesture base;
+    base.place = g.place;
+    base.start = start;
+    base.end = end;
     base.alpha = as_array(g.dominance);
     base.rate_before = g.rate_before;
     base.rate_after = g.rate_after;
@@ -78,6 +72,8 @@ std::vector<Gesture> gestures_of(Language language, const std::vector<TimedPhone
   }
   return out;
 }
+
+namespace {
 
 // Cohen-Massaro: D(t) = alpha * exp(-rate * tau), tau the time from the gesture's centre
 // (or plateau), rate the anticipatory one before the centre and the carry-over one after.
@@ -245,7 +241,7 @@ SpeakerFace make_speaker_face(uint64_t seed) {
 
 // Moves every gesture's target and centre by its token's draw, and scales the whole
 // utterance's gestures by its effort (around the rest posture: zero for every parameter).
-void vary(std::vector<Gesture>& gestures, const TokenVariation& v, uint64_t seed) {
+void detail::vary(std::vector<Gesture>& gestures, const TokenVariation& v, uint64_t seed) {
   detail::Rng rng(seed, 0x7a71a7);
   const double effort = std::max(0.3, 1.0 + v.effort_sd * rng.normal());
   for (Gesture& g : gestures) {
@@ -256,15 +252,20 @@ void vary(std::vector<Gesture>& gestures, const TokenVariation& v, uint64_t seed
     a.spread = std::clamp(effort * a.spread + v.shape_sd * rng.normal(), 0.0, 1.0);
     a.round = std::clamp(effort * a.round + v.shape_sd * rng.normal(), 0.0, 1.0);
     g.target = as_array(a);
-    g.centre += v.timing_sd_s * rng.normal();
+    const double shift = v.timing_sd_s * rng.normal();
+    g.centre += shift;
+    g.start += shift;
+    g.end += shift;
   }
 }
 
 std::vector<Articulation> articulate(Language language, const std::vector<TimedPhone>& phones,
                                      int sample_rate, const std::vector<double>& times,
-                                     const TokenVariation& variation, uint64_t variation_seed) {
-  std::vector<Gesture> gestures = gestures_of(language, phones, sample_rate);
-  if (variation.any()) vary(gestures, variation, variation_seed);
+                                     const TokenVariation& variation, uint64_t variation_seed,
+                                     CoarticulationModel model) {
+  std::vector<Gesture> gestures = detail::gestures_of(language, phones, sample_rate);
+  if (variation.any()) detail::vary(gestures, variation, variation_seed);
+  if (model == CoarticulationModel::ohman) return detail::superpose_ohman(gestures, times);
   std::vector<Articulation> out;
   out.reserve(times.size());
   for (double t : times) out.push_back(blend(gestures, t));
@@ -278,7 +279,7 @@ markers::MarkerData animate_face(Language language, const std::vector<TimedPhone
   const int frames = static_cast<int>(std::ceil(duration * options.rate - 1e-9));
   std::vector<double> times(static_cast<size_t>(frames));
   for (int f = 0; f < frames; ++f) times[static_cast<size_t>(f)] = f / options.rate;
-  const std::vector<Articulation> track = articulate(language, phones, sample_rate, times, options.variation, motion_seed);
+  const std::vector<Articulation> track = articulate(language, phones, sample_rate, times, options.variation, motion_seed, options.model);
 
   markers::MarkerData data;
   data.labels = face_marker_names();
@@ -303,6 +304,16 @@ markers::MarkerData animate_face(Language language, const std::vector<TimedPhone
     }
   }
   return data;
+}
+
+CoarticulationModel coarticulation_model(const std::string& name) {
+  if (name == "cohen-massaro") return CoarticulationModel::cohen_massaro;
+  if (name == "ohman") return CoarticulationModel::ohman;
+  throw Error("unknown coarticulation model '" + name + "' (expected cohen-massaro or ohman)");
+}
+
+std::string model_name(CoarticulationModel model) {
+  return model == CoarticulationModel::ohman ? "ohman" : "cohen-massaro";
 }
 
 }  // namespace speechface::corpus

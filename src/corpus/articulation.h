@@ -21,6 +21,17 @@ namespace speechface::corpus {
 using speechface::face_marker_names;
 using speechface::head_marker_names;
 
+// How the phones' targets combine in time (docs/corpus-model.md):
+// - cohen_massaro: every phone's target weighted by its dominance function (Cohen &
+//   Massaro 1993); all phones compete at every instant;
+// - ohman: a smooth vowel-to-vowel carrier with consonant gestures superposed on it where
+//   they specify a parameter (Ohman 1966/1967; Keating 1988's underspecified "windows"),
+//   driven through critically damped second-order articulators (Saltzman & Munhall 1989).
+enum class CoarticulationModel { cohen_massaro, ohman };
+// "cohen-massaro" or "ohman"; anything else throws Error naming the two.
+CoarticulationModel coarticulation_model(const std::string& name);
+std::string model_name(CoarticulationModel model);
+
 // The six articulatory parameters at one instant.
 struct Articulation {
   double jaw = 0;          // jaw opening, 0 closed .. 1 the speaker's widest speech opening
@@ -62,13 +73,15 @@ struct AnimationOptions {
   double noise_limit_mm = 0.15;    // measurement noise: normal, sigma = limit / 3, truncated
   bool head_motion = true;         // small rigid head motion applied to all markers
   TokenVariation variation;        // drawn from the motion seed
+  CoarticulationModel model = CoarticulationModel::cohen_massaro;
 };
 
 // The blended parameters at `times` (seconds) for `phones` whose sample ranges are at
 // `sample_rate`. Phones of an unknown symbol throw Error.
 std::vector<Articulation> articulate(Language language, const std::vector<TimedPhone>& phones,
                                      int sample_rate, const std::vector<double>& times,
-                                     const TokenVariation& variation = {}, uint64_t variation_seed = 0);
+                                     const TokenVariation& variation = {}, uint64_t variation_seed = 0,
+                                     CoarticulationModel model = CoarticulationModel::cohen_massaro);
 
 // Marker trajectories for an utterance of `duration_samples` at `sample_rate`: enough
 // frames to cover the audio (frames = ceil(duration * rate)). `motion_seed` draws the

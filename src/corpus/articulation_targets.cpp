@@ -34,8 +34,9 @@ PhoneGesture diphthong(Articulation first, Articulation second) {
 
 // A consonant: `target` matters where `dominance` is high; where it is low the
 // neighbouring vowels show through (the lips of /k/ in "key" vs "coo").
-PhoneGesture consonant(Articulation target, Articulation dominance, double rate = 30) {
+PhoneGesture consonant(Place place, Articulation target, Articulation dominance, double rate = 30) {
   PhoneGesture g;
+  g.place = place;
   g.target = target;
   g.dominance = dominance;
   g.rate_before = rate;
@@ -45,6 +46,7 @@ PhoneGesture consonant(Articulation target, Articulation dominance, double rate 
 
 PhoneGesture silence(double gap) {
   PhoneGesture g;
+  g.place = Place::silence;
   g.target = at(0, gap, 0, 0);
   g.dominance = at(2, 2, 2, 2, 2, 2);
   // Fast decay outside the pause: it holds the mouth closed, not the speech next to it.
@@ -59,26 +61,26 @@ PhoneGesture silence(double gap) {
 // far above any neighbour, so they close at the phone's centre whatever the context; it
 // decays fast (80/s) so the strong closure does not hold the next vowel's lips shut.
 PhoneGesture bilabial(double puff, double spread = 0) {
-  return consonant(at(0.15, -3, spread, 0, 0, puff), at(1, 40, 0.2, 0.2, 1, 3), 80);
+  return consonant(Place::bilabial, at(0.15, -3, spread, 0, 0, puff), at(1, 40, 0.2, 0.2, 1, 3), 80);
 }
-PhoneGesture labiodental() { return consonant(at(0.15, 2, 0.1, 0, 1), at(1, 15, 0.2, 0.2, 15, 1), 60); }
-PhoneGesture dental() { return consonant(at(0.2, 5, 0.3, 0), at(1, 2, 0.3, 0.2, 1, 1)); }
-PhoneGesture alveolar() { return consonant(at(0.2, 5, 0.3, 0.1), at(0.8, 0.3, 0.2, 0.2, 1, 1)); }
-PhoneGesture sibilant() { return consonant(at(0.12, 4, 0.5, 0.1), at(3, 1, 0.6, 0.2, 1, 1)); }
-PhoneGesture postalveolar(double round) { return consonant(at(0.15, 5, 0, round), at(2, 1, 2, 3, 1, 1)); }
-PhoneGesture velar() { return consonant(at(0.3, 6, 0.2, 0.1), at(0.5, 0.15, 0.1, 0.1, 1, 1)); }
-PhoneGesture glottal() { return consonant(at(0.4, 8, 0.2, 0.1), at(0.1, 0.1, 0.05, 0.05, 1, 1)); }
-PhoneGesture palatal(double spread) { return consonant(at(0.2, 5, spread, 0), at(0.8, 1, 1, 0.5, 1, 1)); }
-PhoneGesture rhotic() { return consonant(at(0.3, 6, 0, 0.6), at(0.6, 1, 1, 2, 1, 1)); }
-PhoneGesture labial_glide(double round) { return consonant(at(0.25, 3, 0, round), at(0.8, 5, 3, 8, 1, 1), 45); }
-PhoneGesture weak(Articulation target) { return consonant(target, at(0.2, 0.3, 0.2, 0.2, 1, 1)); }
+PhoneGesture labiodental() { return consonant(Place::labiodental, at(0.15, 2, 0.1, 0, 1), at(1, 15, 0.2, 0.2, 15, 1), 60); }
+PhoneGesture dental() { return consonant(Place::dental, at(0.2, 5, 0.3, 0), at(1, 2, 0.3, 0.2, 1, 1)); }
+PhoneGesture alveolar() { return consonant(Place::alveolar, at(0.2, 5, 0.3, 0.1), at(0.8, 0.3, 0.2, 0.2, 1, 1)); }
+PhoneGesture sibilant() { return consonant(Place::sibilant, at(0.12, 4, 0.5, 0.1), at(3, 1, 0.6, 0.2, 1, 1)); }
+PhoneGesture postalveolar(double round) { return consonant(Place::postalveolar, at(0.15, 5, 0, round), at(2, 1, 2, 3, 1, 1)); }
+PhoneGesture velar() { return consonant(Place::velar, at(0.3, 6, 0.2, 0.1), at(0.5, 0.15, 0.1, 0.1, 1, 1)); }
+PhoneGesture glottal() { return consonant(Place::glottal, at(0.4, 8, 0.2, 0.1), at(0.1, 0.1, 0.05, 0.05, 1, 1)); }
+PhoneGesture palatal(double spread) { return consonant(Place::palatal, at(0.2, 5, spread, 0), at(0.8, 1, 1, 0.5, 1, 1)); }
+PhoneGesture rhotic() { return consonant(Place::rhotic, at(0.3, 6, 0, 0.6), at(0.6, 1, 1, 2, 1, 1)); }
+PhoneGesture labial_glide(double round) { return consonant(Place::labial_glide, at(0.25, 3, 0, round), at(0.8, 5, 3, 8, 1, 1), 45); }
+PhoneGesture weak(Articulation target) { return consonant(Place::weak, target, at(0.2, 0.3, 0.2, 0.2, 1, 1)); }
 
 using Table = std::map<std::string, PhoneGesture, std::less<>>;
 
 Table english_table() {
   Table t;
   t["sil"] = silence(0.3);
-  t["sp"] = consonant(at(0.1, 1, 0, 0), at(0.5, 0.5, 0.5, 0.5, 1, 1), 25);
+  t["sp"] = consonant(Place::pause, at(0.1, 1, 0, 0), at(0.5, 0.5, 0.5, 0.5, 1, 1), 25);
   t["IY"] = vowel(at(0.20, 6, 0.9, 0));
   t["IH"] = vowel(at(0.30, 8, 0.6, 0));
   t["EH"] = vowel(at(0.50, 11, 0.5, 0));
@@ -116,7 +118,7 @@ Table english_table() {
 Table japanese_table() {
   Table t;
   t["sil"] = silence(0.3);
-  t["sp"] = consonant(at(0.1, 1, 0, 0), at(0.5, 0.5, 0.5, 0.5, 1, 1), 25);
+  t["sp"] = consonant(Place::pause, at(0.1, 1, 0, 0), at(0.5, 0.5, 0.5, 0.5, 1, 1), 25);
   // Japanese /u/ is compressed rather than rounded; /o/ is rounded.
   const std::pair<const char*, Articulation> vowels[] = {
       {"a", at(0.85, 13, 0.2, 0)}, {"i", at(0.25, 6, 0.7, 0)}, {"u", at(0.3, 5, 0.2, 0.2)},
@@ -132,7 +134,7 @@ Table japanese_table() {
   t["by"] = bilabial(0.7, 0.4);
   t["my"] = bilabial(0, 0.4);
   // /f/ is the bilabial fricative: lips close to a slit, slightly rounded, no teeth contact.
-  t["f"] = consonant(at(0.2, 1.5, 0, 0.3), at(1, 10, 0.5, 2, 1, 1), 60);
+  t["f"] = consonant(Place::bilabial, at(0.2, 1.5, 0, 0.3), at(1, 10, 0.5, 2, 1, 1), 60);
   for (const char* p : {"t", "d", "n", "r"}) t[p] = alveolar();
   for (const char* p : {"s", "z", "ts"}) t[p] = sibilant();
   for (const char* p : {"sh", "ch", "j"}) t[p] = postalveolar(0.35);

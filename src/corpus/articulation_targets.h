@@ -7,7 +7,15 @@
 
 namespace speechface::corpus::detail {
 
+// Where and how a phone is made: what the superposition model (articulation_ohman.cpp)
+// reads to decide which parameters a consonant specifies.
+enum class Place {
+  vowel, silence, pause, bilabial, labiodental, dental, alveolar, sibilant, postalveolar,
+  velar, glottal, palatal, rhotic, labial_glide, weak
+};
+
 struct PhoneGesture {
+  Place place = Place::vowel;
   Articulation target;      // where the phone drives each parameter
   Articulation dominance;   // how strongly (alpha of the dominance function), per parameter
   // A diphthong's second target; the phone's time is split between the two.

@@ -81,7 +81,7 @@ SpeechVariation speech_variation(const std::string& name) {
 
 GeneratedUtterance generate_utterance(Language language, const std::string& text,
                                       const SyntheticSpeaker& speaker_in, uint64_t utterance_seed,
-                                      const SpeechVariation& variation) {
+                                      const SpeechVariation& variation, CoarticulationModel model) {
   SyntheticSpeaker speaker = speaker_in;
   if (variation.rate_sd > 0) {
     detail::Rng rate(utterance_seed, 0x4a7e);
@@ -121,6 +121,7 @@ GeneratedUtterance generate_utterance(Language language, const std::string& text
 
   AnimationOptions animation;
   animation.variation = variation.tokens;
+  animation.model = model;
   out.markers = animate_face(language, out.phones, kCorpusSampleRate, total, speaker.face, utterance_seed, animation);
   return out;
 }
@@ -227,7 +228,7 @@ CorpusSummary make_corpus(const CorpusMakeOptions& options) {
         const std::string token = r == 0 ? name : name + "_" + std::to_string(r + 1);
         const uint64_t key = stream * 100'000 + static_cast<uint64_t>(i) + 1'000'000ull * static_cast<uint64_t>(r);
         const uint64_t utterance_seed = detail::Rng(options.seed, key).next();
-        const GeneratedUtterance utt = generate_utterance(options.language, prompt.text, speaker, utterance_seed, variation);
+        const GeneratedUtterance utt = generate_utterance(options.language, prompt.text, speaker, utterance_seed, variation, options.model);
         summary.audio_seconds += write_utterance(options.out, token, utt.samples, utt.phones, utt.markers);
         list += token + "\n";
       }
@@ -242,10 +243,12 @@ CorpusSummary make_corpus(const CorpusMakeOptions& options) {
           << ", rate " << speaker.voice.rate_wpm << " wpm, pitch " << speaker.voice.pitch << ", range "
           << speaker.voice.pitch_range << "; seed " << options.seed << "; " << what
           << (options.variation == "none" ? "" : "; variation " + options.variation)
+          << (options.model == CoarticulationModel::cohen_massaro ? "" : "; coarticulation " + model_name(options.model))
           << (options.repeats > 1 ? "; " + std::to_string(options.repeats) + " tokens per training prompt" : "") << ".";
   write_corpus_files(options, train_list, test_list, comment.str(),
                      "generated-" + language_code(options.language) + "-seed" + std::to_string(options.seed) +
-                         (options.sentences ? "-sentences" : ""));
+                         (options.sentences ? "-sentences" : "") +
+                         (options.model == CoarticulationModel::cohen_massaro ? "" : "-" + model_name(options.model)));
   return summary;
 }
 
@@ -264,8 +267,10 @@ CorpusSummary make_corpus_from_recordings(const CorpusMakeOptions& options, cons
     const uint64_t motion_seed = detail::Rng(options.seed, 300'000 + static_cast<uint64_t>(i)).next();
     markers::MarkerData markers;
     try {
+      AnimationOptions animation;
+      animation.model = options.model;
       markers = animate_face(options.language, r.phones, kCorpusSampleRate, static_cast<int64_t>(r.samples.size()),
-                             face, motion_seed);
+                             face, motion_seed, animation);
     } catch (const Error& e) {
       throw Error(source + ": " + r.name + ": " + e.what());
     }

@@ -44,7 +44,8 @@ SpeechVariation speech_variation(const std::string& name);
 // the dither, the head motion and the marker noise.
 GeneratedUtterance generate_utterance(Language language, const std::string& text,
                                       const SyntheticSpeaker& speaker, uint64_t utterance_seed,
-                                      const SpeechVariation& variation = {});
+                                      const SpeechVariation& variation = {},
+                                      CoarticulationModel model = CoarticulationModel::cohen_massaro);
 
 // Mono 16-bit PCM WAV, written atomically (Error naming the file when it cannot be).
 void write_wav(const std::filesystem::path& path, const std::vector<int16_t>& samples, int rate);
@@ -62,6 +63,7 @@ struct CorpusMakeOptions {
   bool force = false;      // write into a folder that is not empty
   std::string variation = "none";  // speech_variation()
   int repeats = 1;         // tokens of every training prompt (each its own utterance)
+  CoarticulationModel model = CoarticulationModel::cohen_massaro;
 };
 
 struct CorpusSummary {

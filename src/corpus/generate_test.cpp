@@ -304,7 +304,8 @@ TEST(CorpusMake, SentencesMakeACorpusWithPausesLabelled) {
 
 // Coarticulation, on the model itself (no noise, no head motion): the same phone in two
 // contexts, before and after, gives different marker positions at its centre.
-markers::MarkerData animate(const std::vector<std::string>& phones, const std::vector<double>& durations) {
+markers::MarkerData animate(const std::vector<std::string>& phones, const std::vector<double>& durations,
+                            CoarticulationModel model) {
   std::vector<TimedPhone> timed;
   int64_t t = 0;
   for (size_t i = 0; i < phones.size(); ++i) {
@@ -313,36 +314,67 @@ markers::MarkerData animate(const std::vector<std::string>& phones, const std::v
     t += d;
   }
   return animate_face(Language::english, timed, 16000, t, average_speaker_face(), 1,
-                      {.noise_limit_mm = 0, .head_motion = false});
+                      {.noise_limit_mm = 0, .head_motion = false, .model = model});
 }
 
+// Both coarticulation models must show what coarticulation is; each test runs on both.
+constexpr CoarticulationModel kModels[] = {CoarticulationModel::cohen_massaro, CoarticulationModel::ohman};
+
 TEST(ArticulatoryModel, CoarticulatesWithTheFollowingPhone) {
-  // /k/ (0.65 - 0.73 s) before /i/ has spread corners, before /u/ rounded, protruded lips.
-  const markers::MarkerData aki = animate({"sil", "AH", "K", "IY", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3});
-  const markers::MarkerData aku = animate({"sil", "AH", "K", "UW", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3});
-  const int f = 69;
-  EXPECT_GT(marker(aki, f, "lip_corner").x() - marker(aku, f, "lip_corner").x(), 2.0) << "corner of /k/";
-  EXPECT_GT(marker(aku, f, "lip_upper").z() - marker(aki, f, "lip_upper").z(), 1.0) << "protrusion of /k/";
+  for (CoarticulationModel model : kModels) {
+    SCOPED_TRACE(model_name(model));
+    // /k/ (0.65 - 0.73 s) before /i/ has spread corners, before /u/ rounded, protruded lips.
+    const markers::MarkerData aki = animate({"sil", "AH", "K", "IY", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3}, model);
+    const markers::MarkerData aku = animate({"sil", "AH", "K", "UW", "sil"}, {0.5, 0.15, 0.08, 0.2, 0.3}, model);
+    const int f = 69;
+    EXPECT_GT(marker(aki, f, "lip_corner").x() - marker(aku, f, "lip_corner").x(), 2.0) << "corner of /k/";
+    EXPECT_GT(marker(aku, f, "lip_upper").z() - marker(aki, f, "lip_upper").z(), 1.0) << "protrusion of /k/";
+  }
 }
 
 TEST(ArticulatoryModel, CoarticulatesWithThePrecedingPhone) {
-  // /k/ (0.70 - 0.78 s) after /i/ vs after /u/, the same /a/ after it.
-  const markers::MarkerData ika = animate({"sil", "IY", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
-  const markers::MarkerData uka = animate({"sil", "UW", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
-  const int f = 74;
-  EXPECT_GT(marker(ika, f, "lip_corner").x() - marker(uka, f, "lip_corner").x(), 1.0) << "corner of /k/";
-  // Context shows less where the phone itself rules: the lips of /b/ close in both.
-  const markers::MarkerData iba = animate({"sil", "IY", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
-  const markers::MarkerData uba = animate({"sil", "UW", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3});
-  EXPECT_LT(lip_distance(iba, f), 0.5);
-  EXPECT_LT(lip_distance(uba, f), 0.5);
+  for (CoarticulationModel model : kModels) {
+    SCOPED_TRACE(model_name(model));
+    // /k/ (0.70 - 0.78 s) after /i/ vs after /u/, the same /a/ after it.
+    const markers::MarkerData ika = animate({"sil", "IY", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3}, model);
+    const markers::MarkerData uka = animate({"sil", "UW", "K", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3}, model);
+    const int f = 74;
+    EXPECT_GT(marker(ika, f, "lip_corner").x() - marker(uka, f, "lip_corner").x(), 1.0) << "corner of /k/";
+    // Context shows less where the phone itself rules: the lips of /b/ close in both.
+    const markers::MarkerData iba = animate({"sil", "IY", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3}, model);
+    const markers::MarkerData uba = animate({"sil", "UW", "B", "AH", "sil"}, {0.5, 0.2, 0.08, 0.15, 0.3}, model);
+    EXPECT_LT(lip_distance(iba, f), 0.5);
+    EXPECT_LT(lip_distance(uba, f), 0.5);
+  }
 }
 
 TEST(ArticulatoryModel, BilabialClosesEvenBetweenOpenVowels) {
-  const markers::MarkerData m = animate({"sil", "AA", "B", "AA", "sil"}, {0.5, 0.15, 0.06, 0.15, 0.3});
-  EXPECT_LT(lip_distance(m, 68), 0.5) << "centre of /b/ in /aba/";
-  EXPECT_GT(lip_distance(m, 57), 8.0) << "centre of the first /a/";
-  EXPECT_LT(lip_distance(m, 20), 0.5) << "the closed mouth of the silence";
+  for (CoarticulationModel model : kModels) {
+    SCOPED_TRACE(model_name(model));
+    const markers::MarkerData m = animate({"sil", "AA", "B", "AA", "sil"}, {0.5, 0.15, 0.06, 0.15, 0.3}, model);
+    EXPECT_LT(lip_distance(m, 68), 0.5) << "centre of /b/ in /aba/";
+    EXPECT_GT(lip_distance(m, 57), 8.0) << "centre of the first /a/";
+    EXPECT_LT(lip_distance(m, 20), 0.5) << "the closed mouth of the silence";
+  }
+}
+
+TEST(ArticulatoryModel, TheModelsDiffer) {
+  // The same phones through the two models: both plausible, not the same motion. Ohman's
+  // carrier interpolates the lips through an unspecified /h/ ("ahu": rounding already
+  // under way in the /h/), and its second-order articulators cannot jump.
+  const std::vector<std::string> phones = {"sil", "AA", "HH", "UW", "sil"};
+  const std::vector<double> durations = {0.5, 0.15, 0.08, 0.2, 0.3};
+  const markers::MarkerData dominance = animate(phones, durations, CoarticulationModel::cohen_massaro);
+  const markers::MarkerData ohman = animate(phones, durations, CoarticulationModel::ohman);
+  double largest = 0;
+  for (int f = 0; f < dominance.frames; ++f)
+    largest = std::max(largest, (marker(dominance, f, "lip_corner") - marker(ohman, f, "lip_corner")).norm());
+  EXPECT_GT(largest, 0.5) << "two theories, two motions";
+  // Frame-to-frame speed of the lower lip stays below what lips do (about 200 mm/s).
+  for (int f = 1; f < ohman.frames; ++f)
+    EXPECT_LT((marker(ohman, f, "lip_lower") - marker(ohman, f - 1, "lip_lower")).norm(), 2.5) << "frame " << f;
+  EXPECT_EQ(coarticulation_model("ohman"), CoarticulationModel::ohman);
+  EXPECT_THROW(coarticulation_model("massaro"), Error);
 }
 
 TEST(ArticulatoryModel, TokensOfAWordVaryButClosuresStayShut) {
