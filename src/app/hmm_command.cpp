@@ -57,24 +57,24 @@ struct AdaptOptions {
   int threads = 0;
 };
 
-// HTK label times: 100 ns units, 10 ms frames.
-constexpr int64_t kFrameUnits = 100000;
-
 // State-level labels: one line per run of frames in the same state of the same phone.
+// Times at the frames' window centres (hmm::label_time_at_frame).
 std::vector<hmm::Label> state_labels(const hmm::HmmSet& set, const hmm::DecodedPath& path, bool states) {
   std::vector<hmm::Label> out;
+  const int frames = static_cast<int>(path.frames.size());
+  auto at = [frames](int frame) { return hmm::label_time_at_frame(frame, frames); };
   for (const hmm::PhoneSegment& p : path.phones) {
     const std::string& name = set.model_name(p.model);
     if (!states) {
-      out.push_back({p.begin * kFrameUnits, p.end * kFrameUnits, name, -1});
+      out.push_back({at(p.begin), at(p.end), name, -1});
       continue;
     }
     for (int t = p.begin; t < p.end; ++t) {
       const int s = path.frames[static_cast<std::size_t>(t)].state;
       if (t == p.begin || path.frames[static_cast<std::size_t>(t - 1)].state != s)
-        out.push_back({t * kFrameUnits, (t + 1) * kFrameUnits, name, s});
+        out.push_back({at(t), at(t + 1), name, s});
       else
-        out.back().end = (t + 1) * kFrameUnits;
+        out.back().end = at(t + 1);
     }
   }
   return out;

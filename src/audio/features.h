@@ -75,8 +75,8 @@ RecordingFeatures read_features(const std::filesystem::path& path, const Feature
 // 100 Hz face markers are matched to).
 double frame_time(int t);
 // The frame whose centre is nearest to `seconds` (0 before the first centre), so
-// frame_at_time(frame_time(t)) == t. HTK label times follow HTK's own convention instead:
-// frame t is [t*100000, (t+1)*100000) in 100 ns units (see docs/features.md).
+// frame_at_time(frame_time(t)) == t. Label times map to frames by the same centres
+// (hmm::frame_at_label_time), not by HTK's [t, t + 1) x 10 ms (see docs/features.md).
 int frame_at_time(double seconds);
 
 }  // namespace speechface::audio

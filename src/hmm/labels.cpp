@@ -8,6 +8,8 @@
 #include <optional>
 #include <sstream>
 
+#include "audio/audio.h"
+#include "audio/features.h"
 #include "core/atomic_file.h"
 #include "core/file.h"
 #include "core/error.h"
@@ -394,6 +396,25 @@ std::string fold_stress(std::string_view phone) {
     phone.remove_suffix(1);
   }
   return std::string(phone);
+}
+
+// One frame shift and the window's half length in HTK units (100 ns): 10 ms and 16 ms.
+constexpr int64_t kShiftUnits = 100000;
+constexpr int64_t kCentreUnits = static_cast<int64_t>(audio::kFrameLength) * 10000000 / (2 * audio::kSampleRate);
+
+int frame_at_label_time(int64_t units) {
+  // The first frame t with t * shift + centre >= T.
+  const int64_t after_first_centre = units - kCentreUnits;
+  if (after_first_centre <= 0) return 0;
+  return static_cast<int>((after_first_centre + kShiftUnits - 1) / kShiftUnits);
+}
+
+int64_t label_time_at_frame(int frame, int frames) {
+  if (frame <= 0) return 0;
+  // The last frame's centre lies past the end of the audio (it is mostly zero padding), so
+  // no boundary is written after the end: times stay ordered and inside the recording.
+  const int64_t end = static_cast<int64_t>(frames) * kShiftUnits;
+  return std::min(end, static_cast<int64_t>(frame) * kShiftUnits + kCentreUnits - kShiftUnits / 2);
 }
 
 }  // namespace speechface::hmm

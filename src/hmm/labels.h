@@ -26,6 +26,18 @@ std::vector<Label> read_htk_lab(const std::filesystem::path& path);
 // state, "start end sN" after), or "name" lines for labels without times; atomically.
 void write_htk_lab(const std::filesystem::path& path, const std::vector<Label>& labels);
 
+// Label times <-> feature frames. A frame belongs to the phone in which its analysis
+// window's centre lies (audio::frame_time: t * 10 ms + 16 ms, the same instant face markers
+// are matched to), so a boundary at time T starts at the first frame whose centre is at or
+// after T, and a boundary before frame b is written half-way between the centres of frames
+// b - 1 and b (b * 10 ms + 11 ms). HTK itself uses frame t = [t, t + 1) x 10 ms, which puts
+// acoustic boundaries 11 ms early (docs/benchmarks.md, "Boundaries"); a label written here
+// and read back gives the same frames.
+int frame_at_label_time(int64_t units);
+// Frame 0 is time 0; no time is after frames x 10 ms (the end of the audio), so a boundary
+// before the last frame is written at the end.
+int64_t label_time_at_frame(int frame, int frames);
+
 // Praat TextGrid, long ("ooTextFile" with item [n]: ...) or short text format. Reads the
 // interval tier named "phones" (or the first interval tier whose name contains "phone");
 // empty intervals become "sil". Times are converted to HTK units.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -39,6 +40,22 @@ TEST(HtkLab, PhoneLevelRoundTrip) {
   write_htk_lab(path, labels);
   EXPECT_EQ(slurp(path), "0 2500000 sil\n2500000 3100000 HH\n3100000 4000000 AH0\n4000000 4000000 sp\n4000000 9000000 sil\n");
   EXPECT_EQ(read_htk_lab(path), labels);
+}
+
+TEST(LabelTimes, FramesAreMatchedByTheirWindowCentres) {
+  // Frame t's window (32 ms) is centred at 10 t + 16 ms: a phone starting at 200 ms starts
+  // at frame 19 (centre 206 ms; frame 18's centre is 196 ms, still in the phone before).
+  EXPECT_EQ(frame_at_label_time(2000000), 19);
+  EXPECT_EQ(frame_at_label_time(1960000), 18);
+  EXPECT_EQ(frame_at_label_time(1960001), 19);
+  EXPECT_EQ(frame_at_label_time(0), 0);
+  EXPECT_EQ(frame_at_label_time(100000), 0);
+  // Written boundaries sit half-way between two centres and read back to the same frame.
+  EXPECT_EQ(label_time_at_frame(19, 100), 2010000);
+  for (int b = 0; b <= 100; ++b) EXPECT_EQ(frame_at_label_time(label_time_at_frame(b, 100)), std::min(b, 99)) << b;
+  EXPECT_EQ(label_time_at_frame(100, 100), 10000000) << "the end of the audio";
+  EXPECT_EQ(label_time_at_frame(0, 100), 0);
+  for (int b = 1; b <= 100; ++b) EXPECT_LE(label_time_at_frame(b - 1, 100), label_time_at_frame(b, 100)) << "ordered";
 }
 
 TEST(HtkLab, UntimedRoundTrip) {

@@ -48,8 +48,9 @@ TEST(TrainingData, ReadsAudioAndTimedLabels) {
   EXPECT_EQ(data[0].features.cols(), 25);
   EXPECT_NEAR(static_cast<double>(data[0].features.rows()), 100.0, 1.0);
   ASSERT_EQ(data[0].segments.size(), 3u);
-  EXPECT_EQ(data[0].segments[1].first, 20);  // HTK: frame t = [t, t+1) x 10 ms
-  EXPECT_EQ(data[0].segments[1].second, 60);
+  // The first frames whose window centres (10 t + 16 ms) are at or after 0.2 s and 0.6 s.
+  EXPECT_EQ(data[0].segments[1].first, 19);
+  EXPECT_EQ(data[0].segments[1].second, 59);
   EXPECT_NEAR(static_cast<double>(data[1].features.rows()), 50.0, 1.0);  // resampled from 8 kHz
 }
 
@@ -67,7 +68,8 @@ TEST(TrainingData, LabelsLongerThanTheAudioAreAnError) {
   } catch (const Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("u1.lab"), std::string::npos) << m;
-    EXPECT_NE(m.find("the labels end at frame 200"), std::string::npos) << m;
+    EXPECT_NE(m.find("the labels end at 2.00 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("has only 50 frames (0.50 s)"), std::string::npos) << m;
   }
   folder.add("u9", dir.path() / "wav/u9.wav", dir.path() / "lab/u1.lab");
   EXPECT_THROW(load_utterances(folder), Error);  // u9 has no audio
