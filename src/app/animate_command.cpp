@@ -30,6 +30,7 @@ struct AnimateArgs {
   fs::path text_file;
   std::string language = "en";
   std::string adapt = pipeline::kDefaultAdaptation;
+  bool word_pauses = pipeline::kDefaultWordPauses;
 };
 
 void animate(const AnimateArgs& a) {
@@ -41,7 +42,7 @@ void animate(const AnimateArgs& a) {
   const std::string script = script_text(a.text, a.text_file);
   if (!script.empty() || !a.text_file.empty()) {
     try {
-      options.script_phones = pipeline::phones_of_text(script, a.language);
+      options.script_phones = pipeline::phones_of_text(script, a.language, a.word_pauses);
     } catch (const Error& e) {
       throw Error((a.text_file.empty() ? std::string("--text") : a.text_file.string()) + ": " + e.what());
     }
@@ -72,7 +73,7 @@ void animate_speech(const fs::path& wav, const fs::path& model, const std::strin
   options.method = method;
   options.fps = fps;
   options.speaker.adaptation = pipeline::parse_adaptation(adapt.empty() ? pipeline::kDefaultAdaptation : adapt);
-  if (!script.empty()) options.script_phones = pipeline::phones_of_text(script, language);
+  if (!script.empty()) options.script_phones = pipeline::phones_of_text(script, language, pipeline::kDefaultWordPauses);
   pipeline::write_animation(out, pipeline::animate_file(wav, pipeline::load_model(model), options));
 }
 
@@ -111,6 +112,8 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("--text-file", a->text_file, "The script from a UTF-8 text file");
   cmd->add_option("--lang", a->language, "Language of the script (en, ja)")->check(CLI::IsMember({"en", "ja"}))
       ->capture_default_str();
+  cmd->add_flag("--word-pauses,!--no-word-pauses", a->word_pauses,
+                "With a script: allow a short pause between any two words, not only at punctuation (default on)");
   cmd->add_option("--adapt", a->adapt,
                   "Speaker adaptation of the recognition: on (VTLN + MLLR), vtln, mllr, off (docs/benchmarks.md)")
       ->check(CLI::IsMember(pipeline::adaptation_names()))

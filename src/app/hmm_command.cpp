@@ -16,7 +16,9 @@
 #include "hmm/labels.h"
 #include "hmm/phone_model.h"
 #include "hmm/training_data.h"
+#include "app/face_pipeline.h"
 #include "pipeline/corpus_speech.h"
+#include "pipeline/script.h"
 #include "pipeline/speaker.h"
 
 namespace speechface::app {
@@ -38,6 +40,13 @@ struct AlignOptions {
   fs::path model, data, out;
   std::string list = "train";
   int threads = 0;
+  std::string level = "state";
+  // Script mode: one recording and its text instead of a labelled corpus.
+  std::vector<fs::path> wavs;
+  std::string text;
+  fs::path text_file;
+  std::string language = "en";
+  bool word_pauses = pipeline::kDefaultWordPauses;
 };
 
 struct RecognizeOptions {
@@ -147,8 +156,37 @@ void adapt(const AdaptOptions& o) {
               report.log_likelihood_before, report.log_likelihood_after);
 }
 
+// `hmm align --text`: one recording against its script (espeak-ng's phones of the text),
+// with the same mismatch check as `animate --text`.
+void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
+  if (!o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
+  if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
+  const fs::path& wav = o.wavs.front();
+  const std::string text = script_text(o.text, o.text_file);
+  std::vector<std::string> phones;
+  try {
+    phones = pipeline::phones_of_text(text, o.language, o.word_pauses);
+  } catch (const Error& e) {
+    throw Error((o.text_file.empty() ? std::string("--text") : o.text_file.string()) + ": " + e.what());
+  }
+  const audio::RecordingFeatures speech = audio::read_features(wav);
+  pipeline::ScriptAlignment aligned;
+  try {
+    aligned = pipeline::align_script(model, speech.features, phones);
+  } catch (const Error& e) {
+    throw Error(wav.string() + ": " + e.what());
+  }
+  const fs::path lab = o.out / (wav.stem().string() + ".lab");
+  hmm::write_htk_lab(lab, state_labels(model.hmms, aligned.path, o.level == "state"));
+  std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame)\n", lab.c_str(), aligned.check.mean_gap,
+              aligned.check.worst_gap);
+}
+
 void align(const AlignOptions& o) {
   const hmm::PhoneModel model = hmm::load_phone_model(o.model);
+  if (!o.text.empty() || !o.text_file.empty()) return align_script(o, model);
+  if (o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV");
+  if (!o.wavs.empty()) throw Error("hmm align: WAV files are aligned with --text or --text-file; a corpus with --data");
   const hmm::UtteranceFiles folder = pipeline::find_speech(o.data, o.list);
   const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(folder, o.threads);
   Progress progress("hmm align", data.size(), "utterances");
@@ -159,7 +197,7 @@ void align(const AlignOptions& o) {
     } catch (const Error& e) {
       throw Error(u.name + ": " + e.what());
     }
-    hmm::write_htk_lab(o.out / (u.name + ".lab"), state_labels(model.hmms, path, true));
+    hmm::write_htk_lab(o.out / (u.name + ".lab"), state_labels(model.hmms, path, o.level == "state"));
     progress.advance();
   }
 }
@@ -207,12 +245,22 @@ void add_hmm_commands(CLI::App& hmm) {
   train_cmd->callback([t] { train(*t); });
 
   auto a = std::make_shared<AlignOptions>();
-  CLI::App* align_cmd = hmm.add_subcommand("align", "Forced alignment: state-level .lab for every utterance");
+  CLI::App* align_cmd = hmm.add_subcommand(
+      "align", "Forced alignment to .lab files: every utterance of a labelled corpus, or one WAV to its script");
   align_cmd->add_option("--model", a->model, "Model folder from `hmm train`")->required();
-  align_cmd->add_option("--data", a->data, "Corpus folder or wav/ + phones/ folder")->required();
+  align_cmd->add_option("--data", a->data, "Corpus folder or wav/ + phones/ folder");
   align_cmd->add_option("--out", a->out, "Folder for NAME.lab")->required();
   align_cmd->add_option("--list", a->list, "Corpus list to align: train or test")->capture_default_str();
   align_cmd->add_option("--threads", a->threads, "Feature threads (0: all cores)")->check(CLI::Range(0, 1024));
+  align_cmd->add_option("--level", a->level, "Label level")->check(CLI::IsMember({"state", "phone"}))->capture_default_str();
+  align_cmd->add_option("--text", a->text, "The script of the one WAV given (what is said)");
+  align_cmd->add_option("--text-file", a->text_file, "The script from a UTF-8 text file");
+  align_cmd->add_option("--lang", a->language, "Language of the script (en, ja)")
+      ->check(CLI::IsMember({"en", "ja"}))
+      ->capture_default_str();
+  align_cmd->add_flag("--word-pauses,!--no-word-pauses", a->word_pauses,
+                      "Allow a short pause between any two words, not only at punctuation (default on)");
+  align_cmd->add_option("wav", a->wavs, "With --text: the recording")->check(CLI::ExistingFile);
   align_cmd->callback([a] { align(*a); });
 
   auto d = std::make_shared<AdaptOptions>();

@@ -138,7 +138,7 @@ std::vector<TimedPhone> english_phones(const std::vector<Segment>& segments, con
     const int64_t n = static_cast<int64_t>(phones.size());
     for (int64_t k = 0; k < n; ++k)
       out.push_back({phones[static_cast<size_t>(k)], s.start + (s.end - s.start) * k / n,
-                     s.start + (s.end - s.start) * (k + 1) / n});
+                     s.start + (s.end - s.start) * (k + 1) / n, s.word_start && k == 0});
   }
   return out;
 }
@@ -164,7 +164,7 @@ std::vector<TimedPhone> japanese_phones(const std::vector<Segment>& segments, co
     const auto it = kJapaneseMap.find(s.name);
     if (it == kJapaneseMap.end())
       throw Error("espeak-ng phoneme '" + s.name + "' in \"" + text + "\" has no Japanese mapping");
-    base.push_back({it->second, s.start, s.end});
+    base.push_back({it->second, s.start, s.end, s.word_start});
     word_start.push_back(s.word_start);
   }
   std::vector<TimedPhone> out;

@@ -29,6 +29,7 @@ struct TimedPhone {
   std::string phone;
   int64_t start = 0;
   int64_t end = 0;
+  bool word_start = false;  // the first phone of a word (phones_from_espeak sets it)
 };
 
 // Maps espeak's phoneme events (times in its samples) to phones of `language`. An espeak

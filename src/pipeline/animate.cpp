@@ -36,22 +36,9 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   if (features.rows() > 0) {
     try {
       if (options.script_phones) {
-        // Pauses at punctuation are optional, and only where the recogniser has a pause model.
-        std::vector<std::string> script = *options.script_phones;
-        if (set.short_pause_model() < 0) std::erase(script, set.short_pause_name);
-        const std::vector<hmm::FrameState> aligned = hmm::force_align(set, features, script);
-        const std::vector<hmm::FrameState> recognised =
-            hmm::recognize(set, model.phones.bigram, features, model.phones.decode);
-        result.script_check = check_script(set, features, aligned, recognised, options.script_check);
-        if (!result.script_check.matches) {
-          char why[200];
-          std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
-                        "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
-                        result.script_check.break_time_s, result.script_check.worst_gap,
-                        options.script_check.max_window_gap);
-          throw Error(why);
-        }
-        path = to_state_path(set, aligned);
+        const ScriptAlignment aligned = align_script(model.phones, features, *options.script_phones, options.script_check);
+        result.script_check = aligned.check;
+        path = to_state_path(set, aligned.path.frames);
         result.source = "script";
       } else if (options.speaker.adaptation != Adaptation::off && !samples.empty()) {
         const SpeakerRecognition r = recognize_speaker(model.phones, samples, options.speaker);

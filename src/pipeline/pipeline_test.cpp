@@ -167,6 +167,37 @@ TEST(Script, EmptyOrUnpronounceableTextIsAnError) {
   EXPECT_EQ(std::vector<std::string>(phones.begin() + 1, phones.begin() + 4), (std::vector<std::string>{"M", "AE", "P"}));
 }
 
+TEST(Script, WordPausesSitBetweenWordsOnly) {
+  const std::vector<std::string> plain = phones_of_text("Map the mouth.", "en");
+  const std::vector<std::string> paused = phones_of_text("Map the mouth.", "en", true);
+  EXPECT_EQ(std::count(plain.begin(), plain.end(), "sp"), 0);
+  EXPECT_EQ(std::count(paused.begin(), paused.end(), "sp"), 2) << "one between each two of three words";
+  std::vector<std::string> without = paused;
+  std::erase(without, "sp");
+  EXPECT_EQ(without, plain) << "the same phones otherwise";
+  const auto first_pause = std::find(paused.begin(), paused.end(), "sp");
+  EXPECT_EQ(*(first_pause - 1), "P") << "after 'map'";
+  EXPECT_EQ(*(first_pause + 1), "DH") << "before 'the'";
+  // Japanese words too ("hashi o miru": three words).
+  const std::vector<std::string> ja = phones_of_text("はし を みる", "ja", true);
+  EXPECT_EQ(std::count(ja.begin(), ja.end(), "sp"), 2);
+}
+
+TEST_F(PipelineTest, AlignScriptGivesThePhonesOfTheScriptInOrder) {
+  const std::string utt = corpus_->test.front();
+  const auto speech = load_speech(*corpus_, {utt});
+  const ScriptAlignment a = align_script(model_->phones, speech.front().features, speech.front().phones);
+  ASSERT_EQ(a.path.frames.size(), static_cast<size_t>(speech.front().features.rows()));
+  std::vector<std::string> got, expected;
+  for (const hmm::PhoneSegment& p : a.path.phones)
+    if (model_->phones.hmms.model_name(p.model) != "sil") got.push_back(model_->phones.hmms.model_name(p.model));
+  for (const std::string& p : speech.front().phones)
+    if (p != "sil" && p != "sp") expected.push_back(p);
+  std::erase(got, "sp");
+  EXPECT_EQ(got, expected);
+  EXPECT_TRUE(a.check.matches);
+}
+
 TEST_F(PipelineTest, EvaluateReportsTheDefaultMethodAndEveryMethod) {
   const Evaluation e = evaluate(*model_, *corpus_);
   EXPECT_EQ(e.closed.names, corpus_->train);

@@ -1,16 +1,18 @@
 #include "pipeline/script.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "audio/features.h"
 #include "core/error.h"
 #include "corpus/espeak_speech.h"
 #include "corpus/generate_phones.h"
+#include "hmm/decode.h"
 #include "hmm/gmm.h"
 
 namespace speechface::pipeline {
 
-std::vector<std::string> phones_of_text(const std::string& text, const std::string& language) {
+std::vector<std::string> phones_of_text(const std::string& text, const std::string& language, bool word_pauses) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error("the script is empty");
   const corpus::Language lang = corpus::parse_language(language);
   corpus::EspeakVoice voice;
@@ -19,7 +21,10 @@ std::vector<std::string> phones_of_text(const std::string& text, const std::stri
   std::vector<std::string> phones{"sil"};
   try {
     const corpus::EspeakUtterance speech = corpus::synthesize_with_espeak(text, voice);
-    for (const corpus::TimedPhone& p : corpus::phones_from_espeak(lang, speech.phonemes, text)) phones.push_back(p.phone);
+    for (const corpus::TimedPhone& p : corpus::phones_from_espeak(lang, speech.phonemes, text)) {
+      if (word_pauses && p.word_start && phones.back() != "sil" && phones.back() != "sp") phones.emplace_back("sp");
+      phones.push_back(p.phone);
+    }
   } catch (const Error& e) {
     if (std::string(e.what()).find("no phonemes") != std::string::npos) throw Error(unpronounceable);
     throw;
@@ -61,6 +66,25 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
       out.matches = false;
       out.break_time_s = audio::frame_time(static_cast<int>(t));
     }
+  }
+  return out;
+}
+
+ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
+                             std::vector<std::string> script, const ScriptCheckOptions& options) {
+  const hmm::HmmSet& set = model.hmms;
+  // Pauses at punctuation are optional, and only where the recogniser has a pause model.
+  if (set.short_pause_model() < 0) std::erase(script, set.short_pause_name);
+  ScriptAlignment out;
+  out.path = hmm::force_align_path(set, features, script);
+  const std::vector<hmm::FrameState> recognised = hmm::recognize(set, model.bigram, features, model.decode);
+  out.check = check_script(set, features, out.path.frames, recognised, options);
+  if (!out.check.matches) {
+    char why[200];
+    std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
+                  "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
+                  out.check.break_time_s, out.check.worst_gap, options.max_window_gap);
+    throw Error(why);
   }
   return out;
 }

@@ -11,13 +11,21 @@
 
 #include "hmm/decode.h"
 #include "hmm/hmm_set.h"
+#include "hmm/phone_model.h"
 
 namespace speechface::pipeline {
 
 // The phones espeak-ng reads in `text` (UTF-8; numbers and punctuation as espeak reads
 // them; a pause at punctuation becomes "sp"), with "sil" at both ends. `language` en | ja.
-// Throws Error for an empty or unpronounceable text.
-std::vector<std::string> phones_of_text(const std::string& text, const std::string& language);
+// `word_pauses` puts an "sp" between any two words as well (a tee model: the alignment
+// may give it no frame). Throws Error for an empty or unpronounceable text.
+std::vector<std::string> phones_of_text(const std::string& text, const std::string& language,
+                                        bool word_pauses = false);
+
+// What `animate --text`, `hmm align --text` and scenes use: on 30 LJ Speech clips with their
+// own text the worst window's gap never rises with word pauses and falls on 5 (to 0 on 3),
+// and every one of 30 wrong texts is still refused (11.3-21.3 > 8; docs/benchmarks.md).
+inline constexpr bool kDefaultWordPauses = true;
 
 struct ScriptCheckOptions {
   // Median per-frame log-likelihood gap (recognised - aligned, nats) in a window above which
@@ -40,5 +48,16 @@ struct ScriptCheck {
 ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features,
                          const std::vector<hmm::FrameState>& aligned, const std::vector<hmm::FrameState>& recognised,
                          const ScriptCheckOptions& options = {});
+
+struct ScriptAlignment {
+  hmm::DecodedPath path;  // the state per feature frame, and the phones
+  ScriptCheck check;
+};
+
+// Force-aligns `features` to `script` (phones_of_text; its pauses are dropped where the set
+// has no pause model), then checks the path against free recognition. A script that does
+// not match throws Error saying from what time on and by how much.
+ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
+                             std::vector<std::string> script, const ScriptCheckOptions& options = {});
 
 }  // namespace speechface::pipeline
