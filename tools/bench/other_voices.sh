@@ -41,3 +41,11 @@ if "$sf" hmm recognize --help | grep -q -- --adapt; then
   echo "speechface, unsupervised adaptation:"; "$sf" hmm score --ref "$out/ref" --hyp "$out/adapted"
 fi
 echo "pocketsphinx allphone:"; "$sf" hmm score --ref "$out/ref" --hyp "$out/sphinx"
+# The lip-sync cost of recognition: the animation from audio alone (adapted, animate's
+# default) against the one from the script, mean per-marker distance over frames (mm).
+echo "lip-sync cost, audio alone vs script (mean marker / lip marker distance, mm):"
+for wav in "$out"/wav/*.wav; do
+  name=$(basename "$wav" .wav)
+  "$sf" animate "$wav" --model "$model" --out "$out/$name.audio.json" > /dev/null 2>&1
+  echo "  $name: $(python3 "$(dirname "$0")/lipsync_cost.py" "$model/face.json" "$out/$name.audio.json" "$out/$name.json")"
+done
