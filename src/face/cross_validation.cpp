@@ -124,6 +124,15 @@ MethodSelection select_method(const PcaFaceBasis& pca, const std::vector<Aligned
   const CvCandidate* best_mge = uses_generation_means(selected) ? best : best_of(true);
   out.shrinkage = best_shrunk ? best_shrunk->shrinkage : 0.0;
   out.ridge = best_mge ? best_mge->ridge : 0.0;
+  // And each *-map method its own best: one tau for all let sv-map-mlpg's preference for a
+  // weak prior (3 frames) decide psv-map's too, whose held-out optimum was 30 on English.
+  std::map<std::string, const CvCandidate*> best_per_method;
+  for (const CvCandidate& c : out.candidates) {
+    if (!uses_shrinkage(parse_method(c.method))) continue;
+    const CvCandidate*& b = best_per_method[c.method];
+    if (!b || c.error_mm < b->error_mm) b = &c;
+  }
+  for (const auto& [method, c] : best_per_method) out.method_shrinkage[method] = c->shrinkage;
   return out;
 }
 

@@ -7,6 +7,7 @@
 // none qualifies). docs/face-model.md says why these candidates.
 #pragma once
 #include <Eigen/Core>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct CvCandidate {
 struct MethodSelection {
   std::string method;  // the selected one; empty: no selection recorded (older models)
   double shrinkage = 0, ridge = 0;
+  std::map<std::string, double> method_shrinkage;  // every *-map method at its CV-best shrinkage
   int folds = 0;
   double error_mm = 0, closure_mm = -1;  // the selected candidate's CV estimate
   std::vector<CvCandidate> candidates;

@@ -117,7 +117,8 @@ nlohmann::json TableResult::to_json() const {
   if (!selection.method.empty())
     j["cross_validation"] = {{"method", selection.method},       {"folds", selection.folds},
                              {"error_mm", selection.error_mm},   {"closure_mm", selection.closure_mm},
-                             {"shrinkage", selection.shrinkage}, {"ridge", selection.ridge}};
+                             {"shrinkage", selection.shrinkage}, {"ridge", selection.ridge},
+                             {"method_shrinkage", selection.method_shrinkage}};
   return j;
 }
 

@@ -110,9 +110,8 @@ MappingTables::Lookup MappingTables::lookup(const std::string& phone, int state,
   return {&fallback, BackoffLevel::fallback};
 }
 
-MappingTables shrunk_tables(const MappingTables& tables) {
+MappingTables shrunk_tables(const MappingTables& tables, double tau) {
   MappingTables out = tables;
-  const double tau = tables.shrinkage;
   if (!(tau > 0)) return out;
   // Shrinks `child` towards `parent`: the posterior mean under a prior worth tau frames, and
   // the matching second moment, so a rare context's variance also leans on its parent's.

@@ -83,6 +83,14 @@ struct MappingTables {
   // frames becomes (n mean + tau parent) / (n + tau) of its V parent, a PSV entry the same of
   // its shrunk SV parent (second moments likewise). 0: the *-map methods equal the plain ones.
   double shrinkage = 0;
+  // Each *-map method's own shrinkage, chosen by cross-validation (face/cross_validation.h):
+  // SV and PSV contexts do not overfit alike, so psv-map may need a stronger prior than
+  // sv-map. A method without an entry uses `shrinkage`.
+  std::map<std::string, double> method_shrinkage;
+  double shrinkage_of(const std::string& method) const {
+    const auto it = method_shrinkage.find(method);
+    return it != method_shrinkage.end() ? it->second : shrinkage;
+  }
   std::map<ContextKey, ParameterStats> v, sv, psv;  // every context seen, with its count
   ParameterStats fallback;  // unknown phones: the closed mouth (zero), pooled variances
 
@@ -100,10 +108,10 @@ struct MappingTables {
 };
 
 // The tables with every SV / PSV entry's mean and variance shrunk towards its parent by
-// `tables.shrinkage` frames (see MappingTables::shrinkage); V, the fallback and the MGE
-// means are left as they are. Entries seen 1000 times stay near their own means; once, near
-// their parent's.
-MappingTables shrunk_tables(const MappingTables& tables);
+// `tau` frames (see MappingTables::shrinkage); V, the fallback and the MGE means are left as
+// they are. Entries seen 1000 times stay near their own means; once, near their parent's.
+MappingTables shrunk_tables(const MappingTables& tables, double tau);
+inline MappingTables shrunk_tables(const MappingTables& tables) { return shrunk_tables(tables, tables.shrinkage); }
 
 // Per frame: the viseme of the preceding phone instance's last state and of the succeeding
 // one's first state (the paper's 3rd and 1st states); at an utterance edge the closed mouth's.

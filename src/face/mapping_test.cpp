@@ -155,6 +155,12 @@ TEST(Mapping, ShrinkageMovesARareContextToItsParentAndKeepsAFrequentOne) {
   EXPECT_EQ(s.v, t.v);  // V is the root
   t.shrinkage = 0;
   EXPECT_EQ(shrunk_tables(t).sv, t.sv);  // no shrinkage: the plain tables
+  // A method's own shrinkage wins over the shared one; others keep the shared one.
+  t.shrinkage = 3;
+  t.method_shrinkage["psv-map"] = 1000;
+  EXPECT_EQ(t.shrinkage_of("psv-map"), 1000);
+  EXPECT_EQ(t.shrinkage_of("sv-map"), 3);
+  EXPECT_NEAR(shrunk_tables(t, t.shrinkage_of("psv-map")).sv.at({"a", 0, -1, 1}).mean[0], 10.0 / 1001.0, 1e-12);
 }
 
 TEST(Mapping, VariancesAreFlooredAndPositive) {

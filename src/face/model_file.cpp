@@ -163,6 +163,7 @@ std::string face_model_to_json(const FaceModelFile& model) {
   };
   // Optional keys (version 1 stays readable both ways): absent in models trained before them.
   if (t.shrinkage > 0) j["mapping"]["shrinkage"] = t.shrinkage;
+  if (!t.method_shrinkage.empty()) j["mapping"]["method_shrinkage"] = t.method_shrinkage;
   if (!model.selection.method.empty()) {
     const MethodSelection& s = model.selection;
     ordered rows = ordered::array();
@@ -284,6 +285,23 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
     t.shrinkage = r.number(mapping.at("shrinkage"), "mapping.shrinkage");
     if (t.shrinkage < 0) r.fail("mapping.shrinkage", "expected a number >= 0 (frames)");
   }
+  if (mapping.contains("method_shrinkage")) {
+    const json& per = mapping.at("method_shrinkage");
+    if (!per.is_object()) r.fail("mapping.method_shrinkage", "expected an object of method name: frames");
+    for (const auto& [name, value] : per.items()) {
+      const std::string at = "mapping.method_shrinkage." + name;
+      bool shrunk = false;
+      try {
+        shrunk = uses_shrinkage(parse_method(name));
+      } catch (const Error& e) {
+        r.fail(at, e.what());
+      }
+      if (!shrunk) r.fail(at, "expected a *-map method (only they use shrinkage)");
+      const double tau = r.number(value, at);
+      if (tau < 0) r.fail(at, "expected a number >= 0 (frames)");
+      t.method_shrinkage[name] = tau;
+    }
+  }
   if (j.contains("selection")) {
     const json& sel = j.at("selection");
     MethodSelection& s = m.selection;
@@ -298,6 +316,7 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
     s.folds = static_cast<int>(r.integer(r.field(sel, "folds", "selection"), "selection.folds", 0, 1000000));
     s.error_mm = r.number(r.field(sel, "error_mm", "selection"), "selection.error_mm");
     s.closure_mm = r.number(r.field(sel, "closure_mm", "selection"), "selection.closure_mm");
+    s.method_shrinkage = t.method_shrinkage;  // stored once, under mapping
     const json& rows = r.field(sel, "candidates", "selection");
     if (!rows.is_array()) r.fail("selection.candidates", "expected an array");
     for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -362,6 +381,9 @@ std::string summarize(const FaceModelFile& model) {
   table_line("HMM-SV", t.sv, states * kVisemeClasses);
   table_line("HMM-PSV", t.psv, states * kVisemeClasses * kVisemeClasses);
   if (t.shrinkage > 0) out << "shrinkage       " << std::setprecision(0) << t.shrinkage << " frames (the *-map methods)\n";
+  for (const auto& [method, tau] : t.method_shrinkage)
+    out << "  " << method << std::string(method.size() < 14 ? 14 - method.size() : 1, ' ') << std::setprecision(0) << tau
+        << " frames (its cross-validated best)\n";
   const MethodSelection& s = model.selection;
   if (s.method.empty()) {
     out << "default method  psv-mge (no cross-validated selection in this model)\n";

@@ -40,6 +40,8 @@ void expect_same(const FaceModelFile& a, const FaceModelFile& b) {
   EXPECT_EQ(a.tables.silence_phones, b.tables.silence_phones);
   EXPECT_EQ(a.tables.silence, b.tables.silence);
   EXPECT_EQ(a.tables.min_count, b.tables.min_count);
+  EXPECT_EQ(a.tables.shrinkage, b.tables.shrinkage);
+  EXPECT_EQ(a.tables.method_shrinkage, b.tables.method_shrinkage);
   EXPECT_TRUE(a.tables.v == b.tables.v);
   EXPECT_TRUE(a.tables.sv == b.tables.sv);
   EXPECT_TRUE(a.tables.psv == b.tables.psv);
@@ -53,8 +55,10 @@ void expect_same(const FaceModelFile& a, const FaceModelFile& b) {
 
 TEST(ModelFile, RoundTripsExactly) {
   testing::TempDir dir;
-  const FaceModelFile model = small_model();
+  FaceModelFile model = small_model();
   ASSERT_GT(model.tables.psv.size(), 20u);
+  model.tables.shrinkage = 10;  // as cross-validation leaves them (face train)
+  model.tables.method_shrinkage = {{"psv-map", 30.0}, {"sv-map", 10.0}, {"psv-map-mlpg", 3.0}};
   ASSERT_EQ(model.tables.psv.begin()->second.generation_mean.size(), 3 * model.tables.components);  // MGE means travel too
   write_face_model(dir.path() / "MODEL", model);
   const FaceModelFile back = read_face_model(dir.path() / "MODEL");
@@ -116,6 +120,12 @@ TEST(ModelFile, BadFilesSayWhereAndWhat) {
                 .find("visemes.states[0].class"),
             std::string::npos);
   EXPECT_NE(error_of([](nlohmann::json& j) { j["markers"].push_back("extra"); }).find("markers: expected 6 names"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["mapping"]["method_shrinkage"] = {{"psv", 10.0}}; })
+                .find("mapping.method_shrinkage.psv: expected a *-map method"),
+            std::string::npos);
+  EXPECT_NE(error_of([](nlohmann::json& j) { j["mapping"]["method_shrinkage"] = {{"sv-map", -1.0}}; })
+                .find("mapping.method_shrinkage.sv-map: expected a number >= 0"),
             std::string::npos);
 
   try {

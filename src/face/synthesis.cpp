@@ -81,7 +81,7 @@ Synthesis synthesize_detailed(const MappingTables& plain, const std::vector<std:
                               const std::vector<int>& state, Method method) {
   // The *-map methods read the shrunk tables (cheap to derive: one pass over the entries).
   std::optional<MappingTables> shrunk;
-  if (uses_shrinkage(method)) shrunk = shrunk_tables(plain);
+  if (uses_shrinkage(method)) shrunk = shrunk_tables(plain, plain.shrinkage_of(to_string(method)));
   const MappingTables& tables = shrunk ? *shrunk : plain;
   const std::vector<FrameContext> ctx = frame_contexts(tables.visemes, phone, state);  // checks lengths
   const Eigen::Index n = static_cast<Eigen::Index>(phone.size());

@@ -66,6 +66,7 @@ FaceModelFile train_face_model(const std::vector<AlignedFaceUtterance>& utteranc
   }
   out.tables = train_mapping(aligned, options.mapping);
   out.tables.shrinkage = out.selection.shrinkage;
+  out.tables.method_shrinkage = out.selection.method_shrinkage;
   if (generation)
     for (BackoffLevel level : {BackoffLevel::v, BackoffLevel::sv, BackoffLevel::psv})
       train_generation_means(out.tables, level, aligned, *generation);

@@ -86,6 +86,21 @@ TEST_F(PipelineTest, TrainFaceRecordsTheCrossValidatedChoice) {
   // The model folder round-trips the selection and the shrinkage.
   EXPECT_EQ(face::face_model_from_json(face::face_model_to_json(model_->face), "x").selection, s);
   EXPECT_EQ(model_->face.tables.shrinkage, s.shrinkage);
+  // Each *-map method carries its own CV-best shrinkage: no candidate of that method has a
+  // lower held-out E.
+  EXPECT_EQ(model_->face.tables.method_shrinkage, s.method_shrinkage);
+  ASSERT_EQ(s.method_shrinkage.size(), 4u) << "sv-map, psv-map and their -mlpg forms";
+  for (const auto& [method, tau] : s.method_shrinkage) {
+    double own = -1;
+    for (const face::CvCandidate& c : s.candidates)
+      if (c.method == method && c.shrinkage == tau) own = c.error_mm;
+    ASSERT_GT(own, 0) << method;
+    for (const face::CvCandidate& c : s.candidates) {
+      if (c.method == method) {
+        EXPECT_GE(c.error_mm, own) << method << " at " << c.shrinkage;
+      }
+    }
+  }
   EXPECT_EQ(resolve_method(model_->face, ""), face::parse_method(s.method));
   EXPECT_EQ(resolve_method(model_->face, "v"), face::Method::v);
 }
