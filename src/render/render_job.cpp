@@ -14,6 +14,7 @@
 #include "core/progress.h"
 #include "core/version.h"
 #include "render/camera_metadata.h"
+#include "render/framing.h"
 #include "render/frame_writer.h"
 #include "head/head_loader.h"
 #include "scene/animation.h"
@@ -57,6 +58,8 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     throw Error(scene.animation.file.string() + ": " + std::to_string(animation->components) +
                 " components, but the rig has " + std::to_string(head.components));
   HeadRenderer renderer(ctx, head, scene.render);
+  const scene::Camera camera =
+      scene.camera_given ? scene.camera : portrait_camera(head, scene.render.width, scene.render.height);
   Lighting lighting{scene.lights, scene::materials_for(head.objects, scene.head), std::nullopt};
   if (!scene.environment.empty()) lighting.environment = load_environment(scene.environment, scene.environment_intensity);
   FrameWriter writer(options.writer_threads, 2);
@@ -83,7 +86,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     scene::FaceState face =
         animation ? animation->at_time(static_cast<double>(frame) / scene.output.fps) : scene.animation.constant;
     if (animation && !animation->has_jaw) face.jaw_radians = head::jaw_radians_from_weights(head, face.weights);
-    Image full = renderer.render(scene.camera, lighting, face);
+    Image full = renderer.render(camera, lighting, face);
     const StageTimings& t = renderer.timings();
     StageTimings& m = result.mean_timings;
     m.morph += t.morph, m.jaw += t.jaw, m.stencils += t.stencils, m.normals += t.normals;
@@ -94,12 +97,12 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                     {"speechface:scene_hash", scene.hash},
                     {"vulkan:device", ctx.info().name},
                     {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}};
-    const CameraMetadata cam = camera_metadata(scene.camera, scene.render.width, scene.render.height);
+    const CameraMetadata cam = camera_metadata(camera, scene.render.width, scene.render.height);
     exr.matrices = {{"worldToCamera", exr_matrix(cam.world_to_camera)}, {"worldToNDC", exr_matrix(cam.world_to_ndc)}};
     exr.floats = {{"camera:focal_length_mm", cam.focal_length_mm},
                   {"camera:aperture_horizontal_mm", cam.aperture_mm[0]},
                   {"camera:aperture_vertical_mm", cam.aperture_mm[1]},
-                  {"camera:fov_vertical_degrees", scene.camera.fov_y_degrees}};
+                  {"camera:fov_vertical_degrees", camera.fov_y_degrees}};
     writer.submit(path, select_aovs(full, scene.output.aovs), exr);
     ++result.rendered;
     if (!options.quiet) progress.advance(1);

@@ -100,6 +100,7 @@ struct Scene {
   std::string hash;            // FNV-1a of its bytes, written into every frame's metadata
   OutputSettings output;
   Camera camera;
+  bool camera_given = false;  // the file has [camera]; without it the renderer frames the head
   std::vector<Light> lights;
   std::filesystem::path environment;  // optional lat-long EXR: image-based ambient light
   float environment_intensity = 1.0f;

@@ -244,6 +244,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
   }
 
   if (const toml::table* t = sub_table(root, "camera", path)) {
+    scene.camera_given = true;
     Fields f(*t, "[camera]", path);
     Camera& c = scene.camera;
     c.position = f.vec3("position", c.position);
