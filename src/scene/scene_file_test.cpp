@@ -80,6 +80,8 @@ TEST(SceneFile, ReadsEverySection) {
   EXPECT_EQ(s.output.aovs, (std::vector<std::string>{"beauty", "Z", "id"}));
   EXPECT_EQ(s.output.compression, "piz");
   EXPECT_NEAR(s.camera.fov_y_degrees, 2.0 * std::atan(12.0 / 85.0) * 180.0 / M_PI, 1e-4);
+  EXPECT_TRUE(s.camera_given);
+  EXPECT_FALSE(parse_scene("[head]\nrig = \"x\"\n", "/scenes/t.toml").camera_given) << "the renderer frames the head";
   ASSERT_EQ(s.lights.size(), 2u);
   EXPECT_EQ(s.lights[0].type, Light::Type::directional);
   EXPECT_TRUE(s.lights[0].shadow);
