@@ -38,58 +38,96 @@ MethodSelection select_method(const PcaFaceBasis& pca, const std::vector<Aligned
 
   // Per fold: candidate key -> (E, closure, frames). Folds are independent: run them in parallel.
   using Key = std::tuple<std::string, double, double>;
-  std::vector<std::map<Key, Pool>> per_fold(static_cast<std::size_t>(k));
-  parallel_for(static_cast<std::size_t>(k), options.threads, [&](std::size_t fold) {
+  struct Fold {
     std::vector<AlignedUtterance> train;
     std::vector<EvalUtterance> held_out;
     double frames = 0;
+    MappingTables tables;
+    std::map<Key, Pool> pools;
+  };
+  std::vector<Fold> folds(static_cast<std::size_t>(k));
+  auto score = [&](Fold& f, const MappingTables& tables, const std::vector<Method>& methods, double shrinkage,
+                   double ridge) {
+    const auto e = evaluate_set(pca, tables, f.held_out, methods);
+    const auto c = evaluate_lip_closure(pca, tables, f.held_out, methods);
+    for (Method m : methods) {
+      Pool& p = f.pools[{to_string(m), shrinkage, ridge}];
+      p.error += e.at(to_string(m)) * f.frames;
+      p.frames += f.frames;
+      const auto it = c.find(to_string(m));
+      if (it != c.end() && std::isfinite(it->second)) {
+        p.closure += it->second * f.frames;
+        p.closure_frames += f.frames;
+      }
+    }
+  };
+  std::vector<Method> shrunk_sv, shrunk_psv;
+  for (Method m : shrunk) (start_level(m) == BackoffLevel::psv ? shrunk_psv : shrunk_sv).push_back(m);
+
+  // Pass 1: the plain and MGE methods, and the SV level of the *-map methods at each tau.
+  parallel_for(static_cast<std::size_t>(k), options.threads, [&](std::size_t fold) {
+    Fold& f = folds[fold];
     for (std::size_t u = 0; u < aligned.size(); ++u) {
       if (u % static_cast<std::size_t>(k) == fold) {
-        held_out.push_back({std::to_string(u), markers[u], aligned[u].phone, aligned[u].state});
-        frames += static_cast<double>(aligned[u].phone.size());
+        f.held_out.push_back({std::to_string(u), markers[u], aligned[u].phone, aligned[u].state});
+        f.frames += static_cast<double>(aligned[u].phone.size());
       } else {
-        train.push_back(aligned[u]);
+        f.train.push_back(aligned[u]);
       }
     }
-    std::map<Key, Pool>& pools = per_fold[fold];
-    auto score = [&](const MappingTables& tables, const std::vector<Method>& methods, double shrinkage, double ridge) {
-      const auto e = evaluate_set(pca, tables, held_out, methods);
-      const auto c = evaluate_lip_closure(pca, tables, held_out, methods);
-      for (Method m : methods) {
-        Pool& p = pools[{to_string(m), shrinkage, ridge}];
-        p.error += e.at(to_string(m)) * frames;
-        p.frames += frames;
-        const auto it = c.find(to_string(m));
-        if (it != c.end() && std::isfinite(it->second)) {
-          p.closure += it->second * frames;
-          p.closure_frames += frames;
-        }
-      }
-    };
-    MappingTables tables = train_mapping(train, mapping);
-    score(tables, plain, 0, 0);
+    f.tables = train_mapping(f.train, mapping);
+    score(f, f.tables, plain, 0, 0);
     for (double tau : options.shrinkages) {
-      tables.shrinkage = tau;
-      score(tables, shrunk, tau, 0);
+      MappingTables t = f.tables;
+      t.shrinkage = tau;
+      score(f, t, shrunk_sv, tau, 0);
     }
-    tables.shrinkage = 0;
     for (double ridge : options.ridges) {
-      MappingTables with_mge = tables;
+      MappingTables with_mge = f.tables;
       for (BackoffLevel level : {BackoffLevel::v, BackoffLevel::sv, BackoffLevel::psv})
-        train_generation_means(with_mge, level, train, GenerationTrainingOptions{ridge});
-      score(with_mge, mge, 0, ridge);
+        train_generation_means(with_mge, level, f.train, GenerationTrainingOptions{ridge});
+      score(f, with_mge, mge, 0, ridge);
+    }
+  });
+  auto pool_all = [&] {
+    std::map<Key, Pool> pooled;
+    for (const Fold& fold : folds)
+      for (const auto& [key, p] : fold.pools) {
+        Pool& q = pooled[key];
+        q.error += p.error;
+        q.frames += p.frames;
+        q.closure += p.closure;
+        q.closure_frames += p.closure_frames;
+      }
+    return pooled;
+  };
+  // Pass 2: the PSV level, on top of its SV method's best tau, at each tau and at "no PSV
+  // contexts" (psv-map = sv-map): PSV contexts are kept only as far as held-out data says.
+  std::map<std::string, double> sv_tau;
+  {
+    std::map<std::string, double> best_error;
+    for (const auto& [key, p] : pool_all()) {
+      const auto& [name, tau, ridge] = key;
+      if (!uses_shrinkage(parse_method(name))) continue;
+      const double e = p.error / p.frames;
+      if (!best_error.count(name) || e < best_error[name]) best_error[name] = e, sv_tau[name] = tau;
+    }
+  }
+  std::vector<double> psv_taus = options.shrinkages;
+  psv_taus.push_back(kNoPsvContexts);
+  parallel_for(static_cast<std::size_t>(k), options.threads, [&](std::size_t fold) {
+    Fold& f = folds[fold];
+    for (double tau : psv_taus) {
+      MappingTables t = f.tables;
+      for (Method m : shrunk_psv) {
+        t.method_shrinkage[to_string(shrinkage_parent(m))] = sv_tau.at(to_string(shrinkage_parent(m)));
+        t.method_shrinkage[to_string(m)] = tau;
+      }
+      score(f, t, shrunk_psv, tau, 0);
     }
   });
 
-  std::map<Key, Pool> pooled;
-  for (const auto& fold : per_fold)
-    for (const auto& [key, p] : fold) {
-      Pool& q = pooled[key];
-      q.error += p.error;
-      q.frames += p.frames;
-      q.closure += p.closure;
-      q.closure_frames += p.closure_frames;
-    }
+  const std::map<Key, Pool> pooled = pool_all();
   MethodSelection out;
   out.folds = k;
   for (const auto& [key, p] : pooled)

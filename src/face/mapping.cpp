@@ -110,12 +110,12 @@ MappingTables::Lookup MappingTables::lookup(const std::string& phone, int state,
   return {&fallback, BackoffLevel::fallback};
 }
 
-MappingTables shrunk_tables(const MappingTables& tables, double tau) {
+MappingTables shrunk_tables(const MappingTables& tables, double tau_sv, double tau_psv) {
   MappingTables out = tables;
-  if (!(tau > 0)) return out;
   // Shrinks `child` towards `parent`: the posterior mean under a prior worth tau frames, and
   // the matching second moment, so a rare context's variance also leans on its parent's.
-  auto shrink = [tau](ParameterStats& child, const ParameterStats& parent) {
+  auto shrink = [](ParameterStats& child, const ParameterStats& parent, double tau) {
+    if (!(tau > 0)) return;
     const double n = child.count;
     const Eigen::ArrayXd m = (n * child.mean.array() + tau * parent.mean.array()) / (n + tau);
     const Eigen::ArrayXd second = (n * (child.variance.array() + child.mean.array().square()) +
@@ -125,11 +125,11 @@ MappingTables shrunk_tables(const MappingTables& tables, double tau) {
   };
   for (auto& [key, stats] : out.sv) {
     const auto parent = out.v.find(parent_key(key));
-    if (parent != out.v.end()) shrink(stats, parent->second);
+    if (parent != out.v.end()) shrink(stats, parent->second, tau_sv);
   }
   for (auto& [key, stats] : out.psv) {
     const auto parent = out.sv.find(parent_key(key));  // already shrunk
-    if (parent != out.sv.end()) shrink(stats, parent->second);
+    if (parent != out.sv.end()) shrink(stats, parent->second, tau_psv);
   }
   return out;
 }

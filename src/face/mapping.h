@@ -84,8 +84,9 @@ struct MappingTables {
   // its shrunk SV parent (second moments likewise). 0: the *-map methods equal the plain ones.
   double shrinkage = 0;
   // Each *-map method's own shrinkage, chosen by cross-validation (face/cross_validation.h):
-  // SV and PSV contexts do not overfit alike, so psv-map may need a stronger prior than
-  // sv-map. A method without an entry uses `shrinkage`.
+  // SV and PSV contexts do not overfit alike. sv-map's value shrinks SV towards V; psv-map's
+  // shrinks PSV towards that shrunk SV (its SV level is sv-map's), and likewise for the
+  // -mlpg pair. A method without an entry uses `shrinkage` at every level.
   std::map<std::string, double> method_shrinkage;
   double shrinkage_of(const std::string& method) const {
     const auto it = method_shrinkage.find(method);
@@ -110,8 +111,13 @@ struct MappingTables {
 // The tables with every SV / PSV entry's mean and variance shrunk towards its parent by
 // `tau` frames (see MappingTables::shrinkage); V, the fallback and the MGE means are left as
 // they are. Entries seen 1000 times stay near their own means; once, near their parent's.
-MappingTables shrunk_tables(const MappingTables& tables, double tau);
+// SV entries lean on V by `tau_sv` frames, PSV entries on the shrunk SV by `tau_psv`: each
+// level its own prior strength, as HTS grows each level of its context tree only as far as
+// held-out data supports it. tau_psv = kNoPsvContexts makes every PSV entry its SV parent.
+MappingTables shrunk_tables(const MappingTables& tables, double tau_sv, double tau_psv);
+inline MappingTables shrunk_tables(const MappingTables& tables, double tau) { return shrunk_tables(tables, tau, tau); }
 inline MappingTables shrunk_tables(const MappingTables& tables) { return shrunk_tables(tables, tables.shrinkage); }
+inline constexpr double kNoPsvContexts = 1e9;  // frames: a prior no context's data outweighs
 
 // Per frame: the viseme of the preceding phone instance's last state and of the succeeding
 // one's first state (the paper's 3rd and 1st states); at an utterance edge the closed mouth's.

@@ -161,6 +161,11 @@ TEST(Mapping, ShrinkageMovesARareContextToItsParentAndKeepsAFrequentOne) {
   EXPECT_EQ(t.shrinkage_of("psv-map"), 1000);
   EXPECT_EQ(t.shrinkage_of("sv-map"), 3);
   EXPECT_NEAR(shrunk_tables(t, t.shrinkage_of("psv-map")).sv.at({"a", 0, -1, 1}).mean[0], 10.0 / 1001.0, 1e-12);
+  // Each level its own prior: SV at 30, PSV at "no PSV contexts" -> every PSV entry is its
+  // shrunk SV parent, so psv-map can never do worse than sv-map by overfitting PSV.
+  const MappingTables two = shrunk_tables(t, 30, kNoPsvContexts);
+  EXPECT_NEAR(two.sv.at({"a", 0, -1, 1}).mean[0], 10.0 / 31.0, 1e-12);
+  EXPECT_NEAR(two.psv.at({"a", 0, 0, 1}).mean[0], two.sv.at({"a", 0, -1, 1}).mean[0], 1e-6);
 }
 
 TEST(Mapping, VariancesAreFlooredAndPositive) {

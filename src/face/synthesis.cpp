@@ -44,6 +44,9 @@ BackoffLevel start_level(Method m) { return entry(m).level; }
 bool uses_generation_means(Method m) { return entry(m).generation; }
 bool uses_mlpg(Method m) { return entry(m).mlpg; }
 bool uses_shrinkage(Method m) { return entry(m).shrinkage; }
+Method shrinkage_parent(Method m) {
+  return m == Method::psv_map ? Method::sv_map : m == Method::psv_map_mlpg ? Method::sv_map_mlpg : m;
+}
 
 std::vector<std::string> method_names() {
   std::vector<std::string> out;
@@ -81,7 +84,10 @@ Synthesis synthesize_detailed(const MappingTables& plain, const std::vector<std:
                               const std::vector<int>& state, Method method) {
   // The *-map methods read the shrunk tables (cheap to derive: one pass over the entries).
   std::optional<MappingTables> shrunk;
-  if (uses_shrinkage(method)) shrunk = shrunk_tables(plain, plain.shrinkage_of(to_string(method)));
+  if (uses_shrinkage(method)) {
+    const double own = plain.shrinkage_of(to_string(method));
+    shrunk = shrunk_tables(plain, plain.shrinkage_of(to_string(shrinkage_parent(method))), own);
+  }
   const MappingTables& tables = shrunk ? *shrunk : plain;
   const std::vector<FrameContext> ctx = frame_contexts(tables.visemes, phone, state);  // checks lengths
   const Eigen::Index n = static_cast<Eigen::Index>(phone.size());

@@ -34,6 +34,9 @@ BackoffLevel start_level(Method method);
 bool uses_mlpg(Method method);
 bool uses_generation_means(Method method);
 bool uses_shrinkage(Method method);
+// The SV method whose shrinkage a PSV *-map method's SV level uses (psv-map -> sv-map,
+// psv-map-mlpg -> sv-map-mlpg); any other method is its own.
+Method shrinkage_parent(Method method);
 
 // The 100 Hz debug track: what every frame looked up and where the answer came from.
 struct FrameDebug {

@@ -90,6 +90,10 @@ TEST_F(PipelineTest, TrainFaceRecordsTheCrossValidatedChoice) {
   // lower held-out E.
   EXPECT_EQ(model_->face.tables.method_shrinkage, s.method_shrinkage);
   ASSERT_EQ(s.method_shrinkage.size(), 4u) << "sv-map, psv-map and their -mlpg forms";
+  // The PSV level was also tried with no PSV contexts at all (psv-map = sv-map).
+  int without_psv = 0;
+  for (const face::CvCandidate& c : s.candidates) without_psv += c.method == "psv-map" && c.shrinkage == face::kNoPsvContexts;
+  EXPECT_EQ(without_psv, 1);
   for (const auto& [method, tau] : s.method_shrinkage) {
     double own = -1;
     for (const face::CvCandidate& c : s.candidates)
