@@ -12,7 +12,7 @@ namespace speechface::render {
 namespace {
 
 glm::vec3 to_ndc(const scene::Camera& c, int width, int height, glm::vec3 p) {
-  const glm::mat4 m = glm::perspectiveRH_ZO(glm::radians(c.fov_y_degrees), static_cast<float>(width) / height,
+  const glm::mat4 m = glm::perspectiveRH_ZO(glm::radians(c.fov_y_degrees), static_cast<float>(width) / static_cast<float>(height),
                                             c.near_clip, c.far_clip) *
                       glm::lookAtRH(c.position, c.target, c.up);
   const glm::vec4 q = m * glm::vec4(p, 1.0f);
@@ -25,7 +25,7 @@ glm::vec3 to_ndc(const scene::Camera& c, int width, int height, glm::vec3 p) {
 TEST(Framing, TheShippedHeadIsFramedAsAPortrait) {
   const head::HeadGeometry head =
       head::load_head(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/head/rig/rig.json", 0);
-  for (const auto [w, h] : {std::pair{1280, 720}, std::pair{720, 1280}, std::pair{200, 150}}) {
+  for (const auto& [w, h] : {std::pair{1280, 720}, std::pair{720, 1280}, std::pair{200, 150}}) {
     SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
     const scene::Camera c = portrait_camera(head, w, h);
     float top = -2, bottom = 2, widest = 0;
