@@ -39,14 +39,8 @@ void animate(const AnimateArgs& a) {
   options.method = a.method;
   options.fps = a.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
-  const std::string script = script_text(a.text, a.text_file);
-  if (!script.empty() || !a.text_file.empty()) {
-    try {
-      options.script_phones = pipeline::phones_of_text(script, a.language, a.word_pauses);
-    } catch (const Error& e) {
-      throw Error((a.text_file.empty() ? std::string("--text") : a.text_file.string()) + ": " + e.what());
-    }
-  }
+  if (!a.text.empty() || !a.text_file.empty())
+    options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses);
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
   pipeline::write_animation(a.out, result, a.format);
   const auto& c = result.synthesis.level_counts;
@@ -64,6 +58,16 @@ void animate(const AnimateArgs& a) {
 std::string script_text(const std::string& text, const fs::path& text_file) {
   if (!text.empty() && !text_file.empty()) throw Error("give --text or --text-file, not both");
   return text_file.empty() ? text : read_file(text_file, "the script");
+}
+
+std::vector<std::string> script_phones(const std::string& text, const fs::path& text_file, const std::string& language,
+                                       bool word_pauses) {
+  const std::string script = script_text(text, text_file);
+  try {
+    return pipeline::phones_of_text(script, language, word_pauses);
+  } catch (const Error& e) {
+    throw Error((text_file.empty() ? std::string("--text") : text_file.string()) + ": " + e.what());
+  }
 }
 
 void animate_speech(const fs::path& wav, const fs::path& model, const std::string& method, double fps,

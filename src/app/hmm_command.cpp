@@ -162,13 +162,7 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   if (!o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
   if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = o.wavs.front();
-  const std::string text = script_text(o.text, o.text_file);
-  std::vector<std::string> phones;
-  try {
-    phones = pipeline::phones_of_text(text, o.language, o.word_pauses);
-  } catch (const Error& e) {
-    throw Error((o.text_file.empty() ? std::string("--text") : o.text_file.string()) + ": " + e.what());
-  }
+  const std::vector<std::string> phones = script_phones(o.text, o.text_file, o.language, o.word_pauses);
   const audio::RecordingFeatures speech = audio::read_features(wav);
   pipeline::ScriptAlignment aligned;
   try {
