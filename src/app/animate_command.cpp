@@ -31,6 +31,7 @@ struct AnimateArgs {
   std::string language = "en";
   std::string adapt = pipeline::kDefaultAdaptation;
   bool word_pauses = pipeline::kDefaultWordPauses;
+  pipeline::EyeMotionOptions eyes;
 };
 
 void animate(const AnimateArgs& a) {
@@ -39,6 +40,7 @@ void animate(const AnimateArgs& a) {
   options.method = a.method;
   options.fps = a.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
+  options.eyes = a.eyes;
   if (!a.text.empty() || !a.text_file.empty())
     options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses);
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
@@ -72,8 +74,9 @@ std::vector<std::string> script_phones(const std::string& text, const fs::path& 
 
 void animate_speech(const fs::path& wav, const fs::path& model, const std::string& method, double fps,
                     const fs::path& out, const std::string& script, const std::string& language,
-                    const std::string& adapt) {
+                    const std::string& adapt, const pipeline::EyeMotionOptions& eyes) {
   pipeline::AnimateOptions options;
+  options.eyes = eyes;
   options.method = method;
   options.fps = fps;
   options.speaker.adaptation = pipeline::parse_adaptation(adapt.empty() ? pipeline::kDefaultAdaptation : adapt);
@@ -95,8 +98,11 @@ bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse
   scene.animation.file = folder / "animation.json";
   if (reuse && fs::exists(scene.animation.file)) return false;
   const scene::AnimationSettings& a = scene.animation;
+  pipeline::EyeMotionOptions eyes;
+  eyes.enabled = a.eyes;
+  eyes.seed = a.seed;
   animate_speech(a.audio, a.model, a.method, scene.output.fps, a.file, script_text(a.text, a.text_file), a.language,
-                 a.adapt);
+                 a.adapt, eyes);
   return true;
 }
 
@@ -121,6 +127,10 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("--adapt", a->adapt,
                   "Speaker adaptation of the recognition: on (VTLN + MLLR), vtln, mllr, off (docs/benchmarks.md)")
       ->check(CLI::IsMember(pipeline::adaptation_names()))
+      ->capture_default_str();
+  cmd->add_flag("--eyes,!--no-eyes", a->eyes.enabled,
+                "Blinks, small gaze shifts and lids that follow the gaze (default on; docs/animation-format.md)");
+  cmd->add_option("--seed", a->eyes.seed, "Seed of the blinks and gaze shifts: the same seed, the same eyes")
       ->capture_default_str();
   cmd->callback([a] { animate(*a); });
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/eye_motion.h"
 #include "scene/scene.h"
 
 namespace speechface::app {
@@ -16,7 +17,8 @@ scene::Scene load_render_scene(const std::filesystem::path& path);
 // scenes run before they render). `script`: the text when known (forced alignment).
 void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,
                     double fps, const std::filesystem::path& out, const std::string& script = "",
-                    const std::string& language = "en", const std::string& adapt = "");
+                    const std::string& language = "en", const std::string& adapt = "",
+                    const pipeline::EyeMotionOptions& eyes = {});
 
 // An audio-driven scene's animation, made once into FOLDER/animation.json at the scene's fps
 // (frame n = time n / fps) and set as the scene's animation file; with `reuse`, an existing

@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BuildOptions {
-  fs::path mesh, binding, model, out;
+  fs::path mesh, binding, model, out, shapes;
   rig::RigBuildOptions rig;
 };
 
@@ -28,10 +28,15 @@ void build(const BuildOptions& o) {
   for (const rig::MarkerBinding& b : rig::read_binding(o.binding, mesh)) markers.push_back({b.name, b.position, b.face});
   const face::FaceModelFile model = face::read_face_model(o.model);
   rig::RigBuildReport report;
-  const head::Rig rig = rig::build_rig(mesh, markers, model.pca, o.rig, &report);
+  head::Rig rig = rig::build_rig(mesh, markers, model.pca, o.rig, &report);
+  // The head's named shapes (eyelids) ride along unchanged: shapes.json beside the mesh
+  // unless --shapes names another file.
+  const fs::path shapes = !o.shapes.empty() ? o.shapes : o.mesh.parent_path() / "shapes.json";
+  if (!o.shapes.empty() || fs::exists(shapes)) rig.shapes = head::read_shapes(shapes, mesh.vertex_count());
   head::write_rig(o.out, rig);
   std::printf("rig: %s\n  %d components, %d skin vertices moved, model->mesh scale %.4f (alignment rms %.2f)\n",
               (o.out / "rig.json").c_str(), rig.components, report.moved_vertices, report.scale, report.alignment_rms);
+  for (const head::Shape& s : rig.shapes) std::printf("  shape %s: %zu vertices\n", s.name.c_str(), s.vertices.size());
   for (size_t q = 0; q < report.jaw_degrees.size(); ++q)
     std::printf("  PCA%zu: [%.2f, %.2f], jaw %.2f deg at max\n", q + 1, rig.weight_min[q], rig.weight_max[q],
                 report.jaw_degrees[q]);
@@ -74,6 +79,8 @@ void add_rig_command(CLI::App& root) {
   b->add_option("--binding", o->binding, "Marker binding (TOML, docs/head-model.md)")->required()->check(CLI::ExistingFile);
   b->add_option("--model", o->model, "Model folder with face.json")->required();
   b->add_option("--out", o->out, "Rig folder to write (rig.json + cage.obj)")->required();
+  b->add_option("--shapes", o->shapes, "Named shapes of the mesh (shapes.json; default: the one beside --mesh, if any)")
+      ->check(CLI::ExistingFile);
   b->add_option("--sigma", o->rig.cluster_sigma, "Cluster fall-off along the surface (mesh units)")->capture_default_str();
   b->add_option("--lip-smoothing", o->rig.lip_smoothing_passes, "Smoothing passes over the lips")->capture_default_str();
   b->callback([o] { build(*o); });

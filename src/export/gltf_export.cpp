@@ -60,7 +60,7 @@ class BinaryBuilder {
 
   // A VEC3 float accessor with min/max (POSITION needs them, morph targets included).
   // Morph-target deltas are mostly zero (a shape moves the face, not the skull): stored
-  // sparse when that is smaller, and with no data at all when every value is zero.
+  // sparse when that is smaller.
   int vec3(const std::vector<glm::vec3>& values, bool is_delta) {
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
     std::vector<uint32_t> nonzero;
@@ -73,9 +73,10 @@ class BinaryBuilder {
     if (!is_delta) {
       id = accessor(view(values, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
                     values.size());
-    } else if (nonzero.empty()) {
-      id = accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, values.size());  // all zeros
     } else if (nonzero.size() * (sizeof(uint32_t) + sizeof(glm::vec3)) < values.size() * sizeof(glm::vec3)) {
+      // All zeros (the lids' shapes on the mouth's lining) would need no data at all, but
+      // assimp refuses an accessor without any: one explicit zero keeps it readable.
+      if (nonzero.empty()) nonzero.push_back(0);
       std::vector<glm::vec3> moved;
       for (uint32_t i : nonzero) moved.push_back(values[i]);
       id = accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, values.size());
@@ -137,15 +138,27 @@ std::vector<glm::vec3> control_delta(const head::HeadGeometry& head, int target)
   return d;
 }
 
-std::string target_name(int t) { return "PCA" + std::to_string(t / 2 + 1) + (t % 2 == 0 ? "+" : "-"); }
+// PCA1+, PCA1-, ... then the rig's named shapes (blink_left, blink_right).
+std::string target_name(const head::HeadGeometry& head, int t) {
+  if (t >= 2 * head.components) return head.shape_names[static_cast<size_t>(t - 2 * head.components)];
+  return "PCA" + std::to_string(t / 2 + 1) + (t % 2 == 0 ? "+" : "-");
+}
+
+// A frame's share of every target: the PCA shapes from its weights, the named shapes from
+// its channels (the lids from the blink channels).
+std::vector<float> frame_shares(const head::HeadGeometry& head, const scene::FaceState& f) {
+  std::vector<float> shape_shares;
+  for (const std::string& name : head.shape_names) shape_shares.push_back(scene::shape_share(f, name));
+  return head::target_shares(head, f.weights, shape_shares);
+}
 
 // Per target, the largest share the animation asks for, at least 1. Blender (shape-key
 // sliders) and other tools clamp morph weights to [0, 1], so a target is stored at this
 // share and its weights divided by it: a weight beyond the rig's range still plays.
 std::vector<float> target_reach(const head::HeadGeometry& head, const scene::Animation& anim) {
-  std::vector<float> reach(2 * static_cast<size_t>(head.components), 1.0f);
+  std::vector<float> reach(head.target_count(), 1.0f);
   for (const scene::FaceState& f : anim.frames) {
-    const std::vector<float> shares = head::target_shares(head, f.weights);
+    const std::vector<float> shares = frame_shares(head, f);
     for (size_t t = 0; t < reach.size(); ++t) reach[t] = std::max(reach[t], shares[t]);
   }
   return reach;
@@ -173,7 +186,7 @@ RefinedHead refine_head(const head::HeadGeometry& head, float scale, const std::
   out.rest = refine(head, head.base);
   for (glm::vec3& p : out.rest) p *= scale;
   out.rest_normals = vertex_normals(head, out.rest);
-  for (int t = 0; t < 2 * head.components; ++t) {
+  for (int t = 0; t < static_cast<int>(head.target_count()); ++t) {
     std::vector<glm::vec3> d = refine(head, control_delta(head, t));
     for (glm::vec3& v : d) v *= scale * reach[static_cast<size_t>(t)];
     std::vector<glm::vec3> moved = out.rest;
@@ -272,7 +285,7 @@ void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const head::HeadG
   for (size_t n = 0; n < anim.frames.size(); ++n) {
     const scene::FaceState& f = anim.frames[n];
     times.push_back(static_cast<float>(static_cast<double>(n) / anim.fps));
-    const std::vector<float> share = head::target_shares(head, f.weights);
+    const std::vector<float> share = frame_shares(head, f);
     for (size_t t = 0; t < share.size(); ++t) shares.push_back(share[t] / reach[t]);
     const float angle = anim.has_jaw ? f.jaw_radians : head::jaw_radians_from_weights(head, f.weights);
     const glm::quat q = glm::angleAxis(angle, axis);
@@ -336,7 +349,7 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
     throw Error("the animation has " + std::to_string(anim.components) + " components, the rig " +
                 std::to_string(head.components));
   const float scale = static_cast<float>(export_head.metres_per_unit);
-  const int targets = 2 * head.components;
+  const int targets = static_cast<int>(head.target_count());
   const std::vector<float> reach = target_reach(head, anim);
   const RefinedHead refined = refine_head(head, scale, reach);
 
@@ -364,13 +377,13 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
     (prim->targets.empty() ? rigid : morphing).primitives.push_back(std::move(*prim));
   }
   if (!morphing.primitives.empty()) {
-    // targetWeights: the PCA weight each target shows at morph weight 1.
+    // targetWeights: the PCA weight (or a named shape's share) each target shows at morph weight 1.
     tinygltf::Value::Array names, weights;
     for (int t = 0; t < targets; ++t) {
       const size_t q = static_cast<size_t>(t / 2);
-      names.emplace_back(target_name(t));
-      weights.emplace_back(static_cast<double>((t % 2 == 0 ? head.weight_max[q] : head.weight_min[q]) *
-                                               reach[static_cast<size_t>(t)]));
+      const float at_one = t >= 2 * head.components ? 1.0f : t % 2 == 0 ? head.weight_max[q] : head.weight_min[q];
+      names.emplace_back(target_name(head, t));
+      weights.emplace_back(static_cast<double>(at_one * reach[static_cast<size_t>(t)]));
     }
     morphing.weights.assign(static_cast<size_t>(targets), 0.0);
     morphing.extras = tinygltf::Value(

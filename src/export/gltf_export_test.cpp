@@ -331,8 +331,8 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   EXPECT_EQ(m.meshes[1].primitives.size() + 2, g.objects.size());
   EXPECT_EQ(stats.primitives, static_cast<int>(g.objects.size()));
   EXPECT_EQ(m.materials.size(), g.objects.size());
-  const int targets = 2 * g.components;
-  ASSERT_EQ(targets, 10);
+  const int targets = static_cast<int>(g.target_count());
+  ASSERT_EQ(targets, 12);  // PCA1+ .. PCA5-, then the lids: blink_left, blink_right
 
   size_t triangles = 0, vertices = 0;
   std::vector<std::string> objects;
@@ -386,6 +386,8 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   ASSERT_EQ(names.ArrayLen(), static_cast<size_t>(targets));
   EXPECT_EQ(names.Get(0).Get<std::string>(), "PCA1+");
   EXPECT_EQ(names.Get(9).Get<std::string>(), "PCA5-");
+  EXPECT_EQ(names.Get(10).Get<std::string>(), "blink_left");
+  EXPECT_EQ(names.Get(11).Get<std::string>(), "blink_right");
   const tinygltf::Value& reached = m.meshes[0].extras.Get("targetWeights");
   ASSERT_EQ(reached.ArrayLen(), static_cast<size_t>(targets));
   EXPECT_FLOAT_EQ(static_cast<float>(reached.Get(0).GetNumberAsDouble()), g.weight_max[0]);
@@ -496,7 +498,9 @@ TEST(GltfExport, BadInputIsReportedWithTheFileAndNothingIsWritten) {
   const fs::path rig = kSource / "assets/head/rig";
   scene::Animation anim;
   anim.components = 7;
-  anim.frames.assign(2, scene::FaceState{std::vector<float>(7, 0.0f), 0.0f});
+  scene::FaceState rest;
+  rest.weights.assign(7, 0.0f);
+  anim.frames.assign(2, rest);
   scene::write_animation_json(dir.path() / "seven.json", anim);
   const fs::path out = dir.path() / "head.glb";
 

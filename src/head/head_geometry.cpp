@@ -18,7 +18,7 @@ void HeadGeometry::validate() const {
   if (static_cast<int>(weight_min.size()) != components || static_cast<int>(weight_max.size()) != components)
     fail("component ranges do not match the component count");
   for (const glm::vec4& d : deltas)
-    if (d.w < 0.0f || d.w >= static_cast<float>(2 * components)) fail("a delta names a target out of range");
+    if (d.w < 0.0f || d.w >= static_cast<float>(target_count())) fail("a delta names a target out of range");
   const size_t nr = refined_count();
   if (nr == 0 || stencil_offsets.back() != stencil_indices.size() || stencil_weights.size() != stencil_indices.size())
     fail("stencil table is malformed");
@@ -37,14 +37,18 @@ void HeadGeometry::validate() const {
   if (object_centre.size() != objects.size()) fail("object centres do not match the objects");
 }
 
-std::vector<float> target_shares(const HeadGeometry& head, std::span<const float> weights) {
-  std::vector<float> shares(2 * static_cast<size_t>(head.components), 0.0f);
+std::vector<float> target_shares(const HeadGeometry& head, std::span<const float> weights,
+                                 std::span<const float> shape_shares) {
+  std::vector<float> shares(head.target_count(), 0.0f);
   const size_t n = std::min(weights.size(), static_cast<size_t>(head.components));
   for (size_t q = 0; q < n; ++q) {
     const float w = weights[q];
     if (w >= 0.0f && head.weight_max[q] > 0.0f) shares[2 * q] = w / head.weight_max[q];
     if (w < 0.0f && head.weight_min[q] < 0.0f) shares[2 * q + 1] = w / head.weight_min[q];
   }
+  const size_t first_shape = 2 * static_cast<size_t>(head.components);
+  for (size_t s = 0; s < std::min(shape_shares.size(), head.shape_names.size()); ++s)
+    shares[first_shape + s] = shape_shares[s];
   return shares;
 }
 
@@ -68,8 +72,8 @@ void build_vertex_faces(HeadGeometry& head) {
 }
 
 std::vector<glm::vec3> deform_control_cpu(const HeadGeometry& head, std::span<const float> weights,
-                                          float jaw_radians) {
-  const std::vector<float> shares = target_shares(head, weights);
+                                          float jaw_radians, std::span<const float> shape_shares) {
+  const std::vector<float> shares = target_shares(head, weights, shape_shares);
   std::vector<glm::vec3> out(head.base.size());
   for (size_t v = 0; v < head.base.size(); ++v) {
     glm::vec3 p = head.base[v];

@@ -19,11 +19,14 @@ struct HeadGeometry {
   std::vector<float> jaw_degrees_per_weight;  // per component, for animations without a jaw track
 
   // Difference shapes, sparse, grouped by control vertex (CSR). Target t = 2q is
-  // PCA'q+ (reached at weight_max[q]), t = 2q+1 is PCA'q- (reached at weight_min[q]).
+  // PCA'q+ (reached at weight_max[q]), t = 2q+1 is PCA'q- (reached at weight_min[q]);
+  // t = 2 * components + s is the rig's named shape s (an eyelid closing).
   int components = 0;
   std::vector<float> weight_min, weight_max;  // per component; min < 0 < max
   std::vector<uint32_t> delta_offsets;        // base.size() + 1
   std::vector<glm::vec4> deltas;              // xyz: delta, w: target index
+  std::vector<std::string> shape_names;       // the rig's named shapes, in target order
+  size_t target_count() const { return 2 * static_cast<size_t>(components) + shape_names.size(); }
 
   // Refined surface (all submeshes concatenated).
   std::vector<uint32_t> stencil_offsets;  // refined vertices + 1
@@ -44,8 +47,10 @@ struct HeadGeometry {
 };
 
 // Per-target blend shares for a frame's weights: w >= 0 -> share of PCA'q+ = w / max,
-// w < 0 -> share of PCA'q- = w / min (both >= 0). Size 2 * components.
-std::vector<float> target_shares(const HeadGeometry& head, std::span<const float> weights);
+// w < 0 -> share of PCA'q- = w / min (both >= 0), then the named shapes' shares as given
+// (`shape_shares` in shape_names order; missing ones are 0). Size target_count().
+std::vector<float> target_shares(const HeadGeometry& head, std::span<const float> weights,
+                                 std::span<const float> shape_shares = {});
 
 // The jaw angle that follows from a frame's weights, for animations without a jaw track:
 // sum_q jaw_degrees_per_weight[q] * w_q, in radians (the jaw as the rig measured it).
@@ -56,6 +61,6 @@ void build_vertex_faces(HeadGeometry& head);
 
 // CPU reference of morph + jaw on the control cage (the GPU passes 1 and 2).
 std::vector<glm::vec3> deform_control_cpu(const HeadGeometry& head, std::span<const float> weights,
-                                          float jaw_radians);
+                                          float jaw_radians, std::span<const float> shape_shares = {});
 
 }  // namespace speechface::head

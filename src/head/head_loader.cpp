@@ -83,6 +83,14 @@ HeadGeometry head_from_rig(const head::Rig& rig, int level) {
       for (uint32_t g : copies[static_cast<size_t>(t.vertices[k])])
         per_vertex[g].push_back(glm::vec4(t.deltas[k].x(), t.deltas[k].y(), t.deltas[k].z(), target));
   }
+  for (size_t s = 0; s < rig.shapes.size(); ++s) {
+    const head::Shape& shape = rig.shapes[s];
+    const float target = static_cast<float>(2 * rig.components) + static_cast<float>(s);
+    head.shape_names.push_back(shape.name);
+    for (size_t k = 0; k < shape.vertices.size(); ++k)
+      for (uint32_t g : copies[static_cast<size_t>(shape.vertices[k])])
+        per_vertex[g].push_back(glm::vec4(shape.deltas[k].x(), shape.deltas[k].y(), shape.deltas[k].z(), target));
+  }
   head.deltas.clear();
   head.delta_offsets.assign(1, 0);
   for (const auto& list : per_vertex) {

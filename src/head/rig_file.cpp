@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <set>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -52,6 +54,32 @@ std::vector<float> finite_floats(const json& j, const std::filesystem::path& pat
   }
   return out;
 }
+// Names unique and non-empty, indices inside the cage, one delta per vertex.
+void check_shapes(const std::vector<Shape>& shapes, int vertex_count, const std::function<void(const std::string&)>& fail) {
+  std::set<std::string> names;
+  for (const Shape& s : shapes) {
+    if (s.name.empty()) fail("a shape has no name");
+    if (!names.insert(s.name).second) fail("shape \"" + s.name + "\" is listed twice");
+    if (s.vertices.size() != s.deltas.size()) fail("shape \"" + s.name + "\": vertices and deltas differ in count");
+    for (int v : s.vertices)
+      if (v < 0 || v >= vertex_count) fail("shape \"" + s.name + "\" moves vertex " + std::to_string(v) + ", not in the mesh");
+  }
+}
+
+json shape_json(const Shape& s) {
+  json d = json::array();
+  for (const Eigen::Vector3f& v : s.deltas) d.push_back(vec3(v));
+  return {{"name", s.name}, {"vertices", s.vertices}, {"deltas", d}};
+}
+
+Shape shape_from_json(const json& j, const std::filesystem::path& path) {
+  Shape s;
+  if (!j.is_object() || !j.contains("name") || !j["name"].is_string()) fail_in_file(path, "a shape needs a \"name\"");
+  s.name = j["name"].get<std::string>();
+  s.vertices = integers(j.at("vertices"), path, "shape \"" + s.name + "\" vertices");
+  for (const json& d : j.at("deltas")) s.deltas.push_back(to_vec3(d, path, "shape \"" + s.name + "\" delta"));
+  return s;
+}
 }  // namespace
 
 void Rig::validate(const std::string& what) const {
@@ -76,6 +104,7 @@ void Rig::validate(const std::string& what) const {
     if (cage.group_index(p.group) < 0) fail("part '" + p.group + "' is not a group of the cage");
     if (p.max_level < 0 || p.max_level > 4) fail("part '" + p.group + "': max_level must be in [0, 4]");
   }
+  check_shapes(shapes, cage.vertex_count(), fail);
   if (units != "mm" && units != "cm" && units != "dm" && units != "m")
     fail("units \"" + units + "\" (expected mm, cm, dm or m)");
 }
@@ -121,6 +150,7 @@ Rig read_rig(const std::filesystem::path& rig_json) {
       rig.jaw.weights = finite_floats(jaw.value("weights", json::array()), rig_json, "jaw weights");
       rig.jaw.degrees_per_weight = finite_floats(jaw.value("degrees_per_weight", json::array()), rig_json, "jaw degrees_per_weight");
     }
+    for (const json& sh : j.value("shapes", json::array())) rig.shapes.push_back(shape_from_json(sh, rig_json));
     rig.validate(rig_json.string());
     return rig;
   } catch (const json::exception& e) {
@@ -149,8 +179,41 @@ void write_rig(const std::filesystem::path& dir, const Rig& rig) {
   }
   j["jaw"] = {{"pivot", vec3(rig.jaw.pivot)}, {"axis", vec3(rig.jaw.axis)}, {"vertices", rig.jaw.vertices},
               {"weights", rig.jaw.weights}, {"degrees_per_weight", rig.jaw.degrees_per_weight}};
+  if (!rig.shapes.empty()) {
+    j["shapes"] = json::array();
+    for (const Shape& sh : rig.shapes) j["shapes"].push_back(shape_json(sh));
+  }
   write_obj(dir / "cage.obj", rig.cage);
   write_file_atomic(dir / "rig.json", j.dump(1) + "\n");
+}
+
+namespace {
+constexpr const char* kShapesFormat = "speechface-shapes";
+}  // namespace
+
+std::vector<Shape> read_shapes(const std::filesystem::path& path, int vertex_count) {
+  json j;
+  try {
+    j = json::parse(read_file(path, "the shapes file"));
+  } catch (const json::exception& e) {
+    fail_in_file(path, std::string("not valid JSON: ") + e.what());
+  }
+  try {
+    if (j.value("format", "") != kShapesFormat) fail_in_file(path, std::string("\"format\" must be \"") + kShapesFormat + "\"");
+    if (j.value("version", 0) > 1) fail_in_file(path, "written by a newer speechface");
+    std::vector<Shape> shapes;
+    for (const json& sh : j.at("shapes")) shapes.push_back(shape_from_json(sh, path));
+    check_shapes(shapes, vertex_count, [&](const std::string& m) { fail_in_file(path, m); });
+    return shapes;
+  } catch (const json::exception& e) {
+    fail_in_file(path, std::string("malformed shapes file: ") + e.what());
+  }
+}
+
+void write_shapes(const std::filesystem::path& path, const std::vector<Shape>& shapes) {
+  json j = {{"format", kShapesFormat}, {"version", 1}, {"shapes", json::array()}};
+  for (const Shape& s : shapes) j["shapes"].push_back(shape_json(s));
+  write_file_atomic(path, j.dump(1) + "\n");
 }
 
 }  // namespace speechface::head

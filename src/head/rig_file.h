@@ -24,6 +24,14 @@ struct Target {         // one difference shape: cage[v] + delta at full share
   std::vector<Eigen::Vector3f> deltas;
 };
 
+// A named shape beyond the face model's: an eyelid closing ("blink_left", "blink_right"),
+// driven by the animation's channel of the same name (0 = rest, 1 = the full shape).
+struct Shape {
+  std::string name;
+  std::vector<int> vertices;
+  std::vector<Eigen::Vector3f> deltas;
+};
+
 struct Jaw {
   Eigen::Vector3f pivot = Eigen::Vector3f::Zero();
   Eigen::Vector3f axis = Eigen::Vector3f::UnitX();  // unit; positive rotation opens the mouth
@@ -40,6 +48,7 @@ struct Rig {
   std::vector<float> weight_min, weight_max;
   std::vector<Target> targets;
   Jaw jaw;
+  std::vector<Shape> shapes;  // optional; names unique
 
   // Throws Error("what: ...") when sizes or indices disagree.
   void validate(const std::string& what) const;
@@ -49,5 +58,10 @@ struct Rig {
 Rig read_rig(const std::filesystem::path& rig_json);
 // Writes RIG/rig.json and RIG/cage.obj (atomically, deterministic bytes).
 void write_rig(const std::filesystem::path& dir, const Rig& rig);
+
+// shapes.json beside a head mesh (written by `head make`, read by `rig build`): named shapes
+// on the mesh's vertices, in its units. `vertex_count` bounds the indices.
+std::vector<Shape> read_shapes(const std::filesystem::path& path, int vertex_count);
+void write_shapes(const std::filesystem::path& path, const std::vector<Shape>& shapes);
 
 }  // namespace speechface::head

@@ -60,3 +60,40 @@ TEST_F(RigFile, AFolderGivenAsTheRigFileIsAClearError) {
 
 }  // namespace
 }  // namespace speechface::head
+
+namespace speechface::head {
+namespace {
+namespace fs = std::filesystem;
+
+// The eyelid shapes travel head make -> shapes.json -> rig build -> rig.json unchanged.
+TEST(RigShapes, TheShippedRigCarriesTheLidsOfItsHead) {
+  const fs::path source = SPEECHFACE_SOURCE_DIR;
+  const Rig rig = read_rig(source / "assets/head/rig/rig.json");
+  const std::vector<Shape> head_shapes = read_shapes(source / "assets/head/shapes.json", rig.cage.vertex_count());
+  ASSERT_EQ(rig.shapes.size(), head_shapes.size());
+  for (size_t s = 0; s < rig.shapes.size(); ++s) {
+    EXPECT_EQ(rig.shapes[s].name, head_shapes[s].name);
+    EXPECT_EQ(rig.shapes[s].vertices, head_shapes[s].vertices);
+  }
+}
+
+TEST(RigShapes, RoundTripAndRefusals) {
+  testing::TempDir dir;
+  Shape lid{"blink_left", {0, 2}, {Eigen::Vector3f(0, -1, 0), Eigen::Vector3f(0, -2, 0.5f)}};
+  write_shapes(dir.path() / "shapes.json", {lid});
+  const std::vector<Shape> back = read_shapes(dir.path() / "shapes.json", 3);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].name, "blink_left");
+  EXPECT_EQ(back[0].vertices, lid.vertices);
+  EXPECT_FLOAT_EQ(back[0].deltas[1].z(), 0.5f);
+  // A vertex beyond the mesh, a name twice: refused naming the file and the shape.
+  std::string e = testing::error_message([&] { read_shapes(dir.path() / "shapes.json", 2); });
+  EXPECT_NE(e.find("shapes.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("blink_left"), std::string::npos) << e;
+  write_shapes(dir.path() / "twice.json", {lid, lid});
+  e = testing::error_message([&] { read_shapes(dir.path() / "twice.json", 3); });
+  EXPECT_NE(e.find("listed twice"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace speechface::head

@@ -83,6 +83,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
     for (int q = 0; q < k; ++q) state.weights.push_back(static_cast<float>(weights(j, q)));
     anim.frames.push_back(std::move(state));
   }
+  add_eye_motion(anim, options.eyes);
   return result;
 }
 

@@ -3,7 +3,8 @@
 // when the script is known, from forced alignment to its phones (pipeline/script.h); every
 // frame then looks its (phone, state, context) up in the model's tables, and the 100 Hz
 // track is resampled to the video rate without aliasing (face/resample.h). The jaw is left
-// to the renderer, which derives it from the weights with the rig (has_jaw = false).
+// to the renderer, which derives it from the weights with the rig (has_jaw = false); the
+// eyes get blinks and gaze shifts (pipeline/eye_motion.h) unless the options turn them off.
 #pragma once
 #include <Eigen/Core>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "face/synthesis.h"
+#include "pipeline/eye_motion.h"
 #include "pipeline/model_folder.h"
 #include "pipeline/script.h"
 #include "pipeline/speaker.h"
@@ -34,6 +36,8 @@ struct AnimateOptions {
   ScriptCheckOptions script_check;
   // Speaker adaptation of the recognition (pipeline/speaker.h); not used with a script.
   SpeakerOptions speaker;
+  // Blinks and gaze (pipeline/eye_motion.h), on unless switched off.
+  EyeMotionOptions eyes;
 };
 
 struct AnimationResult {

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <span>
 
+#include "scene/animation.h"
 #include "vk/compute.h"
 #include "vk/graphics.h"
 #include "vk/image.h"
@@ -170,7 +171,7 @@ struct HeadRenderer::Impl {
         base(make_buffer(c, to_vec4(head.base))),
         delta_offsets(make_buffer(c, head.delta_offsets)),
         deltas(make_buffer(c, head.deltas)),
-        shares(c, std::max<VkDeviceSize>(sizeof(float) * 2 * head.components, 16)),
+        shares(c, std::max<VkDeviceSize>(sizeof(float) * head.target_count(), 16)),
         morphed(c, sizeof(glm::vec4) * head.base.size()),
         jaw_weight(make_buffer(c, head.jaw_weight)),
         deformed(c, sizeof(glm::vec4) * head.base.size()),
@@ -197,6 +198,7 @@ struct HeadRenderer::Impl {
     meta.jaw_axis = glm::normalize(head.jaw_axis);
     meta.jaw_pivot = head.jaw_pivot;
     meta.objects = head.objects;
+    meta.shape_names = head.shape_names;
     meta.object_centre = head.object_centre;
 
     glm::vec3 lo(1e30f), hi(-1e30f);
@@ -287,7 +289,9 @@ struct HeadRenderer::Impl {
   }
 
   void upload_face(const scene::FaceState& face) {
-    const std::vector<float> s = head::target_shares(meta, face.weights);
+    std::vector<float> shape_shares;
+    for (const std::string& name : meta.shape_names) shape_shares.push_back(scene::shape_share(face, name));
+    const std::vector<float> s = head::target_shares(meta, face.weights, shape_shares);
     if (!s.empty()) shares.upload<float>(s);
     jaw_angle = face.jaw_radians;
   }
@@ -361,7 +365,7 @@ glm::mat4 light_matrix(const scene::Light& key, glm::vec3 centre, float radius) 
 }
 
 GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, const scene::RenderSettings& settings,
-                      const head::HeadGeometry& meta, glm::vec3 centre, float radius) {
+                      const head::HeadGeometry& meta, glm::vec3 centre, float radius, const scene::EyeState& eyes) {
   GpuFrame f{};
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(camera.fov_y_degrees), aspect, camera.near_clip,
@@ -398,7 +402,7 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
     g.params = glm::vec4(m.specular, m.wrap, m.eye ? 1.0f : 0.0f, m.subsurface);
     g.subsurface = glm::vec4(m.subsurface_tint, 0.0f);
     g.eye_centre = glm::vec4(meta.object_centre[i], 1.0f);
-    g.eye_forward = glm::vec4(0.0f, 0.0f, 1.0f, glm::radians(m.iris_degrees));
+    g.eye_forward = glm::vec4(scene::gaze_direction(eyes), glm::radians(m.iris_degrees));
     g.iris_colour = glm::vec4(m.iris_colour, 0.0f);
   }
   return f;
@@ -409,7 +413,7 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
 Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face) {
   Impl& r = *impl_;
   r.upload_face(face);
-  const GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius);
+  const GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius, face.eyes);
   std::memcpy(r.frame.data(), &params, sizeof params);
   const bool has_shadow = params.lights[0].colour.a > 0.5f || params.lights[1].colour.a > 0.5f ||
                           params.lights[2].colour.a > 0.5f || params.lights[3].colour.a > 0.5f;

@@ -560,6 +560,7 @@ void write_head(const GeneratedHead& head, const std::filesystem::path& folder, 
   header.side = "left";
   header.snap_groups = {"skin"};
   write_binding(folder / "binding.toml", header, head.markers);
+  if (!head.shapes.empty()) head::write_shapes(folder / "shapes.json", head.shapes);
 }
 
 }  // namespace speechface::rig

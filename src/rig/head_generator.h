@@ -10,6 +10,7 @@
 
 #include "rig/binding.h"
 #include "head/mesh.h"
+#include "head/rig_file.h"
 
 namespace speechface::rig {
 
@@ -28,12 +29,16 @@ struct GeneratedHead {
   int mouth_corner_left = -1, mouth_corner_right = -1;
   // The paper's marker layout on the skin, face markers on the subject's left (+x) half.
   std::vector<MarkerPlacement> markers;
+  // Named shapes on the mesh's vertices (the MakeHuman head's eyelids closing), written to
+  // shapes.json beside head.obj; `rig build` carries them into the rig.
+  std::vector<head::Shape> shapes;
 };
 
 // Deterministic: the same options give the same mesh, bit for bit, on one build.
 GeneratedHead generate_head(const HeadOptions& options = {});
 
-// Writes `folder`/head.obj and `folder`/binding.toml (atomically, creating the folder).
+// Writes `folder`/head.obj and `folder`/binding.toml, and shapes.json when the head has
+// shapes (atomically, creating the folder).
 // head.obj + binding.toml (headed by `binding_comment`, the procedural head's when empty).
 void write_head(const GeneratedHead& head, const std::filesystem::path& folder, const std::string& binding_comment = "");
 

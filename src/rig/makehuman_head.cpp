@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "rig/binding.h"
 
 namespace speechface::rig {
@@ -75,6 +76,37 @@ void mark_mouth_interior(head::Mesh& mesh) {
   }
 }
 
+// MakeHuman's targets that become the rig's eyelid shapes: each lid's full closure.
+const std::pair<const char*, const char*> kLidTargets[] = {{"eye-left-closure.target", "blink_left"},
+                                                           {"eye-right-closure.target", "blink_right"}};
+
+// A MakeHuman .target file ("index dx dy dz" lines in base.obj's vertices and units, '#'
+// comments) as a shape on the head region's vertices, in mm.
+head::Shape read_target(const fs::path& file, const std::string& name, const std::vector<int>& original_vertex) {
+  std::map<int, int> region_vertex;
+  for (size_t v = 0; v < original_vertex.size(); ++v) region_vertex[original_vertex[v]] = static_cast<int>(v);
+  std::istringstream in(read_file(file, "a MakeHuman target"));
+  head::Shape shape;
+  shape.name = name;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    int index = -1;
+    float dx = 0, dy = 0, dz = 0;
+    if (!(fields >> index >> dx >> dy >> dz) || index < 0)
+      throw Error(FileLoc{file.string(), line_no, 1}, "expected \"vertex dx dy dz\"");
+    const auto it = region_vertex.find(index);
+    if (it == region_vertex.end()) continue;  // below the neck cut
+    shape.vertices.push_back(it->second);
+    shape.deltas.emplace_back(dx * kMillimetresPerUnit, dy * kMillimetresPerUnit, dz * kMillimetresPerUnit);
+  }
+  if (shape.vertices.empty()) fail_in_file(file, "moves no vertex of the head region");
+  return shape;
+}
+
 }  // namespace
 
 head::Extracted makehuman_head_region(const fs::path& makehuman_dir, float neck_cut_dm) {
@@ -112,6 +144,8 @@ GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::pat
   for (int k = 0; k < 3; ++k) origin[k] = std::round(origin[k] * 10.0f) / 10.0f;
 
   GeneratedHead head;
+  for (const auto& [file, name] : kLidTargets)
+    head.shapes.push_back(read_target(makehuman_dir / "targets" / file, name, region.original_vertex));
   head.mesh = std::move(region.mesh);
   for (Eigen::Vector3f& p : head.mesh.positions) p -= origin;
   mark_mouth_interior(head.mesh);
@@ -141,7 +175,9 @@ void write_makehuman_head(const GeneratedHead& head, const fs::path& binding,
       << "`../shared/data/makehuman`, CC0 1.0 Universal, see `LICENSE.ASSETS.md` there and\n"
       << "https://creativecommons.org/publicdomain/zero/1.0/): the body faces above the neck cut\n"
       << "(y > " << kDefaultHeadNeckCutDm << " dm), the eye, teeth and tongue helpers, converted from decimetres to mm and moved\n"
-      << "so the origin is the middle of the closed mouth line. `binding.toml` is `"
+      << "so the origin is the middle of the closed mouth line. `shapes.json` holds the eyelids'\n"
+      << "closing shapes, MakeHuman's `targets/eye-left-closure.target` and `eye-right-closure.target`\n"
+      << "(CC0, same licence) on those vertices in mm. `binding.toml` is `"
       << binding.filename().string() << "`\n"
       << "(written by tools/makehuman_binding.py from the same mesh) moved with it. Both are made by\n"
       << "`tools/make-default-head` (`speechface head make --source DIR`), `rig/` by `speechface rig\n"

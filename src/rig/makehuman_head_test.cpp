@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "head/mesh.h"
+#include "head/rig_file.h"
 #include "testing.h"
 
 namespace speechface::rig {
@@ -26,7 +27,7 @@ TEST(MakeHumanHead, CommittedAssetsAreUpToDate) {
   testing::TempDir dir;
   const fs::path binding = kSource / "assets/makehuman/binding.toml";
   write_makehuman_head(import_makehuman_head(data / "makehuman", binding), binding, dir.path());
-  for (const char* file : {"head.obj", "binding.toml", "PROVENANCE.md"})
+  for (const char* file : {"head.obj", "binding.toml", "shapes.json", "PROVENANCE.md"})
     EXPECT_TRUE(read_bytes(kSource / "assets/head" / file) == read_bytes(dir.path() / file))
         << "assets/head/" << file << " differs from what head make writes: run tools/make-default-head";
 }
@@ -46,6 +47,30 @@ TEST(MakeHumanHead, IsAHeadInMillimetresWithTheMouthAtTheOrigin) {
   EXPECT_NEAR(hi.z(), 30.0f, 25.0f) << "the nose tip, in front of the mouth";
   // Mirror-symmetric: as far to the left as to the right.
   EXPECT_NEAR(hi.x(), -lo.x(), 2.0f);
+}
+
+// MakeHuman's closure targets become the eyelids: each moves only its own side's lid (x
+// positive = the subject's left), downwards, by about the eye's opening (8-16 mm).
+TEST(MakeHumanHead, TheLidShapesCloseEachEyeDownwards) {
+  const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
+  const std::vector<head::Shape> shapes = head::read_shapes(kSource / "assets/head/shapes.json", mesh.vertex_count());
+  ASSERT_EQ(shapes.size(), 2u);
+  for (const head::Shape& s : shapes) {
+    const float side = s.name == "blink_left" ? 1.0f : -1.0f;
+    ASSERT_TRUE(s.name == "blink_left" || s.name == "blink_right") << s.name;
+    float largest = 0.0f;
+    for (size_t k = 0; k < s.vertices.size(); ++k) {
+      const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(s.vertices[k])];
+      EXPECT_GT(p.x() * side, 0.0f) << s.name << " moves a vertex on the other side";
+      EXPECT_GT(p.y(), 20.0f) << s.name << " moves a vertex below the eyes";
+      largest = std::max(largest, s.deltas[k].norm());
+      if (s.deltas[k].norm() > 4.0f) {
+        EXPECT_LT(s.deltas[k].y(), 0.0f) << s.name << ": a lid vertex moving up";
+      }
+    }
+    EXPECT_GT(largest, 8.0f) << s.name;
+    EXPECT_LT(largest, 20.0f) << s.name;
+  }
 }
 
 TEST(MakeHumanHead, AFolderWithoutTheHelpersIsAClearError) {

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/file.h"
 #include "core/error.h"
+#include "core/toml_place.h"
 
 namespace speechface::scene {
 
@@ -16,6 +18,34 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr const char* kFormat = "speechface-anim";
 constexpr int kVersion = 1;
+
+// The eye channels as files write them (gaze in degrees) and where each lives in EyeState.
+struct EyeChannel {
+  const char* name;
+  float EyeState::*field;
+  double file_per_unit;  // file value = field * file_per_unit
+};
+constexpr EyeChannel kEyeChannels[] = {
+    {"blink_left", &EyeState::blink_left, 1.0},
+    {"blink_right", &EyeState::blink_right, 1.0},
+    {"gaze_yaw_degrees", &EyeState::gaze_yaw_radians, 180.0 / kPi},
+    {"gaze_pitch_degrees", &EyeState::gaze_pitch_radians, 180.0 / kPi},
+};
+
+// A lid beyond shut or a gaze beyond the eye's reach is a broken file, not a pose.
+void check_eye_value(const EyeChannel& c, double v, const std::function<void(const std::string&)>& fail) {
+  const bool blink = c.file_per_unit == 1.0;
+  const double lo = blink ? 0.0 : -60.0, hi = blink ? 1.0 : 60.0;
+  if (!(v >= lo && v <= hi))
+    fail(std::string("channel ") + c.name + " = " + std::to_string(v) + " (expected " + std::to_string(static_cast<int>(lo)) +
+         ".." + std::to_string(static_cast<int>(hi)) + ")");
+}
+
+const EyeChannel* find_eye_channel(const std::string& name) {
+  for (const EyeChannel& c : kEyeChannels)
+    if (name == c.name) return &c;
+  return nullptr;
+}
 
 Animation parse_json(const std::filesystem::path& path, const std::string& text) {
   nlohmann::json j;
@@ -45,6 +75,19 @@ Animation parse_json(const std::filesystem::path& path, const std::string& text)
       fail_in_file(path, "frame " + std::to_string(i) + ": expected " + std::to_string(a.components) + " weights");
     for (const auto& w : f["weights"]) s.weights.push_back(w.get<float>());
     s.jaw_radians = static_cast<float>(f.value("jaw_degrees", 0.0) * kPi / 180.0);
+    if (f.contains("channels")) {
+      const nlohmann::json& ch = f["channels"];
+      const std::string where = "frame " + std::to_string(i) + ": ";
+      if (!ch.is_object()) fail_in_file(path, where + "\"channels\" must be an object of name: value");
+      for (const auto& [name, value] : ch.items()) {
+        const EyeChannel* c = find_eye_channel(name);
+        if (!c) fail_in_file(path, where + "unknown channel: " + expected_one_of(name, eye_channel_names()));
+        if (!value.is_number()) fail_in_file(path, where + "channel " + name + ": expected a number");
+        check_eye_value(*c, value.get<double>(), [&](const std::string& m) { fail_in_file(path, where + m); });
+        s.eyes.*(c->field) = static_cast<float>(value.get<double>() / c->file_per_unit);
+      }
+      a.has_eyes = true;
+    }
     a.frames.push_back(std::move(s));
   }
   return a;
@@ -67,8 +110,25 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
   if (header.size() < 2 || header[0] != "frame" || header[1] != "time")
     throw Error(FileLoc{path.string(), 1, 1}, "expected the header frame,time,w1..wK[,jaw_degrees]");
   Animation a;
-  a.has_jaw = header.back() == "jaw_degrees";
-  a.components = static_cast<int>(header.size()) - 2 - (a.has_jaw ? 1 : 0);
+  // frame, time, w1..wK, then optionally jaw_degrees and eye channels by name.
+  size_t column = 2;
+  while (column < header.size() && header[column] == "w" + std::to_string(column - 1)) ++column;
+  a.components = static_cast<int>(column) - 2;
+  int jaw_column = -1;
+  std::vector<std::pair<size_t, const EyeChannel*>> eye_columns;
+  for (; column < header.size(); ++column) {
+    if (header[column] == "jaw_degrees" && jaw_column < 0) {
+      jaw_column = static_cast<int>(column);
+    } else if (const EyeChannel* c = find_eye_channel(header[column])) {
+      eye_columns.emplace_back(column, c);
+    } else {
+      std::vector<std::string> known = {"w" + std::to_string(a.components + 1), "jaw_degrees"};
+      for (const std::string& n : eye_channel_names()) known.push_back(n);
+      throw Error(FileLoc{path.string(), 1, 1}, "unknown column: " + expected_one_of(header[column], known));
+    }
+  }
+  a.has_jaw = jaw_column >= 0;
+  a.has_eyes = !eye_columns.empty();
   std::vector<double> times;
   while (std::getline(in, line)) {
     ++line_no;
@@ -81,7 +141,12 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
       FaceState s;
       times.push_back(std::stod(cells[1]));
       for (int k = 0; k < a.components; ++k) s.weights.push_back(std::stof(cells[2 + static_cast<size_t>(k)]));
-      if (a.has_jaw) s.jaw_radians = static_cast<float>(std::stod(cells.back()) * kPi / 180.0);
+      if (a.has_jaw) s.jaw_radians = static_cast<float>(std::stod(cells[static_cast<size_t>(jaw_column)]) * kPi / 180.0);
+      for (const auto& [col, c] : eye_columns) {
+        const double v = std::stod(cells[col]);
+        check_eye_value(*c, v, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, 1}, m); });
+        s.eyes.*(c->field) = static_cast<float>(v / c->file_per_unit);
+      }
       a.frames.push_back(std::move(s));
     } catch (const std::logic_error&) {
       throw Error(FileLoc{path.string(), line_no, 1}, "expected numbers");
@@ -93,8 +158,33 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
 
 }  // namespace
 
+const std::vector<std::string>& eye_channel_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const EyeChannel& c : kEyeChannels) n.emplace_back(c.name);
+    return n;
+  }();
+  return names;
+}
+
+float shape_share(const FaceState& face, const std::string& shape_name) {
+  if (shape_name == "blink_left") return face.eyes.blink_left;
+  if (shape_name == "blink_right") return face.eyes.blink_right;
+  return 0.0f;
+}
+
+glm::vec3 gaze_direction(const EyeState& eyes) {
+  const float cy = std::cos(eyes.gaze_yaw_radians), sy = std::sin(eyes.gaze_yaw_radians);
+  const float cp = std::cos(eyes.gaze_pitch_radians), sp = std::sin(eyes.gaze_pitch_radians);
+  return {sy * cp, sp, cy * cp};
+}
+
 FaceState Animation::at_time(double seconds) const {
-  if (frames.empty()) return FaceState{std::vector<float>(static_cast<size_t>(components), 0.0f), 0.0f};
+  if (frames.empty()) {
+    FaceState rest;
+    rest.weights.assign(static_cast<size_t>(components), 0.0f);
+    return rest;
+  }
   const double x = std::clamp(seconds * fps, 0.0, static_cast<double>(frames.size() - 1));
   const size_t i = static_cast<size_t>(std::floor(x));
   const size_t j = std::min(i + 1, frames.size() - 1);
@@ -102,6 +192,7 @@ FaceState Animation::at_time(double seconds) const {
   FaceState s = frames[i];
   for (size_t k = 0; k < s.weights.size(); ++k) s.weights[k] += t * (frames[j].weights[k] - s.weights[k]);
   s.jaw_radians += t * (frames[j].jaw_radians - s.jaw_radians);
+  for (const EyeChannel& c : kEyeChannels) s.eyes.*(c.field) += t * (frames[j].eyes.*(c.field) - s.eyes.*(c.field));
   return s;
 }
 
@@ -127,6 +218,11 @@ nlohmann::json animation_to_json(const Animation& anim) {
   for (const FaceState& s : anim.frames) {
     nlohmann::json f = {{"weights", s.weights}};
     if (anim.has_jaw) f["jaw_degrees"] = s.jaw_radians * 180.0 / kPi;
+    if (anim.has_eyes) {
+      nlohmann::json ch = nlohmann::json::object();
+      for (const EyeChannel& c : kEyeChannels) ch[c.name] = s.eyes.*(c.field) * c.file_per_unit;
+      f["channels"] = std::move(ch);
+    }
     j["frames"].push_back(std::move(f));
   }
   return j;
@@ -136,12 +232,17 @@ void write_animation_csv(const std::filesystem::path& path, const Animation& ani
   std::ostringstream out;
   out << "frame,time";
   for (int k = 1; k <= anim.components; ++k) out << ",w" << k;
-  out << (anim.has_jaw ? ",jaw_degrees\n" : "\n");
+  if (anim.has_jaw) out << ",jaw_degrees";
+  if (anim.has_eyes)
+    for (const EyeChannel& c : kEyeChannels) out << ',' << c.name;
+  out << '\n';
   out.precision(9);
   for (size_t n = 0; n < anim.frames.size(); ++n) {
     out << n << ',' << static_cast<double>(n) / anim.fps;
     for (float w : anim.frames[n].weights) out << ',' << w;
     if (anim.has_jaw) out << ',' << anim.frames[n].jaw_radians * 180.0 / kPi;
+    if (anim.has_eyes)
+      for (const EyeChannel& c : kEyeChannels) out << ',' << anim.frames[n].eyes.*(c.field) * c.file_per_unit;
     out << '\n';
   }
   write_file_atomic(path, out.str());

@@ -1,7 +1,9 @@
-// The animation file (ANIM): per output frame the PCA weights and the jaw angle.
-// JSON (docs/animation-format.md) or CSV with a header "frame,time,w1..wK,jaw_degrees".
+// The animation file (ANIM): per output frame the PCA weights, the jaw angle and, optionally,
+// the eyes' named channels (blink_left, blink_right, gaze_yaw_degrees, gaze_pitch_degrees).
+// JSON (docs/animation-format.md) or CSV with a header "frame,time,w1..wK[,jaw_degrees][,channels]".
 #pragma once
 #include <filesystem>
+#include <glm/vec3.hpp>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
@@ -17,11 +19,23 @@ struct Animation {
   // False when the file carries no jaw angle: the renderer then derives it from the
   // weights with the rig's degrees per weight (the jaw follows the face parameters).
   bool has_jaw = true;
+  // True when the file carries the eye channels (FaceState::eyes); false: eyes at rest.
+  bool has_eyes = false;
 
   // The face at `seconds` (linear between frames, held at the ends).
   FaceState at_time(double seconds) const;
   double duration() const { return frames.empty() ? 0.0 : static_cast<double>(frames.size()) / fps; }
 };
+
+// The eye channels' names in files, in FaceState::eyes order.
+const std::vector<std::string>& eye_channel_names();
+
+// The share of a rig's named shape in a frame: "blink_left" / "blink_right" from the lids,
+// 0 for a shape no channel drives.
+float shape_share(const FaceState& face, const std::string& shape_name);
+
+// The unit gaze direction of a frame in the head's frame (+z straight ahead).
+glm::vec3 gaze_direction(const EyeState& eyes);
 
 Animation read_animation(const std::filesystem::path& path);  // by extension: .json / .csv
 void write_animation_json(const std::filesystem::path& path, const Animation& anim);

@@ -13,7 +13,13 @@ static Animation sample() {
   Animation a;
   a.fps = 25.0;
   a.components = 2;
-  a.frames = {{{0.0f, 1.0f}, 0.0f}, {{2.0f, -1.0f}, 0.1f}, {{4.0f, 0.5f}, 0.2f}};
+  const float weights[3][2] = {{0.0f, 1.0f}, {2.0f, -1.0f}, {4.0f, 0.5f}};
+  for (int n = 0; n < 3; ++n) {
+    FaceState s;
+    s.weights.assign(weights[n], weights[n] + 2);
+    s.jaw_radians = 0.1f * static_cast<float>(n);
+    a.frames.push_back(s);
+  }
   return a;
 }
 
@@ -68,5 +74,44 @@ TEST(Animation, AFileWithoutJawSaysSo) {
     EXPECT_EQ(b.components, 2) << name;
     EXPECT_FLOAT_EQ(b.frames[2].weights[1], 0.5f) << name;
   }
+}
+}  // namespace speechface::scene
+
+namespace speechface::scene {
+// The eye channels (blinks, gaze) survive JSON and CSV, interpolate like the weights, and a
+// channel the format does not know, or a lid past shut, is refused naming it.
+TEST(Animation, EyeChannelsRoundTripAndAreChecked) {
+  testing::TempDir dir;
+  Animation a = sample();
+  a.has_eyes = true;
+  a.frames[1].eyes.blink_left = 1.0f;
+  a.frames[1].eyes.blink_right = 0.5f;
+  a.frames[1].eyes.gaze_yaw_radians = 0.05f;
+  a.frames[2].eyes.gaze_pitch_radians = -0.03f;
+  for (const char* name : {"e.json", "e.csv"}) {
+    const auto path = dir.path() / name;
+    std::string(name).ends_with(".json") ? write_animation_json(path, a) : write_animation_csv(path, a);
+    const Animation b = read_animation(path);
+    EXPECT_TRUE(b.has_eyes) << name;
+    EXPECT_TRUE(b.has_jaw) << name;
+    EXPECT_FLOAT_EQ(b.frames[1].eyes.blink_left, 1.0f) << name;
+    EXPECT_FLOAT_EQ(b.frames[1].eyes.blink_right, 0.5f) << name;
+    EXPECT_NEAR(b.frames[1].eyes.gaze_yaw_radians, 0.05f, 1e-6f) << name;
+    EXPECT_NEAR(b.frames[2].eyes.gaze_pitch_radians, -0.03f, 1e-6f) << name;
+    EXPECT_NEAR(b.frames[2].jaw_radians, 0.2f, 1e-6f) << name;
+  }
+  EXPECT_FLOAT_EQ(a.at_time(0.02).eyes.blink_left, 0.5f);  // half-way between frames 0 and 1
+  EXPECT_FLOAT_EQ(sample().at_time(0.02).eyes.blink_left, 0.0f);
+
+  const auto csv = dir.path() / "typo.csv";
+  std::ofstream(csv) << "frame,time,w1,jaw_degrees,blink_lft\n0,0,1,0,0\n";
+  std::string e = testing::error_message([&] { read_animation(csv); });
+  EXPECT_NE(e.find("typo.csv:1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'blink_left'"), std::string::npos) << e;
+  const auto json = dir.path() / "shut.json";
+  std::ofstream(json) << R"({"format": "speechface-anim", "version": 1, "fps": 25, "components": 1,
+      "frames": [{"weights": [0], "channels": {"blink_left": 1.5}}]})";
+  e = testing::error_message([&] { read_animation(json); });
+  EXPECT_NE(e.find("frame 0: channel blink_left"), std::string::npos) << e;
 }
 }  // namespace speechface::scene

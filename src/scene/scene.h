@@ -3,6 +3,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -55,10 +56,19 @@ struct RenderSettings {
   glm::vec3 ambient{0.03f, 0.035f, 0.04f};
 };
 
-// One frame's face state: PCA weights (in the model's units) and the jaw angle.
+// The eyes of a frame: each upper lid's closure (0 open .. 1 shut: the rig's shapes
+// "blink_left" / "blink_right") and the gaze, rotated from straight ahead (+z) by a yaw
+// towards the subject's left (+x) and a pitch upwards (+y).
+struct EyeState {
+  float blink_left = 0.0f, blink_right = 0.0f;
+  float gaze_yaw_radians = 0.0f, gaze_pitch_radians = 0.0f;
+};
+
+// One frame's face state: PCA weights (in the model's units), the jaw angle and the eyes.
 struct FaceState {
   std::vector<float> weights;
   float jaw_radians = 0.0f;
+  EyeState eyes;
 };
 
 }  // namespace speechface::scene
@@ -92,6 +102,8 @@ struct AnimationSettings {
   std::filesystem::path text_file;
   std::string language = "en";
   std::string adapt;  // speaker adaptation (pipeline/speaker.h names); empty: the default
+  bool eyes = true;        // audio-driven: blinks and gaze shifts (pipeline/eye_motion.h)
+  std::uint64_t seed = 1;  // ... and their seed
   FaceState constant;          // used when `file` is empty
 };
 

@@ -1,4 +1,4 @@
-# `speechface export gltf` on the default head's rig with a small CSV animation (no jaw
+# `speechface export gltf` on the default head's rig (10 PCA targets + 2 lids) with a small CSV animation (no jaw
 # column: the jaw follows the weights; frame 3's w1 lies beyond the rig's range): a binary
 # glTF comes out. Where assimp is installed, an independent importer reads its meshes,
 # joints and animation; where Blender is, it plays frames 2 and 3 and its meshes must be
@@ -15,7 +15,7 @@ file(WRITE ${OUT}/anim.csv "frame,time,w1,w2,w3,w4,w5
 execute_process(COMMAND ${SPEECHFACE} export gltf --rig ${SOURCE}/assets/head/rig --anim ${OUT}/anim.csv
                         --out ${OUT}/head.glb --level 1
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT out MATCHES "head.glb: [0-9]+ bytes, 7 primitives, .* 10 morph targets, 4 frames")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "head.glb: [0-9]+ bytes, 7 primitives, .* 12 morph targets, 4 frames")
   message(FATAL_ERROR "export gltf failed (${rc}): ${out}${err}")
 endif()
 file(READ ${OUT}/head.glb magic LIMIT 8 HEX)

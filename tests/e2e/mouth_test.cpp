@@ -110,9 +110,10 @@ TEST(EndToEnd, TheRenderedMouthOpensOnVowelsAndClosesOnBilabials) {
   // The references were rendered from the unadapted recognition; this test is about the
   // chain from a state path to pixels, so it pins that path (adaptation has its own tests
   // and benchmark). With --adapt on the semantic checks below hold as well (checked
-  // 2026-12-16); only the goldens differ.
+  // 2026-12-16); only the goldens differ. Blinks and gaze shifts are off for the same reason:
+  // the mouth is under test (the eyes have TheLidsCoverTheEyesWhenTheyBlink).
   ASSERT_EQ(run(exe + " animate " + (dir.path() / "speech.wav").string() + " --model " + (kSource / "assets/model").string() +
-                " --adapt off --fps 25 --out " + (dir.path() / "anim.json").string()),
+                " --adapt off --no-eyes --fps 25 --out " + (dir.path() / "anim.json").string()),
             0);
 
   std::vector<Shot> shots = pick_shots(utt.phones);
@@ -194,20 +195,27 @@ samples = 1
 // The demo's portrait: the whole head inside the frame, at rest and with the mouth fully
 // open (the rig's PCA1 at its maximum, its jaw with it); only the neck may leave at the
 // bottom. Measured on the id AOV at the demo's aspect ratio.
+// The demo scene's camera and lights at a small size, rendering constant face states (no
+// speech) with the given AOVs into `folder`.
+scene::Scene demo_still(const fs::path& folder, int width, int height, std::vector<std::string> aovs) {
+  scene::Scene scene = scene::load_scene(kSource / "scenes/demo.toml");
+  scene.animation.audio.clear();
+  scene.animation.file.clear();
+  scene.output.folder = folder;
+  scene.render.width = width;
+  scene.render.height = height;
+  scene.output.aovs = std::move(aovs);
+  scene.render.shadow_map_size = 256;
+  return scene;
+}
+
 TEST(EndToEnd, TheDemoSceneFramesTheWholeHead) {
   std::string why;
   std::unique_ptr<vk::Context> probe = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
   probe.reset();
-  scene::Scene scene = scene::load_scene(kSource / "scenes/demo.toml");
   testing::TempDir dir;
-  scene.animation.audio.clear();  // constant face states below, no speech
-  scene.animation.file.clear();
-  scene.output.folder = dir.path();
-  scene.render.width = 160;
-  scene.render.height = 90;
-  scene.output.aovs = {"id"};
-  scene.render.shadow_map_size = 256;
+  scene::Scene scene = demo_still(dir.path(), 160, 90, {"id"});
   const head::HeadGeometry head = head::load_head(scene.head.rig, 0);
   for (const bool open : {false, true}) {
     scene.animation.constant.weights.assign(static_cast<size_t>(head.components), 0.0f);
@@ -215,8 +223,11 @@ TEST(EndToEnd, TheDemoSceneFramesTheWholeHead) {
     scene.animation.constant.jaw_radians = head::jaw_radians_from_weights(head, scene.animation.constant.weights);
     render::RenderJobOptions job;
     job.quiet = true;
+    // Each pose into its own folder: OIIO's image cache would hand back the first read of
+    // a file name rewritten within the same second.
+    scene.output.folder = dir.path() / (open ? "open" : "rest");
     render::run_render_job(scene, job);
-    OIIO::ImageBuf image((dir.path() / scene::frame_file_name(scene.output.pattern, 0)).string());
+    OIIO::ImageBuf image((scene.output.folder / scene::frame_file_name(scene.output.pattern, 0)).string());
     ASSERT_TRUE(image.read());
     const int id = image.spec().channelindex("id");
     ASSERT_GE(id, 0);
@@ -231,6 +242,54 @@ TEST(EndToEnd, TheDemoSceneFramesTheWholeHead) {
     EXPECT_EQ(top + left + right, 0) << (open ? "open" : "rest") << ": head pixels on the border: top " << top
                                      << ", left " << left << ", right " << right;
   }
+}
+
+
+// Blinks on the default head: with both lids shut (the rig's MakeHuman closure shapes at 1)
+// the demo camera sees almost none of the eyes it sees with them open, and a gaze turned
+// by 5 deg moves the iris (albedo) but not the eyeballs (id).
+TEST(EndToEnd, TheLidsCoverTheEyesWhenTheyBlink) {
+  std::string why;
+  std::unique_ptr<vk::Context> probe = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
+  probe.reset();
+  testing::TempDir dir;
+  scene::Scene scene = demo_still(dir.path(), 640, 360, {"id", "albedo"});
+  const head::HeadGeometry head = head::load_head(scene.head.rig, 0);
+  ASSERT_EQ(head.shape_names.size(), 2u) << "the shipped rig has no lid shapes";
+  std::set<float> eye_ids;
+  for (size_t o = 0; o < head.objects.size(); ++o)
+    if (head.objects[o].starts_with("eye")) eye_ids.insert(static_cast<float>(o + 1));
+  ASSERT_EQ(eye_ids.size(), 2u);
+  struct Look {
+    int eye_pixels = 0;
+    double albedo_sum = 0;
+  };
+  auto render = [&](float lids, float yaw) {
+    scene.animation.constant.weights.assign(static_cast<size_t>(head.components), 0.0f);
+    scene.animation.constant.eyes.blink_left = scene.animation.constant.eyes.blink_right = lids;
+    scene.animation.constant.eyes.gaze_yaw_radians = yaw;
+    render::RenderJobOptions job;
+    job.quiet = true;
+    scene.output.folder = dir.path() / ("lids" + std::to_string(lids) + "_yaw" + std::to_string(yaw));  // see above: the cache
+    render::run_render_job(scene, job);
+    OIIO::ImageBuf image((scene.output.folder / scene::frame_file_name(scene.output.pattern, 0)).string());
+    EXPECT_TRUE(image.read());
+    const int id = image.spec().channelindex("id"), albedo = image.spec().channelindex("albedo.R");
+    Look look;
+    for (int y = 0; y < 360; ++y)
+      for (int x = 0; x < 640; ++x)
+        if (eye_ids.count(image.getchannel(x, y, 0, id))) {
+          ++look.eye_pixels;
+          look.albedo_sum += image.getchannel(x, y, 0, albedo);
+        }
+    return look;
+  };
+  const Look open = render(0.0f, 0.0f), shut = render(1.0f, 0.0f), aside = render(0.0f, 0.087f);
+  EXPECT_GT(open.eye_pixels, 100) << "the eyes should show at rest";
+  EXPECT_LT(shut.eye_pixels, open.eye_pixels / 20) << "open " << open.eye_pixels << ", shut " << shut.eye_pixels;
+  EXPECT_EQ(aside.eye_pixels, open.eye_pixels);
+  EXPECT_GT(std::abs(aside.albedo_sum - open.albedo_sum), 0.5) << "the iris should move with the gaze";
 }
 
 }  // namespace
