@@ -81,12 +81,23 @@ printf 'File type = "ooTextFile"\nObject class = "TextGrid"\n\n0\n0.4\n<exists>\
 
 "$sf" rig build --mesh "$work/head/head.obj" --binding "$work/head/binding.toml" --model "$work/model" --out "$work/rig" > /dev/null
 cp "$work/rig/rig.json" "$out/rig_json/procedural16.json"
+# The same rig with two named shapes (the lids' format) on its first cage vertices.
+python3 - "$out/rig_json/procedural16.json" "$out/rig_json/with_shapes.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["shapes"] = [{"name": "blink_left", "vertices": [0, 1], "deltas": [[0, -1, 0], [0, -2, 0.5]]},
+               {"name": "blink_right", "vertices": [2], "deltas": [[0, -1.5, 0]]}]
+open(sys.argv[2], "w").write(json.dumps(j, indent=1) + "\n")
+PY
 cp "$work/rig/cage.obj" "$src/tests/fuzz/rig_cage.obj"  # the cage fuzz_rig_json puts beside every input
 cp "$work/head/binding.toml" "$out/binding/procedural16.toml"
 
-"$sf" animate "$out/wav/pcm16.wav" --model "$work/model" --adapt off --out "$work/a.json" > /dev/null
-"$sf" animate "$out/wav/pcm16.wav" --model "$work/model" --adapt off --out "$work/a.csv" > /dev/null
+"$sf" animate "$out/wav/pcm16.wav" --model "$work/model" --adapt off --no-eyes --out "$work/a.json" > /dev/null
+"$sf" animate "$out/wav/pcm16.wav" --model "$work/model" --adapt off --no-eyes --out "$work/a.csv" > /dev/null
 cp "$work/a.json" "$out/anim_json/short.json"
 cp "$work/a.csv" "$out/anim_csv/short.csv"
+# With the eye channels (blinks, gaze), as animate writes by default.
+"$sf" animate "$out/wav/pcm16.wav" --model "$work/model" --adapt off --out "$out/anim_json/eyes.json" > /dev/null
+"$sf" animate "$out/wav/pcm16.wav" --model "$work/model" --adapt off --out "$out/anim_csv/eyes.csv" > /dev/null
 cp "$work/c/corpus.toml" "$out/corpus_toml/generated.toml"
 du -sh "$out"
