@@ -88,5 +88,5 @@ void main() {
     // Intensities are scaled by PI so that intensity 1 lights a white diffuser to 1.
     colour += radiance * PI * (kd * diffuse + spec * n_l * shadow);
   }
-  out_beauty = vec4(colour, 1.0);
+  out_beauty = vec4(colour * cavity_occlusion(m, world_position), 1.0);
 }

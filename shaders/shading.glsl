@@ -6,7 +6,7 @@ struct Light {
 struct Material {
   vec4 base_colour;     // rgb linear albedo, a: roughness
   vec4 params;          // x: specular reflectance F0, y: wrap (0 none .. 1), z: kind (0 surface, 1 eye), w: subsurface amount
-  vec4 subsurface;      // rgb tint of light scattered under the surface
+  vec4 subsurface;      // rgb tint of light scattered under the surface, a: cavity depth (0 none)
   vec4 eye_centre;      // xyz (kind 1)
   vec4 eye_forward;     // xyz unit gaze, w: iris angular radius (radians)
   vec4 iris_colour;     // rgb
@@ -19,7 +19,7 @@ layout(std430, binding = 4) readonly buffer Frame {
   vec4 ambient;          // rgb ambient (sky) radiance
   uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene
   Light lights[4];
-  Material materials[8];
+  Material materials[12];  // head::kMaxObjects
   vec4 sh[9];            // environment radiance in 9 SH coefficients (rgb)
 } frame;
 
@@ -50,6 +50,12 @@ vec3 eye_albedo(Material m, vec3 p) {
   }
   float vessels = 1.0 - 0.08 * smoothstep(iris * 2.5, iris * 4.0, angle);
   return vec3(0.82, 0.78, 0.74) * vessels;
+}
+
+// Inside the mouth, light reaches less the deeper a point lies behind the lips (the rig's
+// frame: mouth at the origin, facing +z): exp(-depth / cavity depth), 1 outside.
+float cavity_occlusion(Material m, vec3 p) {
+  return m.subsurface.a > 0.0 ? exp(-max(-p.z, 0.0) / m.subsurface.a) : 1.0;
 }
 
 vec3 surface_albedo(Material m, vec3 p) { return m.params.z > 0.5 ? eye_albedo(m, p) : m.base_colour.rgb; }

@@ -30,7 +30,7 @@ void HeadGeometry::validate() const {
     if (v >= nr) fail("a triangle refers to a refined vertex out of range");
   for (uint32_t o : triangle_object)
     if (o >= objects.size()) fail("a triangle names an object out of range");
-  if (objects.size() > 8) fail("at most 8 objects (submeshes) are supported");
+  if (objects.size() > kMaxObjects) fail("at most " + std::to_string(kMaxObjects) + " objects (submeshes) are supported");
   if (uvs.size() != nr) fail("UVs do not match the refined vertices");
   if (vertex_face_offsets.size() != nr + 1 || vertex_face_offsets.back() != vertex_faces.size())
     fail("vertex->face lists are malformed");

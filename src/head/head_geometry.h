@@ -10,6 +10,9 @@
 
 namespace speechface::head {
 
+// Objects (submeshes, one material each) a head may have: the renderer's material table.
+inline constexpr size_t kMaxObjects = 12;
+
 struct HeadGeometry {
   // Control cage (all submeshes concatenated).
   std::vector<glm::vec3> base;      // B: the closed-mouth base face

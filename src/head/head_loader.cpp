@@ -62,7 +62,8 @@ HeadGeometry head_from_rig(const head::Rig& rig, int level) {
     parts.push_back({p.group, std::move(e.mesh), std::min(level, p.max_level), std::move(e.original_vertex)});
   }
   if (parts.empty()) throw Error("the rig has no faces");
-  if (parts.size() > 8) throw Error(std::to_string(parts.size()) + " parts; the renderer draws at most 8 objects");
+  if (parts.size() > kMaxObjects)
+    throw Error(std::to_string(parts.size()) + " parts; the renderer draws at most " + std::to_string(kMaxObjects) + " objects");
   HeadGeometry head = build_head(parts);
 
   // Every copy of a rig vertex (parts may share vertices) moves with it.

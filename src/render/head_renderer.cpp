@@ -33,10 +33,10 @@ struct GpuFrame {
   glm::vec4 camera_position, ambient;
   glm::uvec4 counts;
   GpuLight lights[4];
-  GpuMaterial materials[8];
+  GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
   glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + 8 * 96 + 9 * 16, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + head::kMaxObjects * 96 + 9 * 16, "GpuFrame must match shading.glsl");
 
 constexpr uint32_t kGroup = 64;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
@@ -400,7 +400,7 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
     GpuMaterial& g = f.materials[i];
     g.base_colour = glm::vec4(m.base_colour, m.roughness);
     g.params = glm::vec4(m.specular, m.wrap, m.eye ? 1.0f : 0.0f, m.subsurface);
-    g.subsurface = glm::vec4(m.subsurface_tint, 0.0f);
+    g.subsurface = glm::vec4(m.subsurface_tint, m.cavity_depth);
     g.eye_centre = glm::vec4(meta.object_centre[i], 1.0f);
     g.eye_forward = glm::vec4(scene::gaze_direction(eyes), glm::radians(m.iris_degrees));
     g.iris_colour = glm::vec4(m.iris_colour, 0.0f);

@@ -62,6 +62,9 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
       scene.camera_given ? scene.camera : portrait_camera(head, scene.render.width, scene.render.height);
   Lighting lighting{scene.lights, scene::materials_for(head.objects, scene.head), std::nullopt};
   if (!scene.environment.empty()) lighting.environment = load_environment(scene.environment, scene.environment_intensity);
+  // The id AOV's legend: id k (1-based) is the k-th name, comma-separated.
+  std::string object_names;
+  for (const std::string& o : head.objects) object_names += (object_names.empty() ? "" : ",") + o;
   FrameWriter writer(options.writer_threads, 2);
   ExrOptions exr;
   exr.compression = scene.output.compression;
@@ -95,6 +98,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                     {"speechface:frame", std::to_string(frame)},
                     {"speechface:scene", scene.file.filename().string()},
                     {"speechface:scene_hash", scene.hash},
+                    {"speechface:objects", object_names},
                     {"vulkan:device", ctx.info().name},
                     {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}};
     const CameraMetadata cam = camera_metadata(camera, scene.render.width, scene.render.height);

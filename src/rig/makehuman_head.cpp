@@ -84,7 +84,8 @@ const std::pair<const char*, const char*> kLidTargets[] = {{"eye-left-closure.ta
 // comments) as a shape on the head region's vertices, in mm.
 head::Shape read_target(const fs::path& file, const std::string& name, const std::vector<int>& original_vertex) {
   std::map<int, int> region_vertex;
-  for (size_t v = 0; v < original_vertex.size(); ++v) region_vertex[original_vertex[v]] = static_cast<int>(v);
+  for (size_t v = 0; v < original_vertex.size(); ++v)
+    if (original_vertex[v] >= 0) region_vertex[original_vertex[v]] = static_cast<int>(v);
   std::istringstream in(read_file(file, "a MakeHuman target"));
   head::Shape shape;
   shape.name = name;
@@ -105,6 +106,150 @@ head::Shape read_target(const fs::path& file, const std::string& name, const std
   }
   if (shape.vertices.empty()) fail_in_file(file, "moves no vertex of the head region");
   return shape;
+}
+
+// Connected pieces of a mesh (faces sharing vertices), as lists of faces.
+std::vector<std::vector<int>> connected_pieces(const head::Mesh& mesh) {
+  std::vector<int> parent(static_cast<size_t>(mesh.vertex_count()));
+  for (size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
+  auto root = [&](int v) {
+    while (parent[static_cast<size_t>(v)] != v) v = parent[static_cast<size_t>(v)] = parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
+    return v;
+  };
+  const std::vector<int> offsets = mesh.face_offsets();
+  for (int f = 0; f < mesh.face_count(); ++f)
+    for (int c = offsets[f] + 1; c < offsets[f + 1]; ++c)
+      parent[static_cast<size_t>(root(mesh.face_vertices[static_cast<size_t>(c)]))] =
+          root(mesh.face_vertices[static_cast<size_t>(offsets[f])]);
+  std::map<int, std::vector<int>> by_root;
+  for (int f = 0; f < mesh.face_count(); ++f) by_root[root(mesh.face_vertices[static_cast<size_t>(offsets[f])])].push_back(f);
+  std::vector<std::vector<int>> pieces;
+  for (auto& [r, faces] : by_root) pieces.push_back(std::move(faces));
+  return pieces;
+}
+
+Eigen::Vector3f face_centroid(const head::Mesh& mesh, const std::vector<int>& offsets, int f) {
+  Eigen::Vector3f c = Eigen::Vector3f::Zero();
+  for (int k = offsets[f]; k < offsets[f + 1]; ++k) c += mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])];
+  return c / static_cast<float>(offsets[f + 1] - offsets[f]);
+}
+
+// MakeHuman's modelled teeth (teeth_base.obj: 32 teeth and one piece of gums, in the base
+// mesh's units but where it was modelled, about 4 cm below this head's mouth) in place of
+// the helper boxes, which Catmull-Clark shrinks into blobs hidden behind the lips (issue 15:
+// the upper teeth never showed). Placed by a translation only (same units, same body):
+// the upper central incisors' edge and labial face go where the helper's are. Split into
+// upper and lower by the occlusal plane through the front and back teeth's contacts; the
+// gums' faces follow the same plane. Appends groups teeth_upper, teeth_lower, gums_upper,
+// gums_lower to `head` (whose helper teeth must be gone).
+void add_modelled_teeth(head::Mesh& head, const fs::path& teeth_obj, const Eigen::Vector3f& incisor_edge_front) {
+  head::Mesh teeth = head::read_obj(teeth_obj);
+  for (Eigen::Vector3f& p : teeth.positions) p *= kMillimetresPerUnit;
+  const std::vector<int> offsets = teeth.face_offsets();
+  std::vector<std::vector<int>> pieces = connected_pieces(teeth);
+  if (pieces.size() < 9) fail_in_file(teeth_obj, "expected the gums and the teeth as separate pieces, found " + std::to_string(pieces.size()));
+  std::sort(pieces.begin(), pieces.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  const std::vector<int> gums = pieces.front();
+  struct Tooth {
+    std::vector<int> faces;
+    Eigen::Vector3f centre, lo, hi;
+  };
+  std::vector<Tooth> tooth;
+  for (size_t i = 1; i < pieces.size(); ++i) {
+    Tooth t{pieces[i], Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(1e30f), Eigen::Vector3f::Constant(-1e30f)};
+    for (int f : t.faces) {
+      t.centre += face_centroid(teeth, offsets, f) / static_cast<float>(t.faces.size());
+      for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+        const Eigen::Vector3f& p = teeth.positions[static_cast<size_t>(teeth.face_vertices[static_cast<size_t>(k)])];
+        t.lo = t.lo.cwiseMin(p), t.hi = t.hi.cwiseMax(p);
+      }
+    }
+    tooth.push_back(std::move(t));
+  }
+  // The occlusal plane, y = a + b z (it rises towards the molars): the least-squares line
+  // through every tooth's centre in (z, y), which runs between the arches because each has
+  // as many teeth at each depth (16 and 16).
+  std::sort(tooth.begin(), tooth.end(), [](const Tooth& a, const Tooth& b) { return a.centre.z() > b.centre.z(); });
+  double sz = 0, sy = 0, szz = 0, szy = 0;
+  for (const Tooth& t : tooth) sz += t.centre.z(), sy += t.centre.y(), szz += t.centre.z() * t.centre.z(), szy += t.centre.z() * t.centre.y();
+  const double n = static_cast<double>(tooth.size());
+  const double slope = (n * szy - sz * sy) / (n * szz - sz * sz), intercept = (sy - slope * sz) / n;
+  auto above = [&](const Eigen::Vector3f& p) { return p.y() > intercept + slope * p.z(); };
+  // The upper central incisors: the two front-most teeth above the plane.
+  Eigen::Vector3f edge_front(0.0f, 1e30f, -1e30f);
+  int found = 0;
+  for (const Tooth& t : tooth)
+    if (above(t.centre) && found < 2) {
+      ++found;
+      edge_front.y() = std::min(edge_front.y(), t.lo.y());
+      edge_front.z() = std::max(edge_front.z(), t.hi.z());
+    }
+  const Eigen::Vector3f shift = incisor_edge_front - edge_front;
+
+  const int base_vertex = head.vertex_count(), base_uv = static_cast<int>(head.uvs.size());
+  for (const Eigen::Vector3f& p : teeth.positions) head.positions.push_back(p + shift);
+  const bool uvs = !head.face_uvs.empty() && !teeth.face_uvs.empty();
+  if (!head.face_uvs.empty() && !uvs) fail_in_file(teeth_obj, "has no UVs (the head has)");
+  if (uvs) head.uvs.insert(head.uvs.end(), teeth.uvs.begin(), teeth.uvs.end());
+  auto group = [&](const std::string& name) {
+    int g = head.group_index(name);
+    if (g < 0) {
+      g = static_cast<int>(head.groups.size());
+      head.groups.push_back(name);
+    }
+    return g;
+  };
+  auto append = [&](int f, const std::string& name) {
+    head.face_sizes.push_back(offsets[f + 1] - offsets[f]);
+    for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+      head.face_vertices.push_back(base_vertex + teeth.face_vertices[static_cast<size_t>(k)]);
+      if (uvs) head.face_uvs.push_back(base_uv + teeth.face_uvs[static_cast<size_t>(k)]);
+    }
+    head.face_group.push_back(group(name));
+  };
+  for (const Tooth& t : tooth)
+    for (int f : t.faces) append(f, above(t.centre) ? "teeth_upper" : "teeth_lower");
+  for (int f : gums) append(f, above(face_centroid(teeth, offsets, f)) ? "gums_upper" : "gums_lower");
+}
+
+// Where the upper central incisors' edge sits below the lips' contact line (the origin):
+// 3.4 mm, the mean display at rest of women under 30 (Vig & Brundo 1978, J. Prosthet. Dent.
+// 39:502; men 1.9 mm). MakeHuman's helper puts it at 2.4 mm, inside the upper lip.
+constexpr float kIncisorDisplayMm = 3.4f;
+// ... and how far behind the upper lip's lining the teeth's labial face is.
+constexpr float kLipClearanceMm = 1.0f;
+
+// The helper teeth of a MakeHuman head (origin at the mouth, its lining marked) go and the
+// modelled ones come in (add_modelled_teeth): edge kIncisorDisplayMm below the mouth line,
+// labial face kLipClearanceMm behind the upper lip's lining. Shapes are renumbered with the mesh.
+void replace_helper_teeth(GeneratedHead& head, const fs::path& teeth_obj) {
+  head::Mesh& mesh = head.mesh;
+  const int upper = mesh.group_index("teeth_upper"), lower = mesh.group_index("teeth_lower"),
+            lining = mesh.group_index("mouth");
+  float lining_back = 0.0f;  // the lining's depth behind the upper lip, at the midline
+  const std::vector<int> offsets = mesh.face_offsets();
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    if (mesh.face_group[static_cast<size_t>(f)] != lining) continue;
+    for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+      const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])];
+      // The lip's inner face: within 2 cm of the mouth's front, not the cavity behind it.
+      if (std::abs(p.x()) < 4.0f && p.y() > 0.0f && p.y() < 10.0f && p.z() > -20.0f) lining_back = std::min(lining_back, p.z());
+    }
+  }
+  head::Extracted without = head::extract(mesh, [&](int f) {
+    const int g = mesh.face_group[static_cast<size_t>(f)];
+    return g != upper && g != lower;
+  });
+  std::vector<int> renumbered(static_cast<size_t>(mesh.vertex_count()), -1);
+  for (size_t v = 0; v < without.original_vertex.size(); ++v)
+    renumbered[static_cast<size_t>(without.original_vertex[v])] = static_cast<int>(v);
+  for (head::Shape& shape : head.shapes)
+    for (int& v : shape.vertices) {
+      v = renumbered[static_cast<size_t>(v)];
+      if (v < 0) throw Error("the MakeHuman head: shape " + shape.name + " moves a helper tooth");
+    }
+  mesh = std::move(without.mesh);
+  add_modelled_teeth(mesh, teeth_obj, Eigen::Vector3f(0.0f, -kIncisorDisplayMm, lining_back - kLipClearanceMm));
 }
 
 }  // namespace
@@ -149,6 +294,7 @@ GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::pat
   head.mesh = std::move(region.mesh);
   for (Eigen::Vector3f& p : head.mesh.positions) p -= origin;
   mark_mouth_interior(head.mesh);
+  replace_helper_teeth(head, makehuman_dir / "teeth_base.obj");
   head::validate(head.mesh, "the MakeHuman head");
   const std::map<std::string, std::string> notes = marker_notes(binding);
   const int skin[] = {head.mesh.group_index("skin")};

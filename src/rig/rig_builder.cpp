@@ -318,9 +318,15 @@ head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& mark
     rig.jaw.vertices.push_back(v);
     rig.jaw.weights.push_back(1.0f);
   }
-  for (const std::string& g : cage.groups)
-    rig.parts.push_back({g, std::find(options.skin_groups.begin(), options.skin_groups.end(), g) !=
-                                    options.skin_groups.end() ? 4 : 3});
+  // The skin may take every level, the other parts three; one already modelled densely
+  // (MakeHuman's teeth: ~900 faces a jaw) is smooth after one.
+  std::vector<int> group_faces(cage.groups.size(), 0);
+  for (int g : cage.face_group) ++group_faces[static_cast<size_t>(g)];
+  for (size_t g = 0; g < cage.groups.size(); ++g) {
+    const bool skin = std::find(options.skin_groups.begin(), options.skin_groups.end(), cage.groups[g]) !=
+                      options.skin_groups.end();
+    rig.parts.push_back({cage.groups[g], skin ? 4 : group_faces[g] > 500 ? 1 : 3});
+  }
   rig.validate("rig build");
 
   if (report) {

@@ -32,7 +32,7 @@ struct RigBuildOptions {
   int lip_smoothing_passes = 2;
   // "mouth": the oral cavity joined to the lips (rig/makehuman_head.h) moves with them.
   std::vector<std::string> skin_groups = {"skin", "mouth"};
-  std::vector<std::string> jaw_rigid_groups = {"teeth_lower", "tongue"};
+  std::vector<std::string> jaw_rigid_groups = {"teeth_lower", "gums_lower", "tongue"};
   // Markers that ride on the jaw: their motion against the head gives the jaw's axis.
   std::vector<std::string> jaw_markers = {"lip_lower", "lip_lower_side"};
   // Mirror the half-face markers to the other side (x -> -x); those within this

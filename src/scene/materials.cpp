@@ -7,8 +7,9 @@ namespace speechface::scene {
 std::string material_key(const std::string& object_name) {
   auto has = [&](const char* s) { return object_name.find(s) != std::string::npos; };
   if (has("teeth") || has("tooth")) return "teeth";
+  if (has("gum")) return "gums";
   if (has("tongue")) return "tongue";
-  if (has("palate") || has("gum") || has("mouth") || has("cavity")) return "palate";
+  if (has("palate") || has("mouth") || has("cavity")) return "palate";
   if (has("eye")) return "eyes";
   return "skin";
 }
@@ -23,16 +24,34 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
     skin.subsurface = 0.55f;
     skin.wrap = 0.35f;
     d["skin"] = skin;
+    // Enamel: off-white, a rough dielectric (F0 of n ~ 1.6 is 0.05; saliva-wet but not a
+    // mirror), translucent enough that light scatters into the parts the lips shadow.
+    // Chosen on make demo's frames (tools/bench/look_stats): the GGX lobe at roughness 0.25
+    // put the 99th percentile at 7.6x the median (chrome); this gives 3.3x and a median
+    // half the skin's, with the cavity occlusion below.
     Material teeth;
-    teeth.base_colour = {0.80f, 0.76f, 0.66f};
-    teeth.roughness = 0.25f;
-    teeth.specular = 0.05f;
+    teeth.base_colour = {0.82f, 0.78f, 0.70f};
+    teeth.roughness = 0.6f;
+    teeth.specular = 0.035f;
+    teeth.subsurface = 0.8f;
+    teeth.wrap = 0.6f;
+    teeth.subsurface_tint = {1.0f, 0.9f, 0.8f};
+    teeth.cavity_depth = 100.0f;  // incisors (9 mm behind the lips) keep 91 % of the light, molars (45 mm) 64 %
     d["teeth"] = teeth;
+    Material gums;  // attached gingiva: pink, moist, a little translucent
+    gums.base_colour = {0.62f, 0.27f, 0.27f};
+    gums.roughness = 0.35f;
+    gums.specular = 0.03f;
+    gums.subsurface = 0.5f;
+    gums.wrap = 0.3f;
+    gums.cavity_depth = 30.0f;
+    d["gums"] = gums;
     Material tongue;
     tongue.base_colour = {0.55f, 0.20f, 0.20f};
     tongue.roughness = 0.35f;
     tongue.subsurface = 0.5f;
     tongue.wrap = 0.3f;
+    tongue.cavity_depth = 30.0f;  // its tip (19 mm back) at half the light, the root in the dark
     d["tongue"] = tongue;
     Material palate = tongue;
     palate.base_colour = {0.45f, 0.15f, 0.15f};

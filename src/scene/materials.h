@@ -10,7 +10,7 @@
 
 namespace speechface::scene {
 
-// "skin", "teeth", "tongue", "palate" or "eyes" for an object (group) name.
+// "skin", "teeth", "gums", "tongue", "palate" or "eyes" for an object (group) name.
 std::string material_key(const std::string& object_name);
 
 // One material per object name, in order.

@@ -43,6 +43,10 @@ struct Material {
   bool eye = false;              // procedural sclera / iris / pupil
   glm::vec3 iris_colour{0.25f, 0.35f, 0.45f};
   float iris_degrees = 32.0f;    // angular radius of the iris seen from the eye centre
+  // Inside the mouth: light falls off as exp(-d / cavity_depth), d the depth behind the
+  // mouth's front (-z in the rig's frame, whose origin is the mouth, facing +z), in the
+  // rig's units; 0: none. Stands in for the occlusion of the lips, cheeks and palate.
+  float cavity_depth = 0.0f;
 };
 
 struct RenderSettings {

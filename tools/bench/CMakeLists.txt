@@ -10,3 +10,8 @@ speechface_warnings(bench_subdiv)
 add_executable(bench_hmm bench_hmm.cpp)
 target_link_libraries(bench_hmm PRIVATE speechface_pipeline)
 speechface_warnings(bench_hmm)
+# The look issue's measurements on rendered frames (teeth vs skin luminance, upper teeth on
+# open vowels): tools/bench/look_stats.cpp, run on make demo's frames.
+add_executable(look_stats look_stats.cpp)
+target_link_libraries(look_stats PRIVATE sf::openimageio nlohmann_json::nlohmann_json)
+speechface_warnings(look_stats)
