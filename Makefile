@@ -23,9 +23,10 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The demo needs one binary: build only it (make test builds the rest).
+# The demo needs the renderer and the small tool that crops its contact sheet to the head:
+# build only those (make test builds the rest).
 demo: configure
-	@cmake --build $(BUILD_DIR) -j $(JOBS) --target speechface
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target speechface look_stats
 	@bash tools/run-demo.sh $(SPEECHFACE)
 
 test: build

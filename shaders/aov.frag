@@ -9,6 +9,7 @@ layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_objec
 layout(location = 0) in vec3 world_position;
 layout(location = 1) in vec3 world_normal;
 layout(location = 2) in vec2 texcoord;
+layout(location = 3) in float lip_share;
 
 layout(location = 0) out vec4 out_normal;
 layout(location = 1) out vec4 out_albedo;
@@ -21,7 +22,7 @@ void main() {
   vec3 v = normalize(frame.camera_position.xyz - world_position);
   if (dot(n, v) < 0.0) n = -n;
   out_normal = vec4(n, 0.0);
-  out_albedo = vec4(surface_albedo(frame.materials[object], world_position), 1.0);
+  out_albedo = vec4(surface_albedo(frame.materials[object], world_position, lip_share), 1.0);
   out_depth = -(frame.view * vec4(world_position, 1.0)).z;
   out_object = object + 1u;
 }

@@ -23,5 +23,5 @@ void main() {
   vec3 p = morphed[v].xyz;
   float a = params.axis_angle.w * weight[v];
   if (a != 0.0) p = params.pivot.xyz + rotate(p - params.pivot.xyz, params.axis_angle.xyz, a);
-  deformed[v] = vec4(p, 1.0);
+  deformed[v] = vec4(p, morphed[v].w);
 }

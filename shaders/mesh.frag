@@ -10,6 +10,7 @@ layout(binding = 5) uniform sampler2DShadow shadow_map;
 layout(location = 0) in vec3 world_position;
 layout(location = 1) in vec3 world_normal;
 layout(location = 2) in vec2 texcoord;
+layout(location = 3) in float lip_share;
 
 layout(location = 0) out vec4 out_beauty;
 
@@ -44,7 +45,7 @@ void main() {
   vec3 n = normalize(world_normal);
   vec3 v = normalize(frame.camera_position.xyz - world_position);
   if (dot(n, v) < 0.0) n = -n;  // inside of the mouth and lips seen from behind
-  vec3 albedo = surface_albedo(m, world_position);
+  vec3 albedo = surface_albedo(m, world_position, lip_share);
   float roughness = max(m.base_colour.a, 0.03);
   float a = roughness * roughness;
   vec3 f0 = vec3(m.params.x);

@@ -10,11 +10,13 @@ layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_objec
 layout(location = 0) out vec3 world_position;
 layout(location = 1) out vec3 world_normal;
 layout(location = 2) out vec2 texcoord;
+layout(location = 3) out float lip_share;
 
 void main() {
   vec3 p = pos[gl_VertexIndex].xyz;
   world_position = p;
   world_normal = nrm[gl_VertexIndex].xyz;
   texcoord = uv[gl_VertexIndex];
+  lip_share = pos[gl_VertexIndex].w;
   gl_Position = frame.view_proj * vec4(p, 1.0);
 }

@@ -18,5 +18,5 @@ void main() {
     vec4 d = deltas[i];
     p += shares[uint(d.w)] * d.xyz;
   }
-  morphed[v] = vec4(p, 1.0);
+  morphed[v] = vec4(p, base[v].w);  // w: the lip share, carried along
 }

@@ -10,6 +10,7 @@ struct Material {
   vec4 eye_centre;      // xyz (kind 1)
   vec4 eye_forward;     // xyz unit gaze, w: iris angular radius (radians)
   vec4 iris_colour;     // rgb
+  vec4 lip_colour;      // rgb: the lips' albedo where the surface's lip share is 1; a: 1 when set
 };
 layout(std430, binding = 4) readonly buffer Frame {
   mat4 view_proj;
@@ -58,4 +59,8 @@ float cavity_occlusion(Material m, vec3 p) {
   return m.subsurface.a > 0.0 ? exp(-max(-p.z, 0.0) / m.subsurface.a) : 1.0;
 }
 
-vec3 surface_albedo(Material m, vec3 p) { return m.params.z > 0.5 ? eye_albedo(m, p) : m.base_colour.rgb; }
+// `lips`: the surface's share of the lips' colour (the refined control points' w).
+vec3 surface_albedo(Material m, vec3 p, float lips) {
+  if (m.params.z > 0.5) return eye_albedo(m, p);
+  return m.lip_colour.a > 0.5 ? mix(m.base_colour.rgb, m.lip_colour.rgb, lips) : m.base_colour.rgb;
+}

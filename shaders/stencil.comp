@@ -12,7 +12,7 @@ layout(push_constant) uniform Params { uint vertex_count; } params;
 void main() {
   uint r = gl_GlobalInvocationID.x;
   if (r >= params.vertex_count) return;
-  vec3 p = vec3(0.0);
-  for (uint j = offsets[r]; j < offsets[r + 1]; ++j) p += weights[j] * control[indices[j]].xyz;
-  refined[r] = vec4(p, 1.0);
+  vec4 p = vec4(0.0);  // w, the lip share, refines like the position
+  for (uint j = offsets[r]; j < offsets[r + 1]; ++j) p += weights[j] * control[indices[j]];
+  refined[r] = p;
 }

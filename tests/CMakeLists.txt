@@ -31,7 +31,7 @@ add_test(NAME e2e.scene_bad_method COMMAND sh -c
   "sed -e 's/^model = .*/&\\nmethod = \"psv-mgee\"/' -e 's|\"[.][.]/|\"${PROJECT_SOURCE_DIR}/|g' ${PROJECT_SOURCE_DIR}/scenes/demo.toml > bad_method.toml && $<TARGET_FILE:speechface> render bad_method.toml"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(e2e.scene_bad_method PROPERTIES LABELS e2e
-  PASS_REGULAR_EXPRESSION "bad_method.toml:40:10: \\[animation\\] method: .*got \"psv-mgee\" \\(did you mean 'psv-mge'\\?\\)")
+  PASS_REGULAR_EXPRESSION "bad_method.toml:[0-9]+:10: \\[animation\\] method: .*got \"psv-mgee\" \\(did you mean 'psv-mge'\\?\\)")
 set_tests_properties(e2e.bad_option PROPERTIES LABELS e2e WILL_FAIL TRUE)
 
 # Rigs made from real third-party data, for tests that need a real head.

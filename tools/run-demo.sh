@@ -2,7 +2,8 @@
 # make demo: speech in, a rendered talking head out, on the shipped defaults
 # (assets/model, assets/head/rig, scenes/demo.toml). Needs no ../shared.
 # Leaves in out/demo/: speech.wav, frames/*.exr (+ frames/animation.json, with the debug track),
-# preview.mp4 (sRGB, H.264, with the audio) and contact_sheet.png (every 10th frame).
+# preview.mp4 (sRGB, H.264, with the audio) and contact_sheet.png (every 10th frame, cropped
+# to the head: look_stats --head-box, built beside the binary by make demo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sf=$(realpath "${1:-build/speechface}")
@@ -22,6 +23,9 @@ ffmpeg -loglevel error -y -apply_trc iec61966_2_1 -framerate 25 -i "$out/frames/
   -c:v libx264 -pix_fmt yuv420p -crf 18 -c:a aac -shortest "$out/preview.mp4"
 cols=5
 rows=$(( ((${#frames[@]} + 9) / 10 + cols - 1) / cols ))
+look_stats=$(dirname "$sf")/tools/bench/look_stats
+crop=""
+if [ -x "$look_stats" ]; then crop="crop=$("$look_stats" --head-box "$out/frames" 10),"; fi
 ffmpeg -loglevel error -y -apply_trc iec61966_2_1 -i "$out/frames/frame_%04d.exr" \
-  -vf "select='not(mod(n\\,10))',scale=320:-2,format=rgb24,tile=${cols}x${rows}" -frames:v 1 "$out/contact_sheet.png"
+  -vf "select='not(mod(n\\,10))',${crop}scale=320:-2,format=rgb24,tile=${cols}x${rows}" -frames:v 1 "$out/contact_sheet.png"
 echo "demo: ${#frames[@]} frames in $out/frames, $out/preview.mp4, $out/contact_sheet.png"

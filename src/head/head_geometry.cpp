@@ -13,6 +13,7 @@ void HeadGeometry::validate() const {
   auto fail = [](const std::string& what) { throw Error("head geometry: " + what); };
   if (nc == 0) fail("no control vertices");
   if (jaw_weight.size() != nc) fail("jaw weights do not match the control vertices");
+  if (!lip_share.empty() && lip_share.size() != nc) fail("lip shares do not match the control vertices");
   if (delta_offsets.size() != nc + 1 || delta_offsets.back() != deltas.size())
     fail("difference-shape offsets do not match the control vertices");
   if (static_cast<int>(weight_min.size()) != components || static_cast<int>(weight_max.size()) != components)

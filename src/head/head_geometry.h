@@ -17,6 +17,7 @@ struct HeadGeometry {
   // Control cage (all submeshes concatenated).
   std::vector<glm::vec3> base;      // B: the closed-mouth base face
   std::vector<float> jaw_weight;    // per control vertex, 0..1
+  std::vector<float> lip_share;     // per control vertex, 0..1: how much of the lips' colour (rig lips); may be empty
   glm::vec3 jaw_pivot{0.0f};
   glm::vec3 jaw_axis{1.0f, 0.0f, 0.0f};  // unit; positive angle opens the mouth
   std::vector<float> jaw_degrees_per_weight;  // per component, for animations without a jaw track

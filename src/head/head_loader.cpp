@@ -44,6 +44,7 @@ HeadGeometry build_head(const std::vector<HeadPart>& parts) {
     head.uvs.insert(head.uvs.end(), uv.begin(), uv.end());
   }
   head.jaw_weight.assign(head.base.size(), 0.0f);
+  head.lip_share.assign(head.base.size(), 0.0f);
   head.delta_offsets.assign(head.base.size() + 1, 0);
   build_vertex_faces(head);
   head.validate();
@@ -103,6 +104,8 @@ HeadGeometry head_from_rig(const head::Rig& rig, int level) {
   head.jaw_degrees_per_weight = rig.jaw.degrees_per_weight;
   for (size_t k = 0; k < rig.jaw.vertices.size(); ++k)
     for (uint32_t g : copies[static_cast<size_t>(rig.jaw.vertices[k])]) head.jaw_weight[g] = rig.jaw.weights[k];
+  for (size_t k = 0; k < rig.lips.vertices.size(); ++k)
+    for (uint32_t g : copies[static_cast<size_t>(rig.lips.vertices[k])]) head.lip_share[g] = rig.lips.weights[k];
   head.validate();
   return head;
 }

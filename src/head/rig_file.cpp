@@ -105,6 +105,12 @@ void Rig::validate(const std::string& what) const {
     if (p.max_level < 0 || p.max_level > 4) fail("part '" + p.group + "': max_level must be in [0, 4]");
   }
   check_shapes(shapes, cage.vertex_count(), fail);
+  if (lips.vertices.size() != lips.weights.size()) fail("lips: vertices and weights differ in count");
+  for (size_t k = 0; k < lips.vertices.size(); ++k) {
+    if (lips.vertices[k] < 0 || lips.vertices[k] >= cage.vertex_count())
+      fail("lips name vertex " + std::to_string(lips.vertices[k]) + ", not in the cage");
+    if (!(lips.weights[k] >= 0.0f && lips.weights[k] <= 1.0f)) fail("lips: a weight outside 0..1");
+  }
   if (units != "mm" && units != "cm" && units != "dm" && units != "m")
     fail("units \"" + units + "\" (expected mm, cm, dm or m)");
 }
@@ -151,6 +157,10 @@ Rig read_rig(const std::filesystem::path& rig_json) {
       rig.jaw.degrees_per_weight = finite_floats(jaw.value("degrees_per_weight", json::array()), rig_json, "jaw degrees_per_weight");
     }
     for (const json& sh : j.value("shapes", json::array())) rig.shapes.push_back(shape_from_json(sh, rig_json));
+    if (j.contains("lips")) {
+      rig.lips.vertices = integers(j["lips"].at("vertices"), rig_json, "lips vertices");
+      rig.lips.weights = finite_floats(j["lips"].at("weights"), rig_json, "lips weights");
+    }
     rig.validate(rig_json.string());
     return rig;
   } catch (const json::exception& e) {
@@ -179,6 +189,7 @@ void write_rig(const std::filesystem::path& dir, const Rig& rig) {
   }
   j["jaw"] = {{"pivot", vec3(rig.jaw.pivot)}, {"axis", vec3(rig.jaw.axis)}, {"vertices", rig.jaw.vertices},
               {"weights", rig.jaw.weights}, {"degrees_per_weight", rig.jaw.degrees_per_weight}};
+  if (!rig.lips.vertices.empty()) j["lips"] = {{"vertices", rig.lips.vertices}, {"weights", rig.lips.weights}};
   if (!rig.shapes.empty()) {
     j["shapes"] = json::array();
     for (const Shape& sh : rig.shapes) j["shapes"].push_back(shape_json(sh));

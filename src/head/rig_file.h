@@ -32,6 +32,13 @@ struct Shape {
   std::vector<Eigen::Vector3f> deltas;
 };
 
+// Where the skin takes the lips' colour: per listed vertex a share 0..1 (the vermilion 1,
+// fading to 0 at its border). Empty: the skin is one colour.
+struct Region {
+  std::vector<int> vertices;
+  std::vector<float> weights;
+};
+
 struct Jaw {
   Eigen::Vector3f pivot = Eigen::Vector3f::Zero();
   Eigen::Vector3f axis = Eigen::Vector3f::UnitX();  // unit; positive rotation opens the mouth
@@ -49,6 +56,7 @@ struct Rig {
   std::vector<Target> targets;
   Jaw jaw;
   std::vector<Shape> shapes;  // optional; names unique
+  Region lips;                // optional
 
   // Throws Error("what: ...") when sizes or indices disagree.
   void validate(const std::string& what) const;

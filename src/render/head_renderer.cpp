@@ -26,7 +26,7 @@ struct GpuLight {
   glm::vec4 colour;
 };
 struct GpuMaterial {
-  glm::vec4 base_colour, params, subsurface, eye_centre, eye_forward, iris_colour;
+  glm::vec4 base_colour, params, subsurface, eye_centre, eye_forward, iris_colour, lip_colour;
 };
 struct GpuFrame {
   glm::mat4 view_proj, view, light_view_proj;
@@ -36,7 +36,7 @@ struct GpuFrame {
   GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
   glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + head::kMaxObjects * 96 + 9 * 16, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + head::kMaxObjects * 112 + 9 * 16, "GpuFrame must match shading.glsl");
 
 constexpr uint32_t kGroup = 64;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
@@ -49,9 +49,12 @@ vk::Buffer make_buffer(const vk::Context& ctx, const std::vector<T>& data, VkBuf
   return b;
 }
 
-std::vector<glm::vec4> to_vec4(const std::vector<glm::vec3>& v) {
-  std::vector<glm::vec4> out(v.size());
-  for (size_t i = 0; i < v.size(); ++i) out[i] = glm::vec4(v[i], 1.0f);
+// The control points as the compute passes take them: xyz the rest position, w the
+// vertex's share of the lips' colour, which morph, jaw and stencils carry through to the
+// refined surface (one smooth attribute without a buffer of its own).
+std::vector<glm::vec4> control_points(const head::HeadGeometry& head) {
+  std::vector<glm::vec4> out(head.base.size());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = glm::vec4(head.base[i], head.lip_share.empty() ? 0.0f : head.lip_share[i]);
   return out;
 }
 
@@ -168,7 +171,7 @@ struct HeadRenderer::Impl {
         refined_count(head.refined_count()),
         triangle_count(head.triangle_count()),
         components(head.components),
-        base(make_buffer(c, to_vec4(head.base))),
+        base(make_buffer(c, control_points(head))),
         delta_offsets(make_buffer(c, head.delta_offsets)),
         deltas(make_buffer(c, head.deltas)),
         shares(c, std::max<VkDeviceSize>(sizeof(float) * head.target_count(), 16)),
@@ -404,6 +407,7 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
     g.eye_centre = glm::vec4(meta.object_centre[i], 1.0f);
     g.eye_forward = glm::vec4(scene::gaze_direction(eyes), glm::radians(m.iris_degrees));
     g.iris_colour = glm::vec4(m.iris_colour, 0.0f);
+    g.lip_colour = glm::vec4(m.lip_colour, m.lip_colour.r >= 0.0f ? 1.0f : 0.0f);
   }
   return f;
 }

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "head/mesh.h"
 #include "head/rig_file.h"
+#include "rig/rig_builder.h"
 #include "testing.h"
 
 namespace speechface::rig {
@@ -70,6 +71,34 @@ TEST(MakeHumanHead, TheLidShapesCloseEachEyeDownwards) {
     }
     EXPECT_GT(largest, 8.0f) << s.name;
     EXPECT_LT(largest, 20.0f) << s.name;
+  }
+}
+
+// The lips' colour covers the vermilion (the midline lip markers' vertices fully) and
+// nothing of the nose, chin or cheeks.
+TEST(MakeHumanHead, TheLipRegionIsTheVermilion) {
+  const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
+  const head::Region lips = lip_region(mesh);
+  ASSERT_FALSE(lips.vertices.empty());
+  auto share_near = [&](const Eigen::Vector3f& p) {
+    int best = -1;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+      if (best < 0 || (mesh.positions[static_cast<size_t>(v)] - p).squaredNorm() <
+                          (mesh.positions[static_cast<size_t>(best)] - p).squaredNorm())
+        best = v;
+    for (size_t k = 0; k < lips.vertices.size(); ++k)
+      if (lips.vertices[k] == best) return lips.weights[k];
+    return 0.0f;
+  };
+  EXPECT_FLOAT_EQ(share_near({0.0f, 5.2f, 2.05f}), 1.0f);   // lip_upper of binding.toml
+  EXPECT_FLOAT_EQ(share_near({0.0f, -5.3f, -2.07f}), 1.0f); // lip_lower
+  EXPECT_FLOAT_EQ(share_near({0.0f, 20.0f, 5.0f}), 0.0f);   // the philtrum below the nose
+  EXPECT_FLOAT_EQ(share_near({0.0f, -22.0f, -2.0f}), 0.0f); // the chin
+  for (size_t k = 0; k < lips.vertices.size(); ++k) {
+    const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(lips.vertices[k])];
+    EXPECT_LT(std::abs(p.x()), 32.0f);
+    EXPECT_LT(p.y(), 16.0f);
+    EXPECT_GT(p.y(), -18.0f);
   }
 }
 

@@ -146,6 +146,54 @@ RotationFit fit_rotation(const Eigen::Matrix3Xd& before, const Eigen::Matrix3Xd&
   return fit;
 }
 
+head::Region lip_region(const head::Mesh& cage) {
+  head::Region lips;
+  const int skin = cage.group_index("skin"), lining = cage.group_index("mouth");
+  if (skin < 0 || lining < 0) return lips;
+  const std::vector<int> offsets = cage.face_offsets();
+  std::vector<char> on_skin(static_cast<size_t>(cage.vertex_count()), 0), on_lining(on_skin.size(), 0);
+  for (int f = 0; f < cage.face_count(); ++f) {
+    const int g = cage.face_group[static_cast<size_t>(f)];
+    for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+      const size_t v = static_cast<size_t>(cage.face_vertices[static_cast<size_t>(k)]);
+      if (g == skin) on_skin[v] = 1;
+      if (g == lining) on_lining[v] = 1;
+    }
+  }
+  // The wet line: where the skin turns into the lining. The vermilion is about 10 mm tall
+  // above it and below at the midline (measured along the lip's roll), tapering to
+  // nothing at the corners; the share fades over 3 mm at its border.
+  std::vector<Eigen::Vector3f> wet;
+  float corner = 0.0f;
+  // Only around the mouth (the rig's origin): the lining's marking can reach into the nostrils.
+  for (size_t v = 0; v < on_skin.size(); ++v)
+    if (on_skin[v] && on_lining[v] && std::abs(cage.positions[v].y()) < 12.0f && cage.positions[v].z() > -20.0f) {
+      wet.push_back(cage.positions[v]);
+      corner = std::max(corner, std::abs(cage.positions[v].x()));
+    }
+  if (wet.empty() || corner <= 0.0f) return lips;
+  constexpr float kUpperHeight = 10.0f, kLowerHeight = 10.0f, kFade = 3.0f;
+  for (size_t v = 0; v < on_skin.size(); ++v) {
+    if (!on_skin[v]) continue;
+    const Eigen::Vector3f& p = cage.positions[v];
+    if (std::abs(p.x()) > corner + kFade) continue;
+    const Eigen::Vector3f* nearest = nullptr;
+    float best = 1e30f;
+    for (const Eigen::Vector3f& w : wet)
+      if ((p - w).squaredNorm() < best) best = (p - w).squaredNorm(), nearest = &w;
+    const float across = std::clamp(p.x() / corner, -1.0f, 1.0f);
+    const float height = (p.y() >= nearest->y() ? kUpperHeight : kLowerHeight) * std::sqrt(1.0f - across * across);
+    const float d = std::sqrt(best);
+    const float t = std::clamp((d - (height - 0.5f * kFade)) / kFade, 0.0f, 1.0f);
+    const float share = 1.0f - t * t * (3.0f - 2.0f * t);
+    if (share > 0.0f) {
+      lips.vertices.push_back(static_cast<int>(v));
+      lips.weights.push_back(share);
+    }
+  }
+  return lips;
+}
+
 head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& markers, const face::PcaFaceBasis& model,
               const RigBuildOptions& options, RigBuildReport* report) {
   const int n = static_cast<int>(model.marker_names.size());
@@ -327,6 +375,7 @@ head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& mark
                       options.skin_groups.end();
     rig.parts.push_back({cage.groups[g], skin ? 4 : group_faces[g] > 500 ? 1 : 3});
   }
+  rig.lips = lip_region(cage);
   rig.validate("rig build");
 
   if (report) {

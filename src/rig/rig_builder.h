@@ -58,6 +58,11 @@ struct RigBuildReport {
   int moved_vertices = 0;
 };
 
+// The lips' region on a cage with a "mouth" group (the lining the skin folds into at the
+// lips, as MakeHuman's head has): skin vertices within the vermilion's height of the line
+// where skin meets lining, the height tapering to the corners; empty without such a group.
+head::Region lip_region(const head::Mesh& cage);
+
 // Throws Error when a model marker is not bound, or the bound markers cannot fix the
 // model-to-mesh alignment.
 head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& markers, const face::PcaFaceBasis& model,

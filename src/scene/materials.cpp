@@ -23,6 +23,9 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
     skin.specular = 0.028f;  // skin's index of refraction ~1.4
     skin.subsurface = 0.55f;
     skin.wrap = 0.35f;
+    // The vermilion: redder and darker than the skin around it (its thin epithelium shows
+    // the blood beneath), where the rig's lip region says.
+    skin.lip_colour = {0.55f, 0.27f, 0.25f};
     d["skin"] = skin;
     // Enamel: off-white, a rough dielectric (F0 of n ~ 1.6 is 0.05; saliva-wet but not a
     // mirror), translucent enough that light scatters into the parts the lips shadow.

@@ -47,6 +47,8 @@ struct Material {
   // mouth's front (-z in the rig's frame, whose origin is the mouth, facing +z), in the
   // rig's units; 0: none. Stands in for the occlusion of the lips, cheeks and palate.
   float cavity_depth = 0.0f;
+  // The lips' albedo (linear) where the rig's lip region covers the surface; negative: no tint.
+  glm::vec3 lip_colour{-1.0f};
 };
 
 struct RenderSettings {

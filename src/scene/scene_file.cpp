@@ -173,6 +173,7 @@ Material read_material(const toml::table& t, const std::string& section, const f
   m.iris_colour = f.vec3("iris_colour", m.iris_colour);
   m.iris_degrees = f.real("iris_degrees", m.iris_degrees, 5.0, 80.0);
   m.cavity_depth = f.real("cavity_depth", m.cavity_depth, 0.0, 1e4);
+  m.lip_colour = f.vec3("lip_colour", m.lip_colour);
   f.finish();
   return m;
 }

@@ -4,11 +4,16 @@
 // debug track, on how many open-vowel frames the upper teeth show.
 //   look_stats FRAMES_DIR [ANIMATION_JSON]
 // Prints one JSON object. Luminance: Rec. 709 Y of the linear beauty.
+//   look_stats --head-box FRAMES_DIR [EVERY]
+// Prints W:H:X:Y (ffmpeg's crop), the box around every head pixel of every EVERY-th frame
+// (default 1) plus a 4 % margin, clamped to the frame: make demo's contact sheet at the
+// face's scale.
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -49,17 +54,72 @@ std::set<int> open_vowel_frames(const fs::path& animation) {
   return frames;
 }
 
+// Reads one frame's channels as floats; false (and a message) when it cannot.
+bool read_frame(const fs::path& file, OIIO::ImageSpec& spec, std::vector<float>& pixels) {
+  auto input = OIIO::ImageInput::open(file.string());
+  if (!input) {
+    std::fprintf(stderr, "%s: %s\n", file.c_str(), OIIO::geterror().c_str());
+    return false;
+  }
+  spec = input->spec();
+  pixels.resize(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) * static_cast<size_t>(spec.nchannels));
+  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
+    std::fprintf(stderr, "%s: %s\n", file.c_str(), input->geterror().c_str());
+    return false;
+  }
+  return true;
+}
+
+std::vector<fs::path> exr_files(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".exr") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+int head_box(const fs::path& dir, size_t every) {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1, width = 0, height = 0;
+  const std::vector<fs::path> files = exr_files(dir);
+  for (size_t n = 0; n < files.size(); n += every) {
+    auto input = OIIO::ImageInput::open(files[n].string());
+    const int id = input ? input->spec().channelindex("id") : -1;
+    if (id < 0) {
+      std::fprintf(stderr, "%s: cannot read its id AOV\n", files[n].c_str());
+      return 1;
+    }
+    width = input->spec().width, height = input->spec().height;
+    std::vector<float> ids(static_cast<size_t>(width) * static_cast<size_t>(height));
+    if (!input->read_image(0, 0, id, id + 1, OIIO::TypeDesc::FLOAT, ids.data())) {
+      std::fprintf(stderr, "%s: %s\n", files[n].c_str(), input->geterror().c_str());
+      return 1;
+    }
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        if (ids[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)] > 0.0f)
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  if (x1 < 0) {
+    std::fprintf(stderr, "%s: no head pixel in any frame\n", dir.c_str());
+    return 1;
+  }
+  const int margin = std::max(2, (x1 - x0 + y1 - y0) / 50);
+  x0 = std::max(0, x0 - margin) & ~1, y0 = std::max(0, y0 - margin) & ~1;
+  x1 = std::min(width - 1, x1 + margin), y1 = std::min(height - 1, y1 + margin);
+  std::printf("%d:%d:%d:%d\n", (x1 - x0 + 1) & ~1, (y1 - y0 + 1) & ~1, x0, y0);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 3 && std::string(argv[1]) == "--head-box")
+    return head_box(argv[2], argc > 3 ? static_cast<size_t>(std::max(1, std::atoi(argv[3]))) : 1);
   if (argc < 2) {
     std::fprintf(stderr, "usage: look_stats FRAMES_DIR [ANIMATION_JSON]\n");
     return 2;
   }
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(argv[1]))
-    if (e.path().extension() == ".exr") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<fs::path> files = exr_files(argv[1]);
   if (files.empty()) {
     std::fprintf(stderr, "%s: no EXR frames\n", argv[1]);
     return 1;
@@ -70,18 +130,9 @@ int main(int argc, char** argv) {
   std::map<std::string, int> frames_shown;
   int vowel_frames = 0, vowel_frames_upper_teeth = 0;
   for (size_t n = 0; n < files.size(); ++n) {
-    auto input = OIIO::ImageInput::open(files[n].string());
-    if (!input) {
-      std::fprintf(stderr, "%s: %s\n", files[n].c_str(), OIIO::geterror().c_str());
-      return 1;
-    }
-    const OIIO::ImageSpec spec = input->spec();
-    std::vector<float> pixels_rgba(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) *
-                                   static_cast<size_t>(spec.nchannels));
-    if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels_rgba.data())) {
-      std::fprintf(stderr, "%s: %s\n", files[n].c_str(), input->geterror().c_str());
-      return 1;
-    }
+    OIIO::ImageSpec spec;
+    std::vector<float> pixels_rgba;
+    if (!read_frame(files[n], spec, pixels_rgba)) return 1;
     if (names.empty()) {
       std::stringstream list(spec.get_string_attribute("speechface:objects"));
       for (std::string name; std::getline(list, name, ',');) names.push_back(name);
