@@ -266,7 +266,9 @@ class TokenReader {
   }
   int count(const char* what) {
     const double n = number(what);
-    if (n < 0 || n != std::floor(n)) throw Error(FileLoc{path_.string(), last_line_}, std::string("expected a count for ") + what);
+    // Bounded before the cast: 1e63 intervals is no count (and converting it is undefined).
+    if (n < 0 || n != std::floor(n) || n > 1e8)
+      throw Error(FileLoc{path_.string(), last_line_}, std::string("expected a count (0..10^8) for ") + what);
     return static_cast<int>(n);
   }
   std::string flag(const char* what) { return next(Token::kFlag, what).text; }

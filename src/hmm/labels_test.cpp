@@ -305,6 +305,14 @@ TEST(TextGrid, ErrorsSayWhatIsMissing) {
   const fs::path lab_like = write(dir.path() / "lab.TextGrid", "0 100000 sil\n");
   message = testing::error_message([&] { read_textgrid_phones(lab_like); });
   EXPECT_NE(message.find(lab_like.string() + ":1"), std::string::npos) << message;
+
+  // Fuzzing (2026-12-17) found a tier count of 1e63 converted to int: undefined behaviour.
+  std::string huge = kShortTextGrid;
+  huge.replace(huge.find("\n3\n"), 3, "\n1.11111e63\n");
+  const fs::path big = write(dir.path() / "big.TextGrid", huge);
+  message = testing::error_message([&] { read_textgrid_phones(big); });
+  EXPECT_NE(message.find(big.string() + ":"), std::string::npos) << message;
+  EXPECT_NE(message.find("expected a count (0..10^8)"), std::string::npos) << message;
 }
 
 // ---- sequences, dispatch, stress -----------------------------------------------------

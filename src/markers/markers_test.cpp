@@ -131,6 +131,12 @@ TEST(Trc, ErrorsNameTheLineAndWhatWasExpected) {
   write_text(dir.path() / "bad.trc", head + "1\t0\t1\t2\t3\n3\t0.01\t1\t2\t3\n");
   EXPECT_NE(error_of(dir.path() / "bad.trc").find("bad.trc:8:1: expected frame 2"), std::string::npos)
       << error_of(dir.path() / "bad.trc");
+  // Fuzzing (2026-12-17) found NumFrames = 6.9e115 cast to size_t for a reserve: undefined
+  // behaviour; now the count is refused against the rows that follow.
+  std::string huge = head;
+  huge.replace(huge.find("100\t100\t2\t"), 10, "100\t100\t6.88889e115\t");
+  write_text(dir.path() / "bad.trc", huge + "1\t0\t1\t2\t3\n");
+  EXPECT_NE(error_of(dir.path() / "bad.trc").find("NumFrames is"), std::string::npos) << error_of(dir.path() / "bad.trc");
   write_text(dir.path() / "bad.trc", "hello\n");
   EXPECT_NE(error_of(dir.path() / "bad.trc").find("bad.trc:2: truncated TRC header"), std::string::npos)
       << error_of(dir.path() / "bad.trc");

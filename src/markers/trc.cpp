@@ -105,7 +105,9 @@ MarkerData read_trc(const std::filesystem::path& path) {
 
   // Line 5 names the coordinate columns; the data rows follow after optional blank lines.
   std::vector<Eigen::Vector3d> positions;
-  positions.reserve(static_cast<size_t>(frames_declared) * n_markers);
+  // At most one frame per line of the file: a header claiming 1e115 frames reserves nothing
+  // absurd (and is refused below when the rows do not match).
+  positions.reserve(static_cast<size_t>(std::min(frames_declared, static_cast<double>(lines.size()))) * n_markers);
   long previous_frame = 0;
   int rows = 0;
   for (size_t li = 5; li < lines.size(); ++li) {
