@@ -80,29 +80,19 @@ void mark_mouth_interior(head::Mesh& mesh) {
 const std::pair<const char*, const char*> kLidTargets[] = {{"eye-left-closure.target", "blink_left"},
                                                            {"eye-right-closure.target", "blink_right"}};
 
-// A MakeHuman .target file ("index dx dy dz" lines in base.obj's vertices and units, '#'
-// comments) as a shape on the head region's vertices, in mm.
+// A MakeHuman target as a shape on the head region's vertices (original_vertex: region ->
+// base.obj), in mm.
 head::Shape read_target(const fs::path& file, const std::string& name, const std::vector<int>& original_vertex) {
   std::map<int, int> region_vertex;
   for (size_t v = 0; v < original_vertex.size(); ++v)
     if (original_vertex[v] >= 0) region_vertex[original_vertex[v]] = static_cast<int>(v);
-  std::istringstream in(read_file(file, "a MakeHuman target"));
   head::Shape shape;
   shape.name = name;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    int index = -1;
-    float dx = 0, dy = 0, dz = 0;
-    if (!(fields >> index >> dx >> dy >> dz) || index < 0)
-      throw Error(FileLoc{file.string(), line_no, 1}, "expected \"vertex dx dy dz\"");
+  for (const auto& [index, delta] : read_makehuman_target(file)) {
     const auto it = region_vertex.find(index);
     if (it == region_vertex.end()) continue;  // below the neck cut
     shape.vertices.push_back(it->second);
-    shape.deltas.emplace_back(dx * kMillimetresPerUnit, dy * kMillimetresPerUnit, dz * kMillimetresPerUnit);
+    shape.deltas.push_back(delta);
   }
   if (shape.vertices.empty()) fail_in_file(file, "moves no vertex of the head region");
   return shape;
@@ -138,9 +128,9 @@ Eigen::Vector3f face_centroid(const head::Mesh& mesh, const std::vector<int>& of
 // mesh's units but where it was modelled, about 4 cm below this head's mouth) in place of
 // the helper boxes, which Catmull-Clark shrinks into blobs hidden behind the lips (issue 15:
 // the upper teeth never showed). Placed by a translation only (same units, same body):
-// the upper central incisors' edge and labial face go where the helper's are. Split into
-// upper and lower by the occlusal plane through the front and back teeth's contacts; the
-// gums' faces follow the same plane. Appends groups teeth_upper, teeth_lower, gums_upper,
+// the upper central incisors' edge and labial face go to `incisor_edge_front`. Split into
+// upper and lower by the occlusal plane (the least-squares line through the teeth's
+// centres); the gums' faces follow the same plane. Appends groups teeth_upper, teeth_lower, gums_upper,
 // gums_lower to `head` (whose helper teeth must be gone).
 void add_modelled_teeth(head::Mesh& head, const fs::path& teeth_obj, const Eigen::Vector3f& incisor_edge_front) {
   head::Mesh teeth = head::read_obj(teeth_obj);
@@ -253,6 +243,24 @@ void replace_helper_teeth(GeneratedHead& head, const fs::path& teeth_obj) {
 }
 
 }  // namespace
+
+std::map<int, Eigen::Vector3f> read_makehuman_target(const fs::path& file) {
+  std::istringstream in(read_file(file, "a MakeHuman target"));
+  std::map<int, Eigen::Vector3f> out;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    int index = -1;
+    float dx = 0, dy = 0, dz = 0;
+    if (!(fields >> index >> dx >> dy >> dz) || index < 0)
+      throw Error(FileLoc{file.string(), line_no, 1}, "expected \"vertex dx dy dz\"");
+    out[index] = Eigen::Vector3f(dx, dy, dz) * kMillimetresPerUnit;
+  }
+  return out;
+}
 
 head::Extracted makehuman_head_region(const fs::path& makehuman_dir, float neck_cut_dm) {
   const fs::path obj = makehuman_dir / "base.obj";

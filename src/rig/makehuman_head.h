@@ -4,7 +4,9 @@
 // to assets/head/ with its marker binding, so the product ships the asset and never needs
 // ../shared at run time. Provenance and licence: assets/head/PROVENANCE.md, docs/head-model.md.
 #pragma once
+#include <Eigen/Core>
 #include <filesystem>
+#include <map>
 
 #include "head/mesh.h"
 #include "rig/head_generator.h"
@@ -17,6 +19,10 @@ namespace speechface::rig {
 // eye_right, teeth_upper, teeth_lower, tongue. Throws Error naming the file when a group is
 // missing.
 head::Extracted makehuman_head_region(const std::filesystem::path& makehuman_dir, float neck_cut_dm = 6.0f);
+
+// A MakeHuman .target file ("index dx dy dz" lines, '#' comments): base.obj vertex index ->
+// its delta in mm. Errors name the file and line.
+std::map<int, Eigen::Vector3f> read_makehuman_target(const std::filesystem::path& file);
 
 // Where the default head's neck is cut: low enough that the neck leaves a portrait's frame
 // at the bottom, above the shoulders.
