@@ -53,7 +53,8 @@ speechface_module(head   DEPS speechface_core Eigen3::Eigen glm::glm tinyobjload
 speechface_module(rig    DEPS speechface_head speechface_face Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
-speechface_module(render DEPS speechface_vk speechface_scene speechface_head sf::openimageio Imath::Imath glm::glm TEST_LABEL gpu)
+speechface_module(render DEPS speechface_vk speechface_scene speechface_head sf::openimageio Imath::Imath glm::glm
+                  nlohmann_json::nlohmann_json PkgConfig::MURMURHASH TEST_LABEL gpu)
 speechface_module(export DEPS speechface_head speechface_scene TinyGLTF::TinyGLTF TEST_LABEL unit)
 # The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
 # speech and face modules and scene/, below app/.

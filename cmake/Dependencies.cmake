@@ -20,6 +20,9 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)  # the corpus generator's speech
 
+# Cryptomatte's ids: MurmurHash3_x86_32 of each name, as the specification prescribes.
+pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)
+
 # OpenImageIO's CMake config drags in /usr/include/opencv4; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_library(sf::openimageio INTERFACE IMPORTED)

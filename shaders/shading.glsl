@@ -1,4 +1,4 @@
-// Frame parameters shared by the raster shaders (std430, mirrored by GpuFrame in render/head_renderer.cpp).
+// Frame parameters shared by the raster and shading passes (std430, mirrored by GpuFrame in render/head_renderer.cpp).
 struct Light {
   vec4 position_type;   // xyz: direction TO the light (directional) or position (point); w: 0 dir, 1 point
   vec4 colour;          // rgb: colour * intensity (radiance scale); a: casts the shadow (1) or not
@@ -11,11 +11,13 @@ struct Material {
   vec4 eye_forward;     // xyz unit gaze, w: iris angular radius (radians)
   vec4 iris_colour;     // rgb
   vec4 lip_colour;      // rgb: the lips' albedo where the surface's lip share is 1; a: 1 when set
+  uvec4 crypto;         // x, y: Cryptomatte hashes (float bits) of the object's and its material's names
 };
 layout(std430, binding = 4) readonly buffer Frame {
   mat4 view_proj;
   mat4 view;
   mat4 light_view_proj;
+  mat4 inverse_view_proj;  // pixel -> world ray (the shading pass)
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
   uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene

@@ -14,6 +14,7 @@ packages=(
   libsndfile1-dev libsamplerate0-dev libespeak-ng-dev espeak-ng
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtinyobjloader-dev
   libtinygltf-dev  # `export gltf` (src/export)
+  libmurmurhash-dev  # Cryptomatte ids (MurmurHash3_x86_32, src/render/cryptomatte)
   # tests, benchmarks, reference tools, previews
   libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc python3
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)

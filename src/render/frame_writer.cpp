@@ -1,5 +1,7 @@
 #include "render/frame_writer.h"
 
+#include "render/aov_layout.h"
+
 #include "core/error.h"
 
 namespace speechface::render {
@@ -40,6 +42,14 @@ size_t FrameWriter::written() const {
   return written_;
 }
 
+std::vector<float> FrameWriter::recycled_pixels() {
+  std::lock_guard lock(mutex_);
+  if (recycled_.empty()) return {};
+  std::vector<float> out = std::move(recycled_.back());
+  recycled_.pop_back();
+  return out;
+}
+
 void FrameWriter::work() {
   for (;;) {
     Job job;
@@ -63,21 +73,15 @@ void FrameWriter::work() {
     {
       std::lock_guard lock(mutex_);
       --in_flight_;
+      // Kept for reuse, at most one per frame that can be in flight at once.
+      if (recycled_.size() < max_queued_ + workers_.size()) recycled_.push_back(std::move(job.image.pixels));
     }
     changed_.notify_all();
   }
 }
 
 Image select_aovs(const Image& full, const std::vector<std::string>& aovs) {
-  std::vector<std::string> names;
-  for (const std::string& aov : aovs) {
-    if (aov == "beauty") names.insert(names.end(), {"R", "G", "B", "A"});
-    else if (aov == "Z") names.push_back("Z");
-    else if (aov == "N") names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
-    else if (aov == "albedo") names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
-    else if (aov == "id") names.push_back("id");
-    else throw Error("unknown AOV '" + aov + "' (beauty, Z, N, albedo, id)");
-  }
+  const std::vector<std::string> names = aov_layout(aovs).channels;
   std::vector<int> source;
   for (const std::string& n : names) {
     const int c = full.channel_index(n);

@@ -26,6 +26,9 @@ class FrameWriter {
   // Waits until every queued frame is on disk; rethrows the first error.
   void finish();
   size_t written() const;
+  // The pixel storage of a frame already on disk, for the next frame to reuse (empty when
+  // none is free). Fresh tens of megabytes a frame cost more in page faults than the copy.
+  std::vector<float> recycled_pixels();
 
  private:
   struct Job {
@@ -42,11 +45,12 @@ class FrameWriter {
   size_t max_queued_, in_flight_ = 0, written_ = 0;
   bool stopping_ = false;
   std::exception_ptr error_;
+  std::vector<std::vector<float>> recycled_;
   std::vector<std::thread> workers_;
 };
 
-// Picks AOV groups out of a full frame: beauty (R G B A), Z, N (N.X N.Y N.Z),
-// albedo (albedo.R/G/B), id. Unknown names throw.
+// Picks AOV groups (render/aov_layout.h) out of a frame that has them all, in the
+// order given. Unknown names throw.
 Image select_aovs(const Image& full, const std::vector<std::string>& aovs);
 
 }  // namespace speechface::render

@@ -10,7 +10,9 @@
 #include <cstring>
 #include <span>
 
+#include "render/cryptomatte.h"
 #include "scene/animation.h"
+#include "scene/materials.h"
 #include "vk/compute.h"
 #include "vk/graphics.h"
 #include "vk/image.h"
@@ -27,16 +29,17 @@ struct GpuLight {
 };
 struct GpuMaterial {
   glm::vec4 base_colour, params, subsurface, eye_centre, eye_forward, iris_colour, lip_colour;
+  glm::uvec4 crypto;  // Cryptomatte ids (float bits) of the object's name and its material's
 };
 struct GpuFrame {
-  glm::mat4 view_proj, view, light_view_proj;
+  glm::mat4 view_proj, view, light_view_proj, inverse_view_proj;
   glm::vec4 camera_position, ambient;
   glm::uvec4 counts;
   GpuLight lights[4];
   GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
   glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 3 * 64 + 3 * 16 + 4 * 32 + head::kMaxObjects * 112 + 9 * 16, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 4 * 64 + 3 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
 
 constexpr uint32_t kGroup = 64;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
@@ -123,50 +126,46 @@ VkSampleCountFlagBits sample_bits(const vk::Context& ctx, int samples) {
   return bits;
 }
 
-// Single-sample targets in readback order. The MSAA pass shades only the beauty (0);
-// the AOV pass writes 1..4 at one sample per pixel (ids must never be averaged, and
-// lavapipe offers no multisampled integer targets). Half floats halve the bandwidth.
-constexpr std::array<VkFormat, 5> kTargetFormats = {
-    VK_FORMAT_R16G16B16A16_SFLOAT,  // beauty
-    VK_FORMAT_R16G16B16A16_SFLOAT,  // normal
-    VK_FORMAT_R16G16B16A16_SFLOAT,  // albedo
-    VK_FORMAT_R32_SFLOAT,           // depth (view-space distance along -z)
-    VK_FORMAT_R32_UINT,             // object id + 1, 0 = nothing
+// The visibility target: each sample's triangle + 1 as a float (0 = nothing).
+constexpr VkFormat kVisibilityFormat = VK_FORMAT_R32_SFLOAT;
+constexpr VkFormat kFloorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // the raster floor's target
+
+// The shading pass's push constants (shade.glsl's Params).
+struct ShadeParams {
+  glm::vec4 background;
+  glm::uvec4 size;  // width, height, samples, floats per pixel
+  glm::ivec4 offsets0, offsets1;
 };
 
 }  // namespace
 
-const std::vector<std::string>& aov_channels() {
-  static const std::vector<std::string> names = {"R",   "G",   "B",   "A",        "Z",        "N.X",
-                                                 "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "id"};
-  return names;
-}
-
 struct HeadRenderer::Impl {
   const vk::Context& ctx;
   scene::RenderSettings settings;
+  AovLayout layout;
   size_t control_count, refined_count, triangle_count;
   int components;
   head::HeadGeometry meta;  // sizes, ranges, jaw, object centres (the big arrays live on the GPU)
+  std::vector<glm::uvec2> crypto_hashes;  // per object: Cryptomatte ids of its name and its material's
   glm::vec3 bounds_centre{0.0f};
   float bounds_radius = 1.0f;
 
   vk::Buffer base, delta_offsets, deltas, shares, morphed, jaw_weight, deformed;
-  vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined;
-  vk::Buffer triangles, vertex_face_offsets, vertex_faces, normals, uvs, triangle_object, frame;
-  vk::ComputePipeline morph, jaw, stencil, normal_pass;
+  vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined, previous_refined;
+  vk::Buffer triangles, vertex_face_offsets, vertex_faces, normals, uvs, triangle_object, frame, pixels;
+  vk::ComputePipeline morph, jaw, stencil, normal_pass, shade;
   VkSampleCountFlagBits samples;
-  std::vector<std::unique_ptr<vk::Image>> msaa_targets, resolved;
-  std::unique_ptr<vk::Image> depth, shadow_map, aov_depth;
-  vk::Sampler shadow_sampler;
-  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, main_pipeline, aov_pipeline, flat_pipeline;
-  std::vector<std::unique_ptr<vk::Buffer>> readback;
+  std::unique_ptr<vk::Image> visibility, depth, shadow_map, floor_target;
+  vk::Sampler shadow_sampler, visibility_sampler;
+  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, visibility_pipeline, flat_pipeline;
   // The instants a frame's stages end at, and the raster floor's pass (bench_render).
   std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
 
-  Impl(const vk::Context& c, const head::HeadGeometry& head, const scene::RenderSettings& s)
+  Impl(const vk::Context& c, const head::HeadGeometry& head, const scene::RenderSettings& s,
+       const std::vector<std::string>& aovs)
       : ctx(c),
         settings(s),
+        layout(aov_layout(aovs)),
         control_count(head.base.size()),
         refined_count(head.refined_count()),
         triangle_count(head.triangle_count()),
@@ -181,7 +180,10 @@ struct HeadRenderer::Impl {
         stencil_offsets(make_buffer(c, head.stencil_offsets)),
         stencil_indices(make_buffer(c, head.stencil_indices)),
         stencil_weights(make_buffer(c, head.stencil_weights)),
-        refined(c, sizeof(glm::vec4) * head.refined_count()),
+        refined(c, sizeof(glm::vec4) * head.refined_count(),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT),
+        previous_refined(c, sizeof(glm::vec4) * head.refined_count(),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT),
         triangles(make_buffer(c, head.triangles, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
         vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
         vertex_faces(make_buffer(c, head.vertex_faces)),
@@ -189,12 +191,15 @@ struct HeadRenderer::Impl {
         uvs(make_buffer(c, head.uvs)),
         triangle_object(make_buffer(c, head.triangle_object)),
         frame(c, sizeof(GpuFrame)),
+        pixels(c, sizeof(float) * static_cast<VkDeviceSize>(s.width) * s.height * layout.floats_per_pixel),
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
         stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
         normal_pass(c, "normals.comp", 5, sizeof(uint32_t)),
+        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 7, sizeof(ShadeParams), 2),
         samples(sample_bits(c, s.samples)),
-        shadow_sampler(c, true) {
+        shadow_sampler(c, true),
+        visibility_sampler(c, false) {
     meta.components = head.components;
     meta.weight_min = head.weight_min;
     meta.weight_max = head.weight_max;
@@ -203,6 +208,8 @@ struct HeadRenderer::Impl {
     meta.objects = head.objects;
     meta.shape_names = head.shape_names;
     meta.object_centre = head.object_centre;
+    for (const std::string& o : head.objects)
+      crypto_hashes.emplace_back(cryptomatte_hash(o), cryptomatte_hash(scene::material_key(o)));
 
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (const glm::vec3& p : head.base) {
@@ -213,18 +220,10 @@ struct HeadRenderer::Impl {
     bounds_radius = 0.6f * glm::length(hi - lo);  // padded: deformation may leave the base's box
 
     const uint32_t w = static_cast<uint32_t>(s.width), h = static_cast<uint32_t>(s.height);
-    for (VkFormat f : kTargetFormats) {
-      resolved.push_back(std::make_unique<vk::Image>(
-          c, w, h, f, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT));
-      readback.push_back(std::make_unique<vk::Buffer>(c, VkDeviceSize{w} * h * vk::format_size(f),
-                                                      VK_BUFFER_USAGE_TRANSFER_DST_BIT));
-    }
-    if (samples != VK_SAMPLE_COUNT_1_BIT)
-      msaa_targets.push_back(
-          std::make_unique<vk::Image>(c, w, h, kTargetFormats[0], VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, samples));
+    visibility = std::make_unique<vk::Image>(
+        c, w, h, kVisibilityFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, samples);
     depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                         samples);
-    aov_depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
     const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size);
     shadow_map = std::make_unique<vk::Image>(
         c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
@@ -237,26 +236,17 @@ struct HeadRenderer::Impl {
     shadow_pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
     shadow_pipeline->bind_resources(raster_buffers, {});
 
-    vk::GraphicsPipelineDesc main_desc;
-    main_desc.vertex_shader = "mesh.vert";
-    main_desc.fragment_shader = "mesh.frag";
-    main_desc.storage_buffers = 5;
-    main_desc.samplers = 1;
-    main_desc.color_formats = {kTargetFormats[0]};
-    main_desc.samples = samples;
-    main_pipeline = std::make_unique<vk::GraphicsPipeline>(c, main_desc);
-    main_pipeline->bind_resources(raster_buffers, {{shadow_map->view(), shadow_sampler.handle()}});
-
-    vk::GraphicsPipelineDesc aov_desc;
-    aov_desc.vertex_shader = "mesh.vert";
-    aov_desc.fragment_shader = "aov.frag";
-    aov_desc.storage_buffers = 5;
-    aov_desc.color_formats.assign(kTargetFormats.begin() + 1, kTargetFormats.end());
-    aov_pipeline = std::make_unique<vk::GraphicsPipeline>(c, aov_desc);
-    aov_pipeline->bind_resources(raster_buffers, {});
+    vk::GraphicsPipelineDesc visibility_desc;
+    visibility_desc.vertex_shader = "visibility.vert";
+    visibility_desc.fragment_shader = "visibility.frag";
+    visibility_desc.storage_buffers = 5;
+    visibility_desc.color_formats = {kVisibilityFormat};
+    visibility_desc.samples = samples;
+    visibility_pipeline = std::make_unique<vk::GraphicsPipeline>(c, visibility_desc);
+    visibility_pipeline->bind_resources(raster_buffers, {});
 
     frame_clock = std::make_unique<vk::TimestampQueries>(
-        c, std::vector<std::string>{"start", "morph", "jaw", "stencil", "normals", "shadow", "raster", "readback"});
+        c, std::vector<std::string>{"start", "morph", "jaw", "stencil", "normals", "shadow", "raster", "shade"});
     floor_clock = std::make_unique<vk::TimestampQueries>(c, std::vector<std::string>{"start", "end"});
   }
 
@@ -302,12 +292,19 @@ struct HeadRenderer::Impl {
   float jaw_angle = 0.0f;
 };
 
-HeadRenderer::HeadRenderer(const vk::Context& ctx, const head::HeadGeometry& head, const scene::RenderSettings& settings) {
+HeadRenderer::HeadRenderer(const vk::Context& ctx, const head::HeadGeometry& head, const scene::RenderSettings& settings,
+                           const std::vector<std::string>& aovs) {
   head.validate();
   if (settings.width <= 0 || settings.height <= 0 || settings.width > 16384 || settings.height > 16384)
     throw Error("render: image size must be 1..16384 pixels a side");
-  impl_ = std::make_unique<Impl>(ctx, head, settings);
+  // The visibility target holds triangle + 1 as a float: exact up to 2^24.
+  if (head.triangle_count() >= (size_t{1} << 24))
+    throw Error("render: " + std::to_string(head.triangle_count()) +
+                " refined triangles; at most 16777215 (lower the subdivision level)");
+  impl_ = std::make_unique<Impl>(ctx, head, settings, aovs);
 }
+
+const AovLayout& HeadRenderer::layout() const { return impl_->layout; }
 
 HeadRenderer::~HeadRenderer() = default;
 
@@ -315,19 +312,20 @@ double HeadRenderer::raster_floor_ms() {
   Impl& r = *impl_;
   if (!r.flat_pipeline) {
     vk::GraphicsPipelineDesc d;
-    d.vertex_shader = "mesh.vert";
+    d.vertex_shader = "visibility.vert";
     d.fragment_shader = "flat.frag";
     d.storage_buffers = 5;
-    d.color_formats = {kTargetFormats[0]};
+    d.color_formats = {kFloorFormat};
     d.samples = r.samples;
     r.flat_pipeline = std::make_unique<vk::GraphicsPipeline>(r.ctx, d);
     r.flat_pipeline->bind_resources({&r.refined, &r.normals, &r.uvs, &r.triangle_object, &r.frame}, {});
   }
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
-  const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
+  if (!r.floor_target)
+    r.floor_target = std::make_unique<vk::Image>(r.ctx, w, h, kFloorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, r.samples);
   r.ctx.run_commands([&](VkCommandBuffer cmd) {
     r.floor_clock->reset(cmd);
-    vk::Image& target = msaa ? *r.msaa_targets[0] : *r.resolved[0];
+    vk::Image& target = *r.floor_target;
     target.transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     r.floor_clock->write(cmd, "start", VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
@@ -376,6 +374,7 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   proj[1][1] *= -1.0f;  // Vulkan's framebuffer y points down
   f.view = glm::lookAtRH(camera.position, camera.target, camera.up);
   f.view_proj = proj * f.view;
+  f.inverse_view_proj = glm::inverse(f.view_proj);
   f.camera_position = glm::vec4(camera.position, 1.0f);
   f.ambient = glm::vec4(settings.ambient, 0.0f);
   if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
@@ -414,15 +413,28 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
 
 }  // namespace
 
-Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face) {
+Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face,
+                           const scene::FaceState* previous, std::vector<float> storage) {
   Impl& r = *impl_;
+  // The previous frame's surface first (motion vectors interpolate it with the same
+  // barycentrics); without one the surface has not moved.
+  const bool motion = r.layout.has(Aov::motion);
+  if (motion) {
+    r.upload_face(previous ? *previous : face);
+    r.ctx.run_commands([&](VkCommandBuffer cmd) {
+      r.record_deform(cmd, false);
+      VkBufferCopy copy{0, 0, r.refined.size()};
+      vkCmdCopyBuffer(cmd, r.refined.handle(), r.previous_refined.handle(), 1, &copy);
+    });
+  }
   r.upload_face(face);
-  const GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius, face.eyes);
+  GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius, face.eyes);
+  for (size_t i = 0; i < r.crypto_hashes.size(); ++i)
+    params.materials[i].crypto = glm::uvec4(r.crypto_hashes[i], 0u, 0u);
   std::memcpy(r.frame.data(), &params, sizeof params);
   const bool has_shadow = params.lights[0].colour.a > 0.5f || params.lights[1].colour.a > 0.5f ||
                           params.lights[2].colour.a > 0.5f || params.lights[3].colour.a > 0.5f;
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
-  const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
 
   r.ctx.run_commands([&](VkCommandBuffer cmd) {
     r.record_deform(cmd, true);
@@ -436,71 +448,48 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "shadow");
 
-    // Main pass: the beauty, MSAA-resolved into a single-sample image.
-    const glm::vec4 bg = r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
-    r.resolved[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    if (msaa) r.msaa_targets[0]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    VkRenderingAttachmentInfo beauty = colour_attachment(msaa ? r.msaa_targets[0]->view() : r.resolved[0]->view(),
-                                                         {{bg.r, bg.g, bg.b, bg.a}});
-    if (msaa) {
-      beauty.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;  // only the resolve is kept
-      beauty.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-      beauty.resolveImageView = r.resolved[0]->view();
-      beauty.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    }
+    // Visibility: every sample keeps the nearest triangle; nothing is shaded here.
+    r.visibility->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    draw_pass(cmd, r.main_pipeline.get(), r.triangles, tri_indices, w, h, {&beauty, 1},
+    const VkRenderingAttachmentInfo ids = colour_attachment(r.visibility->view());
+    draw_pass(cmd, r.visibility_pipeline.get(), r.triangles, tri_indices, w, h, {&ids, 1},
               depth_attachment(r.depth->view(), false));
-
-    // AOV pass: normal, albedo, depth, id at one sample per pixel; all cleared to zero.
-    std::vector<VkRenderingAttachmentInfo> aovs;
-    for (size_t i = 1; i < kTargetFormats.size(); ++i) {
-      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-      aovs.push_back(colour_attachment(r.resolved[i]->view()));
-    }
-    r.aov_depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    draw_pass(cmd, r.aov_pipeline.get(), r.triangles, tri_indices, w, h, aovs,
-              depth_attachment(r.aov_depth->view(), false));
+    r.visibility->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "raster");
 
-    for (size_t i = 0; i < r.resolved.size(); ++i) {
-      r.resolved[i]->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-      VkBufferImageCopy copy{};
-      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      copy.imageExtent = {w, h, 1};
-      vkCmdCopyImageToBuffer(cmd, r.resolved[i]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                             r.readback[i]->handle(), 1, &copy);
-    }
-    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
-    r.frame_clock->write(cmd, "readback");
+    // Shading: each pixel's distinct triangles shaded once, into the frame's layout.
+    auto offset = [&](Aov a) { return r.layout.offset[static_cast<size_t>(a)]; };
+    ShadeParams shade_params;
+    shade_params.background =
+        r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
+    shade_params.size = glm::uvec4(w, h, static_cast<uint32_t>(r.samples), static_cast<uint32_t>(r.layout.floats_per_pixel));
+    shade_params.offsets0 = glm::ivec4(offset(Aov::beauty), offset(Aov::depth), offset(Aov::normal), offset(Aov::albedo));
+    shade_params.offsets1 = glm::ivec4(offset(Aov::id), offset(Aov::cryptomatte), offset(Aov::motion), -1);
+    const vk::Buffer* shade_io[] = {&r.refined, &r.normals, &r.triangles, &r.triangle_object,
+                                    &r.frame,   motion ? &r.previous_refined : &r.refined, &r.pixels};
+    const vk::SampledImage images[] = {{r.shadow_map->view(), r.shadow_sampler.handle()},
+                                       {r.visibility->view(), r.visibility_sampler.handle()}};
+    r.shade.dispatch(cmd, shade_io, &shade_params, (w + 31) / 32, (h + 7) / 8, images);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
+    r.frame_clock->write(cmd, "shade");
   });
 
   r.frame_clock->read();
   auto ms = [&](const char* from, const char* to) { return r.frame_clock->elapsed_ms(from, to); };
-  timings_ = {ms("start", "morph"),   ms("morph", "jaw"),    ms("jaw", "stencil"),      ms("stencil", "normals"),
-              ms("normals", "shadow"), ms("shadow", "raster"), ms("raster", "readback")};
+  timings_ = {ms("start", "morph"),   ms("morph", "jaw"),     ms("jaw", "stencil"),  ms("stencil", "normals"),
+              ms("normals", "shadow"), ms("shadow", "raster"), ms("raster", "shade"), 0.0};
 
-  // Interleave the targets into one multi-channel image.
+  // The pixels are already interleaved in their final layout: one copy out of the mapping.
   const auto cpu_start = std::chrono::steady_clock::now();
   Image image;
   image.width = r.settings.width;
   image.height = r.settings.height;
-  image.channels = aov_channels();
-  const size_t n = static_cast<size_t>(w) * h, nc = image.channels.size();
-  image.pixels.resize(n * nc);
-  auto beauty = r.readback[0]->as<Imath::half>(), normal = r.readback[1]->as<Imath::half>(),
-       albedo = r.readback[2]->as<Imath::half>();
-  auto z = r.readback[3]->as<float>();
-  auto id = r.readback[4]->as<uint32_t>();
-  for (size_t i = 0; i < n; ++i) {
-    float* px = &image.pixels[i * nc];
-    for (int k = 0; k < 4; ++k) px[k] = beauty[4 * i + k];
-    px[4] = z[i];
-    for (int k = 0; k < 3; ++k) px[5 + k] = normal[4 * i + k];
-    for (int k = 0; k < 3; ++k) px[8 + k] = albedo[4 * i + k];
-    px[11] = static_cast<float>(id[i]);
-  }
-  timings_.readback += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cpu_start).count();
+  image.channels = r.layout.channels;
+  image.pixels = std::move(storage);
+  const size_t floats = static_cast<size_t>(w) * h * static_cast<size_t>(r.layout.floats_per_pixel);
+  const float* mapped = static_cast<const float*>(r.pixels.data());
+  image.pixels.assign(mapped, mapped + floats);
+  timings_.readback = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cpu_start).count();
   return image;
 }
 

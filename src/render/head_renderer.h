@@ -1,6 +1,8 @@
 // Renders frames of a deformable head on the GPU, in the order the product defines:
 // morph (compute) -> jaw (compute) -> OpenSubdiv stencils (compute) -> normals
-// (compute gather) -> shadow map -> raster with MSAA resolve -> readback.
+// (compute gather) -> shadow map -> visibility (raster, MSAA: each sample keeps its
+// triangle) -> shading (compute: each visible triangle shaded once per pixel, every AOV
+// written in the frame's final layout) -> readback (one copy).
 // GPU buffers are created once per head; a frame uploads only its weights.
 #pragma once
 #include <memory>
@@ -9,6 +11,7 @@
 
 #include <optional>
 
+#include "render/aov_layout.h"
 #include "render/environment.h"
 #include "render/exr.h"
 #include "head/head_geometry.h"
@@ -23,27 +26,30 @@ struct Lighting {
   std::optional<ShCoefficients> environment;  // replaces the flat ambient when set
 };
 
-// Milliseconds per stage of the last frame, from GPU timestamps (readback and
-// conversion measured on the CPU).
+// Milliseconds per stage of the last frame, from GPU timestamps (the readback's copy
+// measured on the CPU). `raster` is the visibility pass, `shade` the shading pass.
 struct StageTimings {
-  double morph = 0, jaw = 0, stencils = 0, normals = 0, shadow = 0, raster = 0, readback = 0;
+  double morph = 0, jaw = 0, stencils = 0, normals = 0, shadow = 0, raster = 0, shade = 0, readback = 0;
 };
-
-// AOV channel names in the frames render() returns.
-const std::vector<std::string>& aov_channels();  // R G B A Z N.X N.Y N.Z albedo.R albedo.G albedo.B id
 
 class HeadRenderer {
  public:
-  HeadRenderer(const vk::Context& ctx, const head::HeadGeometry& head, const scene::RenderSettings& settings);
+  // `aovs`: the groups every frame carries, in this order (render/aov_layout.h).
+  HeadRenderer(const vk::Context& ctx, const head::HeadGeometry& head, const scene::RenderSettings& settings,
+               const std::vector<std::string>& aovs = default_aovs());
   ~HeadRenderer();
   HeadRenderer(const HeadRenderer&) = delete;
   HeadRenderer& operator=(const HeadRenderer&) = delete;
 
-  Image render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face);
+  // `previous`: the face one frame earlier, for the motion AOV (none: no motion).
+  // `storage`: a finished frame's pixels to fill instead of fresh memory (FrameWriter::recycled_pixels).
+  Image render(const scene::Camera& camera, const Lighting& lighting, const scene::FaceState& face,
+               const scene::FaceState* previous = nullptr, std::vector<float> storage = {});
+  const AovLayout& layout() const;
   const StageTimings& timings() const { return timings_; }
 
-  // Benchmark floor: GPU milliseconds to raster the current refined triangles into the
-  // beauty target with a constant-colour fragment shader (same size, same MSAA).
+  // Benchmark floor: GPU milliseconds to raster the current refined triangles into an
+  // RGBA16F target with a constant-colour fragment shader (same size, same MSAA).
   double raster_floor_ms();
 
   // Runs the compute passes only and returns the refined positions (tests, exports).

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -14,6 +15,7 @@
 #include "core/progress.h"
 #include "core/version.h"
 #include "render/camera_metadata.h"
+#include "render/cryptomatte.h"
 #include "render/framing.h"
 #include "render/frame_writer.h"
 #include "head/head_loader.h"
@@ -57,7 +59,8 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   if (animation && animation->components > head.components && head.components > 0)
     throw Error(scene.animation.file.string() + ": " + std::to_string(animation->components) +
                 " components, but the rig has " + std::to_string(head.components));
-  HeadRenderer renderer(ctx, head, scene.render);
+  HeadRenderer renderer(ctx, head, scene.render, scene.output.aovs);
+  const bool motion = renderer.layout().has(Aov::motion);
   const scene::Camera camera =
       scene.camera_given ? scene.camera : portrait_camera(head, scene.render.width, scene.render.height);
   Lighting lighting{scene.lights, scene::materials_for(head.objects, scene.head), std::nullopt};
@@ -69,6 +72,19 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   ExrOptions exr;
   exr.compression = scene.output.compression;
   exr.float_channels = {"Z", "id"};
+  std::vector<std::pair<std::string, std::string>> crypto_metadata;
+  if (renderer.layout().has(Aov::cryptomatte)) {
+    // Ids are hash bits and must stay 32-bit; coverage beside them too (the specification).
+    for (const std::string& c : renderer.layout().channels)
+      if (c.rfind(kCryptoObject, 0) == 0 || c.rfind(kCryptoMaterial, 0) == 0) exr.float_channels.push_back(c);
+    std::vector<std::string> material_names;
+    for (const std::string& o : head.objects) {
+      const std::string m = scene::material_key(o);
+      if (std::find(material_names.begin(), material_names.end(), m) == material_names.end()) material_names.push_back(m);
+    }
+    crypto_metadata = cryptomatte_metadata(kCryptoObject, head.objects);
+    for (auto& kv : cryptomatte_metadata(kCryptoMaterial, material_names)) crypto_metadata.push_back(std::move(kv));
+  }
 
   RenderJobResult result;
   // What every farm chunk pays before its first frame (docs/benchmarks.md sizes chunks by it).
@@ -86,14 +102,21 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
       progress.advance(1, "skipped " + path.filename().string());
       continue;
     }
-    scene::FaceState face =
-        animation ? animation->at_time(static_cast<double>(frame) / scene.output.fps) : scene.animation.constant;
-    if (animation && !animation->has_jaw) face.jaw_radians = head::jaw_radians_from_weights(head, face.weights);
-    Image full = renderer.render(camera, lighting, face);
+    auto face_at = [&](int f) {
+      scene::FaceState face =
+          animation ? animation->at_time(static_cast<double>(f) / scene.output.fps) : scene.animation.constant;
+      if (animation && !animation->has_jaw) face.jaw_radians = head::jaw_radians_from_weights(head, face.weights);
+      return face;
+    };
+    const scene::FaceState face = face_at(frame);
+    // Motion is measured from the animation one frame earlier (not the frame rendered
+    // before), so chunks, resumes and single frames get the same vectors.
+    const scene::FaceState previous = motion ? face_at(frame - 1) : face;
+    Image image = renderer.render(camera, lighting, face, motion ? &previous : nullptr, writer.recycled_pixels());
     const StageTimings& t = renderer.timings();
     StageTimings& m = result.mean_timings;
     m.morph += t.morph, m.jaw += t.jaw, m.stencils += t.stencils, m.normals += t.normals;
-    m.shadow += t.shadow, m.raster += t.raster, m.readback += t.readback;
+    m.shadow += t.shadow, m.raster += t.raster, m.shade += t.shade, m.readback += t.readback;
     exr.metadata = {{"speechface:version", kVersion},
                     {"speechface:frame", std::to_string(frame)},
                     {"speechface:scene", scene.file.filename().string()},
@@ -101,13 +124,14 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                     {"speechface:objects", object_names},
                     {"vulkan:device", ctx.info().name},
                     {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}};
+    exr.metadata.insert(exr.metadata.end(), crypto_metadata.begin(), crypto_metadata.end());
     const CameraMetadata cam = camera_metadata(camera, scene.render.width, scene.render.height);
     exr.matrices = {{"worldToCamera", exr_matrix(cam.world_to_camera)}, {"worldToNDC", exr_matrix(cam.world_to_ndc)}};
     exr.floats = {{"camera:focal_length_mm", cam.focal_length_mm},
                   {"camera:aperture_horizontal_mm", cam.aperture_mm[0]},
                   {"camera:aperture_vertical_mm", cam.aperture_mm[1]},
                   {"camera:fov_vertical_degrees", camera.fov_y_degrees}};
-    writer.submit(path, select_aovs(full, scene.output.aovs), exr);
+    writer.submit(path, std::move(image), exr);
     ++result.rendered;
     if (!options.quiet) progress.advance(1);
   }
@@ -116,7 +140,8 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   if (result.rendered > 0) {
     const double n = result.rendered;
     StageTimings& m = result.mean_timings;
-    m.morph /= n, m.jaw /= n, m.stencils /= n, m.normals /= n, m.shadow /= n, m.raster /= n, m.readback /= n;
+    m.morph /= n, m.jaw /= n, m.stencils /= n, m.normals /= n, m.shadow /= n, m.raster /= n, m.shade /= n;
+    m.readback /= n;
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -238,7 +238,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     o.fps = f.number("fps", o.fps, 1.0, 1000.0);
     o.first_frame = f.integer("first_frame", 0, 0, 10'000'000);
     o.last_frame = f.integer("last_frame", -1, o.first_frame, 10'000'000);
-    o.aovs = f.strings("aovs", o.aovs, {"beauty", "Z", "N", "albedo", "id"});
+    o.aovs = f.strings("aovs", o.aovs, {"beauty", "Z", "N", "albedo", "id", "cryptomatte", "motion"});
     o.compression = f.choice("compression", o.compression, {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "dwaa", "dwab"});
     f.finish();
   } else {

@@ -20,16 +20,20 @@ VkShaderModule create_shader_module(VkDevice device, const std::string& shader) 
 }
 
 ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
-                                 uint32_t push_constant_bytes)
-    : device_(ctx.device()), buffer_count_(buffer_count), push_constant_bytes_(push_constant_bytes) {
+                                 uint32_t push_constant_bytes, uint32_t sampler_count)
+    : device_(ctx.device()),
+      buffer_count_(buffer_count),
+      sampler_count_(sampler_count),
+      push_constant_bytes_(push_constant_bytes) {
   try {
     module_ = create_shader_module(device_, shader);
 
-    std::vector<VkDescriptorSetLayoutBinding> bindings(buffer_count);
-    for (uint32_t i = 0; i < buffer_count; ++i)
-      bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    std::vector<VkDescriptorSetLayoutBinding> bindings(buffer_count + sampler_count);
+    for (uint32_t i = 0; i < buffer_count + sampler_count; ++i)
+      bindings[i] = {i, i < buffer_count ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                     1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    set_info.bindingCount = buffer_count;
+    set_info.bindingCount = buffer_count + sampler_count;
     set_info.pBindings = bindings.data();
     check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout_), "vkCreateDescriptorSetLayout");
 
@@ -50,11 +54,13 @@ ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, 
     check(vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           ("vkCreateComputePipelines " + shader).c_str());
 
-    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kMaxSets * std::max(buffer_count, 1u)};
+    const VkDescriptorPoolSize pool_sizes[] = {
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kMaxSets * std::max(buffer_count, 1u)},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kMaxSets * std::max(sampler_count, 1u)}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = kMaxSets;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &pool_size;
+    pool_info.poolSizeCount = 2;
+    pool_info.pPoolSizes = pool_sizes;
     check(vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool_), "vkCreateDescriptorPool");
   } catch (...) {
     release();
@@ -70,9 +76,14 @@ void ComputePipeline::release() noexcept {
   module_ = VK_NULL_HANDLE;
 }
 
-VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* const> buffers) {
-  std::vector<VkBuffer> key;
-  for (const Buffer* b : buffers) key.push_back(b->handle());
+VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* const> buffers,
+                                                    std::span<const SampledImage> images) {
+  std::vector<uint64_t> key;
+  for (const Buffer* b : buffers) key.push_back(reinterpret_cast<uint64_t>(b->handle()));
+  for (const SampledImage& i : images) {
+    key.push_back(reinterpret_cast<uint64_t>(i.view));
+    key.push_back(reinterpret_cast<uint64_t>(i.sampler));
+  }
   for (const auto& [k, set] : sets_)
     if (k == key) return set;
   if (sets_.size() >= kMaxSets) throw Error("internal: too many distinct buffer bindings for one pipeline");
@@ -84,15 +95,23 @@ VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* cons
   VkDescriptorSet set = VK_NULL_HANDLE;
   check(vkAllocateDescriptorSets(device_, &alloc, &set), "vkAllocateDescriptorSets");
   std::vector<VkDescriptorBufferInfo> infos(buffers.size());
-  std::vector<VkWriteDescriptorSet> writes(buffers.size());
-  for (size_t i = 0; i < buffers.size(); ++i) {
-    infos[i] = {buffers[i]->handle(), 0, VK_WHOLE_SIZE};
+  std::vector<VkDescriptorImageInfo> image_infos(images.size());
+  std::vector<VkWriteDescriptorSet> writes(buffers.size() + images.size());
+  for (size_t i = 0; i < writes.size(); ++i) {
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = set;
     writes[i].dstBinding = static_cast<uint32_t>(i);
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = &infos[i];
+    if (i < buffers.size()) {
+      infos[i] = {buffers[i]->handle(), 0, VK_WHOLE_SIZE};
+      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      writes[i].pBufferInfo = &infos[i];
+    } else {
+      const SampledImage& image = images[i - buffers.size()];
+      image_infos[i - buffers.size()] = {image.sampler, image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      writes[i].pImageInfo = &image_infos[i - buffers.size()];
+    }
   }
   vkUpdateDescriptorSets(device_, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
   sets_.emplace_back(std::move(key), set);
@@ -100,9 +119,11 @@ VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* cons
 }
 
 void ComputePipeline::dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
-                               const void* constants, uint32_t groups_x, uint32_t groups_y) {
-  if (buffers.size() != buffer_count_) throw Error("internal: compute pass bound the wrong number of buffers");
-  VkDescriptorSet set = descriptor_set_for(buffers);
+                               const void* constants, uint32_t groups_x, uint32_t groups_y,
+                               std::span<const SampledImage> images) {
+  if (buffers.size() != buffer_count_ || images.size() != sampler_count_)
+    throw Error("internal: compute pass bound the wrong number of buffers or images");
+  VkDescriptorSet set = descriptor_set_for(buffers, images);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
   if (push_constant_bytes_)

@@ -1,5 +1,6 @@
-// A compute pipeline over N storage buffers (bindings 0..N-1 of set 0) plus a
-// push-constant block: the shape of every compute pass the renderer runs.
+// A compute pipeline over N storage buffers (bindings 0..N-1 of set 0), M combined
+// image samplers after them (bindings N..N+M-1) and a push-constant block: the shape of
+// every compute pass the renderer runs.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -11,11 +12,17 @@
 
 namespace speechface::vk {
 
+// An image view read through a sampler, in SHADER_READ_ONLY_OPTIMAL layout.
+struct SampledImage {
+  VkImageView view = VK_NULL_HANDLE;
+  VkSampler sampler = VK_NULL_HANDLE;
+};
+
 class ComputePipeline {
  public:
   // `shader` names an embedded shader (e.g. "scale_buffer.comp").
   ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
-                  uint32_t push_constant_bytes);
+                  uint32_t push_constant_bytes, uint32_t sampler_count = 0);
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
@@ -23,21 +30,24 @@ class ComputePipeline {
   // Binds `buffers` (in binding order), pushes `constants` and dispatches `groups_x` groups.
   // Descriptor sets come from a per-pipeline pool, allocated once per distinct binding.
   void dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
-                const void* constants, uint32_t groups_x, uint32_t groups_y = 1);
+                const void* constants, uint32_t groups_x, uint32_t groups_y = 1,
+                std::span<const SampledImage> images = {});
 
  private:
   void release() noexcept;
-  VkDescriptorSet descriptor_set_for(std::span<const Buffer* const> buffers);
+  VkDescriptorSet descriptor_set_for(std::span<const Buffer* const> buffers, std::span<const SampledImage> images);
 
   VkDevice device_ = VK_NULL_HANDLE;
   uint32_t buffer_count_ = 0;
+  uint32_t sampler_count_ = 0;
   uint32_t push_constant_bytes_ = 0;
   VkShaderModule module_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
-  std::vector<std::pair<std::vector<VkBuffer>, VkDescriptorSet>> sets_;
+  // Descriptor sets by the handles they bind (buffers, then image views and samplers).
+  std::vector<std::pair<std::vector<uint64_t>, VkDescriptorSet>> sets_;
 };
 
 // Makes one compute pass's writes visible to the next pass and to the host.

@@ -60,13 +60,20 @@ void BM_HeadFrame(benchmark::State& state) {
   std::map<std::string, double> sum;
   double floor_ms = 0;
   int n = 0;
+  // As render jobs do: a written frame's memory is reused (and the first frame, which
+  // also compiles pipelines on first use, is not timed).
+  std::vector<float> storage = renderer.render(camera(), light, {}, nullptr).pixels;
   for (auto _ : state) {
-    const scene::FaceState face{{0.5f * static_cast<float>(n % 3) - 0.5f, 0.3f}, 0.1f};
-    benchmark::DoNotOptimize(renderer.render(camera(), light, face));
+    scene::FaceState face;
+    face.weights = {0.5f * static_cast<float>(n % 3) - 0.5f, 0.3f};
+    face.jaw_radians = 0.1f;
+    render::Image image = renderer.render(camera(), light, face, nullptr, std::move(storage));
+    benchmark::DoNotOptimize(image.pixels.data());
+    storage = std::move(image.pixels);
     const render::StageTimings& t = renderer.timings();
     sum["morph_ms"] += t.morph, sum["jaw_ms"] += t.jaw, sum["stencil_ms"] += t.stencils;
     sum["normals_ms"] += t.normals, sum["shadow_ms"] += t.shadow, sum["raster_ms"] += t.raster;
-    sum["readback_ms"] += t.readback;
+    sum["shade_ms"] += t.shade, sum["readback_ms"] += t.readback;
     ++n;
   }
   floor_ms = renderer.raster_floor_ms();
@@ -92,10 +99,12 @@ void BM_HeadFramesWithWriter(benchmark::State& state) {
   const auto dir = std::filesystem::temp_directory_path() / "speechface-bench-frames";
   render::FrameWriter writer(2, 2);
   int n = 0;
+  scene::FaceState face;
+  face.weights = {0.2f, 0.0f};
+  face.jaw_radians = 0.05f;
   for (auto _ : state) {
-    render::Image img = renderer.render(camera(), light, {{0.2f, 0.0f}, 0.05f});
-    writer.submit(dir / ("f" + std::to_string(n++ % 4) + ".exr"),
-                  render::select_aovs(img, {"beauty", "Z", "N", "albedo", "id"}), {});
+    render::Image img = renderer.render(camera(), light, face, nullptr, writer.recycled_pixels());
+    writer.submit(dir / ("f" + std::to_string(n++ % 4) + ".exr"), std::move(img), {});
   }
   writer.finish();
   std::filesystem::remove_all(dir);

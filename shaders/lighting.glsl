@@ -1,19 +1,6 @@
-#version 450
-#extension GL_GOOGLE_include_directive : require
-// Main pass fragment stage: energy-conserving Lambert + GGX (Smith, Schlick), a wrap /
-// subsurface term for skin, PCF shadows from the key light, procedural eyes.
-// Output is linear and un-tone-mapped; the AOVs come from aov.frag.
-layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
-#include "shading.glsl"
-layout(binding = 5) uniform sampler2DShadow shadow_map;
-
-layout(location = 0) in vec3 world_position;
-layout(location = 1) in vec3 world_normal;
-layout(location = 2) in vec2 texcoord;
-layout(location = 3) in float lip_share;
-
-layout(location = 0) out vec4 out_beauty;
-
+// Surface lighting, shared by the shading pass: energy-conserving Lambert + GGX (Smith,
+// Schlick), a wrap / subsurface term for skin, PCF shadows from the key light, the
+// environment's SH or a hemispheric sky. Needs shading.glsl and a `shadow_map` sampler.
 const float PI = 3.14159265358979;
 
 float ggx_d(float n_h, float a) {
@@ -35,17 +22,12 @@ float shadow_factor(vec3 p) {
   vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
   float lit = 0.0;
   for (int y = -1; y <= 1; ++y)  // 3x3 PCF: soft edges at little cost
-    for (int x = -1; x <= 1; ++x) lit += texture(shadow_map, vec3(uv + vec2(x, y) * texel, c.z));
+    for (int x = -1; x <= 1; ++x) lit += textureLod(shadow_map, vec3(uv + vec2(x, y) * texel, c.z), 0.0);
   return lit / 9.0;
 }
 
-void main() {
-  uint object = triangle_object[gl_PrimitiveID];
-  Material m = frame.materials[object];
-  vec3 n = normalize(world_normal);
-  vec3 v = normalize(frame.camera_position.xyz - world_position);
-  if (dot(n, v) < 0.0) n = -n;  // inside of the mouth and lips seen from behind
-  vec3 albedo = surface_albedo(m, world_position, lip_share);
+// Linear, un-tone-mapped radiance leaving `p` towards the camera; `n` faces the viewer.
+vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   float roughness = max(m.base_colour.a, 0.03);
   float a = roughness * roughness;
   vec3 f0 = vec3(m.params.x);
@@ -69,12 +51,12 @@ void main() {
     if (light.position_type.w < 0.5) {
       l = normalize(light.position_type.xyz);
     } else {
-      vec3 to_light = light.position_type.xyz - world_position;
+      vec3 to_light = light.position_type.xyz - p;
       float dist2 = max(dot(to_light, to_light), 1e-6);
       l = to_light * inversesqrt(dist2);
       radiance /= dist2;  // inverse-square falloff
     }
-    float shadow = light.colour.a > 0.5 ? shadow_factor(world_position) : 1.0;
+    float shadow = light.colour.a > 0.5 ? shadow_factor(p) : 1.0;
     float n_l_raw = dot(n, l);
     float n_l = max(n_l_raw, 0.0);
     // Wrap lighting: light bleeds past the terminator, tinted like blood under skin.
@@ -89,5 +71,5 @@ void main() {
     // Intensities are scaled by PI so that intensity 1 lights a white diffuser to 1.
     colour += radiance * PI * (kd * diffuse + spec * n_l * shadow);
   }
-  out_beauty = vec4(colour * cavity_occlusion(m, world_position), 1.0);
+  return colour * cavity_occlusion(m, p);
 }

@@ -1,0 +1,241 @@
+// Shading pass, one invocation per pixel (compute): reads the triangles the visibility
+// pass's samples saw, shades each distinct one once at the pixel centre (as an MSAA
+// fragment stage would, with the same perspective-correct interpolation: the ray through
+// the centre meets the triangle's plane), weights it by its samples, and writes every
+// requested AOV straight into the frame's interleaved float layout (render/aov_layout.h).
+// The single-sample AOVs (Z, N, albedo, id, motion) take the surface under the pixel
+// centre, like a one-sample raster; Cryptomatte gets every object's coverage.
+// Included by shade.comp (multisampled visibility) and shade_single.comp (one sample).
+// 32 x 8: on lavapipe each workgroup has a fixed start-up cost; 8 x 8 groups made this
+// pass 25 % slower at 720p, 32 x 32 no faster than 32 x 8 (docs/benchmarks.md).
+layout(local_size_x = 32, local_size_y = 8) in;
+
+layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
+layout(std430, binding = 1) readonly buffer Normals { vec4 nrm[]; };
+layout(std430, binding = 2) readonly buffer Triangles { uint tri[]; };
+layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
+#include "shading.glsl"
+layout(std430, binding = 5) readonly buffer PreviousPositions { vec4 previous_pos[]; };
+layout(std430, binding = 6) writeonly buffer Pixels { float pixels[]; };
+layout(binding = 7) uniform sampler2DShadow shadow_map;
+#ifdef MULTISAMPLED
+layout(binding = 8) uniform sampler2DMS visibility;
+#else
+layout(binding = 8) uniform sampler2D visibility;
+#endif
+#include "lighting.glsl"
+
+layout(push_constant) uniform Params {
+  vec4 background;  // what an uncovered sample holds (alpha 0 when transparent)
+  uvec4 size;       // x width, y height, z samples, w floats per pixel
+  ivec4 offsets0;   // first float of: beauty (4), Z (1), N (3), albedo (3); -1 absent
+  ivec4 offsets1;   // id (1), Cryptomatte (2 layers x 3 x rgba), motion (2); w unused
+} params;
+
+const uint kMaxSamples = 8u;
+const uint kRanks = 6u;  // Cryptomatte ranks per layer (the specification's default)
+
+// What a pixel centre sees of one triangle. Barycentrics are computed as the rasteriser
+// does (in screen space from the projected vertices, then corrected for perspective), so
+// the surface shaded here is the one an MSAA fragment stage would shade; they may fall
+// outside the triangle (an edge pixel whose centre is off it: MSAA extrapolates too).
+// Every vertex attribute is fetched once here: on lavapipe each fetch is a gather.
+struct Surface {
+  uvec3 corners;  // vertex indices
+  vec3 weights;   // perspective-correct barycentrics
+  float depth;    // view depth (clip w) at the centre, to pick the nearest
+  bool inside;    // the centre itself lies on the triangle
+  vec4 p;         // position, and the lips' share in w
+  vec3 n;         // unit normal, turned towards the viewer
+  uint object;
+};
+
+float edge(vec2 a, vec2 b, vec2 p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x); }
+
+void barycentrics(inout Surface s, vec3 a, vec3 b, vec3 c, vec2 ndc, vec3 origin, vec3 dir) {
+  vec4 ca = frame.view_proj * vec4(a, 1.0), cb = frame.view_proj * vec4(b, 1.0), cc = frame.view_proj * vec4(c, 1.0);
+  if (min(ca.w, min(cb.w, cc.w)) > 0.0) {
+    vec2 pa = ca.xy / ca.w, pb = cb.xy / cb.w, pc = cc.xy / cc.w;
+    float area = edge(pa, pb, pc);
+    if (area != 0.0) {
+      vec3 screen = vec3(edge(pb, pc, ndc), edge(pc, pa, ndc), edge(pa, pb, ndc)) / area;
+      vec3 q = screen / vec3(ca.w, cb.w, cc.w);
+      float sum = q.x + q.y + q.z;
+      s.weights = q / sum;
+      s.depth = 1.0 / sum;
+      s.inside = all(greaterThanEqual(screen, vec3(0.0)));
+      return;
+    }
+  }
+  // A vertex behind the camera (or a triangle seen edge-on): meet the ray with the plane.
+  vec3 e1 = b - a, e2 = c - a;
+  vec3 p = cross(dir, e2);
+  float det = dot(e1, p);
+  if (det == 0.0) {
+    s.weights = vec3(1.0 / 3.0);
+    s.depth = length(a - origin);
+    s.inside = false;
+    return;
+  }
+  vec3 t = origin - a;
+  vec3 q = cross(t, e1);
+  float u = dot(t, p) / det, v = dot(dir, q) / det;
+  s.weights = vec3(1.0 - u - v, u, v);
+  s.depth = dot(e2, q) / det;
+  s.inside = all(greaterThanEqual(s.weights, vec3(0.0)));
+}
+
+Surface surface_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
+  Surface s;
+  s.corners = uvec3(tri[3u * triangle], tri[3u * triangle + 1u], tri[3u * triangle + 2u]);
+  vec4 a = pos[s.corners.x], b = pos[s.corners.y], c = pos[s.corners.z];
+  barycentrics(s, a.xyz, b.xyz, c.xyz, ndc, origin, dir);
+  vec3 w = s.weights;
+  s.p = w.x * a + w.y * b + w.z * c;
+  s.n = normalize(w.x * nrm[s.corners.x].xyz + w.y * nrm[s.corners.y].xyz + w.z * nrm[s.corners.z].xyz);
+  if (dot(s.n, origin - s.p.xyz) < 0.0) s.n = -s.n;  // inside of the mouth and lips seen from behind
+  s.object = triangle_object[triangle];
+  return s;
+}
+
+vec3 previous_position(Surface s) {
+  return s.weights.x * previous_pos[s.corners.x].xyz + s.weights.y * previous_pos[s.corners.y].xyz +
+         s.weights.z * previous_pos[s.corners.z].xyz;
+}
+
+vec2 to_pixel(vec3 p) {
+  vec4 c = frame.view_proj * vec4(p, 1.0);
+  return (c.xy / c.w * 0.5 + 0.5) * vec2(params.size.xy);
+}
+
+uint sample_triangle(ivec2 px, int s) {
+#ifdef MULTISAMPLED
+  return uint(texelFetch(visibility, px, s).r);
+#else
+  return uint(texelFetch(visibility, px, 0).r);
+#endif
+}
+
+void put(uint base, int offset, uint k, float value) {
+  if (offset >= 0) pixels[base + uint(offset) + k] = value;
+}
+
+// Adds `coverage` of `hash` to one layer's list, merging equal hashes.
+void add_coverage(inout uint hashes[kMaxSamples], inout float cover[kMaxSamples], inout uint n, uint hash,
+                  float coverage) {
+  for (uint i = 0u; i < n; ++i)
+    if (hashes[i] == hash) {
+      cover[i] += coverage;
+      return;
+    }
+  hashes[n] = hash;
+  cover[n] = coverage;
+  ++n;
+}
+
+// Writes one layer's ranks, largest coverage first (ties keep sample order: deterministic).
+void put_layer(uint base, int offset, uint hashes[kMaxSamples], float cover[kMaxSamples], uint n) {
+  for (uint r = 0u; r < kRanks; ++r) {
+    uint best = n;
+    for (uint i = 0u; i < n; ++i)
+      if (cover[i] >= 0.0 && (best == n || cover[i] > cover[best])) best = i;
+    float id = 0.0, coverage = 0.0;
+    if (best < n) {
+      id = uintBitsToFloat(hashes[best]);
+      coverage = cover[best];
+      cover[best] = -1.0;
+    }
+    put(base, offset, 2u * r, id);
+    put(base, offset, 2u * r + 1u, coverage);
+  }
+}
+
+void main() {
+  uvec2 px = gl_GlobalInvocationID.xy;
+  if (px.x >= params.size.x || px.y >= params.size.y) return;
+  const uint samples = params.size.z;
+  const uint base = (px.y * params.size.x + px.x) * params.size.w;
+
+  uint triangles[kMaxSamples], hits[kMaxSamples];
+  uint distinct = 0u, empty = 0u;
+  for (uint s = 0u; s < samples; ++s) {
+    uint id = sample_triangle(ivec2(px), int(s));
+    if (id == 0u) {
+      ++empty;
+      continue;
+    }
+    uint k = 0u;
+    while (k < distinct && triangles[k] != id - 1u) ++k;
+    if (k == distinct) {
+      triangles[k] = id - 1u;
+      hits[k] = 0u;
+      ++distinct;
+    }
+    ++hits[k];
+  }
+
+  vec2 ndc = (vec2(px) + 0.5) / vec2(params.size.xy) * 2.0 - 1.0;
+  vec4 far_point = frame.inverse_view_proj * vec4(ndc, 1.0, 1.0);
+  vec3 origin = frame.camera_position.xyz;
+  vec3 dir = normalize(far_point.xyz / far_point.w - origin);
+
+  // Beauty: each distinct triangle shaded once, weighted by the samples it covers.
+  // The one-sample AOVs take the nearest surface under the centre. With triangles smaller
+  // than a pixel it may be one no sample saw: then the seen triangle the centre is least
+  // outside of (the same smooth surface, extrapolated a little), unless most samples saw
+  // nothing (the centre is off a silhouette).
+  vec4 beauty = float(empty) * params.background;
+  bool have_aov = false;
+  float least_outside = -1e30;
+  Surface aov;
+  for (uint k = 0u; k < distinct; ++k) {
+    Surface s = surface_at(triangles[k], ndc, origin, dir);
+    float inside = min(s.weights.x, min(s.weights.y, s.weights.z));
+    if (!have_aov || (s.inside ? (!aov.inside || s.depth < aov.depth) : (!aov.inside && inside > least_outside))) {
+      aov = s;
+      have_aov = true;
+      least_outside = inside;
+    }
+    if (params.offsets0.x < 0) continue;
+    Material m = frame.materials[s.object];
+    vec3 v = normalize(origin - s.p.xyz);
+    beauty += float(hits[k]) * vec4(lit_colour(m, s.p.xyz, s.n, v, surface_albedo(m, s.p.xyz, s.p.w)), 1.0);
+  }
+  beauty /= float(samples);
+  for (uint c = 0u; c < 4u; ++c) put(base, params.offsets0.x, c, beauty[c]);
+  if (have_aov && !aov.inside && 2u * empty >= samples) have_aov = false;
+
+  vec3 normal = vec3(0.0), albedo = vec3(0.0), motion = vec3(0.0);
+  float depth = 0.0, object_id = 0.0;
+  if (have_aov) {
+    normal = aov.n;
+    if (params.offsets0.w >= 0) albedo = surface_albedo(frame.materials[aov.object], aov.p.xyz, aov.p.w);
+    depth = -(frame.view * vec4(aov.p.xyz, 1.0)).z;
+    object_id = float(aov.object + 1u);
+    if (params.offsets1.z >= 0) {
+      // Screen motion since the previous frame, in pixels, x right and y up (Nuke, Blender).
+      vec2 now = to_pixel(aov.p.xyz), before = to_pixel(previous_position(aov));
+      motion.xy = vec2(now.x - before.x, before.y - now.y);
+    }
+  }
+  put(base, params.offsets0.y, 0u, depth);
+  for (uint c = 0u; c < 3u; ++c) put(base, params.offsets0.z, c, normal[c]);
+  for (uint c = 0u; c < 3u; ++c) put(base, params.offsets0.w, c, albedo[c]);
+  put(base, params.offsets1.x, 0u, object_id);
+  for (uint c = 0u; c < 2u; ++c) put(base, params.offsets1.z, c, motion[c]);
+
+  // Cryptomatte: every object's (and material's) share of the samples, ranked.
+  if (params.offsets1.y >= 0) {
+    uint object_hash[kMaxSamples], material_hash[kMaxSamples];
+    float object_cover[kMaxSamples], material_cover[kMaxSamples];
+    uint objects = 0u, materials = 0u;
+    for (uint k = 0u; k < distinct; ++k) {
+      uvec4 crypto = frame.materials[triangle_object[triangles[k]]].crypto;
+      float coverage = float(hits[k]) / float(samples);
+      add_coverage(object_hash, object_cover, objects, crypto.x, coverage);
+      add_coverage(material_hash, material_cover, materials, crypto.y, coverage);
+    }
+    put_layer(base, params.offsets1.y, object_hash, object_cover, objects);
+    put_layer(base, params.offsets1.y + int(2u * kRanks), material_hash, material_cover, materials);
+  }
+}
