@@ -48,7 +48,7 @@ target_compile_definitions(speechface_golden PRIVATE SPEECHFACE_BINARY_DIR="${PR
 speechface_warnings(speechface_golden)
 
 # Golden images: tests/render/<case>/{scene.toml, ref/*.exr}; tools/bless-goldens re-blesses.
-add_executable(test_render_golden render/golden_test.cpp render/real_head_test.cpp)
+add_executable(test_render_golden render/golden_test.cpp render/real_head_test.cpp render/compositing_test.cpp)
 target_link_libraries(test_render_golden PRIVATE speechface_render speechface_fixtures speechface_golden
                       speechface_testing GTest::gtest_main)
 target_compile_definitions(test_render_golden PRIVATE SPEECHFACE_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -117,6 +117,7 @@ class Fields {
       const std::string s = e.as_string()->get();
       if (std::find(allowed.begin(), allowed.end(), s) == allowed.end())
         fail(e, key, "unknown value \"" + s + "\"" + suggestion(s, allowed));
+      if (std::find(out.begin(), out.end(), s) != out.end()) fail(e, key, "\"" + s + "\" is listed twice");
       out.push_back(s);
     }
     return out;

@@ -119,6 +119,11 @@ TEST(SceneFile, WrongTypesAndRangesSayWhatWasExpected) {
             std::string::npos);
   EXPECT_NE(error_of("[head]\nrig = \"x\"\n[[light]]\ntype = \"spot\"\n").find("expected one of directional, point"),
             std::string::npos);
+  EXPECT_NE(error_of("[head]\nrig = \"x\"\n[output]\naovs = [\"beauty\", \"crytomatte\"]\n").find("did you mean"),
+            std::string::npos);
+  EXPECT_NE(error_of("[head]\nrig = \"x\"\n[output]\naovs = [\"Z\", \"motion\", \"Z\"]\n")
+                .find("test.toml:4:24: [output] aovs: \"Z\" is listed twice"),
+            std::string::npos);
 }
 
 TEST(SceneFile, NanAndInfinityAreRefusedWithTheKey) {

@@ -11,6 +11,7 @@
 #include "render/exr.h"
 #include "render/frame_writer.h"
 #include "head/head_loader.h"
+#include "render/framing.h"
 #include "render/head_renderer.h"
 #include "render/render_job.h"
 #include "scene/materials.h"
@@ -46,44 +47,74 @@ render::Lighting lighting(const head::HeadGeometry& head) {
   return {{key, fill}, scene::materials_for(head.objects, {})};
 }
 
-void BM_HeadFrame(benchmark::State& state) {
-  if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
+// Renders frames of `head` and reports the mean per-stage GPU times and the raster floor.
+void time_frames(benchmark::State& state, const head::HeadGeometry& head, const scene::Camera& view,
+                 const std::vector<std::string>& aovs) {
   vk::Context ctx;
-  const int level = static_cast<int>(state.range(0));
-  const head::HeadGeometry head = head::head_from_rig(head_rig(), level);
   scene::RenderSettings settings;
   settings.width = 1280;
   settings.height = 720;
   settings.samples = 4;
-  render::HeadRenderer renderer(ctx, head, settings);
+  render::HeadRenderer renderer(ctx, head, settings, aovs);
   const render::Lighting light = lighting(head);
   std::map<std::string, double> sum;
-  double floor_ms = 0;
   int n = 0;
+  scene::FaceState previous;
+  previous.weights = {0.0f, 0.3f};
   // As render jobs do: a written frame's memory is reused (and the first frame, which
   // also compiles pipelines on first use, is not timed).
-  std::vector<float> storage = renderer.render(camera(), light, {}, nullptr).pixels;
+  std::vector<float> storage = renderer.render(view, light, previous, &previous).pixels;
   for (auto _ : state) {
     scene::FaceState face;
     face.weights = {0.5f * static_cast<float>(n % 3) - 0.5f, 0.3f};
     face.jaw_radians = 0.1f;
-    render::Image image = renderer.render(camera(), light, face, nullptr, std::move(storage));
+    render::Image image = renderer.render(view, light, face, &previous, std::move(storage));
     benchmark::DoNotOptimize(image.pixels.data());
     storage = std::move(image.pixels);
+    previous = face;
     const render::StageTimings& t = renderer.timings();
     sum["morph_ms"] += t.morph, sum["jaw_ms"] += t.jaw, sum["stencil_ms"] += t.stencils;
     sum["normals_ms"] += t.normals, sum["shadow_ms"] += t.shadow, sum["raster_ms"] += t.raster;
     sum["shade_ms"] += t.shade, sum["readback_ms"] += t.readback;
     ++n;
   }
-  floor_ms = renderer.raster_floor_ms();
   for (auto& [k, v] : sum) state.counters[k] = v / n;
-  state.counters["raster_floor_ms"] = floor_ms;
+  state.counters["raster_floor_ms"] = renderer.raster_floor_ms();
   state.counters["triangles"] = static_cast<double>(head.triangle_count());
   state.counters["refined_vertices"] = static_cast<double>(head.refined_count());
   state.SetLabel(ctx.info().name);
 }
+
+// The tests' fixture rig (MakeHuman from ../shared, helper teeth): the series the speed
+// issue's numbers were first taken on.
+void BM_HeadFrame(benchmark::State& state) {
+  if (testing::shared_data_dir().empty()) return state.SkipWithError("../shared/data missing");
+  time_frames(state, head::head_from_rig(head_rig(), static_cast<int>(state.range(0))), camera(),
+              render::default_aovs());
+}
 BENCHMARK(BM_HeadFrame)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The head every scene gets by default (assets/head: modelled teeth, lids, lips) framed as
+// a scene without [camera] frames it: the look the product ships.
+const head::HeadGeometry& shipped_head() {
+  static const head::HeadGeometry head =
+      head::load_head(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/head/rig/rig.json", 2);
+  return head;
+}
+
+void BM_ShippedHeadFrame(benchmark::State& state) {
+  time_frames(state, shipped_head(), render::portrait_camera(shipped_head(), 1280, 720), render::default_aovs());
+}
+BENCHMARK(BM_ShippedHeadFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// What each AOV group adds to a frame: the groups of aov_names() up to range(0).
+void BM_AovCost(benchmark::State& state) {
+  const std::vector<std::string>& names = render::aov_names();
+  const std::vector<std::string> aovs(names.begin(), names.begin() + state.range(0) + 1);
+  time_frames(state, shipped_head(), render::portrait_camera(shipped_head(), 1280, 720), aovs);
+  state.SetLabel("+" + aovs.back());
+}
+BENCHMARK(BM_AovCost)->DenseRange(0, 6)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The whole job's steady state: render + EXR writes on the writer threads.
 void BM_HeadFramesWithWriter(benchmark::State& state) {

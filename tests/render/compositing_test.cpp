@@ -1,0 +1,194 @@
+// Issue 18 on the real MakeHuman head: Cryptomatte mattes decoded from what a render job
+// writes (manifest, ranks, coverage through antialiased lips), and motion vectors against
+// the screen motion of tracked vertices of a jaw opening at a known rate.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "fixtures/makehuman_rig.h"
+#include "head/head_loader.h"
+#include "head/rig_file.h"
+#include "render/cryptomatte.h"
+#include "render/head_renderer.h"
+#include "render/render_job.h"
+#include "scene/scene_file.h"
+#include "testing.h"
+
+namespace speechface {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr const char* kCamera = "[camera]\nposition = [0, 680, 480]\ntarget = [0, 665, 100]\nfov = 25\n";
+
+TEST(Cryptomatte, MattesFromTheManifestCoverEveryPixelOnce) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  std::string why;
+  auto probe = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
+  probe.reset();
+  testing::TempDir dir;
+  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+  // Jaw open: the teeth show through the lips, whose antialiased edges mix objects.
+  std::ofstream(dir.path() / "scene.toml")
+      << "[output]\nfolder = \"out\"\nwidth = 320\nheight = 240\naovs = [\"beauty\", \"cryptomatte\"]\n"
+      << kCamera << "[[light]]\ntype = \"directional\"\ndirection = [-0.6, 0.55, 0.8]\nintensity = 1.3\n"
+      << "[head]\nrig = \"rig/rig.json\"\n[animation]\nweights = [0.6, 0.0]\njaw_degrees = 14\n"
+      << "[render]\nsubdivision = 2\nsamples = 4\ntransparent = true\n";
+  render::RenderJobOptions options;
+  options.quiet = true;
+  render::run_render_job(scene::load_scene(dir.path() / "scene.toml"), options);
+  const fs::path frame = dir.path() / "out" / "frame_0000.exr";
+
+  // The metadata a compositor reads (what `oiiotool --info -v` lists).
+  auto in = OIIO::ImageInput::open(frame.string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  const OIIO::ImageSpec& spec = in->spec();
+  std::map<std::string, std::string> layers;  // layer name -> metadata prefix
+  for (const OIIO::ParamValue& p : spec.extra_attribs) {
+    const std::string name = p.name().string();
+    if (name.rfind("cryptomatte/", 0) == 0 && name.size() > 5 && name.substr(name.size() - 5) == "/name")
+      layers[p.get_string()] = name.substr(0, name.size() - 4);
+  }
+  ASSERT_EQ(layers.size(), 2u);
+  const std::string object_prefix = layers.at("CryptoObject");
+  EXPECT_EQ(spec.get_string_attribute(object_prefix + "hash"), "MurmurHash3_32");
+  EXPECT_EQ(spec.get_string_attribute(object_prefix + "conversion"), "uint32_to_float32");
+  for (int c = 0; c < spec.nchannels; ++c) {
+    if (spec.channelnames[c].rfind("Crypto", 0) == 0) {
+      EXPECT_EQ(spec.channelformat(c), OIIO::TypeDesc::FLOAT) << spec.channelnames[c] << " must stay 32-bit";
+    }
+  }
+  in->close();
+
+  const render::Image image = render::read_image(frame);
+  const nlohmann::json manifest = nlohmann::json::parse(spec.get_string_attribute(object_prefix + "manifest"));
+  ASSERT_GE(manifest.size(), 6u);  // skin, eyes, teeth rows, tongue ...
+  const size_t n = static_cast<size_t>(image.width) * image.height;
+  std::vector<float> total(n, 0.0f);
+  std::vector<int> objects_in_pixel(n, 0);
+  std::map<std::string, std::vector<float>> mattes;
+  for (const auto& [name, hex] : manifest.items()) {
+    const uint32_t bits = static_cast<uint32_t>(std::stoul(hex.get<std::string>(), nullptr, 16));
+    EXPECT_EQ(bits, render::cryptomatte_hash(name)) << name;
+    float id;
+    std::memcpy(&id, &bits, sizeof id);
+    mattes[name] = render::cryptomatte_matte(image, "CryptoObject", id);
+    for (size_t i = 0; i < n; ++i) {
+      total[i] += mattes[name][i];
+      if (mattes[name][i] > 0.0f) ++objects_in_pixel[i];
+    }
+  }
+  const int alpha = image.channel_index("A");
+  int mixed_opaque = 0, partial_inner = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float a = image.pixels[i * image.channels.size() + static_cast<size_t>(alpha)];
+    ASSERT_NEAR(total[i], a, 1e-3) << "pixel " << i % image.width << "," << i / image.width;
+    if (a == 1.0f && objects_in_pixel[i] >= 2) {
+      ++mixed_opaque;
+      EXPECT_NEAR(total[i], 1.0f, 1e-3);
+    }
+    for (const char* inner : {"teeth_lower", "tongue"}) {
+      const float m = mattes[inner][i];
+      if (m > 0.0f && m < 1.0f) ++partial_inner;
+    }
+  }
+  EXPECT_GT(mixed_opaque, 100) << "edges between objects inside the head, where mattes must sum to 1";
+  EXPECT_GT(partial_inner, 10) << "the teeth's and tongue's mattes have antialiased edges";
+
+  // The material layer merges objects of one material: both teeth rows are "teeth".
+  const std::vector<float> teeth = render::cryptomatte_matte(image, "CryptoMaterial", render::cryptomatte_id("teeth"));
+  for (size_t i = 0; i < n; ++i)
+    ASSERT_NEAR(teeth[i], mattes["teeth_upper"][i] + mattes["teeth_lower"][i], 1e-6);
+}
+
+glm::vec2 pixel_of(const scene::Camera& c, glm::vec3 p, int width, int height) {
+  glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(c.fov_y_degrees), static_cast<float>(width) / static_cast<float>(height),
+                                         c.near_clip, c.far_clip);
+  proj[1][1] *= -1.0f;
+  const glm::vec4 clip = proj * glm::lookAtRH(c.position, c.target, c.up) * glm::vec4(p, 1.0f);
+  return (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(static_cast<float>(width), static_cast<float>(height));
+}
+
+TEST(MotionVectors, MatchTheScreenMotionOfTrackedJawVertices) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const head::HeadGeometry head = head::head_from_rig(testing::makehuman_head_rig(data), 2);
+  scene::RenderSettings settings;
+  settings.width = 320;
+  settings.height = 240;
+  render::HeadRenderer renderer(*ctx, head, settings, {"Z", "motion"});
+  scene::Camera camera;
+  camera.position = {0, 680, 480};
+  camera.target = {0, 665, 100};
+  camera.fov_y_degrees = 25;
+
+  // The jaw opens at 0.04 rad (2.3 degrees) a frame.
+  scene::FaceState before, now;
+  before.weights = now.weights = {0.3f, 0.0f};
+  before.jaw_radians = 0.10f;
+  now.jaw_radians = 0.14f;
+  const std::vector<glm::vec3> p0 = renderer.deform(before), p1 = renderer.deform(now);
+  const render::Image image = renderer.render(camera, {{}, std::vector<scene::Material>(head.objects.size()), {}},
+                                              now, &before);
+  const int z = image.channel_index("Z"), mx = image.channel_index("motion.X"), my = image.channel_index("motion.Y");
+  ASSERT_GE(mx, 0);
+  const glm::mat4 view = glm::lookAtRH(camera.position, camera.target, camera.up);
+
+  int tracked = 0;
+  double worst = 0.0, largest = 0.0;
+  for (size_t v = 0; v < p1.size(); ++v) {
+    const glm::vec2 a = pixel_of(camera, p0[v], settings.width, settings.height);
+    const glm::vec2 b = pixel_of(camera, p1[v], settings.width, settings.height);
+    const glm::vec2 expected(b.x - a.x, a.y - b.y);  // x right, y up
+    if (glm::length(expected) < 1.0f) continue;     // the jaw's vertices, not the skull's
+    const int x = static_cast<int>(b.x), y = static_cast<int>(b.y);
+    if (x < 0 || y < 0 || x >= settings.width || y >= settings.height) continue;
+    // Only where the vertex is what the pixel shows (not hidden behind the lips).
+    const float depth = -(view * glm::vec4(p1[v], 1.0f)).z;
+    if (std::abs(image.at(x, y, z) - depth) > 0.3f) continue;
+    const glm::vec2 got(image.at(x, y, mx), image.at(x, y, my));
+    worst = std::max(worst, static_cast<double>(glm::length(got - expected)));
+    largest = std::max(largest, static_cast<double>(glm::length(expected)));
+    ++tracked;
+  }
+  EXPECT_GT(tracked, 200);
+  EXPECT_GT(largest, 3.0) << "the test needs motion of a few pixels";
+  EXPECT_LT(worst, 0.1) << "pixels, over " << tracked << " tracked vertices";
+}
+
+TEST(MotionVectors, AreZeroWithoutAPreviousFrame) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const head::HeadGeometry head = head::head_from_rig(testing::makehuman_head_rig(data), 1);
+  scene::RenderSettings settings;
+  settings.width = 64;
+  settings.height = 48;
+  render::HeadRenderer renderer(*ctx, head, settings, {"motion", "id"});
+  scene::Camera camera;
+  camera.position = {0, 680, 480};
+  camera.target = {0, 665, 100};
+  scene::FaceState face;
+  face.jaw_radians = 0.2f;
+  const render::Image image =
+      renderer.render(camera, {{}, std::vector<scene::Material>(head.objects.size()), {}}, face);
+  ASSERT_EQ(image.channels, (std::vector<std::string>{"motion.X", "motion.Y", "id"}));
+  int covered = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      EXPECT_EQ(image.at(x, y, 0), 0.0f);
+      covered += image.at(x, y, 2) > 0.0f;
+    }
+  EXPECT_GT(covered, 100);
+}
+
+}  // namespace
+}  // namespace speechface
