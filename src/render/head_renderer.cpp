@@ -323,19 +323,25 @@ double HeadRenderer::raster_floor_ms() {
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
   if (!r.floor_target)
     r.floor_target = std::make_unique<vk::Image>(r.ctx, w, h, kFloorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, r.samples);
-  r.ctx.run_commands([&](VkCommandBuffer cmd) {
-    r.floor_clock->reset(cmd);
-    vk::Image& target = *r.floor_target;
-    target.transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    r.floor_clock->write(cmd, "start", VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
-    const VkRenderingAttachmentInfo colour = colour_attachment(target.view());
-    draw_pass(cmd, r.flat_pipeline.get(), r.triangles, static_cast<uint32_t>(r.triangle_count * 3), w, h, {&colour, 1},
-              depth_attachment(r.depth->view(), false));
-    r.floor_clock->write(cmd, "end");
-  });
-  r.floor_clock->read();
-  return r.floor_clock->elapsed_ms("start", "end");
+  // Twice, timing the second: the first touches the target's memory (page faults on the
+  // CPU's memory for lavapipe), which no frame of a render pays.
+  double ms = 0.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    r.ctx.run_commands([&](VkCommandBuffer cmd) {
+      r.floor_clock->reset(cmd);
+      vk::Image& target = *r.floor_target;
+      target.transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+      r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+      r.floor_clock->write(cmd, "start", VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
+      const VkRenderingAttachmentInfo colour = colour_attachment(target.view());
+      draw_pass(cmd, r.flat_pipeline.get(), r.triangles, static_cast<uint32_t>(r.triangle_count * 3), w, h, {&colour, 1},
+                depth_attachment(r.depth->view(), false));
+      r.floor_clock->write(cmd, "end");
+    });
+    r.floor_clock->read();
+    ms = r.floor_clock->elapsed_ms("start", "end");
+  }
+  return ms;
 }
 
 std::vector<glm::vec3> HeadRenderer::deform(const scene::FaceState& face) {

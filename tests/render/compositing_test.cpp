@@ -23,6 +23,7 @@ namespace speechface {
 namespace {
 namespace fs = std::filesystem;
 
+// The mouth_camera() below, in a scene file.
 constexpr const char* kCamera = "[camera]\nposition = [0, 680, 480]\ntarget = [0, 665, 100]\nfov = 25\n";
 
 TEST(Cryptomatte, MattesFromTheManifestCoverEveryPixelOnce) {
@@ -114,6 +115,19 @@ glm::vec2 pixel_of(const scene::Camera& c, glm::vec3 p, int width, int height) {
   return (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(static_cast<float>(width), static_cast<float>(height));
 }
 
+// The mouth from the front and a little above, as the golden cases see it.
+scene::Camera mouth_camera() {
+  scene::Camera camera;
+  camera.position = {0, 680, 480};
+  camera.target = {0, 665, 100};
+  camera.fov_y_degrees = 25;
+  return camera;
+}
+
+render::Lighting unlit(const head::HeadGeometry& head) {
+  return {{}, std::vector<scene::Material>(head.objects.size()), {}};
+}
+
 TEST(MotionVectors, MatchTheScreenMotionOfTrackedJawVertices) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
   std::string why;
@@ -124,10 +138,7 @@ TEST(MotionVectors, MatchTheScreenMotionOfTrackedJawVertices) {
   settings.width = 320;
   settings.height = 240;
   render::HeadRenderer renderer(*ctx, head, settings, {"Z", "motion"});
-  scene::Camera camera;
-  camera.position = {0, 680, 480};
-  camera.target = {0, 665, 100};
-  camera.fov_y_degrees = 25;
+  const scene::Camera camera = mouth_camera();
 
   // The jaw opens at 0.04 rad (2.3 degrees) a frame.
   scene::FaceState before, now;
@@ -135,8 +146,7 @@ TEST(MotionVectors, MatchTheScreenMotionOfTrackedJawVertices) {
   before.jaw_radians = 0.10f;
   now.jaw_radians = 0.14f;
   const std::vector<glm::vec3> p0 = renderer.deform(before), p1 = renderer.deform(now);
-  const render::Image image = renderer.render(camera, {{}, std::vector<scene::Material>(head.objects.size()), {}},
-                                              now, &before);
+  const render::Image image = renderer.render(camera, unlit(head), now, &before);
   const int z = image.channel_index("Z"), mx = image.channel_index("motion.X"), my = image.channel_index("motion.Y");
   ASSERT_GE(mx, 0);
   const glm::mat4 view = glm::lookAtRH(camera.position, camera.target, camera.up);
@@ -173,13 +183,9 @@ TEST(MotionVectors, AreZeroWithoutAPreviousFrame) {
   settings.width = 64;
   settings.height = 48;
   render::HeadRenderer renderer(*ctx, head, settings, {"motion", "id"});
-  scene::Camera camera;
-  camera.position = {0, 680, 480};
-  camera.target = {0, 665, 100};
   scene::FaceState face;
   face.jaw_radians = 0.2f;
-  const render::Image image =
-      renderer.render(camera, {{}, std::vector<scene::Material>(head.objects.size()), {}}, face);
+  const render::Image image = renderer.render(mouth_camera(), unlit(head), face);
   ASSERT_EQ(image.channels, (std::vector<std::string>{"motion.X", "motion.Y", "id"}));
   int covered = 0;
   for (int y = 0; y < image.height; ++y)
