@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 
 #include "core/atomic_file.h"
@@ -61,6 +62,11 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                 " components, but the rig has " + std::to_string(head.components));
   HeadRenderer renderer(ctx, head, scene.render, scene.output.aovs);
   const bool motion = renderer.layout().has(Aov::motion);
+  // Motion blur renders the beauty alone at each sub-frame time (a still has nothing to blur).
+  std::unique_ptr<HeadRenderer> blur_renderer;
+  if (scene.render.motion_blur > 0.0f && animation && renderer.layout().has(Aov::beauty))
+    blur_renderer = std::make_unique<HeadRenderer>(ctx, head, scene.render, std::vector<std::string>{"beauty"});
+  std::vector<float> blur_storage;
   const scene::Camera camera =
       scene.camera_given ? scene.camera : portrait_camera(head, scene.render.width, scene.render.height);
   Lighting lighting{scene.lights, scene::materials_for(head.objects, scene.head), std::nullopt};
@@ -102,17 +108,33 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
       progress.advance(1, "skipped " + path.filename().string());
       continue;
     }
-    auto face_at = [&](int f) {
-      scene::FaceState face =
-          animation ? animation->at_time(static_cast<double>(f) / scene.output.fps) : scene.animation.constant;
+    auto face_at_time = [&](double t) {
+      scene::FaceState face = animation ? animation->at_time(t) : scene.animation.constant;
       if (animation && !animation->has_jaw) face.jaw_radians = head::jaw_radians_from_weights(head, face.weights);
       return face;
     };
+    auto face_at = [&](int f) { return face_at_time(static_cast<double>(f) / scene.output.fps); };
     const scene::FaceState face = face_at(frame);
     // Motion is measured from the animation one frame earlier (not the frame rendered
     // before), so chunks, resumes and single frames get the same vectors.
     const scene::FaceState previous = motion ? face_at(frame - 1) : face;
     Image image = renderer.render(camera, lighting, face, motion ? &previous : nullptr, writer.recycled_pixels());
+    if (blur_renderer) {
+      // A box filter over the shutter, centred on the frame's time: the mean of renders at
+      // evenly spaced sub-frame times replaces the beauty; the other AOVs stay the frame's.
+      const int samples = scene.render.motion_blur_samples;
+      const double shutter = scene.render.motion_blur / scene.output.fps;
+      std::vector<double> sum(static_cast<size_t>(image.width) * image.height * 4, 0.0);
+      for (int k = 0; k < samples; ++k) {
+        const double t = frame / scene.output.fps + shutter * ((k + 0.5) / samples - 0.5);
+        Image sub = blur_renderer->render(camera, lighting, face_at_time(t), nullptr, std::move(blur_storage));
+        for (size_t i = 0; i < sum.size(); ++i) sum[i] += sub.pixels[i];
+        blur_storage = std::move(sub.pixels);
+      }
+      const size_t nc = image.channels.size(), r = static_cast<size_t>(image.channel_index("R"));
+      for (size_t p = 0; p < sum.size() / 4; ++p)
+        for (size_t c = 0; c < 4; ++c) image.pixels[p * nc + r + c] = static_cast<float>(sum[p * 4 + c] / samples);
+    }
     const StageTimings& t = renderer.timings();
     StageTimings& m = result.mean_timings;
     m.morph += t.morph, m.jaw += t.jaw, m.stencils += t.stencils, m.normals += t.normals;

@@ -60,6 +60,10 @@ struct RenderSettings {
   bool transparent = false;   // alpha 0 outside the head instead of the background colour
   int shadow_map_size = 2048;
   glm::vec3 ambient{0.03f, 0.035f, 0.04f};
+  // Motion blur baked into the beauty: the shutter's share of a frame (0 off .. 1), centred
+  // on the frame's time, evaluated at `motion_blur_samples` evenly spaced sub-frame times.
+  float motion_blur = 0.0f;
+  int motion_blur_samples = 8;
 };
 
 // The eyes of a frame: each upper lid's closure (0 open .. 1 shut: the rig's shapes

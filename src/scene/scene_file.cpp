@@ -360,6 +360,8 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     r.background = f.vec3("background", r.background);
     r.transparent = f.boolean("transparent", r.transparent);
     r.shadow_map_size = f.integer("shadow_map_size", r.shadow_map_size, 64, 8192);
+    r.motion_blur = static_cast<float>(f.number("motion_blur", r.motion_blur, 0.0, 1.0));
+    r.motion_blur_samples = f.integer("motion_blur_samples", r.motion_blur_samples, 2, 64);
     f.finish();
   }
 

@@ -16,6 +16,7 @@
 #include "render/cryptomatte.h"
 #include "render/head_renderer.h"
 #include "render/render_job.h"
+#include "scene/materials.h"
 #include "scene/scene_file.h"
 #include "testing.h"
 
@@ -194,6 +195,68 @@ TEST(MotionVectors, AreZeroWithoutAPreviousFrame) {
       covered += image.at(x, y, 2) > 0.0f;
     }
   EXPECT_GT(covered, 100);
+}
+
+// The jaw opens 20 degrees a frame at 10 fps; frame 1 with a full shutter and 4 samples.
+TEST(MotionBlur, TheBeautyIsTheShutterMeanOfSubFrameRenders) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  testing::TempDir dir;
+  const head::Rig rig = testing::makehuman_head_rig(data);
+  head::write_rig(dir.path() / "rig", rig);
+  std::ofstream(dir.path() / "jaw.json")
+      << R"({"format": "speechface-anim", "version": 1, "fps": 10, "components": 2, "frames": [)"
+      << R"({"weights": [0.3, 0.0], "jaw_degrees": 0}, {"weights": [0.3, 0.0], "jaw_degrees": 20},)"
+      << R"({"weights": [0.3, 0.0], "jaw_degrees": 40}]})";
+  const std::string common = std::string("[output]\nfolder = \"OUT\"\nwidth = 160\nheight = 120\nfps = 10\n") +
+                             "aovs = [\"id\", \"beauty\"]\nfirst_frame = 1\nlast_frame = 1\n" + kCamera +
+                             "[[light]]\ntype = \"directional\"\ndirection = [-0.6, 0.55, 0.8]\nintensity = 1.3\n"
+                             "[head]\nrig = \"rig/rig.json\"\n[animation]\nfile = \"jaw.json\"\n"
+                             "[render]\nsubdivision = 1\nsamples = 4\n";
+  auto render_scene = [&](const std::string& name, const std::string& extra) {
+    std::string text = common + extra;
+    text.replace(text.find("OUT"), 3, name);
+    std::ofstream(dir.path() / (name + ".toml")) << text;
+    render::RenderJobOptions options;
+    options.quiet = true;
+    render::run_render_job(scene::load_scene(dir.path() / (name + ".toml")), options);
+    return render::read_image(dir.path() / name / "frame_0001.exr");
+  };
+  const render::Image sharp = render_scene("sharp", "");
+  const render::Image blurred = render_scene("blurred", "motion_blur = 1.0\nmotion_blur_samples = 4\n");
+
+  // The reference, made here: the frame at t = 0.1 s spans 0.05..0.15 s; four renders at
+  // the centres of its quarters, averaged (jaw 20 degrees a frame: 200 degrees a second).
+  const scene::Scene sharp_scene = scene::load_scene(dir.path() / "sharp.toml");
+  const head::HeadGeometry head = head::head_from_rig(rig, 1);
+  render::HeadRenderer renderer(*ctx, head, sharp_scene.render, {"beauty"});
+  const render::Lighting light{sharp_scene.lights, scene::materials_for(head.objects, sharp_scene.head), {}};
+  std::vector<double> mean(static_cast<size_t>(160 * 120 * 4), 0.0);
+  for (int k = 0; k < 4; ++k) {
+    const double t = 0.05 + 0.1 * (k + 0.5) / 4.0;
+    scene::FaceState face;
+    face.weights = {0.3f, 0.0f};
+    face.jaw_radians = static_cast<float>(glm::radians(200.0 * t));
+    const render::Image sub = renderer.render(sharp_scene.camera, light, face);
+    for (size_t i = 0; i < mean.size(); ++i) mean[i] += sub.pixels[i] / 4.0;
+  }
+  const int r = blurred.channel_index("R"), id = blurred.channel_index("id");
+  int moved = 0;
+  double worst = 0.0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x) {
+      for (int c = 0; c < 4; ++c) {
+        const double want = mean[(static_cast<size_t>(y) * 160 + x) * 4 + c];
+        worst = std::max(worst, std::abs(blurred.at(x, y, r + c) - want));
+      }
+      if (std::abs(blurred.at(x, y, r) - sharp.at(x, y, r)) > 0.02f) ++moved;
+      // The other AOVs are the frame's own, unblurred.
+      ASSERT_EQ(blurred.at(x, y, id), sharp.at(x, y, id));
+    }
+  EXPECT_LT(worst, 2e-3) << "the beauty is the mean of the shutter's sub-frames (half floats)";
+  EXPECT_GT(moved, 50) << "the moving jaw's edges blur";
 }
 
 }  // namespace
