@@ -59,4 +59,18 @@ AovLayout aov_layout(const std::vector<std::string>& aovs) {
   return layout;
 }
 
+std::string channel_name(const std::string& channel, const std::string& style) {
+  if (style == "speechface") return channel;
+  if (style != "blender") throw Error("unknown channel naming '" + style + "' (speechface, blender)");
+  static const std::vector<std::pair<std::string, std::string>> passes = {
+      {"N.", "Normal."}, {"albedo.", "DiffCol."}, {"motion.", "Vector."}};
+  const std::string layer = "ViewLayer.";
+  if (channel == "R" || channel == "G" || channel == "B" || channel == "A") return layer + "Combined." + channel;
+  if (channel == "Z") return layer + "Depth.Z";
+  if (channel == "id") return layer + "IndexOB.X";
+  for (const auto& [ours, theirs] : passes)
+    if (channel.rfind(ours, 0) == 0) return layer + theirs + channel.substr(ours.size());
+  return layer + channel;  // CryptoObject00.R ...: Blender's names are ours within the layer
+}
+
 }  // namespace speechface::render

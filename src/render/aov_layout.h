@@ -30,4 +30,10 @@ struct AovLayout {
 // Throws Error naming the AOV and the valid names for an unknown or repeated one.
 AovLayout aov_layout(const std::vector<std::string>& aovs);
 
+// A channel's name in the style a scene asks for ([output] channel_names): "speechface"
+// (the names above) or "blender" (Blender's multilayer EXR: ViewLayer.Combined.R,
+// ViewLayer.Depth.Z, ViewLayer.Normal.X, ViewLayer.DiffCol.R, ViewLayer.IndexOB.X,
+// ViewLayer.Vector.X/Y, ViewLayer.CryptoObject00.R ...).
+std::string channel_name(const std::string& channel, const std::string& style);
+
 }  // namespace speechface::render

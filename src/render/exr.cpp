@@ -43,8 +43,8 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
                     options.float_channels.end();
     spec.channelformats.push_back(is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
   }
-  spec.alpha_channel = image.channel_index("A");
-  spec.z_channel = image.channel_index("Z");
+  spec.alpha_channel = image.channel_index(options.alpha_channel);
+  spec.z_channel = image.channel_index(options.depth_channel);
   spec.attribute("compression", options.compression);
   // OpenEXR files carry a DateTime that OIIO fills with the wall clock when absent,
   // which would make two renders of one scene differ. Renders are deterministic, so

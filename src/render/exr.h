@@ -26,6 +26,7 @@ struct ExrOptions {
   std::string compression = "zip";  // any OpenEXR compression OIIO knows: none, zip, piz, dwaa ...
   // Channels stored as 32-bit float (depth needs the precision); all others are half.
   std::vector<std::string> float_channels = {"Z"};
+  std::string alpha_channel = "A", depth_channel = "Z";  // flagged as such in the header
   std::vector<std::pair<std::string, std::string>> metadata;  // string attributes
   std::vector<std::pair<std::string, std::array<float, 16>>> matrices;  // M44f attributes (row-major)
   std::vector<std::pair<std::string, float>> floats;                    // float attributes

@@ -88,9 +88,19 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
       const std::string m = scene::material_key(o);
       if (std::find(material_names.begin(), material_names.end(), m) == material_names.end()) material_names.push_back(m);
     }
-    crypto_metadata = cryptomatte_metadata(kCryptoObject, head.objects);
-    for (auto& kv : cryptomatte_metadata(kCryptoMaterial, material_names)) crypto_metadata.push_back(std::move(kv));
+    // A layer's name is its channels' prefix: Blender's are within the view layer.
+    const std::string object_layer = channel_name(kCryptoObject, scene.output.channel_names);
+    const std::string material_layer = channel_name(kCryptoMaterial, scene.output.channel_names);
+    crypto_metadata = cryptomatte_metadata(object_layer, head.objects);
+    for (auto& kv : cryptomatte_metadata(material_layer, material_names)) crypto_metadata.push_back(std::move(kv));
   }
+  // The channels as the scene names them (the renderer's names are speechface's).
+  std::vector<std::string> channel_names;
+  for (const std::string& c : renderer.layout().channels)
+    channel_names.push_back(channel_name(c, scene.output.channel_names));
+  for (std::string& c : exr.float_channels) c = channel_name(c, scene.output.channel_names);
+  exr.alpha_channel = channel_name("A", scene.output.channel_names);
+  exr.depth_channel = channel_name("Z", scene.output.channel_names);
 
   RenderJobResult result;
   // What every farm chunk pays before its first frame (docs/benchmarks.md sizes chunks by it).
@@ -153,6 +163,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                   {"camera:aperture_horizontal_mm", cam.aperture_mm[0]},
                   {"camera:aperture_vertical_mm", cam.aperture_mm[1]},
                   {"camera:fov_vertical_degrees", camera.fov_y_degrees}};
+    image.channels = channel_names;
     writer.submit(path, std::move(image), exr);
     ++result.rendered;
     if (!options.quiet) progress.advance(1);

@@ -93,6 +93,7 @@ struct OutputSettings {
   int last_frame = -1;  // inclusive; -1: the animation file's length at fps (else first_frame)
   std::vector<std::string> aovs = {"beauty", "Z", "N", "albedo", "id"};
   std::string compression = "zip";
+  std::string channel_names = "speechface";  // or "blender" (render/aov_layout.h)
 };
 
 struct HeadSettings {

@@ -241,6 +241,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     o.last_frame = f.integer("last_frame", -1, o.first_frame, 10'000'000);
     o.aovs = f.strings("aovs", o.aovs, {"beauty", "Z", "N", "albedo", "id", "cryptomatte", "motion"});
     o.compression = f.choice("compression", o.compression, {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "dwaa", "dwab"});
+    o.channel_names = f.choice("channel_names", o.channel_names, {"speechface", "blender"});
     f.finish();
   } else {
     scene.output.folder = path.parent_path() / "out";

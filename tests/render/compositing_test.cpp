@@ -259,5 +259,49 @@ TEST(MotionBlur, TheBeautyIsTheShutterMeanOfSubFrameRenders) {
   EXPECT_GT(moved, 50) << "the moving jaw's edges blur";
 }
 
+// [output] channel_names = "blender": the same pixels under Blender's multilayer names,
+// the Cryptomatte layers within the view layer (their metadata key follows the name).
+TEST(ChannelNames, BlenderNamesCarryTheSamePixels) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  std::string why;
+  auto probe = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
+  probe.reset();
+  testing::TempDir dir;
+  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+  auto render_scene = [&](const std::string& style) {
+    std::ofstream(dir.path() / (style + ".toml"))
+        << "[output]\nfolder = \"" << style << "\"\nwidth = 64\nheight = 48\nchannel_names = \"" << style << "\"\n"
+        << "aovs = [\"beauty\", \"Z\", \"N\", \"albedo\", \"id\", \"cryptomatte\", \"motion\"]\n"
+        << kCamera << "[head]\nrig = \"rig/rig.json\"\n[render]\nsubdivision = 1\n";
+    render::RenderJobOptions options;
+    options.quiet = true;
+    render::run_render_job(scene::load_scene(dir.path() / (style + ".toml")), options);
+    return dir.path() / style / "frame_0000.exr";
+  };
+  const render::Image ours = render::read_image(render_scene("speechface"));
+  const fs::path blender_file = render_scene("blender");
+  const render::Image blender = render::read_image(blender_file);
+  ASSERT_EQ(ours.channels.size(), blender.channels.size());
+  const std::map<std::string, std::string> expected = {
+      {"R", "ViewLayer.Combined.R"},  {"A", "ViewLayer.Combined.A"},        {"Z", "ViewLayer.Depth.Z"},
+      {"N.Y", "ViewLayer.Normal.Y"},  {"albedo.B", "ViewLayer.DiffCol.B"}, {"id", "ViewLayer.IndexOB.X"},
+      {"motion.X", "ViewLayer.Vector.X"}, {"CryptoObject01.G", "ViewLayer.CryptoObject01.G"}};
+  for (const auto& [mine, theirs] : expected) {
+    const int a = ours.channel_index(mine), b = blender.channel_index(theirs);
+    ASSERT_GE(a, 0) << mine;
+    ASSERT_GE(b, 0) << theirs;
+    for (int y = 0; y < ours.height; ++y)
+      for (int x = 0; x < ours.width; ++x) ASSERT_EQ(ours.at(x, y, a), blender.at(x, y, b)) << theirs;
+  }
+  auto in = OIIO::ImageInput::open(blender_file.string());
+  ASSERT_TRUE(in);
+  bool found = false;
+  for (const OIIO::ParamValue& p : in->spec().extra_attribs)
+    if (p.name().string().rfind("cryptomatte/", 0) == 0 && p.get_string() == "ViewLayer.CryptoObject") found = true;
+  EXPECT_TRUE(found) << "cryptomatte/<key>/name = ViewLayer.CryptoObject";
+  EXPECT_EQ(in->spec().alpha_channel, blender.channel_index("ViewLayer.Combined.A"));
+}
+
 }  // namespace
 }  // namespace speechface
