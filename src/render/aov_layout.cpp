@@ -53,6 +53,7 @@ AovLayout aov_layout(const std::vector<std::string>& aovs) {
     if (layout.offset[index] >= 0) throw Error("AOV '" + aov + "' is listed twice");
     layout.offset[index] = layout.floats_per_pixel;
     for (std::string& c : channels_of(static_cast<Aov>(index))) layout.channels.push_back(std::move(c));
+    layout.count[index] = static_cast<int>(layout.channels.size()) - layout.floats_per_pixel;
     layout.floats_per_pixel = static_cast<int>(layout.channels.size());
   }
   if (aovs.empty()) throw Error("no AOVs requested: a frame needs at least one (e.g. beauty)");

@@ -23,6 +23,7 @@ const std::vector<std::string>& default_aovs();  // beauty Z N albedo id
 struct AovLayout {
   std::vector<std::string> channels;  // in the order the scene listed the groups
   std::array<int, kAovCount> offset;  // first float of each group in a pixel; -1 absent
+  std::array<int, kAovCount> count{};  // floats of each group (0 absent)
   int floats_per_pixel = 0;
   bool has(Aov a) const { return offset[static_cast<size_t>(a)] >= 0; }
 };

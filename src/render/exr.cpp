@@ -4,6 +4,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <optional>
 #include <cstdlib>
 #include <ctime>
 
@@ -35,41 +36,101 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
       image.pixels.size() != static_cast<size_t>(image.width) * image.height * nc)
     throw Error("internal: malformed image for " + path.string());
 
-  OIIO::ImageSpec spec(image.width, image.height, static_cast<int>(nc), OIIO::TypeDesc::HALF);
-  spec.channelnames = image.channels;
-  spec.channelformats.clear();
-  for (const std::string& c : image.channels) {
-    bool is_float = std::find(options.float_channels.begin(), options.float_channels.end(), c) !=
-                    options.float_channels.end();
-    spec.channelformats.push_back(is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
+  // One header per part; every part carries the frame's metadata.
+  std::vector<std::pair<std::string, std::vector<std::string>>> parts = options.parts;
+  if (parts.empty()) parts.push_back({"", image.channels});
+  std::vector<OIIO::ImageSpec> specs;
+  std::vector<int> first_channel;
+  int next = 0;
+  for (const auto& [name, channels] : parts) {
+    if (channels.empty() || next + static_cast<int>(channels.size()) > static_cast<int>(nc) ||
+        !std::equal(channels.begin(), channels.end(), image.channels.begin() + next))
+      throw Error("internal: EXR part '" + name + "' does not match the image's channels for " + path.string());
+    first_channel.push_back(next);
+    next += static_cast<int>(channels.size());
+    OIIO::ImageSpec spec(image.width, image.height, static_cast<int>(channels.size()), OIIO::TypeDesc::HALF);
+    spec.channelnames = channels;
+    spec.channelformats.clear();
+    for (const std::string& c : channels) {
+      const bool is_float = std::find(options.float_channels.begin(), options.float_channels.end(), c) !=
+                            options.float_channels.end();
+      spec.channelformats.push_back(is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
+    }
+    auto index_in_part = [&](const std::string& c) {
+      auto it = std::find(channels.begin(), channels.end(), c);
+      return it == channels.end() ? -1 : static_cast<int>(it - channels.begin());
+    };
+    spec.alpha_channel = index_in_part(options.alpha_channel);
+    spec.z_channel = index_in_part(options.depth_channel);
+    spec.attribute("compression", options.compression);
+    // OpenEXR files carry a DateTime that OIIO fills with the wall clock when absent,
+    // which would make two renders of one scene differ. Renders are deterministic, so
+    // the stamp is SOURCE_DATE_EPOCH (the reproducible-builds convention), else 1970.
+    spec.attribute("DateTime", reproducible_date_time());
+    if (!name.empty()) spec.attribute("oiio:subimagename", name);
+    for (const auto& [key, value] : options.metadata) spec.attribute(key, value);
+    for (const auto& [key, m] : options.matrices)
+      spec.attribute(key, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::MATRIX44), m.data());
+    for (const auto& [key, value] : options.floats) spec.attribute(key, value);
+    specs.push_back(std::move(spec));
   }
-  spec.alpha_channel = image.channel_index(options.alpha_channel);
-  spec.z_channel = image.channel_index(options.depth_channel);
-  spec.attribute("compression", options.compression);
-  // OpenEXR files carry a DateTime that OIIO fills with the wall clock when absent,
-  // which would make two renders of one scene differ. Renders are deterministic, so
-  // the stamp is SOURCE_DATE_EPOCH (the reproducible-builds convention), else 1970.
-  spec.attribute("DateTime", reproducible_date_time());
-  for (const auto& [key, value] : options.metadata) spec.attribute(key, value);
-  for (const auto& [key, m] : options.matrices)
-    spec.attribute(key, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::MATRIX44), m.data());
-  for (const auto& [key, value] : options.floats) spec.attribute(key, value);
+  if (next != static_cast<int>(nc)) throw Error("internal: EXR parts leave channels out of " + path.string());
 
-  // Encode in memory, then write the bytes ourselves: OpenEXR's stream writer can leave a
-  // short file without an error when the disk fills, and an error from write(2) names the
-  // cause (No space left on device). The file appears under its final name only whole.
+  // One part: encode in memory, then write the bytes ourselves: OpenEXR's stream writer
+  // can leave a short file without an error when the disk fills, and an error from
+  // write(2) names the cause (No space left on device). OIIO 2.4 cannot write multi-part
+  // files through an IOProxy, so those are written to the temporary name by OpenEXR and
+  // read back whole before the rename. Either way the final name appears only complete.
+  const bool multipart = specs.size() > 1;
   std::vector<unsigned char> bytes;
   OIIO::Filesystem::IOVecOutput memory(bytes);
+  std::optional<AtomicFile> part_file;
+  if (multipart) {
+    std::error_code ec;
+    if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
+    part_file.emplace(path);
+  }
+  const std::string target = multipart ? part_file->temp_path().string() : path.filename().string();
   auto out = OIIO::ImageOutput::create("openexr");
   if (!out) throw Error("OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
-  if (!out->supports("ioproxy") || !out->set_ioproxy(&memory))
+  if (!multipart && (!out->supports("ioproxy") || !out->set_ioproxy(&memory)))
     throw Error("OpenImageIO's OpenEXR writer cannot write to memory (an IOProxy)");
-  if (!out->open(path.filename().string(), spec))
+  if (multipart && !out->supports("multiimage"))
+    throw Error("OpenImageIO's OpenEXR writer cannot write multi-part files");
+  if (!out->open(target, static_cast<int>(specs.size()), specs.data()))
     throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
-  if (!out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
+  std::vector<float> part_pixels;
+  const size_t pixel_count = static_cast<size_t>(image.width) * image.height;
+  for (size_t p = 0; p < specs.size(); ++p) {
+    if (p > 0 && !out->open(target, specs[p], OIIO::ImageOutput::AppendSubimage))
+      throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
+    const float* data = image.pixels.data();
+    if (multipart) {  // this part's channels, contiguous
+      const size_t pn = static_cast<size_t>(specs[p].nchannels), first = static_cast<size_t>(first_channel[p]);
+      part_pixels.resize(pixel_count * pn);
+      for (size_t i = 0; i < pixel_count; ++i)
+        for (size_t c = 0; c < pn; ++c) part_pixels[i * pn + c] = image.pixels[i * nc + first + c];
+      data = part_pixels.data();
+    }
+    if (!out->write_image(OIIO::TypeDesc::FLOAT, data))
+      throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
+  }
   if (!out->close()) throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  if (!multipart) {
+    if (bytes.empty()) throw Error(FileLoc{path.string()}, "cannot encode: OpenImageIO produced no bytes");
+    write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    return;
+  }
+  // A short file fails here, before it can take the final name.
+  auto in = OIIO::ImageInput::open(part_file->temp_path().string());
+  for (size_t p = 0; in && p < specs.size(); ++p) {
+    part_pixels.resize(pixel_count * static_cast<size_t>(specs[p].nchannels));
+    if (!in->read_image(static_cast<int>(p), 0, 0, specs[p].nchannels, OIIO::TypeDesc::FLOAT, part_pixels.data()))
+      throw Error(FileLoc{path.string()}, "the written file does not read back (disk full?): " + in->geterror());
+  }
+  if (!in) throw Error(FileLoc{path.string()}, "the written file does not read back: " + OIIO::geterror());
+  in->close();
+  part_file->commit();
 }
 
 Image read_image(const std::filesystem::path& path) {

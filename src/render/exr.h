@@ -27,6 +27,9 @@ struct ExrOptions {
   // Channels stored as 32-bit float (depth needs the precision); all others are half.
   std::vector<std::string> float_channels = {"Z"};
   std::string alpha_channel = "A", depth_channel = "Z";  // flagged as such in the header
+  // Multi-part: each part's name and its channels (a consecutive run of the image's, in
+  // order); empty: one part holding every channel.
+  std::vector<std::pair<std::string, std::vector<std::string>>> parts;
   std::vector<std::pair<std::string, std::string>> metadata;  // string attributes
   std::vector<std::pair<std::string, std::array<float, 16>>> matrices;  // M44f attributes (row-major)
   std::vector<std::pair<std::string, float>> floats;                    // float attributes

@@ -99,6 +99,16 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   for (const std::string& c : renderer.layout().channels)
     channel_names.push_back(channel_name(c, scene.output.channel_names));
   for (std::string& c : exr.float_channels) c = channel_name(c, scene.output.channel_names);
+  if (scene.output.multipart) {
+    // One part per group, named as the scene names the group, in the scene's order.
+    const AovLayout& layout = renderer.layout();
+    const std::vector<std::string>& names = aov_names();
+    for (const std::string& aov : scene.output.aovs) {
+      const size_t g = static_cast<size_t>(std::find(names.begin(), names.end(), aov) - names.begin());
+      const auto group = channel_names.begin() + layout.offset[g];
+      exr.parts.push_back({aov, std::vector<std::string>(group, group + layout.count[g])});
+    }
+  }
   exr.alpha_channel = channel_name("A", scene.output.channel_names);
   exr.depth_channel = channel_name("Z", scene.output.channel_names);
 

@@ -94,6 +94,7 @@ struct OutputSettings {
   std::vector<std::string> aovs = {"beauty", "Z", "N", "albedo", "id"};
   std::string compression = "zip";
   std::string channel_names = "speechface";  // or "blender" (render/aov_layout.h)
+  bool multipart = false;                     // one EXR part per AOV group
 };
 
 struct HeadSettings {

@@ -259,6 +259,18 @@ TEST(MotionBlur, TheBeautyIsTheShutterMeanOfSubFrameRenders) {
   EXPECT_GT(moved, 50) << "the moving jaw's edges blur";
 }
 
+// Renders a 64x48 still of the rig in dir/rig with these extra [output] lines into
+// dir/NAME/ and returns its frame.
+fs::path render_still(const fs::path& dir, const std::string& name, const std::string& output_lines) {
+  std::ofstream(dir / (name + ".toml")) << "[output]\nfolder = \"" << name << "\"\nwidth = 64\nheight = 48\n"
+                                        << output_lines << kCamera
+                                        << "[head]\nrig = \"rig/rig.json\"\n[render]\nsubdivision = 1\n";
+  render::RenderJobOptions options;
+  options.quiet = true;
+  render::run_render_job(scene::load_scene(dir / (name + ".toml")), options);
+  return dir / name / "frame_0000.exr";
+}
+
 // [output] channel_names = "blender": the same pixels under Blender's multilayer names,
 // the Cryptomatte layers within the view layer (their metadata key follows the name).
 TEST(ChannelNames, BlenderNamesCarryTheSamePixels) {
@@ -270,14 +282,9 @@ TEST(ChannelNames, BlenderNamesCarryTheSamePixels) {
   testing::TempDir dir;
   head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
   auto render_scene = [&](const std::string& style) {
-    std::ofstream(dir.path() / (style + ".toml"))
-        << "[output]\nfolder = \"" << style << "\"\nwidth = 64\nheight = 48\nchannel_names = \"" << style << "\"\n"
-        << "aovs = [\"beauty\", \"Z\", \"N\", \"albedo\", \"id\", \"cryptomatte\", \"motion\"]\n"
-        << kCamera << "[head]\nrig = \"rig/rig.json\"\n[render]\nsubdivision = 1\n";
-    render::RenderJobOptions options;
-    options.quiet = true;
-    render::run_render_job(scene::load_scene(dir.path() / (style + ".toml")), options);
-    return dir.path() / style / "frame_0000.exr";
+    return render_still(dir.path(), style,
+                        "channel_names = \"" + style +
+                            "\"\naovs = [\"beauty\", \"Z\", \"N\", \"albedo\", \"id\", \"cryptomatte\", \"motion\"]\n");
   };
   const render::Image ours = render::read_image(render_scene("speechface"));
   const fs::path blender_file = render_scene("blender");
@@ -301,6 +308,44 @@ TEST(ChannelNames, BlenderNamesCarryTheSamePixels) {
     if (p.name().string().rfind("cryptomatte/", 0) == 0 && p.get_string() == "ViewLayer.CryptoObject") found = true;
   EXPECT_TRUE(found) << "cryptomatte/<key>/name = ViewLayer.CryptoObject";
   EXPECT_EQ(in->spec().alpha_channel, blender.channel_index("ViewLayer.Combined.A"));
+}
+
+// [output] layout = "multipart": one part per AOV group, named as the scene names it, with
+// the same pixels and every part carrying the frame's metadata.
+TEST(ChannelNames, MultipartHasOnePartPerGroup) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  std::string why;
+  auto probe = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
+  probe.reset();
+  testing::TempDir dir;
+  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+  const std::vector<std::string> aovs = {"id", "beauty", "cryptomatte", "motion"};
+  auto render_scene = [&](const std::string& layout) {
+    return render_still(dir.path(), layout,
+                        "layout = \"" + layout + "\"\naovs = [\"id\", \"beauty\", \"cryptomatte\", \"motion\"]\n");
+  };
+  const render::Image single = render::read_image(render_scene("single"));
+  auto in = OIIO::ImageInput::open(render_scene("multipart").string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  size_t channels = 0;
+  for (int part = 0; part < static_cast<int>(aovs.size()); ++part) {
+    ASSERT_TRUE(in->seek_subimage(part, 0)) << "part " << part;
+    const OIIO::ImageSpec& spec = in->spec();
+    EXPECT_EQ(spec.get_string_attribute("oiio:subimagename"), aovs[static_cast<size_t>(part)]);
+    EXPECT_FALSE(spec.get_string_attribute("speechface:objects").empty());
+    std::vector<float> pixels(static_cast<size_t>(64 * 48 * spec.nchannels));
+    ASSERT_TRUE(in->read_image(part, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
+    for (int c = 0; c < spec.nchannels; ++c) {
+      const int k = single.channel_index(spec.channelnames[static_cast<size_t>(c)]);
+      ASSERT_GE(k, 0) << spec.channelnames[static_cast<size_t>(c)];
+      for (int i = 0; i < 64 * 48; ++i)
+        ASSERT_EQ(pixels[static_cast<size_t>(i * spec.nchannels + c)], single.at(i % 64, i / 64, k));
+    }
+    channels += static_cast<size_t>(spec.nchannels);
+  }
+  EXPECT_FALSE(in->seek_subimage(static_cast<int>(aovs.size()), 0)) << "one part per group, no more";
+  EXPECT_EQ(channels, single.channels.size());
 }
 
 }  // namespace
