@@ -27,6 +27,20 @@ ffmpeg -loglevel error -i "$out/wav/pcm16.wav" -ar 8000 "$out/wav/8k.wav"
 
 cp "$src"/scenes/*.toml "$out/scene/"
 for s in "$src"/tests/render/*/scene.toml; do cp "$s" "$out/scene/$(basename "$(dirname "$s")").toml"; done
+cat > "$out/scene/compositing.toml" << 'TOML'
+# Every [output] and [render] key of the compositing AOVs (a seed for fuzz_scene).
+[output]
+width = 64
+height = 48
+aovs = ["beauty", "Z", "N", "albedo", "id", "cryptomatte", "motion"]
+channel_names = "blender"
+layout = "multipart"
+[head]
+rig = "rig.json"
+[render]
+motion_blur = 0.5
+motion_blur_samples = 4
+TOML
 
 # The header and the first 6 frames, NumFrames and OrigNumFrames set to match.
 python3 - "$work/c/markers/$utt.trc" "$out/trc/$utt.trc" << 'PY'
