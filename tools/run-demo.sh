@@ -13,14 +13,12 @@ mkdir -p "$out"
 
 sentence="Speech goes in, and a talking face comes out. Map the mouth, open the jaw, and close the lips."
 espeak-ng -v en-us -s 140 -w "$out/speech.wav" "$sentence"
-"$sf" render scenes/demo.toml   # audio-driven: animates the speech, then renders it
+"$sf" render scenes/demo.toml   # audio-driven: animates the speech, renders it, and encodes
+                                # preview.mp4 while it renders ([output] preview)
 
-# Previews straight from the EXRs, one ffmpeg process each (no process per frame): its EXR
-# reader applies the sRGB transfer curve to the linear beauty (-apply_trc), then H.264 with
-# the audio, and a contact sheet of every 10th frame (5 across, 1600 px wide).
+# The contact sheet straight from the EXRs, one ffmpeg process: its EXR reader applies the
+# sRGB transfer curve to the linear beauty (-apply_trc); every 10th frame, 5 across.
 frames=("$out"/frames/frame_*.exr)
-ffmpeg -loglevel error -y -apply_trc iec61966_2_1 -framerate 25 -i "$out/frames/frame_%04d.exr" -i "$out/speech.wav" \
-  -c:v libx264 -pix_fmt yuv420p -crf 18 -c:a aac -shortest "$out/preview.mp4"
 cols=5
 rows=$(( ((${#frames[@]} + 9) / 10 + cols - 1) / cols ))
 look_stats=$(dirname "$sf")/tools/bench/look_stats

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 
 #include "core/error.h"
@@ -37,6 +38,32 @@ int wait_for(pid_t pid, const std::string& name) {
   return 1;
 }
 
+// Starts argv[0] with one end of a new pipe as its `child_fd` (stdin or stdout); returns
+// its pid and leaves the other end, for this process, in *ours.
+pid_t spawn_with_pipe(const std::vector<std::string>& argv, int child_fd, int* ours) {
+  if (argv.empty()) throw Error("run_program: no program given");
+  int fds[2];
+  if (pipe(fds) != 0) throw Error(argv[0] + ": cannot make a pipe: " + std::strerror(errno));
+  const int theirs = child_fd == STDIN_FILENO ? fds[0] : fds[1];
+  *ours = child_fd == STDIN_FILENO ? fds[1] : fds[0];
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, theirs, child_fd);
+  posix_spawn_file_actions_addclose(&actions, *ours);
+  pid_t pid = 0;
+  try {
+    pid = spawn(argv, &actions);
+  } catch (...) {
+    posix_spawn_file_actions_destroy(&actions);
+    close(fds[0]);
+    close(fds[1]);
+    throw;
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  close(theirs);
+  return pid;
+}
+
 }  // namespace
 
 int run_program(const std::vector<std::string>& argv, const std::filesystem::path& working_dir) {
@@ -55,34 +82,54 @@ int run_program(const std::vector<std::string>& argv, const std::filesystem::pat
 }
 
 int run_program_output(const std::vector<std::string>& argv, std::string* output) {
-  if (argv.empty()) throw Error("run_program: no program given");
-  int fds[2];
-  if (pipe(fds) != 0) throw Error(argv[0] + ": cannot make a pipe: " + std::strerror(errno));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  pid_t pid = 0;
-  try {
-    pid = spawn(argv, &actions);
-  } catch (...) {
-    posix_spawn_file_actions_destroy(&actions);
-    close(fds[0]);
-    close(fds[1]);
-    throw;
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
+  int fd = -1;
+  const pid_t pid = spawn_with_pipe(argv, STDOUT_FILENO, &fd);
   std::string text;
   char buffer[4096];
-  for (ssize_t n; (n = read(fds[0], buffer, sizeof buffer)) != 0;) {
+  for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) != 0;) {
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) break;
     text.append(buffer, static_cast<std::size_t>(n));
   }
-  close(fds[0]);
+  close(fd);
   const int status = wait_for(pid, argv[0]);
   if (output) *output = std::move(text);
+  return status;
+}
+
+PipeToProgram::PipeToProgram(const std::vector<std::string>& argv) : name_(argv.empty() ? "" : argv[0]) {
+  // A reader that dies would otherwise kill this process with SIGPIPE on the next write;
+  // ignored, the write fails with EPIPE and becomes an Error naming the program.
+  std::signal(SIGPIPE, SIG_IGN);
+  pid_ = spawn_with_pipe(argv, STDIN_FILENO, &fd_);
+}
+
+PipeToProgram::~PipeToProgram() {
+  if (pid_ < 0) return;
+  if (fd_ >= 0) close(fd_);
+  kill(pid_, SIGTERM);
+  try {
+    wait_for(pid_, name_);
+  } catch (...) {  // nothing more to do for a child that cannot be waited for
+  }
+}
+
+void PipeToProgram::write(const void* data, size_t bytes) {
+  const char* p = static_cast<const char*>(data);
+  while (bytes > 0) {
+    const ssize_t n = ::write(fd_, p, bytes);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Error(name_ + ": cannot write to it (" + std::strerror(errno) + "): it has stopped");
+    p += n;
+    bytes -= static_cast<size_t>(n);
+  }
+}
+
+int PipeToProgram::finish() {
+  close(fd_);
+  fd_ = -1;
+  const int status = wait_for(pid_, name_);
+  pid_ = -1;
   return status;
 }
 

@@ -19,6 +19,7 @@
 #include "render/cryptomatte.h"
 #include "render/framing.h"
 #include "render/frame_writer.h"
+#include "render/preview_writer.h"
 #include "head/head_loader.h"
 #include "scene/animation.h"
 #include "scene/materials.h"
@@ -112,6 +113,21 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   exr.alpha_channel = channel_name("A", scene.output.channel_names);
   exr.depth_channel = channel_name("Z", scene.output.channel_names);
 
+  // The movie of exactly the frames this job covers (rendered, or read back when resumed).
+  // Only for the scene's whole range: a farm chunk or a --frames excerpt would otherwise
+  // overwrite the movie with a piece of it (the farm makes its preview once, after the chunks).
+  std::unique_ptr<PreviewWriter> preview;
+  const bool whole_range = first == scene.output.first_frame && last == scene_last;
+  if (!scene.output.preview.empty() && !whole_range && !options.quiet)
+    std::fprintf(stderr, "render: no preview for frames %d-%d, a part of the scene's %d-%d\n", first, last,
+                 scene.output.first_frame, scene_last);
+  if (!scene.output.preview.empty() && whole_range) {
+    if (!renderer.layout().has(Aov::beauty))
+      throw Error(scene.file.string() + ": [output] preview needs the beauty among the aovs");
+    preview = std::make_unique<PreviewWriter>(scene.output.preview, scene.render.width, scene.render.height,
+                                              scene.output.fps, scene.animation.audio,
+                                              channel_name("R", scene.output.channel_names));
+  }
   RenderJobResult result;
   // What every farm chunk pays before its first frame (docs/benchmarks.md sizes chunks by it).
   result.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -124,6 +140,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     }
     const fs::path path = folder / scene::frame_file_name(scene.output.pattern, frame);
     if (options.resume && fs::exists(path)) {
+      if (preview) preview->add(read_image(path));
       ++result.skipped;
       progress.advance(1, "skipped " + path.filename().string());
       continue;
@@ -174,11 +191,13 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                   {"camera:aperture_vertical_mm", cam.aperture_mm[1]},
                   {"camera:fov_vertical_degrees", camera.fov_y_degrees}};
     image.channels = channel_names;
+    if (preview) preview->add(image);
     writer.submit(path, std::move(image), exr);
     ++result.rendered;
     if (!options.quiet) progress.advance(1);
   }
   writer.finish();
+  if (preview) preview->finish();
   progress.finish();
   if (result.rendered > 0) {
     const double n = result.rendered;

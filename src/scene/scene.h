@@ -95,6 +95,7 @@ struct OutputSettings {
   std::string compression = "zip";
   std::string channel_names = "speechface";  // or "blender" (render/aov_layout.h)
   bool multipart = false;                     // one EXR part per AOV group
+  std::filesystem::path preview;              // an sRGB H.264 movie of the frames; empty: none
 };
 
 struct HeadSettings {

@@ -243,6 +243,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     o.compression = f.choice("compression", o.compression, {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "dwaa", "dwab"});
     o.channel_names = f.choice("channel_names", o.channel_names, {"speechface", "blender"});
     o.multipart = f.choice("layout", "single", {"single", "multipart"}) == "multipart";
+    o.preview = f.path("preview");
     f.finish();
   } else {
     scene.output.folder = path.parent_path() / "out";

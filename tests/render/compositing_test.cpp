@@ -10,11 +10,13 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "core/subprocess.h"
 #include "fixtures/makehuman_rig.h"
 #include "head/head_loader.h"
 #include "head/rig_file.h"
 #include "render/cryptomatte.h"
 #include "render/head_renderer.h"
+#include "render/preview_writer.h"
 #include "render/render_job.h"
 #include "scene/materials.h"
 #include "scene/scene_file.h"
@@ -27,14 +29,23 @@ namespace fs = std::filesystem;
 // The mouth_camera() below, in a scene file.
 constexpr const char* kCamera = "[camera]\nposition = [0, 680, 480]\ntarget = [0, 665, 100]\nfov = 25\n";
 
-TEST(Cryptomatte, MattesFromTheManifestCoverEveryPixelOnce) {
-  SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  std::string why;
-  auto probe = testing::try_create<vk::Context>(&why);
-  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
-  probe.reset();
+// The real head's rig written to dir/rig; skips without ../shared's data or a Vulkan device.
+class RigOnDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SPEECHFACE_REQUIRE_SHARED_DATA(data);
+    std::string why;
+    auto probe = testing::try_create<vk::Context>(&why);
+    SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
+    head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+  }
   testing::TempDir dir;
-  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+};
+class Cryptomatte : public RigOnDisk {};
+class ChannelNames : public RigOnDisk {};
+class Preview : public RigOnDisk {};
+
+TEST_F(Cryptomatte, MattesFromTheManifestCoverEveryPixelOnce) {
   // Jaw open: the teeth show through the lips, whose antialiased edges mix objects.
   std::ofstream(dir.path() / "scene.toml")
       << "[output]\nfolder = \"out\"\nwidth = 320\nheight = 240\naovs = [\"beauty\", \"cryptomatte\"]\n"
@@ -273,14 +284,7 @@ fs::path render_still(const fs::path& dir, const std::string& name, const std::s
 
 // [output] channel_names = "blender": the same pixels under Blender's multilayer names,
 // the Cryptomatte layers within the view layer (their metadata key follows the name).
-TEST(ChannelNames, BlenderNamesCarryTheSamePixels) {
-  SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  std::string why;
-  auto probe = testing::try_create<vk::Context>(&why);
-  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
-  probe.reset();
-  testing::TempDir dir;
-  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+TEST_F(ChannelNames, BlenderNamesCarryTheSamePixels) {
   auto render_scene = [&](const std::string& style) {
     return render_still(dir.path(), style,
                         "channel_names = \"" + style +
@@ -312,14 +316,7 @@ TEST(ChannelNames, BlenderNamesCarryTheSamePixels) {
 
 // [output] layout = "multipart": one part per AOV group, named as the scene names it, with
 // the same pixels and every part carrying the frame's metadata.
-TEST(ChannelNames, MultipartHasOnePartPerGroup) {
-  SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  std::string why;
-  auto probe = testing::try_create<vk::Context>(&why);
-  SPEECHFACE_REQUIRE(probe, "no Vulkan device: " << why);
-  probe.reset();
-  testing::TempDir dir;
-  head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+TEST_F(ChannelNames, MultipartHasOnePartPerGroup) {
   const std::vector<std::string> aovs = {"id", "beauty", "cryptomatte", "motion"};
   auto render_scene = [&](const std::string& layout) {
     return render_still(dir.path(), layout,
@@ -346,6 +343,47 @@ TEST(ChannelNames, MultipartHasOnePartPerGroup) {
   }
   EXPECT_FALSE(in->seek_subimage(static_cast<int>(aovs.size()), 0)) << "one part per group, no more";
   EXPECT_EQ(channels, single.channels.size());
+}
+
+// [output] preview: the job pipes each frame's sRGB beauty to ffmpeg; the movie has every
+// frame, and a decoded frame looks like its EXR (H.264 at crf 18: a few levels off).
+TEST_F(Preview, TheMovieHoldsEveryFrameAsRendered) {
+  std::ofstream(dir.path() / "jaw.json")
+      << R"({"format": "speechface-anim", "version": 1, "fps": 10, "components": 2, "frames": [)"
+      << R"({"weights": [0.3, 0.0], "jaw_degrees": 0}, {"weights": [0.3, 0.0], "jaw_degrees": 25}]})";
+  const fs::path frame = render_still(dir.path(), "movie",
+                                      "fps = 10\nlast_frame = 5\npreview = \"movie.mp4\"\n"
+                                      "[animation]\nfile = \"jaw.json\"\n");
+  std::string probe_out;
+  ASSERT_EQ(run_program_output({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                                "stream=codec_name,width,height,nb_read_frames", "-of", "csv=p=0",
+                                (dir.path() / "movie.mp4").string()},
+                               &probe_out),
+            0);
+  EXPECT_EQ(probe_out, "h264,64,48,6\n");
+  std::string rgb;
+  ASSERT_EQ(run_program_output({"ffmpeg", "-v", "error", "-i", (dir.path() / "movie.mp4").string(), "-f", "rawvideo",
+                                "-pix_fmt", "rgb24", "-frames:v", "1", "-"},
+                               &rgb),
+            0);
+  ASSERT_EQ(rgb.size(), 64u * 48u * 3u);
+  const render::Image first = render::read_image(frame);
+  double error = 0.0;
+  const int r = first.channel_index("R");
+  for (int i = 0; i < 64 * 48; ++i)
+    for (int c = 0; c < 3; ++c)
+      error += std::abs(static_cast<int>(static_cast<unsigned char>(rgb[static_cast<size_t>(3 * i + c)])) -
+                        static_cast<int>(render::srgb8(first.at(i % 64, i / 64, r + c))));
+  EXPECT_LT(error / (64 * 48 * 3), 4.0) << "mean 8-bit levels between the movie's first frame and its EXR";
+
+  // A preview that cannot be made (its folder would be a file) fails the job and names it.
+  try {
+    render_still(dir.path(), "nowhere", "preview = \"movie.mp4/inner.mp4\"\n");
+    ADD_FAILURE() << "a preview inside a file must fail";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("movie.mp4"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_regular_file(dir.path() / "movie.mp4"));
 }
 
 }  // namespace
