@@ -24,21 +24,19 @@ struct EyeChannel {
   const char* name;
   float EyeState::*field;
   double file_per_unit;  // file value = field * file_per_unit
+  int lo, hi;            // the range a file may hold: a lid beyond shut or a gaze beyond the eye's reach is broken
 };
 constexpr EyeChannel kEyeChannels[] = {
-    {"blink_left", &EyeState::blink_left, 1.0},
-    {"blink_right", &EyeState::blink_right, 1.0},
-    {"gaze_yaw_degrees", &EyeState::gaze_yaw_radians, 180.0 / kPi},
-    {"gaze_pitch_degrees", &EyeState::gaze_pitch_radians, 180.0 / kPi},
+    {"blink_left", &EyeState::blink_left, 1.0, 0, 1},
+    {"blink_right", &EyeState::blink_right, 1.0, 0, 1},
+    {"gaze_yaw_degrees", &EyeState::gaze_yaw_radians, 180.0 / kPi, -60, 60},
+    {"gaze_pitch_degrees", &EyeState::gaze_pitch_radians, 180.0 / kPi, -60, 60},
 };
 
-// A lid beyond shut or a gaze beyond the eye's reach is a broken file, not a pose.
 void check_eye_value(const EyeChannel& c, double v, const std::function<void(const std::string&)>& fail) {
-  const bool blink = c.file_per_unit == 1.0;
-  const double lo = blink ? 0.0 : -60.0, hi = blink ? 1.0 : 60.0;
-  if (!(v >= lo && v <= hi))
-    fail(std::string("channel ") + c.name + " = " + std::to_string(v) + " (expected " + std::to_string(static_cast<int>(lo)) +
-         ".." + std::to_string(static_cast<int>(hi)) + ")");
+  if (!(v >= c.lo && v <= c.hi))
+    fail(std::string("channel ") + c.name + " = " + std::to_string(v) + " (expected " + std::to_string(c.lo) + ".." +
+         std::to_string(c.hi) + ")");
 }
 
 const EyeChannel* find_eye_channel(const std::string& name) {
@@ -68,9 +66,15 @@ Animation parse_json(const std::filesystem::path& path, const std::string& text)
   const nlohmann::json& frames = need("frames");
   if (!frames.is_array()) fail_in_file(path, "\"frames\" must be an array");
   a.has_jaw = !frames.empty() && frames[0].contains("jaw_degrees");
+  const bool eyes = !frames.empty() && frames[0].contains("channels");
   for (size_t i = 0; i < frames.size(); ++i) {
     const nlohmann::json& f = frames[i];
     FaceState s;
+    // Keys that every frame has or none: a frame without them would silently read as 0.
+    for (const auto& [key, first_has] : {std::pair{"jaw_degrees", a.has_jaw}, std::pair{"channels", eyes}})
+      if (f.contains(key) != first_has)
+        fail_in_file(path, "frame " + std::to_string(i) + (first_has ? ": has no \"" : ": has \"") + key +
+                               "\", unlike frame 0 (all frames or none)");
     if (!f.contains("weights") || !f["weights"].is_array() || f["weights"].size() != static_cast<size_t>(a.components))
       fail_in_file(path, "frame " + std::to_string(i) + ": expected " + std::to_string(a.components) + " weights");
     for (const auto& w : f["weights"]) s.weights.push_back(w.get<float>());

@@ -57,6 +57,21 @@ TEST(Animation, BadFilesNameTheLine) {
   const auto json = dir.path() / "bad.json";
   std::ofstream(json) << R"({"format": "speechface-anim", "version": 1, "fps": 25, "components": 2, "frames": [{"weights": [1]}]})";
   EXPECT_THROW(read_animation(json), Error);
+
+  // jaw_degrees and channels: every frame or none (a missing one would read as 0).
+  const auto mixed = dir.path() / "mixed.json";
+  for (const char* frames : {R"([{"weights": [1], "jaw_degrees": 3}, {"weights": [1]}])",
+                             R"([{"weights": [1]}, {"weights": [1], "channels": {"blink_left": 1}}])"}) {
+    std::ofstream(mixed) << R"({"format": "speechface-anim", "version": 1, "fps": 25, "components": 1, "frames": )"
+                         << frames << "}";
+    try {
+      read_animation(mixed);
+      ADD_FAILURE() << frames;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("frame 1: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("all frames or none"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace speechface::scene
