@@ -1,7 +1,5 @@
 #include "render/frame_writer.h"
 
-#include "render/aov_layout.h"
-
 #include "core/error.h"
 
 namespace speechface::render {
@@ -78,22 +76,6 @@ void FrameWriter::work() {
     }
     changed_.notify_all();
   }
-}
-
-Image select_aovs(const Image& full, const std::vector<std::string>& aovs) {
-  const std::vector<std::string> names = aov_layout(aovs).channels;
-  std::vector<int> source;
-  for (const std::string& n : names) {
-    const int c = full.channel_index(n);
-    if (c < 0) throw Error("internal: the frame has no channel " + n);
-    source.push_back(c);
-  }
-  Image out{full.width, full.height, names, {}};
-  const size_t n = static_cast<size_t>(full.width) * full.height, nc = full.channels.size();
-  out.pixels.resize(n * names.size());
-  for (size_t i = 0; i < n; ++i)
-    for (size_t k = 0; k < source.size(); ++k) out.pixels[i * names.size() + k] = full.pixels[i * nc + source[k]];
-  return out;
 }
 
 }  // namespace speechface::render

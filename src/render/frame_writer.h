@@ -49,8 +49,5 @@ class FrameWriter {
   std::vector<std::thread> workers_;
 };
 
-// Picks AOV groups (render/aov_layout.h) out of a frame that has them all, in the
-// order given. Unknown names throw.
-Image select_aovs(const Image& full, const std::vector<std::string>& aovs);
 
 }  // namespace speechface::render

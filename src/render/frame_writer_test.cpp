@@ -37,13 +37,4 @@ TEST(FrameWriter, ReportsAWorkersErrorToTheCaller) {
   EXPECT_THROW(writer.finish(), Error);
 }
 
-TEST(SelectAovs, PicksChannelGroupsInOrder) {
-  Image full{1, 1, {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "id"},
-             {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}};
-  const Image s = select_aovs(full, {"id", "beauty"});
-  EXPECT_EQ(s.channels, (std::vector<std::string>{"id", "R", "G", "B", "A"}));
-  EXPECT_EQ(s.pixels, (std::vector<float>{12, 1, 2, 3, 4}));
-  EXPECT_THROW(select_aovs(full, {"specular"}), Error);
-}
-
 }  // namespace speechface::render

@@ -1,6 +1,5 @@
 #include "render/head_renderer.h"
 
-#include <Imath/half.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>

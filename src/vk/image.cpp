@@ -2,18 +2,6 @@
 
 namespace speechface::vk {
 
-uint32_t format_size(VkFormat format) {
-  switch (format) {
-    case VK_FORMAT_R32_SFLOAT:
-    case VK_FORMAT_R32_UINT:
-    case VK_FORMAT_D32_SFLOAT:
-    case VK_FORMAT_R8G8B8A8_UNORM: return 4;
-    case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
-    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
-    default: throw Error("internal: format_size of an unexpected format");
-  }
-}
-
 Image::Image(const Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
              VkSampleCountFlagBits samples)
     : device_(ctx.device()), format_(format), width_(width), height_(height) {

@@ -35,7 +35,4 @@ class Image {
   uint32_t width_ = 0, height_ = 0;
 };
 
-// Bytes per texel of the formats the renderer uses (for readback sizing).
-uint32_t format_size(VkFormat format);
-
 }  // namespace speechface::vk

@@ -140,15 +140,29 @@ render::Lighting unlit(const head::HeadGeometry& head) {
   return {{}, std::vector<scene::Material>(head.objects.size()), {}};
 }
 
-TEST(MotionVectors, MatchTheScreenMotionOfTrackedJawVertices) {
-  SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  std::string why;
-  auto ctx = testing::try_create<vk::Context>(&why);
-  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+// The real head on this machine's device; skips without ../shared's data or a device.
+class MotionVectors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SPEECHFACE_REQUIRE_SHARED_DATA(shared);
+    data = shared;
+    std::string why;
+    ctx = testing::try_create<vk::Context>(&why);
+    SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  }
+  static scene::RenderSettings sized(int width, int height) {
+    scene::RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    return settings;
+  }
+  fs::path data;
+  std::unique_ptr<vk::Context> ctx;
+};
+
+TEST_F(MotionVectors, MatchTheScreenMotionOfTrackedJawVertices) {
   const head::HeadGeometry head = head::head_from_rig(testing::makehuman_head_rig(data), 2);
-  scene::RenderSettings settings;
-  settings.width = 320;
-  settings.height = 240;
+  const scene::RenderSettings settings = sized(320, 240);
   render::HeadRenderer renderer(*ctx, head, settings, {"Z", "motion"});
   const scene::Camera camera = mouth_camera();
 
@@ -185,16 +199,9 @@ TEST(MotionVectors, MatchTheScreenMotionOfTrackedJawVertices) {
   EXPECT_LT(worst, 0.1) << "pixels, over " << tracked << " tracked vertices";
 }
 
-TEST(MotionVectors, AreZeroWithoutAPreviousFrame) {
-  SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  std::string why;
-  auto ctx = testing::try_create<vk::Context>(&why);
-  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+TEST_F(MotionVectors, AreZeroWithoutAPreviousFrame) {
   const head::HeadGeometry head = head::head_from_rig(testing::makehuman_head_rig(data), 1);
-  scene::RenderSettings settings;
-  settings.width = 64;
-  settings.height = 48;
-  render::HeadRenderer renderer(*ctx, head, settings, {"motion", "id"});
+  render::HeadRenderer renderer(*ctx, head, sized(64, 48), {"motion", "id"});
   scene::FaceState face;
   face.jaw_radians = 0.2f;
   const render::Image image = renderer.render(mouth_camera(), unlit(head), face);
