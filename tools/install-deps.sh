@@ -21,6 +21,7 @@ packages=(
   assimp-utils  # an independent glTF reader for the export e2e test
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
   pocketsphinx-testdata  # other speakers' recordings for tools/bench/other_voices.sh
+  flite  # four more (synthetic) voices: tools/make-flite-voices, the script check's calibration
   slurm-wlm munge  # `farm slurm` and its single-node cluster test (tests/e2e/slurm_farm.sh)
   clang libclang-rt-14-dev  # make fuzz: libFuzzer with ASan + UBSan (tools/fuzz.sh)
 )

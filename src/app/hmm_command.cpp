@@ -172,8 +172,8 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   }
   const fs::path lab = o.out / (wav.stem().string() + ".lab");
   hmm::write_htk_lab(lab, state_labels(model.hmms, aligned.path, o.level == "state"));
-  std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame)\n", lab.c_str(), aligned.check.mean_gap,
-              aligned.check.worst_gap);
+  std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", lab.c_str(),
+              aligned.check.mean_gap, aligned.check.worst_gap, pipeline::mllr_note(aligned.mllr).c_str());
 }
 
 void align(const AlignOptions& o) {

@@ -36,8 +36,12 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   if (features.rows() > 0) {
     try {
       if (options.script_phones) {
-        const ScriptAlignment aligned = align_script(model.phones, features, *options.script_phones, options.script_check);
+        // `--adapt off` turns the script path's supervised adaptation off too.
+        ScriptCheckOptions check = options.script_check;
+        check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
+        const ScriptAlignment aligned = align_script(model.phones, features, *options.script_phones, check);
         result.script_check = aligned.check;
+        if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
         path = to_state_path(set, aligned.path.frames);
         result.source = "script";
       } else if (options.speaker.adaptation != Adaptation::off && !samples.empty()) {

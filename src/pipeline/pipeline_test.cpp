@@ -326,6 +326,41 @@ TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
 
 
 
+// A real recording of a speaker the shipped model never heard: Debian's pocketsphinx-testdata
+// "cards" clips (installed by tools/install-deps.sh), 1-3.5 s each.
+std::filesystem::path other_voice_clip(const std::string& name) {
+  return std::filesystem::path("/usr/share/pocketsphinx/test/data/cards") / name;
+}
+
+TEST(ScriptOnAnotherVoice, ItsOwnShortScriptPassesAndASimilarWrongOneIsRefused) {
+  const std::filesystem::path wav = other_voice_clip("003.wav");  // "seven of clubs"
+  if (!std::filesystem::exists(wav)) GTEST_SKIP() << "pocketsphinx-testdata is not installed";
+  const SpeechFaceModel model = shipped_model();
+  const Eigen::MatrixXf features = audio::read_features(wav).features;
+  const ScriptAlignment own = align_script(model.phones, features, phones_of_text("seven of clubs", "en", true));
+  EXPECT_TRUE(own.check.matches);
+  EXPECT_TRUE(own.mllr.adapted) << own.mllr.reason;
+  const std::string message =
+      testing::error_message([&] { align_script(model.phones, features, phones_of_text("five five", "en", true)); });
+  EXPECT_NE(message.find("does not match the audio from"), std::string::npos) << message;
+}
+
+TEST(ScriptOnAnotherVoice, TheWholeClipsMeanCatchesAMismatchWithoutAnyWindow) {
+  const std::filesystem::path wav = other_voice_clip("005.wav");  // "eight of spades four of clubs seven of hearts"
+  if (!std::filesystem::exists(wav)) GTEST_SKIP() << "pocketsphinx-testdata is not installed";
+  const SpeechFaceModel model = shipped_model();
+  const Eigen::MatrixXf features = audio::read_features(wav).features;
+  ScriptCheckOptions mean_only;
+  mean_only.max_window_gap = 1e9;
+  const ScriptAlignment own = align_script(
+      model.phones, features, phones_of_text("eight of spades four of clubs seven of hearts", "en", true), mean_only);
+  EXPECT_LT(own.check.mean_gap, mean_only.max_mean_gap);
+  const std::string message = testing::error_message(
+      [&] { align_script(model.phones, features, phones_of_text("go forward ten meters", "en", true), mean_only); });
+  EXPECT_NE(message.find("over the whole clip"), std::string::npos) << message;
+  EXPECT_NE(message.find("does not match the audio from"), std::string::npos) << message;
+}
+
 TEST(Speaker, AdaptationOnASecondOfAudioFallsBackToTheUnadaptedModelAndSaysSo) {
   const SpeechFaceModel model = shipped_model();
   const std::vector<float> samples = generated_speech("pie", 3, 1);

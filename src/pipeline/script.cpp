@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 
 #include "audio/features.h"
 #include "core/error.h"
@@ -61,29 +62,54 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
     window.assign(gap.begin() + static_cast<std::ptrdiff_t>(t), gap.begin() + static_cast<std::ptrdiff_t>(t + w));
     std::nth_element(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(w / 2), window.end());
     const double median = window[w / 2];
-    if (median > out.worst_gap) out.worst_gap = median;
+    if (median > out.worst_gap) {
+      out.worst_gap = median;
+      out.worst_window_s = audio::frame_time(static_cast<int>(t));
+    }
     if (median > options.max_window_gap && out.break_time_s < 0) {
       out.matches = false;
       out.break_time_s = audio::frame_time(static_cast<int>(t));
     }
   }
+  if (out.mean_gap > options.max_mean_gap) out.matches = false;
   return out;
 }
 
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                              std::vector<std::string> script, const ScriptCheckOptions& options) {
-  const hmm::HmmSet& set = model.hmms;
   // Pauses at punctuation are optional, and only where the recogniser has a pause model.
-  if (set.short_pause_model() < 0) std::erase(script, set.short_pause_name);
+  if (model.hmms.short_pause_model() < 0) std::erase(script, model.hmms.short_pause_name);
   ScriptAlignment out;
-  out.path = hmm::force_align_path(set, features, script);
-  const std::vector<hmm::FrameState> recognised = hmm::recognize(set, model.bigram, features, model.decode);
-  out.check = check_script(set, features, out.path.frames, recognised, options);
+  const hmm::HmmSet* set = &model.hmms;
+  std::vector<hmm::FrameState> recognised = hmm::recognize(*set, model.bigram, features, model.decode);
+  hmm::HmmSet adapted;
+  if (options.adapt) {
+    // Unsupervised, along the recogniser's path: the speaker is normalised without
+    // looking at the candidate script, so a wrong script is not fitted by the transform.
+    adapted = hmm::adapt_means(model.hmms, {&features}, {recognised}, options.mllr, &out.mllr);
+    if (out.mllr.adapted) {
+      set = &adapted;
+      recognised = hmm::recognize(*set, model.bigram, features, model.decode);
+    }
+  }
+  out.path = hmm::force_align_path(*set, features, script);
+  // The mean limit was chosen on adapted models; below 1 s of speech only the windows judge.
+  ScriptCheckOptions limits = options;
+  if (!out.mllr.adapted) limits.max_mean_gap = std::numeric_limits<double>::infinity();
+  out.check = check_script(*set, features, out.path.frames, recognised, limits);
   if (!out.check.matches) {
-    char why[200];
-    std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
-                  "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
-                  out.check.break_time_s, out.check.worst_gap, options.max_window_gap);
+    // Where they part: the first window over its limit, else (a mismatch spread thinly
+    // over a short clip) the worst window.
+    char why[320];
+    if (out.check.break_time_s >= 0) {
+      std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
+                    "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
+                    out.check.break_time_s, out.check.worst_gap, options.max_window_gap);
+    } else {
+      std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (over the whole clip the "
+                    "aligned path is %.2f nats per frame below free recognition; matching speech stays below %.1f)",
+                    out.check.worst_window_s, out.check.mean_gap, options.max_mean_gap);
+    }
     throw Error(why);
   }
   return out;

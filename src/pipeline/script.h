@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hmm/adaptation.h"
 #include "hmm/decode.h"
 #include "hmm/hmm_set.h"
 #include "hmm/phone_model.h"
@@ -35,12 +36,30 @@ struct ScriptCheckOptions {
   // over it really differ from the speech ("e.g." read as "for example", "Messrs.").
   double max_window_gap = 8.0;
   int window_frames = 50;  // 0.5 s
+  // The mean gap over the whole clip above which the script is taken not to match either:
+  // it catches a wrong text whose mismatch is spread too thinly to fill a window. Chosen
+  // with `adapt` on, on the 30 LJ Speech clips above and 48 sentences of four flite voices
+  // (other speakers, synthetic): the largest own-text mean is 3.26 nats/frame (flite's slt),
+  // the smallest wrong-text mean 2.11-6.5 depending on the voice; 3.4 is the smallest limit
+  // that refuses no own text there (docs/benchmarks.md, "The mismatch check on other voices").
+  // Applied only when the speaker adaptation ran (1 s of speech or more), as it was chosen,
+  // and for the shipped model: the gaps' scale depends on the model (a small model trained
+  // on a few words has 3.7 on its own words).
+  double max_mean_gap = 3.4;
+  // Adapt the means to the speaker by MLLR before the check and the final alignment,
+  // unsupervised (along free recognition's path, not the candidate script's, so that a wrong
+  // script is not fitted by the transform): a voice far from the training voice then looks
+  // less like a wrong script. Needs 1 s of speech (hmm::AdaptationOptions::min_frames);
+  // below it the unadapted model checks.
+  bool adapt = true;
+  hmm::AdaptationOptions mllr;
 };
 
 struct ScriptCheck {
   bool matches = true;
   double mean_gap = 0;       // over the whole utterance, nats per frame
   double worst_gap = 0;      // of the worst window
+  double worst_window_s = 0; // where the worst window starts
   double break_time_s = -1;  // start of the first window over the limit; < 0 when none
 };
 
@@ -52,11 +71,13 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
 struct ScriptAlignment {
   hmm::DecodedPath path;  // the state per feature frame, and the phones
   ScriptCheck check;
+  hmm::AdaptationReport mllr;  // the adaptation before the check (adapted, or why not)
 };
 
 // Force-aligns `features` to `script` (phones_of_text; its pauses are dropped where the set
-// has no pause model), then checks the path against free recognition. A script that does
-// not match throws Error saying from what time on and by how much.
+// has no pause model) after adapting to the speaker (options.adapt), then checks the path
+// against free recognition with the same model. A script that does not match throws Error
+// saying from what time on and by how much.
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                              std::vector<std::string> script, const ScriptCheckOptions& options = {});
 

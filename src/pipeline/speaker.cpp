@@ -83,6 +83,11 @@ float choose_warp(const hmm::HmmSet& set, std::span<const float> samples, const 
 
 }  // namespace
 
+std::string mllr_note(const hmm::AdaptationReport& report) {
+  if (report.adapted) return "MLLR on " + std::to_string(report.frames) + " frames";
+  return report.reason.empty() ? "off" : "no MLLR (" + report.reason + ")";
+}
+
 SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
                                      const SpeakerOptions& options) {
   const hmm::HmmSet& set = model.hmms;
@@ -131,8 +136,7 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
       out.path = hmm::recognize_path(adapted, model.bigram, out.features, model.decode);
     }
     out.mllr = report;
-    const std::string m = report.adapted ? "MLLR on " + std::to_string(report.frames) + " frames"
-                                         : "no MLLR (" + report.reason + ")";
+    const std::string m = mllr_note(report);
     out.note = out.note.empty() ? m : out.note + ", " + m;
   }
   return out;

@@ -42,6 +42,9 @@ struct SpeakerRecognition {
   std::string note;          // one line for the user: what was adapted, or why not
 };
 
+// "MLLR on N frames" or "no MLLR (why)": the user's line about one adaptation.
+std::string mllr_note(const hmm::AdaptationReport& report);
+
 // `samples`: 16 kHz mono speech.
 SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
                                      const SpeakerOptions& options);

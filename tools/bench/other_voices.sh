@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Phone accuracy on voices the model never heard: Debian's pocketsphinx-testdata dev clips
-# (cards/ with its transcription, goforward, one tidigits clip), never its librivox/ folder
+# (cards/ with its transcription, goforward, one tidigits clip, numbers, something), never its librivox/ folder
 # (part of how the product is judged: not for tuning). For each clip the reference phones
 # are those of the script-guided path (`animate --text`: espeak-ng's phones of the
 # transcription, force-aligned); the hypotheses come from free recognition without and
@@ -26,6 +26,11 @@ ffmpeg -loglevel error -y -f s16le -ar 16000 -ac 1 -i "$data/goforward.raw" "$ou
 echo "go forward ten meters" > "$out/wav/goforward.txt"
 ffmpeg -loglevel error -y -f s16le -ar 16000 -ac 1 -i "$data/tidigits/dhd.2934z.raw" "$out/wav/tidigits.wav"
 echo "two nine three four zero" > "$out/wav/tidigits.txt"
+# numbers and something have no transcription; PocketSphinx's own word decoder gives these.
+for clip in numbers:"thirty three four or six ninety two" something:"go somewhere and do something"; do
+  ffmpeg -loglevel error -y -f s16le -ar 16000 -ac 1 -i "$data/${clip%%:*}.raw" "$out/wav/${clip%%:*}.wav"
+  echo "${clip#*:}" > "$out/wav/${clip%%:*}.txt"
+done
 for wav in "$out"/wav/*.wav; do
   name=$(basename "$wav" .wav)
   "$sf" animate "$wav" --model "$model" --text-file "$out/wav/$name.txt" --out "$out/$name.json" > /dev/null
