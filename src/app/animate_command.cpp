@@ -32,6 +32,7 @@ struct AnimateArgs {
   std::string adapt = pipeline::kDefaultAdaptation;
   bool word_pauses = pipeline::kDefaultWordPauses;
   pipeline::EyeMotionOptions eyes;
+  bool brows = true;
 };
 
 void animate(const AnimateArgs& a) {
@@ -41,6 +42,8 @@ void animate(const AnimateArgs& a) {
   options.fps = a.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
   options.eyes = a.eyes;
+  options.brows.enabled = a.brows;
+  options.brows.seed = a.eyes.seed;
   if (!a.text.empty() || !a.text_file.empty())
     options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses);
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
@@ -74,9 +77,11 @@ std::vector<std::string> script_phones(const std::string& text, const fs::path& 
 
 void animate_speech(const fs::path& wav, const fs::path& model, const std::string& method, double fps,
                     const fs::path& out, const std::string& script, const std::string& language,
-                    const std::string& adapt, const pipeline::EyeMotionOptions& eyes) {
+                    const std::string& adapt, const pipeline::EyeMotionOptions& eyes,
+                    const pipeline::BrowMotionOptions& brows) {
   pipeline::AnimateOptions options;
   options.eyes = eyes;
+  options.brows = brows;
   options.method = method;
   options.fps = fps;
   options.speaker.adaptation = pipeline::parse_adaptation(adapt.empty() ? pipeline::kDefaultAdaptation : adapt);
@@ -101,8 +106,11 @@ bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse
   pipeline::EyeMotionOptions eyes;
   eyes.enabled = a.eyes;
   eyes.seed = a.seed;
+  pipeline::BrowMotionOptions brows;
+  brows.enabled = a.brows;
+  brows.seed = a.seed;
   animate_speech(a.audio, a.model, a.method, scene.output.fps, a.file, script_text(a.text, a.text_file), a.language,
-                 a.adapt, eyes);
+                 a.adapt, eyes, brows);
   return true;
 }
 
@@ -130,7 +138,9 @@ void add_animate_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_flag("--eyes,!--no-eyes", a->eyes.enabled,
                 "Blinks, small gaze shifts and lids that follow the gaze (default on; docs/animation-format.md)");
-  cmd->add_option("--seed", a->eyes.seed, "Seed of the blinks and gaze shifts: the same seed, the same eyes")
+  cmd->add_flag("--brows,!--no-brows", a->brows,
+                "Brow raises on the speech's pitch accents (default on; docs/animation-format.md)");
+  cmd->add_option("--seed", a->eyes.seed, "Seed of the blinks, gaze shifts and brow raises: the same seed, the same face")
       ->capture_default_str();
   cmd->callback([a] { animate(*a); });
 }

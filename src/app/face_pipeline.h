@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/brow_motion.h"
 #include "pipeline/eye_motion.h"
 #include "scene/scene.h"
 
@@ -18,7 +19,7 @@ scene::Scene load_render_scene(const std::filesystem::path& path);
 void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,
                     double fps, const std::filesystem::path& out, const std::string& script = "",
                     const std::string& language = "en", const std::string& adapt = "",
-                    const pipeline::EyeMotionOptions& eyes = {});
+                    const pipeline::EyeMotionOptions& eyes = {}, const pipeline::BrowMotionOptions& brows = {});
 
 // An audio-driven scene's animation, made once into FOLDER/animation.json at the scene's fps
 // (frame n = time n / fps) and set as the scene's animation file; with `reuse`, an existing

@@ -332,7 +332,7 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   EXPECT_EQ(stats.primitives, static_cast<int>(g.objects.size()));
   EXPECT_EQ(m.materials.size(), g.objects.size());
   const int targets = static_cast<int>(g.target_count());
-  ASSERT_EQ(targets, 12);  // PCA1+ .. PCA5-, then the lids: blink_left, blink_right
+  ASSERT_EQ(targets, 14);  // PCA1+ .. PCA5-, then the lids and brows: blink_left/right, brow_raise_left/right
 
   size_t triangles = 0, vertices = 0;
   std::vector<std::string> objects;

@@ -88,11 +88,13 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
     anim.frames.push_back(std::move(state));
   }
   add_eye_motion(anim, options.eyes);
+  add_brow_motion(anim, samples, options.brows);
   return result;
 }
 
 AnimationResult animate_file(const fs::path& wav, const SpeechFaceModel& model, const AnimateOptions& options) {
-  if (options.speaker.adaptation != Adaptation::off && !options.script_phones) {
+  const bool adapting = options.speaker.adaptation != Adaptation::off && !options.script_phones;
+  if (adapting || options.brows.enabled) {  // both need the samples, not only the features
     const std::vector<float> samples = audio::read_speech(wav);
     return animate(audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate, model,
                    options, wav.string(), samples);

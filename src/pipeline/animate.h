@@ -15,6 +15,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "face/synthesis.h"
+#include "pipeline/brow_motion.h"
 #include "pipeline/eye_motion.h"
 #include "pipeline/model_folder.h"
 #include "pipeline/script.h"
@@ -38,6 +39,9 @@ struct AnimateOptions {
   SpeakerOptions speaker;
   // Blinks and gaze (pipeline/eye_motion.h), on unless switched off.
   EyeMotionOptions eyes;
+  // Brow raises on the speech's pitch accents (pipeline/brow_motion.h), on unless switched
+  // off; they need the samples (animate_file reads them; `animate` from features alone has none).
+  BrowMotionOptions brows;
 };
 
 struct AnimationResult {

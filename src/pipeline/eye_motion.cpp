@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
+
+#include "core/seeded_random.h"
 
 namespace speechface::pipeline {
 
@@ -21,18 +22,7 @@ constexpr double kGazeYawRange = 5.0, kGazePitchRange = 2.5;
 // lowers it by p / 50 of a blink. Looking up leaves it at rest (the rig has no raise shape).
 constexpr double kLidTravelDegrees = 50.0;
 
-// The standard fixes mt19937_64's output sequence exactly but not the distributions'
-// algorithms: uniforms and exponentials are made here so every library gives the same eyes.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double exponential(double mean) { return -mean * std::log1p(-uniform()); }
-  double symmetric(double range) { return range * (2.0 * uniform() - 1.0); }
-
- private:
-  std::mt19937_64 engine_;
-};
+using Random = SeededRandom;
 
 double ease(double x) { return 0.5 - 0.5 * std::cos(kPi * std::clamp(x, 0.0, 1.0)); }
 

@@ -7,15 +7,7 @@
 namespace speechface::pipeline {
 namespace {
 
-scene::Animation still(double seconds, double fps) {
-  scene::Animation a;
-  a.fps = fps;
-  a.components = 1;
-  scene::FaceState rest;
-  rest.weights = {0.0f};
-  a.frames.assign(static_cast<size_t>(std::lround(seconds * fps)), rest);
-  return a;
-}
+scene::Animation still(double seconds, double fps) { return scene::rest_animation(seconds, fps, 1); }
 
 // Issue 15's Done-when, on two minutes at the demo's 25 fps and at 24 and 60 fps, several
 // seeds: the eyes shut (a frame at 1) at least once every 6 s, counting from the start and

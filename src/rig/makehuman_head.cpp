@@ -76,9 +76,12 @@ void mark_mouth_interior(head::Mesh& mesh) {
   }
 }
 
-// MakeHuman's targets that become the rig's eyelid shapes: each lid's full closure.
-const std::pair<const char*, const char*> kLidTargets[] = {{"eye-left-closure.target", "blink_left"},
-                                                           {"eye-right-closure.target", "blink_right"}};
+// MakeHuman's targets that become the rig's named shapes: each lid's full closure, each
+// brow's full raise.
+const std::pair<const char*, const char*> kShapeTargets[] = {{"eye-left-closure.target", "blink_left"},
+                                                             {"eye-right-closure.target", "blink_right"},
+                                                             {"eyebrows-left-up.target", "brow_raise_left"},
+                                                             {"eyebrows-right-up.target", "brow_raise_right"}};
 
 // A MakeHuman target as a shape on the head region's vertices (original_vertex: region ->
 // base.obj), in mm.
@@ -297,7 +300,7 @@ GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::pat
   for (int k = 0; k < 3; ++k) origin[k] = std::round(origin[k] * 10.0f) / 10.0f;
 
   GeneratedHead head;
-  for (const auto& [file, name] : kLidTargets)
+  for (const auto& [file, name] : kShapeTargets)
     head.shapes.push_back(read_target(makehuman_dir / "targets" / file, name, region.original_vertex));
   head.mesh = std::move(region.mesh);
   for (Eigen::Vector3f& p : head.mesh.positions) p -= origin;

@@ -55,8 +55,10 @@ TEST(MakeHumanHead, IsAHeadInMillimetresWithTheMouthAtTheOrigin) {
 TEST(MakeHumanHead, TheLidShapesCloseEachEyeDownwards) {
   const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
   const std::vector<head::Shape> shapes = head::read_shapes(kSource / "assets/head/shapes.json", mesh.vertex_count());
-  ASSERT_EQ(shapes.size(), 2u);
+  int lids = 0;
   for (const head::Shape& s : shapes) {
+    if (!s.name.starts_with("blink_")) continue;
+    ++lids;
     const float side = s.name == "blink_left" ? 1.0f : -1.0f;
     ASSERT_TRUE(s.name == "blink_left" || s.name == "blink_right") << s.name;
     float largest = 0.0f;
@@ -72,6 +74,31 @@ TEST(MakeHumanHead, TheLidShapesCloseEachEyeDownwards) {
     EXPECT_GT(largest, 8.0f) << s.name;
     EXPECT_LT(largest, 20.0f) << s.name;
   }
+  EXPECT_EQ(lids, 2);
+}
+
+// MakeHuman's eyebrows-*-up targets become the brow raises: each lifts only its own side,
+// above the eyes, upwards, by a few millimetres.
+TEST(MakeHumanHead, TheBrowShapesLiftEachBrowUpwards) {
+  const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
+  const std::vector<head::Shape> shapes = head::read_shapes(kSource / "assets/head/shapes.json", mesh.vertex_count());
+  int brows = 0;
+  for (const head::Shape& s : shapes) {
+    if (!s.name.starts_with("brow_raise_")) continue;
+    ++brows;
+    const float side = s.name == "brow_raise_left" ? 1.0f : -1.0f;
+    float largest = 0.0f;
+    for (size_t k = 0; k < s.vertices.size(); ++k) {
+      const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(s.vertices[k])];
+      EXPECT_GE(p.x() * side, 0.0f) << s.name << " moves a vertex on the other side";
+      EXPECT_GT(p.y(), 20.0f) << s.name << " moves a vertex below the eyes";
+      EXPECT_GE(s.deltas[k].y(), 0.0f) << s.name << ": a brow vertex moving down";
+      largest = std::max(largest, s.deltas[k].norm());
+    }
+    EXPECT_GT(largest, 3.0f) << s.name;
+    EXPECT_LT(largest, 10.0f) << s.name;
+  }
+  EXPECT_EQ(brows, 2);
 }
 
 // The lips' colour covers the vermilion (the midline lip markers' vertices fully) and

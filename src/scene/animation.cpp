@@ -31,6 +31,8 @@ constexpr EyeChannel kEyeChannels[] = {
     {"blink_right", &EyeState::blink_right, 1.0, 0, 1},
     {"gaze_yaw_degrees", &EyeState::gaze_yaw_radians, 180.0 / kPi, -60, 60},
     {"gaze_pitch_degrees", &EyeState::gaze_pitch_radians, 180.0 / kPi, -60, 60},
+    {"brow_raise_left", &EyeState::brow_raise_left, 1.0, 0, 1},
+    {"brow_raise_right", &EyeState::brow_raise_right, 1.0, 0, 1},
 };
 
 void check_eye_value(const EyeChannel& c, double v, const std::function<void(const std::string&)>& fail) {
@@ -162,6 +164,16 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
 
 }  // namespace
 
+Animation rest_animation(double seconds, double fps, int components) {
+  Animation a;
+  a.fps = fps;
+  a.components = components;
+  scene::FaceState rest;
+  rest.weights.assign(static_cast<std::size_t>(std::max(0, components)), 0.0f);
+  a.frames.assign(static_cast<std::size_t>(std::max(0L, std::lround(seconds * fps))), rest);
+  return a;
+}
+
 const std::vector<std::string>& eye_channel_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
@@ -174,6 +186,8 @@ const std::vector<std::string>& eye_channel_names() {
 float shape_share(const FaceState& face, const std::string& shape_name) {
   if (shape_name == "blink_left") return face.eyes.blink_left;
   if (shape_name == "blink_right") return face.eyes.blink_right;
+  if (shape_name == "brow_raise_left") return face.eyes.brow_raise_left;
+  if (shape_name == "brow_raise_right") return face.eyes.brow_raise_right;
   return 0.0f;
 }
 

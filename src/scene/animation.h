@@ -1,5 +1,6 @@
 // The animation file (ANIM): per output frame the PCA weights, the jaw angle and, optionally,
-// the eyes' named channels (blink_left, blink_right, gaze_yaw_degrees, gaze_pitch_degrees).
+// the eyes' named channels (blink_left, blink_right, gaze_yaw_degrees, gaze_pitch_degrees,
+// brow_raise_left, brow_raise_right).
 // JSON (docs/animation-format.md) or CSV with a header "frame,time,w1..wK[,jaw_degrees][,channels]".
 #pragma once
 #include <filesystem>
@@ -27,11 +28,14 @@ struct Animation {
   double duration() const { return frames.empty() ? 0.0 : static_cast<double>(frames.size()) / fps; }
 };
 
+// `seconds` of the face at rest (every weight 0) at `fps`: what eye and brow motion are laid on.
+Animation rest_animation(double seconds, double fps, int components);
+
 // The eye channels' names in files, in FaceState::eyes order.
 const std::vector<std::string>& eye_channel_names();
 
 // The share of a rig's named shape in a frame: "blink_left" / "blink_right" from the lids,
-// 0 for a shape no channel drives.
+// "brow_raise_left" / "brow_raise_right" from the brows, 0 for a shape no channel drives.
 float shape_share(const FaceState& face, const std::string& shape_name);
 
 // The unit gaze direction of a frame in the head's frame (+z straight ahead).

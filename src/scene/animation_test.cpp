@@ -103,6 +103,8 @@ TEST(Animation, EyeChannelsRoundTripAndAreChecked) {
   a.frames[1].eyes.blink_right = 0.5f;
   a.frames[1].eyes.gaze_yaw_radians = 0.05f;
   a.frames[2].eyes.gaze_pitch_radians = -0.03f;
+  a.frames[2].eyes.brow_raise_left = 0.4f;
+  a.frames[2].eyes.brow_raise_right = 0.3f;
   for (const char* name : {"e.json", "e.csv"}) {
     const auto path = dir.path() / name;
     std::string(name).ends_with(".json") ? write_animation_json(path, a) : write_animation_csv(path, a);
@@ -113,7 +115,13 @@ TEST(Animation, EyeChannelsRoundTripAndAreChecked) {
     EXPECT_FLOAT_EQ(b.frames[1].eyes.blink_right, 0.5f) << name;
     EXPECT_NEAR(b.frames[1].eyes.gaze_yaw_radians, 0.05f, 1e-6f) << name;
     EXPECT_NEAR(b.frames[2].eyes.gaze_pitch_radians, -0.03f, 1e-6f) << name;
+    EXPECT_FLOAT_EQ(b.frames[2].eyes.brow_raise_left, 0.4f) << name;
+    EXPECT_FLOAT_EQ(b.frames[2].eyes.brow_raise_right, 0.3f) << name;
+    EXPECT_FLOAT_EQ(shape_share(b.frames[2], "brow_raise_left"), 0.4f) << name;
     EXPECT_NEAR(b.frames[2].jaw_radians, 0.2f, 1e-6f) << name;
+    EXPECT_FLOAT_EQ(b.frames[2].eyes.brow_raise_left, 0.4f) << name;
+    EXPECT_FLOAT_EQ(b.frames[2].eyes.brow_raise_right, 0.3f) << name;
+    EXPECT_FLOAT_EQ(shape_share(b.frames[2], "brow_raise_left"), 0.4f) << name;
   }
   EXPECT_FLOAT_EQ(a.at_time(0.02).eyes.blink_left, 0.5f);  // half-way between frames 0 and 1
   EXPECT_FLOAT_EQ(sample().at_time(0.02).eyes.blink_left, 0.0f);
@@ -128,5 +136,13 @@ TEST(Animation, EyeChannelsRoundTripAndAreChecked) {
       "frames": [{"weights": [0], "channels": {"blink_left": 1.5}}]})";
   e = testing::error_message([&] { read_animation(json); });
   EXPECT_NE(e.find("frame 0: channel blink_left"), std::string::npos) << e;
+  // A file from before the brows: its eye channels read as they were, the brows at rest.
+  const auto older = dir.path() / "older.json";
+  std::ofstream(older) << R"({"format": "speechface-anim", "version": 1, "fps": 25, "components": 1,
+      "frames": [{"weights": [0], "channels": {"blink_left": 0.5, "blink_right": 0.5,
+                  "gaze_yaw_degrees": 0, "gaze_pitch_degrees": 0}}]})";
+  const Animation old = read_animation(older);
+  EXPECT_FLOAT_EQ(old.frames[0].eyes.blink_left, 0.5f);
+  EXPECT_EQ(old.frames[0].eyes.brow_raise_left, 0.0f);
 }
 }  // namespace speechface::scene

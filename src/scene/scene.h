@@ -68,10 +68,12 @@ struct RenderSettings {
 
 // The eyes of a frame: each upper lid's closure (0 open .. 1 shut: the rig's shapes
 // "blink_left" / "blink_right") and the gaze, rotated from straight ahead (+z) by a yaw
-// towards the subject's left (+x) and a pitch upwards (+y).
+// towards the subject's left (+x) and a pitch upwards (+y); and the brows above them, each
+// raised 0 (rest) .. 1 (the rig's full "brow_raise_left" / "brow_raise_right" shape).
 struct EyeState {
   float blink_left = 0.0f, blink_right = 0.0f;
   float gaze_yaw_radians = 0.0f, gaze_pitch_radians = 0.0f;
+  float brow_raise_left = 0.0f, brow_raise_right = 0.0f;
 };
 
 // One frame's face state: PCA weights (in the model's units), the jaw angle and the eyes.
@@ -116,6 +118,7 @@ struct AnimationSettings {
   std::string language = "en";
   std::string adapt;  // speaker adaptation (pipeline/speaker.h names); empty: the default
   bool eyes = true;        // audio-driven: blinks and gaze shifts (pipeline/eye_motion.h)
+  bool brows = true;       // audio-driven: brow raises on pitch accents (pipeline/brow_motion.h)
   std::uint64_t seed = 1;  // ... and their seed
   FaceState constant;          // used when `file` is empty
 };

@@ -336,10 +336,13 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.language = f.choice("language", "en", {"en", "ja"});
     if (t->contains("adapt")) scene.animation.adapt = f.choice("adapt", "", {"off", "vtln", "mllr", "on"});
     scene.animation.eyes = f.boolean("eyes", true);
+    scene.animation.brows = f.boolean("brows", true);
     scene.animation.seed = static_cast<std::uint64_t>(f.integer("seed", 1, 0, 2147483647));
-    if ((t->contains("eyes") || t->contains("seed")) && scene.animation.audio.empty())
-      f.fail(*t->get(t->contains("eyes") ? "eyes" : "seed"), t->contains("eyes") ? "eyes" : "seed",
-             "blinks and gaze are made with an audio-driven animation (audio = \"WAV\"); an animation file carries its own");
+    for (const char* key : {"eyes", "brows", "seed"})
+      if (t->contains(key) && scene.animation.audio.empty())
+        f.fail(*t->get(key), key,
+               "blinks, gaze and brows are made with an audio-driven animation (audio = \"WAV\"); an animation file "
+               "carries its own");
     if (!scene.animation.text.empty() && !scene.animation.text_file.empty())
       f.fail(*t->get("text_file"), "text_file", "give text or text_file, not both");
     if ((!scene.animation.text.empty() || !scene.animation.text_file.empty()) && scene.animation.audio.empty())

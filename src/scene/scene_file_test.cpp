@@ -160,4 +160,13 @@ TEST(FrameFileName, FormatsPaddedNumbers) {
   EXPECT_THROW(frame_file_name("frame_{:x}.exr", 1), Error);
 }
 
+TEST(SceneFile, BrowsAreSwitchableAndOnlyForAudioDrivenScenes) {
+  const std::string audio = "[head]\nrig = \"x\"\n[animation]\naudio = \"a.wav\"\nmodel = \"m\"\n";
+  EXPECT_TRUE(parse_scene(audio, "/scenes/x.toml").animation.brows) << "on by default";
+  EXPECT_FALSE(parse_scene(audio + "brows = false\n", "/scenes/x.toml").animation.brows);
+  const std::string e = error_of("[head]\nrig = \"x\"\n[animation]\nfile = \"a.json\"\nbrows = false\n");
+  EXPECT_NE(e.find("brows"), std::string::npos) << e;
+  EXPECT_NE(e.find("audio-driven"), std::string::npos) << e;
+}
+
 }  // namespace speechface::scene

@@ -113,7 +113,7 @@ TEST(EndToEnd, TheRenderedMouthOpensOnVowelsAndClosesOnBilabials) {
   // 2026-12-16); only the goldens differ. Blinks and gaze shifts are off for the same reason:
   // the mouth is under test (the eyes have TheLidsCoverTheEyesWhenTheyBlink).
   ASSERT_EQ(run(exe + " animate " + (dir.path() / "speech.wav").string() + " --model " + (kSource / "assets/model").string() +
-                " --adapt off --no-eyes --fps 25 --out " + (dir.path() / "anim.json").string()),
+                " --adapt off --no-eyes --no-brows --fps 25 --out " + (dir.path() / "anim.json").string()),
             0);
 
   std::vector<Shot> shots = pick_shots(utt.phones);
@@ -257,7 +257,9 @@ TEST(EndToEnd, TheLidsCoverTheEyesWhenTheyBlink) {
   testing::TempDir dir;
   scene::Scene scene = demo_still(dir.path(), 640, 360, {"id", "albedo"});
   const head::HeadGeometry head = head::load_head(scene.head.rig, 0);
-  ASSERT_EQ(head.shape_names.size(), 2u) << "the shipped rig has no lid shapes";
+  for (const char* lid : {"blink_left", "blink_right"})
+    ASSERT_NE(std::find(head.shape_names.begin(), head.shape_names.end(), lid), head.shape_names.end())
+        << "the shipped rig has no lid shape " << lid;
   std::set<float> eye_ids;
   for (size_t o = 0; o < head.objects.size(); ++o)
     if (head.objects[o].starts_with("eye")) eye_ids.insert(static_cast<float>(o + 1));
