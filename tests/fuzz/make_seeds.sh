@@ -41,6 +41,20 @@ rig = "rig.json"
 motion_blur = 0.5
 motion_blur_samples = 4
 TOML
+cat > "$out/scene/audio_driven.toml" << 'TOML'
+# Every [animation] key of an audio-driven scene (a seed for fuzz_scene).
+[head]
+rig = "rig.json"
+[animation]
+audio = "speech.wav"
+model = "model"
+text = "Map the mouth."
+language = "en"
+adapt = "off"
+eyes = false
+brows = false
+seed = 7
+TOML
 
 # The header and the first 6 frames, NumFrames and OrigNumFrames set to match.
 python3 - "$work/c/markers/$utt.trc" "$out/trc/$utt.trc" << 'PY'
