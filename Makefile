@@ -23,10 +23,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The demo needs the renderer and the small tool that crops its contact sheet to the head:
-# build only those (make test builds the rest).
+# The demo needs only the renderer: build only that (make test builds the rest).
 demo: configure
-	@cmake --build $(BUILD_DIR) -j $(JOBS) --target speechface look_stats
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target speechface
 	@bash tools/run-demo.sh $(SPEECHFACE)
 
 test: build

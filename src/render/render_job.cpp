@@ -19,6 +19,7 @@
 #include "render/cryptomatte.h"
 #include "render/framing.h"
 #include "render/frame_writer.h"
+#include "render/contact_sheet.h"
 #include "render/preview_writer.h"
 #include "head/head_loader.h"
 #include "scene/animation.h"
@@ -116,14 +117,26 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   // The movie of exactly the frames this job covers (rendered, or read back when resumed).
   // Only for the scene's whole range: a farm chunk or a --frames excerpt would otherwise
   // overwrite the movie with a piece of it (the farm makes its preview once, after the chunks).
+  // The contact sheet likewise.
   std::unique_ptr<PreviewWriter> preview;
+  std::unique_ptr<ContactSheet> sheet;
   const bool whole_range = first == scene.output.first_frame && last == scene_last;
-  if (!scene.output.preview.empty() && !whole_range && !options.quiet)
-    std::fprintf(stderr, "render: no preview for frames %d-%d, a part of the scene's %d-%d\n", first, last,
-                 scene.output.first_frame, scene_last);
+  const bool wants_previews = !scene.output.preview.empty() || !scene.output.contact_sheet.empty();
+  if (wants_previews && !whole_range && !options.quiet)
+    std::fprintf(stderr, "render: no preview or contact sheet for frames %d-%d, a part of the scene's %d-%d\n", first,
+                 last, scene.output.first_frame, scene_last);
+  if (wants_previews && whole_range && !renderer.layout().has(Aov::beauty))
+    throw Error(scene.file.string() + ": [output] preview and contact_sheet need the beauty among the aovs");
+  if (!scene.output.contact_sheet.empty() && whole_range) {
+    ContactSheetOptions o;
+    o.every = scene.output.contact_sheet_every;
+    o.columns = scene.output.contact_sheet_columns;
+    o.tile_width = scene.output.contact_sheet_tile_width;
+    const std::string coverage = renderer.layout().has(Aov::id) ? channel_name("id", scene.output.channel_names) : "";
+    sheet = std::make_unique<ContactSheet>(scene.output.contact_sheet, scene.render.width, scene.render.height, o,
+                                           channel_name("R", scene.output.channel_names), coverage);
+  }
   if (!scene.output.preview.empty() && whole_range) {
-    if (!renderer.layout().has(Aov::beauty))
-      throw Error(scene.file.string() + ": [output] preview needs the beauty among the aovs");
     preview = std::make_unique<PreviewWriter>(scene.output.preview, scene.render.width, scene.render.height,
                                               scene.output.fps, scene.animation.audio,
                                               channel_name("R", scene.output.channel_names));
@@ -140,7 +153,11 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     }
     const fs::path path = folder / scene::frame_file_name(scene.output.pattern, frame);
     if (options.resume && fs::exists(path)) {
-      if (preview) preview->add(read_image(path));
+      if (preview || sheet) {
+        const Image resumed = read_image(path);
+        if (preview) preview->add(resumed);
+        if (sheet) sheet->add(resumed);
+      }
       ++result.skipped;
       progress.advance(1, "skipped " + path.filename().string());
       continue;
@@ -192,12 +209,14 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                   {"camera:fov_vertical_degrees", camera.fov_y_degrees}};
     image.channels = channel_names;
     if (preview) preview->add(image);
+    if (sheet) sheet->add(image);
     writer.submit(path, std::move(image), exr);
     ++result.rendered;
     if (!options.quiet) progress.advance(1);
   }
   writer.finish();
   if (preview) preview->finish();
+  if (sheet) sheet->finish();
   progress.finish();
   if (result.rendered > 0) {
     const double n = result.rendered;

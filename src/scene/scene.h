@@ -98,6 +98,12 @@ struct OutputSettings {
   std::string channel_names = "speechface";  // or "blender" (render/aov_layout.h)
   bool multipart = false;                     // one EXR part per AOV group
   std::filesystem::path preview;              // an sRGB H.264 movie of the frames; empty: none
+  // A PNG of every contact_sheet_every-th frame's beauty, cropped to the head, in rows of
+  // contact_sheet_columns tiles contact_sheet_tile_width wide (render/contact_sheet.h).
+  std::filesystem::path contact_sheet;
+  int contact_sheet_every = 10;
+  int contact_sheet_columns = 5;
+  int contact_sheet_tile_width = 320;
 };
 
 struct HeadSettings {

@@ -244,6 +244,10 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     o.channel_names = f.choice("channel_names", o.channel_names, {"speechface", "blender"});
     o.multipart = f.choice("layout", "single", {"single", "multipart"}) == "multipart";
     o.preview = f.path("preview");
+    o.contact_sheet = f.path("contact_sheet");
+    o.contact_sheet_every = f.integer("contact_sheet_every", o.contact_sheet_every, 1, 100000);
+    o.contact_sheet_columns = f.integer("contact_sheet_columns", o.contact_sheet_columns, 1, 100);
+    o.contact_sheet_tile_width = f.integer("contact_sheet_tile_width", o.contact_sheet_tile_width, 16, 4096);
     f.finish();
   } else {
     scene.output.folder = path.parent_path() / "out";

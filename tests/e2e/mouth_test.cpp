@@ -201,7 +201,8 @@ scene::Scene demo_still(const fs::path& folder, int width, int height, std::vect
   scene::Scene scene = scene::load_scene(kSource / "scenes/demo.toml");
   scene.animation.audio.clear();
   scene.animation.file.clear();
-  scene.output.preview.clear();  // a still: no movie
+  scene.output.preview.clear();  // a still: no movie, no contact sheet
+  scene.output.contact_sheet.clear();
   scene.output.folder = folder;
   scene.render.width = width;
   scene.render.height = height;

@@ -35,6 +35,11 @@ height = 48
 aovs = ["beauty", "Z", "N", "albedo", "id", "cryptomatte", "motion"]
 channel_names = "blender"
 layout = "multipart"
+preview = "preview.mp4"
+contact_sheet = "sheet.png"
+contact_sheet_every = 3
+contact_sheet_columns = 4
+contact_sheet_tile_width = 200
 [head]
 rig = "rig.json"
 [render]

@@ -3,6 +3,7 @@
 // the screen motion of tracked vertices of a jaw opening at a known rate.
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -10,6 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "core/file.h"
 #include "core/subprocess.h"
 #include "fixtures/makehuman_rig.h"
 #include "head/head_loader.h"
@@ -44,6 +46,7 @@ class RigOnDisk : public ::testing::Test {
 class Cryptomatte : public RigOnDisk {};
 class ChannelNames : public RigOnDisk {};
 class Preview : public RigOnDisk {};
+class ContactSheet : public RigOnDisk {};
 
 TEST_F(Cryptomatte, MattesFromTheManifestCoverEveryPixelOnce) {
   // Jaw open: the teeth show through the lips, whose antialiased edges mix objects.
@@ -391,6 +394,79 @@ TEST_F(Preview, TheMovieHoldsEveryFrameAsRendered) {
     EXPECT_NE(std::string(e.what()).find("movie.mp4"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(fs::is_regular_file(dir.path() / "movie.mp4"));
+}
+
+// [output] contact_sheet: every 2nd frame, cropped to the box the id AOV covers (plus a
+// margin), 32 px tiles, 2 across; the same from a resumed render; none for an excerpt.
+TEST_F(ContactSheet, TilesEveryNthFrameCroppedToTheHead) {
+  std::ofstream(dir.path() / "jaw.json")
+      << R"({"format": "speechface-anim", "version": 1, "fps": 10, "components": 2, "frames": [)"
+      << R"({"weights": [0.3, 0.0], "jaw_degrees": 0}, {"weights": [0.3, 0.0], "jaw_degrees": 25}]})";
+  const std::string lines = "fps = 10\nlast_frame = 5\naovs = [\"beauty\", \"id\"]\ncontact_sheet = \"sheet.png\"\n"
+                            "contact_sheet_every = 2\ncontact_sheet_columns = 2\ncontact_sheet_tile_width = 32\n"
+                            "[animation]\nfile = \"jaw.json\"\n";
+  render_still(dir.path(), "sheet", lines);
+  const fs::path sheet = dir.path() / "sheet.png";
+  ASSERT_TRUE(fs::is_regular_file(sheet));
+  // The box the head covers in frames 0, 2 and 4, and the tile size it gives.
+  int x0 = 64, y0 = 48, x1 = -1, y1 = -1;
+  std::vector<render::Image> kept;
+  for (int f : {0, 2, 4}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.exr", f);
+    kept.push_back(render::read_image(dir.path() / "sheet" / name));
+    const render::Image& im = kept.back();
+    const int id = im.channel_index("id");
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x)
+        if (im.at(x, y, id) > 0) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  }
+  ASSERT_GE(x1, x0) << "the head is in the frames";
+  const int margin = static_cast<int>(std::lround(0.06 * std::max(x1 - x0 + 1, y1 - y0 + 1)));
+  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin), x1 = std::min(63, x1 + margin), y1 = std::min(47, y1 + margin);
+  const int tile_h = static_cast<int>(std::lround(32.0 * (y1 - y0 + 1) / (x1 - x0 + 1)));
+  OIIO::ImageBuf png(sheet.string());
+  ASSERT_TRUE(png.read()) << png.geterror();
+  EXPECT_EQ(png.spec().width, 64);
+  EXPECT_EQ(png.spec().height, 2 * tile_h) << "three tiles in rows of two";
+  EXPECT_EQ(png.spec().nchannels, 3);
+  // Each tile's mean colour is its frame's crop's, in 8-bit sRGB.
+  for (int t = 0; t < 3; ++t) {
+    const render::Image& im = kept[static_cast<size_t>(t)];
+    const int r = im.channel_index("R");
+    for (int c = 0; c < 3; ++c) {
+      double want = 0, got = 0;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) want += render::srgb8(im.at(x, y, r + c));
+      want /= (x1 - x0 + 1) * (y1 - y0 + 1);
+      for (int y = 0; y < tile_h; ++y)
+        for (int x = 0; x < 32; ++x) {
+          float px[3];
+          png.getpixel((t % 2) * 32 + x, (t / 2) * tile_h + y, px, 3);
+          got += px[c] * 255.0;
+        }
+      got /= 32 * tile_h;
+      EXPECT_NEAR(got, want, 4.0) << "tile " << t << " channel " << c;
+    }
+  }
+  float empty[3];
+  png.getpixel(48, tile_h + tile_h / 2, empty, 3);
+  EXPECT_EQ(empty[0] + empty[1] + empty[2], 0.0f) << "the fourth place is black";
+
+  // Resumed (every frame on disk): the same sheet, byte for byte.
+  const std::string first = read_file(sheet, "the contact sheet");
+  render::RenderJobOptions resume;
+  resume.quiet = true;
+  resume.resume = true;
+  render::run_render_job(scene::load_scene(dir.path() / "sheet.toml"), resume);
+  EXPECT_TRUE(read_file(sheet, "the contact sheet") == first) << "a resumed job's sheet differs";
+  // An excerpt makes none.
+  fs::remove(sheet);
+  render::RenderJobOptions part;
+  part.quiet = true;
+  part.first_frame = 1, part.last_frame = 2;
+  render::run_render_job(scene::load_scene(dir.path() / "sheet.toml"), part);
+  EXPECT_FALSE(fs::exists(sheet));
 }
 
 }  // namespace
