@@ -17,10 +17,6 @@ constexpr double kPi = 3.14159265358979323846;
 // sequence, Carpenter 1988).
 constexpr double kMinFixation = 0.4, kMeanExtraFixation = 1.1;
 constexpr double kGazeYawRange = 5.0, kGazePitchRange = 2.5;
-// The upper lid follows vertical gaze about one to one (Becker & Fuchs 1988); from its rest
-// height to shut it travels about 50 deg of the eyeball's arc, so looking down by p deg
-// lowers it by p / 50 of a blink. Looking up leaves it at rest (the rig has no raise shape).
-constexpr double kLidTravelDegrees = 50.0;
 
 using Random = SeededRandom;
 

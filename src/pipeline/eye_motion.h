@@ -24,6 +24,12 @@ inline constexpr double kMinBlinkInterval = 0.8, kMaxBlinkInterval = 5.5;
 // (the up phase slower than the down phase: Evinger, Manning & Sibony 1991).
 inline constexpr double kBlinkClosing = 0.08, kBlinkShut = 0.02, kBlinkOpening = 0.16;
 
+// The upper lid follows vertical gaze about one to one (Becker & Fuchs 1988); from its rest
+// height to shut it travels about 50 deg of the eyeball's arc, so looking down by p deg
+// lowers it by p / kLidTravelDegrees of a blink. Looking up leaves it at rest (the rig has no
+// raise shape).
+inline constexpr double kLidTravelDegrees = 50.0;
+
 // The moments the lids are fully shut, seconds from the start, for `duration_s` of animation
 // at `fps` (each snapped to a frame time, so every blink has one frame with the eyes shut).
 std::vector<double> blink_times(double duration_s, double fps, const EyeMotionOptions& options);

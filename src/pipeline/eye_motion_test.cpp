@@ -23,7 +23,7 @@ TEST(EyeMotion, TheEyesCloseEverySixSecondsAndReopenWithin300Ms) {
       // The lid beyond what the gaze asks of it (lids follow a downward gaze).
       auto blink_part = [&](size_t n) {
         const double pitch_deg = -a.frames[n].eyes.gaze_pitch_radians * 180.0 / 3.14159265358979;
-        const double follow = std::clamp(pitch_deg / 50.0, 0.0, 1.0);
+        const double follow = std::clamp(pitch_deg / kLidTravelDegrees, 0.0, 1.0);
         return (a.frames[n].eyes.blink_left - follow) / (1.0 - follow);
       };
       double last_shut = 0.0;
