@@ -33,7 +33,16 @@ struct AnimateArgs {
   bool word_pauses = pipeline::kDefaultWordPauses;
   pipeline::EyeMotionOptions eyes;
   bool brows = true;
+  bool trust_script = false;
 };
+
+// With --trust-script a mismatching script is animated anyway; say where it parts.
+void warn_if_the_script_was_trusted(const fs::path& out, const pipeline::AnimationResult& result) {
+  if (result.source == "script" && !result.script_check.matches)
+    std::fprintf(stderr, "animate: warning: %s: the script does not match the audio from %.2f s on; aligned to it anyway "
+                 "(trusted)\n", out.c_str(), result.script_check.break_time_s >= 0 ? result.script_check.break_time_s
+                                                                                     : result.script_check.worst_window_s);
+}
 
 void animate(const AnimateArgs& a) {
   const pipeline::SpeechFaceModel model = pipeline::load_model(a.model);
@@ -44,16 +53,18 @@ void animate(const AnimateArgs& a) {
   options.eyes = a.eyes;
   options.brows.enabled = a.brows;
   options.brows.seed = a.eyes.seed;
+  options.script_check.refuse = !a.trust_script;
   if (!a.text.empty() || !a.text_file.empty())
     options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses);
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
+  warn_if_the_script_was_trusted(a.out, result);
   pipeline::write_animation(a.out, result, a.format);
   const auto& c = result.synthesis.level_counts;
   std::printf("%s: %zu frames at %g fps (%.2f s), method %s, %s; 100 Hz lookups: %d psv, %d sv, %d v, %d fallback\n",
               a.out.c_str(), result.animation.frames.size(), a.fps, result.duration_s, face::to_string(result.method),
               result.source.c_str(), c[0], c[1], c[2], c[3]);
   if (!result.adaptation.empty()) std::printf("%s: speaker adaptation: %s\n", a.out.c_str(), result.adaptation.c_str());
-  if (options.script_phones)
+  if (options.script_phones && result.script_check.matches)
     std::printf("%s: script matches the audio (worst 0.5 s window: median %.2f nats/frame below recognition)\n",
                 a.out.c_str(), result.script_check.worst_gap);
 }
@@ -75,18 +86,12 @@ std::vector<std::string> script_phones(const std::string& text, const fs::path& 
   }
 }
 
-void animate_speech(const fs::path& wav, const fs::path& model, const std::string& method, double fps,
-                    const fs::path& out, const std::string& script, const std::string& language,
-                    const std::string& adapt, const pipeline::EyeMotionOptions& eyes,
-                    const pipeline::BrowMotionOptions& brows) {
-  pipeline::AnimateOptions options;
-  options.eyes = eyes;
-  options.brows = brows;
-  options.method = method;
-  options.fps = fps;
-  options.speaker.adaptation = pipeline::parse_adaptation(adapt.empty() ? pipeline::kDefaultAdaptation : adapt);
+void animate_speech(const fs::path& wav, const fs::path& model, const fs::path& out, pipeline::AnimateOptions options,
+                    const std::string& script, const std::string& language) {
   if (!script.empty()) options.script_phones = pipeline::phones_of_text(script, language, pipeline::kDefaultWordPauses);
-  pipeline::write_animation(out, pipeline::animate_file(wav, pipeline::load_model(model), options));
+  const pipeline::AnimationResult result = pipeline::animate_file(wav, pipeline::load_model(model), options);
+  warn_if_the_script_was_trusted(out, result);
+  pipeline::write_animation(out, result);
 }
 
 scene::Scene load_render_scene(const fs::path& path) {
@@ -103,14 +108,16 @@ bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse
   scene.animation.file = folder / "animation.json";
   if (reuse && fs::exists(scene.animation.file)) return false;
   const scene::AnimationSettings& a = scene.animation;
-  pipeline::EyeMotionOptions eyes;
-  eyes.enabled = a.eyes;
-  eyes.seed = a.seed;
-  pipeline::BrowMotionOptions brows;
-  brows.enabled = a.brows;
-  brows.seed = a.seed;
-  animate_speech(a.audio, a.model, a.method, scene.output.fps, a.file, script_text(a.text, a.text_file), a.language,
-                 a.adapt, eyes, brows);
+  pipeline::AnimateOptions options;
+  options.method = a.method;
+  options.fps = scene.output.fps;
+  options.speaker.adaptation = pipeline::parse_adaptation(a.adapt.empty() ? pipeline::kDefaultAdaptation : a.adapt);
+  options.eyes.enabled = a.eyes;
+  options.eyes.seed = a.seed;
+  options.brows.enabled = a.brows;
+  options.brows.seed = a.seed;
+  options.script_check.refuse = !a.trust_script;
+  animate_speech(a.audio, a.model, a.file, options, script_text(a.text, a.text_file), a.language);
   return true;
 }
 
@@ -130,6 +137,8 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("--text-file", a->text_file, "The script from a UTF-8 text file");
   cmd->add_option("--lang", a->language, "Language of the script (en, ja)")->check(CLI::IsMember({"en", "ja"}))
       ->capture_default_str();
+  cmd->add_flag("--trust-script", a->trust_script,
+                "With a script: align to it even where the check says it does not match the audio (a warning, not an error)");
   cmd->add_flag("--word-pauses,!--no-word-pauses", a->word_pauses,
                 "With a script: allow a short pause between any two words, not only at punctuation (default on)");
   cmd->add_option("--adapt", a->adapt,

@@ -4,8 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/brow_motion.h"
-#include "pipeline/eye_motion.h"
+#include "pipeline/animate.h"
 #include "scene/scene.h"
 
 namespace speechface::app {
@@ -14,12 +13,11 @@ namespace speechface::app {
 // [animation] method name, against face/synthesis.h's registry (error at its file:line).
 scene::Scene load_render_scene(const std::filesystem::path& path);
 
-// `speechface animate`: speech in `wav` -> an ANIM file at `fps` (what audio-driven
-// scenes run before they render). `script`: the text when known (forced alignment).
-void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model, const std::string& method,
-                    double fps, const std::filesystem::path& out, const std::string& script = "",
-                    const std::string& language = "en", const std::string& adapt = "",
-                    const pipeline::EyeMotionOptions& eyes = {}, const pipeline::BrowMotionOptions& brows = {});
+// `speechface animate`: speech in `wav` -> an ANIM file (what audio-driven scenes run
+// before they render). `script`: the text when known (forced alignment), in `language`.
+void animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model,
+                    const std::filesystem::path& out, pipeline::AnimateOptions options, const std::string& script = "",
+                    const std::string& language = "en");
 
 // An audio-driven scene's animation, made once into FOLDER/animation.json at the scene's fps
 // (frame n = time n / fps) and set as the scene's animation file; with `reuse`, an existing

@@ -47,6 +47,7 @@ struct AlignOptions {
   fs::path text_file;
   std::string language = "en";
   bool word_pauses = pipeline::kDefaultWordPauses;
+  bool trust_script = false;
 };
 
 struct RecognizeOptions {
@@ -166,10 +167,16 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   const audio::RecordingFeatures speech = audio::read_features(wav);
   pipeline::ScriptAlignment aligned;
   try {
-    aligned = pipeline::align_script(model, speech.features, phones);
+    pipeline::ScriptCheckOptions check;
+    check.refuse = !o.trust_script;
+    aligned = pipeline::align_script(model, speech.features, phones, check);
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }
+  if (!aligned.check.matches)
+    std::fprintf(stderr, "hmm align: warning: %s: the script does not match the audio from %.2f s on; aligned to it "
+                 "anyway (--trust-script)\n", wav.c_str(),
+                 aligned.check.break_time_s >= 0 ? aligned.check.break_time_s : aligned.check.worst_window_s);
   const fs::path lab = o.out / (wav.stem().string() + ".lab");
   hmm::write_htk_lab(lab, state_labels(model.hmms, aligned.path, o.level == "state"));
   std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", lab.c_str(),
@@ -252,6 +259,8 @@ void add_hmm_commands(CLI::App& hmm) {
   align_cmd->add_option("--lang", a->language, "Language of the script (en, ja)")
       ->check(CLI::IsMember({"en", "ja"}))
       ->capture_default_str();
+  align_cmd->add_flag("--trust-script", a->trust_script,
+                      "With --text: write the alignment even where the check says the script does not match (a warning)");
   align_cmd->add_flag("--word-pauses,!--no-word-pauses", a->word_pauses,
                       "Allow a short pause between any two words, not only at punctuation (default on)");
   align_cmd->add_option("wav", a->wavs, "With --text: the recording")->check(CLI::ExistingFile);

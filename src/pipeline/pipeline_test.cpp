@@ -174,6 +174,19 @@ TEST_F(PipelineTest, AWrongScriptIsRefusedWithTheTimeWhereItBreaks) {
   EXPECT_NE(message.find(corpus_->wav(utt).string()), std::string::npos) << message;
 }
 
+TEST_F(PipelineTest, ATrustedWrongScriptIsAlignedAndMarkedAsNotMatching) {
+  const std::string utt = corpus_->test.back();
+  AnimateOptions options;
+  options.script_phones = phones_of_text("zoo, zoo, zoo, zoo, zoo, zoo", "en");
+  options.script_check.refuse = false;
+  const AnimationResult r = animate_file(corpus_->wav(utt), *model_, options);
+  EXPECT_EQ(r.source, "script");
+  EXPECT_FALSE(r.script_check.matches);
+  bool says_zoo = false;
+  for (const face::FrameDebug& f : r.synthesis.track) says_zoo = says_zoo || f.phone == "Z" || f.phone == "UW";
+  EXPECT_TRUE(says_zoo) << "the animation follows the trusted script";
+}
+
 TEST(Script, EmptyOrUnpronounceableTextIsAnError) {
   EXPECT_NE(testing::error_message([] { phones_of_text("  \n", "en"); }).find("empty"), std::string::npos);
   const std::string dots = testing::error_message([] { phones_of_text("...", "en"); });

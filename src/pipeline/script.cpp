@@ -97,7 +97,7 @@ ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf
   ScriptCheckOptions limits = options;
   if (!out.mllr.adapted) limits.max_mean_gap = std::numeric_limits<double>::infinity();
   out.check = check_script(*set, features, out.path.frames, recognised, limits);
-  if (!out.check.matches) {
+  if (!out.check.matches && options.refuse) {
     // Where they part: the first window over its limit, else (a mismatch spread thinly
     // over a short clip) the worst window.
     char why[320];

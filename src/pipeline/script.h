@@ -53,6 +53,9 @@ struct ScriptCheckOptions {
   // below it the unadapted model checks.
   bool adapt = true;
   hmm::AdaptationOptions mllr;
+  // False: a script the check doubts is aligned anyway and ScriptCheck::matches says so (for
+  // a user who knows the script is right: `--trust-script`); true: it is an Error.
+  bool refuse = true;
 };
 
 struct ScriptCheck {
@@ -77,7 +80,7 @@ struct ScriptAlignment {
 // Force-aligns `features` to `script` (phones_of_text; its pauses are dropped where the set
 // has no pause model) after adapting to the speaker (options.adapt), then checks the path
 // against free recognition with the same model. A script that does not match throws Error
-// saying from what time on and by how much.
+// saying from what time on and by how much (unless !options.refuse).
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                              std::vector<std::string> script, const ScriptCheckOptions& options = {});
 

@@ -125,6 +125,7 @@ struct AnimationSettings {
   std::string adapt;  // speaker adaptation (pipeline/speaker.h names); empty: the default
   bool eyes = true;        // audio-driven: blinks and gaze shifts (pipeline/eye_motion.h)
   bool brows = true;       // audio-driven: brow raises on pitch accents (pipeline/brow_motion.h)
+  bool trust_script = false;  // with a script: align to it even where the mismatch check doubts it
   std::uint64_t seed = 1;  // ... and their seed
   FaceState constant;          // used when `file` is empty
 };

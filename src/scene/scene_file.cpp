@@ -341,6 +341,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     if (t->contains("adapt")) scene.animation.adapt = f.choice("adapt", "", {"off", "vtln", "mllr", "on"});
     scene.animation.eyes = f.boolean("eyes", true);
     scene.animation.brows = f.boolean("brows", true);
+    scene.animation.trust_script = f.boolean("trust_script", false);
     scene.animation.seed = static_cast<std::uint64_t>(f.integer("seed", 1, 0, 2147483647));
     for (const char* key : {"eyes", "brows", "seed"})
       if (t->contains(key) && scene.animation.audio.empty())
@@ -349,6 +350,8 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
                "carries its own");
     if (!scene.animation.text.empty() && !scene.animation.text_file.empty())
       f.fail(*t->get("text_file"), "text_file", "give text or text_file, not both");
+    if (t->contains("trust_script") && scene.animation.text.empty() && scene.animation.text_file.empty())
+      f.fail(*t->get("trust_script"), "trust_script", "trust_script is about a script: give text or text_file too");
     if ((!scene.animation.text.empty() || !scene.animation.text_file.empty()) && scene.animation.audio.empty())
       f.fail(*t->get(scene.animation.text.empty() ? "text_file" : "text"), "text", "a script needs audio = \"WAV\" to align it to");
     if (!scene.animation.audio.empty() && scene.animation.model.empty())

@@ -167,6 +167,9 @@ TEST(SceneFile, BrowsAreSwitchableAndOnlyForAudioDrivenScenes) {
   const std::string e = error_of("[head]\nrig = \"x\"\n[animation]\nfile = \"a.json\"\nbrows = false\n");
   EXPECT_NE(e.find("brows"), std::string::npos) << e;
   EXPECT_NE(e.find("audio-driven"), std::string::npos) << e;
+  EXPECT_TRUE(parse_scene(audio + "text = \"Map the mouth.\"\ntrust_script = true\n", "/scenes/x.toml").animation.trust_script);
+  const std::string lone = error_of(audio + "trust_script = true\n");
+  EXPECT_NE(lone.find("trust_script is about a script"), std::string::npos) << lone;
 }
 
 }  // namespace speechface::scene

@@ -59,6 +59,7 @@ adapt = "off"
 eyes = false
 brows = false
 seed = 7
+trust_script = true
 TOML
 
 # The header and the first 6 frames, NumFrames and OrigNumFrames set to match.
