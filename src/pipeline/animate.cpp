@@ -36,7 +36,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   if (features.rows() > 0) {
     try {
       if (options.script_phones) {
-        // `--adapt off` turns the script path's supervised adaptation off too.
+        // `--adapt off` turns the script path's speaker adaptation off too.
         ScriptCheckOptions check = options.script_check;
         check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
         const ScriptAlignment aligned = align_script(model.phones, features, *options.script_phones, check);
