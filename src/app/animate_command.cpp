@@ -40,8 +40,7 @@ struct AnimateArgs {
 void warn_if_the_script_was_trusted(const fs::path& out, const pipeline::AnimationResult& result) {
   if (result.source == "script" && !result.script_check.matches)
     std::fprintf(stderr, "animate: warning: %s: the script does not match the audio from %.2f s on; aligned to it anyway "
-                 "(trusted)\n", out.c_str(), result.script_check.break_time_s >= 0 ? result.script_check.break_time_s
-                                                                                     : result.script_check.worst_window_s);
+                 "(trusted)\n", out.c_str(), result.script_check.parting_time_s());
 }
 
 void animate(const AnimateArgs& a) {

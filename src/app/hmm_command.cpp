@@ -175,8 +175,7 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   }
   if (!aligned.check.matches)
     std::fprintf(stderr, "hmm align: warning: %s: the script does not match the audio from %.2f s on; aligned to it "
-                 "anyway (--trust-script)\n", wav.c_str(),
-                 aligned.check.break_time_s >= 0 ? aligned.check.break_time_s : aligned.check.worst_window_s);
+                 "anyway (--trust-script)\n", wav.c_str(), aligned.check.parting_time_s());
   const fs::path lab = o.out / (wav.stem().string() + ".lab");
   hmm::write_htk_lab(lab, state_labels(model.hmms, aligned.path, o.level == "state"));
   std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", lab.c_str(),

@@ -98,17 +98,15 @@ ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf
   if (!out.mllr.adapted) limits.max_mean_gap = std::numeric_limits<double>::infinity();
   out.check = check_script(*set, features, out.path.frames, recognised, limits);
   if (!out.check.matches && options.refuse) {
-    // Where they part: the first window over its limit, else (a mismatch spread thinly
-    // over a short clip) the worst window.
     char why[320];
     if (out.check.break_time_s >= 0) {
       std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
                     "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
-                    out.check.break_time_s, out.check.worst_gap, options.max_window_gap);
+                    out.check.parting_time_s(), out.check.worst_gap, options.max_window_gap);
     } else {
       std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (over the whole clip the "
                     "aligned path is %.2f nats per frame below free recognition; matching speech stays below %.1f)",
-                    out.check.worst_window_s, out.check.mean_gap, options.max_mean_gap);
+                    out.check.parting_time_s(), out.check.mean_gap, options.max_mean_gap);
     }
     throw Error(why);
   }

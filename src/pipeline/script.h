@@ -64,6 +64,10 @@ struct ScriptCheck {
   double worst_gap = 0;      // of the worst window
   double worst_window_s = 0; // where the worst window starts
   double break_time_s = -1;  // start of the first window over the limit; < 0 when none
+
+  // Where audio and script part: the first window over its limit, else (a mismatch spread
+  // too thinly for any window, caught by the mean) the worst window.
+  double parting_time_s() const { return break_time_s >= 0 ? break_time_s : worst_window_s; }
 };
 
 // `aligned` and `recognised`: the state per frame of the same features.
