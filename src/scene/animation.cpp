@@ -184,11 +184,11 @@ const std::vector<std::string>& eye_channel_names() {
 }
 
 float shape_share(const FaceState& face, const std::string& shape_name) {
-  if (shape_name == "blink_left") return face.eyes.blink_left;
-  if (shape_name == "blink_right") return face.eyes.blink_right;
-  if (shape_name == "brow_raise_left") return face.eyes.brow_raise_left;
-  if (shape_name == "brow_raise_right") return face.eyes.brow_raise_right;
-  return 0.0f;
+  // A shape is driven by the channel of its name that is a share (0..1, unscaled): the lids'
+  // and the brows', not the gaze angles.
+  const EyeChannel* c = find_eye_channel(shape_name);
+  if (!c || c->file_per_unit != 1.0 || c->lo != 0 || c->hi != 1) return 0.0f;
+  return face.eyes.*(c->field);
 }
 
 glm::vec3 gaze_direction(const EyeState& eyes) {

@@ -119,9 +119,9 @@ TEST(Animation, EyeChannelsRoundTripAndAreChecked) {
     EXPECT_FLOAT_EQ(b.frames[2].eyes.brow_raise_right, 0.3f) << name;
     EXPECT_FLOAT_EQ(shape_share(b.frames[2], "brow_raise_left"), 0.4f) << name;
     EXPECT_NEAR(b.frames[2].jaw_radians, 0.2f, 1e-6f) << name;
-    EXPECT_FLOAT_EQ(b.frames[2].eyes.brow_raise_left, 0.4f) << name;
-    EXPECT_FLOAT_EQ(b.frames[2].eyes.brow_raise_right, 0.3f) << name;
-    EXPECT_FLOAT_EQ(shape_share(b.frames[2], "brow_raise_left"), 0.4f) << name;
+    EXPECT_FLOAT_EQ(shape_share(b.frames[1], "blink_right"), 0.5f) << name;
+    EXPECT_EQ(shape_share(b.frames[1], "gaze_yaw_degrees"), 0.0f) << "an angle drives no shape";
+    EXPECT_EQ(shape_share(b.frames[1], "smile"), 0.0f) << "no channel of that name";
   }
   EXPECT_FLOAT_EQ(a.at_time(0.02).eyes.blink_left, 0.5f);  // half-way between frames 0 and 1
   EXPECT_FLOAT_EQ(sample().at_time(0.02).eyes.blink_left, 0.0f);
