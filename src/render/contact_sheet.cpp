@@ -33,9 +33,9 @@ ContactSheet::ContactSheet(std::filesystem::path path, int width, int height, co
 void ContactSheet::add(const Image& frame) {
   const bool keep = seen_++ % options_.every == 0;
   if (!keep) return;
-  const std::string stem = red_.substr(0, red_.size() - 1);
-  const int r = frame.channel_index(red_), g = frame.channel_index(stem + "G"), b = frame.channel_index(stem + "B"),
-            a = frame.channel_index(coverage_.empty() ? stem + "A" : coverage_);
+  const int r = frame.channel_index(red_), g = frame.channel_index(beauty_channel(red_, 'G')),
+            b = frame.channel_index(beauty_channel(red_, 'B')),
+            a = frame.channel_index(coverage_.empty() ? beauty_channel(red_, 'A') : coverage_);
   if (r < 0 || g < 0 || b < 0 || frame.width != width_ || frame.height != height_)
     throw Error(path_.string() + ": the contact sheet needs every frame's beauty at " + std::to_string(width_) + "x" +
                 std::to_string(height_));

@@ -14,6 +14,8 @@ unsigned char srgb8(float linear) {
   return static_cast<unsigned char>(std::lround(s * 255.0f));
 }
 
+std::string beauty_channel(const std::string& red, char letter) { return red.substr(0, red.size() - 1) + letter; }
+
 PreviewWriter::PreviewWriter(const std::filesystem::path& path, int width, int height, double fps,
                              const std::filesystem::path& audio, const std::string& red)
     : path_(path), width_(width), height_(height), red_(red), file_(path) {
@@ -31,9 +33,8 @@ PreviewWriter::PreviewWriter(const std::filesystem::path& path, int width, int h
 }
 
 void PreviewWriter::add(const Image& frame) {
-  // Green and blue are named as red is, with G or B for its last letter (R, ViewLayer.Combined.R).
-  const std::string stem = red_.substr(0, red_.size() - 1);
-  const int r = frame.channel_index(red_), g = frame.channel_index(stem + "G"), b = frame.channel_index(stem + "B");
+  const int r = frame.channel_index(red_), g = frame.channel_index(beauty_channel(red_, 'G')),
+            b = frame.channel_index(beauty_channel(red_, 'B'));
   if (r < 0 || g < 0 || b < 0 || frame.width != width_ || frame.height != height_)
     throw Error(path_.string() + ": the preview needs every frame's beauty at " + std::to_string(width_) + "x" +
                 std::to_string(height_));

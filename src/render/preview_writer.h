@@ -5,6 +5,7 @@
 #pragma once
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "core/atomic_file.h"
 #include "core/subprocess.h"
@@ -36,5 +37,9 @@ class PreviewWriter {
 
 // Linear [0, 1] -> 8-bit sRGB (IEC 61966-2-1), clamped.
 unsigned char srgb8(float linear);
+
+// The beauty's channel named as `red` is with `letter` (G, B, A) for its last letter:
+// "R" -> "G", "ViewLayer.Combined.R" -> "ViewLayer.Combined.G".
+std::string beauty_channel(const std::string& red, char letter);
 
 }  // namespace speechface::render
