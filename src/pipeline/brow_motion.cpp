@@ -7,16 +7,14 @@
 #include "audio/features.h"
 #include "audio/pitch.h"
 #include "core/seeded_random.h"
+#include "pipeline/motion_curves.h"
 
 namespace speechface::pipeline {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinSemitones = 2.0, kMaxSemitones = 9.0;
 constexpr int kPeakRadius = 15;  // frames (150 ms): an accent is the highest F0 this near
-
-double ease(double x) { return 0.5 - 0.5 * std::cos(kPi * std::clamp(x, 0.0, 1.0)); }
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -41,9 +39,9 @@ std::vector<double> frame_db(std::span<const float> samples, std::size_t frames)
 double raise_at(const BrowRaise& r, double t) {
   const double d = t - r.peak_s;
   if (d <= -kBrowRise || d >= kBrowHold + kBrowFall) return 0.0;
-  if (d < 0.0) return r.height * ease((d + kBrowRise) / kBrowRise);
+  if (d < 0.0) return r.height * ease_in_out((d + kBrowRise) / kBrowRise);
   if (d <= kBrowHold) return r.height;
-  return r.height * (1.0 - ease((d - kBrowHold) / kBrowFall));
+  return r.height * (1.0 - ease_in_out((d - kBrowHold) / kBrowFall));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/seeded_random.h"
+#include "pipeline/motion_curves.h"
 
 namespace speechface::pipeline {
 
@@ -20,15 +21,13 @@ constexpr double kGazeYawRange = 5.0, kGazePitchRange = 2.5;
 
 using Random = SeededRandom;
 
-double ease(double x) { return 0.5 - 0.5 * std::cos(kPi * std::clamp(x, 0.0, 1.0)); }
-
 // The lid (0 open .. 1 shut) at time t of a blink whose shut phase starts at `shut`.
 double blink_lid(double t, double shut) {
   const double d = t - shut;
   if (d <= -kBlinkClosing || d >= kBlinkShut + kBlinkOpening) return 0.0;
-  if (d < 0.0) return ease((d + kBlinkClosing) / kBlinkClosing);
+  if (d < 0.0) return ease_in_out((d + kBlinkClosing) / kBlinkClosing);
   if (d <= kBlinkShut) return 1.0;
-  return 1.0 - ease((d - kBlinkShut) / kBlinkOpening);
+  return 1.0 - ease_in_out((d - kBlinkShut) / kBlinkOpening);
 }
 
 struct Fixation {
@@ -89,7 +88,7 @@ void add_eye_motion(scene::Animation& animation, const EyeMotionOptions& options
     if (fixation > 0) {  // still in the saccade to this fixation?
       const Fixation& from = gaze[fixation - 1];
       const double amplitude = std::hypot(yaw - from.yaw, pitch - from.pitch);
-      const double s = ease((t - gaze[fixation].start) / (0.021 + 0.0022 * amplitude));
+      const double s = ease_in_out((t - gaze[fixation].start) / (0.021 + 0.0022 * amplitude));
       yaw = from.yaw + s * (yaw - from.yaw);
       pitch = from.pitch + s * (pitch - from.pitch);
     }
