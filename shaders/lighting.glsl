@@ -20,10 +20,13 @@ float shadow_factor(vec3 p) {
   vec2 uv = c.xy * 0.5 + 0.5;
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || c.z > 1.0) return 1.0;
   vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
+  // Four bilinear depth comparisons half a texel either side of the point: a tent over
+  // 3x3 texels (a penumbra of about 0.7 mm on the default head), where nine lookups a
+  // texel apart spread over 4x4 at more than twice the cost on lavapipe.
   float lit = 0.0;
-  for (int y = -1; y <= 1; ++y)  // 3x3 PCF: soft edges at little cost
-    for (int x = -1; x <= 1; ++x) lit += textureLod(shadow_map, vec3(uv + vec2(x, y) * texel, c.z), 0.0);
-  return lit / 9.0;
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 2; ++x) lit += textureLod(shadow_map, vec3(uv + (vec2(x, y) - 0.5) * texel, c.z), 0.0);
+  return lit * 0.25;
 }
 
 // Linear, un-tone-mapped radiance leaving `p` towards the camera; `n` faces the viewer.
@@ -33,17 +36,19 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   vec3 f0 = vec3(m.params.x);
   float wrap = m.params.y;
 
-  vec3 colour;
-  if (frame.counts.y == 1u) {
+  vec3 colour = vec3(0.0);
+  for (uint i = 0u; i < once_if(frame.counts.y == 1u); ++i) {
     // Image-based: diffuse irradiance from the SH, and a rough stand-in for the
     // specular reflection (the irradiance seen along the mirror direction).
     float n_v0 = max(dot(n, v), 1e-4);
     vec3 F_env = fresnel(n_v0, f0) * (1.0 - roughness) * (1.0 - roughness);
     colour = (1.0 - F_env) * albedo * max(sh_irradiance(n), vec3(0.0)) / PI +
              F_env * max(sh_irradiance(reflect(-v, n)), vec3(0.0)) / PI;
-  } else {
-    colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
   }
+  if (frame.counts.y != 1u) colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
+  // The key light's shadow, looked up once (only the key casts one).
+  float key_shadow = 1.0;
+  for (uint i = 0u; i < once_if(frame.counts.z == 1u); ++i) key_shadow = shadow_factor(p + n * frame.ambient.w);
   for (uint i = 0; i < frame.counts.x; ++i) {
     Light light = frame.lights[i];
     vec3 l;
@@ -56,7 +61,7 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
       l = to_light * inversesqrt(dist2);
       radiance /= dist2;  // inverse-square falloff
     }
-    float shadow = light.colour.a > 0.5 ? shadow_factor(p) : 1.0;
+    float shadow = light.colour.a > 0.5 ? key_shadow : 1.0;
     float n_l_raw = dot(n, l);
     float n_l = max(n_l_raw, 0.0);
     // Wrap lighting: light bleeds past the terminator, tinted like blood under skin.

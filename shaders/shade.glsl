@@ -1,14 +1,18 @@
 // Shading pass, one invocation per pixel (compute): reads the triangles the visibility
-// pass's samples saw, shades each distinct one once at the pixel centre (as an MSAA
-// fragment stage would, with the same perspective-correct interpolation: the ray through
-// the centre meets the triangle's plane), weights it by its samples, and writes every
-// requested AOV straight into the frame's interleaved float layout (render/aov_layout.h).
+// pass's samples saw, shades each distinct sheet of surface among them once at the pixel
+// centre (with the perspective-correct interpolation an MSAA fragment stage uses: the ray
+// through the centre meets the triangle's plane), weights it by its samples, and writes
+// every requested AOV straight into the frame's interleaved float layout
+// (render/aov_layout.h).
 // The single-sample AOVs (Z, N, albedo, id, motion) take the surface under the pixel
 // centre, like a one-sample raster; Cryptomatte gets every object's coverage.
 // Included by shade.comp (multisampled visibility) and shade_single.comp (one sample).
-// 32 x 8: on lavapipe each workgroup has a fixed start-up cost; 8 x 8 groups made this
-// pass 25 % slower at 720p, 32 x 32 no faster than 32 x 8 (docs/benchmarks.md).
-layout(local_size_x = 32, local_size_y = 8) in;
+// One workgroup per covered screen tile (tiles.glsl; the rest get fill_background.comp).
+// 16 x 8: smaller tiles hug the head's outline closer, but each workgroup has a fixed
+// start-up cost on lavapipe: at 720p 16 x 8 and 16 x 4 were 5 % faster than 32 x 8, and
+// 8 x 8 slower (docs/benchmarks.md).
+#include "tiles.glsl"
+layout(local_size_x = 16, local_size_y = 8) in;
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
 layout(std430, binding = 1) readonly buffer Normals { vec4 nrm[]; };
@@ -17,20 +21,32 @@ layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_objec
 #include "shading.glsl"
 layout(std430, binding = 5) readonly buffer PreviousPositions { vec4 previous_pos[]; };
 layout(std430, binding = 6) writeonly buffer Pixels { float pixels[]; };
-layout(binding = 7) uniform sampler2DShadow shadow_map;
+layout(std430, binding = 7) readonly buffer TileLists { uint tile_lists[]; };
+layout(binding = 8) uniform sampler2DShadow shadow_map;
 #ifdef MULTISAMPLED
-layout(binding = 8) uniform sampler2DMS visibility;
+layout(binding = 9) uniform sampler2DMS visibility;
 #else
-layout(binding = 8) uniform sampler2D visibility;
+layout(binding = 9) uniform sampler2D visibility;
 #endif
 #include "lighting.glsl"
 
 layout(push_constant) uniform Params {
   vec4 background;  // what an uncovered sample holds (alpha 0 when transparent)
-  uvec4 size;       // x width, y height, z samples, w floats per pixel
-  ivec4 offsets0;   // first float of: beauty (4), Z (1), N (3), albedo (3); -1 absent
-  ivec4 offsets1;   // id (1), Cryptomatte (2 layers x 3 x rgba), motion (2); w unused
+  uvec4 size;       // x width, y height, z tiles across
 } params;
+
+// Fixed for the renderer's life, so the driver folds away what a render does not ask for:
+// the samples per pixel, the floats per pixel and the first float of each AOV in the
+// frame's layout (render/aov_layout.h; -1 absent). Cryptomatte is 2 layers x 3 x rgba.
+layout(constant_id = 0) const uint kSamples = 4u;
+layout(constant_id = 1) const uint kFloatsPerPixel = 4u;
+layout(constant_id = 2) const int kBeauty = 0;
+layout(constant_id = 3) const int kDepth = -1;
+layout(constant_id = 4) const int kNormal = -1;
+layout(constant_id = 5) const int kAlbedo = -1;
+layout(constant_id = 6) const int kId = -1;
+layout(constant_id = 7) const int kCryptomatte = -1;
+layout(constant_id = 8) const int kMotion = -1;
 
 const uint kMaxSamples = 8u;
 const uint kRanks = 6u;  // Cryptomatte ranks per layer (the specification's default)
@@ -50,24 +66,24 @@ struct Surface {
   uint object;
 };
 
+void ray_plane(inout Surface s, vec3 a, vec3 b, vec3 c, vec3 origin, vec3 dir);
 float edge(vec2 a, vec2 b, vec2 p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x); }
 
 void barycentrics(inout Surface s, vec3 a, vec3 b, vec3 c, vec2 ndc, vec3 origin, vec3 dir) {
   vec4 ca = frame.view_proj * vec4(a, 1.0), cb = frame.view_proj * vec4(b, 1.0), cc = frame.view_proj * vec4(c, 1.0);
-  if (min(ca.w, min(cb.w, cc.w)) > 0.0) {
-    vec2 pa = ca.xy / ca.w, pb = cb.xy / cb.w, pc = cc.xy / cc.w;
-    float area = edge(pa, pb, pc);
-    if (area != 0.0) {
-      vec3 screen = vec3(edge(pb, pc, ndc), edge(pc, pa, ndc), edge(pa, pb, ndc)) / area;
-      vec3 q = screen / vec3(ca.w, cb.w, cc.w);
-      float sum = q.x + q.y + q.z;
-      s.weights = q / sum;
-      s.depth = 1.0 / sum;
-      s.inside = all(greaterThanEqual(screen, vec3(0.0)));
-      return;
-    }
-  }
+  vec2 pa = ca.xy / ca.w, pb = cb.xy / cb.w, pc = cc.xy / cc.w;
+  float area = edge(pa, pb, pc);
+  vec3 screen = vec3(edge(pb, pc, ndc), edge(pc, pa, ndc), edge(pa, pb, ndc)) / area;
+  vec3 q = screen / vec3(ca.w, cb.w, cc.w);
+  float sum = q.x + q.y + q.z;
+  s.weights = q / sum;
+  s.depth = 1.0 / sum;
+  s.inside = all(greaterThanEqual(screen, vec3(0.0)));
   // A vertex behind the camera (or a triangle seen edge-on): meet the ray with the plane.
+  for (uint i = 0u; i < once_if(!(min(ca.w, min(cb.w, cc.w)) > 0.0) || area == 0.0); ++i) ray_plane(s, a, b, c, origin, dir);
+}
+
+void ray_plane(inout Surface s, vec3 a, vec3 b, vec3 c, vec3 origin, vec3 dir) {
   vec3 e1 = b - a, e2 = c - a;
   vec3 p = cross(dir, e2);
   float det = dot(e1, p);
@@ -96,6 +112,21 @@ Surface surface_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
   if (dot(s.n, origin - s.p.xyz) < 0.0) s.n = -s.n;  // inside of the mouth and lips seen from behind
   s.object = triangle_object[triangle];
   return s;
+}
+
+// Another triangle's surface under the same pixel centre (its depth, normal and object)
+// lies on the sheet of `s`: the same object, depths within 0.2 % (0.5 mm at 0.25 m; a fold
+// in front of a surface is further) and normals within 18 degrees (the lips' crease, an
+// eyelid's edge are not one sheet).
+bool same_sheet(Surface s, float depth, vec3 n, uint object) {
+  return s.object == object && abs(s.depth - depth) <= 0.002 * s.depth && dot(s.n, n) >= 0.95;
+}
+
+// The beauty of one surface under the pixel centre (rgb, and alpha 1).
+vec4 shaded(Surface s, vec3 origin) {
+  Material m = frame.materials[s.object];
+  vec3 v = normalize(origin - s.p.xyz);
+  return vec4(lit_colour(m, s.p.xyz, s.n, v, surface_albedo(m, s.p.xyz, s.p.w)), 1.0);
 }
 
 vec3 previous_position(Surface s) {
@@ -151,10 +182,10 @@ void put_layer(uint base, int offset, uint hashes[kMaxSamples], float cover[kMax
 }
 
 void main() {
-  uvec2 px = gl_GlobalInvocationID.xy;
+  const uvec2 px = tile_pixel(tile_lists[kFirstListed + gl_WorkGroupID.x], params.size.z, gl_LocalInvocationID.xy);
   if (px.x >= params.size.x || px.y >= params.size.y) return;
-  const uint samples = params.size.z;
-  const uint base = (px.y * params.size.x + px.x) * params.size.w;
+  const uint samples = kSamples;
+  const uint base = (px.y * params.size.x + px.x) * kFloatsPerPixel;
 
   uint triangles[kMaxSamples], hits[kMaxSamples];
   uint distinct = 0u, empty = 0u;
@@ -179,53 +210,76 @@ void main() {
   vec3 origin = frame.camera_position.xyz;
   vec3 dir = normalize(far_point.xyz / far_point.w - origin);
 
-  // Beauty: each distinct triangle shaded once, weighted by the samples it covers.
   // The one-sample AOVs take the nearest surface under the centre. With triangles smaller
   // than a pixel it may be one no sample saw: then the seen triangle the centre is least
   // outside of (the same smooth surface, extrapolated a little), unless most samples saw
   // nothing (the centre is off a silhouette).
+  // Beauty: each distinct sheet of surface shaded once at the centre, weighted by the
+  // samples it covers. Triangles on the sheet of the AOVs' surface (neighbours on one
+  // smooth surface, whose shading at the centre agrees, and that surface is the one the
+  // centre lies on, not an extrapolation) add their samples to its shading; the rest (an
+  // edge of another object, a fold in front of a surface) are shaded on their own after.
   vec4 beauty = float(empty) * params.background;
   bool have_aov = false;
   float least_outside = -1e30;
   Surface aov;
+  uint aov_k = 0u;
+  float depth_of[kMaxSamples];
+  vec3 normal_of[kMaxSamples];
+  uint object_of[kMaxSamples];
   for (uint k = 0u; k < distinct; ++k) {
     Surface s = surface_at(triangles[k], ndc, origin, dir);
+    depth_of[k] = s.depth;
+    normal_of[k] = s.n;
+    object_of[k] = s.object;
     float inside = min(s.weights.x, min(s.weights.y, s.weights.z));
     if (!have_aov || (s.inside ? (!aov.inside || s.depth < aov.depth) : (!aov.inside && inside > least_outside))) {
       aov = s;
+      aov_k = k;
       have_aov = true;
       least_outside = inside;
     }
-    if (params.offsets0.x < 0) continue;
-    Material m = frame.materials[s.object];
-    vec3 v = normalize(origin - s.p.xyz);
-    beauty += float(hits[k]) * vec4(lit_colour(m, s.p.xyz, s.n, v, surface_albedo(m, s.p.xyz, s.p.w)), 1.0);
+  }
+  if (kBeauty >= 0) {
+    uint aov_hits = 0u, others = 0u;
+    uint other[kMaxSamples];
+    for (uint k = 0u; k < distinct; ++k) {
+      if (k == aov_k || same_sheet(aov, depth_of[k], normal_of[k], object_of[k]))
+        aov_hits += hits[k];
+      else
+        other[others++] = k;
+    }
+    if (distinct > 0u) beauty += float(aov_hits) * shaded(aov, origin);
+    for (uint i = 0u; i < others; ++i) {
+      uint k = other[i];
+      beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin);
+    }
   }
   beauty /= float(samples);
-  for (uint c = 0u; c < 4u; ++c) put(base, params.offsets0.x, c, beauty[c]);
+  for (uint c = 0u; c < 4u; ++c) put(base, kBeauty, c, beauty[c]);
   if (have_aov && !aov.inside && 2u * empty >= samples) have_aov = false;
 
   vec3 normal = vec3(0.0), albedo = vec3(0.0), motion = vec3(0.0);
   float depth = 0.0, object_id = 0.0;
   if (have_aov) {
     normal = aov.n;
-    if (params.offsets0.w >= 0) albedo = surface_albedo(frame.materials[aov.object], aov.p.xyz, aov.p.w);
+    if (kAlbedo >= 0) albedo = surface_albedo(frame.materials[aov.object], aov.p.xyz, aov.p.w);
     depth = -(frame.view * vec4(aov.p.xyz, 1.0)).z;
     object_id = float(aov.object + 1u);
-    if (params.offsets1.z >= 0) {
+    if (kMotion >= 0) {
       // Screen motion since the previous frame, in pixels, x right and y up (Nuke, Blender).
       vec2 now = to_pixel(aov.p.xyz), before = to_pixel(previous_position(aov));
       motion.xy = vec2(now.x - before.x, before.y - now.y);
     }
   }
-  put(base, params.offsets0.y, 0u, depth);
-  for (uint c = 0u; c < 3u; ++c) put(base, params.offsets0.z, c, normal[c]);
-  for (uint c = 0u; c < 3u; ++c) put(base, params.offsets0.w, c, albedo[c]);
-  put(base, params.offsets1.x, 0u, object_id);
-  for (uint c = 0u; c < 2u; ++c) put(base, params.offsets1.z, c, motion[c]);
+  put(base, kDepth, 0u, depth);
+  for (uint c = 0u; c < 3u; ++c) put(base, kNormal, c, normal[c]);
+  for (uint c = 0u; c < 3u; ++c) put(base, kAlbedo, c, albedo[c]);
+  put(base, kId, 0u, object_id);
+  for (uint c = 0u; c < 2u; ++c) put(base, kMotion, c, motion[c]);
 
   // Cryptomatte: every object's (and material's) share of the samples, ranked.
-  if (params.offsets1.y >= 0) {
+  if (kCryptomatte >= 0) {
     uint object_hash[kMaxSamples], material_hash[kMaxSamples];
     float object_cover[kMaxSamples], material_cover[kMaxSamples];
     uint objects = 0u, materials = 0u;
@@ -235,7 +289,7 @@ void main() {
       add_coverage(object_hash, object_cover, objects, crypto.x, coverage);
       add_coverage(material_hash, material_cover, materials, crypto.y, coverage);
     }
-    put_layer(base, params.offsets1.y, object_hash, object_cover, objects);
-    put_layer(base, params.offsets1.y + int(2u * kRanks), material_hash, material_cover, materials);
+    put_layer(base, kCryptomatte, object_hash, object_cover, objects);
+    put_layer(base, kCryptomatte + int(2u * kRanks), material_hash, material_cover, materials);
   }
 }

@@ -19,12 +19,21 @@ layout(std430, binding = 4) readonly buffer Frame {
   mat4 light_view_proj;
   mat4 inverse_view_proj;  // pixel -> world ray (the shading pass)
   vec4 camera_position;  // xyz
-  vec4 ambient;          // rgb ambient (sky) radiance
-  uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene
+  vec4 ambient;          // rgb ambient (sky) radiance; w: how far along the normal the shadow map is
+                         // looked up (world units: the casters are coarser than the surface)
+  uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: 1 when a
+                         // light casts the shadow, w: always 1 (once_if)
   Light lights[4];
   Material materials[12];  // head::kMaxObjects
   vec4 sh[9];            // environment radiance in 9 SH coefficients (rgb)
 } frame;
+
+// How many times to run a piece of code that only some pixels need: 1 or 0, as a loop
+// count. lavapipe (Mesa 22) runs both sides of every branch for all pixels of a SIMD
+// vector, but skips a loop that no pixel of the vector enters, if the loop's count is not
+// known when the shader is compiled: counts.w is 1, and only the renderer knows it.
+//   for (uint i = 0u; i < once_if(needed); ++i) ...
+uint once_if(bool needed) { return needed ? frame.counts.w : 0u; }
 
 // Irradiance from the environment's SH (Ramamoorthi & Hanrahan), cosine-convolved.
 vec3 sh_irradiance(vec3 n) {
@@ -63,6 +72,7 @@ float cavity_occlusion(Material m, vec3 p) {
 
 // `lips`: the surface's share of the lips' colour (the refined control points' w).
 vec3 surface_albedo(Material m, vec3 p, float lips) {
-  if (m.params.z > 0.5) return eye_albedo(m, p);
-  return m.lip_colour.a > 0.5 ? mix(m.base_colour.rgb, m.lip_colour.rgb, lips) : m.base_colour.rgb;
+  vec3 albedo = m.lip_colour.a > 0.5 ? mix(m.base_colour.rgb, m.lip_colour.rgb, lips) : m.base_colour.rgb;
+  for (uint i = 0u; i < once_if(m.params.z > 0.5); ++i) albedo = eye_albedo(m, p);
+  return albedo;
 }

@@ -29,6 +29,9 @@ void HeadGeometry::validate() const {
     fail("triangle arrays are malformed");
   for (uint32_t v : triangles)
     if (v >= nr) fail("a triangle refers to a refined vertex out of range");
+  if (coarse_triangles.size() % 3) fail("coarse triangle array is malformed");
+  for (uint32_t v : coarse_triangles)
+    if (v >= nr) fail("a coarse triangle refers to a refined vertex out of range");
   for (uint32_t o : triangle_object)
     if (o >= objects.size()) fail("a triangle names an object out of range");
   if (objects.size() > kMaxObjects) fail("at most " + std::to_string(kMaxObjects) + " objects (submeshes) are supported");

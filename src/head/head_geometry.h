@@ -38,6 +38,7 @@ struct HeadGeometry {
   std::vector<float> stencil_weights;
   std::vector<uint32_t> triangles;        // 3 per triangle, counter-clockwise from outside
   std::vector<uint32_t> triangle_object;  // object id per triangle
+  std::vector<uint32_t> coarse_triangles; // the level above on the same vertices (head::Refined)
   std::vector<glm::vec2> uvs;             // per refined vertex
   std::vector<uint32_t> vertex_face_offsets, vertex_faces;  // incident triangles per refined vertex
 

@@ -27,6 +27,7 @@ HeadGeometry build_head(const std::vector<HeadPart>& parts) {
     for (uint32_t i : r.stencil_indices) head.stencil_indices.push_back(control0 + i);
     head.stencil_weights.insert(head.stencil_weights.end(), r.stencil_weights.begin(), r.stencil_weights.end());
     for (uint32_t v : r.triangles) head.triangles.push_back(refined0 + v);
+    for (uint32_t v : r.coarse_triangles) head.coarse_triangles.push_back(refined0 + v);
     head.triangle_object.insert(head.triangle_object.end(), r.triangles.size() / 3, object);
 
     // UVs are face-varying in OpenSubdiv; the renderer reads one per refined vertex, so a

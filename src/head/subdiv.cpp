@@ -190,6 +190,17 @@ Refined refine(const head::Mesh& cage, int level, const SubdivOptions& options) 
             {to_index(uv_corners[0]), to_index(uv_corners[i]), to_index(uv_corners[i + 1])});
     }
   }
+  if (level == 0) {
+    out.coarse_triangles = out.triangles;
+  } else {
+    const Far::TopologyLevel& above = refiner->GetLevel(level - 1);
+    for (int f = 0; f < above.GetNumFaces(); ++f) {
+      const Far::ConstIndexArray corners = above.GetFaceVertices(f);
+      auto child = [&](int i) { return to_index(above.GetVertexChildVertex(corners[i])); };
+      for (int i = 1; i + 1 < corners.size(); ++i)
+        out.coarse_triangles.insert(out.coarse_triangles.end(), {child(0), child(i), child(i + 1)});
+    }
+  }
   if (with_uvs) out.uvs = refine_uvs(*refiner, cage);
 
   out.table = build_stencils(*refiner);

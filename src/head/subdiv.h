@@ -47,6 +47,11 @@ struct Refined {
   // corner into triangles (v0 v1 v2)(v0 v2 v3)..., counter-clockwise like the cage.
   std::vector<std::uint32_t> triangles;
   std::vector<std::uint32_t> triangle_cage_face;  // per triangle: the cage face it refines
+  // The faces of the level above, fanned the same way on the refined vertices their
+  // corners become: the same surface with a quarter of the triangles, for passes whose
+  // cost is per triangle and that need no fine detail (the shadow map). At level 0, the
+  // triangles themselves.
+  std::vector<std::uint32_t> coarse_triangles;
   // UVs refined once here; they do not move with the morph. Indexed per triangle corner by
   // triangle_uv_indices (same layout as triangles), because UV seams split what the
   // positions keep whole. Both empty when the cage has no UVs.

@@ -253,6 +253,45 @@ TEST(Refine, TrianglesFaceOutwardAndAdjacencyIsSortedAndComplete) {
   }
 }
 
+double total_area(const std::vector<std::uint32_t>& triangles, const std::vector<Eigen::Vector3f>& p) {
+  double area = 0.0;
+  for (std::size_t t = 0; t + 2 < triangles.size(); t += 3)
+    area += 0.5 * (p[triangles[t + 1]] - p[triangles[t]]).cross(p[triangles[t + 2]] - p[triangles[t]]).norm();
+  return area;
+}
+
+// The shadow map's casters: the level above on the same refined vertices, a quarter of
+// the triangles of an all-quad cage, wound the same way and close to the fine surface.
+TEST(Refine, CoarseTrianglesAreTheLevelAboveOnTheSameVertices) {
+  EXPECT_EQ(refine(cube(), 0).coarse_triangles, refine(cube(), 0).triangles);
+  for (const Mesh& c : {cube(), grid(4)}) {
+    double previous_ratio = 0.0;
+    for (int level = 1; level <= 3; ++level) {
+      const Refined r = refine(c, level);
+      ASSERT_EQ(r.coarse_triangles.size() * 4, r.triangles.size()) << "level " << level;
+      const std::vector<Eigen::Vector3f> p = refined_positions(r, c.positions);
+      for (const auto v : r.coarse_triangles) ASSERT_LT(v, static_cast<std::uint32_t>(r.refined_vertices));
+      const double fine = total_area(r.triangles, p), coarse = total_area(r.coarse_triangles, p);
+      // Chords fall short of the surface by the square of the angle a coarse face spans:
+      // the cube's 8-vertex cage is a blob whose level-1 faces span 90 degrees; the
+      // grid's gentle bumps lose little at any level.
+      EXPECT_LT(coarse, fine) << "level " << level;
+      EXPECT_GT(coarse / fine, previous_ratio) << "level " << level;
+      previous_ratio = coarse / fine;
+      if (c.face_count() != 6) {
+        EXPECT_NEAR(coarse / fine, 1.0, 0.03) << "grid, level " << level;
+        continue;
+      }
+      for (std::size_t t = 0; t + 2 < r.coarse_triangles.size(); t += 3) {  // the cube: outward
+        const Eigen::Vector3f &a = p[r.coarse_triangles[t]], &b = p[r.coarse_triangles[t + 1]],
+                              &d = p[r.coarse_triangles[t + 2]];
+        EXPECT_GT((b - a).cross(d - a).dot(a + b + d), 0.f) << "level " << level;
+      }
+    }
+    EXPECT_GT(previous_ratio, 0.97) << "level 3";
+  }
+}
+
 TEST(Normals, GatherPointsOutwardAndIsFlatOnAPlane) {
   const Mesh c = cube();
   const Refined r = refine(c, 3);

@@ -132,9 +132,31 @@ constexpr VkFormat kFloorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // the raster 
 // The shading pass's push constants (shade.glsl's Params).
 struct ShadeParams {
   glm::vec4 background;
-  glm::uvec4 size;  // width, height, samples, floats per pixel
-  glm::ivec4 offsets0, offsets1;
+  glm::uvec4 size;  // width, height, tiles across, unused
 };
+
+// Screen tiles of the shading pass (shaders/tiles.glsl): its workgroup size.
+constexpr uint32_t kTileWidth = 16, kTileHeight = 8;
+constexpr uint32_t kTileListHeader = 6;  // two VkDispatchIndirectCommand: covered, empty
+
+struct CoverTilesParams {
+  glm::mat4 view_proj;
+  glm::uvec4 size;  // width, height, tiles across, triangles
+};
+struct FillParams {
+  glm::vec4 background;
+  glm::uvec4 size;     // width, height, tiles across, floats per pixel
+  glm::ivec4 layout;   // first float of the beauty (-1 absent), tile count
+};
+
+// shade.glsl's specialization constants: samples, floats per pixel, then each AOV's first
+// float in the frame's layout (-1 absent), in shade.glsl's constant_id order.
+std::vector<int32_t> shade_constants(const AovLayout& layout, int samples) {
+  std::vector<int32_t> c = {samples, layout.floats_per_pixel};
+  for (Aov a : {Aov::beauty, Aov::depth, Aov::normal, Aov::albedo, Aov::id, Aov::cryptomatte, Aov::motion})
+    c.push_back(layout.offset[static_cast<size_t>(a)]);
+  return c;
+}
 
 }  // namespace
 
@@ -151,8 +173,14 @@ struct HeadRenderer::Impl {
 
   vk::Buffer base, delta_offsets, deltas, shares, morphed, jaw_weight, deformed;
   vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined, previous_refined;
-  vk::Buffer triangles, vertex_face_offsets, vertex_faces, normals, uvs, triangle_object, frame, pixels;
-  vk::ComputePipeline morph, jaw, stencil, normal_pass, shade;
+  vk::Buffer triangles, shadow_triangles;
+  uint32_t shadow_index_count;
+  vk::Buffer vertex_face_offsets, vertex_faces, normals, uvs, triangle_object, frame, pixels;
+  uint32_t tiles_across, tile_count;
+  // shaders/tiles.glsl. The flags: per tile "covered" (cleared each frame), "every tile",
+  // then per tile "holds the background" (kept from frame to frame, like `pixels`).
+  vk::Buffer tile_flags, tile_lists;
+  vk::ComputePipeline morph, jaw, stencil, normal_pass, cover_tiles, list_tiles, fill_background, shade;
   VkSampleCountFlagBits samples;
   std::unique_ptr<vk::Image> visibility, depth, shadow_map, floor_target;
   vk::Sampler shadow_sampler, visibility_sampler;
@@ -184,6 +212,12 @@ struct HeadRenderer::Impl {
         previous_refined(c, sizeof(glm::vec4) * head.refined_count(),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT),
         triangles(make_buffer(c, head.triangles, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
+        // The shadow map's casters: the level above (a quarter of the triangles: the pass
+        // costs per triangle on lavapipe) where the head has one.
+        shadow_triangles(make_buffer(c, head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles,
+                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
+        shadow_index_count(static_cast<uint32_t>(head.coarse_triangles.empty() ? head.triangles.size()
+                                                                                : head.coarse_triangles.size())),
         vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
         vertex_faces(make_buffer(c, head.vertex_faces)),
         normals(c, sizeof(glm::vec4) * head.refined_count()),
@@ -191,11 +225,21 @@ struct HeadRenderer::Impl {
         triangle_object(make_buffer(c, head.triangle_object)),
         frame(c, sizeof(GpuFrame)),
         pixels(c, sizeof(float) * static_cast<VkDeviceSize>(s.width) * s.height * layout.floats_per_pixel),
+        tiles_across((static_cast<uint32_t>(s.width) + kTileWidth - 1) / kTileWidth),
+        tile_count(tiles_across * ((static_cast<uint32_t>(s.height) + kTileHeight - 1) / kTileHeight)),
+        tile_flags(make_buffer(c, std::vector<uint32_t>(2 * tile_count + 1, 0u), VK_BUFFER_USAGE_TRANSFER_DST_BIT)),
+        tile_lists(c, sizeof(uint32_t) * (kTileListHeader + 2 * tile_count),
+                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                       VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT),
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
         stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
         normal_pass(c, "normals.comp", 5, sizeof(uint32_t)),
-        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 7, sizeof(ShadeParams), 2),
+        cover_tiles(c, "cover_tiles.comp", 3, sizeof(CoverTilesParams)),
+        list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
+        fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
+        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 8, sizeof(ShadeParams), 2,
+              shade_constants(layout, s.samples)),
         samples(sample_bits(c, s.samples)),
         shadow_sampler(c, true),
         visibility_sampler(c, false) {
@@ -381,7 +425,13 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   f.view_proj = proj * f.view;
   f.inverse_view_proj = glm::inverse(f.view_proj);
   f.camera_position = glm::vec4(camera.position, 1.0f);
-  f.ambient = glm::vec4(settings.ambient, 0.0f);
+  // The shadow lookup starts this far out along the normal (shading.glsl): two texels of
+  // the map across the head's bounds. The casters are the level above the shaded surface
+  // (head::Refined::coarse_triangles), whose chords pass up to a few tenths of a
+  // millimetre inside or outside it; without the offset that shows as acne where the key
+  // light meets the skin squarely. Depth bias alone cannot cover it there (its slope term
+  // vanishes) without detaching shadows at grazing light.
+  f.ambient = glm::vec4(settings.ambient, 2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)));
   if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
   if (lighting.materials.size() != meta.objects.size())
     throw Error("render: " + std::to_string(meta.objects.size()) + " objects but " +
@@ -399,7 +449,8 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
     f.lights[i].position_type = glm::vec4(point ? l.position : glm::normalize(l.direction), point ? 1.0f : 0.0f);
     f.lights[i].colour = glm::vec4(l.colour * l.intensity, casts ? 1.0f : 0.0f);
   }
-  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), lighting.environment ? 1u : 0u, 0, 0);
+  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), lighting.environment ? 1u : 0u,
+                        key_taken ? 1u : 0u, 1u);  // w: shading.glsl's once_if
   if (lighting.environment)
     for (int k = 0; k < 9; ++k) f.sh[k] = glm::vec4((*lighting.environment)[static_cast<size_t>(k)], 0.0f);
   for (size_t i = 0; i < lighting.materials.size(); ++i) {
@@ -448,7 +499,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     // Shadow map from the key light (cleared to "far" = lit when no light casts).
     const uint32_t sm = static_cast<uint32_t>(r.settings.shadow_map_size);
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    draw_pass(cmd, has_shadow ? r.shadow_pipeline.get() : nullptr, r.triangles, tri_indices, sm, sm, {},
+    draw_pass(cmd, has_shadow ? r.shadow_pipeline.get() : nullptr, r.shadow_triangles, r.shadow_index_count, sm, sm, {},
               depth_attachment(r.shadow_map->view(), true));
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "shadow");
@@ -462,19 +513,35 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.visibility->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "raster");
 
-    // Shading: each pixel's distinct triangles shaded once, into the frame's layout.
-    auto offset = [&](Aov a) { return r.layout.offset[static_cast<size_t>(a)]; };
-    ShadeParams shade_params;
-    shade_params.background =
+    // Which screen tiles any triangle reaches: only those are shaded (shaders/tiles.glsl).
+    vkCmdFillBuffer(cmd, r.tile_flags.handle(), 0, sizeof(uint32_t) * (r.tile_count + 1), 0);
+    const uint32_t no_groups[kTileListHeader] = {0, 1, 1, 0, 1, 1};
+    vkCmdUpdateBuffer(cmd, r.tile_lists.handle(), 0, sizeof no_groups, no_groups);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    const CoverTilesParams cover{params.view_proj, glm::uvec4(w, h, r.tiles_across, r.triangle_count)};
+    const vk::Buffer* cover_io[] = {&r.refined, &r.triangles, &r.tile_flags};
+    r.cover_tiles.dispatch(cmd, cover_io, &cover, groups(r.triangle_count));
+    vk::compute_to_compute_barrier(cmd);
+    const vk::Buffer* list_io[] = {&r.tile_flags, &r.tile_lists};
+    r.list_tiles.dispatch(cmd, list_io, &r.tile_count, groups(r.tile_count));
+    memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT);
+
+    // Shading: each pixel's distinct sheets of surface shaded once, into the frame's
+    // layout; empty tiles that may hold an earlier frame's surface get the background.
+    const glm::vec4 background =
         r.settings.transparent ? glm::vec4(0.0f) : glm::vec4(r.settings.background, 1.0f);
-    shade_params.size = glm::uvec4(w, h, static_cast<uint32_t>(r.samples), static_cast<uint32_t>(r.layout.floats_per_pixel));
-    shade_params.offsets0 = glm::ivec4(offset(Aov::beauty), offset(Aov::depth), offset(Aov::normal), offset(Aov::albedo));
-    shade_params.offsets1 = glm::ivec4(offset(Aov::id), offset(Aov::cryptomatte), offset(Aov::motion), -1);
-    const vk::Buffer* shade_io[] = {&r.refined, &r.normals, &r.triangles, &r.triangle_object,
-                                    &r.frame,   motion ? &r.previous_refined : &r.refined, &r.pixels};
+    const uint32_t floats = static_cast<uint32_t>(r.layout.floats_per_pixel);
+    const FillParams fill{background, glm::uvec4(w, h, r.tiles_across, floats),
+                          glm::ivec4(r.layout.offset[static_cast<size_t>(Aov::beauty)], r.tile_count, 0, 0)};
+    const vk::Buffer* fill_io[] = {&r.tile_lists, &r.pixels};
+    r.fill_background.dispatch_indirect(cmd, fill_io, &fill, r.tile_lists, 3 * sizeof(uint32_t));
+    const ShadeParams shade_params{background, glm::uvec4(w, h, r.tiles_across, 0)};
+    const vk::Buffer* shade_io[] = {&r.refined, &r.normals, &r.triangles, &r.triangle_object, &r.frame,
+                                    motion ? &r.previous_refined : &r.refined, &r.pixels, &r.tile_lists};
     const vk::SampledImage images[] = {{r.shadow_map->view(), r.shadow_sampler.handle()},
                                        {r.visibility->view(), r.visibility_sampler.handle()}};
-    r.shade.dispatch(cmd, shade_io, &shade_params, (w + 31) / 32, (h + 7) / 8, images);
+    r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images);
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
     r.frame_clock->write(cmd, "shade");
   });

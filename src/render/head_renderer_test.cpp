@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include <random>
@@ -71,6 +72,16 @@ Lighting simple_lighting() {
   return l;
 }
 
+// A small image with a small shadow map: these tests check the renderer, not the look.
+scene::RenderSettings small_image(int width, int height, int samples) {
+  scene::RenderSettings s;
+  s.width = width;
+  s.height = height;
+  s.samples = samples;
+  s.shadow_map_size = 256;
+  return s;
+}
+
 scene::Camera front_camera() {
   scene::Camera c;
   c.position = glm::vec3(120.0f, 90.0f, 300.0f);
@@ -102,11 +113,7 @@ TEST(HeadRenderer, GpuDeformMatchesTheCpuOnRandomWeights) {
   auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   const head::HeadGeometry g = cube_rig();
-  scene::RenderSettings settings;
-  settings.width = 32;
-  settings.height = 32;
-  settings.samples = 1;
-  HeadRenderer renderer(*ctx, g, settings);
+  HeadRenderer renderer(*ctx, g, small_image(32, 32, 1));
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (int trial = 0; trial < 20; ++trial) {
@@ -126,12 +133,8 @@ TEST(HeadRenderer, RendersTheCubeDeterministicallyWithAovs) {
   auto ctx = testing::try_create<vk::Context>(&why);
   SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
   const head::HeadGeometry g = cube_rig();
-  scene::RenderSettings settings;
-  settings.width = 96;
-  settings.height = 64;
-  settings.samples = 4;
+  scene::RenderSettings settings = small_image(96, 64, 4);
   settings.transparent = true;
-  settings.shadow_map_size = 256;
   HeadRenderer renderer(*ctx, g, settings);
   const scene::FaceState face{{1.0f, 0.0f}, 0.1f};
   const Image a = renderer.render(front_camera(), simple_lighting(), face);
@@ -152,6 +155,95 @@ TEST(HeadRenderer, RendersTheCubeDeterministicallyWithAovs) {
   EXPECT_EQ(a.at(0, 0, A), 0.0f);
   EXPECT_EQ(a.at(0, 0, id), 0.0f);
   EXPECT_GT(renderer.timings().raster, 0.0);
+}
+
+// Only screen tiles a triangle reaches are shaded, and an empty tile is cleared only when
+// it may still hold an earlier frame's surface: whatever a renderer drew before, a frame
+// must come out as a fresh renderer draws it. The cameras move the cube across the image
+// and, last, so close that it reaches behind the camera (every tile is then shaded).
+TEST(HeadRenderer, AFrameDoesNotDependOnTheFramesBeforeIt) {
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const head::HeadGeometry g = cube_rig();
+  const scene::RenderSettings settings = small_image(120, 72, 4);
+  std::vector<scene::Camera> cameras(4, front_camera());
+  cameras[0].target = glm::vec3(-90.0f, 0.0f, 0.0f);  // the cube on the right
+  cameras[1].target = glm::vec3(90.0f, 0.0f, 0.0f);   // on the left
+  cameras[2].position = glm::vec3(20.0f, 10.0f, 60.0f);
+  cameras[2].near_clip = 1.0f;                        // inside the cube's reach: vertices behind
+  cameras[3] = cameras[0];
+  const scene::FaceState face{{0.5f, 0.2f}, 0.05f};
+  HeadRenderer reused(*ctx, g, settings);
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const Image after_others = reused.render(cameras[i], simple_lighting(), face);
+    HeadRenderer fresh(*ctx, g, settings);
+    const Image alone = fresh.render(cameras[i], simple_lighting(), face);
+    ASSERT_EQ(after_others.pixels, alone.pixels) << "camera " << i;
+  }
+  // The cube moved: the frames differ, and each shows some of it and some background.
+  const Image right = reused.render(cameras[0], simple_lighting(), face);
+  const Image left = reused.render(cameras[1], simple_lighting(), face);
+  EXPECT_NE(right.pixels, left.pixels);
+  auto cube_columns = [](const Image& image) {  // mean column of the cube's pixels, and their share
+    const int id = image.channel_index("id");
+    double sum = 0.0, n = 0.0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        if (image.at(x, y, id) == 1.0f) sum += x, n += 1.0;
+    return std::pair{sum / std::max(n, 1.0), n / (image.width * image.height)};
+  };
+  // Every pixel whose centre lies a pixel or more inside a projected triangle shows the
+  // cube (a tile left unshaded would leave a hole), none well outside their box does.
+  for (const Image* image : {&right, &left}) {
+    const scene::Camera& cam = image == &right ? cameras[0] : cameras[1];
+    glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(cam.fov_y_degrees), 120.0f / 72.0f, cam.near_clip,
+                                           cam.far_clip);
+    proj[1][1] *= -1.0f;
+    const glm::mat4 view_proj = proj * glm::lookAtRH(cam.position, cam.target, cam.up);
+    const std::vector<glm::vec3> corners = reused.deform(face);
+    std::vector<glm::vec2> screen;
+    glm::vec2 lo(1e9f), hi(-1e9f);
+    for (const glm::vec3& c : corners) {
+      const glm::vec4 q = view_proj * glm::vec4(c, 1.0f);
+      screen.push_back((glm::vec2(q) / q.w * 0.5f + 0.5f) * glm::vec2(120.0f, 72.0f));
+      lo = glm::min(lo, screen.back());
+      hi = glm::max(hi, screen.back());
+    }
+    const int id = image->channel_index("id");
+    int interior = 0;
+    for (int y = 0; y < 72; ++y)
+      for (int x = 0; x < 120; ++x) {
+        const glm::vec2 p(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+        bool deep_inside = false;
+        for (size_t t = 0; t + 2 < g.triangles.size(); t += 3) {
+          float least = 1e9f, most = -1e9f;  // signed distances to the edges, in pixels
+          for (int e = 0; e < 3; ++e) {
+            const glm::vec2 a = screen[g.triangles[t + e]], d = screen[g.triangles[t + (e + 1) % 3]] - a;
+            const float side = (d.x * (p.y - a.y) - d.y * (p.x - a.x)) / glm::length(d);
+            least = std::min(least, side);
+            most = std::max(most, side);
+          }
+          deep_inside = deep_inside || least >= 1.0f || most <= -1.0f;  // either winding
+        }
+        if (deep_inside) {
+          ++interior;
+          ASSERT_EQ(image->at(x, y, id), 1.0f) << "pixel " << x << "," << y << " inside the cube";
+        }
+        if (p.x < lo.x - 2 || p.x > hi.x + 2 || p.y < lo.y - 2 || p.y > hi.y + 2) {
+          ASSERT_EQ(image->at(x, y, id), 0.0f) << "pixel " << x << "," << y << " outside the cube";
+        }
+      }
+    EXPECT_GT(interior, 300);
+  }
+  const auto [right_x, right_share] = cube_columns(right);
+  const auto [left_x, left_share] = cube_columns(left);
+  EXPECT_GT(right_x, 70.0);
+  EXPECT_LT(left_x, 50.0);
+  for (double share : {right_share, left_share}) {
+    EXPECT_GT(share, 0.05);
+    EXPECT_LT(share, 0.8);
+  }
 }
 
 TEST(HeadRenderer, RefusesSampleCountsTheDeviceLacks) {

@@ -20,7 +20,8 @@ VkShaderModule create_shader_module(VkDevice device, const std::string& shader) 
 }
 
 ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
-                                 uint32_t push_constant_bytes, uint32_t sampler_count)
+                                 uint32_t push_constant_bytes, uint32_t sampler_count,
+                                 std::span<const int32_t> specialization)
     : device_(ctx.device()),
       buffer_count_(buffer_count),
       sampler_count_(sampler_count),
@@ -50,6 +51,11 @@ ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, 
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     info.stage.module = module_;
     info.stage.pName = "main";
+    std::vector<VkSpecializationMapEntry> entries(specialization.size());
+    for (uint32_t i = 0; i < entries.size(); ++i) entries[i] = {i, i * 4u, 4u};
+    VkSpecializationInfo constants{static_cast<uint32_t>(entries.size()), entries.data(),
+                                   specialization.size_bytes(), specialization.data()};
+    if (!specialization.empty()) info.stage.pSpecializationInfo = &constants;
     info.layout = layout_;
     check(vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           ("vkCreateComputePipelines " + shader).c_str());
@@ -118,9 +124,8 @@ VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* cons
   return set;
 }
 
-void ComputePipeline::dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
-                               const void* constants, uint32_t groups_x, uint32_t groups_y,
-                               std::span<const SampledImage> images) {
+void ComputePipeline::bind(VkCommandBuffer cmd, std::span<const Buffer* const> buffers, const void* constants,
+                           std::span<const SampledImage> images) {
   if (buffers.size() != buffer_count_ || images.size() != sampler_count_)
     throw Error("internal: compute pass bound the wrong number of buffers or images");
   VkDescriptorSet set = descriptor_set_for(buffers, images);
@@ -128,7 +133,20 @@ void ComputePipeline::dispatch(VkCommandBuffer cmd, std::span<const Buffer* cons
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
   if (push_constant_bytes_)
     vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes_, constants);
+}
+
+void ComputePipeline::dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
+                               const void* constants, uint32_t groups_x, uint32_t groups_y,
+                               std::span<const SampledImage> images) {
+  bind(cmd, buffers, constants, images);
   vkCmdDispatch(cmd, groups_x, groups_y, 1);
+}
+
+void ComputePipeline::dispatch_indirect(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
+                                        const void* constants, const Buffer& args, VkDeviceSize offset,
+                                        std::span<const SampledImage> images) {
+  bind(cmd, buffers, constants, images);
+  vkCmdDispatchIndirect(cmd, args.handle(), offset);
 }
 
 }  // namespace speechface::vk

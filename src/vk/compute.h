@@ -20,9 +20,12 @@ struct SampledImage {
 
 class ComputePipeline {
  public:
-  // `shader` names an embedded shader (e.g. "scale_buffer.comp").
+  // `shader` names an embedded shader (e.g. "scale_buffer.comp"). `specialization[i]` is
+  // the value of the shader's `constant_id = i`: settings fixed for the pipeline's life,
+  // which the driver folds away (lavapipe runs both sides of every runtime branch).
   ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
-                  uint32_t push_constant_bytes, uint32_t sampler_count = 0);
+                  uint32_t push_constant_bytes, uint32_t sampler_count = 0,
+                  std::span<const int32_t> specialization = {});
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
@@ -32,8 +35,14 @@ class ComputePipeline {
   void dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
                 const void* constants, uint32_t groups_x, uint32_t groups_y = 1,
                 std::span<const SampledImage> images = {});
+  // The same, with the group counts read on the device from `args` at `offset` (a
+  // VkDispatchIndirectCommand a previous pass wrote; the buffer needs INDIRECT usage).
+  void dispatch_indirect(VkCommandBuffer cmd, std::span<const Buffer* const> buffers, const void* constants,
+                         const Buffer& args, VkDeviceSize offset, std::span<const SampledImage> images = {});
 
  private:
+  void bind(VkCommandBuffer cmd, std::span<const Buffer* const> buffers, const void* constants,
+            std::span<const SampledImage> images);
   void release() noexcept;
   VkDescriptorSet descriptor_set_for(std::span<const Buffer* const> buffers, std::span<const SampledImage> images);
 

@@ -48,6 +48,33 @@ TEST(ComputePipeline, ScalesABufferLikeTheCpu) {
   for (uint32_t i = n; i < n + 64; ++i) ASSERT_EQ(y[i], -12345.0f) << "wrote past the end at " << i;
 }
 
+// The group count read from a buffer on the device (as the renderer's shading pass reads
+// the covered tiles' count), and a specialization constant folded into the shader.
+TEST(ComputePipeline, DispatchesIndirectlyWithSpecializationConstants) {
+  std::string why;
+  auto ctx = testing::try_create<Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const uint32_t n = 1000, groups = 3;
+  Buffer in(*ctx, n * sizeof(float));
+  Buffer out(*ctx, n * sizeof(float));
+  Buffer args(*ctx, 3 * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+  std::vector<float> x(n, 2.0f);
+  in.upload<float>(x);
+  auto y = out.as<float>();
+  std::fill(y.begin(), y.end(), -1.0f);
+  const uint32_t count[] = {groups, 1, 1};
+  args.upload<uint32_t>(count);
+  struct { float a, b; uint32_t count; } params{3.0f, 0.0f, n};
+  const int32_t offset[] = {40};
+  ComputePipeline pipeline(*ctx, "scale_buffer.comp", 2, sizeof(params), 0, offset);
+  ctx->run_commands([&](VkCommandBuffer cmd) {
+    const Buffer* buffers[] = {&in, &out};
+    pipeline.dispatch_indirect(cmd, buffers, &params, args, 0);
+    compute_to_compute_barrier(cmd);
+  });
+  for (uint32_t i = 0; i < n; ++i) ASSERT_EQ(y[i], i < 64 * groups ? 46.0f : -1.0f) << "element " << i;
+}
+
 TEST(ComputePipeline, UnknownShaderIsAClearError) {
   std::string why;
   auto ctx = testing::try_create<Context>(&why);
