@@ -55,14 +55,16 @@ const uint kRanks = 6u;  // Cryptomatte ranks per layer (the specification's def
 // does (in screen space from the projected vertices, then corrected for perspective), so
 // the surface shaded here is the one an MSAA fragment stage would shade; they may fall
 // outside the triangle (an edge pixel whose centre is off it: MSAA extrapolates too).
-// Every vertex attribute is fetched once here: on lavapipe each fetch is a gather.
+// On lavapipe each fetch of a vertex attribute is a gather: hit_at fetches what picking
+// and merging need, with_normal the normals only for surfaces that are shaded.
 struct Surface {
   uvec3 corners;  // vertex indices
   vec3 weights;   // perspective-correct barycentrics
   float depth;    // view depth (clip w) at the centre, to pick the nearest
   bool inside;    // the centre itself lies on the triangle
   vec4 p;         // position, and the lips' share in w
-  vec3 n;         // unit normal, turned towards the viewer
+  vec3 facing;    // the triangle's plane's unit normal, turned towards the viewer
+  vec3 n;         // unit shading normal, turned towards the viewer (with_normal)
   uint object;
 };
 
@@ -101,25 +103,36 @@ void ray_plane(inout Surface s, vec3 a, vec3 b, vec3 c, vec3 origin, vec3 dir) {
   s.inside = all(greaterThanEqual(s.weights, vec3(0.0)));
 }
 
-Surface surface_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
+Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
   Surface s;
   s.corners = uvec3(tri[3u * triangle], tri[3u * triangle + 1u], tri[3u * triangle + 2u]);
   vec4 a = pos[s.corners.x], b = pos[s.corners.y], c = pos[s.corners.z];
   barycentrics(s, a.xyz, b.xyz, c.xyz, ndc, origin, dir);
   vec3 w = s.weights;
   s.p = w.x * a + w.y * b + w.z * c;
-  s.n = normalize(w.x * nrm[s.corners.x].xyz + w.y * nrm[s.corners.y].xyz + w.z * nrm[s.corners.z].xyz);
-  if (dot(s.n, origin - s.p.xyz) < 0.0) s.n = -s.n;  // inside of the mouth and lips seen from behind
+  s.facing = normalize(cross(b.xyz - a.xyz, c.xyz - a.xyz));
+  if (dot(s.facing, dir) > 0.0) s.facing = -s.facing;
   s.object = triangle_object[triangle];
   return s;
 }
 
-// Another triangle's surface under the same pixel centre (its depth, normal and object)
+Surface with_normal(Surface s, vec3 origin) {
+  vec3 w = s.weights;
+  s.n = normalize(w.x * nrm[s.corners.x].xyz + w.y * nrm[s.corners.y].xyz + w.z * nrm[s.corners.z].xyz);
+  if (dot(s.n, origin - s.p.xyz) < 0.0) s.n = -s.n;  // inside of the mouth and lips seen from behind
+  return s;
+}
+
+Surface surface_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
+  return with_normal(hit_at(triangle, ndc, origin, dir), origin);
+}
+
+// Another triangle's surface under the same pixel centre (its depth, plane and object)
 // lies on the sheet of `s`: the same object, depths within 0.2 % (0.5 mm at 0.25 m; a fold
-// in front of a surface is further) and normals within 18 degrees (the lips' crease, an
-// eyelid's edge are not one sheet).
-bool same_sheet(Surface s, float depth, vec3 n, uint object) {
-  return s.object == object && abs(s.depth - depth) <= 0.002 * s.depth && dot(s.n, n) >= 0.95;
+// in front of a surface is further) and planes within 18 degrees (neighbours on a smooth
+// surface; the lips' crease, an eyelid's edge are not one sheet).
+bool same_sheet(Surface s, float depth, vec3 facing, uint object) {
+  return s.object == object && abs(s.depth - depth) <= 0.002 * s.depth && dot(s.facing, facing) >= 0.95;
 }
 
 // The beauty of one surface under the pixel centre (rgb, and alpha 1).
@@ -222,15 +235,15 @@ void main() {
   vec4 beauty = float(empty) * params.background;
   bool have_aov = false;
   float least_outside = -1e30;
-  Surface aov;
+  Surface aov = Surface(uvec3(0u), vec3(0.0), 0.0, false, vec4(0.0), vec3(0.0), vec3(0.0), 0u);
   uint aov_k = 0u;
   float depth_of[kMaxSamples];
-  vec3 normal_of[kMaxSamples];
+  vec3 facing_of[kMaxSamples];
   uint object_of[kMaxSamples];
   for (uint k = 0u; k < distinct; ++k) {
-    Surface s = surface_at(triangles[k], ndc, origin, dir);
+    Surface s = hit_at(triangles[k], ndc, origin, dir);
     depth_of[k] = s.depth;
-    normal_of[k] = s.n;
+    facing_of[k] = s.facing;
     object_of[k] = s.object;
     float inside = min(s.weights.x, min(s.weights.y, s.weights.z));
     if (!have_aov || (s.inside ? (!aov.inside || s.depth < aov.depth) : (!aov.inside && inside > least_outside))) {
@@ -240,11 +253,12 @@ void main() {
       least_outside = inside;
     }
   }
+  if (have_aov) aov = with_normal(aov, origin);
   if (kBeauty >= 0) {
     uint aov_hits = 0u, others = 0u;
     uint other[kMaxSamples];
     for (uint k = 0u; k < distinct; ++k) {
-      if (k == aov_k || same_sheet(aov, depth_of[k], normal_of[k], object_of[k]))
+      if (k == aov_k || same_sheet(aov, depth_of[k], facing_of[k], object_of[k]))
         aov_hits += hits[k];
       else
         other[others++] = k;
