@@ -12,7 +12,10 @@ float smith_g1(float n_x, float a) {
   float k = a * 0.5;  // Schlick-GGX fit of Smith with alpha = roughness^2
   return n_x / (n_x * (1.0 - k) + k);
 }
-vec3 fresnel(float v_h, vec3 f0) { return f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0); }
+vec3 fresnel(float v_h, vec3 f0) {
+  float x = 1.0 - v_h, x2 = x * x;  // Schlick's (1 - v.h)^5, by multiplication: pow is exp2(log2) in lavapipe
+  return f0 + (1.0 - f0) * (x2 * x2 * x);
+}
 
 float shadow_factor(vec3 p) {
   vec4 l = frame.light_view_proj * vec4(p, 1.0);

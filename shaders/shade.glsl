@@ -135,11 +135,12 @@ bool same_sheet(Surface s, float depth, vec3 facing, uint object) {
   return s.object == object && abs(s.depth - depth) <= 0.002 * s.depth && dot(s.facing, facing) >= 0.95;
 }
 
-// The beauty of one surface under the pixel centre (rgb, and alpha 1).
-vec4 shaded(Surface s, vec3 origin) {
+// The beauty of one surface under the pixel centre (rgb, and alpha 1), and its albedo.
+vec4 shaded(Surface s, vec3 origin, out vec3 albedo) {
   Material m = frame.materials[s.object];
   vec3 v = normalize(origin - s.p.xyz);
-  return vec4(lit_colour(m, s.p.xyz, s.n, v, surface_albedo(m, s.p.xyz, s.p.w)), 1.0);
+  albedo = surface_albedo(m, s.p.xyz, s.p.w);
+  return vec4(lit_colour(m, s.p.xyz, s.n, v, albedo), 1.0);
 }
 
 vec3 previous_position(Surface s) {
@@ -254,6 +255,7 @@ void main() {
     }
   }
   if (have_aov) aov = with_normal(aov, origin);
+  vec3 aov_albedo = vec3(0.0);  // the AOVs' surface's, from its shading
   if (kBeauty >= 0) {
     uint aov_hits = 0u, others = 0u;
     uint other[kMaxSamples];
@@ -263,10 +265,11 @@ void main() {
       else
         other[others++] = k;
     }
-    if (distinct > 0u) beauty += float(aov_hits) * shaded(aov, origin);
+    if (distinct > 0u) beauty += float(aov_hits) * shaded(aov, origin, aov_albedo);
     for (uint i = 0u; i < others; ++i) {
       uint k = other[i];
-      beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin);
+      vec3 unused;
+      beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, unused);
     }
   }
   beauty /= float(samples);
@@ -277,7 +280,7 @@ void main() {
   float depth = 0.0, object_id = 0.0;
   if (have_aov) {
     normal = aov.n;
-    if (kAlbedo >= 0) albedo = surface_albedo(frame.materials[aov.object], aov.p.xyz, aov.p.w);
+    if (kAlbedo >= 0) albedo = kBeauty >= 0 ? aov_albedo : surface_albedo(frame.materials[aov.object], aov.p.xyz, aov.p.w);
     depth = -(frame.view * vec4(aov.p.xyz, 1.0)).z;
     object_id = float(aov.object + 1u);
     if (kMotion >= 0) {
