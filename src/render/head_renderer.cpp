@@ -180,7 +180,8 @@ struct HeadRenderer::Impl {
   // shaders/tiles.glsl. The flags: per tile "covered" (cleared each frame), "every tile",
   // then per tile "holds the background" (kept from frame to frame, like `pixels`).
   vk::Buffer tile_flags, tile_lists;
-  vk::ComputePipeline morph, jaw, stencil, normal_pass, cover_tiles, list_tiles, fill_background, shade;
+  vk::Buffer face_normals;  // per refined triangle: its area-weighted normal (face_normals.comp)
+  vk::ComputePipeline morph, jaw, stencil, face_normal_pass, normal_pass, cover_tiles, list_tiles, fill_background, shade;
   VkSampleCountFlagBits samples;
   std::unique_ptr<vk::Image> visibility, depth, shadow_map, floor_target;
   vk::Sampler shadow_sampler, visibility_sampler;
@@ -234,7 +235,9 @@ struct HeadRenderer::Impl {
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
         stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
-        normal_pass(c, "normals.comp", 5, sizeof(uint32_t)),
+        face_normals(c, sizeof(glm::vec4) * head.triangle_count()),
+        face_normal_pass(c, "face_normals.comp", 3, sizeof(uint32_t)),
+        normal_pass(c, "normals.comp", 4, sizeof(uint32_t)),
         cover_tiles(c, "cover_tiles.comp", 3, sizeof(CoverTilesParams)),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
@@ -321,7 +324,11 @@ struct HeadRenderer::Impl {
     stencil.dispatch(cmd, stencil_io, &nr, groups(nr));
     vk::compute_to_compute_barrier(cmd);
     stamp("stencil");
-    const vk::Buffer* normal_io[] = {&refined, &triangles, &vertex_face_offsets, &vertex_faces, &normals};
+    const uint32_t nt = static_cast<uint32_t>(triangle_count);
+    const vk::Buffer* face_normal_io[] = {&refined, &triangles, &face_normals};
+    face_normal_pass.dispatch(cmd, face_normal_io, &nt, groups(nt));
+    vk::compute_to_compute_barrier(cmd);
+    const vk::Buffer* normal_io[] = {&face_normals, &vertex_face_offsets, &vertex_faces, &normals};
     normal_pass.dispatch(cmd, normal_io, &nr, groups(nr));
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
