@@ -232,10 +232,10 @@ struct HeadRenderer::Impl {
         tile_lists(c, sizeof(uint32_t) * (kTileListHeader + 2 * tile_count),
                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                        VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT),
+        face_normals(c, sizeof(glm::vec4) * head.triangle_count()),
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
         stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
-        face_normals(c, sizeof(glm::vec4) * head.triangle_count()),
         face_normal_pass(c, "face_normals.comp", 3, sizeof(uint32_t)),
         normal_pass(c, "normals.comp", 4, sizeof(uint32_t)),
         cover_tiles(c, "cover_tiles.comp", 3, sizeof(CoverTilesParams)),
