@@ -5,6 +5,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -164,10 +165,27 @@ std::vector<float> target_reach(const head::HeadGeometry& head, const scene::Ani
   return reach;
 }
 
+// The renderer's procedural eye (shaders/shading.glsl, eye_albedo) at rest gaze (+z), for a
+// point `from_centre` of the eye: pupil, iris darkening to its limbal ring, sclera. The iris
+// fibres, finer than an eye's vertices, are left as their mean (0.75).
+glm::vec3 eye_colour(const scene::Material& m, const glm::vec3& from_centre) {
+  const float length = glm::length(from_centre);
+  const float angle = std::acos(std::clamp(length > 0.0f ? from_centre.z / length : 1.0f, -1.0f, 1.0f));
+  const float iris = glm::radians(m.iris_degrees);
+  if (angle < 0.42f * iris) return glm::vec3(0.012f);
+  if (angle < iris) {
+    const float t = std::clamp((angle - 0.8f * iris) / (0.2f * iris), 0.0f, 1.0f);
+    return m.iris_colour * 0.75f * (1.0f - 0.7f * t * t * (3.0f - 2.0f * t));
+  }
+  return {0.82f, 0.78f, 0.74f};
+}
+
 tinygltf::Material material(const std::string& name, const scene::Material& m) {
   tinygltf::Material out;
   out.name = name;
-  out.pbrMetallicRoughness.baseColorFactor = {m.base_colour.r, m.base_colour.g, m.base_colour.b, 1.0};
+  // An eye's colours are its vertices' (COLOR_0), which glTF multiplies by the base colour.
+  const glm::vec3 base = m.eye ? glm::vec3(1.0f) : m.base_colour;
+  out.pbrMetallicRoughness.baseColorFactor = {base.r, base.g, base.b, 1.0};
   out.pbrMetallicRoughness.metallicFactor = 0.0;
   out.pbrMetallicRoughness.roughnessFactor = m.roughness;
   return out;
@@ -202,10 +220,20 @@ RefinedHead refine_head(const head::HeadGeometry& head, float scale, const std::
   return out;
 }
 
+// An eye: its object, its joint (index into the skin's joints) and its centre in metres (the
+// centre of its control vertices, where the renderer turns its iris from).
+struct EyeJoint {
+  uint32_t object;
+  uint8_t joint;
+  glm::vec3 centre;
+};
+
 // One object's triangles as a primitive over its own vertices (ascending refined order,
 // renumbered from 0), with morph targets when any shape moves it. Empty: no triangles.
+// An eye (`eye` set) is bound wholly to its joint and coloured from its material's iris.
 std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const head::HeadGeometry& head,
-                                                    const RefinedHead& refined, uint32_t object) {
+                                                    const RefinedHead& refined, uint32_t object,
+                                                    const EyeJoint* eye, const scene::Material& object_material) {
   std::vector<bool> used(head.refined_count(), false);
   for (size_t t = 0; t < head.triangle_count(); ++t)
     if (head.triangle_object[t] == object)
@@ -228,6 +256,11 @@ std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const he
   std::vector<float> weights;
   for (uint32_t r : global) {
     uv.emplace_back(head.uvs[r].x, 1.0f - head.uvs[r].y);  // OBJ's v points up, glTF's down
+    if (eye) {
+      joints.insert(joints.end(), {eye->joint, 0, 0, 0});
+      weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+      continue;
+    }
     const float w = std::clamp(refined.jaw_weight[r], 0.0f, 1.0f);
     // (head_root, jaw); a zero weight names joint 0, as the glTF validator wants.
     joints.insert(joints.end(), {0, static_cast<uint8_t>(w > 0.0f ? 1 : 0), 0, 0});
@@ -246,6 +279,12 @@ std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const he
                                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, global.size());
   prim.indices = bin.accessor(bin.view(indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
+  if (eye) {
+    std::vector<glm::vec3> colours;
+    for (uint32_t r : global) colours.push_back(eye_colour(object_material, refined.rest[r] - eye->centre));
+    prim.attributes["COLOR_0"] = bin.accessor(bin.view(colours, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                              TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, colours.size());
+  }
   bool morphs = false;
   for (size_t t = 0; t < refined.position_delta.size(); ++t)
     for (uint32_t r : global)
@@ -257,31 +296,55 @@ std::optional<tinygltf::Primitive> object_primitive(BinaryBuilder& bin, const he
   return prim;
 }
 
-// Joint 0 the head's root at the origin, joint 1 the jaw at the pivot (its child).
-void add_skeleton(tinygltf::Model& model, BinaryBuilder& bin, const glm::vec3& pivot) {
+// Node 0 the head's root at the origin, node 1 the jaw at the pivot (its child).
+void add_skeleton(tinygltf::Model& model, const glm::vec3& pivot) {
   tinygltf::Node root, jaw;
   root.name = "head_root";
   root.children = {1};
   jaw.name = "jaw";
   jaw.translation = {pivot.x, pivot.y, pivot.z};
   model.nodes = {root, jaw};
-  std::vector<float> inverse_bind(32, 0.0f);  // column-major 4x4: identity, translate(-pivot)
-  for (size_t k = 0; k < 4; ++k) inverse_bind[5 * k] = inverse_bind[16 + 5 * k] = 1.0f;
-  inverse_bind[28] = -pivot.x, inverse_bind[29] = -pivot.y, inverse_bind[30] = -pivot.z;
+}
+
+// The eyes' nodes (children of the root, at their centres, after the meshes' nodes so that
+// rigs without eyes keep their layout) and the skin: joints (head_root, jaw, eyes...), each
+// bound at its node's rest place. Returns the eyes' node indices.
+std::vector<int> add_eyes_and_skin(tinygltf::Model& model, BinaryBuilder& bin, const head::HeadGeometry& head,
+                                   const glm::vec3& pivot, const std::vector<EyeJoint>& eyes) {
   tinygltf::Skin skin;
   skin.name = "head_skin";
   skin.joints = {0, 1};
   skin.skeleton = 0;
-  skin.inverseBindMatrices = bin.accessor(bin.view(inverse_bind, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 2);
+  std::vector<glm::vec3> places = {glm::vec3(0.0f), pivot};
+  std::vector<int> nodes;
+  for (const EyeJoint& e : eyes) {
+    tinygltf::Node node;
+    node.name = head.objects[e.object];
+    node.translation = {e.centre.x, e.centre.y, e.centre.z};
+    nodes.push_back(static_cast<int>(model.nodes.size()));
+    model.nodes[0].children.push_back(nodes.back());
+    skin.joints.push_back(nodes.back());
+    places.push_back(e.centre);
+    model.nodes.push_back(node);
+  }
+  std::vector<float> inverse_bind;  // column-major 4x4 per joint: translate(-place)
+  for (const glm::vec3& p : places)
+    inverse_bind.insert(inverse_bind.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -p.x, -p.y, -p.z, 1});
+  skin.inverseBindMatrices =
+      bin.accessor(bin.view(inverse_bind, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, places.size());
   model.skins.push_back(skin);
+  return nodes;
 }
 
 // One key per ANIM frame at n / fps, LINEAR like Animation::at_time between frames: the
-// target shares on the morphing node (if any), the jaw's turn on node 1.
+// target shares on the morphing node (if any), the jaw's turn on node 1, and each eye node
+// turned from straight ahead (+z) to the frame's gaze: yaw about +y after pitch about -x,
+// which takes +z to scene::gaze_direction.
 void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const head::HeadGeometry& head,
-                   const scene::Animation& anim, const std::vector<float>& reach, int morphing_node) {
+                   const scene::Animation& anim, const std::vector<float>& reach, int morphing_node,
+                   const std::vector<int>& eye_nodes) {
   const glm::vec3 axis = glm::normalize(head.jaw_axis);
-  std::vector<float> times, shares, rotations;
+  std::vector<float> times, shares, rotations, gazes;
   for (size_t n = 0; n < anim.frames.size(); ++n) {
     const scene::FaceState& f = anim.frames[n];
     times.push_back(static_cast<float>(static_cast<double>(n) / anim.fps));
@@ -290,6 +353,9 @@ void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const head::HeadG
     const float angle = anim.has_jaw ? f.jaw_radians : head::jaw_radians_from_weights(head, f.weights);
     const glm::quat q = glm::angleAxis(angle, axis);
     rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
+    const glm::quat gaze = glm::angleAxis(f.eyes.gaze_yaw_radians, glm::vec3(0, 1, 0)) *
+                           glm::angleAxis(-f.eyes.gaze_pitch_radians, glm::vec3(1, 0, 0));
+    gazes.insert(gazes.end(), {gaze.x, gaze.y, gaze.z, gaze.w});
   }
   const int input = bin.accessor(bin.view(times, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, times.size());
   model.accessors[static_cast<size_t>(input)].minValues = {times.front()};
@@ -310,6 +376,7 @@ void add_animation(tinygltf::Model& model, BinaryBuilder& bin, const head::HeadG
   };
   if (morphing_node >= 0) channel(morphing_node, "weights", shares, TINYGLTF_TYPE_SCALAR, shares.size());
   channel(1, "rotation", rotations, TINYGLTF_TYPE_VEC4, times.size());
+  for (int eye : eye_nodes) channel(eye, "rotation", gazes, TINYGLTF_TYPE_VEC4, times.size());
   model.animations.push_back(std::move(animation));
 }
 
@@ -357,7 +424,7 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   model.asset.version = "2.0";
   model.asset.generator = std::string("speechface ") + kVersion;
   BinaryBuilder bin(model);
-  add_skeleton(model, bin, head.jaw_pivot * scale);
+  add_skeleton(model, head.jaw_pivot * scale);
 
   // glTF gives every primitive of a mesh the same morph targets, so the objects no shape
   // moves (eyes, teeth, palate ... in our rigs) go to a second mesh without any.
@@ -365,9 +432,15 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   morphing.name = "head";
   rigid.name = "head_rigid";
   const std::vector<scene::Material> materials = scene::materials_for(head.objects, scene::HeadSettings{});
+  std::vector<EyeJoint> eyes;  // joints 2, 3 ... of the skin
+  for (uint32_t object = 0; object < head.objects.size(); ++object)
+    if (materials[object].eye)
+      eyes.push_back({object, static_cast<uint8_t>(2 + eyes.size()), head.object_centre[object] * scale});
   GltfStats s;
   for (uint32_t object = 0; object < head.objects.size(); ++object) {
-    std::optional<tinygltf::Primitive> prim = object_primitive(bin, head, refined, object);
+    auto eye = std::find_if(eyes.begin(), eyes.end(), [&](const EyeJoint& e) { return e.object == object; });
+    std::optional<tinygltf::Primitive> prim =
+        object_primitive(bin, head, refined, object, eye == eyes.end() ? nullptr : &*eye, materials[object]);
     if (!prim) continue;
     prim->material = static_cast<int>(model.materials.size());
     model.materials.push_back(material(head.objects[object], materials[object]));
@@ -406,9 +479,10 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
     model.nodes.push_back(node);
     model.meshes.push_back(std::move(*mesh));
   }
+  const std::vector<int> eye_nodes = add_eyes_and_skin(model, bin, head, head.jaw_pivot * scale, eyes);
   model.scenes.push_back(scene);
   model.defaultScene = 0;
-  add_animation(model, bin, head, anim, reach, morphing_node);
+  add_animation(model, bin, head, anim, reach, morphing_node, eye_nodes);
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4, 0);
 
   std::ostringstream glb;

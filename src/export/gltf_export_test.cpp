@@ -393,16 +393,17 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   EXPECT_FLOAT_EQ(static_cast<float>(reached.Get(0).GetNumberAsDouble()), g.weight_max[0]);
   EXPECT_FLOAT_EQ(static_cast<float>(reached.Get(9).GetNumberAsDouble()), g.weight_min[4]);
 
-  // The jaw joint sits at the pivot, in metres; the skeleton is (root, jaw).
+  // The jaw joint sits at the pivot, in metres; the skeleton is (root, jaw, the two eyes).
   ASSERT_EQ(m.skins.size(), 1u);
-  ASSERT_EQ(m.skins[0].joints.size(), 2u);
+  ASSERT_EQ(m.skins[0].joints.size(), 4u);
   const tinygltf::Node& jaw = m.nodes.at(static_cast<size_t>(m.skins[0].joints[1]));
   ASSERT_EQ(jaw.translation.size(), 3u);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(jaw.translation[static_cast<size_t>(k)], g.jaw_pivot[k] * 0.001, 1e-7);
 
-  // One key per frame at n / fps: the target shares, and the jaw's turn about its axis.
+  // One key per frame at n / fps: the target shares, the jaw's turn about its axis, and
+  // each eye's gaze.
   ASSERT_EQ(m.animations.size(), 1u);
-  ASSERT_EQ(m.animations[0].channels.size(), 2u);
+  ASSERT_EQ(m.animations[0].channels.size(), 4u);
   const std::vector<double> times = values(m, m.animations[0].samplers[0].input);
   ASSERT_EQ(times.size(), anim.frames.size());
   const glm::vec3 axis = glm::normalize(g.jaw_axis);
@@ -421,6 +422,46 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
       EXPECT_NEAR(glm::dot(glm::normalize(glm::vec3(glm::dvec3(q[0], q[1], q[2]))), axis), 1.0f, 1e-5f);
     }
   }
+}
+
+// The eyes turn with the gaze: each is a joint at its centre with its vertices bound to it,
+// and carries its pupil, iris and sclera in its vertex colours (the renderer's are
+// procedural, turned by the gaze in the shader).
+TEST(GltfExport, TheEyesFollowTheGazeWithTheirIris) {
+  const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 1);
+  const head::HeadGeometry& g = head.geometry;
+  scene::Animation anim = sweep(g, 3, true);
+  anim.frames[1].eyes.gaze_yaw_radians = 0.3f;     // towards the subject's left (+x)
+  anim.frames[1].eyes.gaze_pitch_radians = -0.15f;  // down
+  const glm::vec3 gaze = scene::gaze_direction(anim.frames[1].eyes);
+  const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, anim));
+  const std::vector<PrimitiveFrame> rest = gltf_frame(m, 0), turned = gltf_frame(m, 1);
+  int eyes = 0;
+  for (size_t i = 0; i < rest.size(); ++i) {
+    if (rest[i].object.rfind("eye", 0) != 0) continue;
+    ++eyes;
+    const size_t object = static_cast<size_t>(std::find(g.objects.begin(), g.objects.end(), rest[i].object) - g.objects.begin());
+    ASSERT_LT(object, g.objects.size());
+    const glm::vec3 centre = g.object_centre[object] * static_cast<float>(head.metres_per_unit);
+    const std::vector<glm::vec3>& p = rest[i].positions;
+    size_t apex = 0;  // the front of the eye: furthest along +z from its centre
+    for (size_t v = 0; v < p.size(); ++v)
+      if (p[v].z - centre.z > p[apex].z - centre.z) apex = v;
+    const glm::vec3 before = p[apex] - centre, after = turned[i].positions[apex] - centre;
+    EXPECT_NEAR(glm::length(after), glm::length(before), 1e-6) << rest[i].object << ": turned about its centre";
+    EXPECT_NEAR(glm::dot(glm::normalize(after), gaze), glm::normalize(before).z, 1e-5) << rest[i].object;
+    EXPECT_GT(after.x, before.x + 0.2f * glm::length(before)) << rest[i].object;
+    EXPECT_LT(after.y, before.y - 0.1f * glm::length(before)) << rest[i].object;
+
+    const std::vector<double> colour = values(m, rest[i].primitive->attributes.at("COLOR_0"));
+    ASSERT_EQ(colour.size(), 3 * p.size());
+    EXPECT_LT(colour[3 * apex], 0.05) << rest[i].object << ": the pupil at the front";
+    size_t side = 0;  // a vertex 70 degrees or more from the front: the sclera
+    while (side < p.size() && glm::normalize(p[side] - centre).z > 0.34f) ++side;
+    ASSERT_LT(side, p.size());
+    EXPECT_GT(colour[3 * side], 0.7) << rest[i].object << ": the sclera at the side";
+  }
+  EXPECT_EQ(eyes, 2);
 }
 
 TEST(GltfExport, WithoutAJawTrackTheJawFollowsTheWeights) {
@@ -486,8 +527,11 @@ TEST(GltfExport, ARigWithoutShapesExportsWithoutMorphTargets) {
   std::string err, warn;
   ASSERT_TRUE(loader.LoadBinaryFromFile(&m, &err, &warn, out.string())) << err;
   EXPECT_TRUE(m.meshes[0].primitives[0].targets.empty());
-  ASSERT_EQ(m.animations[0].channels.size(), 1u);  // no morph weights to animate, only the jaw
+  // No morph weights to animate: only the jaw and the group named like an eye turn.
+  ASSERT_EQ(m.animations[0].channels.size(), 2u);
   EXPECT_EQ(m.animations[0].channels[0].target_path, "rotation");
+  EXPECT_EQ(m.animations[0].channels[1].target_path, "rotation");
+  EXPECT_EQ(m.nodes.at(static_cast<size_t>(m.animations[0].channels[1].target_node)).name, "eye_left");
   const tinygltf::Accessor& pos = m.accessors.at(static_cast<size_t>(m.meshes[0].primitives[0].attributes.at("POSITION")));
   EXPECT_LE(pos.maxValues[0], 0.05 + 1e-7);  // mm -> m: the cube's half width is 50 mm
   EXPECT_GT(pos.maxValues[0], 0.03);

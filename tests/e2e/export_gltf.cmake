@@ -25,7 +25,7 @@ endif()
 if(ASSIMP)
   execute_process(COMMAND ${ASSIMP} info ${OUT}/head.glb RESULT_VARIABLE rc OUTPUT_VARIABLE info ERROR_VARIABLE err)
   if(NOT rc EQUAL 0 OR NOT info MATCHES "Meshes: +9\n" OR NOT info MATCHES "Animations: +1\n"
-     OR NOT info MATCHES "\\(head-0\\): \\[[0-9]+ / 2 / [0-9]+")
+     OR NOT info MATCHES "\\(head-0\\): \\[[0-9]+ / 4 / [0-9]+")
     message(FATAL_ERROR "assimp could not read head.glb as expected (${rc}):\n${info}${err}")
   endif()
 endif()
