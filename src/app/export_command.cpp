@@ -21,7 +21,7 @@ void add_export_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand("export", "Export a head and its animation for other tools");
   cmd->require_subcommand(1);
   auto a = std::make_shared<GltfArgs>();
-  CLI::App* gltf = cmd->add_subcommand("gltf", "Binary glTF 2.0 (.glb): refined head, morph targets, jaw joint, animation");
+  CLI::App* gltf = cmd->add_subcommand("gltf", "Binary glTF 2.0 (.glb): refined head, morph targets, jaw and eye joints, animation");
   gltf->add_option("--rig", a->rig, "Rig folder, its rig.json, or an OBJ mesh")->required();
   gltf->add_option("--anim", a->anim, "Animation file (JSON or CSV, docs/animation-format.md)")->required();
   gltf->add_option("--out", a->out, "Output .glb file")->required();
