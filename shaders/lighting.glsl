@@ -51,7 +51,7 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   if (frame.counts.y != 1u) colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
   // The key light's shadow, looked up once (only the key casts one).
   float key_shadow = 1.0;
-  for (uint i = 0u; i < once_if(frame.counts.z == 1u); ++i) key_shadow = shadow_factor(p + n * frame.ambient.w);
+  for (uint i = 0u; i < once_if(frame.counts.z == 1u); ++i) key_shadow = shadow_factor(p + n * frame.shadow.x);
   for (uint i = 0; i < frame.counts.x; ++i) {
     Light light = frame.lights[i];
     vec3 l;

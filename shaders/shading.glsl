@@ -19,8 +19,8 @@ layout(std430, binding = 4) readonly buffer Frame {
   mat4 light_view_proj;
   mat4 inverse_view_proj;  // pixel -> world ray (the shading pass)
   vec4 camera_position;  // xyz
-  vec4 ambient;          // rgb ambient (sky) radiance; w: how far along the normal the shadow map is
-                         // looked up (world units: the casters are coarser than the surface)
+  vec4 ambient;          // rgb ambient (sky) radiance
+  vec4 shadow;           // x: how far out along the normal the shadow map is looked up (world units)
   uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: 1 when a
                          // light casts the shadow, w: always 1 (once_if)
   Light lights[4];

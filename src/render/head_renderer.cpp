@@ -32,13 +32,13 @@ struct GpuMaterial {
 };
 struct GpuFrame {
   glm::mat4 view_proj, view, light_view_proj, inverse_view_proj;
-  glm::vec4 camera_position, ambient;
+  glm::vec4 camera_position, ambient, shadow;
   glm::uvec4 counts;
   GpuLight lights[4];
   GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
   glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 4 * 64 + 3 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 4 * 64 + 4 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
 
 constexpr uint32_t kGroup = 64;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
@@ -137,7 +137,7 @@ struct ShadeParams {
 
 // Screen tiles of the shading pass (shaders/tiles.glsl): its workgroup size.
 constexpr uint32_t kTileWidth = 16, kTileHeight = 8;
-constexpr uint32_t kTileListHeader = 6;  // two VkDispatchIndirectCommand: covered, empty
+constexpr uint32_t kTileListHeader = 6;  // two VkDispatchIndirectCommand: covered, to clear
 
 struct CoverTilesParams {
   glm::mat4 view_proj;
@@ -437,13 +437,15 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   f.view_proj = proj * f.view;
   f.inverse_view_proj = glm::inverse(f.view_proj);
   f.camera_position = glm::vec4(camera.position, 1.0f);
+  f.ambient = glm::vec4(settings.ambient, 0.0f);
   // The shadow lookup starts this far out along the normal (shading.glsl): two texels of
   // the map across the head's bounds. The casters are the level above the shaded surface
   // (head::Refined::coarse_triangles), whose chords pass up to a few tenths of a
-  // millimetre inside or outside it; without the offset that shows as acne where the key
-  // light meets the skin squarely. Depth bias alone cannot cover it there (its slope term
+  // millimetre inside or outside it, and thin parts (lids, nostrils, ears) have their far
+  // side within a texel or two; without the offset both show as acne. Depth bias alone
+  // cannot cover them where the light meets the surface squarely (its slope term
   // vanishes) without detaching shadows at grazing light.
-  f.ambient = glm::vec4(settings.ambient, 2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)));
+  f.shadow = glm::vec4(2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)), 0.0f, 0.0f, 0.0f);
   if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
   if (lighting.materials.size() != meta.objects.size())
     throw Error("render: " + std::to_string(meta.objects.size()) + " objects but " +
