@@ -79,7 +79,14 @@ void time_frames(benchmark::State& state, const head::HeadGeometry& head, const 
     ++n;
   }
   for (auto& [k, v] : sum) state.counters[k] = v / n;
-  state.counters["raster_floor_ms"] = renderer.raster_floor_ms();
+  // Issue 16's measure: the frame's stages (GPU timestamps and the readback) against the
+  // raster floor timed right after them, so both see the machine in the same state.
+  const double floor_ms = renderer.raster_floor_ms();
+  double frame_ms = 0.0;
+  for (auto& [k, v] : sum) frame_ms += v / n;
+  state.counters["raster_floor_ms"] = floor_ms;
+  state.counters["frame_ms"] = frame_ms;
+  state.counters["floor_ratio"] = frame_ms / floor_ms;
   state.counters["triangles"] = static_cast<double>(head.triangle_count());
   state.counters["refined_vertices"] = static_cast<double>(head.refined_count());
   state.SetLabel(ctx.info().name);
