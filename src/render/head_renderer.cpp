@@ -149,6 +149,12 @@ struct FillParams {
   glm::ivec4 layout;   // first float of the beauty (-1 absent), tile count
 };
 
+// The shadow map's casters: the level above (a quarter of the triangles: the pass costs
+// per triangle on lavapipe) where the head has one, else the triangles themselves.
+const std::vector<uint32_t>& shadow_casters(const head::HeadGeometry& head) {
+  return head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles;
+}
+
 // shade.glsl's specialization constants: samples, floats per pixel, then each AOV's first
 // float in the frame's layout (-1 absent), in shade.glsl's constant_id order.
 std::vector<int32_t> shade_constants(const AovLayout& layout, int samples) {
@@ -213,12 +219,8 @@ struct HeadRenderer::Impl {
         previous_refined(c, sizeof(glm::vec4) * head.refined_count(),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT),
         triangles(make_buffer(c, head.triangles, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
-        // The shadow map's casters: the level above (a quarter of the triangles: the pass
-        // costs per triangle on lavapipe) where the head has one.
-        shadow_triangles(make_buffer(c, head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles,
-                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
-        shadow_index_count(static_cast<uint32_t>(head.coarse_triangles.empty() ? head.triangles.size()
-                                                                                : head.coarse_triangles.size())),
+        shadow_triangles(make_buffer(c, shadow_casters(head), VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
+        shadow_index_count(static_cast<uint32_t>(shadow_casters(head).size())),
         vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
         vertex_faces(make_buffer(c, head.vertex_faces)),
         normals(c, sizeof(glm::vec4) * head.refined_count()),
