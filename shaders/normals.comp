@@ -1,6 +1,6 @@
 #version 450
 // Pass 4b, normals: each refined vertex sums the area-weighted normals of its incident
-// triangles (face_normals.comp) in a fixed order (no float atomics, so the bits never change).
+// triangles (triangle_setup.comp) in a fixed order (no float atomics, so the bits never change).
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer FaceNormals { vec4 face_normal[]; };
 layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };

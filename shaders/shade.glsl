@@ -11,8 +11,17 @@
 // 16 x 8: smaller tiles hug the head's outline closer, but each workgroup has a fixed
 // start-up cost on lavapipe: at 720p 16 x 8 and 16 x 4 were 5 % faster than 32 x 8, and
 // 8 x 8 slower (docs/benchmarks.md).
+// SHADE_OTHERS (shade_others.comp) builds the second pass: the pixels the first listed
+// because they see more than one sheet (an object's edge, a fold), each adding the other
+// sheets' shading to its beauty. lavapipe runs a loop for all pixels of a SIMD vector as
+// often as its busiest pixel needs, so shading them in the first pass cost every pixel
+// near an edge a second shading; listed, they fill vectors of their own.
 #include "tiles.glsl"
+#ifdef SHADE_OTHERS
+layout(local_size_x = 64) in;
+#else
 layout(local_size_x = 16, local_size_y = 8) in;
+#endif
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
 layout(std430, binding = 1) readonly buffer Normals { vec4 nrm[]; };
@@ -20,13 +29,25 @@ layout(std430, binding = 2) readonly buffer Triangles { uint tri[]; };
 layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
 #include "shading.glsl"
 layout(std430, binding = 5) readonly buffer PreviousPositions { vec4 previous_pos[]; };
-layout(std430, binding = 6) writeonly buffer Pixels { float pixels[]; };
-layout(std430, binding = 7) readonly buffer TileLists { uint tile_lists[]; };
-layout(binding = 8) uniform sampler2DShadow shadow_map;
-#ifdef MULTISAMPLED
-layout(binding = 9) uniform sampler2DMS visibility;
+#ifdef SHADE_OTHERS
+layout(std430, binding = 6) buffer Pixels { float pixels[]; };
 #else
-layout(binding = 9) uniform sampler2D visibility;
+layout(std430, binding = 6) writeonly buffer Pixels { float pixels[]; };
+#endif
+layout(std430, binding = 7) readonly buffer TileLists { uint tile_lists[]; };
+layout(std430, binding = 8) readonly buffer Setup { vec4 setup[]; };  // per triangle (triangle_setup.comp)
+// The pixels with other sheets: a VkDispatchIndirectCommand for shade_others.comp (groups
+// of 64), their count, then per pixel its index (y * width + x) and which of its distinct
+// triangles the first pass left (bit k: the k-th; the second pass does not decide again,
+// so a sheet on the edge of the same_sheet tolerances is shaded exactly once). Their order
+// varies from run to run; what each pixel gets does not depend on it.
+layout(std430, binding = 9) buffer OtherSheets { uint other_sheets[]; };
+const uint kOtherGroups = 0u, kOtherCount = 3u, kFirstOther = 4u;
+layout(binding = 10) uniform sampler2DShadow shadow_map;
+#ifdef MULTISAMPLED
+layout(binding = 11) uniform sampler2DMS visibility;
+#else
+layout(binding = 11) uniform sampler2D visibility;
 #endif
 #include "lighting.glsl"
 
@@ -51,42 +72,30 @@ layout(constant_id = 8) const int kMotion = -1;
 const uint kMaxSamples = 8u;
 const uint kRanks = 6u;  // Cryptomatte ranks per layer (the specification's default)
 
-// What a pixel centre sees of one triangle. Barycentrics are computed as the rasteriser
-// does (in screen space from the projected vertices, then corrected for perspective), so
-// the surface shaded here is the one an MSAA fragment stage would shade; they may fall
-// outside the triangle (an edge pixel whose centre is off it: MSAA extrapolates too).
-// On lavapipe each fetch of a vertex attribute is a gather: hit_at fetches what picking
-// and merging need, with_normal the normals only for surfaces that are shaded.
+// What a pixel centre sees of one triangle. Barycentrics are the rasteriser's (in screen
+// space from the projected vertices, then corrected for perspective: triangle_setup.comp
+// writes them as planes over NDC), so the surface shaded here is the one an MSAA fragment
+// stage would shade; they may fall outside the triangle (an edge pixel whose centre is off
+// it: MSAA extrapolates too).
+// On lavapipe each read of a buffer is a gather: hit_at reads the set-up that picking and
+// merging need, on_surface the corners and positions, with_normal the normals, each only
+// for the surfaces that need them.
 struct Surface {
-  uvec3 corners;  // vertex indices
+  uint triangle;
+  uvec3 corners;  // vertex indices (on_surface)
   vec3 weights;   // perspective-correct barycentrics
   float depth;    // view depth (clip w) at the centre, to pick the nearest
   bool inside;    // the centre itself lies on the triangle
-  vec4 p;         // position, and the lips' share in w
+  vec4 p;         // position, and the lips' share in w (on_surface)
   vec3 facing;    // the triangle's plane's unit normal, turned towards the viewer
   vec3 n;         // unit shading normal, turned towards the viewer (with_normal)
   uint object;
 };
 
-void ray_plane(inout Surface s, vec3 a, vec3 b, vec3 c, vec3 origin, vec3 dir);
-float edge(vec2 a, vec2 b, vec2 p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x); }
-
-void barycentrics(inout Surface s, vec3 a, vec3 b, vec3 c, vec2 ndc, vec3 origin, vec3 dir) {
-  vec4 ca = frame.view_proj * vec4(a, 1.0), cb = frame.view_proj * vec4(b, 1.0), cc = frame.view_proj * vec4(c, 1.0);
-  vec2 pa = ca.xy / ca.w, pb = cb.xy / cb.w, pc = cc.xy / cc.w;
-  float area = edge(pa, pb, pc);
-  vec3 screen = vec3(edge(pb, pc, ndc), edge(pc, pa, ndc), edge(pa, pb, ndc)) / area;
-  vec3 q = screen / vec3(ca.w, cb.w, cc.w);
-  float sum = q.x + q.y + q.z;
-  s.weights = q / sum;
-  s.depth = 1.0 / sum;
-  s.inside = all(greaterThanEqual(screen, vec3(0.0)));
-  // A vertex behind the camera (or a triangle seen edge-on): meet the ray with the plane.
-  for (uint i = 0u; i < once_if(!(min(ca.w, min(cb.w, cc.w)) > 0.0) || area == 0.0); ++i) ray_plane(s, a, b, c, origin, dir);
-}
-
-void ray_plane(inout Surface s, vec3 a, vec3 b, vec3 c, vec3 origin, vec3 dir) {
-  vec3 e1 = b - a, e2 = c - a;
+// A corner behind the camera, or a triangle seen edge-on: the ray meets the triangle's plane.
+void ray_plane(inout Surface s, vec3 origin, vec3 dir) {
+  uvec3 c = uvec3(tri[3u * s.triangle], tri[3u * s.triangle + 1u], tri[3u * s.triangle + 2u]);
+  vec3 a = pos[c.x].xyz, e1 = pos[c.y].xyz - a, e2 = pos[c.z].xyz - a;
   vec3 p = cross(dir, e2);
   float det = dot(e1, p);
   if (det == 0.0) {
@@ -105,14 +114,25 @@ void ray_plane(inout Surface s, vec3 a, vec3 b, vec3 c, vec3 origin, vec3 dir) {
 
 Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
   Surface s;
-  s.corners = uvec3(tri[3u * triangle], tri[3u * triangle + 1u], tri[3u * triangle + 2u]);
-  vec4 a = pos[s.corners.x], b = pos[s.corners.y], c = pos[s.corners.z];
-  barycentrics(s, a.xyz, b.xyz, c.xyz, ndc, origin, dir);
-  vec3 w = s.weights;
-  s.p = w.x * a + w.y * b + w.z * c;
-  s.facing = normalize(cross(b.xyz - a.xyz, c.xyz - a.xyz));
+  s.triangle = triangle;
+  vec4 s0 = setup[3u * triangle], s1 = setup[3u * triangle + 1u], s2 = setup[3u * triangle + 2u];
+  vec3 x = vec3(ndc, 1.0);
+  vec3 q = vec3(dot(s0.xyz, x), dot(s1.xyz, x), dot(s2.xyz, x));
+  float sum = q.x + q.y + q.z;
+  s.weights = q / sum;
+  s.depth = 1.0 / sum;
+  s.inside = all(greaterThanEqual(q, vec3(0.0)));
+  for (uint i = 0u; i < once_if(s0.xyz == vec3(0.0) && s1.xyz == vec3(0.0)); ++i) ray_plane(s, origin, dir);
+  s.facing = vec3(s0.w, s1.w, s2.w);
   if (dot(s.facing, dir) > 0.0) s.facing = -s.facing;
   s.object = triangle_object[triangle];
+  return s;
+}
+
+// The corners and the point the centre sees, for a surface that is shaded or gives the AOVs.
+Surface on_surface(Surface s) {
+  s.corners = uvec3(tri[3u * s.triangle], tri[3u * s.triangle + 1u], tri[3u * s.triangle + 2u]);
+  s.p = s.weights.x * pos[s.corners.x] + s.weights.y * pos[s.corners.y] + s.weights.z * pos[s.corners.z];
   return s;
 }
 
@@ -124,7 +144,7 @@ Surface with_normal(Surface s, vec3 origin) {
 }
 
 Surface surface_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
-  return with_normal(hit_at(triangle, ndc, origin, dir), origin);
+  return with_normal(on_surface(hit_at(triangle, ndc, origin, dir)), origin);
 }
 
 // Another triangle's surface under the same pixel centre (its depth, plane and object)
@@ -196,8 +216,15 @@ void put_layer(uint base, int offset, uint hashes[kMaxSamples], float cover[kMax
 }
 
 void main() {
+#ifdef SHADE_OTHERS
+  if (gl_GlobalInvocationID.x >= other_sheets[kOtherCount]) return;
+  const uint listed = other_sheets[kFirstOther + 2u * gl_GlobalInvocationID.x];
+  const uint left = other_sheets[kFirstOther + 2u * gl_GlobalInvocationID.x + 1u];
+  const uvec2 px = uvec2(listed % params.size.x, listed / params.size.x);
+#else
   const uvec2 px = tile_pixel(tile_lists[kFirstListed + gl_WorkGroupID.x], params.size.z, gl_LocalInvocationID.xy);
   if (px.x >= params.size.x || px.y >= params.size.y) return;
+#endif
   const uint samples = kSamples;
   const uint base = (px.y * params.size.x + px.x) * kFloatsPerPixel;
 
@@ -236,7 +263,7 @@ void main() {
   vec4 beauty = float(empty) * params.background;
   bool have_aov = false;
   float least_outside = -1e30;
-  Surface aov = Surface(uvec3(0u), vec3(0.0), 0.0, false, vec4(0.0), vec3(0.0), vec3(0.0), 0u);
+  Surface aov = Surface(0u, uvec3(0u), vec3(0.0), 0.0, false, vec4(0.0), vec3(0.0), vec3(0.0), 0u);
   uint aov_k = 0u;
   float depth_of[kMaxSamples];
   vec3 facing_of[kMaxSamples];
@@ -254,22 +281,32 @@ void main() {
       least_outside = inside;
     }
   }
-  if (have_aov) aov = with_normal(aov, origin);
+#ifdef SHADE_OTHERS
+  // The sheets the first pass left: added to the beauty it wrote.
+  vec4 others_beauty = vec4(0.0);
+  for (uint k = 0u; k < distinct; ++k) {
+    if ((left & (1u << k)) == 0u) continue;
+    vec3 unused;
+    others_beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, unused);
+  }
+  for (uint c = 0u; c < 4u; ++c) pixels[base + uint(kBeauty) + c] += others_beauty[c] / float(samples);
+#else
+  if (have_aov) aov = with_normal(on_surface(aov), origin);
   vec3 aov_albedo = vec3(0.0);  // the AOVs' surface's, from its shading
   if (kBeauty >= 0) {
-    uint aov_hits = 0u, others = 0u;
-    uint other[kMaxSamples];
+    uint aov_hits = 0u, left = 0u;
     for (uint k = 0u; k < distinct; ++k) {
       if (k == aov_k || same_sheet(aov, depth_of[k], facing_of[k], object_of[k]))
         aov_hits += hits[k];
       else
-        other[others++] = k;
+        left |= 1u << k;
     }
     if (distinct > 0u) beauty += float(aov_hits) * shaded(aov, origin, aov_albedo);
-    for (uint i = 0u; i < others; ++i) {
-      uint k = other[i];
-      vec3 unused;
-      beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, unused);
+    if (left != 0u) {
+      const uint n = atomicAdd(other_sheets[kOtherCount], 1u);
+      if (n % 64u == 0u) atomicAdd(other_sheets[kOtherGroups], 1u);
+      other_sheets[kFirstOther + 2u * n] = px.y * params.size.x + px.x;
+      other_sheets[kFirstOther + 2u * n + 1u] = left;
     }
   }
   beauty /= float(samples);
@@ -309,4 +346,5 @@ void main() {
     put_layer(base, kCryptomatte, object_hash, object_cover, objects);
     put_layer(base, kCryptomatte + int(2u * kRanks), material_hash, material_cover, materials);
   }
+#endif
 }

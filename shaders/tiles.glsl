@@ -1,5 +1,5 @@
 // Screen tiles: the shading pass's workgroups (local_size 16 x 8 in shade.glsl and
-// fill_background.comp must match) and the lists cover_tiles/list_tiles build of them.
+// fill_background.comp must match) and the lists triangle_setup/list_tiles build of them.
 // On lavapipe every instruction of a shader runs for every invocation dispatched, on both
 // sides of each branch, so a pixel of empty background costs what a pixel of face does
 // unless it is never dispatched: the shading pass runs over the covered tiles only, and a

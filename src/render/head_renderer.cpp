@@ -138,8 +138,9 @@ struct ShadeParams {
 // Screen tiles of the shading pass (shaders/tiles.glsl): its workgroup size.
 constexpr uint32_t kTileWidth = 16, kTileHeight = 8;
 constexpr uint32_t kTileListHeader = 6;  // two VkDispatchIndirectCommand: covered, to clear
+constexpr uint32_t kOtherSheetsHeader = 4;  // a VkDispatchIndirectCommand, then the count
 
-struct CoverTilesParams {
+struct TriangleSetupParams {
   glm::mat4 view_proj;
   glm::uvec4 size;  // width, height, tiles across, triangles
 };
@@ -186,8 +187,13 @@ struct HeadRenderer::Impl {
   // shaders/tiles.glsl. The flags: per tile "covered" (cleared each frame), "every tile",
   // then per tile "holds the background" (kept from frame to frame, like `pixels`).
   vk::Buffer tile_flags, tile_lists;
-  vk::Buffer face_normals;  // per refined triangle: its area-weighted normal (face_normals.comp)
-  vk::ComputePipeline morph, jaw, stencil, face_normal_pass, normal_pass, cover_tiles, list_tiles, fill_background, shade;
+  // Per refined triangle (triangle_setup.comp): its area-weighted normal, and the shading
+  // pass's barycentric planes and unit normal (three vec4).
+  vk::Buffer face_normals, setup;
+  // The pixels that see more than one sheet of surface, for the second shading pass
+  // (shade.glsl's OtherSheets: a dispatch, a count, then up to one entry per pixel, 2 uints).
+  vk::Buffer other_sheets;
+  vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background, shade, shade_others;
   VkSampleCountFlagBits samples;
   std::unique_ptr<vk::Image> visibility, depth, shadow_map, floor_target;
   vk::Sampler shadow_sampler, visibility_sampler;
@@ -235,16 +241,20 @@ struct HeadRenderer::Impl {
                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                        VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT),
         face_normals(c, sizeof(glm::vec4) * head.triangle_count()),
+        setup(c, 3 * sizeof(glm::vec4) * head.triangle_count()),
+        other_sheets(c, sizeof(uint32_t) * (kOtherSheetsHeader + 2 * static_cast<VkDeviceSize>(s.width) * s.height),
+                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                         VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT),
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
         stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
-        face_normal_pass(c, "face_normals.comp", 3, sizeof(uint32_t)),
+        triangle_setup(c, "triangle_setup.comp", 5, sizeof(TriangleSetupParams)),
         normal_pass(c, "normals.comp", 4, sizeof(uint32_t)),
-        cover_tiles(c, "cover_tiles.comp", 3, sizeof(CoverTilesParams)),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
-        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 8, sizeof(ShadeParams), 2,
+        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 10, sizeof(ShadeParams), 2,
               shade_constants(layout, s.samples)),
+        shade_others(c, "shade_others.comp", 10, sizeof(ShadeParams), 2, shade_constants(layout, s.samples)),
         samples(sample_bits(c, s.samples)),
         shadow_sampler(c, true),
         visibility_sampler(c, false) {
@@ -324,18 +334,32 @@ struct HeadRenderer::Impl {
     stamp("jaw");
     const vk::Buffer* stencil_io[] = {&deformed, &stencil_offsets, &stencil_indices, &stencil_weights, &refined};
     stencil.dispatch(cmd, stencil_io, &nr, groups(nr));
-    vk::compute_to_compute_barrier(cmd);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT);
     stamp("stencil");
-    const uint32_t nt = static_cast<uint32_t>(triangle_count);
-    const vk::Buffer* face_normal_io[] = {&refined, &triangles, &face_normals};
-    face_normal_pass.dispatch(cmd, face_normal_io, &nt, groups(nt));
+  }
+
+  // What a frame seen through `view_proj` needs of the deformed surface: each triangle's
+  // set-up and screen tiles (triangle_setup.comp; the tile lists start empty), then the
+  // vertex normals from the triangles' normals.
+  void record_surface(VkCommandBuffer cmd, const glm::mat4& view_proj) {
+    const uint32_t w = static_cast<uint32_t>(settings.width), h = static_cast<uint32_t>(settings.height);
+    vkCmdFillBuffer(cmd, tile_flags.handle(), 0, sizeof(uint32_t) * (tile_count + 1), 0);
+    const uint32_t no_groups[kTileListHeader] = {0, 1, 1, 0, 1, 1};
+    vkCmdUpdateBuffer(cmd, tile_lists.handle(), 0, sizeof no_groups, no_groups);
+    const uint32_t no_others[kOtherSheetsHeader] = {0, 1, 1, 0};
+    vkCmdUpdateBuffer(cmd, other_sheets.handle(), 0, sizeof no_others, no_others);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    const uint32_t nt = static_cast<uint32_t>(triangle_count), nr = static_cast<uint32_t>(refined_count);
+    const TriangleSetupParams params{view_proj, glm::uvec4(w, h, tiles_across, nt)};
+    const vk::Buffer* setup_io[] = {&refined, &triangles, &face_normals, &setup, &tile_flags};
+    triangle_setup.dispatch(cmd, setup_io, &params, groups(nt));
     vk::compute_to_compute_barrier(cmd);
     const vk::Buffer* normal_io[] = {&face_normals, &vertex_face_offsets, &vertex_faces, &normals};
     normal_pass.dispatch(cmd, normal_io, &nr, groups(nr));
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
-                       VK_PIPELINE_STAGE_HOST_BIT);
-    stamp("normals");
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
   }
 
   void upload_face(const scene::FaceState& face) {
@@ -510,6 +534,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
 
   r.ctx.run_commands([&](VkCommandBuffer cmd) {
     r.record_deform(cmd, true);
+    r.record_surface(cmd, params.view_proj);
+    r.frame_clock->write(cmd, "normals");
     const uint32_t tri_indices = static_cast<uint32_t>(r.triangle_count * 3);
 
     // Shadow map from the key light (cleared to "far" = lit when no light casts).
@@ -529,15 +555,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.visibility->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "raster");
 
-    // Which screen tiles any triangle reaches: only those are shaded (shaders/tiles.glsl).
-    vkCmdFillBuffer(cmd, r.tile_flags.handle(), 0, sizeof(uint32_t) * (r.tile_count + 1), 0);
-    const uint32_t no_groups[kTileListHeader] = {0, 1, 1, 0, 1, 1};
-    vkCmdUpdateBuffer(cmd, r.tile_lists.handle(), 0, sizeof no_groups, no_groups);
-    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-    const CoverTilesParams cover{params.view_proj, glm::uvec4(w, h, r.tiles_across, r.triangle_count)};
-    const vk::Buffer* cover_io[] = {&r.refined, &r.triangles, &r.tile_flags};
-    r.cover_tiles.dispatch(cmd, cover_io, &cover, groups(r.triangle_count));
-    vk::compute_to_compute_barrier(cmd);
+    // Which screen tiles any triangle reaches (marked by triangle_setup.comp): only those
+    // are shaded (shaders/tiles.glsl).
     const vk::Buffer* list_io[] = {&r.tile_flags, &r.tile_lists};
     r.list_tiles.dispatch(cmd, list_io, &r.tile_count, groups(r.tile_count));
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
@@ -554,10 +573,16 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.fill_background.dispatch_indirect(cmd, fill_io, &fill, r.tile_lists, 3 * sizeof(uint32_t));
     const ShadeParams shade_params{background, glm::uvec4(w, h, r.tiles_across, 0)};
     const vk::Buffer* shade_io[] = {&r.refined, &r.normals, &r.triangles, &r.triangle_object, &r.frame,
-                                    motion ? &r.previous_refined : &r.refined, &r.pixels, &r.tile_lists};
+                                    motion ? &r.previous_refined : &r.refined, &r.pixels, &r.tile_lists, &r.setup,
+                                    &r.other_sheets};
     const vk::SampledImage images[] = {{r.shadow_map->view(), r.shadow_sampler.handle()},
                                        {r.visibility->view(), r.visibility_sampler.handle()}};
     r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images);
+    if (r.samples != VK_SAMPLE_COUNT_1_BIT) {  // one sample sees one sheet
+      memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT);
+      r.shade_others.dispatch_indirect(cmd, shade_io, &shade_params, r.other_sheets, 0, images);
+    }
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
     r.frame_clock->write(cmd, "shade");
   });

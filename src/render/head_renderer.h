@@ -1,6 +1,6 @@
 // Renders frames of a deformable head on the GPU, in the order the product defines:
-// morph (compute) -> jaw (compute) -> OpenSubdiv stencils (compute) -> normals
-// (compute gather) -> shadow map -> visibility (raster, MSAA: each sample keeps its
+// morph (compute) -> jaw (compute) -> OpenSubdiv stencils (compute) -> per-triangle
+// set-up and normals (compute) -> shadow map -> visibility (raster, MSAA: each sample keeps its
 // triangle) -> shading (compute: each visible triangle shaded once per pixel, every AOV
 // written in the frame's final layout) -> readback (one copy).
 // GPU buffers are created once per head; a frame uploads only its weights.
@@ -27,7 +27,9 @@ struct Lighting {
 };
 
 // Milliseconds per stage of the last frame, from GPU timestamps (the readback's copy
-// measured on the CPU). `raster` is the visibility pass, `shade` the shading pass.
+// measured on the CPU). `normals` is the per-triangle set-up (normals, barycentric planes,
+// screen tiles) and the vertex normals, `raster` the visibility pass, `shade` the tile
+// lists and the shading pass.
 struct StageTimings {
   double morph = 0, jaw = 0, stencils = 0, normals = 0, shadow = 0, raster = 0, shade = 0, readback = 0;
 };

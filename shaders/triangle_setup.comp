@@ -1,0 +1,79 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// One invocation per refined triangle, once its corners have moved. It reads the three
+// corners once for everything the frame needs of the triangle:
+// - its cross product, twice its area long, which normals.comp sums per vertex (area
+//   weighting for free);
+// - the shading pass's set-up (shade.glsl): the perspective-correct barycentrics as three
+//   planes over the image's NDC, and the unit plane normal. A pixel then picks among its
+//   triangles with three vec4 reads instead of their corners, their positions and three
+//   projections each (on lavapipe every read of a shader is a gather);
+// - the screen tiles its projected box touches, padded by a pixel (a pixel's MSAA samples
+//   lie inside it; rounding). Conservative: a marked tile may see nothing, which the
+//   shading pass handles; an unmarked one is background for certain. A triangle reaching
+//   behind the camera marks every tile.
+#include "tiles.glsl"
+layout(local_size_x = 64) in;
+
+layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
+layout(std430, binding = 1) readonly buffer Triangles { uint tri[]; };
+layout(std430, binding = 2) writeonly buffer FaceNormals { vec4 face_normal[]; };
+// Per triangle three vec4: xyz the plane of corner k's perspective-correct weight before
+// normalisation, q_k = dot(xyz, (ndc, 1)) (its screen-space barycentric over its clip w),
+// and w component k of the unit plane normal. All planes zero: a corner is behind the
+// camera or the triangle is seen edge-on, and the shading pass meets the ray with it.
+layout(std430, binding = 3) writeonly buffer Setup { vec4 setup[]; };
+layout(std430, binding = 4) writeonly buffer TileFlags { uint covered[]; };  // per tile, then "every tile"
+
+layout(push_constant) uniform Params {
+  mat4 view_proj;
+  uvec4 size;  // x width, y height, z tiles across, w triangles
+} params;
+
+void main() {
+  const uint t = gl_GlobalInvocationID.x;
+  if (t >= params.size.w) return;
+  vec3 corner[3];
+  vec4 clip[3];
+  for (uint k = 0u; k < 3u; ++k) {
+    corner[k] = pos[tri[3u * t + k]].xyz;
+    clip[k] = params.view_proj * vec4(corner[k], 1.0);
+  }
+  const vec3 normal = cross(corner[1] - corner[0], corner[2] - corner[0]);
+  face_normal[t] = vec4(normal, 0.0);
+  const float length_ = length(normal);
+  const vec3 unit = length_ > 0.0 ? normal / length_ : vec3(0.0, 0.0, 1.0);
+
+  const bool behind = !(clip[0].w > 0.0) || !(clip[1].w > 0.0) || !(clip[2].w > 0.0);
+  vec2 p[3];
+  for (uint k = 0u; k < 3u; ++k) p[k] = clip[k].xy / max(clip[k].w, 1e-30);
+  // Corner k's screen barycentric is the edge function of the opposite edge over the
+  // area (the rasteriser's), a plane over NDC; over its clip w it interpolates linearly
+  // in screen space, and the three normalised are the perspective-correct weights.
+  const float area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+  const bool usable = !behind && area != 0.0;
+  for (uint k = 0u; k < 3u; ++k) {
+    const vec2 a = p[(k + 1u) % 3u], b = p[(k + 2u) % 3u];
+    // edge(a, b, x) = (b.x - a.x)(x.y - a.y) - (b.y - a.y)(x.x - a.x), as a plane in x
+    vec3 plane = vec3(-(b.y - a.y), b.x - a.x, (b.y - a.y) * a.x - (b.x - a.x) * a.y) / (area * clip[k].w);
+    setup[3u * t + k] = vec4(usable ? plane : vec3(0.0), unit[k]);
+  }
+
+  const uint tiles = params.size.z * ((params.size.y + kTileHeight - 1u) / kTileHeight);
+  if (behind) {
+    covered[tiles] = 1u;
+    return;
+  }
+  vec2 lo = vec2(1e30), hi = vec2(-1e30);
+  for (uint k = 0u; k < 3u; ++k) {
+    const vec2 px = (p[k] * 0.5 + 0.5) * vec2(params.size.xy);
+    lo = min(lo, px);
+    hi = max(hi, px);
+  }
+  const vec2 last_pixel = vec2(params.size.xy) - 1.0;
+  const vec2 first = max(floor(lo) - 1.0, vec2(0.0)), last = min(floor(hi) + 1.0, last_pixel);
+  if (any(greaterThan(first, last))) return;  // off screen
+  const uvec2 t0 = uvec2(first) / uvec2(kTileWidth, kTileHeight), t1 = uvec2(last) / uvec2(kTileWidth, kTileHeight);
+  for (uint y = t0.y; y <= t1.y; ++y)
+    for (uint x = t0.x; x <= t1.x; ++x) covered[y * params.size.z + x] = 1u;
+}
