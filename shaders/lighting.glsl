@@ -22,14 +22,12 @@ float shadow_factor(vec3 p) {
   vec3 c = l.xyz / l.w;
   vec2 uv = c.xy * 0.5 + 0.5;
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || c.z > 1.0) return 1.0;
-  vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
-  // Four bilinear depth comparisons half a texel either side of the point: a tent over
-  // 3x3 texels (a penumbra of about 0.7 mm on the default head), where nine lookups a
-  // texel apart spread over 4x4 at more than twice the cost on lavapipe.
-  float lit = 0.0;
-  for (int y = 0; y < 2; ++y)
-    for (int x = 0; x < 2; ++x) lit += textureLod(shadow_map, vec3(uv + (vec2(x, y) - 0.5) * texel, c.z), 0.0);
-  return lit * 0.25;
+  // One bilinear depth comparison (2x2 texels). At the default 2048 texels a texel is
+  // about 0.27 mm on the default head, under a pixel of a 720p portrait; the 3x3 tent of
+  // four such lookups this replaced was as far from a 4096-texel reference render (RMS
+  // 0.0029 against 0.0032 in sRGB on make demo's frame 40) at four times the cost on
+  // lavapipe, where every lookup is a gather per pixel (docs/benchmarks.md).
+  return textureLod(shadow_map, vec3(uv, c.z), 0.0);
 }
 
 // Linear, un-tone-mapped radiance leaving `p` towards the camera; `n` faces the viewer.
