@@ -112,6 +112,14 @@ void ray_plane(inout Surface s, vec3 origin, vec3 dir) {
   s.inside = all(greaterThanEqual(s.weights, vec3(0.0)));
 }
 
+// triangle_setup.comp's encoding of the plane normal.
+vec3 unit_from_octahedron(vec2 e) {
+  vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+  float fold = max(-n.z, 0.0);
+  n.xy += vec2(n.x >= 0.0 ? -fold : fold, n.y >= 0.0 ? -fold : fold);
+  return normalize(n);
+}
+
 Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
   Surface s;
   s.triangle = triangle;
@@ -123,9 +131,9 @@ Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
   s.depth = 1.0 / sum;
   s.inside = all(greaterThanEqual(q, vec3(0.0)));
   for (uint i = 0u; i < once_if(s0.xyz == vec3(0.0) && s1.xyz == vec3(0.0)); ++i) ray_plane(s, origin, dir);
-  s.facing = vec3(s0.w, s1.w, s2.w);
+  s.facing = unit_from_octahedron(vec2(s0.w, s1.w));
   if (dot(s.facing, dir) > 0.0) s.facing = -s.facing;
-  s.object = triangle_object[triangle];
+  s.object = uint(s2.w);
   return s;
 }
 

@@ -5,9 +5,9 @@
 // - its cross product, twice its area long, which normals.comp sums per vertex (area
 //   weighting for free);
 // - the shading pass's set-up (shade.glsl): the perspective-correct barycentrics as three
-//   planes over the image's NDC, and the unit plane normal. A pixel then picks among its
-//   triangles with three vec4 reads instead of their corners, their positions and three
-//   projections each (on lavapipe every read of a shader is a gather);
+//   planes over the image's NDC, the unit plane normal and the object. A pixel then picks
+//   among its triangles with three vec4 reads instead of their corners, their positions,
+//   their object and three projections each (on lavapipe every read is a gather);
 // - the screen tiles its projected box touches, padded by a pixel (a pixel's MSAA samples
 //   lie inside it; rounding). Conservative: a marked tile may see nothing, which the
 //   shading pass handles; an unmarked one is background for certain. A triangle reaching
@@ -17,13 +17,15 @@ layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
 layout(std430, binding = 1) readonly buffer Triangles { uint tri[]; };
-layout(std430, binding = 2) writeonly buffer FaceNormals { vec4 face_normal[]; };
+layout(std430, binding = 2) readonly buffer TriangleObject { uint triangle_object[]; };
+layout(std430, binding = 3) writeonly buffer FaceNormals { vec4 face_normal[]; };
 // Per triangle three vec4: xyz the plane of corner k's perspective-correct weight before
-// normalisation, q_k = dot(xyz, (ndc, 1)) (its screen-space barycentric over its clip w),
-// and w component k of the unit plane normal. All planes zero: a corner is behind the
-// camera or the triangle is seen edge-on, and the shading pass meets the ray with it.
-layout(std430, binding = 3) writeonly buffer Setup { vec4 setup[]; };
-layout(std430, binding = 4) writeonly buffer TileFlags { uint covered[]; };  // per tile, then "every tile"
+// normalisation, q_k = dot(xyz, (ndc, 1)) (its screen-space barycentric over its clip w);
+// w: the unit plane normal octahedron-encoded (planes 0 and 1), the object (plane 2, as a
+// float: exact). All planes zero: a corner is behind the camera or the triangle is seen
+// edge-on, and the shading pass meets the ray with it.
+layout(std430, binding = 4) writeonly buffer Setup { vec4 setup[]; };
+layout(std430, binding = 5) writeonly buffer TileFlags { uint covered[]; };  // per tile, then "every tile"
 
 layout(push_constant) uniform Params {
   mat4 view_proj;
@@ -43,6 +45,11 @@ void main() {
   face_normal[t] = vec4(normal, 0.0);
   const float length_ = length(normal);
   const vec3 unit = length_ > 0.0 ? normal / length_ : vec3(0.0, 0.0, 1.0);
+  // Octahedral encoding (Cigolle et al. 2014): the upper half folds onto the square as is,
+  // the lower half onto its corners.
+  vec2 oct = unit.xy / (abs(unit.x) + abs(unit.y) + abs(unit.z));
+  if (unit.z < 0.0) oct = (1.0 - abs(oct.yx)) * vec2(oct.x >= 0.0 ? 1.0 : -1.0, oct.y >= 0.0 ? 1.0 : -1.0);
+  const vec3 extra = vec3(oct, float(triangle_object[t]));
 
   const bool behind = !(clip[0].w > 0.0) || !(clip[1].w > 0.0) || !(clip[2].w > 0.0);
   vec2 p[3];
@@ -56,7 +63,7 @@ void main() {
     const vec2 a = p[(k + 1u) % 3u], b = p[(k + 2u) % 3u];
     // edge(a, b, x) = (b.x - a.x)(x.y - a.y) - (b.y - a.y)(x.x - a.x), as a plane in x
     vec3 plane = vec3(-(b.y - a.y), b.x - a.x, (b.y - a.y) * a.x - (b.x - a.x) * a.y) / (area * clip[k].w);
-    setup[3u * t + k] = vec4(usable ? plane : vec3(0.0), unit[k]);
+    setup[3u * t + k] = vec4(usable ? plane : vec3(0.0), extra[k]);
   }
 
   const uint tiles = params.size.z * ((params.size.y + kTileHeight - 1u) / kTileHeight);

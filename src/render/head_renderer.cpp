@@ -188,7 +188,7 @@ struct HeadRenderer::Impl {
   // then per tile "holds the background" (kept from frame to frame, like `pixels`).
   vk::Buffer tile_flags, tile_lists;
   // Per refined triangle (triangle_setup.comp): its area-weighted normal, and the shading
-  // pass's barycentric planes and unit normal (three vec4).
+  // pass's barycentric planes, unit normal and object (three vec4).
   vk::Buffer face_normals, setup;
   // The pixels that see more than one sheet of surface, for the second shading pass
   // (shade.glsl's OtherSheets: a dispatch, a count, then up to one entry per pixel, 2 uints).
@@ -248,7 +248,7 @@ struct HeadRenderer::Impl {
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
         stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
-        triangle_setup(c, "triangle_setup.comp", 5, sizeof(TriangleSetupParams)),
+        triangle_setup(c, "triangle_setup.comp", 6, sizeof(TriangleSetupParams)),
         normal_pass(c, "normals.comp", 4, sizeof(uint32_t)),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
@@ -352,7 +352,7 @@ struct HeadRenderer::Impl {
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
     const uint32_t nt = static_cast<uint32_t>(triangle_count), nr = static_cast<uint32_t>(refined_count);
     const TriangleSetupParams params{view_proj, glm::uvec4(w, h, tiles_across, nt)};
-    const vk::Buffer* setup_io[] = {&refined, &triangles, &face_normals, &setup, &tile_flags};
+    const vk::Buffer* setup_io[] = {&refined, &triangles, &triangle_object, &face_normals, &setup, &tile_flags};
     triangle_setup.dispatch(cmd, setup_io, &params, groups(nt));
     vk::compute_to_compute_barrier(cmd);
     const vk::Buffer* normal_io[] = {&face_normals, &vertex_face_offsets, &vertex_faces, &normals};
@@ -402,12 +402,13 @@ double HeadRenderer::raster_floor_ms() {
     r.flat_pipeline->bind_resources({&r.refined, &r.normals, &r.uvs, &r.triangle_object, &r.frame}, {});
   }
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
-  if (!r.floor_target)
+  // The first time twice, timing the second: the first touches the new target's memory
+  // (page faults on the CPU's memory for lavapipe), which no frame of a render pays.
+  const bool fresh = !r.floor_target;
+  if (fresh)
     r.floor_target = std::make_unique<vk::Image>(r.ctx, w, h, kFloorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, r.samples);
-  // Twice, timing the second: the first touches the target's memory (page faults on the
-  // CPU's memory for lavapipe), which no frame of a render pays.
   double ms = 0.0;
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = fresh ? 0 : 1; pass < 2; ++pass) {
     r.ctx.run_commands([&](VkCommandBuffer cmd) {
       r.floor_clock->reset(cmd);
       vk::Image& target = *r.floor_target;

@@ -2,6 +2,7 @@
 // topology, from ../shared/data) at 1280x720, MSAA 4, levels 2 and 3, per stage from GPU
 // timestamps, the trivial-shader raster floor, EXR encoding, and the CPU reference of
 // morph + stencils for the GPU/CPU ratio.
+#include <algorithm>
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -80,8 +81,13 @@ void time_frames(benchmark::State& state, const head::HeadGeometry& head, const 
   }
   for (auto& [k, v] : sum) state.counters[k] = v / n;
   // Issue 16's measure: the frame's stages (GPU timestamps and the readback) against the
-  // raster floor timed right after them, so both see the machine in the same state.
-  const double floor_ms = renderer.raster_floor_ms();
+  // raster floor timed right after them, so both see the machine in the same state: the
+  // median of three, as one swung with this VM's speed by 10 %. (Timed between frames
+  // instead, the floor's 29 MB target evicts the frame's data and slows the frames.)
+  std::vector<double> floors;
+  for (int i = 0; i < 3; ++i) floors.push_back(renderer.raster_floor_ms());
+  std::sort(floors.begin(), floors.end());
+  const double floor_ms = floors[1];
   double frame_ms = 0.0;
   for (auto& [k, v] : sum) frame_ms += v / n;
   state.counters["raster_floor_ms"] = floor_ms;
