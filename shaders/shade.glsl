@@ -20,7 +20,7 @@
 #ifdef SHADE_OTHERS
 layout(local_size_x = 64) in;
 #else
-layout(local_size_x = 16, local_size_y = 8) in;
+layout(local_size_x = 128) in;  // a 16 x 8 tile (tiles.glsl's tile_local)
 #endif
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
@@ -230,13 +230,13 @@ void main() {
   const uint left = other_sheets[kFirstOther + 2u * gl_GlobalInvocationID.x + 1u];
   const uvec2 px = uvec2(listed % params.size.x, listed / params.size.x);
 #else
-  const uvec2 px = tile_pixel(tile_lists[kFirstListed + gl_WorkGroupID.x], params.size.z, gl_LocalInvocationID.xy);
+  const uvec2 px = tile_pixel(tile_lists[kFirstListed + gl_WorkGroupID.x], params.size.z, tile_local(gl_LocalInvocationIndex));
   if (px.x >= params.size.x || px.y >= params.size.y) return;
 #endif
   const uint samples = kSamples;
   const uint base = (px.y * params.size.x + px.x) * kFloatsPerPixel;
 
-  uint triangles[kMaxSamples], hits[kMaxSamples];
+  uint triangles[kSamples], hits[kSamples];
   uint distinct = 0u, empty = 0u;
   for (uint s = 0u; s < samples; ++s) {
     uint id = sample_triangle(ivec2(px), int(s));
@@ -273,9 +273,9 @@ void main() {
   float least_outside = -1e30;
   Surface aov = Surface(0u, uvec3(0u), vec3(0.0), 0.0, false, vec4(0.0), vec3(0.0), vec3(0.0), 0u);
   uint aov_k = 0u;
-  float depth_of[kMaxSamples];
-  vec3 facing_of[kMaxSamples];
-  uint object_of[kMaxSamples];
+  float depth_of[kSamples];
+  vec3 facing_of[kSamples];
+  uint object_of[kSamples];
   for (uint k = 0u; k < distinct; ++k) {
     Surface s = hit_at(triangles[k], ndc, origin, dir);
     depth_of[k] = s.depth;
