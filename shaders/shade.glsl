@@ -237,21 +237,26 @@ void main() {
   const uint base = (px.y * params.size.x + px.x) * kFloatsPerPixel;
 
   uint triangles[kSamples], hits[kSamples];
+  // Each sample's triangle + 1 (0: nothing); the distinct ones in sample order, with how
+  // many samples saw each. Compared pairwise by sample index, which the compiler knows,
+  // rather than searched: lavapipe turns an index only known per pixel into selects over
+  // the whole array.
+  uint id[kSamples];
+  for (uint s = 0u; s < samples; ++s) id[s] = sample_triangle(ivec2(px), int(s));
   uint distinct = 0u, empty = 0u;
   for (uint s = 0u; s < samples; ++s) {
-    uint id = sample_triangle(ivec2(px), int(s));
-    if (id == 0u) {
-      ++empty;
-      continue;
+    bool first = id[s] != 0u;
+    uint seen = 0u;
+    for (uint r = 0u; r < samples; ++r) {
+      if (r < s && id[r] == id[s]) first = false;
+      if (id[r] == id[s]) ++seen;
     }
-    uint k = 0u;
-    while (k < distinct && triangles[k] != id - 1u) ++k;
-    if (k == distinct) {
-      triangles[k] = id - 1u;
-      hits[k] = 0u;
+    if (id[s] == 0u) ++empty;
+    if (first) {
+      triangles[distinct] = id[s] - 1u;
+      hits[distinct] = seen;
       ++distinct;
     }
-    ++hits[k];
   }
 
   vec2 ndc = (vec2(px) + 0.5) / vec2(params.size.xy) * 2.0 - 1.0;
