@@ -281,7 +281,12 @@ void main() {
   float depth_of[kSamples];
   vec3 facing_of[kSamples];
   uint object_of[kSamples];
-  for (uint k = 0u; k < distinct; ++k) {
+  // Bounded by the sample count, which the compiler knows, and left when no pixel of the
+  // vector has more: 1.3 ms faster on lavapipe than `k < distinct` (a count only known per
+  // pixel) for the loop the most pixels run longest. The other loops over triangles gained
+  // nothing from it.
+  for (uint k = 0u; k < samples; ++k) {
+    if (k >= distinct) break;
     Surface s = hit_at(triangles[k], ndc, origin, dir);
     depth_of[k] = s.depth;
     facing_of[k] = s.facing;
