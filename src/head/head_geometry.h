@@ -38,7 +38,10 @@ struct HeadGeometry {
   std::vector<float> stencil_weights;
   std::vector<uint32_t> triangles;        // 3 per triangle, counter-clockwise from outside
   std::vector<uint32_t> triangle_object;  // object id per triangle
-  std::vector<uint32_t> coarse_triangles; // the level above on the same vertices (head::Refined)
+  // The shadow map's casters, on the same vertices: per part the faces of the level above
+  // (head::Refined), or of two levels above where those stay within 0.2 % of the head's
+  // size of the surface (head_loader.cpp).
+  std::vector<uint32_t> coarse_triangles;
   std::vector<glm::vec2> uvs;             // per refined vertex
   std::vector<uint32_t> vertex_face_offsets, vertex_faces;  // incident triangles per refined vertex
 

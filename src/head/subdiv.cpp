@@ -7,6 +7,7 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <set>
 #include <string>
 #include <utility>
@@ -119,6 +120,50 @@ std::shared_ptr<const Far::StencilTableReal<float>> build_stencils(
       Far::StencilTableFactoryReal<float>::Create(refiner, options));
 }
 
+// Vertex `v` of level `level`, followed down to the last level (its child at each).
+int descendant(const Far::TopologyRefiner& refiner, int v, int level) {
+  for (int l = level; l < refiner.GetMaxLevel(); ++l) v = refiner.GetLevel(l).GetVertexChildVertex(v);
+  return v;
+}
+
+// The faces of level `above`, fanned from their first corner on the last level's
+// vertices their corners become (each vertex's child, level after level).
+std::vector<Index> triangles_from_level(const Far::TopologyRefiner& refiner, int above) {
+  const Far::TopologyLevel& coarse = refiner.GetLevel(above);
+  std::vector<Index> triangles;
+  for (int f = 0; f < coarse.GetNumFaces(); ++f) {
+    const Far::ConstIndexArray corners = coarse.GetFaceVertices(f);
+    auto child = [&](int i) { return to_index(descendant(refiner, corners[i], above)); };
+    for (int i = 1; i + 1 < corners.size(); ++i) triangles.insert(triangles.end(), {child(0), child(i), child(i + 1)});
+  }
+  return triangles;
+}
+
+// Refined::coarse_sag for the faces of level `above`, on the refined rest positions.
+float sag_of_level(const Far::TopologyRefiner& refiner, int above, const std::vector<Eigen::Vector3f>& refined) {
+  const Far::TopologyLevel& coarse = refiner.GetLevel(above);
+  std::vector<float> sags;
+  sags.reserve(static_cast<size_t>(coarse.GetNumFaces()));
+  for (int f = 0; f < coarse.GetNumFaces(); ++f) {
+    const Far::ConstIndexArray corners = coarse.GetFaceVertices(f);
+    // The face's plane: through its corners' mean, normal to their polygon (Newell's).
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero(), normal = Eigen::Vector3f::Zero();
+    for (int i = 0; i < corners.size(); ++i) {
+      const Eigen::Vector3f& p = refined[static_cast<size_t>(descendant(refiner, corners[i], above))];
+      const Eigen::Vector3f& q = refined[static_cast<size_t>(descendant(refiner, corners[(i + 1) % corners.size()], above))];
+      mean += p / static_cast<float>(corners.size());
+      normal += p.cross(q);
+    }
+    const int centre = descendant(refiner, coarse.GetFaceChildVertex(f), above + 1);
+    const float length = normal.norm();
+    sags.push_back(length > 0.0f ? std::abs((refined[static_cast<size_t>(centre)] - mean).dot(normal / length)) : 0.0f);
+  }
+  if (sags.empty()) return 0.0f;
+  const auto p90 = sags.begin() + static_cast<long>(sags.size() * 9 / 10);
+  std::nth_element(sags.begin(), p90, sags.end());
+  return *p90;
+}
+
 }  // namespace
 
 Refined refine(const head::Mesh& cage, int level, const SubdivOptions& options) {
@@ -190,17 +235,9 @@ Refined refine(const head::Mesh& cage, int level, const SubdivOptions& options) 
             {to_index(uv_corners[0]), to_index(uv_corners[i]), to_index(uv_corners[i + 1])});
     }
   }
-  if (level == 0) {
-    out.coarse_triangles = out.triangles;
-  } else {
-    const Far::TopologyLevel& above = refiner->GetLevel(level - 1);
-    for (int f = 0; f < above.GetNumFaces(); ++f) {
-      const Far::ConstIndexArray corners = above.GetFaceVertices(f);
-      auto child = [&](int i) { return to_index(above.GetVertexChildVertex(corners[i])); };
-      for (int i = 1; i + 1 < corners.size(); ++i)
-        out.coarse_triangles.insert(out.coarse_triangles.end(), {child(0), child(i), child(i + 1)});
-    }
-  }
+  if (level == 0) out.coarse_triangles = out.triangles;
+  else out.coarse_triangles = triangles_from_level(*refiner, level - 1);
+  if (level >= 2) out.coarser_triangles = triangles_from_level(*refiner, level - 2);
   if (with_uvs) out.uvs = refine_uvs(*refiner, cage);
 
   out.table = build_stencils(*refiner);
@@ -220,6 +257,13 @@ Refined refine(const head::Mesh& cage, int level, const SubdivOptions& options) 
   const auto& weights = out.table->GetWeights();
   out.stencil_weights.assign(weights.begin(),
                              weights.begin() + static_cast<long>(out.stencil_indices.size()));
+
+  if (level >= 1) {
+    std::vector<Eigen::Vector3f> rest(static_cast<size_t>(out.refined_vertices));
+    apply_stencils_cpu(out, cage.positions, rest);
+    out.coarse_sag = sag_of_level(*refiner, level - 1, rest);
+    if (level >= 2) out.coarser_sag = sag_of_level(*refiner, level - 2, rest);
+  }
 
   // Vertex -> triangles by a counting sort over triangles in order: ascending per vertex.
   out.vertex_face_offsets.assign(static_cast<std::size_t>(out.refined_vertices) + 1, 0);

@@ -52,6 +52,12 @@ struct Refined {
   // cost is per triangle and that need no fine detail (the shadow map). At level 0, the
   // triangles themselves.
   std::vector<std::uint32_t> coarse_triangles;
+  // The same from two levels above (a sixteenth; empty below level 2).
+  std::vector<std::uint32_t> coarser_triangles;
+  // How far each of those falls from the refined surface (its rest shape): over its faces,
+  // the 90th percentile of the distance from a face's centre on the refined surface to the
+  // plane of its corners. 0 at level 0 (the triangles themselves) and when empty.
+  float coarse_sag = 0.0f, coarser_sag = 0.0f;
   // UVs refined once here; they do not move with the morph. Indexed per triangle corner by
   // triangle_uv_indices (same layout as triangles), because UV seams split what the
   // positions keep whole. Both empty when the cage has no UVs.

@@ -292,6 +292,30 @@ TEST(Refine, CoarseTrianglesAreTheLevelAboveOnTheSameVertices) {
   }
 }
 
+// Two levels above: a sixteenth of the triangles on the same vertices, and chords further
+// from the surface than the level above's (the sags the shadow casters are chosen by).
+TEST(Refine, CoarserTrianglesAreTwoLevelsAboveAndFallFurtherFromTheSurface) {
+  EXPECT_TRUE(refine(cube(), 1).coarser_triangles.empty());
+  EXPECT_EQ(refine(cube(), 0).coarse_sag, 0.0f);
+  for (const Mesh& c : {cube(), grid(4)}) {
+    for (int level = 2; level <= 3; ++level) {
+      const Refined r = refine(c, level);
+      ASSERT_EQ(r.coarser_triangles.size() * 16, r.triangles.size()) << "level " << level;
+      for (const auto v : r.coarser_triangles) ASSERT_LT(v, static_cast<std::uint32_t>(r.refined_vertices));
+      EXPECT_GT(r.coarse_sag, 0.0f) << "level " << level;
+      EXPECT_GT(r.coarser_sag, 2.0f * r.coarse_sag) << "level " << level;
+    }
+    // The cube's cage is a blob: its faces' centres sink far into it (the limit surface of
+    // a 2-wide cube is a rounded box about 1.6 wide).
+    if (c.face_count() == 6) {
+      EXPECT_GT(refine(c, 2).coarser_sag, 0.1f);
+    }
+  }
+  Mesh flat = grid(4);
+  for (Eigen::Vector3f& p : flat.positions) p.z() = 0.0f;
+  EXPECT_NEAR(refine(flat, 2).coarser_sag, 0.0f, 1e-6f);
+}
+
 TEST(Normals, GatherPointsOutwardAndIsFlatOnAPlane) {
   const Mesh c = cube();
   const Refined r = refine(c, 3);

@@ -151,8 +151,9 @@ struct FillParams {
   glm::ivec4 layout;   // first float of the beauty (-1 absent), tile count
 };
 
-// The shadow map's casters: the level above (a quarter of the triangles: the pass costs
-// per triangle on lavapipe) where the head has one, else the triangles themselves.
+// The shadow map's casters: coarser levels of the same surface (head::HeadGeometry's
+// coarse_triangles: a quarter or a sixteenth of the triangles; the pass costs per triangle
+// on lavapipe) where the head has them, else the triangles themselves.
 const std::vector<uint32_t>& shadow_casters(const head::HeadGeometry& head) {
   return head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles;
 }
