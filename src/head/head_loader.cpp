@@ -9,13 +9,13 @@ namespace speechface::head {
 
 namespace {
 
-// The shadow map's casters may lie this far off the surface (Refined::coarse_sag, a 90th
+// The shadow map's casters may lie this far off the surface (Refined::coarser_sag, a 90th
 // percentile), as a share of the whole head's size: 0.2 % is 0.76 mm on the default head,
 // 1.7 times the shadow lookup's offset along the normal at the default map size (two
 // texels, 0.45 mm; render/head_renderer.cpp). The default head's skin from its cage passes
 // (0.40 mm; the tests' MakeHuman rig's 0.47), its eyes, mouth, teeth and tongue (0.86-1.19
 // mm) do not. At level 2 the skin then casts from its cage's faces, a quarter of the level
-// above's: the shadow pass 9.2 -> 5.1 ms on BM_HeadFrame/2, and make demo's frame 40 as close
+// above's: the shadow pass 9.0 -> 5.7 ms on BM_HeadFrame/2, and make demo's frame 40 as close
 // to a 4096-texel reference render as before (RMS 0.0034 against 0.0032 in sRGB).
 constexpr float kCasterSagShare = 0.002f;
 
