@@ -264,6 +264,17 @@ void main() {
   vec3 origin = frame.camera_position.xyz;
   vec3 dir = normalize(far_point.xyz / far_point.w - origin);
 
+#ifdef SHADE_OTHERS
+  // The sheets the first pass left (it chose the AOVs' surface and the sheets): added to
+  // the beauty it wrote.
+  vec4 others_beauty = vec4(0.0);
+  for (uint k = 0u; k < distinct; ++k) {
+    if ((left & (1u << k)) == 0u) continue;
+    vec3 unused;
+    others_beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, unused);
+  }
+  for (uint c = 0u; c < 4u; ++c) pixels[base + uint(kBeauty) + c] += others_beauty[c] / float(samples);
+#else
   // The one-sample AOVs take the nearest surface under the centre. With triangles smaller
   // than a pixel it may be one no sample saw: then the seen triangle the centre is least
   // outside of (the same smooth surface, extrapolated a little), unless most samples saw
@@ -299,16 +310,6 @@ void main() {
       least_outside = inside;
     }
   }
-#ifdef SHADE_OTHERS
-  // The sheets the first pass left: added to the beauty it wrote.
-  vec4 others_beauty = vec4(0.0);
-  for (uint k = 0u; k < distinct; ++k) {
-    if ((left & (1u << k)) == 0u) continue;
-    vec3 unused;
-    others_beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, unused);
-  }
-  for (uint c = 0u; c < 4u; ++c) pixels[base + uint(kBeauty) + c] += others_beauty[c] / float(samples);
-#else
   if (have_aov) aov = with_normal(on_surface(aov), origin);
   vec3 aov_albedo = vec3(0.0);  // the AOVs' surface's, from its shading
   if (kBeauty >= 0) {

@@ -258,11 +258,11 @@ Refined refine(const head::Mesh& cage, int level, const SubdivOptions& options) 
   out.stencil_weights.assign(weights.begin(),
                              weights.begin() + static_cast<long>(out.stencil_indices.size()));
 
-  if (level >= 1) {
+  if (level >= 2) {  // where there is a choice of casters
     std::vector<Eigen::Vector3f> rest(static_cast<size_t>(out.refined_vertices));
     apply_stencils_cpu(out, cage.positions, rest);
     out.coarse_sag = sag_of_level(*refiner, level - 1, rest);
-    if (level >= 2) out.coarser_sag = sag_of_level(*refiner, level - 2, rest);
+    out.coarser_sag = sag_of_level(*refiner, level - 2, rest);
   }
 
   // Vertex -> triangles by a counting sort over triangles in order: ascending per vertex.

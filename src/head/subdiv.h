@@ -56,7 +56,8 @@ struct Refined {
   std::vector<std::uint32_t> coarser_triangles;
   // How far each of those falls from the refined surface (its rest shape): over its faces,
   // the 90th percentile of the distance from a face's centre on the refined surface to the
-  // plane of its corners. 0 at level 0 (the triangles themselves) and when empty.
+  // plane of its corners. Measured from level 2 up, where head::build_head chooses between
+  // the two sets for the shadow casters; 0 below.
   float coarse_sag = 0.0f, coarser_sag = 0.0f;
   // UVs refined once here; they do not move with the morph. Indexed per triangle corner by
   // triangle_uv_indices (same layout as triangles), because UV seams split what the

@@ -468,8 +468,8 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   f.camera_position = glm::vec4(camera.position, 1.0f);
   f.ambient = glm::vec4(settings.ambient, 0.0f);
   // The shadow lookup starts this far out along the normal (shading.glsl): two texels of
-  // the map across the head's bounds. The casters are the level above the shaded surface
-  // (head::Refined::coarse_triangles), whose chords pass up to a few tenths of a
+  // the map across the head's bounds. The casters are a coarser level of the shaded surface
+  // (head::HeadGeometry::coarse_triangles), whose chords pass up to a few tenths of a
   // millimetre inside or outside it, and thin parts (lids, nostrils, ears) have their far
   // side within a texel or two; without the offset both show as acne. Depth bias alone
   // cannot cover them where the light meets the surface squarely (its slope term
