@@ -31,6 +31,7 @@ struct TrainOptions {
   fs::path out;
   int mixtures = hmm::TrainingOptions{}.mixtures;
   double min_frames = hmm::TrainingOptions{}.min_frames_per_component;
+  int segment_tolerance = hmm::TrainingOptions{}.segment_tolerance;
   int iterations = 6;
   int threads = 0;
   std::string list = "train";
@@ -48,6 +49,7 @@ struct AlignOptions {
   std::string language = "en";
   bool word_pauses = pipeline::kDefaultWordPauses;
   bool trust_script = false;
+  bool frame_times = false;
 };
 
 struct RecognizeOptions {
@@ -57,6 +59,7 @@ struct RecognizeOptions {
   std::optional<double> lm_scale, insertion_penalty;
   std::string adapt = "off";
   double adapt_ridge = hmm::AdaptationOptions{}.ridge_frames;
+  bool frame_times = false;
 };
 
 struct AdaptOptions {
@@ -67,27 +70,10 @@ struct AdaptOptions {
   int threads = 0;
 };
 
-// State-level labels: one line per run of frames in the same state of the same phone.
-// Times at the frames' window centres (hmm::label_time_at_frame).
-std::vector<hmm::Label> state_labels(const hmm::HmmSet& set, const hmm::DecodedPath& path, bool states) {
-  std::vector<hmm::Label> out;
-  const int frames = static_cast<int>(path.frames.size());
-  auto at = [frames](int frame) { return hmm::label_time_at_frame(frame, frames); };
-  for (const hmm::PhoneSegment& p : path.phones) {
-    const std::string& name = set.model_name(p.model);
-    if (!states) {
-      out.push_back({at(p.begin), at(p.end), name, -1});
-      continue;
-    }
-    for (int t = p.begin; t < p.end; ++t) {
-      const int s = path.frames[static_cast<std::size_t>(t)].state;
-      if (t == p.begin || path.frames[static_cast<std::size_t>(t - 1)].state != s)
-        out.push_back({at(t), at(t + 1), name, s});
-      else
-        out.back().end = at(t + 1);
-    }
-  }
-  return out;
+// The labels of a path, phone starts moved by the model's learnt offsets unless --frame-times.
+std::vector<hmm::Label> path_labels(const hmm::PhoneModel& model, const hmm::DecodedPath& path,
+                                    const std::string& level, bool frame_times) {
+  return hmm::path_labels(model.hmms, path, level == "state", frame_times ? hmm::BoundaryOffsets{} : model.boundaries);
 }
 
 void train(const TrainOptions& o) {
@@ -106,6 +92,7 @@ void train(const TrainOptions& o) {
   hmm::RecipeOptions recipe;
   recipe.training.mixtures = o.mixtures;
   recipe.training.min_frames_per_component = o.min_frames;
+  recipe.training.segment_tolerance = o.segment_tolerance;
   recipe.training.iterations = o.iterations;
   recipe.training.threads = o.threads;
   // corpus.toml's silence_phones: the first is the leading / trailing silence; the short
@@ -177,7 +164,7 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
     std::fprintf(stderr, "hmm align: warning: %s: the script does not match the audio from %.2f s on; aligned to it "
                  "anyway (--trust-script)\n", wav.c_str(), aligned.check.parting_time_s());
   const fs::path lab = o.out / (wav.stem().string() + ".lab");
-  hmm::write_htk_lab(lab, state_labels(model.hmms, aligned.path, o.level == "state"));
+  hmm::write_htk_lab(lab, path_labels(model, aligned.path, o.level, o.frame_times));
   std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", lab.c_str(),
               aligned.check.mean_gap, aligned.check.worst_gap, pipeline::mllr_note(aligned.mllr).c_str());
 }
@@ -197,7 +184,7 @@ void align(const AlignOptions& o) {
     } catch (const Error& e) {
       throw Error(u.name + ": " + e.what());
     }
-    hmm::write_htk_lab(o.out / (u.name + ".lab"), state_labels(model.hmms, path, o.level == "state"));
+    hmm::write_htk_lab(o.out / (u.name + ".lab"), path_labels(model, path, o.level, o.frame_times));
     progress.advance();
   }
 }
@@ -219,7 +206,7 @@ void recognize(const RecognizeOptions& o) {
       path = hmm::recognize_path(model.hmms, model.bigram, audio::read_features(wav).features, model.decode);
     }
     const fs::path lab = o.out / (wav.stem().string() + ".lab");
-    hmm::write_htk_lab(lab, state_labels(model.hmms, path, o.level == "state"));
+    hmm::write_htk_lab(lab, path_labels(model, path, o.level, o.frame_times));
     std::printf("%s\n", lab.c_str());
   }
 }
@@ -236,6 +223,10 @@ void add_hmm_commands(CLI::App& hmm) {
   train_cmd->add_option("--min-frames-per-component", t->min_frames,
                         "A state splits only while each Gaussian keeps this many training frames (0: always)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  train_cmd->add_option("--segment-tolerance", t->segment_tolerance,
+                        "Timed labels: frames a phone's states may stray outside its labelled segment (-1: free)")
+      ->check(CLI::Range(-1, 1000))
       ->capture_default_str();
   train_cmd->add_option("--iterations", t->iterations, "Baum-Welch iterations per mixture stage")
       ->check(CLI::Range(1, 100))
@@ -262,6 +253,8 @@ void add_hmm_commands(CLI::App& hmm) {
                       "With --text: write the alignment even where the check says the script does not match (a warning)");
   align_cmd->add_flag("--word-pauses,!--no-word-pauses", a->word_pauses,
                       "Allow a short pause between any two words, not only at punctuation (default on)");
+  align_cmd->add_flag("--frame-times", a->frame_times,
+                      "Label times at the frames' own boundaries, without the phone-start offsets the model learnt from timed labels (boundaries.json)");
   align_cmd->add_option("wav", a->wavs, "With --text: the recording")->check(CLI::ExistingFile);
   align_cmd->callback([a] { align(*a); });
 
@@ -291,6 +284,8 @@ void add_hmm_commands(CLI::App& hmm) {
   rec_cmd->add_option("--adapt-ridge", r->adapt_ridge, "Prior of the MLLR transform towards identity, in frames")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  rec_cmd->add_flag("--frame-times", r->frame_times,
+                    "Label times at the frames' own boundaries, without the phone-start offsets the model learnt from timed labels (boundaries.json)");
   rec_cmd->add_option("wavs", r->wavs, "Speech files")->required()->check(CLI::ExistingFile);
   rec_cmd->callback([r] { recognize(*r); });
 }

@@ -57,6 +57,9 @@ void save_phone_model(const fs::path& dir, const PhoneModel& model) {
   info["silence_model"] = model.hmms.silence_name;
   info["short_pause_model"] = model.hmms.short_pause_name;
   write_file_atomic(dir / "info.json", info.dump(2) + "\n");
+  // A folder rewritten with a model trained without times must not keep another's offsets.
+  if (model.boundaries.empty()) fs::remove(dir / kBoundaryOffsetsFile);
+  else write_file_atomic(dir / kBoundaryOffsetsFile, model.boundaries.to_json().dump(1) + "\n");
 }
 
 PhoneModel load_phone_model(const fs::path& dir) {
@@ -89,6 +92,9 @@ PhoneModel load_phone_model(const fs::path& dir) {
   } catch (const nlohmann::json::exception& e) {
     fail_in_file(bigram_path, std::string("bad decoder setting: ") + e.what());
   }
+  const fs::path boundaries_path = dir / kBoundaryOffsetsFile;
+  if (fs::exists(boundaries_path))  // older folders have none: labels keep the frames' times
+    model.boundaries = BoundaryOffsets::from_json(parse_json(boundaries_path), boundaries_path.string());
   return model;
 }
 
@@ -175,7 +181,7 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
     if (options.retrain_on_all) model.hmms = train_hmms(data, topt);
     for (int it = 1; it <= (options.retrain_on_all ? 0 : options.final_iterations); ++it) {
       const auto ti = std::chrono::steady_clock::now();
-      const ReestimationResult r = baum_welch_iteration(model.hmms, data, topt.threads);
+      const ReestimationResult r = baum_welch_iteration(model.hmms, data, topt.threads, topt.segment_tolerance);
       IterationReport rep;
       rep.stage = "all data";
       rep.mixtures = options.training.mixtures;
@@ -189,6 +195,26 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
     }
     model.bigram = PhoneBigram::train(aligned_model_sequences(model.hmms, data, topt.threads), model.hmms.model_count());
   }
+  // Boundary offsets from the utterances with times, aligned by the final model.
+  const std::vector<BoundaryError> starts = boundary_errors(model.hmms, data, topt.threads);
+  model.boundaries = fit_boundary_offsets(starts);
+  nlohmann::json boundaries = nullptr;
+  if (!starts.empty()) {
+    double before = 0.0, after = 0.0;
+    for (const BoundaryError& e : starts) {
+      before += std::abs(e.error_ms);
+      after += std::abs(e.error_ms - model.boundaries.offset_ms(e.left, e.phone));
+    }
+    before /= static_cast<double>(starts.size()), after /= static_cast<double>(starts.size());
+    boundaries = {{"phone_starts", starts.size()}, {"shrinkage", model.boundaries.shrinkage},
+                  {"mean_abs_error_ms", before}, {"mean_abs_error_ms_with_offsets", after}};
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "boundary offsets from %zu timed phone starts (shrinkage %.0f by 5-fold cross-validation): "
+                  "mean |error| %.1f -> %.1f ms on them",
+                  starts.size(), model.boundaries.shrinkage, before, after);
+    log(line);
+  }
   long frames = 0;
   for (const auto& u : data) frames += u.features.rows();
   model.info = {{"utterances", data.size()},
@@ -198,9 +224,11 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
                 {"min_frames_per_component", options.training.min_frames_per_component},
                 {"iterations_per_stage", options.training.iterations},
                 {"variance_floor_fraction", options.training.variance_floor_fraction},
+                {"segment_tolerance_frames", options.training.segment_tolerance},
                 {"training_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
                 {"iterations", iterations},
-                {"tuning", grid}};
+                {"tuning", grid},
+                {"boundary_offsets", boundaries}};
   return model;
 }
 

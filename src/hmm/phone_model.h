@@ -1,7 +1,8 @@
 // A trained phone recogniser as one folder a user can keep and inspect
 // (docs/hmm-format.md): MODEL/hmmdefs.mmf (HTK MMF), MODEL/phones.list (HTK HMM list),
 // MODEL/bigram.json (phone bigram + tuned LM scale / insertion penalty), MODEL/info.json
-// (how it was trained). And the recipe that makes one from training utterances.
+// (how it was trained), MODEL/boundaries.json (the phone-start offsets learnt from timed
+// labels, when the training data had any; hmm/boundary_offsets.h). And the recipe that makes one from training utterances.
 #pragma once
 #include <filesystem>
 #include <functional>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hmm/bigram.h"
+#include "hmm/boundary_offsets.h"
 #include "hmm/decode.h"
 #include "hmm/hmm_set.h"
 #include "hmm/train.h"
@@ -22,7 +24,10 @@ struct PhoneModel {
   PhoneBigram bigram;
   DecodeOptions decode;
   nlohmann::json info = nlohmann::json::object();
+  BoundaryOffsets boundaries;  // empty when the training labels had no times
 };
+
+inline constexpr const char* kBoundaryOffsetsFile = "boundaries.json";
 
 void save_phone_model(const std::filesystem::path& dir, const PhoneModel& model);  // each file atomic
 PhoneModel load_phone_model(const std::filesystem::path& dir);  // Errors name the file
@@ -42,7 +47,8 @@ struct RecipeOptions {
 };
 
 // The whole thing: HMMs (train_hmms), bigram from forced alignments of the training
-// data, decoder tuned on the held-out part (%Acc, HResults style).
+// data, decoder tuned on the held-out part (%Acc, HResults style), boundary offsets from
+// the training utterances with times (fit_boundary_offsets).
 PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const RecipeOptions& options);
 
 // How many progress reports train_phone_model makes on `data` (for a progress bar).

@@ -50,13 +50,34 @@ struct Accumulators {
 // Posteriors below this are left out of the statistics (HTK prunes the same way).
 constexpr double kMinLogPosterior = -14.0;
 
+// Keeps the states of every labelled phone within its segment widened by `tolerance` frames:
+// outside it their log-likelihoods become log 0. Elements the labels do not name (an optional
+// silence added at an end) stay free.
+void confine_to_segments(const SequenceGraph& g, const std::vector<SequenceElement>& sequence,
+                         const TrainingUtterance& u, int tolerance, Eigen::MatrixXd& ll) {
+  const int lead = sequence.front().optional ? 1 : 0;  // an added leading silence has no segment
+  for (std::size_t j = 0; j < g.nodes.size(); ++j) {
+    const int phone = g.nodes[j].element - lead;
+    if (phone < 0 || phone >= static_cast<int>(u.segments.size())) continue;
+    const auto [begin, end] = u.segments[static_cast<std::size_t>(phone)];
+    for (Eigen::Index t = 0; t < ll.rows(); ++t)
+      if (t < begin - tolerance || t >= end + tolerance) ll(t, static_cast<Eigen::Index>(j)) = kLogZero;
+  }
+}
+
 // Forward-backward over one utterance's composite HMM, adding its statistics to `acc`.
+// segment_tolerance >= 0 and labelled times: confined to them (confine_to_segments); when
+// no path fits the confined graph (a segment shorter than its model), the whole utterance
+// is free as HERest's.
 void accumulate_utterance(const HmmSet& set, const GmmScorer& scorer, const TrainingUtterance& u,
-                          Accumulators& acc) {
-  const SequenceGraph g = build_sequence_graph(set, sequence_elements(set, u.phones, "utterance " + u.name));
+                          int segment_tolerance, Accumulators& acc) {
+  const std::vector<SequenceElement> sequence = sequence_elements(set, u.phones, "utterance " + u.name);
+  const SequenceGraph g = build_sequence_graph(set, sequence);
   const Eigen::Index frames = u.features.rows();
   require_frames(g, frames, "utterance " + u.name);
-  const Eigen::MatrixXd ll = node_log_likelihoods(g, scorer, u.features);
+  Eigen::MatrixXd ll = node_log_likelihoods(g, scorer, u.features);
+  const bool confined = segment_tolerance >= 0 && !u.segments.empty();
+  if (confined) confine_to_segments(g, sequence, u, segment_tolerance, ll);
   const auto n = static_cast<Eigen::Index>(g.nodes.size());
   // Node-major (n x frames) so one frame's column is contiguous.
   Eigen::MatrixXd alpha = Eigen::MatrixXd::Constant(n, frames, kLogZero);
@@ -78,6 +99,7 @@ void accumulate_utterance(const HmmSet& set, const GmmScorer& scorer, const Trai
       beta(arc.from, frames - 1) = log_add(beta(arc.from, frames - 1), arc.log_prob);
       total = log_add(total, alpha(arc.from, frames - 1) + arc.log_prob);
     }
+  if (total == kLogZero && confined) return accumulate_utterance(set, scorer, u, -1, acc);
   if (total == kLogZero)
     throw Error("utterance " + u.name + ": no state path fits the audio (too few frames for the phone sequence)");
   for (Eigen::Index t = frames - 2; t >= 0; --t) {
@@ -232,7 +254,8 @@ HmmSet flat_start(const std::vector<TrainingUtterance>& data, const TrainingOpti
   return set;
 }
 
-ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingUtterance>& data, int threads) {
+ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingUtterance>& data, int threads,
+                                        int segment_tolerance) {
   const GmmScorer scorer(set.pool_gmms());
   const std::size_t blocks = (data.size() + kBlockSize - 1) / kBlockSize;
   std::vector<Accumulators> partial(blocks, Accumulators(set));
@@ -242,7 +265,7 @@ ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingU
     for (std::size_t b = next++; b < blocks; b = next++) {
       try {
         for (std::size_t u = b * kBlockSize; u < std::min(data.size(), (b + 1) * kBlockSize); ++u)
-          accumulate_utterance(set, scorer, data[u], partial[b]);
+          accumulate_utterance(set, scorer, data[u], segment_tolerance, partial[b]);
       } catch (...) {
         errors[b] = std::current_exception();
       }
@@ -430,7 +453,7 @@ HmmSet train_hmms(const std::vector<TrainingUtterance>& data, const TrainingOpti
     for (int it = 1; it <= iterations + (realign ? options.iterations : 0); ++it) {
       if (realign && it == iterations + 1) realign_and_initialise(set, data, options.threads);
       const auto t0 = std::chrono::steady_clock::now();
-      const ReestimationResult r = baum_welch_iteration(set, data, options.threads);
+      const ReestimationResult r = baum_welch_iteration(set, data, options.threads, options.segment_tolerance);
       occupancy = r.state_occupancy;
       if (options.progress) {
         IterationReport rep;

@@ -5,6 +5,7 @@
 // the blocks summed in order, so results do not depend on the thread count.
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,6 +21,9 @@ struct TrainingUtterance {
   // Optional frame segments [begin, end) of each phone (time-labelled corpora);
   // empty when the labels carry no times (flat start).
   std::vector<std::pair<int, int>> segments;
+  // With segments: each phone's labelled start in HTK units of 100 ns, unrounded to frames
+  // (what boundary offsets are measured against).
+  std::vector<int64_t> label_starts;
 };
 
 struct IterationReport {
@@ -46,6 +50,14 @@ struct TrainingOptions {
   // few, well-estimated Gaussians while frequent ones get many. 32 / 40 were chosen on the
   // held-out tenth of the LJ Speech training clips (docs/benchmarks.md), not on its test.
   double min_frames_per_component = 40.0;
+  // Where the labels carry times, Baum-Welch keeps each phone's states within its labelled
+  // segment widened by this many frames (-1: free, HERest's embedded re-estimation; an
+  // utterance whose confined graph has no path is free too). Free re-estimation lets the
+  // states drift to wherever the spectrum changes, away from the labels' convention of where
+  // a phone starts. 2 was chosen by 5-fold cross-validation inside the generated corpus's
+  // training list (phone starts within 20 ms: free 85.5 %, 2 frames 89.5 %, 3 86.6 %, 4 86.0 %,
+  // 6 85.7 %; docs/benchmarks.md, "Phone boundaries").
+  int segment_tolerance = 2;
   std::string silence = "sil";
   std::string short_pause = "sp";
   std::function<void(const IterationReport&)> progress;  // called after every iteration
@@ -67,8 +79,10 @@ struct ReestimationResult {
 };
 
 // One embedded Baum-Welch iteration over all utterances (E-step on `threads`).
-// Throws Error naming an utterance that cannot be aligned (too few frames).
-ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingUtterance>& data, int threads);
+// segment_tolerance >= 0: see TrainingOptions. Throws Error naming an utterance that cannot
+// be aligned (too few frames).
+ReestimationResult baum_welch_iteration(HmmSet& set, const std::vector<TrainingUtterance>& data, int threads,
+                                        int segment_tolerance = -1);
 
 // The whole recipe: flat start or Viterbi init, then Baum-Welch stages at 1, 2, 4, ...
 // up to `options.mixtures` components.

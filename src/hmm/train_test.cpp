@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "hmm/mmf.h"
 #include "hmm/synthetic_test_data.h"
@@ -37,6 +39,48 @@ TEST(Train, ResultDoesNotDependOnTheThreadCount) {
     baum_welch_iteration(three, data, 3);
   }
   EXPECT_EQ(format_mmf(one), format_mmf(three));
+}
+
+// Expected frames in the states of `phone`, of the model before the iteration.
+double phone_occupancy(const HmmSet& set, const ReestimationResult& r, const std::string& phone) {
+  double frames = 0.0;
+  for (int s : set.model(set.find(phone)).states) frames += r.state_occupancy[static_cast<std::size_t>(s)];
+  return frames;
+}
+
+TEST(Train, TimedLabelsConfineEachPhoneToItsSegment) {
+  const HmmSet truth = testdata::true_models();
+  auto data = testdata::corpus(truth, 16, 9);
+  // Labels that give every "a" two frames of its right neighbour: the acoustics disagree.
+  double labelled = 0.0;
+  for (auto& u : data)
+    for (std::size_t i = 0; i + 1 < u.phones.size(); ++i)
+      if (u.phones[i] == "a" && u.segments[i + 1].second - u.segments[i + 1].first > 5) {
+        u.segments[i].second += 2;
+        u.segments[i + 1].first += 2;
+      }
+  for (const auto& u : data)
+    for (std::size_t i = 0; i < u.phones.size(); ++i)
+      if (u.phones[i] == "a") labelled += u.segments[i].second - u.segments[i].first;
+  HmmSet set = flat_start(data, {});
+  viterbi_initialise(set, data);
+  HmmSet confined = set, free = set;
+  const double in_segments = phone_occupancy(set, baum_welch_iteration(confined, data, 1, 0), "a");
+  const double anywhere = phone_occupancy(set, baum_welch_iteration(free, data, 1, -1), "a");
+  EXPECT_NEAR(in_segments, labelled, 0.01);
+  EXPECT_LT(anywhere, labelled - 10.0);  // free, the states keep to where the spectrum is "a"
+}
+
+TEST(Train, ASegmentTooShortForItsModelLeavesItsUtteranceFree) {
+  const HmmSet truth = testdata::true_models();
+  auto data = testdata::corpus(truth, 4, 9);
+  TrainingUtterance& u = data.front();
+  u.segments[1].second = u.segments[1].first + 1;  // one frame for a three-state model
+  u.segments[2].first = u.segments[1].second;
+  HmmSet set = flat_start(data, {});
+  const ReestimationResult r = baum_welch_iteration(set, data, 1, 0);
+  EXPECT_EQ(r.utterances, 4);
+  EXPECT_TRUE(std::isfinite(r.log_likelihood));
 }
 
 TEST(Train, MixtureSplittingFollowsEachStatesOccupancy) {

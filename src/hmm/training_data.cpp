@@ -43,8 +43,10 @@ std::vector<TrainingUtterance> load_utterances(const UtteranceFiles& folder, int
             continue;
           }
           u.phones.push_back(fold_stress(l.name));
-          if (l.start >= 0 && l.end >= 0)
+          if (l.start >= 0 && l.end >= 0) {
             u.segments.emplace_back(frame_at_label_time(l.start), frame_at_label_time(l.end));
+            u.label_starts.push_back(l.start);
+          }
         }
         if (u.phones.empty()) fail_in_file(folder.labels[i], "no phones in the label file");
         if (!u.segments.empty() && u.segments.size() != u.phones.size())

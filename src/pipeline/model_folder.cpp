@@ -22,6 +22,8 @@ void save_model(const fs::path& dir, const face::FaceModelFile& face, const fs::
     if (entry.path().filename().string().front() == '.') continue;  // temporaries of atomic writes
     write_file_atomic(dir / entry.path().filename(), read_file(entry.path()));
   }
+  // Offsets of an earlier model in this folder would move this one's labels.
+  if (!fs::exists(hmm_dir / hmm::kBoundaryOffsetsFile)) fs::remove(dir / hmm::kBoundaryOffsetsFile);
 }
 
 }  // namespace speechface::pipeline

@@ -1,0 +1,183 @@
+#include "hmm/boundary_offsets.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "core/parallel.h"
+
+namespace speechface::hmm {
+
+namespace {
+
+constexpr double kUnitsPerMs = 1e4;  // HTK label units of 100 ns
+constexpr int kFolds = 5;
+
+// The model a labelled phone names, as sequence_elements maps it ("AH0" -> "AH").
+int model_of(const HmmSet& set, const std::string& phone) {
+  const int m = set.find(phone);
+  return m >= 0 ? m : set.find(fold_stress(phone));
+}
+
+struct Sums {
+  double sum = 0.0;
+  int count = 0;
+};
+
+BoundaryOffsets means_of(const std::vector<BoundaryError>& errors, double shrinkage, int skip_fold) {
+  std::map<std::string, Sums> phone;
+  std::map<std::pair<std::string, std::string>, Sums> pair;
+  for (const BoundaryError& e : errors) {
+    if (e.utterance % kFolds == skip_fold) continue;
+    Sums& p = phone[e.phone];
+    p.sum += e.error_ms, ++p.count;
+    Sums& q = pair[{e.phone, e.left}];
+    q.sum += e.error_ms, ++q.count;
+  }
+  BoundaryOffsets out;
+  out.shrinkage = shrinkage;
+  for (const auto& [name, s] : phone) out.phones[name].all = {s.sum / s.count, s.count};
+  for (const auto& [key, s] : pair) out.phones[key.first].after[key.second] = {s.sum / s.count, s.count};
+  return out;
+}
+
+BoundaryOffsets::Mean mean_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object() || !j.contains("mean_ms") || !j.contains("count") || !j["mean_ms"].is_number() ||
+      !j["count"].is_number_integer() || j["count"].get<int>() < 1)
+    throw Error(where + ": expected {\"mean_ms\": number, \"count\": integer >= 1}");
+  return {j["mean_ms"].get<double>(), j["count"].get<int>()};
+}
+
+}  // namespace
+
+double BoundaryOffsets::offset_ms(const std::string& left, const std::string& phone) const {
+  const auto p = phones.find(phone);
+  if (p == phones.end()) return 0.0;
+  const Mean& all = p->second.all;
+  const double base = all.mean_ms * all.count / (all.count + shrinkage);
+  const auto q = p->second.after.find(left);
+  if (q == p->second.after.end()) return base;
+  const Mean& pair = q->second;
+  return (pair.mean_ms * pair.count + shrinkage * base) / (pair.count + shrinkage);
+}
+
+nlohmann::json BoundaryOffsets::to_json() const {
+  nlohmann::json j = {{"format", "speechface-boundary-offsets 1"}, {"shrinkage", shrinkage}};
+  nlohmann::json& by_phone = j["phones"] = nlohmann::json::object();
+  for (const auto& [name, p] : phones) {
+    nlohmann::json entry = {{"mean_ms", p.all.mean_ms}, {"count", p.all.count}};
+    nlohmann::json& after = entry["after"] = nlohmann::json::object();
+    for (const auto& [left, m] : p.after) after[left] = {{"mean_ms", m.mean_ms}, {"count", m.count}};
+    by_phone[name] = std::move(entry);
+  }
+  return j;
+}
+
+BoundaryOffsets BoundaryOffsets::from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object() || j.value("format", std::string()) != "speechface-boundary-offsets 1")
+    throw Error(where + ": expected \"format\": \"speechface-boundary-offsets 1\"");
+  if (!j.contains("shrinkage") || !j["shrinkage"].is_number() || j["shrinkage"].get<double>() < 0)
+    throw Error(where + ": expected \"shrinkage\": a number >= 0");
+  if (!j.contains("phones") || !j["phones"].is_object()) throw Error(where + ": expected \"phones\": an object");
+  BoundaryOffsets out;
+  out.shrinkage = j["shrinkage"].get<double>();
+  for (const auto& [name, entry] : j["phones"].items()) {
+    const std::string at = where + ": phones." + name;
+    Phone& p = out.phones[name];
+    p.all = mean_from_json(entry, at);
+    if (!entry.contains("after")) continue;
+    if (!entry["after"].is_object()) throw Error(at + ".after: expected an object");
+    for (const auto& [left, m] : entry["after"].items()) p.after[left] = mean_from_json(m, at + ".after." + left);
+  }
+  return out;
+}
+
+std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<TrainingUtterance>& data,
+                                           int threads) {
+  std::vector<std::vector<BoundaryError>> per(data.size());
+  const int sil = set.silence_model(), pause = set.short_pause_model();
+  parallel_for(data.size(), threads, [&](std::size_t i) {
+    const TrainingUtterance& u = data[i];
+    if (u.label_starts.size() != u.phones.size() || u.phones.empty()) return;
+    const DecodedPath path = force_align_path(set, u.features, u.phones);
+    const int frames = static_cast<int>(u.features.rows());
+    // The path holds the labelled phones in order, less a skipped tee pause, plus an
+    // optional silence at an end: pair them by model.
+    std::size_t s = 0, l = 0;
+    while (s < path.phones.size() && l < u.phones.size()) {
+      const int m = model_of(set, u.phones[l]);
+      const PhoneSegment& seg = path.phones[s];
+      if (seg.model != m) {
+        if (m == sil || m == pause) ++l;
+        else if (seg.model == sil) ++s;
+        else break;  // cannot happen for a forced path; measure nothing more of it
+        continue;
+      }
+      if (s > 0 && u.label_starts[l] > 0) {
+        const double aligned_ms = static_cast<double>(label_time_at_frame(seg.begin, frames)) / kUnitsPerMs;
+        per[i].push_back({static_cast<int>(i), set.model_name(path.phones[s - 1].model), set.model_name(m),
+                          aligned_ms - static_cast<double>(u.label_starts[l]) / kUnitsPerMs});
+      }
+      ++s, ++l;
+    }
+  });
+  std::vector<BoundaryError> out;
+  for (auto& v : per) out.insert(out.end(), v.begin(), v.end());
+  return out;
+}
+
+BoundaryOffsets fit_boundary_offsets(const std::vector<BoundaryError>& errors, const std::vector<double>& shrinkages) {
+  if (errors.empty() || shrinkages.empty()) return {};
+  double best_error = std::numeric_limits<double>::infinity(), best = shrinkages.front();
+  for (double k : shrinkages) {
+    double total = 0.0;
+    for (int fold = 0; fold < kFolds; ++fold) {
+      const BoundaryOffsets fitted = means_of(errors, k, fold);
+      for (const BoundaryError& e : errors)
+        if (e.utterance % kFolds == fold) total += std::abs(e.error_ms - fitted.offset_ms(e.left, e.phone));
+    }
+    if (total < best_error) best_error = total, best = k;
+  }
+  return means_of(errors, best, -1);
+}
+
+std::vector<Label> path_labels(const HmmSet& set, const DecodedPath& path, bool states,
+                               const BoundaryOffsets& offsets) {
+  struct Run {
+    int begin, end;  // frames
+    int model, state;
+    bool starts_phone;
+  };
+  std::vector<Run> runs;
+  for (const PhoneSegment& p : path.phones)
+    for (int t = p.begin; t < p.end; ++t) {
+      const int s = path.frames[static_cast<std::size_t>(t)].state;
+      if (t == p.begin || (states && path.frames[static_cast<std::size_t>(t - 1)].state != s))
+        runs.push_back({t, t + 1, p.model, states ? s : -1, t == p.begin});
+      else
+        runs.back().end = t + 1;
+    }
+  const int frames = static_cast<int>(path.frames.size());
+  std::vector<int64_t> start(runs.size() + 1);
+  for (std::size_t r = 0; r < runs.size(); ++r) start[r] = label_time_at_frame(runs[r].begin, frames);
+  start[runs.size()] = runs.empty() ? 0 : label_time_at_frame(runs.back().end, frames);
+  std::vector<int64_t> moved = start;
+  int previous_model = -1;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (!runs[r].starts_phone) continue;
+    if (r > 0 && !offsets.empty()) {
+      const double shift = offsets.offset_ms(set.model_name(previous_model), set.model_name(runs[r].model)) * kUnitsPerMs;
+      const double lo = static_cast<double>(start[r]) - 0.4 * static_cast<double>(start[r] - start[r - 1]);
+      const double hi = static_cast<double>(start[r]) + 0.4 * static_cast<double>(start[r + 1] - start[r]);
+      moved[r] = std::llround(std::clamp(static_cast<double>(start[r]) - shift, lo, hi));
+    }
+    previous_model = runs[r].model;
+  }
+  std::vector<Label> out;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    out.push_back({moved[r], moved[r + 1], set.model_name(runs[r].model), runs[r].state});
+  return out;
+}
+
+}  // namespace speechface::hmm
