@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "audio/audio.h"
 #include "audio/features.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "hmm/labels.h"
@@ -50,6 +51,12 @@ struct AlignOptions {
   bool word_pauses = pipeline::kDefaultWordPauses;
   bool trust_script = false;
   bool frame_times = false;
+};
+
+struct BoundariesOptions {
+  fs::path model, data;
+  std::string list = "train";
+  int threads = 0;
 };
 
 struct RecognizeOptions {
@@ -189,6 +196,25 @@ void align(const AlignOptions& o) {
   }
 }
 
+// A model's phone-start offsets learnt from a timed corpus, without retraining its HMMs:
+// boundaries.json written into the model folder, the other files untouched.
+void boundaries(const BoundariesOptions& o) {
+  hmm::PhoneModel model = hmm::load_phone_model(o.model);
+  const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(pipeline::find_speech(o.data, o.list), o.threads);
+  const std::vector<hmm::BoundaryError> starts = hmm::boundary_errors(model.hmms, data, o.threads);
+  if (starts.empty())
+    throw Error(o.data.string() + ": no phone starts with times in its " + o.list +
+                " list (boundary offsets are learnt from timed labels: .lab with times, or .TextGrid)");
+  const hmm::BoundaryOffsets offsets = hmm::fit_boundary_offsets(starts);
+  const fs::path out = o.model / hmm::kBoundaryOffsetsFile;
+  write_file_atomic(out, offsets.to_json().dump(1) + "\n");
+  const hmm::BoundaryScore before = hmm::score_boundaries(starts), after = hmm::score_boundaries(starts, offsets);
+  std::printf("%s: offsets from %zu phone starts of %s (shrinkage %.0f by 5-fold cross-validation): mean |error| "
+              "%.1f -> %.1f ms, within 20 ms %.1f -> %.1f %% on them\n",
+              out.c_str(), starts.size(), o.data.c_str(), offsets.shrinkage,
+              before.mean_abs_ms, after.mean_abs_ms, 100.0 * before.within_20ms, 100.0 * after.within_20ms);
+}
+
 void recognize(const RecognizeOptions& o) {
   hmm::PhoneModel model = hmm::load_phone_model(o.model);
   if (o.lm_scale) model.decode.lm_scale = *o.lm_scale;
@@ -270,6 +296,15 @@ void add_hmm_commands(CLI::App& hmm) {
   adapt_cmd->add_option("--threads", d->threads, "Feature threads (0: all cores)")->check(CLI::Range(0, 1024));
   adapt_cmd->add_option("wavs", d->wavs, "The speaker's recordings without labels (unsupervised)")->check(CLI::ExistingFile);
   adapt_cmd->callback([d] { adapt(*d); });
+
+  auto b = std::make_shared<BoundariesOptions>();
+  CLI::App* bound_cmd = hmm.add_subcommand(
+      "boundaries", "Learn a model's phone-start offsets from a corpus with timed labels: MODEL/boundaries.json, HMMs unchanged");
+  bound_cmd->add_option("--model", b->model, "Model folder (from `hmm train` or `face train`)")->required();
+  bound_cmd->add_option("--data", b->data, "Corpus folder whose labels carry times")->required();
+  bound_cmd->add_option("--list", b->list, "Corpus list to learn from: train or test")->capture_default_str();
+  bound_cmd->add_option("--threads", b->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
+  bound_cmd->callback([b] { boundaries(*b); });
 
   auto r = std::make_shared<RecognizeOptions>();
   CLI::App* rec_cmd = hmm.add_subcommand("recognize", "Free phone recognition (content unknown) to .lab files");

@@ -142,41 +142,68 @@ BoundaryOffsets fit_boundary_offsets(const std::vector<BoundaryError>& errors, c
   return means_of(errors, best, -1);
 }
 
+BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets) {
+  BoundaryScore out;
+  if (errors.empty()) return out;
+  for (const BoundaryError& e : errors) {
+    const double residual = std::abs(e.error_ms - offsets.offset_ms(e.left, e.phone));
+    out.mean_abs_ms += residual;
+    out.within_20ms += residual <= 20.0 ? 1.0 : 0.0;
+  }
+  out.mean_abs_ms /= static_cast<double>(errors.size());
+  out.within_20ms /= static_cast<double>(errors.size());
+  return out;
+}
+
+nlohmann::json describe_fit(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets) {
+  const BoundaryScore before = score_boundaries(errors), after = score_boundaries(errors, offsets);
+  return {{"phone_starts", errors.size()},
+          {"shrinkage", offsets.shrinkage},
+          {"mean_abs_error_ms", before.mean_abs_ms},
+          {"mean_abs_error_ms_with_offsets", after.mean_abs_ms},
+          {"within_20ms", before.within_20ms},
+          {"within_20ms_with_offsets", after.within_20ms}};
+}
+
 std::vector<Label> path_labels(const HmmSet& set, const DecodedPath& path, bool states,
                                const BoundaryOffsets& offsets) {
-  struct Run {
-    int begin, end;  // frames
-    int model, state;
-    bool starts_phone;
-  };
-  std::vector<Run> runs;
-  for (const PhoneSegment& p : path.phones)
-    for (int t = p.begin; t < p.end; ++t) {
-      const int s = path.frames[static_cast<std::size_t>(t)].state;
-      if (t == p.begin || (states && path.frames[static_cast<std::size_t>(t - 1)].state != s))
-        runs.push_back({t, t + 1, p.model, states ? s : -1, t == p.begin});
-      else
-        runs.back().end = t + 1;
-    }
   const int frames = static_cast<int>(path.frames.size());
-  std::vector<int64_t> start(runs.size() + 1);
-  for (std::size_t r = 0; r < runs.size(); ++r) start[r] = label_time_at_frame(runs[r].begin, frames);
-  start[runs.size()] = runs.empty() ? 0 : label_time_at_frame(runs.back().end, frames);
-  std::vector<int64_t> moved = start;
-  int previous_model = -1;
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (!runs[r].starts_phone) continue;
-    if (r > 0 && !offsets.empty()) {
-      const double shift = offsets.offset_ms(set.model_name(previous_model), set.model_name(runs[r].model)) * kUnitsPerMs;
-      const double lo = static_cast<double>(start[r]) - 0.4 * static_cast<double>(start[r] - start[r - 1]);
-      const double hi = static_cast<double>(start[r]) + 0.4 * static_cast<double>(start[r + 1] - start[r]);
-      moved[r] = std::llround(std::clamp(static_cast<double>(start[r]) - shift, lo, hi));
+  auto at = [frames](int frame) { return static_cast<double>(label_time_at_frame(frame, frames)); };
+  // Phone starts at the frames' times, then moved; each moves at most 40 % into either
+  // neighbouring phone, so two moves never meet.
+  const std::size_t n = path.phones.size();
+  std::vector<double> start(n + 1), moved(n + 1);
+  for (std::size_t p = 0; p < n; ++p) start[p] = at(path.phones[p].begin);
+  start[n] = n == 0 ? 0.0 : at(path.phones.back().end);
+  moved = start;
+  if (!offsets.empty())
+    for (std::size_t p = 1; p < n; ++p) {
+      const double shift = offsets.offset_ms(set.model_name(path.phones[p - 1].model), set.model_name(path.phones[p].model));
+      moved[p] = std::clamp(start[p] - shift * kUnitsPerMs, start[p] - 0.4 * (start[p] - start[p - 1]),
+                            start[p] + 0.4 * (start[p + 1] - start[p]));
     }
-    previous_model = runs[r].model;
-  }
+  // A time inside phone p, stretched with its moved ends.
+  auto stretched = [&](std::size_t p, int frame) {
+    const double span = start[p + 1] - start[p];
+    const double f = span > 0 ? (at(frame) - start[p]) / span : 0.0;
+    return static_cast<int64_t>(std::llround(moved[p] + f * (moved[p + 1] - moved[p])));
+  };
   std::vector<Label> out;
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    out.push_back({moved[r], moved[r + 1], set.model_name(runs[r].model), runs[r].state});
+  for (std::size_t p = 0; p < n; ++p) {
+    const PhoneSegment& seg = path.phones[p];
+    const std::string& name = set.model_name(seg.model);
+    if (!states) {
+      out.push_back({stretched(p, seg.begin), stretched(p, seg.end), name, -1});
+      continue;
+    }
+    for (int t = seg.begin; t < seg.end; ++t) {
+      const int s = path.frames[static_cast<std::size_t>(t)].state;
+      if (t == seg.begin || path.frames[static_cast<std::size_t>(t - 1)].state != s)
+        out.push_back({stretched(p, t), stretched(p, t + 1), name, s});
+      else
+        out.back().end = stretched(p, t + 1);
+    }
+  }
   return out;
 }
 

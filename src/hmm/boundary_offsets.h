@@ -58,9 +58,20 @@ std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<
 BoundaryOffsets fit_boundary_offsets(const std::vector<BoundaryError>& errors,
                                      const std::vector<double>& shrinkages = {1.0, 2.0, 5.0, 10.0, 20.0});
 
+// How close `errors` come to their labels once `offsets` are taken off.
+struct BoundaryScore {
+  double mean_abs_ms = 0.0;
+  double within_20ms = 0.0;  // share, 0..1
+};
+BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets = {});
+
+// The info.json record of a fit: how many starts, the shrinkage, the score before and after.
+nlohmann::json describe_fit(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets);
+
 // Labels of a path: one per phone, or per run of one state (`states`), at the frames'
 // window-centre times, each phone start moved by `offsets`. A start moves at most 40 % of
-// the way into either neighbouring label, so every label keeps a fifth of its length.
+// the way into either neighbouring phone, so every phone keeps a fifth of its length; a
+// phone's state labels stretch with its ends.
 std::vector<Label> path_labels(const HmmSet& set, const DecodedPath& path, bool states,
                                const BoundaryOffsets& offsets = {});
 

@@ -91,23 +91,24 @@ TEST(BoundaryOffsets, PathLabelsMoveOnlyPhoneStartsAndKeepEveryLabelOpen) {
   EXPECT_EQ(plain[1].start, label_time_at_frame(10, 40));
   BoundaryOffsets o;
   o.shrinkage = 0.0;
-  o.phones["a"].all = {10.0, 10};      // aligned 10 ms late: written 10 ms earlier
+  o.phones["a"].all = {15.0, 10};      // aligned 15 ms late: written 15 ms earlier
   o.phones["b"].all = {-1000.0, 10};   // absurd: held at 40 % into a's label
   const std::vector<Label> moved = path_labels(set, path, false, o);
-  EXPECT_EQ(moved[1].start, plain[1].start - 10 * static_cast<int64_t>(kUnitsPerMs));
+  EXPECT_EQ(moved[1].start, plain[1].start - 15 * static_cast<int64_t>(kUnitsPerMs));
   EXPECT_EQ(moved[0].end, moved[1].start);
   EXPECT_EQ(moved[2].start, plain[2].start + std::llround(0.4 * static_cast<double>(plain[2].end - plain[2].start)));
   EXPECT_EQ(moved[1].end, moved[2].start);
   EXPECT_EQ(moved[3].start, plain[3].start);
-  // State level: a's start moves the same (sil's last state is 30 ms: 10 ms is within its
-  // 40 %), b's only 40 % into a state label; inner state boundaries untouched, all in order.
+  // State level: the same phone starts; the states inside a phone stretch with it.
   const std::vector<Label> states = path_labels(set, path, true, o);
+  const std::vector<Label> plain_states = path_labels(set, path, true);
   ASSERT_EQ(states.size(), 12u);
   EXPECT_EQ(states[3].start, moved[1].start);
   EXPECT_EQ(states[3].state, 0);
-  EXPECT_EQ(states[4].start, path_labels(set, path, true)[4].start);
-  EXPECT_GT(states[6].start, path_labels(set, path, true)[6].start);
-  EXPECT_LT(states[6].start, moved[2].start);
+  EXPECT_EQ(states[6].start, moved[2].start);
+  EXPECT_GT(states[4].start, plain_states[4].start);  // a's inner states follow its later end
+  EXPECT_EQ(states[0].start, 0);  // the utterance start is fixed
+  EXPECT_LT(states[1].start, plain_states[1].start);  // and sil's states shrink toward it
   for (std::size_t i = 0; i < states.size(); ++i) {
     EXPECT_LT(states[i].start, states[i].end) << i;
     if (i > 0) {

@@ -200,19 +200,13 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
   model.boundaries = fit_boundary_offsets(starts);
   nlohmann::json boundaries = nullptr;
   if (!starts.empty()) {
-    double before = 0.0, after = 0.0;
-    for (const BoundaryError& e : starts) {
-      before += std::abs(e.error_ms);
-      after += std::abs(e.error_ms - model.boundaries.offset_ms(e.left, e.phone));
-    }
-    before /= static_cast<double>(starts.size()), after /= static_cast<double>(starts.size());
-    boundaries = {{"phone_starts", starts.size()}, {"shrinkage", model.boundaries.shrinkage},
-                  {"mean_abs_error_ms", before}, {"mean_abs_error_ms_with_offsets", after}};
+    boundaries = describe_fit(starts, model.boundaries);
     char line[200];
     std::snprintf(line, sizeof line,
                   "boundary offsets from %zu timed phone starts (shrinkage %.0f by 5-fold cross-validation): "
                   "mean |error| %.1f -> %.1f ms on them",
-                  starts.size(), model.boundaries.shrinkage, before, after);
+                  starts.size(), model.boundaries.shrinkage, boundaries["mean_abs_error_ms"].get<double>(),
+                  boundaries["mean_abs_error_ms_with_offsets"].get<double>());
     log(line);
   }
   long frames = 0;

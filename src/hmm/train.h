@@ -50,14 +50,16 @@ struct TrainingOptions {
   // few, well-estimated Gaussians while frequent ones get many. 32 / 40 were chosen on the
   // held-out tenth of the LJ Speech training clips (docs/benchmarks.md), not on its test.
   double min_frames_per_component = 40.0;
-  // Where the labels carry times, Baum-Welch keeps each phone's states within its labelled
-  // segment widened by this many frames (-1: free, HERest's embedded re-estimation; an
-  // utterance whose confined graph has no path is free too). Free re-estimation lets the
-  // states drift to wherever the spectrum changes, away from the labels' convention of where
-  // a phone starts. 2 was chosen by 5-fold cross-validation inside the generated corpus's
-  // training list (phone starts within 20 ms: free 85.5 %, 2 frames 89.5 %, 3 86.6 %, 4 86.0 %,
-  // 6 85.7 %; docs/benchmarks.md, "Phone boundaries").
-  int segment_tolerance = 2;
+  // >= 0: where the labels carry times, Baum-Welch keeps each phone's states within its
+  // labelled segment widened by this many frames (an utterance whose confined graph has no
+  // path stays free). -1: free, HERest's embedded re-estimation. Confined, the alignments
+  // keep to the labels' convention of where a phone starts instead of drifting to wherever
+  // the spectrum changes, but the models recognise other voices worse, so free is the
+  // default. On the generated corpus (docs/benchmarks.md, "Phone boundaries"): phone starts
+  // within 20 ms on held-out folds of its training list 85.5 % free, 89.5 % at 2 frames (the
+  // best of 2, 3, 4, 6); with the boundary offsets 91.5 / 92.9 %; recognition of two other
+  // espeak-ng voices 58.2 / 72.6 %Acc free, 57.3 / 67.8 % at 2 frames.
+  int segment_tolerance = -1;
   std::string silence = "sil";
   std::string short_pause = "sp";
   std::function<void(const IterationReport&)> progress;  // called after every iteration
