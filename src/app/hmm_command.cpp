@@ -118,11 +118,25 @@ void train(const TrainOptions& o) {
     progress.advance(1, note);
   };
   recipe.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  // The script check's limits for this model (animate --text, hmm align --text), from
+  // speech the model has not been trained on.
+  std::optional<pipeline::ScriptCheckCalibration> check;
+  recipe.on_heldout = [&](const hmm::PhoneModel& tuned, const std::vector<hmm::TrainingUtterance>& heldout) {
+    check = pipeline::calibrate_script_check(tuned, heldout, o.threads);
+  };
   hmm::PhoneModel model = hmm::train_phone_model(data, recipe);
   progress.finish();
   nlohmann::json sources = nlohmann::json::array();
   for (const fs::path& dir : o.data) sources.push_back(fs::absolute(dir).lexically_normal().string());
   model.info["data"] = sources.size() == 1 ? sources[0] : sources;
+  if (check) {
+    model.info["script_check"] = check->to_json();
+    std::fprintf(stderr,
+                 "script check calibrated on %d held-out utterances with their own labels: largest gap %.2f (mean, %d "
+                 "adapted) / %.2f (window) nats/frame -> limits %.2f / %.2f; with another's labels at least %.2f / %.2f\n",
+                 check->utterances, check->own_mean_max, check->adapted, check->own_window_max, check->max_mean_gap,
+                 check->max_window_gap, check->wrong_mean_min, check->wrong_window_min);
+  }
   hmm::save_phone_model(o.out, model);
   std::printf("%s: %d phone models, %d mixtures, LM scale %.1f, insertion penalty %.1f\n", o.out.c_str(),
               model.hmms.model_count(), o.mixtures, model.decode.lm_scale, model.decode.insertion_penalty);

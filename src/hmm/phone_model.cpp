@@ -177,6 +177,7 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
     std::snprintf(line, sizeof line, "tuned on %zu held-out utterances: LM scale %.1f, insertion penalty %.1f, %%Acc %.2f",
                   heldout.size(), model.decode.lm_scale, model.decode.insertion_penalty, best);
     log(line);
+    if (options.on_heldout) options.on_heldout(model, heldout);
     // The held-out utterances join the rest for the last passes.
     if (options.retrain_on_all) model.hmms = train_hmms(data, topt);
     for (int it = 1; it <= (options.retrain_on_all ? 0 : options.final_iterations); ++it) {

@@ -44,6 +44,9 @@ struct RecipeOptions {
   // (the tuned LM scale / penalty carry over): more data for every split, twice the time.
   bool retrain_on_all = false;
   std::function<void(const std::string&)> log;  // progress lines
+  // Called once with the tuned model and the held-out utterances it was not trained on,
+  // before they join the training (e.g. to calibrate what unseen speech scores).
+  std::function<void(const PhoneModel&, const std::vector<TrainingUtterance>&)> on_heldout;
 };
 
 // The whole thing: HMMs (train_hmms), bigram from forced alignments of the training

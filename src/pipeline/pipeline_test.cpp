@@ -10,6 +10,7 @@
 #include "corpus/corpus.h"
 #include "corpus/generate.h"
 #include "hmm/phone_model.h"
+#include "hmm/training_data.h"
 #include "pipeline/alignment.h"
 #include "pipeline/animate.h"
 #include "pipeline/corpus_speech.h"
@@ -372,6 +373,46 @@ TEST(ScriptOnAnotherVoice, TheWholeClipsMeanCatchesAMismatchWithoutAnyWindow) {
       [&] { align_script(model.phones, features, phones_of_text("go forward ten meters", "en", true), mean_only); });
   EXPECT_NE(message.find("over the whole clip"), std::string::npos) << message;
   EXPECT_NE(message.find("does not match the audio from"), std::string::npos) << message;
+}
+
+TEST(ScriptOnAnotherVoice, TheModelsCalibratedLimitsReplaceTheDefaults) {
+  const std::filesystem::path wav = other_voice_clip("003.wav");  // "seven of clubs"
+  if (!std::filesystem::exists(wav)) GTEST_SKIP() << "pocketsphinx-testdata is not installed";
+  SpeechFaceModel model = shipped_model();
+  const Eigen::MatrixXf features = audio::read_features(wav).features;
+  const std::vector<std::string> wrong = phones_of_text("five five", "en", true);
+  // Limits so loose that nothing is refused: the wrong script passes, and says how far off it is.
+  model.phones.info["script_check"] = {{"max_mean_gap", 1e6}, {"max_window_gap", 1e6}};
+  const ScriptAlignment loose = align_script(model.phones, features, wrong);
+  EXPECT_TRUE(loose.check.matches);
+  EXPECT_GT(loose.check.worst_gap, ScriptCheckOptions{}.max_window_gap);
+  // Asked not to use the model's limits, the defaults refuse it again.
+  ScriptCheckOptions defaults;
+  defaults.model_limits = false;
+  EXPECT_NE(testing::error_message([&] { align_script(model.phones, features, wrong, defaults); }).find("does not match"),
+            std::string::npos);
+}
+
+TEST(ScriptCalibration, TheShippedModelsOwnSpeechStaysUnderItsLimitsAndWrongLabelsAbove) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(shared);
+  const SpeechFaceModel model = shipped_model();
+  hmm::UtteranceFiles files = find_speech(shared / "ljspeech", "train");
+  files.names.resize(6), files.wavs.resize(6), files.labels.resize(6);
+  const ScriptCheckCalibration c = calibrate_script_check(model.phones, hmm::load_utterances(files, 2), 2);
+  EXPECT_EQ(c.utterances, 6);
+  EXPECT_EQ(c.adapted, 6);  // LJ Speech clips are several seconds long
+  EXPECT_LT(c.own_mean_max, ScriptCheckOptions{}.max_mean_gap);
+  EXPECT_GT(c.wrong_mean_min, c.own_mean_max);
+  EXPECT_GT(c.wrong_window_min, c.own_window_max);
+  // Limits never fall below the defaults, and stay below what every wrong script scored.
+  EXPECT_GE(c.max_mean_gap, ScriptCheckOptions{}.max_mean_gap);
+  EXPECT_GE(c.max_window_gap, ScriptCheckOptions{}.max_window_gap);
+  EXPECT_LT(c.max_window_gap, c.wrong_window_min);
+  // Too few utterances to judge by: the defaults.
+  files.names.resize(2), files.wavs.resize(2), files.labels.resize(2);
+  const ScriptCheckCalibration few = calibrate_script_check(model.phones, hmm::load_utterances(files, 2), 2);
+  EXPECT_EQ(few.max_mean_gap, ScriptCheckOptions{}.max_mean_gap);
+  EXPECT_EQ(few.max_window_gap, ScriptCheckOptions{}.max_window_gap);
 }
 
 TEST(Speaker, AdaptationOnASecondOfAudioFallsBackToTheUnadaptedModelAndSaysSo) {

@@ -1,11 +1,13 @@
 #include "pipeline/script.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "audio/features.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "corpus/espeak_speech.h"
 #include "corpus/generate_phones.h"
 #include "hmm/decode.h"
@@ -75,8 +77,93 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
   return out;
 }
 
+namespace {
+
+constexpr double kCalibrationMargin = 1.25;
+constexpr std::size_t kCalibrationUtterances = 60;
+constexpr int kMinCalibrationUtterances = 5;
+
+// The model's calibrated limits (info.json "script_check") in place of the defaults.
+ScriptCheckOptions with_model_limits(const hmm::PhoneModel& model, ScriptCheckOptions options) {
+  if (!options.model_limits || !model.info.contains("script_check")) return options;
+  const nlohmann::json& limits = model.info["script_check"];
+  if (limits.contains("max_mean_gap") && limits["max_mean_gap"].is_number())
+    options.max_mean_gap = limits["max_mean_gap"].get<double>();
+  if (limits.contains("max_window_gap") && limits["max_window_gap"].is_number())
+    options.max_window_gap = limits["max_window_gap"].get<double>();
+  return options;
+}
+
+// Raised above `fallback` only on enough evidence: at least kMinCalibrationUtterances own
+// gaps, and wrong scripts that score worse than all of them; never past half-way to the
+// best wrong script, so the limit still refuses what the calibration saw refused.
+double calibrated_limit(double fallback, int own_count, double own_max, double wrong_min) {
+  if (own_count < kMinCalibrationUtterances || wrong_min <= own_max) return fallback;
+  return std::max(fallback, std::min(kCalibrationMargin * own_max, 0.5 * (own_max + wrong_min)));
+}
+
+}  // namespace
+
+nlohmann::json ScriptCheckCalibration::to_json() const {
+  return {{"utterances", utterances},       {"adapted", adapted},
+          {"own_mean_max", own_mean_max},   {"own_window_max", own_window_max},
+          {"wrong_mean_min", wrong_mean_min}, {"wrong_window_min", wrong_window_min},
+          {"max_mean_gap", max_mean_gap},   {"max_window_gap", max_window_gap}};
+}
+
+ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
+                                              const std::vector<hmm::TrainingUtterance>& utterances, int threads) {
+  const std::size_t n = std::min(utterances.size(), kCalibrationUtterances);
+  struct Gaps {
+    bool own = false, own_adapted = false, wrong = false;
+    ScriptCheck own_check, wrong_check;
+  };
+  std::vector<Gaps> gaps(n);
+  ScriptCheckOptions options;
+  options.refuse = false;
+  options.model_limits = false;
+  parallel_for(n, threads, [&](std::size_t k) {
+    const std::size_t i = k * utterances.size() / n;
+    const hmm::TrainingUtterance& u = utterances[i];
+    const hmm::TrainingUtterance& other = utterances[(i + 1) % utterances.size()];
+    try {
+      const ScriptAlignment own = align_script(model, u.features, u.phones, options);
+      gaps[k].own = true;
+      gaps[k].own_adapted = own.mllr.adapted;
+      gaps[k].own_check = own.check;
+    } catch (const Error&) {  // labels the audio cannot hold: nothing to learn from it
+    }
+    if (&other == &u) return;
+    try {
+      gaps[k].wrong_check = align_script(model, u.features, other.phones, options).check;
+      gaps[k].wrong = true;
+    } catch (const Error&) {  // too many phones for the frames: not a usable wrong script
+    }
+  });
+  ScriptCheckCalibration out;
+  double wrong_mean = std::numeric_limits<double>::infinity(), wrong_window = wrong_mean;
+  for (const Gaps& g : gaps) {
+    if (g.own) {
+      ++out.utterances;
+      out.own_window_max = std::max(out.own_window_max, g.own_check.worst_gap);
+      if (g.own_adapted) ++out.adapted, out.own_mean_max = std::max(out.own_mean_max, g.own_check.mean_gap);
+    }
+    if (g.wrong) {
+      wrong_mean = std::min(wrong_mean, g.wrong_check.mean_gap);
+      wrong_window = std::min(wrong_window, g.wrong_check.worst_gap);
+    }
+  }
+  out.wrong_mean_min = std::isfinite(wrong_mean) ? wrong_mean : 0.0;
+  out.wrong_window_min = std::isfinite(wrong_window) ? wrong_window : 0.0;
+  const ScriptCheckOptions defaults;
+  out.max_mean_gap = calibrated_limit(defaults.max_mean_gap, out.adapted, out.own_mean_max, out.wrong_mean_min);
+  out.max_window_gap = calibrated_limit(defaults.max_window_gap, out.utterances, out.own_window_max, out.wrong_window_min);
+  return out;
+}
+
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
-                             std::vector<std::string> script, const ScriptCheckOptions& options) {
+                             std::vector<std::string> script, const ScriptCheckOptions& requested) {
+  const ScriptCheckOptions options = with_model_limits(model, requested);
   // Pauses at punctuation are optional, and only where the recogniser has a pause model.
   if (model.hmms.short_pause_model() < 0) std::erase(script, model.hmms.short_pause_name);
   ScriptAlignment out;

@@ -6,6 +6,7 @@
 // phones and falls far below what the recogniser finds.
 #pragma once
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "hmm/decode.h"
 #include "hmm/hmm_set.h"
 #include "hmm/phone_model.h"
+#include "hmm/train.h"
 
 namespace speechface::pipeline {
 
@@ -56,6 +58,9 @@ struct ScriptCheckOptions {
   // False: a script the check doubts is aligned anyway and ScriptCheck::matches says so (for
   // a user who knows the script is right: `--trust-script`); true: it is an Error.
   bool refuse = true;
+  // Take the two limits from the model when `hmm train` calibrated them (info.json's
+  // "script_check", calibrate_script_check); the ones above are for models without.
+  bool model_limits = true;
 };
 
 struct ScriptCheck {
@@ -80,6 +85,26 @@ struct ScriptAlignment {
   ScriptCheck check;
   hmm::AdaptationReport mllr;  // the adaptation before the check (adapted, or why not)
 };
+
+// Limits that fit a model's own speech. The defaults above were chosen on the shipped
+// model; a model trained on little data scores even matching speech lower (a few words'
+// model: 3.7 nats/frame on its own words) and would refuse its own scripts. Each of
+// `utterances` (at most 60, spread evenly) is checked against its own labels and against
+// the next utterance's. A limit rises above its default to 1.25 x the largest own-label gap
+// (labels fit a model better than espeak-ng's reading of a text), but at most half-way to
+// the smallest wrong-label gap, and only from 5 or more own gaps (the mean's: from clips
+// long enough to adapt) that every wrong script's exceeds; else the default stays.
+// `hmm train` runs it on the utterances it holds out, with the model not trained on them.
+struct ScriptCheckCalibration {
+  int utterances = 0;                  // checked with their own labels
+  int adapted = 0;                     // of those, long enough for the mean criterion
+  double own_mean_max = 0, own_window_max = 0;
+  double wrong_mean_min = 0, wrong_window_min = 0;  // another utterance's labels; 0: none fitted
+  double max_mean_gap = 0, max_window_gap = 0;      // the limits
+  nlohmann::json to_json() const;
+};
+ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
+                                              const std::vector<hmm::TrainingUtterance>& utterances, int threads = 0);
 
 // Force-aligns `features` to `script` (phones_of_text; its pauses are dropped where the set
 // has no pause model) after adapting to the speaker (options.adapt), then checks the path
