@@ -60,12 +60,16 @@ std::vector<corpus::RecordedUtterance> recordings(const fs::path& dir, const fs:
     r.samples.reserve(speech.size());
     for (float x : speech) r.samples.push_back(static_cast<int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)));
     const int64_t total = static_cast<int64_t>(r.samples.size());
-    for (const hmm::PhoneSegment& s : path.phones) {
-      const int64_t start = std::min<int64_t>(int64_t{s.begin} * audio::kFrameShift, total);
-      const int64_t end = std::min<int64_t>(int64_t{s.end} * audio::kFrameShift, total);
+    // The same times `hmm align` writes: frames' window centres, phone starts moved by the
+    // model's learnt offsets (hmm/boundary_offsets.h), so the face moves where a labeller
+    // would have put the phones, as in a generated corpus.
+    auto sample_at = [&](int64_t units) {
+      return std::min<int64_t>(units * corpus::kCorpusSampleRate / 10'000'000, total);
+    };
+    for (const hmm::Label& l : hmm::path_labels(model.hmms, path, false, model.boundaries)) {
+      const int64_t start = sample_at(l.start), end = sample_at(l.end);
       // Aligners' "spoken noise" (spn: a laugh, a cough) moves the face like a pause.
-      std::string phone = model.hmms.model_name(s.model);
-      if (phone == "spn") phone = "sp";
+      const std::string phone = l.name == "spn" ? "sp" : l.name;
       if (end > start) r.phones.push_back({phone, start, end});
     }
     if (r.phones.empty()) fail_in_file(wavs[i], "the alignment found no phones");
