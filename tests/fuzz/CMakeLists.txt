@@ -28,4 +28,5 @@ fuzz_target(anim_json SOURCE fuzz_anim.cpp DEPS speechface_scene DEFINE FUZZ_ANI
 fuzz_target(anim_csv SOURCE fuzz_anim.cpp DEPS speechface_scene DEFINE FUZZ_ANIM_EXT="csv")
 fuzz_target(binding SOURCE fuzz_binding.cpp DEPS speechface_rig)
 fuzz_target(corpus_toml SOURCE fuzz_corpus_toml.cpp DEPS speechface_corpus)
-fuzz_target(bigram SOURCE fuzz_bigram.cpp DEPS speechface_hmm)
+fuzz_target(bigram SOURCE fuzz_model_json.cpp DEPS speechface_hmm DEFINE FUZZ_MODEL_FILE="bigram.json")
+fuzz_target(boundaries SOURCE fuzz_model_json.cpp DEPS speechface_hmm DEFINE FUZZ_MODEL_FILE="boundaries.json")

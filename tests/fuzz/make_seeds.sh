@@ -10,7 +10,7 @@ out=$src/tests/fuzz/corpus
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 rm -rf "$out"
-for t in wav scene c3d trc csv obj mmf lab textgrid face_json rig_json anim_json anim_csv binding corpus_toml bigram; do
+for t in wav scene c3d trc csv obj mmf lab textgrid face_json rig_json anim_json anim_csv binding corpus_toml bigram boundaries; do
   mkdir -p "$out/$t"
 done
 
@@ -83,6 +83,7 @@ printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\ng qu
 # The tiny model's MMF and bigram, cut to their first models where they are long.
 cp "$work/model/hmmdefs.mmf" "$out/mmf/tiny.mmf"
 cp "$work/model/bigram.json" "$out/bigram/tiny.json"
+cp "$work/model/boundaries.json" "$out/boundaries/tiny.json"
 cp "$work/model/face.json" "$out/face_json/tiny.json"
 
 cp "$work/c/lab/$utt.lab" "$out/lab/$utt.lab"
