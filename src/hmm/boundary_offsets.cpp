@@ -100,7 +100,12 @@ std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<
   parallel_for(data.size(), threads, [&](std::size_t i) {
     const TrainingUtterance& u = data[i];
     if (u.label_starts.size() != u.phones.size() || u.phones.empty()) return;
-    const DecodedPath path = force_align_path(set, u.features, u.phones);
+    DecodedPath path;
+    try {
+      path = force_align_path(set, u.features, u.phones);
+    } catch (const Error& e) {
+      throw Error(u.name + ": " + e.what());
+    }
     const int frames = static_cast<int>(u.features.rows());
     // The path holds the labelled phones in order, less a skipped tee pause, plus an
     // optional silence at an end: pair them by model.

@@ -69,6 +69,11 @@ endif()
 if(EXISTS ${OUT}/bad_model/face.json)
   message(FATAL_ERROR "face train failed but left ${OUT}/bad_model/face.json")
 endif()
+execute_process(COMMAND ${SPEECHFACE} hmm boundaries --model ${OUT}/hmm_ja --data ${OUT}/corpus
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "error: tr[0-9]+_[a-z]+: .*phone \"[A-Z]+\"")
+  message(FATAL_ERROR "hmm boundaries with Japanese HMMs on an English corpus: expected an error naming the utterance and phone, got (${rc}):\n${err}")
+endif()
 
 run(face eval --model ${OUT}/model --corpus ${OUT}/corpus --format json)
 set(json "${last_out}")
