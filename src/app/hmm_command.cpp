@@ -222,11 +222,7 @@ void boundaries(const BoundariesOptions& o) {
   const hmm::BoundaryOffsets offsets = hmm::fit_boundary_offsets(starts);
   const fs::path out = o.model / hmm::kBoundaryOffsetsFile;
   write_file_atomic(out, offsets.to_json().dump(1) + "\n");
-  const hmm::BoundaryScore before = hmm::score_boundaries(starts), after = hmm::score_boundaries(starts, offsets);
-  std::printf("%s: offsets from %zu phone starts of %s (shrinkage %.0f by 5-fold cross-validation): mean |error| "
-              "%.1f -> %.1f ms, within 20 ms %.1f -> %.1f %% on them\n",
-              out.c_str(), starts.size(), o.data.c_str(), offsets.shrinkage,
-              before.mean_abs_ms, after.mean_abs_ms, 100.0 * before.within_20ms, 100.0 * after.within_20ms);
+  std::printf("%s (from %s): %s\n", out.c_str(), o.data.c_str(), hmm::report_fit(starts, offsets).summary().c_str());
 }
 
 void recognize(const RecognizeOptions& o) {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "hmm/sequence_graph.h"
 
 namespace speechface::hmm {
 
@@ -13,12 +15,6 @@ namespace {
 
 constexpr double kUnitsPerMs = 1e4;  // HTK label units of 100 ns
 constexpr int kFolds = 5;
-
-// The model a labelled phone names, as sequence_elements maps it ("AH0" -> "AH").
-int model_of(const HmmSet& set, const std::string& phone) {
-  const int m = set.find(phone);
-  return m >= 0 ? m : set.find(fold_stress(phone));
-}
 
 struct Sums {
   double sum = 0.0;
@@ -47,6 +43,19 @@ BoundaryOffsets::Mean mean_from_json(const nlohmann::json& j, const std::string&
       !j["count"].is_number_integer() || j["count"].get<int>() < 1)
     throw Error(where + ": expected {\"mean_ms\": number, \"count\": integer >= 1}");
   return {j["mean_ms"].get<double>(), j["count"].get<int>()};
+}
+
+BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets = {}) {
+  BoundaryScore out;
+  if (errors.empty()) return out;
+  for (const BoundaryError& e : errors) {
+    const double residual = std::abs(e.error_ms - offsets.offset_ms(e.left, e.phone));
+    out.mean_abs_ms += residual;
+    out.within_20ms += residual <= 20.0 ? 1.0 : 0.0;
+  }
+  out.mean_abs_ms /= static_cast<double>(errors.size());
+  out.within_20ms /= static_cast<double>(errors.size());
+  return out;
 }
 
 }  // namespace
@@ -111,7 +120,7 @@ std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<
     // optional silence at an end: pair them by model.
     std::size_t s = 0, l = 0;
     while (s < path.phones.size() && l < u.phones.size()) {
-      const int m = model_of(set, u.phones[l]);
+      const int m = phone_model(set, u.phones[l]);
       const PhoneSegment& seg = path.phones[s];
       if (seg.model != m) {
         if (m == sil || m == pause) ++l;
@@ -147,27 +156,27 @@ BoundaryOffsets fit_boundary_offsets(const std::vector<BoundaryError>& errors, c
   return means_of(errors, best, -1);
 }
 
-BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets) {
-  BoundaryScore out;
-  if (errors.empty()) return out;
-  for (const BoundaryError& e : errors) {
-    const double residual = std::abs(e.error_ms - offsets.offset_ms(e.left, e.phone));
-    out.mean_abs_ms += residual;
-    out.within_20ms += residual <= 20.0 ? 1.0 : 0.0;
-  }
-  out.mean_abs_ms /= static_cast<double>(errors.size());
-  out.within_20ms /= static_cast<double>(errors.size());
-  return out;
+BoundaryFitReport report_fit(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets) {
+  return {errors.size(), offsets.shrinkage, score_boundaries(errors), score_boundaries(errors, offsets)};
 }
 
-nlohmann::json describe_fit(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets) {
-  const BoundaryScore before = score_boundaries(errors), after = score_boundaries(errors, offsets);
-  return {{"phone_starts", errors.size()},
-          {"shrinkage", offsets.shrinkage},
+nlohmann::json BoundaryFitReport::to_json() const {
+  return {{"phone_starts", starts},
+          {"shrinkage", shrinkage},
           {"mean_abs_error_ms", before.mean_abs_ms},
           {"mean_abs_error_ms_with_offsets", after.mean_abs_ms},
           {"within_20ms", before.within_20ms},
           {"within_20ms_with_offsets", after.within_20ms}};
+}
+
+std::string BoundaryFitReport::summary() const {
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "offsets from %zu phone starts (shrinkage %.0f by 5-fold cross-validation): mean |error| %.1f -> "
+                "%.1f ms, within 20 ms %.1f -> %.1f %% on them",
+                starts, shrinkage, before.mean_abs_ms, after.mean_abs_ms, 100.0 * before.within_20ms,
+                100.0 * after.within_20ms);
+  return line;
 }
 
 std::vector<Label> path_labels(const HmmSet& set, const DecodedPath& path, bool states,

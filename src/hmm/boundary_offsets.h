@@ -58,15 +58,22 @@ std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<
 BoundaryOffsets fit_boundary_offsets(const std::vector<BoundaryError>& errors,
                                      const std::vector<double>& shrinkages = {1.0, 2.0, 5.0, 10.0, 20.0});
 
-// How close `errors` come to their labels once `offsets` are taken off.
+// How close starts come to their labels once offsets are taken off.
 struct BoundaryScore {
   double mean_abs_ms = 0.0;
   double within_20ms = 0.0;  // share, 0..1
 };
-BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets = {});
 
-// The info.json record of a fit: how many starts, the shrinkage, the score before and after.
-nlohmann::json describe_fit(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets);
+// A fit measured on the starts it was learnt from: how many, the shrinkage, the score before
+// and after; as info.json's record and as the line `hmm train` and `hmm boundaries` print.
+struct BoundaryFitReport {
+  std::size_t starts = 0;
+  double shrinkage = 0.0;
+  BoundaryScore before, after;
+  nlohmann::json to_json() const;
+  std::string summary() const;  // "offsets from N phone starts (shrinkage k ...): ..."
+};
+BoundaryFitReport report_fit(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets);
 
 // Labels of a path: one per phone, or per run of one state (`states`), at the frames'
 // window-centre times, each phone start moved by `offsets`. A start moves at most 40 % of

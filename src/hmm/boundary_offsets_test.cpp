@@ -117,6 +117,16 @@ TEST(BoundaryOffsets, PathLabelsMoveOnlyPhoneStartsAndKeepEveryLabelOpen) {
   }
 }
 
+// One Gaussian per state, one decoder setting: seconds for the synthetic phones.
+RecipeOptions quick_recipe(int iterations) {
+  RecipeOptions opt;
+  opt.training.mixtures = 1;
+  opt.training.iterations = iterations;
+  opt.lm_scales = {3.0};
+  opt.insertion_penalties = {0.0};
+  return opt;
+}
+
 // Labels that put every phone start `late_ms` after where the acoustics change (a
 // labelling convention the HMMs cannot see).
 std::vector<TrainingUtterance> late_labelled(const HmmSet& truth, int count, unsigned seed, double late_ms) {
@@ -131,12 +141,8 @@ std::vector<TrainingUtterance> late_labelled(const HmmSet& truth, int count, uns
 
 TEST(BoundaryOffsets, TrainedModelLearnsTheLabelsConventionAndWritesIt) {
   const HmmSet truth = testdata::true_models();
-  RecipeOptions opt;
-  opt.training.mixtures = 1;
-  opt.training.iterations = 2;
+  RecipeOptions opt = quick_recipe(2);
   opt.training.segment_tolerance = -1;  // free: the states follow the acoustics
-  opt.lm_scales = {3.0};
-  opt.insertion_penalties = {0.0};
   const PhoneModel model = train_phone_model(late_labelled(truth, 30, 3, 25.0), opt);
   ASSERT_FALSE(model.boundaries.empty());
   EXPECT_NEAR(model.boundaries.offset_ms("sil", "a"), -25.0, 6.0);
@@ -173,11 +179,7 @@ TEST(BoundaryOffsets, ABrokenFileIsAnErrorNamingIt) {
   const HmmSet truth = testdata::true_models();
   auto data = testdata::corpus(truth, 12, 4);
   for (auto& u : data) u.segments.clear();
-  RecipeOptions opt;
-  opt.training.mixtures = 1;
-  opt.training.iterations = 1;
-  opt.lm_scales = {3.0};
-  opt.insertion_penalties = {0.0};
+  const RecipeOptions opt = quick_recipe(1);
   testing::TempDir dir;
   save_phone_model(dir.path() / "m", train_phone_model(data, opt));
   std::ofstream(dir.path() / "m" / kBoundaryOffsetsFile) << "{\"format\": \"speechface-boundary-offsets 1\"}";

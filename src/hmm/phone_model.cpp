@@ -201,14 +201,9 @@ PhoneModel train_phone_model(const std::vector<TrainingUtterance>& data, const R
   model.boundaries = fit_boundary_offsets(starts);
   nlohmann::json boundaries = nullptr;
   if (!starts.empty()) {
-    boundaries = describe_fit(starts, model.boundaries);
-    char line[200];
-    std::snprintf(line, sizeof line,
-                  "boundary offsets from %zu timed phone starts (shrinkage %.0f by 5-fold cross-validation): "
-                  "mean |error| %.1f -> %.1f ms on them",
-                  starts.size(), model.boundaries.shrinkage, boundaries["mean_abs_error_ms"].get<double>(),
-                  boundaries["mean_abs_error_ms_with_offsets"].get<double>());
-    log(line);
+    const BoundaryFitReport report = report_fit(starts, model.boundaries);
+    boundaries = report.to_json();
+    log("boundary " + report.summary());
   }
   long frames = 0;
   for (const auto& u : data) frames += u.features.rows();

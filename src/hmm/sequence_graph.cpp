@@ -112,14 +112,18 @@ SequenceGraph build_sequence_graph(const HmmSet& set, const std::vector<Sequence
   return g;
 }
 
+int phone_model(const HmmSet& set, const std::string& phone) {
+  const int m = set.find(phone);
+  return m >= 0 ? m : set.find(fold_stress(phone));
+}
+
 std::vector<SequenceElement> sequence_elements(const HmmSet& set, const std::vector<std::string>& phones,
                                                const std::string& what) {
   if (phones.empty()) throw Error(what + ": the phone sequence is empty");
   std::vector<SequenceElement> out;
   const int sil = set.silence_model();
   for (std::size_t i = 0; i < phones.size(); ++i) {
-    int m = set.find(phones[i]);
-    if (m < 0) m = set.find(fold_stress(phones[i]));  // "AH0" finds the set's "AH"
+    const int m = phone_model(set, phones[i]);
     if (m < 0)
       throw Error(what + ": phone \"" + phones[i] + "\" (number " + std::to_string(i + 1) +
                   " in the sequence) has no model in the HMM set");

@@ -41,7 +41,11 @@ struct SequenceElement {
 // Throws Error when the sequence is empty.
 SequenceGraph build_sequence_graph(const HmmSet& set, const std::vector<SequenceElement>& sequence);
 
-// Maps phone names to models, adding an optional silence at either end when the set
+// The model a phone name stands for: the set's model of that name, else of its name with
+// stress folded ("AH0" -> "AH"); -1 when neither.
+int phone_model(const HmmSet& set, const std::string& phone);
+
+// Maps phone names to models (phone_model), adding an optional silence at either end when the set
 // has one and the sequence does not already start / end with it. Throws Error naming
 // the first phone without a model (`what` says whose sequence it is).
 std::vector<SequenceElement> sequence_elements(const HmmSet& set, const std::vector<std::string>& phones,

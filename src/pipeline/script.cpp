@@ -102,6 +102,57 @@ double calibrated_limit(double fallback, int own_count, double own_max, double w
   return std::max(fallback, std::min(kCalibrationMargin * own_max, 0.5 * (own_max + wrong_min)));
 }
 
+// What the check needs of the audio alone, the same for every script of one recording: the
+// model adapted to the speaker (when there was enough speech) and free recognition with it.
+struct SpeakerPass {
+  hmm::HmmSet adapted;  // used when mllr.adapted
+  hmm::AdaptationReport mllr;
+  std::vector<hmm::FrameState> recognised;
+  const hmm::HmmSet& set(const hmm::PhoneModel& model) const { return mllr.adapted ? adapted : model.hmms; }
+};
+
+SpeakerPass speaker_pass(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
+                         const ScriptCheckOptions& options) {
+  SpeakerPass out;
+  out.recognised = hmm::recognize(model.hmms, model.bigram, features, model.decode);
+  if (options.adapt) {
+    // Unsupervised, along the recogniser's path: the speaker is normalised without
+    // looking at the candidate script, so a wrong script is not fitted by the transform.
+    out.adapted = hmm::adapt_means(model.hmms, {&features}, {out.recognised}, options.mllr, &out.mllr);
+    if (out.mllr.adapted) out.recognised = hmm::recognize(out.adapted, model.bigram, features, model.decode);
+  }
+  return out;
+}
+
+// align_script once the speaker pass is done.
+ScriptAlignment align_after(const hmm::PhoneModel& model, const SpeakerPass& speaker, const Eigen::MatrixXf& features,
+                            std::vector<std::string> script, const ScriptCheckOptions& options) {
+  // Pauses at punctuation are optional, and only where the recogniser has a pause model.
+  if (model.hmms.short_pause_model() < 0) std::erase(script, model.hmms.short_pause_name);
+  ScriptAlignment out;
+  out.mllr = speaker.mllr;
+  const hmm::HmmSet& set = speaker.set(model);
+  out.path = hmm::force_align_path(set, features, script);
+  // The mean limit was chosen on adapted models; below 1 s of speech only the windows judge.
+  ScriptCheckOptions limits = options;
+  if (!out.mllr.adapted) limits.max_mean_gap = std::numeric_limits<double>::infinity();
+  out.check = check_script(set, features, out.path.frames, speaker.recognised, limits);
+  if (!out.check.matches && options.refuse) {
+    char why[320];
+    if (out.check.break_time_s >= 0) {
+      std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
+                    "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
+                    out.check.parting_time_s(), out.check.worst_gap, options.max_window_gap);
+    } else {
+      std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (over the whole clip the "
+                    "aligned path is %.2f nats per frame below free recognition; matching speech stays below %.1f)",
+                    out.check.parting_time_s(), out.check.mean_gap, options.max_mean_gap);
+    }
+    throw Error(why);
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json ScriptCheckCalibration::to_json() const {
@@ -126,8 +177,15 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
     const std::size_t i = k * utterances.size() / n;
     const hmm::TrainingUtterance& u = utterances[i];
     const hmm::TrainingUtterance& other = utterances[(i + 1) % utterances.size()];
+    // One speaker pass serves both scripts: it depends on the audio alone.
+    SpeakerPass speaker;
     try {
-      const ScriptAlignment own = align_script(model, u.features, u.phones, options);
+      speaker = speaker_pass(model, u.features, options);
+    } catch (const Error&) {  // audio the model cannot decode: nothing to learn from it
+      return;
+    }
+    try {
+      const ScriptAlignment own = align_after(model, speaker, u.features, u.phones, options);
       gaps[k].own = true;
       gaps[k].own_adapted = own.mllr.adapted;
       gaps[k].own_check = own.check;
@@ -135,7 +193,7 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
     }
     if (&other == &u) return;
     try {
-      gaps[k].wrong_check = align_script(model, u.features, other.phones, options).check;
+      gaps[k].wrong_check = align_after(model, speaker, u.features, other.phones, options).check;
       gaps[k].wrong = true;
     } catch (const Error&) {  // too many phones for the frames: not a usable wrong script
     }
@@ -164,40 +222,7 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                              std::vector<std::string> script, const ScriptCheckOptions& requested) {
   const ScriptCheckOptions options = with_model_limits(model, requested);
-  // Pauses at punctuation are optional, and only where the recogniser has a pause model.
-  if (model.hmms.short_pause_model() < 0) std::erase(script, model.hmms.short_pause_name);
-  ScriptAlignment out;
-  const hmm::HmmSet* set = &model.hmms;
-  std::vector<hmm::FrameState> recognised = hmm::recognize(*set, model.bigram, features, model.decode);
-  hmm::HmmSet adapted;
-  if (options.adapt) {
-    // Unsupervised, along the recogniser's path: the speaker is normalised without
-    // looking at the candidate script, so a wrong script is not fitted by the transform.
-    adapted = hmm::adapt_means(model.hmms, {&features}, {recognised}, options.mllr, &out.mllr);
-    if (out.mllr.adapted) {
-      set = &adapted;
-      recognised = hmm::recognize(*set, model.bigram, features, model.decode);
-    }
-  }
-  out.path = hmm::force_align_path(*set, features, script);
-  // The mean limit was chosen on adapted models; below 1 s of speech only the windows judge.
-  ScriptCheckOptions limits = options;
-  if (!out.mllr.adapted) limits.max_mean_gap = std::numeric_limits<double>::infinity();
-  out.check = check_script(*set, features, out.path.frames, recognised, limits);
-  if (!out.check.matches && options.refuse) {
-    char why[320];
-    if (out.check.break_time_s >= 0) {
-      std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
-                    "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
-                    out.check.parting_time_s(), out.check.worst_gap, options.max_window_gap);
-    } else {
-      std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (over the whole clip the "
-                    "aligned path is %.2f nats per frame below free recognition; matching speech stays below %.1f)",
-                    out.check.parting_time_s(), out.check.mean_gap, options.max_mean_gap);
-    }
-    throw Error(why);
-  }
-  return out;
+  return align_after(model, speaker_pass(model, features, options), features, std::move(script), options);
 }
 
 }  // namespace speechface::pipeline
