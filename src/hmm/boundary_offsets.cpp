@@ -21,20 +21,26 @@ struct Sums {
   int count = 0;
 };
 
-BoundaryOffsets means_of(const std::vector<BoundaryError>& errors, double shrinkage, int skip_fold) {
-  std::map<std::string, Sums> phone;
+BoundaryOffsets means_of(const std::vector<BoundaryError>& errors, double shrinkage, double outlier_ms,
+                         int skip_fold) {
+  std::map<std::string, Sums> phone, after_silence, after_speech;
   std::map<std::pair<std::string, std::string>, Sums> pair;
+  auto add = [](Sums& s, double e) { s.sum += e, ++s.count; };
   for (const BoundaryError& e : errors) {
     if (e.utterance % kFolds == skip_fold) continue;
-    Sums& p = phone[e.phone];
-    p.sum += e.error_ms, ++p.count;
-    Sums& q = pair[{e.phone, e.left}];
-    q.sum += e.error_ms, ++q.count;
+    if (outlier_ms > 0 && std::abs(e.error_ms) > outlier_ms) continue;
+    add(phone[e.phone], e.error_ms);
+    add((e.after_silence ? after_silence : after_speech)[e.phone], e.error_ms);
+    add(pair[{e.phone, e.left}], e.error_ms);
   }
+  auto mean = [](const Sums& s) { return BoundaryOffsets::Mean{s.sum / s.count, s.count}; };
   BoundaryOffsets out;
   out.shrinkage = shrinkage;
-  for (const auto& [name, s] : phone) out.phones[name].all = {s.sum / s.count, s.count};
-  for (const auto& [key, s] : pair) out.phones[key.first].after[key.second] = {s.sum / s.count, s.count};
+  out.outlier_ms = outlier_ms;
+  for (const auto& [name, s] : phone) out.phones[name].all = mean(s);
+  for (const auto& [name, s] : after_silence) out.phones[name].after_silence = mean(s);
+  for (const auto& [name, s] : after_speech) out.phones[name].after_speech = mean(s);
+  for (const auto& [key, s] : pair) out.phones[key.first].after[key.second] = mean(s);
   return out;
 }
 
@@ -49,7 +55,7 @@ BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const B
   BoundaryScore out;
   if (errors.empty()) return out;
   for (const BoundaryError& e : errors) {
-    const double residual = std::abs(e.error_ms - offsets.offset_ms(e.left, e.phone));
+    const double residual = std::abs(e.error_ms - offsets.offset_ms(e.left, e.phone, e.after_silence));
     out.mean_abs_ms += residual;
     out.within_20ms += residual <= 20.0 ? 1.0 : 0.0;
   }
@@ -60,22 +66,30 @@ BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const B
 
 }  // namespace
 
-double BoundaryOffsets::offset_ms(const std::string& left, const std::string& phone) const {
+double BoundaryOffsets::offset_ms(const std::string& left, const std::string& phone, bool after_silence) const {
   const auto p = phones.find(phone);
   if (p == phones.end()) return 0.0;
-  const Mean& all = p->second.all;
-  const double base = all.mean_ms * all.count / (all.count + shrinkage);
+  // Each level's mean, pulled toward the level above by `shrinkage` pseudo-starts (a level
+  // with no starts is the one above, also when shrinkage is 0).
+  auto shrunk = [this](const Mean& m, double toward) {
+    return m.count == 0 ? toward : (m.mean_ms * m.count + shrinkage * toward) / (m.count + shrinkage);
+  };
+  const double base = shrunk(p->second.all, 0.0);
+  const double side = shrunk(after_silence ? p->second.after_silence : p->second.after_speech, base);
   const auto q = p->second.after.find(left);
-  if (q == p->second.after.end()) return base;
-  const Mean& pair = q->second;
-  return (pair.mean_ms * pair.count + shrinkage * base) / (pair.count + shrinkage);
+  return q == p->second.after.end() ? side : shrunk(q->second, side);
 }
 
 nlohmann::json BoundaryOffsets::to_json() const {
   nlohmann::json j = {{"format", "speechface-boundary-offsets 1"}, {"shrinkage", shrinkage}};
+  if (outlier_ms > 0) j["outlier_ms"] = outlier_ms;
   nlohmann::json& by_phone = j["phones"] = nlohmann::json::object();
   for (const auto& [name, p] : phones) {
     nlohmann::json entry = {{"mean_ms", p.all.mean_ms}, {"count", p.all.count}};
+    if (p.after_silence.count > 0)
+      entry["after_silence"] = {{"mean_ms", p.after_silence.mean_ms}, {"count", p.after_silence.count}};
+    if (p.after_speech.count > 0)
+      entry["after_speech"] = {{"mean_ms", p.after_speech.mean_ms}, {"count", p.after_speech.count}};
     nlohmann::json& after = entry["after"] = nlohmann::json::object();
     for (const auto& [left, m] : p.after) after[left] = {{"mean_ms", m.mean_ms}, {"count", m.count}};
     by_phone[name] = std::move(entry);
@@ -89,12 +103,18 @@ BoundaryOffsets BoundaryOffsets::from_json(const nlohmann::json& j, const std::s
   if (!j.contains("shrinkage") || !j["shrinkage"].is_number() || j["shrinkage"].get<double>() < 0)
     throw Error(where + ": expected \"shrinkage\": a number >= 0");
   if (!j.contains("phones") || !j["phones"].is_object()) throw Error(where + ": expected \"phones\": an object");
+  if (j.contains("outlier_ms") && (!j["outlier_ms"].is_number() || j["outlier_ms"].get<double>() <= 0))
+    throw Error(where + ": expected \"outlier_ms\": a number > 0");
   BoundaryOffsets out;
   out.shrinkage = j["shrinkage"].get<double>();
+  out.outlier_ms = j.value("outlier_ms", 0.0);
   for (const auto& [name, entry] : j["phones"].items()) {
     const std::string at = where + ": phones." + name;
     Phone& p = out.phones[name];
     p.all = mean_from_json(entry, at);
+    // Files from before the split have neither side: both then fall back to the phone.
+    if (entry.contains("after_silence")) p.after_silence = mean_from_json(entry["after_silence"], at + ".after_silence");
+    if (entry.contains("after_speech")) p.after_speech = mean_from_json(entry["after_speech"], at + ".after_speech");
     if (!entry.contains("after")) continue;
     if (!entry["after"].is_object()) throw Error(at + ".after: expected an object");
     for (const auto& [left, m] : entry["after"].items()) p.after[left] = mean_from_json(m, at + ".after." + left);
@@ -130,8 +150,10 @@ std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<
       }
       if (s > 0 && u.label_starts[l] > 0) {
         const double aligned_ms = static_cast<double>(label_time_at_frame(seg.begin, frames)) / kUnitsPerMs;
-        per[i].push_back({static_cast<int>(i), set.model_name(path.phones[s - 1].model), set.model_name(m),
-                          aligned_ms - static_cast<double>(u.label_starts[l]) / kUnitsPerMs});
+        const int left = path.phones[s - 1].model;
+        per[i].push_back({static_cast<int>(i), set.model_name(left), set.model_name(m),
+                          aligned_ms - static_cast<double>(u.label_starts[l]) / kUnitsPerMs,
+                          left == sil || left == pause});
       }
       ++s, ++l;
     }
@@ -141,28 +163,34 @@ std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<
   return out;
 }
 
-BoundaryOffsets fit_boundary_offsets(const std::vector<BoundaryError>& errors, const std::vector<double>& shrinkages) {
-  if (errors.empty() || shrinkages.empty()) return {};
-  double best_error = std::numeric_limits<double>::infinity(), best = shrinkages.front();
-  for (double k : shrinkages) {
-    double total = 0.0;
-    for (int fold = 0; fold < kFolds; ++fold) {
-      const BoundaryOffsets fitted = means_of(errors, k, fold);
-      for (const BoundaryError& e : errors)
-        if (e.utterance % kFolds == fold) total += std::abs(e.error_ms - fitted.offset_ms(e.left, e.phone));
+BoundaryOffsets fit_boundary_offsets(const std::vector<BoundaryError>& errors, const std::vector<double>& shrinkages,
+                                     const std::vector<double>& outlier_limits) {
+  if (errors.empty() || shrinkages.empty() || outlier_limits.empty()) return {};
+  double best_error = std::numeric_limits<double>::infinity(), best_k = shrinkages.front(),
+         best_limit = outlier_limits.front();
+  for (double limit : outlier_limits)
+    for (double k : shrinkages) {
+      double total = 0.0;
+      for (int fold = 0; fold < kFolds; ++fold) {
+        const BoundaryOffsets fitted = means_of(errors, k, limit, fold);
+        for (const BoundaryError& e : errors)
+          if (e.utterance % kFolds == fold)
+            total += std::abs(e.error_ms - fitted.offset_ms(e.left, e.phone, e.after_silence));
+      }
+      if (total < best_error) best_error = total, best_k = k, best_limit = limit;
     }
-    if (total < best_error) best_error = total, best = k;
-  }
-  return means_of(errors, best, -1);
+  return means_of(errors, best_k, best_limit, -1);
 }
 
 BoundaryFitReport report_fit(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets) {
-  return {errors.size(), offsets.shrinkage, score_boundaries(errors), score_boundaries(errors, offsets)};
+  return {errors.size(), offsets.shrinkage, offsets.outlier_ms, score_boundaries(errors),
+          score_boundaries(errors, offsets)};
 }
 
 nlohmann::json BoundaryFitReport::to_json() const {
   return {{"phone_starts", starts},
           {"shrinkage", shrinkage},
+          {"outlier_ms", outlier_ms},
           {"mean_abs_error_ms", before.mean_abs_ms},
           {"mean_abs_error_ms_with_offsets", after.mean_abs_ms},
           {"within_20ms", before.within_20ms},
@@ -170,11 +198,13 @@ nlohmann::json BoundaryFitReport::to_json() const {
 }
 
 std::string BoundaryFitReport::summary() const {
-  char line[240];
+  char limit[48] = "none";
+  if (outlier_ms > 0) std::snprintf(limit, sizeof limit, "%.0f ms", outlier_ms);
+  char line[280];
   std::snprintf(line, sizeof line,
-                "offsets from %zu phone starts (shrinkage %.0f by 5-fold cross-validation): mean |error| %.1f -> "
-                "%.1f ms, within 20 ms %.1f -> %.1f %% on them",
-                starts, shrinkage, before.mean_abs_ms, after.mean_abs_ms, 100.0 * before.within_20ms,
+                "offsets from %zu phone starts (shrinkage %.0f, outlier limit %s, by 5-fold cross-validation): "
+                "mean |error| %.1f -> %.1f ms, within 20 ms %.1f -> %.1f %% on them",
+                starts, shrinkage, limit, before.mean_abs_ms, after.mean_abs_ms, 100.0 * before.within_20ms,
                 100.0 * after.within_20ms);
   return line;
 }
@@ -190,9 +220,12 @@ std::vector<Label> path_labels(const HmmSet& set, const DecodedPath& path, bool 
   for (std::size_t p = 0; p < n; ++p) start[p] = at(path.phones[p].begin);
   start[n] = n == 0 ? 0.0 : at(path.phones.back().end);
   moved = start;
+  const int sil = set.silence_model(), pause = set.short_pause_model();
   if (!offsets.empty())
     for (std::size_t p = 1; p < n; ++p) {
-      const double shift = offsets.offset_ms(set.model_name(path.phones[p - 1].model), set.model_name(path.phones[p].model));
+      const int left = path.phones[p - 1].model;
+      const double shift = offsets.offset_ms(set.model_name(left), set.model_name(path.phones[p].model),
+                                             left == sil || left == pause);
       moved[p] = std::clamp(start[p] - shift * kUnitsPerMs, start[p] - 0.4 * (start[p] - start[p - 1]),
                             start[p] + 0.4 * (start[p + 1] - start[p]));
     }

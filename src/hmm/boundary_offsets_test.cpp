@@ -23,15 +23,19 @@ void expect_error_with(const std::function<void()>& f, const std::string& text) 
   EXPECT_NE(message.find(text), std::string::npos) << message;
 }
 
-TEST(BoundaryOffsets, PairMeansShrinkTowardTheirPhoneAndPhonesTowardZero) {
+TEST(BoundaryOffsets, EachLevelShrinksTowardTheOneAboveAndPhonesTowardZero) {
   BoundaryOffsets o;
   o.shrinkage = 2.0;
   o.phones["T"].all = {-20.0, 8};
+  o.phones["T"].after_silence = {-10.0, 3};
   o.phones["T"].after["AH"] = {-30.0, 2};
   const double phone = -20.0 * 8 / 10.0;  // -16
-  EXPECT_DOUBLE_EQ(o.offset_ms("sil", "T"), phone);
-  EXPECT_DOUBLE_EQ(o.offset_ms("AH", "T"), (-30.0 * 2 + 2.0 * phone) / 4.0);
-  EXPECT_DOUBLE_EQ(o.offset_ms("AH", "K"), 0.0);  // never seen: no offset
+  const double after_silence = (-10.0 * 3 + 2.0 * phone) / 5.0;
+  EXPECT_DOUBLE_EQ(o.offset_ms("sil", "T", true), after_silence);
+  // No start after speech was seen: that side is the phone's mean, and the pair shrinks to it.
+  EXPECT_DOUBLE_EQ(o.offset_ms("AH", "T", false), (-30.0 * 2 + 2.0 * phone) / 4.0);
+  EXPECT_DOUBLE_EQ(o.offset_ms("IY", "T", false), phone);
+  EXPECT_DOUBLE_EQ(o.offset_ms("AH", "K", false), 0.0);  // never seen: no offset
 }
 
 std::vector<BoundaryError> errors_with(double mean, double noise, unsigned seed) {
@@ -39,7 +43,7 @@ std::vector<BoundaryError> errors_with(double mean, double noise, unsigned seed)
   std::normal_distribution<double> n(mean, noise);
   std::vector<BoundaryError> out;
   for (int u = 0; u < 60; ++u)
-    for (const char* phone : {"T", "K", "AA"}) out.push_back({u, "sil", phone, n(rng)});
+    for (const char* phone : {"T", "K", "AA"}) out.push_back({u, "sil", phone, n(rng), true});
   return out;
 }
 
@@ -47,25 +51,61 @@ TEST(BoundaryOffsets, CrossValidationShrinksNoiseAwayAndKeepsARealOffset) {
   // A real offset, well measured: the least shrinkage predicts held-out starts best.
   const BoundaryOffsets real = fit_boundary_offsets(errors_with(-15.0, 3.0, 1));
   EXPECT_DOUBLE_EQ(real.shrinkage, 1.0);
-  EXPECT_NEAR(real.offset_ms("sil", "T"), -15.0, 1.5);
+  EXPECT_NEAR(real.offset_ms("sil", "T", true), -15.0, 1.5);
   // Zero-mean noise: the most shrinkage, toward no offset.
   const BoundaryOffsets noise = fit_boundary_offsets(errors_with(0.0, 30.0, 2));
   EXPECT_DOUBLE_EQ(noise.shrinkage, 20.0);
   EXPECT_TRUE(fit_boundary_offsets({}).empty());
 }
 
+TEST(BoundaryOffsets, FailedAlignmentsAreLeftOutOfTheMeans) {
+  // A word pulled 300 ms into its silence in every tenth utterance: with it in the mean, T's
+  // offset would be -45 ms. Cross-validation leaves such starts out and keeps T's -15 ms.
+  std::vector<BoundaryError> errors = errors_with(-15.0, 3.0, 3);
+  for (BoundaryError& e : errors)
+    if (e.phone == "T" && e.utterance % 10 == 0) e.error_ms = -315.0;
+  const BoundaryOffsets fitted = fit_boundary_offsets(errors);
+  EXPECT_GT(fitted.outlier_ms, 0.0);
+  EXPECT_NEAR(fitted.offset_ms("sil", "T", true), -15.0, 1.5);
+  const BoundaryOffsets kept_all = fit_boundary_offsets(errors, {1.0}, {0.0});
+  EXPECT_NEAR(kept_all.offset_ms("sil", "T", true), -45.0, 2.0);
+}
+
+TEST(BoundaryOffsets, StartsAfterSilenceAndAfterSpeechAreTheirOwnMeans) {
+  // T starts 10 ms late after silence and 20 ms early after speech, whatever the neighbour.
+  std::vector<BoundaryError> errors;
+  for (int u = 0; u < 60; ++u) {
+    errors.push_back({u, "sil", "T", 10.0 + (u % 3 - 1), true});
+    errors.push_back({u, u % 2 ? "AH" : "IY", "T", -20.0 + (u % 3 - 1), false});
+  }
+  const BoundaryOffsets fitted = fit_boundary_offsets(errors);
+  EXPECT_NEAR(fitted.offset_ms("sp", "T", true), 10.0, 1.0);
+  // A neighbour never seen before T takes the after-speech mean, not the phone's -5.
+  EXPECT_NEAR(fitted.offset_ms("UW", "T", false), -20.0, 1.0);
+}
+
 TEST(BoundaryOffsets, JsonRoundTripsAndBadEntriesAreNamed) {
   BoundaryOffsets o;
   o.shrinkage = 5.0;
+  o.outlier_ms = 60.0;
   o.phones["P"].all = {-12.5, 3};
+  o.phones["P"].after_speech = {-14.0, 2};
   o.phones["P"].after["IY"] = {-7.25, 1};
   const BoundaryOffsets back = BoundaryOffsets::from_json(o.to_json(), "b.json");
   EXPECT_EQ(back.shrinkage, 5.0);
-  EXPECT_EQ(back.offset_ms("IY", "P"), o.offset_ms("IY", "P"));
-  EXPECT_EQ(back.offset_ms("sil", "P"), o.offset_ms("sil", "P"));
+  EXPECT_EQ(back.outlier_ms, 60.0);
+  EXPECT_EQ(back.offset_ms("IY", "P", false), o.offset_ms("IY", "P", false));
+  EXPECT_EQ(back.offset_ms("AH", "P", false), o.offset_ms("AH", "P", false));
+  EXPECT_EQ(back.offset_ms("sil", "P", true), o.offset_ms("sil", "P", true));
   nlohmann::json bad = o.to_json();
   bad["phones"]["P"]["after"]["IY"]["count"] = 0;
   expect_error_with([&] { BoundaryOffsets::from_json(bad, "b.json"); }, "b.json: phones.P.after.IY: expected");
+  bad = o.to_json();
+  bad["phones"]["P"]["after_speech"] = "late";
+  expect_error_with([&] { BoundaryOffsets::from_json(bad, "b.json"); }, "b.json: phones.P.after_speech: expected");
+  bad = o.to_json();
+  bad["outlier_ms"] = -1;
+  expect_error_with([&] { BoundaryOffsets::from_json(bad, "b.json"); }, "b.json: expected \"outlier_ms\"");
   expect_error_with([&] { BoundaryOffsets::from_json(nlohmann::json::object(), "b.json"); }, "b.json: expected \"format\"");
 }
 
@@ -145,7 +185,7 @@ TEST(BoundaryOffsets, TrainedModelLearnsTheLabelsConventionAndWritesIt) {
   opt.training.segment_tolerance = -1;  // free: the states follow the acoustics
   const PhoneModel model = train_phone_model(late_labelled(truth, 30, 3, 25.0), opt);
   ASSERT_FALSE(model.boundaries.empty());
-  EXPECT_NEAR(model.boundaries.offset_ms("sil", "a"), -25.0, 6.0);
+  EXPECT_NEAR(model.boundaries.offset_ms("sil", "a", true), -25.0, 6.0);
   // On utterances it never saw, the written starts follow the labels, not the acoustics.
   double with = 0.0, without = 0.0;
   int starts = 0;
@@ -165,7 +205,7 @@ TEST(BoundaryOffsets, TrainedModelLearnsTheLabelsConventionAndWritesIt) {
   // Kept in the model folder; a model trained without times takes a stale file away.
   testing::TempDir dir;
   save_phone_model(dir.path() / "m", model);
-  EXPECT_EQ(load_phone_model(dir.path() / "m").boundaries.offset_ms("b", "a"), model.boundaries.offset_ms("b", "a"));
+  EXPECT_EQ(load_phone_model(dir.path() / "m").boundaries.offset_ms("b", "a", false), model.boundaries.offset_ms("b", "a", false));
   auto untimed = testdata::corpus(truth, 12, 4);
   for (auto& u : untimed) u.segments.clear();
   const PhoneModel plain_model = train_phone_model(untimed, opt);
