@@ -34,6 +34,7 @@ struct AnimateArgs {
   pipeline::EyeMotionOptions eyes;
   bool brows = true;
   bool trust_script = false;
+  double posterior_scale = pipeline::kDefaultPosteriorScale;
 };
 
 // With --trust-script a mismatching script is animated anyway; say where it parts.
@@ -49,6 +50,7 @@ void animate(const AnimateArgs& a) {
   options.method = a.method;
   options.fps = a.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
+  options.posterior_scale = a.posterior_scale;
   options.eyes = a.eyes;
   options.brows.enabled = a.brows;
   options.brows.seed = a.eyes.seed;
@@ -111,6 +113,7 @@ bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse
   options.method = a.method;
   options.fps = scene.output.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt.empty() ? pipeline::kDefaultAdaptation : a.adapt);
+  options.posterior_scale = a.posterior_scale.value_or(pipeline::kDefaultPosteriorScale);
   options.eyes.enabled = a.eyes;
   options.eyes.seed = a.seed;
   options.brows.enabled = a.brows;
@@ -143,6 +146,11 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("--adapt", a->adapt,
                   "Speaker adaptation of the recognition: on (VTLN + MLLR), vtln, mllr, off (docs/benchmarks.md)")
       ->check(CLI::IsMember(pipeline::adaptation_names()))
+      ->capture_default_str();
+  cmd->add_option("--posterior-scale", a->posterior_scale,
+                  "Without a script: each frame's face is the expected one under recognition's posteriors, with the "
+                  "log scores scaled by this first (0: the best path alone; docs/benchmarks.md)")
+      ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
   cmd->add_flag("--eyes,!--no-eyes", a->eyes.enabled,
                 "Blinks, small gaze shifts and lids that follow the gaze (default on; docs/animation-format.md)");

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "hmm/sequence_graph.h"
 
 namespace speechface::hmm {
@@ -117,8 +118,8 @@ class UndecidedFrames {
   std::vector<int> live_;
 };
 
-Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
-                    const DecodeOptions& opt) {
+// What both passes over the phone loop need of their inputs.
+void require_loop_inputs(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features) {
   if (features.cols() != set.dimension())
     throw Error("recognition: features have " + std::to_string(features.cols()) +
                 " dimensions but the HMM set expects " + std::to_string(set.dimension()));
@@ -126,6 +127,11 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
   if (bigram.model_count() != set.model_count())
     throw Error("recognition: the phone bigram covers " + std::to_string(bigram.model_count()) +
                 " phones but the HMM set has " + std::to_string(set.model_count()));
+}
+
+Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
+                    const DecodeOptions& opt) {
+  require_loop_inputs(set, bigram, features);
   const PhoneLoop loop(set);
   const GmmScorer scorer(set.pool_gmms());
   const int models = set.model_count();
@@ -252,6 +258,110 @@ Aligned decode_loop(const HmmSet& set, const PhoneBigram& bigram, const Eigen::M
 }
 
 }  // namespace
+
+LoopPosteriors loop_posteriors(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
+                               const DecodeOptions& opt, double scale) {
+  require_loop_inputs(set, bigram, features);
+  if (!(scale > 0) || !std::isfinite(scale)) throw Error("recognition: the posterior scale must be positive");
+  const PhoneLoop loop(set);
+  const GmmScorer scorer(set.pool_gmms());
+  const int models = set.model_count(), states = loop.size();
+  const auto frames = static_cast<int>(features.rows());
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> x = features;
+
+  // Linear domain, every log score times `scale`: transitions a^scale, the bigram's entering
+  // weights, and each frame's emissions relative to its best state (so nothing underflows
+  // that matters; the per-frame factors cancel in the posteriors).
+  std::vector<Eigen::MatrixXd> a;
+  for (const Eigen::MatrixXd& la : loop.log_a) a.push_back((scale * la.array()).exp().matrix());
+  Eigen::MatrixXd enter(models, models);  // previous x next
+  Eigen::VectorXd start(models), finish(models);
+  for (int q = 0; q < models; ++q) {
+    start(q) = std::exp(scale * (opt.lm_scale * bigram.log_prob(PhoneBigram::kBoundary, q) + opt.insertion_penalty));
+    finish(q) = std::exp(scale * opt.lm_scale * bigram.log_prob(q, PhoneBigram::kBoundary));
+    for (int p = 0; p < models; ++p)
+      enter(p, q) = std::exp(scale * (opt.lm_scale * bigram.log_prob(p, q) + opt.insertion_penalty));
+  }
+  // The emissions are most of the cost, and each frame's are independent: spread over the
+  // cores in blocks of frames (each block writes only its own rows, so the result does not
+  // depend on the thread count).
+  Eigen::MatrixXd b(frames, states);
+  constexpr int kBlock = 256;
+  parallel_for(static_cast<std::size_t>((frames + kBlock - 1) / kBlock), 0, [&](std::size_t block) {
+    const int end = std::min(frames, static_cast<int>(block + 1) * kBlock);
+    for (int t = static_cast<int>(block) * kBlock; t < end; ++t) {
+      for (int g = 0; g < states; ++g) b(t, g) = scale * scorer.log_likelihood(loop.pdf[g], x.row(t).data());
+      b.row(t) = (b.row(t).array() - b.row(t).maxCoeff()).exp();
+    }
+  });
+  auto width = [&](int m) { return loop.first[m + 1] - loop.first[m]; };
+
+  // Forward, each frame normalised to sum 1.
+  Eigen::MatrixXd alpha = Eigen::MatrixXd::Zero(frames, states);
+  Eigen::VectorXd exits(models), entry(models);
+  for (int t = 0; t < frames; ++t) {
+    if (t == 0) {
+      entry = start;
+    } else {
+      for (int p = 0; p < models; ++p) {
+        const int n = width(p);
+        double e = 0;
+        for (int i = 0; i < n; ++i) e += alpha(t - 1, loop.first[p] + i) * a[p](i + 1, n + 1);
+        exits(p) = e;
+      }
+      entry = enter.transpose() * exits;
+    }
+    for (int q = 0; q < models; ++q) {
+      const int base = loop.first[q], n = width(q);
+      for (int j = 0; j < n; ++j) {
+        double v = entry(q) * a[q](0, j + 1);
+        if (t > 0)
+          for (int i = 0; i < n; ++i) v += alpha(t - 1, base + i) * a[q](i + 1, j + 1);
+        alpha(t, base + j) = v * b(t, base + j);
+      }
+    }
+    const double sum = alpha.row(t).sum();
+    if (!(sum > 0) || !std::isfinite(sum))
+      throw Error("recognition: no path of the phone loop reaches frame " + std::to_string(t));
+    alpha.row(t) /= sum;
+  }
+  // Backward, each frame normalised likewise (a per-frame factor cancels in gamma).
+  Eigen::MatrixXd beta(frames, states);
+  for (int p = 0; p < models; ++p)
+    for (int i = 0; i < width(p); ++i) beta(frames - 1, loop.first[p] + i) = a[p](i + 1, width(p) + 1) * finish(p);
+  Eigen::VectorXd entries(models), onward(states);
+  for (int t = frames - 1; t >= 0; --t) {
+    if (t < frames - 1) {
+      onward = b.row(t + 1).transpose().cwiseProduct(beta.row(t + 1).transpose());
+      for (int q = 0; q < models; ++q) {
+        double v = 0;
+        for (int j = 0; j < width(q); ++j) v += a[q](0, j + 1) * onward(loop.first[q] + j);
+        entries(q) = v;
+      }
+      const Eigen::VectorXd out = enter * entries;
+      for (int p = 0; p < models; ++p) {
+        const int base = loop.first[p], n = width(p);
+        for (int i = 0; i < n; ++i) {
+          double v = a[p](i + 1, n + 1) * out(p);
+          for (int j = 0; j < n; ++j) v += a[p](i + 1, j + 1) * onward(base + j);
+          beta(t, base + i) = v;
+        }
+      }
+    }
+    const double m = beta.row(t).maxCoeff();
+    if (m > 0) beta.row(t) /= m;
+  }
+  LoopPosteriors out;
+  out.gamma = alpha.cwiseProduct(beta);
+  for (int t = 0; t < frames; ++t) {
+    const double sum = out.gamma.row(t).sum();
+    if (!(sum > 0) || !std::isfinite(sum))
+      throw Error("recognition: no path of the phone loop runs through frame " + std::to_string(t));
+    out.gamma.row(t) /= sum;
+  }
+  for (int g = 0; g < states; ++g) out.state.push_back({loop.model_of[g], loop.state_of[g]});
+  return out;
+}
 
 std::vector<FrameState> force_align(const HmmSet& set, const Eigen::MatrixXf& features,
                                     const std::vector<std::string>& phones) {

@@ -61,4 +61,15 @@ std::vector<FrameState> recognize(const HmmSet& set, const PhoneBigram& bigram, 
 DecodedPath recognize_path(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
                            const DecodeOptions& options);
 
+// How sure free recognition is of each frame: the posterior of every state of the phone
+// loop (forward-backward over the same loop and bigram `recognize` searches), with every
+// log score scaled by `scale` first. At 1 the posteriors are nearly the Viterbi path's 0 / 1;
+// smaller scales undo the overconfidence of frame-independent acoustics.
+struct LoopPosteriors {
+  Eigen::MatrixXd gamma;          // frames x loop states, rows sum to 1
+  std::vector<FrameState> state;  // what each column is
+};
+LoopPosteriors loop_posteriors(const HmmSet& set, const PhoneBigram& bigram, const Eigen::MatrixXf& features,
+                               const DecodeOptions& options, double scale);
+
 }  // namespace speechface::hmm

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "audio/features.h"
 #include "core/error.h"
+#include "hmm/gmm.h"
 #include "hmm/phone_model.h"
 #include "hmm/synthetic_test_data.h"
 #include "testing.h"
@@ -156,6 +158,79 @@ TEST(Recognize, BoundedUndecidedFramesStillGiveOneContiguousPath) {
   int same = 0;
   for (size_t t = 0; t < a.frames.size(); ++t) same += a.frames[t] == b.frames[t];
   EXPECT_GT(same, static_cast<int>(0.5 * static_cast<double>(a.frames.size())));
+}
+
+// Every state sequence of a few frames, summed by brute force: the posteriors must be the
+// share of the total that runs through each state at each frame.
+TEST(LoopPosteriors, EqualEveryPathSummedByBruteForce) {
+  const HmmSet set = testdata::true_models(2);
+  const PhoneBigram bigram = PhoneBigram::train({{0, 1, 2, 0}, {0, 3, 1, 4, 0}, {0, 2, 2, 0}}, set.model_count());
+  DecodeOptions opt;
+  opt.lm_scale = 3.0;
+  opt.insertion_penalty = -2.0;
+  const double scale = 0.3;
+  const int frames = 4;
+  Eigen::MatrixXf x(frames, 2);
+  x << 1.0f, -2.0f, 0.5f, 3.0f, -4.0f, 1.0f, 2.0f, 2.0f;
+  const LoopPosteriors got = loop_posteriors(set, bigram, x, opt, scale);
+  ASSERT_EQ(got.gamma.rows(), frames);
+  const auto states = static_cast<int>(got.state.size());
+  ASSERT_EQ(states, 15);
+
+  const GmmScorer scorer(set.pool_gmms());
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = x;  // the scorer reads a row
+  auto log_a = [&](int m, int i, int j) { return std::log(set.transitions()[set.model(m).transition].probs(i, j)); };
+  auto lm = [&](int p, int q) { return opt.lm_scale * bigram.log_prob(p, q); };
+  auto arc = [&](const FrameState& from, const FrameState& to) {  // log weight of moving between frames
+    const int n = set.model(from.model).emitting_count();
+    double v = log_a(from.model, from.state + 1, n + 1) + lm(from.model, to.model) + opt.insertion_penalty +
+               log_a(to.model, 0, to.state + 1);
+    if (from.model == to.model) v = log_add(v, log_a(from.model, from.state + 1, to.state + 1));
+    return v;
+  };
+  Eigen::MatrixXd through = Eigen::MatrixXd::Constant(frames, states, kLogZero);
+  double total = kLogZero;
+  std::vector<int> seq(frames, 0);
+  for (int code = 0; code < 15 * 15 * 15 * 15; ++code) {
+    for (int t = 0, c = code; t < frames; ++t, c /= 15) seq[t] = c % 15;
+    const FrameState& first = got.state[seq[0]];
+    const FrameState& last = got.state[seq[frames - 1]];
+    double v = lm(PhoneBigram::kBoundary, first.model) + opt.insertion_penalty + log_a(first.model, 0, first.state + 1) +
+               log_a(last.model, last.state + 1, set.model(last.model).emitting_count() + 1) +
+               lm(last.model, PhoneBigram::kBoundary);
+    for (int t = 0; t < frames; ++t) {
+      const FrameState& s = got.state[seq[t]];
+      v += scorer.log_likelihood(set.model(s.model).states[s.state], rows.row(t).data());
+      if (t > 0) v += arc(got.state[seq[t - 1]], s);
+    }
+    v *= scale;
+    if (v == kLogZero) continue;
+    total = log_add(total, v);
+    for (int t = 0; t < frames; ++t) through(t, seq[t]) = log_add(through(t, seq[t]), v);
+  }
+  for (int t = 0; t < frames; ++t)
+    for (int g = 0; g < states; ++g) EXPECT_NEAR(got.gamma(t, g), std::exp(through(t, g) - total), 1e-9) << t << " " << g;
+}
+
+TEST(LoopPosteriors, AtFullScaleTheyFollowTheViterbiPath) {
+  const HmmSet set = testdata::true_models();
+  const testdata::Synthetic s = testdata::draw(set, {"sil", "d", "a", "b", "c", "a", "sil"}, 5);
+  const PhoneBigram bigram = PhoneBigram::uniform(set.model_count());
+  const std::vector<FrameState> best = recognize(set, bigram, s.utterance.features, {});
+  const LoopPosteriors p = loop_posteriors(set, bigram, s.utterance.features, {}, 1.0);
+  int agree = 0;
+  for (Eigen::Index t = 0; t < p.gamma.rows(); ++t) {
+    EXPECT_NEAR(p.gamma.row(t).sum(), 1.0, 1e-9);
+    Eigen::Index g = 0;
+    p.gamma.row(t).maxCoeff(&g);
+    agree += p.state[static_cast<std::size_t>(g)] == best[static_cast<std::size_t>(t)] ? 1 : 0;
+  }
+  EXPECT_GE(agree, 0.95 * static_cast<double>(p.gamma.rows()));
+  // A smaller scale spreads them: the best state's share falls.
+  const LoopPosteriors flat = loop_posteriors(set, bigram, s.utterance.features, {}, 0.05);
+  EXPECT_LT(flat.gamma.rowwise().maxCoeff().mean(), p.gamma.rowwise().maxCoeff().mean());
+  EXPECT_THROW(loop_posteriors(set, bigram, s.utterance.features, {}, 0.0), Error);
+  EXPECT_THROW(loop_posteriors(set, bigram, Eigen::MatrixXf(0, set.dimension()), {}, 1.0), Error);
 }
 
 TEST(PhoneBigram, SmoothedAndNormalised) {

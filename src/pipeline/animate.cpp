@@ -13,6 +13,7 @@
 #include "face/resample.h"
 #include "hmm/decode.h"
 #include "pipeline/alignment.h"
+#include "pipeline/uncertain_recognition.h"
 
 namespace speechface::pipeline {
 namespace fs = std::filesystem;
@@ -32,7 +33,11 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   result.frame_rate = model.face.frame_rate;
   const hmm::HmmSet& set = model.phones.hmms;
 
+  const int k = model.face.pca.num_components();
   StatePath path;
+  // Without a script: how sure recognition was of each frame (uncertain_recognition.h).
+  hmm::LoopPosteriors soft;
+  const bool blend = options.posterior_scale > 0;
   if (features.rows() > 0) {
     try {
       if (options.script_phones) {
@@ -47,10 +52,15 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
       } else if (options.speaker.adaptation != Adaptation::off && !samples.empty()) {
         const SpeakerRecognition r = recognize_speaker(model.phones, samples, options.speaker);
         path = to_state_path(set, r.path.frames);
+        if (blend)  // with the HMMs and features the path was decoded with (adapted, warped)
+          soft = hmm::loop_posteriors(r.hmms, model.phones.bigram, r.features, model.phones.decode,
+                                      options.posterior_scale);
         result.adaptation = r.note;
         result.source = "recognised";
       } else {
         path = to_state_path(set, hmm::recognize(set, model.phones.bigram, features, model.phones.decode));
+        if (blend)
+          soft = hmm::loop_posteriors(set, model.phones.bigram, features, model.phones.decode, options.posterior_scale);
         result.source = "recognised";
       }
     } catch (const Error& e) {
@@ -65,9 +75,11 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
     path.state.assign(static_cast<std::size_t>(features.rows()), 0);
     result.source = "too-short";
   }
-  const int k = model.face.pca.num_components();
   if (!path.phone.empty())
     result.synthesis = face::synthesize_detailed(model.face.tables, path.phone, path.state, result.method);
+  if (soft.gamma.rows() > 0 && soft.gamma.rows() == result.synthesis.weights.rows())
+    result.synthesis.weights =
+        expected_face_weights(model.face.tables, set, soft, path, result.synthesis.weights);
 
   // 100 Hz -> fps. Feature frame t is centred at frame_time(t); output frame j shows j / fps.
   const long frames = std::lround(duration_s * options.fps);

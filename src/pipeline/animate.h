@@ -20,6 +20,7 @@
 #include "pipeline/model_folder.h"
 #include "pipeline/script.h"
 #include "pipeline/speaker.h"
+#include "pipeline/uncertain_recognition.h"
 #include "scene/animation.h"
 
 namespace speechface::pipeline {
@@ -37,6 +38,9 @@ struct AnimateOptions {
   ScriptCheckOptions script_check;
   // Speaker adaptation of the recognition (pipeline/speaker.h); not used with a script.
   SpeakerOptions speaker;
+  // Without a script: the face under recognition's uncertainty, with the log scores scaled
+  // by this before forward-backward (pipeline/uncertain_recognition.h); 0: the best path alone.
+  double posterior_scale = kDefaultPosteriorScale;
   // Blinks and gaze (pipeline/eye_motion.h), on unless switched off.
   EyeMotionOptions eyes;
   // Brow raises on the speech's pitch accents (pipeline/brow_motion.h), on unless switched

@@ -92,6 +92,7 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
                                      const SpeakerOptions& options) {
   const hmm::HmmSet& set = model.hmms;
   SpeakerRecognition out;
+  out.hmms = set;
   out.features = audio::compute_features(samples);
   out.path = hmm::recognize_path(set, model.bigram, out.features, model.decode);
   const bool vtln = options.adaptation == Adaptation::vtln || options.adaptation == Adaptation::on;
@@ -134,6 +135,7 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
       if (!step.adapted) break;
       report.log_likelihood_after = step.log_likelihood_after;
       out.path = hmm::recognize_path(adapted, model.bigram, out.features, model.decode);
+      out.hmms = adapted;
     }
     out.mllr = report;
     const std::string m = mllr_note(report);

@@ -39,6 +39,7 @@ struct SpeakerRecognition {
   Eigen::MatrixXf features;  // what the path was decoded from (warped when VTLN chose so)
   float warp = 1.0f;
   hmm::AdaptationReport mllr;
+  hmm::HmmSet hmms;          // what the path was decoded with (MLLR-adapted when it ran)
   std::string note;          // one line for the user: what was adapted, or why not
 };
 

@@ -126,6 +126,7 @@ struct AnimationSettings {
   bool eyes = true;        // audio-driven: blinks and gaze shifts (pipeline/eye_motion.h)
   bool brows = true;       // audio-driven: brow raises on pitch accents (pipeline/brow_motion.h)
   bool trust_script = false;  // with a script: align to it even where the mismatch check doubts it
+  std::optional<double> posterior_scale;  // without a script (pipeline/uncertain_recognition.h); unset: the default
   std::uint64_t seed = 1;  // ... and their seed
   FaceState constant;          // used when `file` is empty
 };

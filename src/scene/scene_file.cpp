@@ -342,6 +342,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.eyes = f.boolean("eyes", true);
     scene.animation.brows = f.boolean("brows", true);
     scene.animation.trust_script = f.boolean("trust_script", false);
+    if (t->contains("posterior_scale")) scene.animation.posterior_scale = f.number("posterior_scale", 0.0, 0.0, 10.0);
     scene.animation.seed = static_cast<std::uint64_t>(f.integer("seed", 1, 0, 2147483647));
     for (const char* key : {"eyes", "brows", "seed"})
       if (t->contains(key) && scene.animation.audio.empty())
@@ -350,6 +351,11 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
                "carries its own");
     if (!scene.animation.text.empty() && !scene.animation.text_file.empty())
       f.fail(*t->get("text_file"), "text_file", "give text or text_file, not both");
+    if (t->contains("posterior_scale") && (!scene.animation.text.empty() || !scene.animation.text_file.empty()))
+      f.fail(*t->get("posterior_scale"), "posterior_scale",
+             "posterior_scale is about recognition without a script: leave it out with text or text_file");
+    if (t->contains("posterior_scale") && scene.animation.audio.empty())
+      f.fail(*t->get("posterior_scale"), "posterior_scale", "posterior_scale needs audio = \"WAV\" to recognise");
     if (t->contains("trust_script") && scene.animation.text.empty() && scene.animation.text_file.empty())
       f.fail(*t->get("trust_script"), "trust_script", "trust_script is about a script: give text or text_file too");
     if ((!scene.animation.text.empty() || !scene.animation.text_file.empty()) && scene.animation.audio.empty())

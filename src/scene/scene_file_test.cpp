@@ -172,4 +172,16 @@ TEST(SceneFile, BrowsAreSwitchableAndOnlyForAudioDrivenScenes) {
   EXPECT_NE(lone.find("trust_script is about a script"), std::string::npos) << lone;
 }
 
+TEST(SceneFile, PosteriorScaleIsForRecognitionWithoutAScript) {
+  const std::string audio = "[head]\nrig = \"x\"\n[animation]\naudio = \"a.wav\"\nmodel = \"m\"\n";
+  EXPECT_FALSE(parse_scene(audio, "/scenes/x.toml").animation.posterior_scale) << "unset: the default";
+  EXPECT_EQ(parse_scene(audio + "posterior_scale = 0\n", "/scenes/x.toml").animation.posterior_scale, 0.0);
+  const std::string scripted = error_of(audio + "text = \"Map the mouth.\"\nposterior_scale = 0.5\n");
+  EXPECT_NE(scripted.find("posterior_scale is about recognition without a script"), std::string::npos) << scripted;
+  const std::string negative = error_of(audio + "posterior_scale = -1\n");
+  EXPECT_NE(negative.find("posterior_scale"), std::string::npos) << negative;
+  const std::string file = error_of("[head]\nrig = \"x\"\n[animation]\nfile = \"a.json\"\nposterior_scale = 0.2\n");
+  EXPECT_NE(file.find("posterior_scale needs audio"), std::string::npos) << file;
+}
+
 }  // namespace speechface::scene

@@ -110,10 +110,12 @@ TEST(EndToEnd, TheRenderedMouthOpensOnVowelsAndClosesOnBilabials) {
   // The references were rendered from the unadapted recognition; this test is about the
   // chain from a state path to pixels, so it pins that path (adaptation has its own tests
   // and benchmark). With --adapt on the semantic checks below hold as well (checked
-  // 2026-12-16); only the goldens differ. Blinks and gaze shifts are off for the same reason:
-  // the mouth is under test (the eyes have TheLidsCoverTheEyesWhenTheyBlink).
+  // 2026-12-16); only the goldens differ. The face follows the best path alone (posterior
+  // scale 0) for the same reason; with the default blend the checks hold too (checked
+  // 2026-12-22). Blinks and gaze shifts are off as well: the mouth is under test (the eyes
+  // have TheLidsCoverTheEyesWhenTheyBlink).
   ASSERT_EQ(run(exe + " animate " + (dir.path() / "speech.wav").string() + " --model " + (kSource / "assets/model").string() +
-                " --adapt off --no-eyes --no-brows --fps 25 --out " + (dir.path() / "anim.json").string()),
+                " --adapt off --posterior-scale 0 --no-eyes --no-brows --fps 25 --out " + (dir.path() / "anim.json").string()),
             0);
 
   std::vector<Shot> shots = pick_shots(utt.phones);

@@ -21,6 +21,7 @@
 #include "hmm/score.h"
 #include "hmm/training_data.h"
 #include "pipeline/corpus_speech.h"
+#include "pipeline/uncertain_recognition.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -92,12 +93,16 @@ int main(int argc, char** argv) {
 
     // Decoding on one core, one utterance after the other.
     hmm::ScoreResult score;
-    double decode_seconds = 0.0, audio_seconds = 0.0;
+    double decode_seconds = 0.0, audio_seconds = 0.0, posterior_seconds = 0.0;
     for (const auto& u : test) {
       t0 = Clock::now();
       const hmm::DecodedPath path = hmm::recognize_path(model.hmms, model.bigram, u.features, model.decode);
       decode_seconds += seconds_since(t0);
       audio_seconds += static_cast<double>(u.features.rows()) * 0.01;
+      // What `animate` adds without a script: the posteriors of the same loop.
+      t0 = Clock::now();
+      hmm::loop_posteriors(model.hmms, model.bigram, u.features, model.decode, pipeline::kDefaultPosteriorScale);
+      posterior_seconds += seconds_since(t0);
       std::vector<hmm::Label> hyp, ref;
       for (const auto& p : path.phones) hyp.push_back({.name = model.hmms.model_name(p.model)});
       for (const auto& p : u.phones) ref.push_back({.name = p});
@@ -115,8 +120,10 @@ int main(int argc, char** argv) {
                 model.decode.insertion_penalty);
     std::printf("  PHONE: %%Corr=%.2f, Acc=%.2f [H=%d, D=%d, S=%d, I=%d, N=%d]\n", score.percent_correct(),
                 score.accuracy(), score.correct, score.deletions, score.substitutions, score.insertions, score.n);
-    std::printf("  training %.1f s (features %.1f s for %zu clips), decoding RTF %.4f (one core), peak RSS %.0f MiB\n",
-                train_seconds, feature_seconds, train.size() + test.size(), decode_seconds / audio_seconds, peak_mib);
+    std::printf("  training %.1f s (features %.1f s for %zu clips), decoding RTF %.4f, posteriors RTF %.4f (one core), "
+                "peak RSS %.0f MiB\n",
+                train_seconds, feature_seconds, train.size() + test.size(), decode_seconds / audio_seconds,
+                posterior_seconds / audio_seconds, peak_mib);
     if (!out_json.empty()) {
       const nlohmann::json j = {{"benchmark", "bench_hmm"},
                                 {"train_clips", train_count},
@@ -134,6 +141,7 @@ int main(int argc, char** argv) {
                                 {"training_seconds", train_seconds},
                                 {"feature_seconds", feature_seconds},
                                 {"decode_rtf", decode_seconds / audio_seconds},
+                                {"posterior_rtf", posterior_seconds / audio_seconds},
                                 {"peak_rss_mib", peak_mib}};
       fs::create_directories(fs::path(out_json).parent_path().empty() ? "." : fs::path(out_json).parent_path());
       std::ofstream(out_json) << j.dump(2) << "\n";
