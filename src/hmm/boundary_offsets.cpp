@@ -51,6 +51,8 @@ BoundaryOffsets::Mean mean_from_json(const nlohmann::json& j, const std::string&
   return {j["mean_ms"].get<double>(), j["count"].get<int>()};
 }
 
+nlohmann::json mean_to_json(const BoundaryOffsets::Mean& m) { return {{"mean_ms", m.mean_ms}, {"count", m.count}}; }
+
 BoundaryScore score_boundaries(const std::vector<BoundaryError>& errors, const BoundaryOffsets& offsets = {}) {
   BoundaryScore out;
   if (errors.empty()) return out;
@@ -85,13 +87,11 @@ nlohmann::json BoundaryOffsets::to_json() const {
   if (outlier_ms > 0) j["outlier_ms"] = outlier_ms;
   nlohmann::json& by_phone = j["phones"] = nlohmann::json::object();
   for (const auto& [name, p] : phones) {
-    nlohmann::json entry = {{"mean_ms", p.all.mean_ms}, {"count", p.all.count}};
-    if (p.after_silence.count > 0)
-      entry["after_silence"] = {{"mean_ms", p.after_silence.mean_ms}, {"count", p.after_silence.count}};
-    if (p.after_speech.count > 0)
-      entry["after_speech"] = {{"mean_ms", p.after_speech.mean_ms}, {"count", p.after_speech.count}};
+    nlohmann::json entry = mean_to_json(p.all);
+    if (p.after_silence.count > 0) entry["after_silence"] = mean_to_json(p.after_silence);
+    if (p.after_speech.count > 0) entry["after_speech"] = mean_to_json(p.after_speech);
     nlohmann::json& after = entry["after"] = nlohmann::json::object();
-    for (const auto& [left, m] : p.after) after[left] = {{"mean_ms", m.mean_ms}, {"count", m.count}};
+    for (const auto& [left, m] : p.after) after[left] = mean_to_json(m);
     by_phone[name] = std::move(entry);
   }
   return j;
@@ -153,7 +153,7 @@ std::vector<BoundaryError> boundary_errors(const HmmSet& set, const std::vector<
         const int left = path.phones[s - 1].model;
         per[i].push_back({static_cast<int>(i), set.model_name(left), set.model_name(m),
                           aligned_ms - static_cast<double>(u.label_starts[l]) / kUnitsPerMs,
-                          left == sil || left == pause});
+                          set.is_pause(left)});
       }
       ++s, ++l;
     }
@@ -220,12 +220,11 @@ std::vector<Label> path_labels(const HmmSet& set, const DecodedPath& path, bool 
   for (std::size_t p = 0; p < n; ++p) start[p] = at(path.phones[p].begin);
   start[n] = n == 0 ? 0.0 : at(path.phones.back().end);
   moved = start;
-  const int sil = set.silence_model(), pause = set.short_pause_model();
   if (!offsets.empty())
     for (std::size_t p = 1; p < n; ++p) {
       const int left = path.phones[p - 1].model;
       const double shift = offsets.offset_ms(set.model_name(left), set.model_name(path.phones[p].model),
-                                             left == sil || left == pause);
+                                             set.is_pause(left));
       moved[p] = std::clamp(start[p] - shift * kUnitsPerMs, start[p] - 0.4 * (start[p] - start[p - 1]),
                             start[p] + 0.4 * (start[p + 1] - start[p]));
     }

@@ -55,6 +55,8 @@ class HmmSet {
   std::string short_pause_name = "sp";   // optional short pause (a tee model)
   int silence_model() const { return find(silence_name); }
   int short_pause_model() const { return find(short_pause_name); }
+  // `model` is the silence or the short pause (no speech in it).
+  bool is_pause(int model) const { return model >= 0 && (model == silence_model() || model == short_pause_model()); }
 
   std::vector<Gmm> pool_gmms() const;  // the state pool's densities, for GmmScorer
   // Throws Error when any part is inconsistent (dimensions, weights, transition rows).

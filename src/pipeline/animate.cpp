@@ -53,7 +53,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         const SpeakerRecognition r = recognize_speaker(model.phones, samples, options.speaker);
         path = to_state_path(set, r.path.frames);
         if (blend)  // with the HMMs and features the path was decoded with (adapted, warped)
-          soft = hmm::loop_posteriors(r.hmms, model.phones.bigram, r.features, model.phones.decode,
+          soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, model.phones.bigram, r.features, model.phones.decode,
                                       options.posterior_scale);
         result.adaptation = r.note;
         result.source = "recognised";

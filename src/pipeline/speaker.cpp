@@ -22,7 +22,7 @@ constexpr long kMinVtlnSpeechFrames = 100;
 long speech_frames(const hmm::HmmSet& set, const hmm::DecodedPath& path) {
   long n = 0;
   for (const hmm::FrameState& f : path.frames)
-    n += f.model != set.silence_model() && f.model != set.short_pause_model() ? 1 : 0;
+    n += set.is_pause(f.model) ? 0 : 1;
   return n;
 }
 }  // namespace
@@ -92,7 +92,6 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
                                      const SpeakerOptions& options) {
   const hmm::HmmSet& set = model.hmms;
   SpeakerRecognition out;
-  out.hmms = set;
   out.features = audio::compute_features(samples);
   out.path = hmm::recognize_path(set, model.bigram, out.features, model.decode);
   const bool vtln = options.adaptation == Adaptation::vtln || options.adaptation == Adaptation::on;
@@ -130,12 +129,12 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
     hmm::AdaptationReport report;
     for (int pass = 0; pass < options.mllr.passes; ++pass) {
       hmm::AdaptationReport step;
-      const hmm::HmmSet adapted = hmm::adapt_means(set, {&out.features}, {out.path.frames}, options.mllr, &step);
+      hmm::HmmSet adapted = hmm::adapt_means(set, {&out.features}, {out.path.frames}, options.mllr, &step);
       if (pass == 0) report = step;
       if (!step.adapted) break;
       report.log_likelihood_after = step.log_likelihood_after;
       out.path = hmm::recognize_path(adapted, model.bigram, out.features, model.decode);
-      out.hmms = adapted;
+      out.adapted = std::move(adapted);
     }
     out.mllr = report;
     const std::string m = mllr_note(report);

@@ -7,6 +7,7 @@
 // Too little speech for either leaves the unadapted result, with the reason in the report.
 #pragma once
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -39,7 +40,8 @@ struct SpeakerRecognition {
   Eigen::MatrixXf features;  // what the path was decoded from (warped when VTLN chose so)
   float warp = 1.0f;
   hmm::AdaptationReport mllr;
-  hmm::HmmSet hmms;          // what the path was decoded with (MLLR-adapted when it ran)
+  // The MLLR-adapted HMMs the path was decoded with; empty: the model's own.
+  std::optional<hmm::HmmSet> adapted;
   std::string note;          // one line for the user: what was adapted, or why not
 };
 

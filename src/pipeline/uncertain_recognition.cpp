@@ -14,7 +14,7 @@ Eigen::MatrixXd expected_face_weights(const face::MappingTables& tables, const h
       static_cast<Eigen::Index>(posteriors.state.size()) != posteriors.gamma.cols())
     throw Error("expected face weights: the posteriors cover " + std::to_string(posteriors.gamma.rows()) +
                 " frames, the path " + std::to_string(best.phone.size()) + " and the weights " + std::to_string(frames));
-  // Each loop state's V mean (static part), and which column each frame's best state is.
+  // Each loop state's V mean (static part).
   Eigen::MatrixXd v_mean(posteriors.gamma.cols(), k);
   for (Eigen::Index g = 0; g < posteriors.gamma.cols(); ++g) {
     const hmm::FrameState& s = posteriors.state[static_cast<std::size_t>(g)];
@@ -23,12 +23,11 @@ Eigen::MatrixXd expected_face_weights(const face::MappingTables& tables, const h
   }
   Eigen::MatrixXd out = posteriors.gamma * v_mean;
   for (Eigen::Index t = 0; t < frames; ++t) {
-    const auto i = static_cast<std::size_t>(t);
     // The best phone's share (any of its states: where a state ends is timing, not a doubt
     // about the phone) takes the best path's own context value, not V means.
+    const int best_model = set.find(best.phone[static_cast<std::size_t>(t)]);
     for (Eigen::Index g = 0; g < posteriors.gamma.cols(); ++g) {
-      const hmm::FrameState& s = posteriors.state[static_cast<std::size_t>(g)];
-      if (set.model_name(s.model) != best.phone[i]) continue;
+      if (posteriors.state[static_cast<std::size_t>(g)].model != best_model) continue;
       out.row(t) += posteriors.gamma(t, g) * (best_weights.row(t) - v_mean.row(g));
     }
   }
