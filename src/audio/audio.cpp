@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -20,10 +22,57 @@ struct SndfileCloser {
 };
 using SndfileHandle = std::unique_ptr<SNDFILE, SndfileCloser>;
 
+std::uint32_t little_endian_u32(const unsigned char* b) {
+  return b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
+}
+
+// A WAV's LIST chunk whose entries claim more bytes than the chunk holds sends libsndfile
+// 1.2 (Debian 12) into a loop that does not end (found by fuzzing: an 81-byte file). Such an
+// entry is damage, so the chunks before the audio are walked first and it is refused by
+// offset. Only LIST entries are checked: streaming writers leave the data chunk's size
+// (and RIFF's) at 0 or 0xFFFFFFFF on purpose, and libsndfile reads those.
+void reject_damaged_lists(const std::filesystem::path& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[12];
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head) || std::memcmp(head, "RIFF", 4) != 0 ||
+      std::memcmp(head + 8, "WAVE", 4) != 0)
+    return;  // not RIFF/WAVE: libsndfile's own checks
+  std::uintmax_t at = 12;
+  for (int chunk = 0; chunk < 64 && at + 8 <= file_size; ++chunk) {
+    unsigned char h[8];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(reinterpret_cast<char*>(h), sizeof h)) return;
+    const std::uintmax_t size = little_endian_u32(h + 4);
+    if (std::memcmp(h, "data", 4) == 0) return;  // the audio: its size may be a streaming placeholder
+    if (std::memcmp(h, "LIST", 4) == 0) {
+      const std::uintmax_t end = at + 8 + size;
+      if (end > file_size)
+        fail_in_file(path, "byte " + std::to_string(at) + ": a LIST chunk of " + std::to_string(size) +
+                               " bytes, but the file ends " + std::to_string(file_size - at - 8) +
+                               " bytes later: a damaged WAV");
+      // Entries (id, size, body) after the 4-byte list type must end inside the chunk.
+      for (std::uintmax_t e = at + 12; e + 8 <= end;) {
+        unsigned char eh[8];
+        in.seekg(static_cast<std::streamoff>(e));
+        if (!in.read(reinterpret_cast<char*>(eh), sizeof eh)) return;
+        const std::uintmax_t entry_end = e + 8 + little_endian_u32(eh + 4);
+        if (entry_end > end)
+          fail_in_file(path, "byte " + std::to_string(e) + ": a LIST entry of " + std::to_string(entry_end - e - 8) +
+                                 " bytes in a LIST chunk that ends " + std::to_string(end - e - 8) +
+                                 " bytes later: a damaged WAV");
+        e = entry_end + (entry_end & 1);  // entries are padded to even lengths
+      }
+    }
+    at += 8 + size + (size & 1);
+  }
+}
+
 SndfileHandle open_sound(const std::filesystem::path& path, SF_INFO& info) {
   if (!std::filesystem::exists(path)) fail_in_file(path, "no such file");
   if (std::filesystem::is_directory(path)) fail_in_file(path, "is a folder, expected an audio file");
-  if (std::filesystem::file_size(path) == 0) fail_in_file(path, "empty file, expected audio (WAV, FLAC, OGG...)");
+  const std::uintmax_t file_size = std::filesystem::file_size(path);
+  if (file_size == 0) fail_in_file(path, "empty file, expected audio (WAV, FLAC, OGG...)");
+  reject_damaged_lists(path, file_size);
   info = SF_INFO{};
   SndfileHandle file(sf_open(path.c_str(), SFM_READ, &info));
   if (!file) {

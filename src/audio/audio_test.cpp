@@ -220,6 +220,33 @@ TEST(Audio, TruncatedFilesAreErrorsNamingTheFile) {
   EXPECT_THROW(duration_seconds(dir.path() / "cut_download.wav"), Error);  // seen in the WAV header alone
 }
 
+// A LIST entry longer than its chunk hung libsndfile 1.2 (the 81-byte file the fuzzer found,
+// tests/fuzz/regressions/wav/, docs/reliability.md);
+// it is refused by offset, and a well-formed LIST chunk still reads.
+TEST(Audio, ALongerListEntryThanItsChunkIsRefusedByOffsetAndAGoodListReads) {
+  const fs::path damaged =
+      fs::path(SPEECHFACE_SOURCE_DIR) / "tests/fuzz/regressions/wav/list_entry_longer_than_chunk.wav";
+  ASSERT_EQ(fs::file_size(damaged), 81u);
+  const std::string message = error_of(damaged);
+  EXPECT_NE(message.find(damaged.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("byte 48: a LIST entry"), std::string::npos) << message;
+  EXPECT_NE(message.find("damaged WAV"), std::string::npos) << message;
+
+  testing::TempDir dir;
+  const fs::path titled = dir.path() / "titled.wav";
+  SF_INFO info{};
+  info.samplerate = kSampleRate;
+  info.channels = 1;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* out = sf_open(titled.c_str(), SFM_WRITE, &info);
+  ASSERT_NE(out, nullptr);
+  sf_set_string(out, SF_STR_TITLE, "a title in a LIST INFO chunk");
+  const std::vector<float> tone = sine(300.0, 0.5, kSampleRate, kSampleRate);
+  sf_write_float(out, tone.data(), static_cast<sf_count_t>(tone.size()));
+  sf_close(out);
+  EXPECT_EQ(read_speech(titled).size(), tone.size());
+}
+
 TEST(Audio, EmptyMissingAndNonAudioFilesAreErrorsNamingTheFile) {
   testing::TempDir dir;
   const fs::path empty = dir.path() / "empty.wav", text = dir.path() / "notes.wav",
