@@ -60,7 +60,12 @@ speechface_module(export DEPS speechface_head speechface_scene TinyGLTF::TinyGLT
 # speech and face modules and scene/, below app/.
 speechface_module(pipeline DEPS speechface_corpus speechface_hmm speechface_face speechface_scene TEST_LABEL unit)
 # Job templates for render farms (Slurm arrays, Open Job Description) and the frame scan.
-speechface_module(farm DEPS speechface_scene sf::openimageio TEST_LABEL unit)
+speechface_module(farm DEPS speechface_render speechface_scene sf::openimageio TEST_LABEL unit)
+if(TARGET test_farm)
+  # The Open Job Description template is read back by a real YAML parser.
+  find_package(yaml-cpp REQUIRED)
+  target_link_libraries(test_farm PRIVATE yaml-cpp)
+endif()
 if(TARGET test_export)
   # The exporter's tests load back the default head (assets/) and the MakeHuman test rig.
   target_link_libraries(test_export PRIVATE speechface_fixtures)

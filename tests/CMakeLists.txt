@@ -158,6 +158,14 @@ add_dependencies(test_e2e_faults speechface)
 speechface_warnings(test_e2e_faults)
 gtest_discover_tests(test_e2e_faults PROPERTIES LABELS "e2e;gpu" DISCOVERY_TIMEOUT 60)
 
+# Hostile and careless inputs against the real binary (issue 35): each refused by name, in
+# seconds, with nothing written outside --out and no device node touched.
+add_test(NAME e2e.hostile_inputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hostile_inputs.sh $<TARGET_FILE:speechface> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/e2e_hostile)
+set_tests_properties(e2e.hostile_inputs PROPERTIES LABELS "e2e;gpu" TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "PASSED:" FAIL_REGULAR_EXPRESSION "FAILED:")
+
 # A real single-node Slurm (munged + slurmctld + slurmd as root in a temporary folder)
 # renders an audio-driven scene as 3 chunks, byte-identical to one process, also after a
 # cancelled chunk; skips with a message where Slurm is missing and CI is unset.

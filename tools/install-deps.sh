@@ -17,6 +17,7 @@ packages=(
   libmurmurhash-dev  # Cryptomatte ids (MurmurHash3_x86_32, src/render/cryptomatte)
   # tests, benchmarks, reference tools, previews
   libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc python3
+  libyaml-cpp-dev  # a real YAML reader for the farm test (the Open Job Description template)
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)
   assimp-utils  # an independent glTF reader for the export e2e test
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm

@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "app/face_pipeline.h"
+#include "audio/audio.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/toml_place.h"
@@ -34,6 +35,7 @@ struct AnimateArgs {
   pipeline::EyeMotionOptions eyes;
   bool brows = true;
   bool trust_script = false;
+  bool text_given = false;  // --text was on the command line, even as ""
   double posterior_scale = pipeline::kDefaultPosteriorScale;
 };
 
@@ -55,8 +57,8 @@ void animate(const AnimateArgs& a) {
   options.brows.enabled = a.brows;
   options.brows.seed = a.eyes.seed;
   options.script_check.refuse = !a.trust_script;
-  if (!a.text.empty() || !a.text_file.empty())
-    options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses);
+  if (a.text_given || !a.text_file.empty())
+    options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses, a.wav);
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
   warn_if_the_script_was_trusted(a.out, result);
   pipeline::write_animation(a.out, result, a.format);
@@ -74,13 +76,16 @@ void animate(const AnimateArgs& a) {
 
 std::string script_text(const std::string& text, const fs::path& text_file) {
   if (!text.empty() && !text_file.empty()) throw Error("give --text or --text-file, not both");
-  return text_file.empty() ? text : read_file(text_file, "the script");
+  return text_file.empty() ? text : read_file(text_file, "the script", kMaxScriptFileBytes);
 }
 
 std::vector<std::string> script_phones(const std::string& text, const fs::path& text_file, const std::string& language,
-                                       bool word_pauses) {
+                                       bool word_pauses, const fs::path& wav) {
   const std::string script = script_text(text, text_file);
   try {
+    if (script.find_first_not_of(" \t\r\n") == std::string::npos)
+      throw Error("the script is empty: give what is said, or leave it out to recognise the speech");
+    pipeline::check_script_length(script, audio::duration_seconds(wav));
     return pipeline::phones_of_text(script, language, word_pauses);
   } catch (const Error& e) {
     throw Error((text_file.empty() ? std::string("--text") : text_file.string()) + ": " + e.what());
@@ -89,7 +94,10 @@ std::vector<std::string> script_phones(const std::string& text, const fs::path& 
 
 void animate_speech(const fs::path& wav, const fs::path& model, const fs::path& out, pipeline::AnimateOptions options,
                     const std::string& script, const std::string& language) {
-  if (!script.empty()) options.script_phones = pipeline::phones_of_text(script, language, pipeline::kDefaultWordPauses);
+  if (!script.empty()) {
+    pipeline::check_script_length(script, audio::duration_seconds(wav));
+    options.script_phones = pipeline::phones_of_text(script, language, pipeline::kDefaultWordPauses);
+  }
   const pipeline::AnimationResult result = pipeline::animate_file(wav, pipeline::load_model(model), options);
   warn_if_the_script_was_trusted(out, result);
   pipeline::write_animation(out, result);
@@ -158,7 +166,10 @@ void add_animate_command(CLI::App& root) {
                 "Brow raises on the speech's pitch accents (default on; docs/animation-format.md)");
   cmd->add_option("--seed", a->eyes.seed, "Seed of the blinks, gaze shifts and brow raises: the same seed, the same face")
       ->capture_default_str();
-  cmd->callback([a] { animate(*a); });
+  cmd->callback([a, cmd] {
+    a->text_given = cmd->count("--text") > 0;
+    animate(*a);
+  });
 }
 
 }  // namespace speechface::app

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <regex>
 #include <string>
 
 #include "app/commands.h"
@@ -58,8 +57,13 @@ farm::FrameRange frames_of(scene::Scene& scene, const fs::path& out) {
 void slurm(const SlurmArgs& a) {
   scene::Scene scene = load_render_scene(a.scene);
   const fs::path out = fs::absolute(a.out.empty() ? scene.output.folder : a.out).lexically_normal();
+  // What goes into the scripts is checked before anything is made, the folder included.
+  farm::check_script_text(out.string(), "the output folder");
+  farm::check_script_text(fs::absolute(a.scene).string(), "the scene's path");
+  if (!a.partition.empty()) farm::check_slurm_name(a.partition, "--partition", true);
   fs::create_directories(out);
   const farm::FrameRange all = frames_of(scene, out);
+  farm::split_frames(all.first, all.last, a.chunk);  // too many chunks: refused before the frames are scanned
   // Re-running renders only what is missing; an unreadable frame is removed first, so the
   // chunk's --resume renders it again.
   const farm::FrameStatus status = farm::scan_frames(out, scene.output.pattern, all.first, all.last);
@@ -79,27 +83,34 @@ void slurm(const SlurmArgs& a) {
   job.chunks = farm::chunk_frames(todo, a.chunk);
   job.ffmpeg_pattern = scene.output.pattern == "frame_{:04d}.exr" ? "frame_%04d.exr" : "";
   const fs::path dir = out / "farm";
-  fs::create_directories(out / "farm-logs");  // Slurm does not create the folder of --output
-  write_file_atomic(dir / "job.openjd.yaml", farm::openjd_template(job, a.chunk));
+  // Every script is made (and so every value in it checked) before anything is written.
+  const std::string openjd = farm::openjd_template(job, a.chunk);
+  const std::string render_script = job.chunks.empty() ? "" : farm::sbatch_array_script(job);
+  const std::string final_script = job.chunks.empty() ? "" : farm::sbatch_final_script(job, scene.animation.audio);
+  fs::create_directories(out / farm::kLogFolder);  // Slurm does not create the folder of --output
+  write_file_atomic(dir / "job.openjd.yaml", openjd);
+  write_file_atomic(dir / farm::kPlanFile, farm::plan_json(scene.output.pattern, all));
   if (job.chunks.empty()) {
     std::printf("%s: all %d frames present and readable; nothing to submit\n", out.c_str(), all.last - all.first + 1);
     return;
   }
-  write_file_atomic(dir / "render.sbatch", farm::sbatch_array_script(job));
-  write_file_atomic(dir / "final.sbatch", farm::sbatch_final_script(job, scene.animation.audio));
+  write_file_atomic(dir / "render.sbatch", render_script);
+  write_file_atomic(dir / "final.sbatch", final_script);
   std::printf("%s: %zu frames to render in %zu chunks (frames %d-%d; %zu present)\n", out.c_str(), todo.size(),
               job.chunks.size(), all.first, all.last, status.present.size());
   std::printf("scripts: %s, %s; Open Job Description: %s\n", (dir / "render.sbatch").c_str(),
               (dir / "final.sbatch").c_str(), (dir / "job.openjd.yaml").c_str());
   if (a.dry_run) return;
   std::string id;
-  if (run_program_output({"sbatch", "--parsable", (dir / "render.sbatch").string()}, &id) != 0)
+  // --chdir: the jobs run in OUT, where the scripts' relative log paths point.
+  const std::string chdir = "--chdir=" + out.string();
+  if (run_program_output({"sbatch", "--parsable", chdir, (dir / "render.sbatch").string()}, &id) != 0)
     throw Error("sbatch refused " + (dir / "render.sbatch").string() + " (see its message above)");
   id = id.substr(0, id.find_first_of(";\n"));
   std::string final_id;
   // --kill-on-invalid-dep: when a chunk fails for good, the final job is dropped instead of
   // waiting forever; re-running `farm slurm` submits a new one.
-  if (run_program_output({"sbatch", "--parsable", "--dependency=afterok:" + id, "--kill-on-invalid-dep=yes",
+  if (run_program_output({"sbatch", "--parsable", chdir, "--dependency=afterok:" + id, "--kill-on-invalid-dep=yes",
                           (dir / "final.sbatch").string()},
                          &final_id) != 0)
     throw Error("sbatch refused " + (dir / "final.sbatch").string());
@@ -117,14 +128,20 @@ int status(const StatusArgs& a) {
     const double seconds = scene.animation.file.empty() ? 0.0 : scene::read_animation(scene.animation.file).duration();
     const farm::FrameRange r = farm::scene_frames(scene, seconds);
     first = r.first, last = r.last;
+  } else if (a.frames.empty()) {
+    // `farm slurm` left its plan in OUT/farm: which frames, under which names.
+    const fs::path plan = a.out / "farm" / farm::kPlanFile;
+    if (!fs::exists(plan))
+      throw Error("farm status: " + plan.string() + " is missing (was OUT rendered by `farm slurm`?); give --scene SCENE or "
+                  "--frames A-B to say which frames should exist");
+    const farm::Plan p = farm::read_plan(plan);
+    pattern = p.pattern;
+    first = p.frames.first, last = p.frames.last;
   }
   if (!a.frames.empty()) {
-    std::smatch m;
-    static const std::regex range(R"((\d{1,9})-(\d{1,9}))");
-    if (!std::regex_match(a.frames, m, range)) throw Error("--frames: expected A-B, got \"" + a.frames + "\"");
-    first = std::stoi(m[1]), last = std::stoi(m[2]);
+    const scene::FrameRange r = scene::parse_frame_range(a.frames);
+    first = r.first, last = r.last;
   }
-  if (last < first) throw Error("farm status: give --scene SCENE or --frames A-B (which frames should exist)");
   const farm::FrameStatus s = farm::scan_frames(a.out, pattern, first, last);
   std::printf("%s: frames %d-%d: %zu present, %zu missing, %zu unreadable\n", a.out.c_str(), first, last,
               s.present.size(), s.missing.size(), s.unreadable.size());
@@ -148,7 +165,7 @@ void add_farm_command(CLI::App& root) {
   auto t = std::make_shared<StatusArgs>();
   CLI::App* status_cmd = farm_cmd->add_subcommand("status", "Which frames exist, which are missing or unreadable");
   status_cmd->add_option("OUT", t->out, "Output folder")->required();
-  status_cmd->add_option("--scene", t->scene, "The scene (gives the frame range and file pattern)");
+  status_cmd->add_option("--scene", t->scene, "The scene (gives the frame range and file pattern; default: the plan farm slurm left in OUT/farm)");
   status_cmd->add_option("--frames", t->frames, "Frame range A-B instead of the scene's");
   status_cmd->callback([t] {
     if (status(*t) != 0) throw Error("farm status: frames are missing or unreadable in " + t->out.string());

@@ -51,6 +51,7 @@ struct AlignOptions {
   bool word_pauses = pipeline::kDefaultWordPauses;
   bool trust_script = false;
   bool frame_times = false;
+  bool text_given = false;  // --text was on the command line, even as ""
 };
 
 struct BoundariesOptions {
@@ -171,7 +172,7 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   if (!o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
   if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = o.wavs.front();
-  const std::vector<std::string> phones = script_phones(o.text, o.text_file, o.language, o.word_pauses);
+  const std::vector<std::string> phones = script_phones(o.text, o.text_file, o.language, o.word_pauses, wav);
   const audio::RecordingFeatures speech = audio::read_features(wav);
   pipeline::ScriptAlignment aligned;
   try {
@@ -192,7 +193,7 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
 
 void align(const AlignOptions& o) {
   const hmm::PhoneModel model = hmm::load_phone_model(o.model);
-  if (!o.text.empty() || !o.text_file.empty()) return align_script(o, model);
+  if (o.text_given || !o.text_file.empty()) return align_script(o, model);
   if (o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV");
   if (!o.wavs.empty()) throw Error("hmm align: WAV files are aligned with --text or --text-file; a corpus with --data");
   const hmm::UtteranceFiles folder = pipeline::find_speech(o.data, o.list);
@@ -292,7 +293,10 @@ void add_hmm_commands(CLI::App& hmm) {
   align_cmd->add_flag("--frame-times", a->frame_times,
                       "Label times at the frames' own boundaries, without the phone-start offsets the model learnt from timed labels (boundaries.json)");
   align_cmd->add_option("wav", a->wavs, "With --text: the recording")->check(CLI::ExistingFile);
-  align_cmd->callback([a] { align(*a); });
+  align_cmd->callback([a, align_cmd] {
+    a->text_given = align_cmd->count("--text") > 0;
+    align(*a);
+  });
 
   auto d = std::make_shared<AdaptOptions>();
   CLI::App* adapt_cmd = hmm.add_subcommand("adapt", "MLLR speaker adaptation of a model to one speaker's recordings");

@@ -4,6 +4,7 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/version.h"
 
 int main(int argc, char** argv) {
@@ -32,6 +33,8 @@ int main(int argc, char** argv) {
     return root.exit(e);
   } catch (const speechface::Error& e) {
     std::fprintf(stderr, "speechface: error: %s\n", e.what());
+    // Stopped by Ctrl-C or SIGTERM (the job ended cleanly after the item in hand).
+    if (speechface::interrupt_requested()) return 128 + speechface::interrupt_signal();
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "speechface: internal error: %s\n", e.what());

@@ -3,7 +3,6 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 
 #include "app/commands.h"
 #include "app/face_pipeline.h"
@@ -27,13 +26,6 @@ struct RenderOptions {
   int height = 360;
   int test_frames = 1;
 };
-
-// A --frames number: digits only (the regex), at most 2^31 - 1 (frame numbers are ints).
-int frame_number(const std::string& digits) {
-  if (digits.size() > 10 || std::stoll(digits) > 2147483647LL)
-    throw Error("--frames: frame " + digits + " is out of range (at most 2147483647)");
-  return static_cast<int>(std::stoll(digits));
-}
 
 void render_test_scene(const RenderOptions& o) {
   const std::filesystem::path out = o.out.empty() ? "out/render" : o.out;
@@ -72,12 +64,9 @@ void add_render_command(CLI::App& root) {
     scene::Scene scene = load_render_scene(o->scene);
     render::RenderJobOptions job;
     if (!o->frames.empty()) {
-      std::smatch m;
-      static const std::regex range(R"((\d+)(?:-(\d+))?)");
-      if (!std::regex_match(o->frames, m, range))
-        throw Error("--frames: expected A-B or N, got \"" + o->frames + "\"");
-      job.first_frame = frame_number(m[1].str());
-      job.last_frame = m[2].matched ? frame_number(m[2].str()) : *job.first_frame;
+      const scene::FrameRange r = scene::parse_frame_range(o->frames);
+      job.first_frame = r.first;
+      job.last_frame = r.last;
     }
     if (!o->out.empty()) job.out = o->out;
     job.resume = o->resume;

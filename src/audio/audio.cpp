@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/file.h"
 
 namespace speechface::audio {
 namespace {
@@ -68,9 +69,8 @@ void reject_damaged_lists(const std::filesystem::path& path, std::uintmax_t file
 }
 
 SndfileHandle open_sound(const std::filesystem::path& path, SF_INFO& info) {
-  if (!std::filesystem::exists(path)) fail_in_file(path, "no such file");
-  if (std::filesystem::is_directory(path)) fail_in_file(path, "is a folder, expected an audio file");
-  const std::uintmax_t file_size = std::filesystem::file_size(path);
+  // A FIFO or a device (`animate /dev/null`) is refused before libsndfile opens it.
+  const std::uintmax_t file_size = require_regular_file(path, "the recording", kMaxAudioFileBytes);
   if (file_size == 0) fail_in_file(path, "empty file, expected audio (WAV, FLAC, OGG...)");
   reject_damaged_lists(path, file_size);
   info = SF_INFO{};

@@ -44,8 +44,23 @@ std::filesystem::path make_temp_name(const std::filesystem::path& final_path) {
 }
 }  // namespace
 
+void require_replaceable(const std::filesystem::path& final_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // Followed through links: a link to /dev/null must not make the rename look harmless.
+  const fs::file_status status = fs::status(final_path, ec);
+  if (!fs::exists(status) || fs::is_regular_file(status)) return;
+  const char* kind = fs::is_directory(status) ? "a folder"
+                     : fs::is_fifo(status)    ? "a FIFO"
+                     : fs::is_character_file(status) || fs::is_block_file(status) ? "a device node"
+                                                                                  : "not a regular file";
+  fail_in_file(final_path, std::string("will not write an output here: it is ") + kind +
+                               ", and only a regular file (or a new name) may be replaced");
+}
+
 AtomicFile::AtomicFile(std::filesystem::path final_path)
     : final_(std::move(final_path)), temp_(make_temp_name(final_)) {
+  require_replaceable(final_);
   if (!final_.parent_path().empty()) {
     std::error_code ec;
     std::filesystem::create_directories(final_.parent_path(), ec);
@@ -62,6 +77,7 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::commit() {
   std::error_code ec;
+  require_replaceable(final_);  // again: the name may have changed while the file was made
   std::filesystem::rename(temp_, final_, ec);
   if (ec) fail_in_file(final_, "cannot move the finished file into place: " + ec.message());
   committed_ = true;

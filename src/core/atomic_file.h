@@ -24,6 +24,12 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Throws Error unless `final_path` is absent or a regular file: an output never replaces a
+// folder, a FIFO or a device node (a preview named /dev/null, run as root, would otherwise
+// rename a regular file over the machine's /dev/null). AtomicFile checks it on creation and
+// again before the rename.
+void require_replaceable(const std::filesystem::path& final_path);
+
 // Writes `bytes` to `path` through an AtomicFile, creating parent folders.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 

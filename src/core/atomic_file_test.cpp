@@ -1,5 +1,6 @@
 #include "core/atomic_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -40,6 +41,29 @@ TEST(AtomicFile, CommitReplacesAnOldFile) {
   write_file_atomic(target, "new contents");
   EXPECT_EQ(read_all(target), "new contents");
   EXPECT_FALSE(is_partial_output(target));
+}
+
+// Issue 35: a preview named /dev/null, run as root, replaced the machine's /dev/null with a
+// regular file. An output may only replace a regular file; a device, a FIFO or a folder is
+// refused by name and left as it was (through a link too).
+TEST(AtomicFile, DevicesFifosAndFoldersAreNeverReplaced) {
+  testing::TempDir dir;
+  const fs::path fifo = dir.path() / "preview.mp4";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path link = dir.path() / "sheet.png";
+  fs::create_symlink("/dev/null", link);
+  fs::create_directory(dir.path() / "frame_0000.exr");
+  for (const fs::path& p : {fifo, link, dir.path() / "frame_0000.exr"}) {
+    const std::string message = testing::error_message([&] { write_file_atomic(p, "bytes"); });
+    EXPECT_NE(message.find(p.string() + ": will not write an output here"), std::string::npos) << message;
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(fs::is_directory(dir.path() / "frame_0000.exr"));
+  // Only the three planted names: no temporary file left beside them.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 3);
+  EXPECT_NE(testing::error_message([&] { AtomicFile f("/dev/null"); }).find("a device node"), std::string::npos);
 }
 
 }  // namespace speechface

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
 
 #include "core/error.h"
@@ -27,10 +29,28 @@ TEST(ReadFile, MissingFoldersAndOversizedFilesAreClearErrors) {
             std::string::npos);
 }
 
-// A device or a pipe has no size to check first: the bound holds while reading, so a file
-// that names /dev/zero ends in an error, not in memory exhaustion.
-TEST(ReadFile, AnEndlessDeviceStopsAtTheBound) {
-  EXPECT_NE(testing::error_message([] { read_file("/dev/zero", "x", 1 << 20); }).find("more than the 1048576"),
+// A device or a FIFO is refused before it is opened: /dev/zero would feed a reader without
+// end and a FIFO would block it for ever (issue 35).
+TEST(ReadFile, DevicesAndFifosAreRefusedByName) {
+  const std::string zero = testing::error_message([] { read_file("/dev/zero", "the scene file"); });
+  EXPECT_NE(zero.find("/dev/zero: cannot open the scene file: it is a character device, expected a regular file"),
+            std::string::npos)
+      << zero;
+  testing::TempDir dir;
+  const std::filesystem::path fifo = dir.path() / "scene.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string pipe = testing::error_message([&] { read_file(fifo, "the scene file"); });
+  EXPECT_NE(pipe.find("it is a FIFO (named pipe), expected a regular file"), std::string::npos) << pipe;
+  EXPECT_NE(testing::error_message([&] { require_regular_file(fifo, "the recording"); }).find("FIFO"),
+            std::string::npos);
+}
+
+TEST(ReadFile, RequireRegularFileGivesTheSizeAndHoldsTheBound) {
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "a.wav", std::ios::binary) << std::string(300, 'x');
+  EXPECT_EQ(require_regular_file(dir.path() / "a.wav", "the recording"), 300u);
+  EXPECT_NE(testing::error_message([&] { require_regular_file(dir.path() / "a.wav", "the recording", 299); })
+                .find("more than the 299 bytes the recording may hold"),
             std::string::npos);
 }
 

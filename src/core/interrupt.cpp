@@ -10,7 +10,7 @@ volatile std::sig_atomic_t g_requested = 0;
 
 extern "C" void on_signal(int sig) {
   if (g_requested) std::_Exit(128 + sig);  // asked twice: the user means it
-  g_requested = 1;
+  g_requested = sig;
 }
 }  // namespace
 
@@ -20,5 +20,7 @@ void install_interrupt_handler() {
 }
 
 bool interrupt_requested() { return g_requested != 0; }
+
+int interrupt_signal() { return static_cast<int>(g_requested); }
 
 }  // namespace speechface

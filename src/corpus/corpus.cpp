@@ -4,10 +4,12 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <toml++/toml.h>
 
 #include "core/toml_place.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "core/phones.h"
 #include "markers/gaps.h"
 #include "markers/head_motion.h"
@@ -115,8 +117,7 @@ void read_toml(const fs::path& file, Corpus& corpus) {
 }
 
 std::vector<std::string> read_list(const fs::path& file, const Corpus& corpus) {
-  std::ifstream in(file);
-  if (!in) fail_in_file(file, "cannot open for reading");
+  std::istringstream in(read_file(file, "the utterance list"));
   std::vector<std::string> names;
   std::set<std::string> seen;
   std::string line;

@@ -57,7 +57,9 @@ class Reader {
   double number(const json& j, const std::string& where) const {
     if (!j.is_number()) fail(where, "expected a number");
     const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(where, "expected a finite number");
+    // Marker coordinates and weights are mm, variances mm^2: 1e12 is far beyond any face,
+    // and keeps every product the synthesis forms finite.
+    if (!std::isfinite(v) || std::abs(v) > 1e12) fail(where, "expected a finite number within +-1e12");
     return v;
   }
   long integer(const json& j, const std::string& where, long min, long max) const {

@@ -14,12 +14,16 @@
 
 namespace speechface::farm {
 
-struct FrameRange {
-  int first = 0, last = 0;  // inclusive
-  bool operator==(const FrameRange&) const = default;
-};
+using FrameRange = scene::FrameRange;
 
-// [first, last] in chunks of at most `chunk` frames. Throws Error for chunk < 1.
+// A job array holds at most this many tasks (Slurm's MaxArraySize is often lower: 1001 by
+// default; `sbatch` says so when it is).
+inline constexpr int kMaxChunks = 10000;
+// Slurm's logs, relative to the output folder (the jobs' working folder).
+inline constexpr const char* kLogFolder = "farm-logs";
+
+// [first, last] in chunks of at most `chunk` frames. Throws Error for chunk < 1 or more than
+// kMaxChunks chunks.
 std::vector<FrameRange> split_frames(int first, int last, int chunk);
 // Only the given frames (sorted), as contiguous runs split at most `chunk` long.
 std::vector<FrameRange> chunk_frames(const std::vector<int>& frames, int chunk);
@@ -37,8 +41,17 @@ struct FarmJob {
   std::string ffmpeg_pattern = "frame_%04d.exr";  // the frames for ffmpeg; empty: no previews
 };
 
+// Scripts are data, never code (issue 35): every value written into one is checked first.
+// A path may hold anything but control characters and "{{" (it is quoted for bash and
+// YAML); partition and job names only Slurm's own characters. Throw Error naming `what`.
+void check_script_text(const std::string& value, const std::string& what);
+void check_slurm_name(const std::string& value, const std::string& what, bool list);
+// `value` with control characters written as \xNN, for messages.
+std::string printable(const std::string& value);
+
 // The job array: task i renders chunks[i]; --requeue so a chunk whose node dies runs again
-// (and resumes at its first missing frame). Logs in OUT/farm-logs/.
+// (and resumes at its first missing frame). Logs in OUT/farm-logs/: the scripts expect to be
+// submitted with --chdir=OUT (`farm slurm` does).
 std::string sbatch_array_script(const FarmJob& job);
 // Runs after every chunk succeeded (--dependency=afterok): checks every frame and writes
 // the preview (H.264 with the audio, when the scene has audio) and the contact sheet.
@@ -54,6 +67,16 @@ struct FrameStatus {
   bool complete() const { return missing.empty() && unreadable.empty(); }
 };
 FrameStatus scan_frames(const std::filesystem::path& out, const std::string& pattern, int first, int last);
+
+// What `farm slurm` leaves in OUT/farm/plan.json so that `farm status OUT` alone knows which
+// frames should exist and under which names.
+inline constexpr const char* kPlanFile = "plan.json";
+struct Plan {
+  std::string pattern;
+  FrameRange frames;
+};
+std::string plan_json(const std::string& pattern, const FrameRange& frames);
+Plan read_plan(const std::filesystem::path& path);  // throws Error naming the file and key
 
 // The frame range a scene renders (scene::last_frame, the rule render uses).
 FrameRange scene_frames(const scene::Scene& scene, double animation_seconds);

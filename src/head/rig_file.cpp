@@ -24,7 +24,8 @@ json vec3(const Eigen::Vector3f& v) { return json::array({v.x(), v.y(), v.z()});
 Eigen::Vector3f to_vec3(const json& j, const std::filesystem::path& path, const std::string& what) {
   if (!j.is_array() || j.size() != 3) fail_in_file(path, what + ": expected [x, y, z]");
   for (const json& x : j)
-    if (!x.is_number() || !(std::abs(x.get<double>()) <= 1e30)) fail_in_file(path, what + ": expected finite numbers");
+    if (!x.is_number() || !(std::abs(x.get<double>()) <= 1e6))
+      fail_in_file(path, what + ": expected finite numbers within +-1e6 (the rig's units)");
   return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
 }
 
@@ -151,7 +152,9 @@ Rig read_rig(const std::filesystem::path& rig_json) {
     if (j.contains("jaw")) {
       const json& jaw = j["jaw"];
       rig.jaw.pivot = to_vec3(jaw.at("pivot"), rig_json, "jaw pivot");
-      rig.jaw.axis = to_vec3(jaw.at("axis"), rig_json, "jaw axis").normalized();
+      const Eigen::Vector3f axis = to_vec3(jaw.at("axis"), rig_json, "jaw axis");
+      if (!(axis.norm() > 1e-6f)) fail_in_file(rig_json, "jaw axis: must not be zero (the jaw turns about it)");
+      rig.jaw.axis = axis.normalized();
       rig.jaw.vertices = integers(jaw.value("vertices", json::array()), rig_json, "jaw vertices");
       rig.jaw.weights = finite_floats(jaw.value("weights", json::array()), rig_json, "jaw weights");
       rig.jaw.degrees_per_weight = finite_floats(jaw.value("degrees_per_weight", json::array()), rig_json, "jaw degrees_per_weight");

@@ -24,6 +24,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 
 namespace speechface::markers {
 
@@ -126,9 +127,8 @@ class Bytes {
 };
 
 Bytes load(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_in_file(path, "cannot open for reading");
-  std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = read_file(path, "the C3D file", kMaxImageFileBytes);
+  std::vector<unsigned char> data(bytes.begin(), bytes.end());
   return Bytes(path, std::move(data));
 }
 

@@ -1,18 +1,18 @@
 // CSV markers: "time,NAME_x,NAME_y,NAME_z,..." in millimetres, one row per frame
 // (docs/marker-formats.md). The rate comes from the time column.
 #include <cmath>
-#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
+#include "core/file.h"
 #include "markers/markers.h"
 #include "core/text_fields.h"
 
 namespace speechface::markers {
 
 MarkerData read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) fail_in_file(path, "cannot open for reading");
+  std::istringstream in(read_file(path, "the marker CSV file"));
   const auto fail = [&](int line, int column, const std::string& message) -> void {
     throw Error(FileLoc{path.string(), line, column}, message);
   };

@@ -27,6 +27,11 @@ face::Method resolve_method(const face::FaceModelFile& model, const std::string&
 AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, const SpeechFaceModel& model,
                         const AnimateOptions& options, const std::string& where, std::span<const float> samples) {
   if (!(options.fps > 0) || !std::isfinite(options.fps)) throw Error(where + ": the frame rate must be positive");
+  // A recording shorter than one output frame gives an empty animation, which would pass
+  // for a result: say so instead.
+  if (std::lround(duration_s * options.fps) < 1)
+    throw Error(where + ": " + std::to_string(1000.0 * duration_s) + " ms of audio is shorter than one frame at " +
+                std::to_string(options.fps) + " fps; nothing to animate");
   AnimationResult result;
   result.method = resolve_method(model.face, options.method);
   result.duration_s = duration_s;
@@ -99,6 +104,13 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
     for (int q = 0; q < k; ++q) state.weights.push_back(static_cast<float>(weights(j, q)));
     anim.frames.push_back(std::move(state));
   }
+  // The model's numbers are checked finite when read; their products can still leave what a
+  // renderer can morph: refuse that here, naming the model, not at render time.
+  for (const scene::FaceState& f : anim.frames)
+    for (const float w : f.weights)
+      if (!(std::abs(w) <= scene::kMaxFaceWeight))
+        throw Error(where + ": the face model gives a weight of " + std::to_string(w) + ", beyond +-" +
+                    std::to_string(static_cast<int>(scene::kMaxFaceWeight)) + ": is face.json damaged?");
   add_eye_motion(anim, options.eyes);
   add_brow_motion(anim, samples, options.brows);
   return result;

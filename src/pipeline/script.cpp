@@ -219,8 +219,24 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
   return out;
 }
 
+void check_script_length(std::string_view text, double audio_seconds) {
+  const double most = kScriptBytesSlack + kScriptBytesPerSecond * std::max(0.0, audio_seconds);
+  if (static_cast<double>(text.size()) > most)
+    throw Error("the script is " + std::to_string(text.size()) + " bytes, more than " + std::to_string(audio_seconds) +
+                " s of speech can say (at most " + std::to_string(static_cast<long>(most)) + " bytes: " +
+                std::to_string(static_cast<int>(kScriptBytesPerSecond)) + " a second + " +
+                std::to_string(static_cast<int>(kScriptBytesSlack)) + ")");
+}
+
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                              std::vector<std::string> script, const ScriptCheckOptions& requested) {
+  // Every phone but a pause takes a frame at least: a script longer than that cannot be
+  // aligned, and saying so costs nothing.
+  std::size_t spoken = 0;
+  for (const std::string& p : script) spoken += model.hmms.is_pause(model.hmms.find(p)) ? 0 : 1;
+  if (spoken > static_cast<std::size_t>(features.rows()))
+    throw Error("the script has " + std::to_string(spoken) + " phones, more than the " + std::to_string(features.rows()) +
+                " frames of the audio (" + std::to_string(features.rows() / 100.0) + " s): the script is longer than the speech");
   const ScriptCheckOptions options = with_model_limits(model, requested);
   return align_after(model, speaker_pass(model, features, options), features, std::move(script), options);
 }

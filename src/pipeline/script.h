@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hmm/adaptation.h"
@@ -24,6 +25,14 @@ namespace speechface::pipeline {
 // may give it no frame). Throws Error for an empty or unpronounceable text.
 std::vector<std::string> phones_of_text(const std::string& text, const std::string& language,
                                         bool word_pauses = false);
+
+// A script can say only so much in `audio_seconds`: at most kScriptBytesPerSecond bytes a
+// second (fast English is 15-20 characters a second, Japanese kana 3 bytes each, 8-10 a
+// second) plus kScriptBytesSlack. Checked before espeak-ng reads it, so a megabyte of text
+// for a 2 s recording is refused at once, not after minutes of alignment. Throws Error.
+inline constexpr double kScriptBytesPerSecond = 100.0;
+inline constexpr double kScriptBytesSlack = 1000.0;
+void check_script_length(std::string_view text, double audio_seconds);
 
 // What `animate --text`, `hmm align --text` and scenes use: on 30 LJ Speech clips with their
 // own text the worst window's gap never rises with word pauses and falls on 5 (to 0 on 3),

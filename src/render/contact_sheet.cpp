@@ -15,7 +15,8 @@
 namespace speechface::render {
 
 namespace {
-constexpr double kMargin = 0.06;  // of the head box's larger side, on every side
+constexpr double kMargin = 0.06;
+constexpr long kMaxSheetHeight = 32768;  // PNG readers and viewers give up beyond  // of the head box's larger side, on every side
 
 // The frames' colour is stored as half floats: rounding to them first makes a rendered frame
 // and the same frame read back by a resumed job give the same 8-bit value.
@@ -68,6 +69,10 @@ void ContactSheet::finish() {
   const int tile_h = std::max(1, static_cast<int>(std::lround(static_cast<double>(tile_w) * crop_h / crop_w)));
   const int columns = std::min(options_.columns, static_cast<int>(tiles_.size()));
   const int rows = (static_cast<int>(tiles_.size()) + columns - 1) / columns;
+  if (static_cast<long>(rows) * tile_h > kMaxSheetHeight || static_cast<long>(columns) * tile_w > kMaxSheetHeight)
+    throw Error(path_.string() + ": a contact sheet of " + std::to_string(columns * tile_w) + "x" +
+                std::to_string(static_cast<long>(rows) * tile_h) + " pixels is larger than " +
+                std::to_string(kMaxSheetHeight) + " a side; raise contact_sheet_every or lower contact_sheet_tile_width");
 
   OIIO::ImageBuf sheet(OIIO::ImageSpec(columns * tile_w, rows * tile_h, 3, OIIO::TypeDesc::UINT8));
   OIIO::ImageBufAlgo::zero(sheet);

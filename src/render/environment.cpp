@@ -46,8 +46,8 @@ ShCoefficients project_environment(const Image& img, float intensity) {
 ShCoefficients load_environment(const std::filesystem::path& path, float intensity) {
   try {
     return project_environment(read_image(path), intensity);
-  } catch (const Error& e) {
-    fail_in_file(path, e.what());
+  } catch (const Error& e) {  // read_image's message names the file already
+    throw Error(std::string("the environment map: ") + e.what());
   }
 }
 

@@ -4,16 +4,22 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
 #include <optional>
 #include <cstdlib>
 #include <ctime>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 
 namespace speechface::render {
 
 namespace {
+constexpr float kMaxHalf = 65504.0f;
+
 std::string reproducible_date_time() {
   std::time_t t = 0;
   if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) t = static_cast<std::time_t>(std::atoll(epoch));
@@ -76,6 +82,39 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   }
   if (next != static_cast<int>(nc)) throw Error("internal: EXR parts leave channels out of " + path.string());
 
+  // Half floats end at 65504: a larger value would be stored as infinity, and a non-finite
+  // one means the scene's numbers overflowed. The first is clamped with a warning (once per
+  // process), the second refused; the float channels (depth, ids) are written as they are.
+  std::optional<Image> clamped;
+  const Image* source = &image;
+  {
+    std::vector<bool> half(nc, true);
+    for (size_t c = 0; c < nc; ++c)
+      half[c] = std::find(options.float_channels.begin(), options.float_channels.end(), image.channels[c]) ==
+                options.float_channels.end();
+    size_t over = 0;
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+      const float v = image.pixels[i];
+      if (!half[i % nc]) continue;
+      if (!std::isfinite(v))
+        throw Error(FileLoc{path.string()}, "channel " + image.channels[i % nc] + " holds a non-finite value at pixel " +
+                                                std::to_string(i / nc) + ": nothing written (docs/reliability.md)");
+      if (std::abs(v) > kMaxHalf) {
+        if (!clamped) clamped = image;
+        clamped->pixels[i] = std::copysign(kMaxHalf, v);
+        ++over;
+      }
+    }
+    if (clamped) {
+      source = &*clamped;
+      static std::atomic<bool> warned{false};
+      if (!warned.exchange(true))
+        std::fprintf(stderr, "render: warning: %s: %zu value(s) above half-float's 65504 clamped to it (lights or "
+                             "background too bright; said once per render)\n", path.c_str(), over);
+    }
+  }
+  const Image& pixels_in = *source;
+
   // One part: encode in memory, then write the bytes ourselves: OpenEXR's stream writer
   // can leave a short file without an error when the disk fills, and an error from
   // write(2) names the cause (No space left on device). OIIO 2.4 cannot write multi-part
@@ -104,12 +143,12 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   for (size_t p = 0; p < specs.size(); ++p) {
     if (p > 0 && !out->open(target, specs[p], OIIO::ImageOutput::AppendSubimage))
       throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
-    const float* data = image.pixels.data();
+    const float* data = pixels_in.pixels.data();
     if (multipart) {  // this part's channels, contiguous
       const size_t pn = static_cast<size_t>(specs[p].nchannels), first = static_cast<size_t>(first_channel[p]);
       part_pixels.resize(pixel_count * pn);
       for (size_t i = 0; i < pixel_count; ++i)
-        for (size_t c = 0; c < pn; ++c) part_pixels[i * pn + c] = image.pixels[i * nc + first + c];
+        for (size_t c = 0; c < pn; ++c) part_pixels[i * pn + c] = pixels_in.pixels[i * nc + first + c];
       data = part_pixels.data();
     }
     if (!out->write_image(OIIO::TypeDesc::FLOAT, data))
@@ -133,10 +172,24 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   part_file->commit();
 }
 
+void check_image_size(const std::filesystem::path& path, int width, int height, int channels) {
+  // The header is the file's word, not ours: bound what it makes us allocate.
+  const double values = static_cast<double>(width) * height * channels;
+  if (width < 1 || height < 1 || channels < 1 || width > kMaxImageSide || height > kMaxImageSide ||
+      values > static_cast<double>(kMaxImageValues))
+    throw Error(FileLoc{path.string()}, "the header claims " + std::to_string(width) + "x" + std::to_string(height) +
+                                            " pixels of " + std::to_string(channels) + " channels; at most " +
+                                            std::to_string(kMaxImageSide) + " a side and " +
+                                            std::to_string(kMaxImageValues) + " values are read");
+}
+
 Image read_image(const std::filesystem::path& path) {
+  // A FIFO or /dev/zero would keep OpenImageIO's format probes reading for ever.
+  require_regular_file(path, "the image", kMaxImageFileBytes);
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw Error(FileLoc{path.string()}, "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
+  check_image_size(path, spec.width, spec.height, spec.nchannels);
   Image image;
   image.width = spec.width;
   image.height = spec.height;
@@ -145,6 +198,16 @@ Image read_image(const std::filesystem::path& path) {
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
     throw Error(FileLoc{path.string()}, "cannot decode image: " + in->geterror());
   return image;
+}
+
+bool frame_is_complete(const std::filesystem::path& path) {
+  try {
+    read_image(path);
+    return true;
+  } catch (const Error&) {
+    OIIO::geterror();  // clear what OpenImageIO kept of it
+    return false;
+  }
 }
 
 std::string openimageio_version() { return std::string("OpenImageIO ") + OIIO_VERSION_STRING; }

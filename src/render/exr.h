@@ -37,8 +37,18 @@ struct ExrOptions {
 
 void write_exr(const std::filesystem::path& path, const Image& image, const ExrOptions& options = {});
 
-// Reads every channel as float; throws Error naming the file when it cannot.
+// Reads every channel as float; throws Error naming the file when it cannot. Only regular
+// files of at most kMaxImageFileBytes (core/file.h) are opened, and a header claiming more
+// than check_image_size allows is refused before anything is allocated for it.
 Image read_image(const std::filesystem::path& path);
+
+inline constexpr int kMaxImageSide = 65536;
+inline constexpr long kMaxImageValues = 1L << 30;  // width x height x channels (4 GiB of floats)
+void check_image_size(const std::filesystem::path& path, int width, int height, int channels);
+
+// True when `path` is a regular file that reads back whole as an image: what --resume keeps
+// and `farm status` counts as present. A truncated file, an empty one or a folder is not.
+bool frame_is_complete(const std::filesystem::path& path);
 
 // "OpenImageIO 2.4.7" etc., for `speechface doctor`.
 std::string openimageio_version();

@@ -54,6 +54,22 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   const int first = options.first_frame.value_or(scene.output.first_frame);
   const int last = options.last_frame.value_or(scene_last);
   if (last < first) throw Error("render: frame range " + std::to_string(first) + "-" + std::to_string(last) + " is empty");
+  // A range is a part of the scene's (a farm chunk, an excerpt): frames past its end would
+  // all repeat the last pose, up to ten million of them.
+  if (first < scene.output.first_frame || last > scene_last)
+    throw Error(scene.file.string() + ": --frames " + std::to_string(first) + "-" + std::to_string(last) +
+                " lies outside the scene's frames " + std::to_string(scene.output.first_frame) + "-" +
+                std::to_string(scene_last) +
+                (animation ? std::string(" (its animation's length at its fps)")
+                           : std::string(" (a still renders first_frame only; [output] last_frame renders more)")));
+  if (!scene.output.contact_sheet.empty()) {
+    // Each kept frame is held whole until the sheet is laid out: bound what that holds.
+    const double tiles = std::floor((scene_last - scene.output.first_frame) / double(scene.output.contact_sheet_every)) + 1;
+    if (tiles > scene::kMaxSheetTiles)
+      throw Error(scene.file.string() + ": [output] contact_sheet_every = " + std::to_string(scene.output.contact_sheet_every) +
+                  " puts " + std::to_string(static_cast<long>(tiles)) + " frames on the contact sheet; at most " +
+                  std::to_string(scene::kMaxSheetTiles) + " (raise contact_sheet_every)");
+  }
   const fs::path folder = options.out.value_or(scene.output.folder);
   prepare_output_folder(folder, options.resume, options.quiet);
 
@@ -152,7 +168,12 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
                   " frames; they are complete, and `--resume` continues from there");
     }
     const fs::path path = folder / scene::frame_file_name(scene.output.pattern, frame);
-    if (options.resume && fs::exists(path)) {
+    // Resume keeps a frame only if it reads back whole; a damaged one is rendered again
+    // (the atomic write replaces it), and a folder in its place is an error there.
+    const bool keep = options.resume && fs::exists(path) && frame_is_complete(path);
+    if (options.resume && fs::exists(path) && !keep && !options.quiet)
+      std::fprintf(stderr, "render: %s does not read back whole; rendering it again\n", path.c_str());
+    if (keep) {
       if (preview || sheet) {
         const Image resumed = read_image(path);
         if (preview) preview->add(resumed);

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -10,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/file.h"
 #include "core/error.h"
+#include "core/text_fields.h"
 #include "core/toml_place.h"
 
 namespace speechface::scene {
@@ -47,7 +49,36 @@ const EyeChannel* find_eye_channel(const std::string& name) {
   return nullptr;
 }
 
+// The numbers every animation holds to, whatever wrote it (issue 35): a frame rate a render
+// can reach, weights and angles that keep the morph finite.
+Animation parse_json_checked(const std::filesystem::path& path, const std::string& text);
+
+void check_rate(const std::filesystem::path& path, double fps, const std::string& where) {
+  if (!(fps >= kMinAnimationFps && fps <= kMaxAnimationFps))
+    fail_in_file(path, where + "a frame rate of " + std::to_string(fps) + " fps (expected " +
+                           std::to_string(static_cast<int>(kMinAnimationFps)) + ".." +
+                           std::to_string(static_cast<int>(kMaxAnimationFps)) + ")");
+}
+void check_face(const FaceState& s, const std::function<void(const std::string&)>& fail) {
+  for (size_t k = 0; k < s.weights.size(); ++k)
+    if (!(std::abs(s.weights[k]) <= kMaxFaceWeight))
+      fail("weight " + std::to_string(k + 1) + " = " + std::to_string(s.weights[k]) + " (expected a finite number within +-" +
+           std::to_string(static_cast<int>(kMaxFaceWeight)) + ")");
+  if (!(std::abs(s.jaw_radians * 180.0 / kPi) <= kMaxJawDegrees))
+    fail("jaw_degrees = " + std::to_string(s.jaw_radians * 180.0 / kPi) + " (expected a finite angle within +-" +
+         std::to_string(static_cast<int>(kMaxJawDegrees)) + ")");
+}
+
 Animation parse_json(const std::filesystem::path& path, const std::string& text) {
+  try {
+    return parse_json_checked(path, text);
+  } catch (const nlohmann::json::exception& e) {  // a value of the wrong type: name what was read
+    fail_in_file(path, std::string("a value of the wrong type (expected numbers for fps, components, weights, "
+                                   "jaw_degrees and channels, a string for format): ") + e.what());
+  }
+}
+
+Animation parse_json_checked(const std::filesystem::path& path, const std::string& text) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -58,13 +89,19 @@ Animation parse_json(const std::filesystem::path& path, const std::string& text)
     if (!j.contains(key)) fail_in_file(path, std::string("missing \"") + key + "\"");
     return j[key];
   };
+  if (!j.is_object()) fail_in_file(path, "expected a JSON object with \"format\": \"" + std::string(kFormat) + "\"");
   if (need("format") != kFormat) fail_in_file(path, std::string("\"format\" must be \"") + kFormat + "\"");
   if (need("version").get<int>() > kVersion)
     fail_in_file(path, "written by a newer speechface (version " + need("version").dump() + ")");
   Animation a;
+  if (!need("fps").is_number()) fail_in_file(path, "\"fps\": expected a number");
+  if (!need("components").is_number_integer()) fail_in_file(path, "\"components\": expected a whole number");
   a.fps = need("fps").get<double>();
-  a.components = need("components").get<int>();
-  if (!(a.fps > 0.0) || a.components < 0) fail_in_file(path, "fps must be positive and components >= 0");
+  check_rate(path, a.fps, "\"fps\": ");
+  const long components = need("components").get<long>();
+  if (components < 0 || components > kMaxComponents)
+    fail_in_file(path, "\"components\": expected 0.." + std::to_string(kMaxComponents) + ", got " + std::to_string(components));
+  a.components = static_cast<int>(components);
   const nlohmann::json& frames = need("frames");
   if (!frames.is_array()) fail_in_file(path, "\"frames\" must be an array");
   a.has_jaw = !frames.empty() && frames[0].contains("jaw_degrees");
@@ -79,8 +116,14 @@ Animation parse_json(const std::filesystem::path& path, const std::string& text)
                                "\", unlike frame 0 (all frames or none)");
     if (!f.contains("weights") || !f["weights"].is_array() || f["weights"].size() != static_cast<size_t>(a.components))
       fail_in_file(path, "frame " + std::to_string(i) + ": expected " + std::to_string(a.components) + " weights");
-    for (const auto& w : f["weights"]) s.weights.push_back(w.get<float>());
+    for (const auto& w : f["weights"]) {
+      if (!w.is_number()) fail_in_file(path, "frame " + std::to_string(i) + ": weights: expected numbers, got " + w.dump());
+      s.weights.push_back(static_cast<float>(w.get<double>()));
+    }
+    if (f.contains("jaw_degrees") && !f["jaw_degrees"].is_number())
+      fail_in_file(path, "frame " + std::to_string(i) + ": jaw_degrees: expected a number");
     s.jaw_radians = static_cast<float>(f.value("jaw_degrees", 0.0) * kPi / 180.0);
+    check_face(s, [&](const std::string& m) { fail_in_file(path, "frame " + std::to_string(i) + ": " + m); });
     if (f.contains("channels")) {
       const nlohmann::json& ch = f["channels"];
       const std::string where = "frame " + std::to_string(i) + ": ";
@@ -136,6 +179,7 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
   a.has_jaw = jaw_column >= 0;
   a.has_eyes = !eye_columns.empty();
   std::vector<double> times;
+  std::vector<int> lines;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
@@ -143,22 +187,45 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
     if (cells.size() != header.size())
       throw Error(FileLoc{path.string(), line_no, 1},
                   "expected " + std::to_string(header.size()) + " fields, got " + std::to_string(cells.size()));
-    try {
-      FaceState s;
-      times.push_back(std::stod(cells[1]));
-      for (int k = 0; k < a.components; ++k) s.weights.push_back(std::stof(cells[2 + static_cast<size_t>(k)]));
-      if (a.has_jaw) s.jaw_radians = static_cast<float>(std::stod(cells[static_cast<size_t>(jaw_column)]) * kPi / 180.0);
-      for (const auto& [col, c] : eye_columns) {
-        const double v = std::stod(cells[col]);
-        check_eye_value(*c, v, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, 1}, m); });
-        s.eyes.*(c->field) = static_cast<float>(v / c->file_per_unit);
-      }
-      a.frames.push_back(std::move(s));
-    } catch (const std::logic_error&) {
-      throw Error(FileLoc{path.string(), line_no, 1}, "expected numbers");
+    // Whole decimal numbers only: no "1.5x", no nan, inf or hex floats.
+    auto number = [&](size_t cell, const char* what) {
+      const std::optional<double> v = text::parse_double(cells[cell]);
+      if (!v || !std::isfinite(*v))
+        throw Error(FileLoc{path.string(), line_no, static_cast<int>(cell) + 1},
+                    std::string("expected a finite decimal number for ") + what + ", got \"" + cells[cell] + "\"");
+      return *v;
+    };
+    FaceState s;
+    times.push_back(number(1, "time"));
+    for (int k = 0; k < a.components; ++k) s.weights.push_back(static_cast<float>(number(2 + static_cast<size_t>(k), "a weight")));
+    if (a.has_jaw) s.jaw_radians = static_cast<float>(number(static_cast<size_t>(jaw_column), "jaw_degrees") * kPi / 180.0);
+    for (const auto& [col, c] : eye_columns) {
+      const double v = number(col, c->name);
+      check_eye_value(*c, v, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, 1}, m); });
+      s.eyes.*(c->field) = static_cast<float>(v / c->file_per_unit);
     }
+    check_face(s, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, 1}, m); });
+    a.frames.push_back(std::move(s));
+    lines.push_back(line_no);
   }
-  a.fps = times.size() >= 2 && times[1] > times[0] ? 1.0 / (times[1] - times[0]) : 25.0;
+  // The rate from every time, not the first two: the rows must be evenly spaced (within a
+  // tenth of a step, what rounding to milliseconds leaves of 30 or 60 fps).
+  a.fps = 25.0;
+  if (times.size() >= 2) {
+    // Each step against the median step, so that one wrong row is the one named.
+    std::vector<double> steps;
+    for (size_t i = 1; i < times.size(); ++i) steps.push_back(times[i] - times[i - 1]);
+    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+    const double median = steps[steps.size() / 2];
+    for (size_t i = 1; i < times.size(); ++i)
+      if (!(median > 0 && std::abs(times[i] - times[i - 1] - median) <= 0.1 * median))
+        throw Error(FileLoc{path.string(), lines[i], 1},
+                    "time " + text::format_exact(times[i]) + " after " + text::format_exact(times[i - 1]) +
+                        ": the rows must be evenly spaced in time (most steps are " + text::format_exact(median) + " s)");
+    const double step = (times.back() - times.front()) / static_cast<double>(times.size() - 1);
+    a.fps = 1.0 / step;
+    check_rate(path, a.fps, "the times' step of " + text::format_exact(step) + " s gives ");
+  }
   return a;
 }
 
@@ -215,7 +282,7 @@ FaceState Animation::at_time(double seconds) const {
 }
 
 Animation read_animation(const std::filesystem::path& path) {
-  const std::string text = read_file(path, "the animation file");
+  const std::string text = read_file(path, "the animation file", kMaxAnimationFileBytes);
   const std::string ext = path.extension().string();
   if (ext == ".json") return parse_json(path, text);
   if (ext == ".csv") return parse_csv(path, text);

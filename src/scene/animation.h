@@ -13,6 +13,12 @@
 
 namespace speechface::scene {
 
+// What an animation file may hold (docs/reliability.md): a rate a render can reach and
+// face numbers within scene.h's kMaxFaceWeight / kMaxJawDegrees, all finite. A CSV's rate is
+// its rows' step, which must be even.
+inline constexpr double kMinAnimationFps = 1.0, kMaxAnimationFps = 1000.0;
+inline constexpr int kMaxComponents = 1000;
+
 struct Animation {
   double fps = 25.0;
   int components = 0;

@@ -146,3 +146,75 @@ TEST(Animation, EyeChannelsRoundTripAndAreChecked) {
   EXPECT_EQ(old.frames[0].eyes.brow_raise_left, 0.0f);
 }
 }  // namespace speechface::scene
+
+namespace speechface::scene {
+namespace {
+std::string read_error(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return testing::error_message([&] { read_animation(path); });
+}
+constexpr const char* kHead = R"({"format": "speechface-anim", "version": 1, )";
+}  // namespace
+
+// Issue 35: animation files come from other people. A rate no render reaches, weights that
+// overflow the morph and numbers that are not numbers are refused by file, line and key.
+TEST(Animation, HostileJsonIsRefusedNamingTheKey) {
+  testing::TempDir dir;
+  const auto json = dir.path() / "a.json";
+  struct Case {
+    std::string body;
+    const char* says;
+  } cases[] = {
+      {R"("fps": 1e-300, "components": 0, "frames": [{"weights": []}]})", "\"fps\": a frame rate of"},
+      {R"("fps": 25, "components": 1, "frames": [{"weights": [1e20]}]})", "frame 0: weight 1 = "},
+      {R"("fps": 25, "components": 1, "frames": [{"weights": [1], "jaw_degrees": 1e30}]})", "frame 0: jaw_degrees = "},
+      {R"("fps": 25, "components": 1, "frames": [{"weights": ["1"]}]})", "frame 0: weights: expected numbers, got \"1\""},
+      {R"("fps": "fast", "components": 1, "frames": []})", "\"fps\": expected a number"},
+      {R"("fps": 25, "components": 2.5, "frames": []})", "\"components\": expected a whole number"},
+      {R"("fps": 25, "components": 1, "frames": [{"weights": [1], "jaw_degrees": "open"}]})", "jaw_degrees: expected a number"},
+      {R"("fps": 25, "components": 1, "frames": [{"weights": [1], "channels": [1]}]})", "\"channels\" must be an object"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = read_error(json, kHead + c.body);
+    EXPECT_NE(message.find(json.string() + ": "), std::string::npos) << c.body << " -> " << message;
+    EXPECT_NE(message.find(c.says), std::string::npos) << c.body << " -> " << message;
+    EXPECT_EQ(message.find("internal"), std::string::npos) << message;
+  }
+  EXPECT_NE(read_error(json, "[1, 2]").find("expected a JSON object"), std::string::npos);
+  // A type nlohmann would throw for deep inside is still named as the file's.
+  const std::string deep = read_error(json, std::string(kHead) + R"("fps": 25, "components": 1, "frames": [{"weights": [1],
+    "channels": {"blink_left": 0.5}}], "version": "one"})");
+  EXPECT_NE(deep.find(json.string()), std::string::npos) << deep;
+}
+
+TEST(Animation, HostileCsvIsRefusedNamingTheLineAndColumn) {
+  testing::TempDir dir;
+  const auto csv = dir.path() / "a.csv";
+  struct Case {
+    const char* rows;
+    const char* says;
+  } cases[] = {
+      {"0,0,nan\n1,0.04,1\n", "a.csv:2:3: expected a finite decimal number for a weight, got \"nan\""},
+      {"0,0,inf\n", "a.csv:2:3: expected a finite decimal number"},
+      {"0,0,0x1p127\n", "a.csv:2:3: expected a finite decimal number for a weight, got \"0x1p127\""},
+      {"0,0,1.5x\n", "got \"1.5x\""},
+      {"0,0,1e20\n", "a.csv:2:1: weight 1 = "},
+      {"0,0,1\n1,1e8,1\n", "a frame rate of"},
+      {"0,0,1\n1,0.000001,1\n2,0.000002,1\n", "a frame rate of"},
+      {"0,0,1\n1,0.04,1\n2,0.08,1\n3,0.5,1\n", "a.csv:5:1: time 0.5 after 0.08: the rows must be evenly spaced"},
+      {"0,0,1\n1,0,1\n", "a.csv:3:1: time 0 after 0"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = read_error(csv, std::string("frame,time,w1\n") + c.rows);
+    EXPECT_NE(message.find(c.says), std::string::npos) << c.rows << " -> " << message;
+  }
+  // The rate comes from every row, not the first two: 30 fps rounded to milliseconds.
+  std::ofstream(csv, std::ios::binary) << "frame,time,w1\n0,0,0\n1,0.033,0\n2,0.067,0\n3,0.100,0\n";
+  EXPECT_NEAR(read_animation(csv).fps, 30.0, 1e-9);
+}
+
+TEST(Animation, DevicesAndFifosAreNotRead) {
+  EXPECT_NE(testing::error_message([] { read_animation("/dev/zero"); }).find("it is a character device"), std::string::npos);
+}
+
+}  // namespace speechface::scene

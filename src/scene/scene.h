@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/error.h"
@@ -145,8 +146,34 @@ struct Scene {
   RenderSettings render;
 };
 
+// Frame numbers run 0..kMaxFrame: 111 hours at 25 fps, and far from int's overflow.
+inline constexpr int kMaxFrame = 10'000'000;
+// The largest image a scene renders (8K UHD): beyond it the GPU's buffers run out long
+// before a message could say why.
+inline constexpr long kMaxFramePixels = 7680L * 4320L;
+
+// A face weight (PCA weights are in the model's units, mm: real ones stay within +-50) may
+// not exceed this in size: beyond it the morph overflows float and the head turns to NaN.
+inline constexpr double kMaxFaceWeight = 1e4;
+// A jaw angle beyond a quarter turn is no jaw.
+inline constexpr double kMaxJawDegrees = 90.0;
+// A contact sheet's width in pixels, and the most tiles it holds.
+inline constexpr int kMaxSheetSide = 16384;
+inline constexpr int kMaxSheetTiles = 500;
+
+struct FrameRange {
+  int first = 0, last = 0;  // inclusive
+  bool operator==(const FrameRange&) const = default;
+};
+// The one --frames grammar (render, farm status): "A-B" or "N", whole decimal numbers in
+// 0..kMaxFrame, A <= B. Throws Error naming `option`.
+FrameRange parse_frame_range(std::string_view text, std::string_view option = "--frames");
+
 // Formats `pattern` for a frame number; throws Error for a pattern without {} or {:0Nd}.
 std::string frame_file_name(const std::string& pattern, int frame);
+// Throws Error unless `pattern` is a frame file name: one {} or {:0Nd}, no folder part
+// ('/' or '..'), ending in .exr. Frames stay inside the output folder (issue 35).
+void check_frame_pattern(const std::string& pattern);
 
 // The last frame a scene renders: [output] last_frame, or without one the length of its
 // animation (`animation_seconds`, 0 for none) at the scene's fps, frame n showing n / fps;

@@ -71,13 +71,25 @@ class Fields {
     if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(*n, key, expected_one_of(v, allowed));
     return v;
   }
-  fs::path path(std::string_view key) {
+  // A file name: relative to the scene file's folder; no control characters (a newline in a
+  // name would end a line of a farm script); with `extensions`, one of them (lower case).
+  fs::path path(std::string_view key, const std::vector<std::string>& extensions = {}) {
     const std::string s = string(key, "");
     if (s.empty()) return {};
+    for (const char c : s)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        fail(*node(key), key, "a file name may not hold control characters (newlines, tabs, escapes)");
     fs::path p(s);
+    if (!extensions.empty() && std::find(extensions.begin(), extensions.end(), p.extension().string()) == extensions.end()) {
+      std::string list;
+      for (const std::string& e : extensions) list += (list.empty() ? "" : " or ") + e;
+      fail(*node(key), key, "expected a file name ending in " + list + ", got \"" + s + "\"");
+    }
     return p.is_absolute() ? p : file_.parent_path() / p;
   }
-  glm::vec3 vec3(std::string_view key, glm::vec3 fallback) {
+  // Each component in [lo, hi]: colours and intensities stay far from half-float's 65504 and
+  // directions far from float overflow when they are normalised.
+  glm::vec3 vec3(std::string_view key, glm::vec3 fallback, double lo = -1e6, double hi = 1e6) {
     const toml::node* n = node(key);
     if (!n) return fallback;
     const toml::array* a = n->as_array();
@@ -86,12 +98,14 @@ class Fields {
     for (size_t i = 0; i < 3; ++i) {
       std::optional<double> x = (*a)[i].value<double>();
       if (!x) fail((*a)[i], key, "expected a number");
-      if (!std::isfinite(*x) || std::abs(*x) > 1e30) fail((*a)[i], key, "expected a finite number");
+      if (!std::isfinite(*x)) fail((*a)[i], key, "expected a finite number");
+      if (!(*x >= lo && *x <= hi))
+        fail((*a)[i], key, "expected numbers in [" + trim(lo) + ", " + trim(hi) + "], got " + trim(*x));
       v[static_cast<int>(i)] = static_cast<float>(*x);
     }
     return v;
   }
-  std::vector<float> floats(std::string_view key) {
+  std::vector<float> floats(std::string_view key, double lo, double hi) {
     const toml::node* n = node(key);
     std::vector<float> out;
     if (!n) return out;
@@ -100,7 +114,8 @@ class Fields {
     for (const toml::node& e : *a) {
       std::optional<double> x = e.value<double>();
       if (!x) fail(e, key, "expected a number");
-      if (!std::isfinite(*x) || std::abs(*x) > 1e30) fail(e, key, "expected a finite number");
+      if (!std::isfinite(*x)) fail(e, key, "expected a finite number");
+      if (!(*x >= lo && *x <= hi)) fail(e, key, "expected numbers in [" + trim(lo) + ", " + trim(hi) + "], got " + trim(*x));
       out.push_back(static_cast<float>(*x));
     }
     return out;
@@ -164,17 +179,17 @@ const toml::table* sub_table(const toml::table& root, std::string_view name, con
 Material read_material(const toml::table& t, const std::string& section, const fs::path& file) {
   Fields f(t, section, file);
   Material m;
-  m.base_colour = f.vec3("base_colour", m.base_colour);
+  m.base_colour = f.vec3("base_colour", m.base_colour, 0.0, 1.0);
   m.roughness = f.real("roughness", m.roughness, 0.0, 1.0);
   m.specular = f.real("specular", m.specular, 0.0, 1.0);
   m.subsurface = f.real("subsurface", m.subsurface, 0.0, 1.0);
   m.wrap = f.real("wrap", m.wrap, 0.0, 1.0);
-  m.subsurface_tint = f.vec3("subsurface_tint", m.subsurface_tint);
+  m.subsurface_tint = f.vec3("subsurface_tint", m.subsurface_tint, 0.0, 1.0);
   m.eye = f.boolean("eye", m.eye);
-  m.iris_colour = f.vec3("iris_colour", m.iris_colour);
+  m.iris_colour = f.vec3("iris_colour", m.iris_colour, 0.0, 1.0);
   m.iris_degrees = f.real("iris_degrees", m.iris_degrees, 5.0, 80.0);
   m.cavity_depth = f.real("cavity_depth", m.cavity_depth, 0.0, 1e4);
-  m.lip_colour = f.vec3("lip_colour", m.lip_colour);
+  m.lip_colour = f.vec3("lip_colour", m.lip_colour, -1.0, 1.0);
   f.finish();
   return m;
 }
@@ -190,7 +205,43 @@ uint64_t fnv1a(std::string_view bytes) {
 int last_frame(const OutputSettings& output, double animation_seconds) {
   if (output.last_frame >= 0) return output.last_frame;
   if (!(animation_seconds > 0)) return output.first_frame;
-  return std::max(output.first_frame, static_cast<int>(std::ceil(animation_seconds * output.fps - 1e-9)) - 1);
+  const double frames = std::ceil(animation_seconds * output.fps - 1e-9);
+  if (!(frames <= kMaxFrame))
+    throw Error("the animation lasts " + std::to_string(animation_seconds) + " s: more than the " +
+                std::to_string(kMaxFrame) + " frames a render may have at " + std::to_string(output.fps) + " fps");
+  return std::max(output.first_frame, static_cast<int>(frames) - 1);
+}
+
+FrameRange parse_frame_range(std::string_view text, std::string_view option) {
+  const std::string name(option);
+  auto number = [&](std::string_view digits) {
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit))
+      throw Error(name + ": expected A-B or N (whole frame numbers 0.." + std::to_string(kMaxFrame) + "), got \"" +
+                  std::string(text) + "\"");
+    if (digits.size() > 8 || std::stol(std::string(digits)) > kMaxFrame)
+      throw Error(name + ": frame " + std::string(digits) + " is out of range (at most " + std::to_string(kMaxFrame) + ")");
+    return static_cast<int>(std::stol(std::string(digits)));
+  };
+  const size_t dash = text.find('-');
+  FrameRange r;
+  r.first = number(text.substr(0, dash));
+  r.last = dash == std::string_view::npos ? r.first : number(text.substr(dash + 1));
+  if (r.last < r.first)
+    throw Error(name + ": " + std::string(text) + " is empty (the first frame comes after the last)");
+  return r;
+}
+
+void check_frame_pattern(const std::string& pattern) {
+  frame_file_name(pattern, 0);
+  if (pattern.find('/') != std::string::npos || pattern.find('\\') != std::string::npos || pattern == "." ||
+      pattern.find("..") != std::string::npos)
+    throw Error("output pattern \"" + pattern + "\" must be a file name inside the output folder (no /, \\ or ..)");
+  for (const char c : pattern)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      throw Error("output pattern \"" + pattern + "\" holds a control character");
+  if (pattern.size() < 5 || pattern.substr(pattern.size() - 4) != ".exr")
+    throw Error("output pattern \"" + pattern + "\": frames are OpenEXR files, so the name must end in .exr");
+  if (pattern.size() > 200) throw Error("output pattern: at most 200 characters, got " + std::to_string(pattern.size()));
 }
 
 std::string frame_file_name(const std::string& pattern, int frame) {
@@ -233,9 +284,20 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     o.folder = f.path("folder");
     if (o.folder.empty()) o.folder = path.parent_path() / "out";
     o.pattern = f.string("pattern", o.pattern);
-    frame_file_name(o.pattern, 0);  // validate now, not at frame 0 of a long render
+    // Validated now, not at frame 0 of a long render, and named by its place.
+    if (const toml::node* p = t->get("pattern")) {
+      try {
+        check_frame_pattern(o.pattern);
+      } catch (const Error& e) {
+        f.fail(*p, "pattern", e.what());
+      }
+    }
     scene.render.width = f.integer("width", scene.render.width, 1, 16384);
     scene.render.height = f.integer("height", scene.render.height, 1, 16384);
+    if (static_cast<long>(scene.render.width) * scene.render.height > kMaxFramePixels)
+      f.fail(*t->get(t->contains("height") ? "height" : "width"), "width x height",
+             std::to_string(scene.render.width) + "x" + std::to_string(scene.render.height) + " is more than the " +
+             std::to_string(kMaxFramePixels) + " pixels (7680x4320) a frame may have");
     o.fps = f.number("fps", o.fps, 1.0, 1000.0);
     o.first_frame = f.integer("first_frame", 0, 0, 10'000'000);
     o.last_frame = f.integer("last_frame", -1, o.first_frame, 10'000'000);
@@ -243,11 +305,18 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     o.compression = f.choice("compression", o.compression, {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "dwaa", "dwab"});
     o.channel_names = f.choice("channel_names", o.channel_names, {"speechface", "blender"});
     o.multipart = f.choice("layout", "single", {"single", "multipart"}) == "multipart";
-    o.preview = f.path("preview");
-    o.contact_sheet = f.path("contact_sheet");
-    o.contact_sheet_every = f.integer("contact_sheet_every", o.contact_sheet_every, 1, 100000);
+    // The extension is the format: a preview is an MP4 movie, a contact sheet a PNG. It also
+    // keeps either from landing on a frame (.exr) of the same render.
+    o.preview = f.path("preview", {".mp4"});
+    o.contact_sheet = f.path("contact_sheet", {".png"});
+    o.contact_sheet_every = f.integer("contact_sheet_every", o.contact_sheet_every, 1, kMaxFrame);
     o.contact_sheet_columns = f.integer("contact_sheet_columns", o.contact_sheet_columns, 1, 100);
     o.contact_sheet_tile_width = f.integer("contact_sheet_tile_width", o.contact_sheet_tile_width, 16, 4096);
+    if (o.contact_sheet_columns * o.contact_sheet_tile_width > kMaxSheetSide)
+      f.fail(*t->get(t->contains("contact_sheet_columns") ? "contact_sheet_columns" : "contact_sheet_tile_width"),
+             "contact_sheet_columns x contact_sheet_tile_width",
+             std::to_string(o.contact_sheet_columns) + " tiles of " + std::to_string(o.contact_sheet_tile_width) +
+                 " pixels make a sheet wider than " + std::to_string(kMaxSheetSide));
     f.finish();
   } else {
     scene.output.folder = path.parent_path() / "out";
@@ -274,7 +343,15 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     }
     c.near_clip = f.real("near", c.near_clip, 1e-4, 1e6);
     c.far_clip = f.real("far", c.far_clip, c.near_clip, 1e9);
+    if (!(c.far_clip > c.near_clip * 1.0001f))
+      f.fail(t->contains("far") ? *t->get("far") : static_cast<const toml::node&>(*t), "far", "must be greater than near");
     if (glm::length(c.position - c.target) < 1e-6f) f.fail(*t, "target", "the camera is at its target");
+    // A zero up, or one along the view, leaves the camera's roll undefined (NaN matrices).
+    const glm::dvec3 view = glm::normalize(glm::dvec3(c.target) - glm::dvec3(c.position));
+    if (glm::length(glm::dvec3(c.up)) < 1e-6 ||
+        glm::length(glm::cross(view, glm::normalize(glm::dvec3(c.up)))) < 1e-3)
+      f.fail(t->contains("up") ? *t->get("up") : static_cast<const toml::node&>(*t), "up",
+             "must not be zero or along the view direction (position -> target)");
     f.finish();
   }
 
@@ -293,8 +370,10 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
       } else {
         l.position = f.vec3("position", l.position);
       }
-      l.colour = f.vec3("colour", l.colour);
-      l.intensity = f.real("intensity", l.intensity, 0.0, 1e12);
+      l.colour = f.vec3("colour", l.colour, 0.0, 100.0);
+      // A point light's intensity is at 1 unit (mm for the shipped head): lighting a face from
+      // half a metre takes 1e5 and more. A directional one lights a facing diffuser to it.
+      l.intensity = f.real("intensity", l.intensity, 0.0, l.type == Light::Type::point ? 1e12 : 1e4);
       l.shadow = f.boolean("shadow", l.shadow);
       f.finish();
       scene.lights.push_back(l);
@@ -304,8 +383,8 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
   if (const toml::table* t = sub_table(root, "environment", path)) {
     Fields f(*t, "[environment]", path);
     scene.environment = f.path("map");
-    scene.environment_intensity = f.real("intensity", 1.0f, 0.0, 1e6);
-    scene.render.ambient = f.vec3("ambient", scene.render.ambient);
+    scene.environment_intensity = f.real("intensity", 1.0f, 0.0, 1e3);
+    scene.render.ambient = f.vec3("ambient", scene.render.ambient, 0.0, 1e3);
     f.finish();
   }
 
@@ -336,6 +415,8 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
       scene.animation.method_place = loc(path, m->source());
     }
     scene.animation.text = f.string("text", "");
+    if (t->contains("text") && scene.animation.text.find_first_not_of(" \t\r\n") == std::string::npos)
+      f.fail(*t->get("text"), "text", "the script is empty: give what is said, or leave text out to recognise the speech");
     scene.animation.text_file = f.path("text_file");
     scene.animation.language = f.choice("language", "en", {"en", "ja"});
     if (t->contains("adapt")) scene.animation.adapt = f.choice("adapt", "", {"off", "vtln", "mllr", "on"});
@@ -364,7 +445,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
       f.fail(*t->get("audio"), "audio", "an audio-driven scene also needs model = \"MODEL\"");
     if (!scene.animation.audio.empty() && !scene.animation.file.empty())
       f.fail(*t->get("file"), "file", "give file (an animation) or audio + model (speech), not both");
-    scene.animation.constant.weights = f.floats("weights");
+    scene.animation.constant.weights = f.floats("weights", -kMaxFaceWeight, kMaxFaceWeight);
     scene.animation.constant.jaw_radians =
         static_cast<float>(f.number("jaw_degrees", 0.0, -30.0, 60.0) * 3.14159265358979 / 180.0);
     f.finish();
@@ -376,7 +457,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     r.subdivision_level = f.integer("subdivision", r.subdivision_level, 0, 4);
     r.samples = f.integer("samples", r.samples, 1, 8);
     if (r.samples != 1 && r.samples != 4 && r.samples != 8) f.fail(*t->get("samples"), "samples", "expected 1, 4 or 8");
-    r.background = f.vec3("background", r.background);
+    r.background = f.vec3("background", r.background, 0.0, 1e4);
     r.transparent = f.boolean("transparent", r.transparent);
     r.shadow_map_size = f.integer("shadow_map_size", r.shadow_map_size, 64, 8192);
     r.motion_blur = static_cast<float>(f.number("motion_blur", r.motion_blur, 0.0, 1.0));
@@ -390,7 +471,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
 }
 
 Scene load_scene(const fs::path& path) {
-  return parse_scene(read_file(path, "the scene file"), path);
+  return parse_scene(read_file(path, "the scene file", kMaxSceneFileBytes), path);
 }
 
 }  // namespace speechface::scene

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "testing.h"
 
 namespace speechface::scene {
 
@@ -182,6 +183,78 @@ TEST(SceneFile, PosteriorScaleIsForRecognitionWithoutAScript) {
   EXPECT_NE(negative.find("posterior_scale"), std::string::npos) << negative;
   const std::string file = error_of("[head]\nrig = \"x\"\n[animation]\nfile = \"a.json\"\nposterior_scale = 0.2\n");
   EXPECT_NE(file.find("posterior_scale needs audio"), std::string::npos) << file;
+}
+
+// Issue 35: what a hostile or mistaken scene file did before it was contained. Each case
+// is an error that names the file, the line and the key.
+TEST(SceneFile, HostileValuesAreRefusedWithTheFileLineAndKey) {
+  struct Case {
+    const char* text;
+    const char* says;
+  } cases[] = {
+      // Writes outside the output folder, formats chosen by extension.
+      {"[output]\npattern = \"../x_{}.exr\"\n", "test.toml:4:11: [output] pattern: output pattern \"../x_{}.exr\" must be a file name"},
+      {"[output]\npattern = \"/tmp/x_{}.exr\"\n", "[output] pattern: output pattern \"/tmp/x_{}.exr\" must be a file name"},
+      {"[output]\npattern = \"/dev/null{}\"\n", "[output] pattern"},
+      {"[output]\npattern = \"frame_{}.png\"\n", "the name must end in .exr"},
+      {"[output]\npreview = \"/dev/null\"\n", "[output] preview: expected a file name ending in .mp4"},
+      {"[output]\npreview = \"movie.gif\"\n", "[output] preview: expected a file name ending in .mp4, got \"movie.gif\""},
+      {"[output]\npreview = \"frame_0000.exr\"\n", "[output] preview: expected a file name ending in .mp4"},
+      {"[output]\ncontact_sheet = \"sheet.jpg\"\n", "[output] contact_sheet: expected a file name ending in .png"},
+      // A newline in a name would end a line of a farm script.
+      {"[output]\nfolder = \"out\\n#SBATCH --wrap=touch /tmp/pwned\"\n", "[output] folder: a file name may not hold control characters"},
+      {"[animation]\nfile = \"a\\u001b.json\"\n", "[animation] file: a file name may not hold control characters"},
+      // Bounded work.
+      {"[output]\ncontact_sheet_tile_width = 4096\ncontact_sheet_columns = 100\n", "make a sheet wider than 16384"},
+      {"[output]\nwidth = 16384\nheight = 16384\n", "16384x16384 is more than the 33177600 pixels"},
+      {"[output]\nlast_frame = 2147483647\n", "[output] last_frame: expected an integer in [0, 10000000]"},
+      // Degenerate cameras.
+      {"[camera]\nposition = [0, 0, 600]\nup = [0, 0, 1]\n", "[camera] up: must not be zero or along the view direction"},
+      {"[camera]\nup = [0, 0, 0]\n", "[camera] up: must not be zero"},
+      {"[camera]\nnear = 10\nfar = 10\n", "[camera] far: must be greater than near"},
+      // Numbers that overflow the shading or half-float output.
+      {"[[light]]\ndirection = [1e30, 1, 1]\nshadow = true\n", "[[light]] direction: expected numbers in [-1e+06, 1e+06]"},
+      {"[[light]]\nintensity = 1e12\n", "[[light]] intensity: expected a value in [0, 10000]"},
+      {"[[light]]\ncolour = [1e30, 1, 1]\n", "[[light]] colour: expected numbers in [0, 100]"},
+      {"[render]\nbackground = [1e5, 0, 0]\n", "[render] background: expected numbers in [0, 10000]"},
+      {"[environment]\nintensity = 1e6\n", "[environment] intensity: expected a value in [0, 1000]"},
+      {"[head.materials.skin]\nbase_colour = [1e30, 0, 0]\n", "[head.materials.skin] base_colour: expected numbers in [0, 1]"},
+      {"[animation]\nweights = [1e20, 0]\n", "[animation] weights: expected numbers in [-10000, 10000]"},
+      // An empty script is not "no script".
+      {"[animation]\naudio = \"a.wav\"\nmodel = \"m\"\ntext = \"\"\n", "[animation] text: the script is empty"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = std::string("[head]\nrig = \"x\"\n") + c.text;
+    const std::string message = error_of(text);
+    EXPECT_NE(message.find("test.toml:"), std::string::npos) << c.text << " -> " << message;
+    EXPECT_NE(message.find(c.says), std::string::npos) << c.text << " -> " << message;
+  }
+  // The limits themselves are valid: the largest frame, a bright point light.
+  EXPECT_EQ(error_of("[head]\nrig = \"x\"\n[output]\nwidth = 7680\nheight = 4320\n[[light]]\ntype = \"point\"\n"
+                     "intensity = 1e9\n"),
+            "");
+}
+
+TEST(FrameRange, OneGrammarBoundedAndWhole) {
+  EXPECT_EQ(parse_frame_range("7"), (FrameRange{7, 7}));
+  EXPECT_EQ(parse_frame_range("0-10"), (FrameRange{0, 10}));
+  EXPECT_EQ(parse_frame_range("10000000"), (FrameRange{kMaxFrame, kMaxFrame}));
+  for (const char* bad : {"2147483647", "0-99999999", "0-2147483647", "-3", "5-3", "1.5", "", "0x10", "1-", "-", "3 ",
+                          "1-2-3", "+4"}) {
+    const std::string message = testing::error_message([&] { parse_frame_range(bad); });
+    EXPECT_NE(message.find("--frames"), std::string::npos) << bad << " -> " << message;
+  }
+  EXPECT_NE(testing::error_message([] { parse_frame_range("2147483647"); }).find("out of range (at most 10000000)"),
+            std::string::npos);
+  EXPECT_NE(testing::error_message([] { parse_frame_range("0-x", "farm status --frames"); }).find("farm status --frames"),
+            std::string::npos);
+}
+
+TEST(LastFrame, AnAnimationTooLongForTheFrameCounterIsAnError) {
+  OutputSettings o;
+  o.fps = 1000;
+  EXPECT_EQ(last_frame(o, 2.0), 1999);
+  EXPECT_NE(testing::error_message([&] { last_frame(o, 1.8e16); }).find("more than the 10000000 frames"), std::string::npos);
 }
 
 }  // namespace speechface::scene
