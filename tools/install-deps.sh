@@ -19,6 +19,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc python3
   libyaml-cpp-dev  # a real YAML reader for the farm test (the Open Job Description template)
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)
+  python3-yaml  # the Slurm e2e test reads the Open Job Description template back
   assimp-utils  # an independent glTF reader for the export e2e test
   pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
   pocketsphinx-testdata  # other speakers' recordings for tools/bench/other_voices.sh

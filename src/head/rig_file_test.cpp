@@ -55,7 +55,7 @@ TEST_F(RigFile, NonsenseIsRefusedNamingTheFileAndTheField) {
 
 TEST_F(RigFile, AFolderGivenAsTheRigFileIsAClearError) {
   const std::string m = testing::error_message([&] { read_rig(dir_.path() / "rig"); });
-  EXPECT_NE(m.find("it is a folder, expected a file"), std::string::npos) << m;
+  EXPECT_NE(m.find("it is a folder, expected a regular file"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -78,4 +78,35 @@ slurm_wait_idle
 "$sf" farm slurm "$t/scene.toml" --out "$t/farm3" --chunk 4 --partition test > /dev/null
 slurm_wait_idle
 same_frames "$t/farm3"
-echo "PASSED: Slurm farm renders equal the single-process render, also after a cancelled chunk and a node that never started"
+# 4 (issue 35): names are data, never code. The output folder and the scene's own name hold
+# a space, quotes, $() and backticks; the job renders exactly the frames and runs nothing
+# else; the Open Job Description template parses as YAML with the sbatch's arguments; a
+# newline in a name is refused before anything is written; `farm status OUT` alone reads
+# the plan.
+odd="$t/out dir/it's \$(touch $t/pwned1) \`touch $t/pwned2\` \"q\""
+odd_scene="$t/scene dir/it's \$(touch $t/pwned3).toml"
+mkdir -p "$t/scene dir"
+cp "$t/scene.toml" "$odd_scene"
+"$sf" farm slurm "$odd_scene" --out "$odd" --chunk 6 --partition test > /dev/null
+slurm_wait_idle
+same_frames "$odd"
+"$sf" farm status "$odd" > "$t/status4.txt" || { echo "FAILED: farm status OUT alone: $(cat "$t/status4.txt")"; exit 1; }
+grep -q "frames 0-11: 12 present" "$t/status4.txt" || { echo "FAILED: farm status OUT did not read the plan"; cat "$t/status4.txt"; exit 1; }
+[ -f "$odd/preview.mp4" ] || { echo "FAILED: the final job of the oddly named folder wrote no preview"; exit 1; }
+python3 - "$odd/farm/job.openjd.yaml" "$odd" "$odd_scene" << 'PYTHON'
+import sys, yaml
+t = yaml.safe_load(open(sys.argv[1]))
+args = t["steps"][0]["script"]["actions"]["onRun"]["args"]
+want = ["render", sys.argv[3], "--frames", "{{Task.Param.Frames}}", "--resume", "--out", sys.argv[2]]
+sys.exit(0 if args == want else f"FAILED: OpenJD args {args} != {want}")
+PYTHON
+newline_out="$t/bad
+touch $t/pwned4"
+if "$sf" farm slurm "$t/scene.toml" --out "$newline_out" --chunk 6 --partition test 2> "$t/err5.txt"; then
+  echo "FAILED: a newline in --out was accepted"; exit 1
+fi
+grep -q "control character" "$t/err5.txt" || { echo "FAILED: the newline refusal does not say why"; cat "$t/err5.txt"; exit 1; }
+[ -e "$newline_out" ] && { echo "FAILED: the refused farm job created its folder"; exit 1; }
+slurm_wait_idle
+for p in pwned1 pwned2 pwned3 pwned4; do [ -e "$t/$p" ] && { echo "FAILED: a name ran a command ($p)"; exit 1; }; done
+echo "PASSED: Slurm farm renders equal the single-process render, also after a cancelled chunk and a node that never started; names with quotes, \$() and backticks stay data"
