@@ -58,7 +58,11 @@ speechface_module(render DEPS speechface_vk speechface_scene speechface_head sf:
 speechface_module(export DEPS speechface_head speechface_scene TinyGLTF::TinyGLTF TEST_LABEL unit)
 # The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
 # speech and face modules and scene/, below app/.
-speechface_module(pipeline DEPS speechface_corpus speechface_hmm speechface_face speechface_scene TEST_LABEL unit)
+# PocketSphinx word recognition (English, speaker-independent): below pipeline/, which aligns
+# the words' phones with our HMMs.
+speechface_module(words DEPS speechface_audio sf::pocketsphinx TEST_LABEL unit)
+speechface_module(pipeline DEPS speechface_corpus speechface_hmm speechface_face speechface_scene speechface_words
+                  TEST_LABEL unit)
 # Job templates for render farms (Slurm arrays, Open Job Description) and the frame scan.
 speechface_module(farm DEPS speechface_render speechface_scene sf::openimageio TEST_LABEL unit)
 if(TARGET test_farm)

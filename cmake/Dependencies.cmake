@@ -41,3 +41,13 @@ endif()
 if(SPEECHFACE_BENCH)
   find_package(benchmark CONFIG REQUIRED)
 endif()
+
+# PocketSphinx (words/). Debian 12's pocketsphinx.pc names /usr/include/sphinxbase, which the
+# package does not ship (its headers are under the multiarch folder, which the compiler
+# searches anyway), so CMake refuses the pkg-config target: a small target of our own.
+find_path(POCKETSPHINX_INCLUDE_DIR pocketsphinx.h PATH_SUFFIXES pocketsphinx REQUIRED)
+find_library(POCKETSPHINX_LIBRARY pocketsphinx REQUIRED)
+find_library(SPHINXBASE_LIBRARY sphinxbase REQUIRED)
+add_library(sf::pocketsphinx INTERFACE IMPORTED)
+target_include_directories(sf::pocketsphinx INTERFACE ${POCKETSPHINX_INCLUDE_DIR})
+target_link_libraries(sf::pocketsphinx INTERFACE ${POCKETSPHINX_LIBRARY} ${SPHINXBASE_LIBRARY})

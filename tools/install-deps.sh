@@ -21,7 +21,8 @@ packages=(
   gnuplot-nox  # `face eval --plot` (PNG via pngcairo)
   python3-yaml  # the Slurm e2e test reads the Open Job Description template back
   assimp-utils  # an independent glTF reader for the export e2e test
-  pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm
+  pocketsphinx pocketsphinx-en-us  # the peer phone recogniser in bench_hmm, and the data of words/
+  libpocketsphinx-dev libsphinxbase-dev  # words/: speaker-independent word recognition (animate --recognizer words)
   pocketsphinx-testdata  # other speakers' recordings for tools/bench/other_voices.sh
   flite  # four more (synthetic) voices: tools/make-flite-voices, the script check's calibration
   slurm-wlm munge  # `farm slurm` and its single-node cluster test (tests/e2e/slurm_farm.sh)

@@ -36,6 +36,7 @@ struct AnimateArgs {
   bool brows = true;
   bool trust_script = false;
   bool text_given = false;  // --text was on the command line, even as ""
+  std::string recognizer;   // words | phones; empty: the language's default
   double posterior_scale = pipeline::kDefaultPosteriorScale;
 };
 
@@ -53,6 +54,9 @@ void animate(const AnimateArgs& a) {
   options.fps = a.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
   options.posterior_scale = a.posterior_scale;
+  options.recognizer = a.recognizer.empty() ? pipeline::default_recognizer(a.language) : pipeline::parse_recognizer(a.recognizer);
+  if (options.recognizer == pipeline::Recognizer::words && a.language != "en")
+    throw Error("--recognizer words: PocketSphinx's model is English; use --recognizer phones for --lang " + a.language);
   options.eyes = a.eyes;
   options.brows.enabled = a.brows;
   options.brows.seed = a.eyes.seed;
@@ -122,6 +126,7 @@ bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse
   options.fps = scene.output.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt.empty() ? pipeline::kDefaultAdaptation : a.adapt);
   options.posterior_scale = a.posterior_scale.value_or(pipeline::kDefaultPosteriorScale);
+  options.recognizer = a.recognizer.empty() ? pipeline::default_recognizer(a.language) : pipeline::parse_recognizer(a.recognizer);
   options.eyes.enabled = a.eyes;
   options.eyes.seed = a.seed;
   options.brows.enabled = a.brows;
@@ -143,6 +148,10 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("--fps", a->fps, "Output frame rate")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   cmd->add_option("--format", a->format, "json or csv (default: from --out's extension)")
       ->check(CLI::IsMember({"json", "csv"}));
+  cmd->add_option("--recognizer", a->recognizer,
+                  "Without a script: words (PocketSphinx's English words, their phones aligned with the model; the "
+                  "default for --lang en) or phones (the model's phone loop, the paper's method; the default otherwise)")
+      ->check(CLI::IsMember({"words", "phones"}));
   cmd->add_option("--text", a->text, "The script (what is said): forced alignment instead of recognition");
   cmd->add_option("--text-file", a->text_file, "The script from a UTF-8 text file");
   cmd->add_option("--lang", a->language, "Language of the script (en, ja)")->check(CLI::IsMember({"en", "ja"}))

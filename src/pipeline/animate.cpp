@@ -10,6 +10,7 @@
 #include "audio/features.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/toml_place.h"
 #include "face/resample.h"
 #include "hmm/decode.h"
 #include "pipeline/alignment.h"
@@ -18,11 +19,63 @@
 namespace speechface::pipeline {
 namespace fs = std::filesystem;
 
+Recognizer parse_recognizer(const std::string& name) {
+  if (name == "words") return Recognizer::words;
+  if (name == "phones") return Recognizer::phones;
+  throw Error("recognizer: " + expected_one_of(name, {"words", "phones"}));
+}
+
+const char* to_string(Recognizer r) { return r == Recognizer::words ? "words" : "phones"; }
+
+Recognizer default_recognizer(const std::string& language) {
+  return language == "en" ? Recognizer::words : Recognizer::phones;
+}
+
+namespace {
+std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vector<words::RecognizedWord>& heard) {
+  // As a script's: the silence at both ends, an optional short pause between words.
+  std::vector<std::string> phones = {set.silence_name};
+  for (const words::RecognizedWord& w : heard) {
+    if (phones.size() > 1 && set.short_pause_model() >= 0) phones.push_back(set.short_pause_name);
+    for (const std::string& p : w.phones) {
+      if (set.find(p) < 0)
+        throw Error("the word \"" + w.word + "\" has the phone " + p + ", which the model has no HMM for (a model "
+                    "trained on another phone set: use --recognizer phones)");
+      phones.push_back(p);
+    }
+  }
+  phones.push_back(set.silence_name);
+  return phones;
+}
+}  // namespace
+
 face::Method resolve_method(const face::FaceModelFile& model, const std::string& requested) {
   if (!requested.empty()) return face::parse_method(requested);
   if (!model.selection.method.empty()) return face::parse_method(model.selection.method);
   return face::Method::psv_mge;  // lowest lip-closure error on the generated corpora (docs/results.md)
 }
+
+namespace {
+// The words' phones aligned as a script's (adapted, checked against free recognition). False,
+// with a message, when the check finds the audio does not follow them (misrecognised words):
+// the caller then falls back to the phone loop.
+bool words_alignment(const SpeechFaceModel& model, const Eigen::MatrixXf& features, AnimationResult& result,
+                     const AnimateOptions& options, StatePath& path) {
+  ScriptCheckOptions check = options.script_check;
+  check.refuse = false;
+  check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
+  const ScriptAlignment aligned = align_script(model.phones, features, phones_of_words(model.phones.hmms, result.words), check);
+  if (!aligned.check.matches) {
+    std::fprintf(stderr, "animate: the recognised words do not fit the audio from %.2f s on; the phone loop instead\n",
+                 aligned.check.parting_time_s());
+    return false;
+  }
+  result.script_check = aligned.check;
+  if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
+  path = to_state_path(model.phones.hmms, aligned.path.frames);
+  return true;
+}
+}  // namespace
 
 AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, const SpeechFaceModel& model,
                         const AnimateOptions& options, const std::string& where, std::span<const float> samples) {
@@ -54,19 +107,29 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
         path = to_state_path(set, aligned.path.frames);
         result.source = "script";
-      } else if (options.speaker.adaptation != Adaptation::off && !samples.empty()) {
-        const SpeakerRecognition r = recognize_speaker(model.phones, samples, options.speaker);
-        path = to_state_path(set, r.path.frames);
-        if (blend)  // with the HMMs and features the path was decoded with (adapted, warped)
-          soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, model.phones.bigram, r.features, model.phones.decode,
-                                      options.posterior_scale);
-        result.adaptation = r.note;
-        result.source = "recognised";
       } else {
-        path = to_state_path(set, hmm::recognize(set, model.phones.bigram, features, model.phones.decode));
-        if (blend)
-          soft = hmm::loop_posteriors(set, model.phones.bigram, features, model.phones.decode, options.posterior_scale);
-        result.source = "recognised";
+        bool heard = false;
+        if (options.recognizer == Recognizer::words && (!samples.empty() || options.heard_words)) {
+          result.words = options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
+          // No word at all (silence, a breath, noise): the closed mouth below, not invented
+          // speech; misrecognised words the audio does not follow: the phone loop.
+          heard = result.words.empty() || words_alignment(model, features, result, options, path);
+          if (heard) result.source = "words";
+        }
+        if (!heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
+          const SpeakerRecognition r = recognize_speaker(model.phones, samples, options.speaker);
+          path = to_state_path(set, r.path.frames);
+          if (blend)  // with the HMMs and features the path was decoded with (adapted, warped)
+            soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, model.phones.bigram, r.features,
+                                        model.phones.decode, options.posterior_scale);
+          result.adaptation = r.note;
+          result.source = "recognised";
+        } else if (!heard) {
+          path = to_state_path(set, hmm::recognize(set, model.phones.bigram, features, model.phones.decode));
+          if (blend)
+            soft = hmm::loop_posteriors(set, model.phones.bigram, features, model.phones.decode, options.posterior_scale);
+          result.source = "recognised";
+        }
       }
     } catch (const Error& e) {
       if (features.rows() >= kShortAudioFrames) throw Error(where + ": " + e.what());
@@ -75,10 +138,11 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
     }
   }
   if (path.phone.empty() && features.rows() > 0) {
-    // Too short: every frame is the leading silence, whose mean is the closed mouth.
+    // Too short, or no word heard: every frame is the leading silence, whose mean is the
+    // closed mouth.
     path.phone.assign(static_cast<std::size_t>(features.rows()), set.silence_name);
     path.state.assign(static_cast<std::size_t>(features.rows()), 0);
-    result.source = "too-short";
+    if (result.source.empty()) result.source = "too-short";
   }
   if (!path.phone.empty())
     result.synthesis = face::synthesize_detailed(model.face.tables, path.phone, path.state, result.method);
@@ -118,7 +182,8 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
 
 AnimationResult animate_file(const fs::path& wav, const SpeechFaceModel& model, const AnimateOptions& options) {
   const bool adapting = options.speaker.adaptation != Adaptation::off && !options.script_phones;
-  if (adapting || options.brows.enabled) {  // both need the samples, not only the features
+  const bool hearing_words = !options.script_phones && options.recognizer == Recognizer::words;
+  if (adapting || hearing_words || options.brows.enabled) {  // these need the samples, not only the features
     const std::vector<float> samples = audio::read_speech(wav);
     return animate(audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate, model,
                    options, wav.string(), samples);
@@ -141,10 +206,18 @@ nlohmann::json debug_json(const AnimationResult& result) {
   nlohmann::json counts = nlohmann::json::object();
   for (int l = 0; l < 4; ++l)
     counts[face::to_string(static_cast<face::BackoffLevel>(l))] = s.level_counts[static_cast<std::size_t>(l)];
-  return {{"rate", result.frame_rate}, {"first_frame_time", audio::frame_time(0)},
-          {"phone", phone},            {"state", state},
-          {"prev_viseme", prev},       {"next_viseme", next},
-          {"backoff", level},          {"backoff_counts", counts}};
+  nlohmann::json j = {{"rate", result.frame_rate}, {"first_frame_time", audio::frame_time(0)},
+                      {"phone", phone},            {"state", state},
+                      {"prev_viseme", prev},       {"next_viseme", next},
+                      {"backoff", level},          {"backoff_counts", counts},
+                      {"source", result.source}};
+  if (result.source == "words" || !result.words.empty()) {
+    nlohmann::json heard = nlohmann::json::array();
+    for (const words::RecognizedWord& w : result.words)
+      heard.push_back({{"word", w.word}, {"start", w.start_s}, {"end", w.end_s}, {"posterior", w.posterior}});
+    j["words"] = std::move(heard);
+  }
+  return j;
 }
 
 std::string debug_csv(const face::Synthesis& s) {

@@ -22,12 +22,22 @@
 #include "pipeline/speaker.h"
 #include "pipeline/uncertain_recognition.h"
 #include "scene/animation.h"
+#include "words/word_recognizer.h"
 
 namespace speechface::pipeline {
 
 // Below this many feature frames (100 ms) a failed recognition means "too short to say
 // anything", and the face stays closed; a longer utterance that fails is a real error.
 inline constexpr Eigen::Index kShortAudioFrames = 10;
+
+// Without a script, where the phones come from: PocketSphinx's words, then their phones
+// aligned with the model's HMMs as a script's are (speaker-independent, English), or the
+// model's own phone loop and bigram (the paper's method; any language).
+enum class Recognizer { words, phones };
+Recognizer parse_recognizer(const std::string& name);  // "words" | "phones"; throws Error
+const char* to_string(Recognizer r);
+// Words for English, the phone loop for every other language (PocketSphinx's model is en-us).
+Recognizer default_recognizer(const std::string& language);
 
 struct AnimateOptions {
   std::string method;  // a face::Method name; empty: the model's selected method (resolve_method)
@@ -36,6 +46,13 @@ struct AnimateOptions {
   // of recognition. See pipeline/script.h for text -> phones and the mismatch check.
   std::optional<std::vector<std::string>> script_phones;
   ScriptCheckOptions script_check;
+  // Without a script: words or phones. The job's own default is the paper's phone loop (any
+  // language, any model); `animate` and scenes choose default_recognizer(language).
+  Recognizer recognizer = Recognizer::phones;
+  words::WordRecognizerOptions words;
+  // With the words recogniser: words already heard (another recogniser's, a subtitle file's),
+  // used instead of running PocketSphinx.
+  std::optional<std::vector<words::RecognizedWord>> heard_words;
   // Speaker adaptation of the recognition (pipeline/speaker.h); not used with a script.
   SpeakerOptions speaker;
   // Without a script: the face under recognition's uncertainty, with the log scores scaled
@@ -54,7 +71,8 @@ struct AnimationResult {
   face::Method method = face::Method::psv_mge;
   double duration_s = 0;
   double frame_rate = 100;    // of the debug track
-  std::string source;         // "recognised", "script" or "too-short"
+  std::string source;         // "recognised", "words", "script" or "too-short"
+  std::vector<words::RecognizedWord> words;  // with the words recogniser: what it heard
   ScriptCheck script_check;   // with a script: how well it matched the audio
   std::string adaptation;     // what speaker adaptation did (empty: none asked for)
 };

@@ -473,5 +473,103 @@ TEST(Speaker, AdaptToSpeakerPoolsRecordingsSupervisedOrNot) {
   }
 }
 
+
+// Issue 34: without a script, English speech of a voice the model never heard goes through
+// PocketSphinx's words, whose phones our HMMs align. On a real LibriSpeech reader the
+// animation's phones then follow the transcript's far better than the phone loop's do.
+std::vector<std::string> phone_runs(const face::Synthesis& s, const std::string& silence, const std::string& pause) {
+  std::vector<std::string> runs;
+  for (std::size_t i = 0; i < s.track.size(); ++i)
+    if ((i == 0 || s.track[i].phone != s.track[i - 1].phone) && s.track[i].phone != silence && s.track[i].phone != pause)
+      runs.push_back(s.track[i].phone);
+  return runs;
+}
+
+// The share of `ref`'s phones that an alignment (Levenshtein) of `hyp` against it gets right.
+double phone_accuracy(const std::vector<std::string>& ref, const std::vector<std::string>& hyp) {
+  std::vector<std::vector<int>> d(ref.size() + 1, std::vector<int>(hyp.size() + 1));
+  for (std::size_t i = 0; i <= ref.size(); ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= hyp.size(); ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= ref.size(); ++i)
+    for (std::size_t j = 1; j <= hyp.size(); ++j)
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (ref[i - 1] == hyp[j - 1] ? 0 : 1)});
+  return 1.0 - static_cast<double>(d[ref.size()][hyp.size()]) / static_cast<double>(ref.size());
+}
+
+TEST(Words, AnotherVoiceWithoutAScriptFollowsItsWordsBetterThanThePhoneLoop) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const fs::path clip = data / "librispeech" / "flac" / "1069-133699-0000.flac";
+  ASSERT_TRUE(fs::exists(clip)) << clip;
+  const SpeechFaceModel model = shipped_model();
+  const hmm::HmmSet& set = model.phones.hmms;
+  AnimateOptions script;
+  std::ifstream text_file(data / "librispeech" / "text" / "1069-133699-0000.txt");
+  std::string text;
+  std::getline(text_file, text);
+  script.script_phones = phones_of_text(text, "en", kDefaultWordPauses);
+  script.script_check.refuse = false;
+  const AnimationResult reference = animate_file(clip, model, script);
+  AnimateOptions words, phones;
+  words.recognizer = Recognizer::words;
+  phones.recognizer = Recognizer::phones;
+  const AnimationResult by_words = animate_file(clip, model, words), by_phones = animate_file(clip, model, phones);
+  EXPECT_EQ(by_words.source, "words");
+  EXPECT_GT(by_words.words.size(), 5u);
+  const auto ref = phone_runs(reference.synthesis, set.silence_name, set.short_pause_name);
+  const double a_words = phone_accuracy(ref, phone_runs(by_words.synthesis, set.silence_name, set.short_pause_name));
+  const double a_phones = phone_accuracy(ref, phone_runs(by_phones.synthesis, set.silence_name, set.short_pause_name));
+  EXPECT_GT(a_words, 0.6) << "phone loop: " << a_phones;
+  EXPECT_GT(a_words, a_phones + 0.2);
+}
+
+// Words the audio does not follow (a recogniser's mistake, here another sentence's words)
+// are caught by the same check as a wrong script: that stretch falls back to the phone
+// loop, never to silence.
+TEST(Words, WordsTheAudioDoesNotFollowFallBackToThePhoneLoop) {
+  const std::vector<float> samples = generated_speech("the quick brown fox jumps over the lazy dog", 1, 3);
+  const SpeechFaceModel model = shipped_model();
+  AnimateOptions o;
+  o.recognizer = Recognizer::words;
+  std::vector<words::RecognizedWord> wrong;
+  for (const char* w : {"she", "sells", "sea", "shells", "by", "the", "sea", "shore", "all", "summer", "long"}) {
+    words::RecognizedWord r;
+    r.word = w;
+    wrong.push_back(r);
+  }
+  const words::WordRecognizer recognizer;
+  for (words::RecognizedWord& r : wrong) r.phones = recognizer.dictionary().entries.at(r.word);
+  o.heard_words = wrong;
+  const double seconds = static_cast<double>(samples.size()) / 16000.0;
+  const AnimationResult fallback = animate(audio::compute_features(samples), seconds, model, o, "fox", samples);
+  EXPECT_EQ(fallback.source, "recognised");
+  const auto& track = fallback.synthesis.track;
+  EXPECT_GT(std::count_if(track.begin(), track.end(),
+                          [&](const face::FrameDebug& f) { return !model.phones.hmms.is_pause(model.phones.hmms.find(f.phone)); }),
+            static_cast<long>(track.size() / 3))
+      << "the fallback is the phone loop's speech, not silence";
+  // The right words pass.
+  o.heard_words = recognizer.recognize(samples);
+  EXPECT_EQ(animate(audio::compute_features(samples), seconds, model, o, "fox", samples).source, "words");
+}
+
+// Silence, a tone or noise holds no words: the closed mouth (every frame the silence).
+TEST(Words, NoWordsGiveTheClosedMouth) {
+  const SpeechFaceModel model = shipped_model();
+  AnimateOptions o;
+  o.recognizer = Recognizer::words;
+  std::vector<float> noise(16000 * 2);
+  std::uint32_t x = 12345;
+  for (float& v : noise) {
+    x = x * 1664525u + 1013904223u;
+    v = 0.1f * (static_cast<float>(x >> 8) / 8388608.0f - 1.0f);
+  }
+  for (const std::vector<float>& samples : {std::vector<float>(16000 * 2, 0.0f), noise}) {
+    const AnimationResult r = animate(audio::compute_features(samples), 2.0, model, o, "quiet", samples);
+    EXPECT_EQ(r.source, "words");
+    EXPECT_TRUE(r.words.empty());
+    for (const face::FrameDebug& f : r.synthesis.track) EXPECT_EQ(f.phone, model.phones.hmms.silence_name);
+  }
+}
+
 }  // namespace
 }  // namespace speechface::pipeline

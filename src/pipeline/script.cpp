@@ -236,7 +236,7 @@ ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf
   for (const std::string& p : script) spoken += model.hmms.is_pause(model.hmms.find(p)) ? 0 : 1;
   if (spoken > static_cast<std::size_t>(features.rows()))
     throw Error("the script has " + std::to_string(spoken) + " phones, more than the " + std::to_string(features.rows()) +
-                " frames of the audio (" + std::to_string(features.rows() / 100.0) + " s): the script is longer than the speech");
+                " frames of the audio (" + std::to_string(static_cast<double>(features.rows()) / 100.0) + " s): the script is longer than the speech");
   const ScriptCheckOptions options = with_model_limits(model, requested);
   return align_after(model, speaker_pass(model, features, options), features, std::move(script), options);
 }

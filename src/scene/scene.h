@@ -124,6 +124,7 @@ struct AnimationSettings {
   std::filesystem::path text_file;
   std::string language = "en";
   std::string adapt;  // speaker adaptation (pipeline/speaker.h names); empty: the default
+  std::string recognizer;  // without a script: "words" | "phones"; empty: the language's default
   bool eyes = true;        // audio-driven: blinks and gaze shifts (pipeline/eye_motion.h)
   bool brows = true;       // audio-driven: brow raises on pitch accents (pipeline/brow_motion.h)
   bool trust_script = false;  // with a script: align to it even where the mismatch check doubts it

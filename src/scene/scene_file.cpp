@@ -420,6 +420,11 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.text_file = f.path("text_file");
     scene.animation.language = f.choice("language", "en", {"en", "ja"});
     if (t->contains("adapt")) scene.animation.adapt = f.choice("adapt", "", {"off", "vtln", "mllr", "on"});
+    if (t->contains("recognizer")) {
+      scene.animation.recognizer = f.choice("recognizer", "", {"words", "phones"});
+      if (scene.animation.recognizer == "words" && scene.animation.language != "en")
+        f.fail(*t->get("recognizer"), "recognizer", "words are English (PocketSphinx's en-us model): use \"phones\"");
+    }
     scene.animation.eyes = f.boolean("eyes", true);
     scene.animation.brows = f.boolean("brows", true);
     scene.animation.trust_script = f.boolean("trust_script", false);

@@ -84,8 +84,9 @@ same_frames "$t/farm3"
 # newline in a name is refused before anything is written; `farm status OUT` alone reads
 # the plan.
 odd="$t/out dir/it's \$(touch $t/pwned1) \`touch $t/pwned2\` \"q\""
-odd_scene="$t/scene dir/it's \$(touch $t/pwned3).toml"
-mkdir -p "$t/scene dir"
+# (the scene's file name itself goes into every frame's metadata, so it stays scene.toml)
+odd_scene="$t/scene dir/it's \$(touch pwned3) \`touch pwned3\`/scene.toml"
+mkdir -p "$(dirname "$odd_scene")"
 cp "$t/scene.toml" "$odd_scene"
 "$sf" farm slurm "$odd_scene" --out "$odd" --chunk 6 --partition test > /dev/null
 slurm_wait_idle
@@ -108,5 +109,7 @@ fi
 grep -q "control character" "$t/err5.txt" || { echo "FAILED: the newline refusal does not say why"; cat "$t/err5.txt"; exit 1; }
 [ -e "$newline_out" ] && { echo "FAILED: the refused farm job created its folder"; exit 1; }
 slurm_wait_idle
-for p in pwned1 pwned2 pwned3 pwned4; do [ -e "$t/$p" ] && { echo "FAILED: a name ran a command ($p)"; exit 1; }; done
+for p in "$t/pwned1" "$t/pwned2" "$t/pwned3" "$odd/pwned3" "$(dirname "$odd_scene")/pwned3" "$PWD/pwned3" "$t/pwned4"; do
+  [ -e "$p" ] && { echo "FAILED: a name ran a command ($p)"; exit 1; }
+done
 echo "PASSED: Slurm farm renders equal the single-process render, also after a cancelled chunk and a node that never started; names with quotes, \$() and backticks stay data"
