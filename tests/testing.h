@@ -54,10 +54,12 @@ std::unique_ptr<T> try_create(std::string* why) {
     }                                                                     \
   } while (0)
 
-// The data folder, or skip (never fail: CI has ../shared beside the clone).
+// The data folder, or skip with a message; under CI (CI=true), which has ../shared beside
+// the clone, a missing folder fails instead, so a real-data test never passes vacuously.
 #define SPEECHFACE_REQUIRE_SHARED_DATA(var)                                              \
   const std::filesystem::path var = ::speechface::testing::shared_data_dir();           \
   if (var.empty()) {                                                                     \
+    if (::speechface::testing::in_ci()) FAIL() << "CI=true and ../shared/data is missing"; \
     GTEST_SKIP() << "../shared/data is missing: real-data test skipped";                 \
   }                                                                                      \
   static_assert(true, "")

@@ -61,8 +61,11 @@ void animate(const AnimateArgs& a) {
   options.brows.enabled = a.brows;
   options.brows.seed = a.eyes.seed;
   options.script_check.refuse = !a.trust_script;
-  if (a.text_given || !a.text_file.empty())
+  if (a.text_given || !a.text_file.empty()) {
     options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses, a.wav);
+    // English scripts are also checked word by word against PocketSphinx (pipeline/script.h).
+    if (a.language == "en") options.script_words = pipeline::script_words(script_text(a.text, a.text_file));
+  }
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
   warn_if_the_script_was_trusted(a.out, result);
   pipeline::write_animation(a.out, result, a.format);
@@ -101,6 +104,7 @@ void animate_speech(const fs::path& wav, const fs::path& model, const fs::path& 
   if (!script.empty()) {
     pipeline::check_script_length(script, audio::duration_seconds(wav));
     options.script_phones = pipeline::phones_of_text(script, language, pipeline::kDefaultWordPauses);
+    if (language == "en") options.script_words = pipeline::script_words(script);
   }
   const pipeline::AnimationResult result = pipeline::animate_file(wav, pipeline::load_model(model), options);
   warn_if_the_script_was_trusted(out, result);

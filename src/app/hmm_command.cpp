@@ -13,6 +13,7 @@
 #include "audio/features.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "words/word_recognizer.h"
 #include "core/progress.h"
 #include "hmm/labels.h"
 #include "hmm/phone_model.h"
@@ -68,6 +69,7 @@ struct RecognizeOptions {
   std::string adapt = "off";
   double adapt_ridge = hmm::AdaptationOptions{}.ridge_frames;
   bool frame_times = false;
+  std::string recognizer = "phones";
 };
 
 struct AdaptOptions {
@@ -173,12 +175,21 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = o.wavs.front();
   const std::vector<std::string> phones = script_phones(o.text, o.text_file, o.language, o.word_pauses, wav);
-  const audio::RecordingFeatures speech = audio::read_features(wav);
+  const std::vector<float> samples = audio::read_speech(wav);
+  const audio::RecordingFeatures speech{audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate};
   pipeline::ScriptAlignment aligned;
   try {
     pipeline::ScriptCheckOptions check;
     check.refuse = !o.trust_script;
+    // As animate --text: English scripts are checked word by word too.
+    std::optional<pipeline::WordCheck> words;
+    if (o.language == "en") {
+      words = pipeline::check_script_words(pipeline::script_words(script_text(o.text, o.text_file)),
+                                           words::WordRecognizer().recognize(samples));
+      if (words->decides) check.refuse = false;
+    }
     aligned = pipeline::align_script(model, speech.features, phones, check);
+    if (words && words->decides) pipeline::judge_by_words(*words, !o.trust_script, aligned.check);
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }
@@ -226,7 +237,27 @@ void boundaries(const BoundariesOptions& o) {
   std::printf("%s (from %s): %s\n", out.c_str(), o.data.c_str(), hmm::report_fit(starts, offsets).summary().c_str());
 }
 
+// `hmm recognize --recognizer words`: PocketSphinx's words, a word-level .lab per recording
+// (no HMMs of ours involved: what the words path of animate starts from).
+// Each line "start end word posterior" (HTK's optional score field holds the posterior).
+void recognize_words(const RecognizeOptions& o) {
+  const words::WordRecognizer recognizer;
+  for (const fs::path& wav : o.wavs) {
+    std::string text;
+    char line[512];
+    for (const words::RecognizedWord& w : recognizer.recognize(audio::read_speech(wav))) {
+      std::snprintf(line, sizeof line, "%lld %lld %s %.4f\n", std::llround(w.start_s * 1e7), std::llround(w.end_s * 1e7),
+                    w.word.c_str(), w.posterior);
+      text += line;
+    }
+    const fs::path lab = o.out / (wav.stem().string() + ".lab");
+    write_file_atomic(lab, text);
+    std::printf("%s\n", lab.c_str());
+  }
+}
+
 void recognize(const RecognizeOptions& o) {
+  if (o.recognizer == "words") return recognize_words(o);
   hmm::PhoneModel model = hmm::load_phone_model(o.model);
   if (o.lm_scale) model.decode.lm_scale = *o.lm_scale;
   if (o.insertion_penalty) model.decode.insertion_penalty = *o.insertion_penalty;
@@ -322,7 +353,11 @@ void add_hmm_commands(CLI::App& hmm) {
 
   auto r = std::make_shared<RecognizeOptions>();
   CLI::App* rec_cmd = hmm.add_subcommand("recognize", "Free phone recognition (content unknown) to .lab files");
-  rec_cmd->add_option("--model", r->model, "Model folder from `hmm train`")->required();
+  rec_cmd->add_option("--model", r->model, "Model folder from `hmm train` (not used by --recognizer words)");
+  rec_cmd->add_option("--recognizer", r->recognizer,
+                      "phones (the model's phone loop) or words (PocketSphinx's English words, word-level labels)")
+      ->check(CLI::IsMember({"phones", "words"}))
+      ->capture_default_str();
   rec_cmd->add_option("--out", r->out, "Folder for NAME.lab")->required();
   rec_cmd->add_option("--level", r->level, "Label level")->check(CLI::IsMember({"state", "phone"}))->capture_default_str();
   rec_cmd->add_option("--lm-scale", r->lm_scale, "Override the model's tuned LM scale")->check(CLI::Range(0.0, 100.0));
@@ -336,7 +371,10 @@ void add_hmm_commands(CLI::App& hmm) {
   rec_cmd->add_flag("--frame-times", r->frame_times,
                     "Label times at the frames' own boundaries, without the phone-start offsets the model learnt from timed labels (boundaries.json)");
   rec_cmd->add_option("wavs", r->wavs, "Speech files")->required()->check(CLI::ExistingFile);
-  rec_cmd->callback([r] { recognize(*r); });
+  rec_cmd->callback([r] {
+    if (r->recognizer == "phones" && r->model.empty()) throw Error("hmm recognize: --model is required for --recognizer phones");
+    recognize(*r);
+  });
 }
 
 }  // namespace speechface::app

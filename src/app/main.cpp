@@ -1,6 +1,7 @@
 // speechface: speech in, a rendered talking 3-D face out. See README.md.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "app/commands.h"
 #include "core/error.h"
@@ -35,6 +36,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "speechface: error: %s\n", e.what());
     // Stopped by Ctrl-C or SIGTERM (the job ended cleanly after the item in hand).
     if (speechface::interrupt_requested()) return 128 + speechface::interrupt_signal();
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that the system refuses (too long, no permission, not a
+    // folder): their input, so an error naming it, not an internal one.
+    std::fprintf(stderr, "speechface: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "speechface: internal error: %s\n", e.what());

@@ -27,11 +27,16 @@ std::vector<std::string> split_words(const std::string& line) {
   return words;
 }
 
+// A plain decimal number, finite and within a label time's reach (a day, in seconds or in
+// 100 ns units): no nan, inf, hex floats or a digit string longer than int64 holds.
 bool is_number(const std::string& s) {
-  if (s.empty()) return false;
+  if (s.empty() || s.size() > 24) return false;
+  for (const char c : s)
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
+      return false;
   char* end = nullptr;
-  std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
+  const double v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(v) && std::abs(v) <= 864000000000.0;
 }
 
 bool is_integer(const std::string& s) {
@@ -45,6 +50,7 @@ std::optional<int> htk_state_number(const std::string& name) {
   if (name.size() < 2 || name[0] != 's' || !is_integer(name.substr(1)) || name[1] == '-' || name[1] == '+') {
     return std::nullopt;
   }
+  if (name.size() > 4) return std::nullopt;  // s2..s999: no model has more states
   const int n = std::atoi(name.c_str() + 1);
   return n >= 2 ? std::optional<int>(n) : std::nullopt;
 }

@@ -352,3 +352,24 @@ TEST(FoldStress, DropsOnlyArpabetStressDigits) {
 
 }  // namespace
 }  // namespace speechface::hmm
+
+namespace speechface::hmm {
+namespace {
+// Issue 33: nan, inf, hex floats and over-long digit strings were read as times (llround of
+// nan, atoi of 30 digits). None is a time: the line is not a timed label, and a file that
+// mixes it with timed ones says so.
+TEST(HtkLab, TimesAreFiniteDecimalNumbersOnly) {
+  testing::TempDir dir;
+  for (const char* bad : {"nan", "inf", "0x10", "1e400", "999999999999999999999999999999"}) {
+    const std::filesystem::path path = dir.path() / "bad.lab";
+    std::ofstream(path, std::ios::binary) << "0 100 a\n" << bad << " 200 b\n";
+    EXPECT_THROW(read_htk_lab(path), Error) << bad;
+  }
+  const std::filesystem::path seconds = dir.path() / "s.lab";
+  std::ofstream(seconds, std::ios::binary) << "0.000 0.450 sil\n0.450 1.5e0 a\n";
+  const std::vector<Label> l = read_htk_lab(seconds);
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_EQ(l[1].end, 15000000);
+}
+}  // namespace
+}  // namespace speechface::hmm

@@ -102,8 +102,15 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         // `--adapt off` turns the script path's speaker adaptation off too.
         ScriptCheckOptions check = options.script_check;
         check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
+        if (!options.script_words.empty() && (!samples.empty() || options.heard_words)) {
+          result.words = options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
+          result.word_check = check_script_words(options.script_words, result.words);
+          if (result.word_check->decides) check.refuse = false;  // decided below, with the words
+        }
         const ScriptAlignment aligned = align_script(model.phones, features, *options.script_phones, check);
         result.script_check = aligned.check;
+        if (result.word_check && result.word_check->decides)
+          judge_by_words(*result.word_check, options.script_check.refuse, result.script_check);
         if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
         path = to_state_path(set, aligned.path.frames);
         result.source = "script";
@@ -113,7 +120,13 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
           result.words = options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
           // No word at all (silence, a breath, noise): the closed mouth below, not invented
           // speech; misrecognised words the audio does not follow: the phone loop.
-          heard = result.words.empty() || words_alignment(model, features, result, options, path);
+          // Words PocketSphinx is unsure of as a whole (a synthetic voice, a far-off
+          // recording) are no better than the phone loop.
+          const bool sure = mean_posterior(result.words) >= kMinWordConfidence;
+          if (!result.words.empty() && !sure)
+            std::fprintf(stderr, "animate: PocketSphinx is unsure of the words (mean posterior %.2f < %.2f); the phone "
+                         "loop instead\n", mean_posterior(result.words), kMinWordConfidence);
+          heard = result.words.empty() || (sure && words_alignment(model, features, result, options, path));
           if (heard) result.source = "words";
         }
         if (!heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
@@ -182,7 +195,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
 
 AnimationResult animate_file(const fs::path& wav, const SpeechFaceModel& model, const AnimateOptions& options) {
   const bool adapting = options.speaker.adaptation != Adaptation::off && !options.script_phones;
-  const bool hearing_words = !options.script_phones && options.recognizer == Recognizer::words;
+  const bool hearing_words = options.script_phones ? !options.script_words.empty() : options.recognizer == Recognizer::words;
   if (adapting || hearing_words || options.brows.enabled) {  // these need the samples, not only the features
     const std::vector<float> samples = audio::read_speech(wav);
     return animate(audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate, model,

@@ -46,6 +46,10 @@ struct AnimateOptions {
   // of recognition. See pipeline/script.h for text -> phones and the mismatch check.
   std::optional<std::vector<std::string>> script_phones;
   ScriptCheckOptions script_check;
+  // The script's words (script_words of its text), English only: the mismatch check then
+  // also asks PocketSphinx what is said (check_script_words) and, from kMinWordsToJudge words
+  // on, the words decide. Empty: the frame check alone (Japanese, or no samples).
+  std::vector<std::string> script_words;
   // Without a script: words or phones. The job's own default is the paper's phone loop (any
   // language, any model); `animate` and scenes choose default_recognizer(language).
   Recognizer recognizer = Recognizer::phones;
@@ -74,6 +78,7 @@ struct AnimationResult {
   std::string source;         // "recognised", "words", "script" or "too-short"
   std::vector<words::RecognizedWord> words;  // with the words recogniser: what it heard
   ScriptCheck script_check;   // with a script: how well it matched the audio
+  std::optional<WordCheck> word_check;  // ... and its words, when they were checked
   std::string adaptation;     // what speaker adaptation did (empty: none asked for)
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "audio/audio.h"
 #include "audio/features.h"
 #include "core/error.h"
 #include "corpus/corpus.h"
@@ -569,6 +570,120 @@ TEST(Words, NoWordsGiveTheClosedMouth) {
     EXPECT_TRUE(r.words.empty());
     for (const face::FrameDebug& f : r.synthesis.track) EXPECT_EQ(f.phone, model.phones.hmms.silence_name);
   }
+}
+
+}  // namespace
+}  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+namespace {
+
+TEST(ScriptWords, SpelledAsPocketSphinxSpellsThem) {
+  EXPECT_EQ(script_words("Mrs. Lynde's \"house\" -- by the brook; 'so' it's"),
+            (std::vector<std::string>{"mrs", "lynde's", "house", "by", "the", "brook", "so", "it's"}));
+  EXPECT_TRUE(script_words(" ,. ").empty());
+}
+
+std::vector<words::RecognizedWord> heard_of(const std::string& text) {
+  std::vector<words::RecognizedWord> out;
+  double t = 0;
+  for (const std::string& w : script_words(text)) {
+    words::RecognizedWord r;
+    r.word = w, r.start_s = t, r.end_s = t + 0.3, r.posterior = 0.9;
+    t += 0.4;
+    out.push_back(r);
+  }
+  return out;
+}
+
+TEST(ScriptWords, AgreementCountsSharedWordsOverTheLargerSide) {
+  const auto script = script_words("the quick brown fox jumps over the lazy dog");
+  const WordCheck same = check_script_words(script, heard_of("the quick brown fox jumps over the lazy dog"));
+  EXPECT_DOUBLE_EQ(same.agreement, 1.0);
+  EXPECT_TRUE(same.matches && same.decides);
+  EXPECT_LT(same.run_s, 0);
+  const WordCheck misheard = check_script_words(script, heard_of("a quick brown box jumps over the lazy dog"));
+  EXPECT_NEAR(misheard.agreement, 7.0 / 9.0, 1e-12);
+  EXPECT_TRUE(misheard.matches);
+  const WordCheck other = check_script_words(script, heard_of("she sells sea shells by the sea shore all summer"));
+  EXPECT_FALSE(other.matches);
+  EXPECT_GE(other.parting_s, 0.0);
+  // A script that lacks the recording's second sentence: agreement high on what it has, but
+  // a stretch of heard words it does not share, and where it starts.
+  const WordCheck short_script =
+      check_script_words(script, heard_of("the quick brown fox jumps over the lazy dog and then it ran far away"));
+  EXPECT_NEAR(short_script.run_s, 9 * 0.4, 1e-9);
+  EXPECT_EQ(short_script.longest_run, 6);
+  EXPECT_NEAR(short_script.run_share(), 6.0 / 15.0, 1e-12);
+  EXPECT_TRUE(short_script.parts(true));
+  EXPECT_FALSE(short_script.parts(false));
+  EXPECT_FALSE(misheard.parts(true));
+  // Too few words to judge, or words PocketSphinx is unsure of: the frame check decides.
+  EXPECT_FALSE(check_script_words(script_words("hello there"), heard_of("good night")).decides);
+  std::vector<words::RecognizedWord> unsure = heard_of("she sells sea shells by the sea shore all summer");
+  for (words::RecognizedWord& w : unsure) w.posterior = 0.2;
+  EXPECT_FALSE(check_script_words(script, unsure).decides);
+  EXPECT_TRUE(check_script_words(script, unsure).matches);
+}
+
+// Issue 36 on real voices the model never heard (LibriSpeech readers): each clip's own
+// transcript is accepted, another reader's refused with the time they part, a script that
+// lost its second half refused, and a second of silence and noise before the speech is not
+// taken for a mismatch.
+class ScriptOnManyVoices : public ::testing::Test {
+ protected:
+  static std::string text_of(const fs::path& data, const std::string& id) {
+    std::ifstream in(data / "librispeech" / "text" / (id + ".txt"));
+    std::string t;
+    std::getline(in, t);
+    return t;
+  }
+  static AnimateOptions with_script(const std::string& text) {
+    AnimateOptions o;
+    o.script_phones = phones_of_text(text, "en", kDefaultWordPauses);
+    o.script_words = script_words(text);
+    o.speaker.adaptation = parse_adaptation(kDefaultAdaptation);  // as `animate` does
+    return o;
+  }
+};
+
+TEST_F(ScriptOnManyVoices, OwnScriptsPassOthersAndHalvesAreRefused) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const SpeechFaceModel model = shipped_model();
+  const std::vector<std::string> ids = {"1069-133699-0000", "1088-129236-0000", "1183-124566-0000"};
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const fs::path clip = data / "librispeech" / "flac" / (ids[k] + ".flac");
+    ASSERT_TRUE(fs::exists(clip)) << clip;
+    const AnimationResult own = animate_file(clip, model, with_script(text_of(data, ids[k])));
+    ASSERT_TRUE(own.word_check.has_value());
+    EXPECT_TRUE(own.script_check.matches) << ids[k] << ": agreement " << own.word_check->agreement;
+    const std::string swapped = text_of(data, ids[(k + 1) % ids.size()]);
+    const std::string refused = testing::error_message([&] { animate_file(clip, model, with_script(swapped)); });
+    EXPECT_NE(refused.find("the script does not match the audio from"), std::string::npos) << ids[k] << ": " << refused;
+    std::vector<std::string> half = script_words(text_of(data, ids[k]));
+    half.resize(half.size() / 2);
+    std::string half_text;
+    for (const std::string& w : half) half_text += w + " ";
+    const std::string halved = testing::error_message([&] { animate_file(clip, model, with_script(half_text)); });
+    EXPECT_NE(halved.find("does not match the audio from"), std::string::npos) << ids[k] << ": " << halved;
+  }
+}
+
+TEST_F(ScriptOnManyVoices, LeadingSilenceAndNoiseAreNotAMismatch) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const SpeechFaceModel model = shipped_model();
+  const std::string id = "1088-129236-0000";
+  std::vector<float> samples(16000, 0.0f);
+  std::uint32_t x = 7;
+  for (std::size_t i = 8000; i < samples.size(); ++i) {  // half a second of quiet noise
+    x = x * 1664525u + 1013904223u;
+    samples[i] = 0.01f * (static_cast<float>(x >> 8) / 8388608.0f - 1.0f);
+  }
+  const std::vector<float> speech = audio::read_speech(data / "librispeech" / "flac" / (id + ".flac"));
+  samples.insert(samples.end(), speech.begin(), speech.end());
+  const AnimationResult r = animate(audio::compute_features(samples), static_cast<double>(samples.size()) / 16000.0,
+                                    model, with_script(text_of(data, id)), id, samples);
+  EXPECT_TRUE(r.script_check.matches);
 }
 
 }  // namespace

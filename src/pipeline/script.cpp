@@ -1,6 +1,7 @@
 #include "pipeline/script.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -36,6 +37,124 @@ std::vector<std::string> phones_of_text(const std::string& text, const std::stri
   if (!any) throw Error(unpronounceable);
   phones.emplace_back("sil");
   return phones;
+}
+
+std::vector<std::string> script_words(const std::string& text) {
+  std::vector<std::string> out;
+  std::string word;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '\'' || u >= 0x80) {
+      word += static_cast<char>(std::tolower(u));
+    } else if (!word.empty()) {
+      out.push_back(word);
+      word.clear();
+    }
+  }
+  if (!word.empty()) out.push_back(word);
+  // A quote around a word ('so') is not part of it.
+  for (std::string& w : out) {
+    while (!w.empty() && w.front() == '\'') w.erase(w.begin());
+    while (!w.empty() && w.back() == '\'') w.pop_back();
+  }
+  std::erase(out, std::string());
+  return out;
+}
+
+double mean_posterior(const std::vector<words::RecognizedWord>& heard) {
+  double sum = 0;
+  for (const words::RecognizedWord& w : heard) sum += w.posterior;
+  return heard.empty() ? 0.0 : sum / static_cast<double>(heard.size());
+}
+
+WordCheck check_script_words(const std::vector<std::string>& script, const std::vector<words::RecognizedWord>& heard,
+                             double min_agreement) {
+  WordCheck c;
+  c.script_words = static_cast<int>(script.size());
+  c.heard_words = static_cast<int>(heard.size());
+  const std::size_t n = script.size(), m = heard.size();
+  // Levenshtein over words, then back along the path to count matches and find where the
+  // heard words stop following the script.
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j)
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (script[i - 1] == heard[j - 1].word ? 0 : 1)});
+  // The alignment's steps from the start: a match, or a script word / heard word left over.
+  enum class Step { match, substitute, script_only, heard_only };
+  std::vector<std::pair<Step, std::size_t>> steps;  // with the heard word's index (or the next one's)
+  std::size_t i = n, j = m;
+  while (i > 0 || j > 0) {
+    if (i > 0 && j > 0 && d[i][j] == d[i - 1][j - 1] + (script[i - 1] == heard[j - 1].word ? 0 : 1)) {
+      steps.emplace_back(script[i - 1] == heard[j - 1].word ? Step::match : Step::substitute, j - 1);
+      --i, --j;
+    } else if (i > 0 && d[i][j] == d[i - 1][j] + 1) {
+      steps.emplace_back(Step::script_only, j);
+      --i;
+    } else {
+      steps.emplace_back(Step::heard_only, j - 1);
+      --j;
+    }
+  }
+  std::reverse(steps.begin(), steps.end());
+  const auto time_of = [&](std::size_t h) {
+    return m == 0 ? 0.0 : h < m ? heard[h].start_s : heard.back().end_s;
+  };
+  int run = 0;
+  double run_start = -1;
+  std::vector<int> matches_from(steps.size() + 1, 0);
+  for (std::size_t k = steps.size(); k-- > 0;) matches_from[k] = matches_from[k + 1] + (steps[k].first == Step::match ? 1 : 0);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (steps[k].first == Step::match) {
+      ++c.matched;
+      run = 0;
+      continue;
+    }
+    if (run++ == 0) run_start = time_of(steps[k].second);
+    if (run > c.longest_run) c.longest_run = run, c.run_s = run_start;
+  }
+  c.agreement = std::max(n, m) == 0 ? 1.0 : static_cast<double>(c.matched) / static_cast<double>(std::max(n, m));
+  c.confidence = mean_posterior(heard);
+  c.decides = c.script_words >= kMinWordsToJudge && c.confidence >= kMinWordConfidence;
+  c.matches = !c.decides || c.agreement >= min_agreement;
+  if (!c.matches) {
+    // Where the script's words stop being heard: the first step from which on fewer than a
+    // third of the steps are matches.
+    for (std::size_t k = 0; k < steps.size() && c.parting_s < 0; ++k)
+      if (3 * matches_from[k] < static_cast<int>(steps.size() - k)) c.parting_s = time_of(steps[k].second);
+    if (c.parting_s < 0) c.parting_s = time_of(m);
+  }
+  return c;
+}
+
+// With enough words the script's words decide, the frame check only locates: too few of its
+// words heard refuses it; enough heard, it passes unless the frames doubt it too and a
+// stretch of words is not shared (a missing sentence, an added phrase: kPartingRunWords).
+double WordCheck::run_share() const {
+  const int most = std::max(script_words, heard_words);
+  return longest_run >= kPartingRunWords && most > 0 ? static_cast<double>(longest_run) / most : 0.0;
+}
+
+bool WordCheck::parts(bool frames_doubt) const {
+  return run_share() >= kPartingRunShareAlone || (frames_doubt && run_share() >= kPartingRunShare);
+}
+
+void judge_by_words(const WordCheck& words, bool refuse, ScriptCheck& check) {
+  const bool frames_doubt = !check.matches;
+  check.matches = words.matches && !words.parts(frames_doubt);
+  if (check.matches) return;
+  check.break_time_s = words.matches ? words.run_s : words.parting_s;
+  if (!refuse) return;
+  char why[256];
+  if (!words.matches)
+    std::snprintf(why, sizeof why, "PocketSphinx hears %d of its %d words (agreement %.2f, at least %.2f needed)",
+                  words.matched, words.script_words, words.agreement, kMinWordAgreement);
+  else
+    std::snprintf(why, sizeof why, "%d words in a row there are not the script's (agreement %.2f elsewhere)",
+                  words.longest_run, words.agreement);
+  throw Error("the script does not match the audio from " + std::to_string(check.break_time_s).substr(0, 5) +
+              " s on: " + why + "; --trust-script aligns to it anyway");
 }
 
 ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features,

@@ -16,6 +16,7 @@
 #include "hmm/hmm_set.h"
 #include "hmm/phone_model.h"
 #include "hmm/train.h"
+#include "words/word_recognizer.h"
 
 namespace speechface::pipeline {
 
@@ -83,6 +84,63 @@ struct ScriptCheck {
   // too thinly for any window, caught by the mean) the worst window.
   double parting_time_s() const { return break_time_s >= 0 ? break_time_s : worst_window_s; }
 };
+
+// The word-level view of a script (issue 36). The frame check compares our HMMs' scores,
+// whose scale moves with the voice: on speakers the model never heard it refused one right
+// script in five and let one wrong script in three through. PocketSphinx's words come from
+// a speaker-independent model and a language model, so how many of the script's words the
+// audio is heard to say is a measure that holds across voices (docs/benchmarks.md, "The
+// script check on any voice"). Agreement = words matched in a Levenshtein alignment of the
+// script's words to the heard ones, over the larger of the two counts: a script missing a
+// sentence, or another recording's script, both fall.
+struct WordCheck {
+  int script_words = 0, heard_words = 0, matched = 0;
+  double agreement = 0;     // matched / max(script_words, heard_words)
+  double confidence = 0;    // the heard words' mean posterior: how well PocketSphinx follows the voice
+  // Enough script words, and a voice PocketSphinx follows, for the agreement to judge (else
+  // the frame check does: synthetic voices such as espeak-ng's, which the shipped HMMs know
+  // and PocketSphinx mishears, stay with it).
+  bool decides = false;
+  bool matches = true;
+  double parting_s = -1;    // where the script's words stop being heard; < 0: nowhere
+  // The longest stretch of words in a row that script and speech do not share (a sentence
+  // missing from the script, a phrase added to it), and where it starts.
+  int longest_run = 0;
+  double run_s = -1;
+  // The longest stretch as a share of the words (of the larger side), when it is at least
+  // kPartingRunWords words long; 0 otherwise.
+  double run_share() const;
+  // Script and speech part: the stretch is kPartingRunShare of the words and the frame check
+  // doubts the script too, or it is kPartingRunShareAlone of them. On 91 LibriSpeech readers
+  // an own script's longest stretch is a median 0.11 of its words (95th percentile 0.33,
+  // largest 0.44); a script cut in half leaves a median 0.50.
+  bool parts(bool frames_doubt) const;
+};
+inline constexpr int kPartingRunWords = 4;
+inline constexpr double kPartingRunShare = 0.3, kPartingRunShareAlone = 0.45;
+// Agreement below this refuses the script, chosen by 10-fold cross-validation over the 251
+// LibriSpeech speakers of ../shared, own scripts against another speaker's
+// (tools/bench/script_check_words.py, docs/benchmarks.md); from kMinWordsToJudge words on.
+// It is PocketSphinx's measure, not the HMMs': one limit for every model.
+inline constexpr double kMinWordAgreement = 0.2;
+inline constexpr int kMinWordsToJudge = 4;
+// The words judge only where PocketSphinx follows the voice: a mean word posterior of at
+// least this (tools/bench/script_check_words.py: LibriSpeech readers against espeak-ng and
+// flite voices, docs/benchmarks.md).
+inline constexpr double kMinWordConfidence = 0.5;
+// The heard words' mean posterior (0 without words).
+double mean_posterior(const std::vector<words::RecognizedWord>& heard);
+// The script's words as PocketSphinx spells them: lower case, letters, digits and
+// apostrophes; anything else separates words.
+std::vector<std::string> script_words(const std::string& text);
+WordCheck check_script_words(const std::vector<std::string>& script, const std::vector<words::RecognizedWord>& heard,
+                             double min_agreement = kMinWordAgreement);
+
+// With enough words (words.decides) the words judge and the frame check only locates: too
+// few of the script's words heard refuses it; enough heard, it passes unless the frames doubt
+// it too and a stretch of kPartingRunWords words is not shared (a missing sentence, an added
+// phrase). Sets check.matches and break_time_s; throws Error with `refuse` when it fails.
+void judge_by_words(const WordCheck& words, bool refuse, ScriptCheck& check);
 
 // `aligned` and `recognised`: the state per frame of the same features.
 ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features,

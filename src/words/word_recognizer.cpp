@@ -32,10 +32,19 @@ fs::path acoustic_dir(const fs::path& model) { return model / "en-us"; }
 fs::path language_model(const fs::path& model) { return model / "en-us.lm.bin"; }
 fs::path dictionary_file(const fs::path& model) { return model / "cmudict-en-us.dict"; }
 
+// sphinxbase's set-up and tear-down touch process-wide state (its argument tables, log
+// file, feature caches): decoders are made and freed one at a time; decoding runs in
+// parallel on separate decoders.
+std::mutex& lifecycle_lock() {
+  static std::mutex m;
+  return m;
+}
+
 // One decoder: one owner of the ps_decoder_t and its configuration.
 class Decoder {
  public:
   explicit Decoder(const fs::path& model) {
+    const std::lock_guard<std::mutex> lock(lifecycle_lock());
     // The library logs every setting to stderr unless told otherwise; our errors say enough.
     static std::once_flag quiet;
     std::call_once(quiet, [] { err_set_logfp(nullptr); });
@@ -55,6 +64,7 @@ class Decoder {
     }
   }
   ~Decoder() {
+    const std::lock_guard<std::mutex> lock(lifecycle_lock());
     ps_free(decoder_);
     cmd_ln_free_r(config_);
   }

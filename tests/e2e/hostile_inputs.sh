@@ -72,6 +72,9 @@ rmdir "$t/out/frame_0000.exr"
 touch "$t/afile"
 refused "--out naming a file" 'afile' -- "$sf" render s10.toml --out "$t/afile"
 
+long=$(printf 'a%.0s' $(seq 1 300))
+refused "a 300-character folder name" 'File name too long' -- "$sf" farm slurm s10.toml --dry-run --out "$t/out/$long"
+
 # --- inputs that are not regular files --------------------------------------------------
 scene s11.toml <<< '[environment]
 map = "/dev/zero"'
