@@ -120,13 +120,9 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
           result.words = options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
           // No word at all (silence, a breath, noise): the closed mouth below, not invented
           // speech; misrecognised words the audio does not follow: the phone loop.
-          // Words PocketSphinx is unsure of as a whole (a synthetic voice, a far-off
-          // recording) are no better than the phone loop.
-          const bool sure = mean_posterior(result.words) >= kMinWordConfidence;
-          if (!result.words.empty() && !sure)
-            std::fprintf(stderr, "animate: PocketSphinx is unsure of the words (mean posterior %.2f < %.2f); the phone "
-                         "loop instead\n", mean_posterior(result.words), kMinWordConfidence);
-          heard = result.words.empty() || (sure && words_alignment(model, features, result, options, path));
+          // Even words PocketSphinx is unsure of beat the phone loop on real voices (their
+          // phones are a dictionary's); where they are wrong the audio does not follow them.
+          heard = result.words.empty() || words_alignment(model, features, result, options, path);
           if (heard) result.source = "words";
         }
         if (!heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {

@@ -118,16 +118,17 @@ struct WordCheck {
 };
 inline constexpr int kPartingRunWords = 4;
 inline constexpr double kPartingRunShare = 0.3, kPartingRunShareAlone = 0.45;
-// Agreement below this refuses the script, chosen by 10-fold cross-validation over the 251
-// LibriSpeech speakers of ../shared, own scripts against another speaker's
+// Agreement below this refuses the script, chosen by 10-fold cross-validation over the
+// LibriSpeech speakers of ../shared that pass the gate below, own scripts against another's
 // (tools/bench/script_check_words.py, docs/benchmarks.md); from kMinWordsToJudge words on.
 // It is PocketSphinx's measure, not the HMMs': one limit for every model.
-inline constexpr double kMinWordAgreement = 0.2;
+inline constexpr double kMinWordAgreement = 0.28;
 inline constexpr int kMinWordsToJudge = 4;
 // The words judge only where PocketSphinx follows the voice: a mean word posterior of at
-// least this (tools/bench/script_check_words.py: LibriSpeech readers against espeak-ng and
-// flite voices, docs/benchmarks.md).
-inline constexpr double kMinWordConfidence = 0.5;
+// least this. espeak-ng's voices, which it mishears (own scripts' agreement 0-0.38), reach
+// at most 0.54; flite's, which it hears well, 0.40-0.92; 197 of the 251 LibriSpeech readers
+// pass it (tools/bench/script_check_words.py, docs/benchmarks.md).
+inline constexpr double kMinWordConfidence = 0.56;
 // The heard words' mean posterior (0 without words).
 double mean_posterior(const std::vector<words::RecognizedWord>& heard);
 // The script's words as PocketSphinx spells them: lower case, letters, digits and

@@ -14,7 +14,12 @@ agreement limit with the fewest errors (false refusals + false acceptances of sw
 scripts, ties to the middle of the gap); applied to the tenth. Reported: held-out false
 refusal and false acceptance counts with Wilson 95 % intervals, and the limit on all data.
 
-Usage: script_check_words.py LAB_DIR TEXT_DIR
+The words judge only where PocketSphinx follows the voice: a mean word posterior of at least
+GATE (kMinWordConfidence); the others are left to the frame check, and counted here.
+An optional second pair of folders holds other voices (synthetic: espeak-ng, flite), whose
+file names are VOICE_N with VOICE_M.txt another script of the same voice: reported per voice.
+
+Usage: script_check_words.py LAB_DIR TEXT_DIR [OTHER_LAB_DIR OTHER_TEXT_DIR]
 """
 import math
 import os
@@ -22,6 +27,7 @@ import re
 import sys
 
 lab_dir, text_dir = sys.argv[1:3]
+GATE = 0.56
 
 
 def words_of(text):
@@ -64,8 +70,17 @@ def check(script, heard):
     return (matched / max(n, m) if max(n, m) else 1.0), longest
 
 
+def read_lab(path):
+    rows = [l.split() for l in open(path) if len(l.split()) >= 3]
+    words = [r[2] for r in rows]
+    posteriors = [float(r[3]) for r in rows if len(r) >= 4]
+    return words, (sum(posteriors) / len(posteriors) if posteriors else 0.0)
+
+
 ids = sorted(f[:-4] for f in os.listdir(lab_dir) if f.endswith(".lab"))
-heard = {i: [l.split()[2] for l in open(os.path.join(lab_dir, i + ".lab")) if len(l.split()) >= 3] for i in ids}
+heard, confidence = {}, {}
+for i in ids:
+    heard[i], confidence[i] = read_lab(os.path.join(lab_dir, i + ".lab"))
 text = {i: words_of(open(os.path.join(text_dir, i + ".txt")).read()) for i in ids}
 own, swapped, halved = [], [], []
 for k, i in enumerate(ids):
@@ -87,7 +102,7 @@ MIN_WORDS = 4  # kMinWordsToJudge: fewer script words leave the decision to the 
 
 
 def judged(k, scripts):
-    return len(scripts[k]) >= MIN_WORDS
+    return len(scripts[k]) >= MIN_WORDS and confidence[ids[k]] >= GATE
 
 
 def choose(train):
@@ -124,7 +139,9 @@ for f in range(folds):
                 errors[name] += (r[0] < t) != (name != "own")
 n = len(ids)
 t_all = choose([(r, name == "swapped") for name in ("own", "swapped") for r in rows[name].values()])
-print(f"{n} utterances ({n} speakers), judged from {MIN_WORDS} script words on; 10 folds by speaker")
+gated = sum(1 for k in range(n) if len(own_s[k]) >= MIN_WORDS and confidence[ids[k]] < GATE)
+print(f"{n} utterances ({n} speakers), judged from {MIN_WORDS} script words on where the mean word posterior is "
+      f">= {GATE} ({gated} below it, left to the frame check); 10 folds by speaker")
 print(f"  agreement limits chosen per fold: {min(limits):.3f}..{max(limits):.3f}; on all data: {t_all:.3f}")
 for name, what in (("own", "false refusals (own script)"), ("swapped", "false acceptances (another speaker's script)"),
                    ("halved", "own script with its second half cut, accepted by the agreement alone")):
@@ -137,3 +154,34 @@ for name in rows:
     print(f"  {name:8s} agreement min {a[0]:.2f} p5 {a[len(a) // 20]:.2f} median {a[len(a) // 2]:.2f} "
           f"max {a[-1]:.2f}; longest unshared run / words: median {share[len(share) // 2]:.2f} "
           f"p95 {share[len(share) * 19 // 20]:.2f} max {share[-1]:.2f}")
+
+if len(sys.argv) > 4:
+    other_labs, other_texts = sys.argv[3:5]
+    voices = {}
+    for f in sorted(os.listdir(other_labs)):
+        if not f.endswith(".lab"):
+            continue
+        name = f[:-4]
+        voice, number = name.rsplit("_", 1)
+        words, conf = read_lab(os.path.join(other_labs, f))
+        own_text = words_of(open(os.path.join(other_texts, name + ".txt")).read())
+        count = len([x for x in os.listdir(other_texts) if x.startswith(voice + "_") and x.endswith(".txt")])
+        other_text = words_of(open(os.path.join(other_texts, f"{voice}_{int(number) % count + 1}.txt")).read())
+        v = voices.setdefault(voice, [0, 0, 0, 0])  # clips, judged by words, own refused, other accepted
+        v[0] += 1
+        if len(own_text) >= MIN_WORDS and conf >= GATE:
+            v[1] += 1
+            v[2] += check(own_text, words)[0] < t_all
+            v[3] += check(other_text, words)[0] >= t_all
+    print(f"other voices (limit {t_all:.3f}): voice: clips, judged by the words, own script refused, another accepted")
+    for voice, (c, j, r, a) in voices.items():
+        print(f"  {voice}: {c}, {j}, {r}, {a}")
+
+# The stretch rule (WordCheck::parts without the frames' doubt): a run of unshared words of
+# kPartingRunShareAlone of the words refuses on its own.
+ALONE = 0.45
+for name in ("own", "halved"):
+    r = rows[name].values()
+    caught = sum(1 for a, run, words in r if a < t_all or (run >= 4 and run / words >= ALONE))
+    print(f"  {name}: refused by agreement < {t_all:.3f} or an unshared stretch of >= {ALONE} of the words: "
+          f"{caught} of {len(r)}")
