@@ -169,7 +169,7 @@ TEST(Features, MatchesSptkMfccOnRealSpeech) {
   testing::TempDir dir;
   for (const char* clip : {"LJ001-0001", "LJ003-0019"}) {
     const fs::path wav = data / "ljspeech/wav" / (std::string(clip) + ".wav");
-    if (!fs::exists(wav)) continue;
+    ASSERT_TRUE(fs::exists(wav)) << wav << ": a clip this test compares is missing from ../shared";
     const std::vector<float> speech = read_speech(wav);
     const fs::path raw = dir.path() / "speech.f32", out = dir.path() / "mfcc.f32";
     {

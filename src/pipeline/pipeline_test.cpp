@@ -337,6 +337,15 @@ TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
   const Eigen::MatrixXf features = audio::compute_features(std::vector<float>(4800, 0.0f));
   const AnimationResult r = animate(features, 0.3, model, {}, "silence");
   EXPECT_EQ(r.animation.frames.size(), 8u);
+  // ... and the mouth it names: every frame looked up as the silence, every weight within
+  // 5 % of its component's range of the closed-mouth base (an open vowel sits at 30-90 %).
+  for (const face::FrameDebug& f : r.synthesis.track) EXPECT_EQ(f.phone, model.phones.hmms.silence_name);
+  const face::PcaFaceBasis& pca = model.face.pca;
+  for (const scene::FaceState& f : r.animation.frames)
+    for (std::size_t k = 0; k < f.weights.size(); ++k)
+      EXPECT_LT(std::abs(f.weights[k]), 0.05 * (pca.weight_max(static_cast<Eigen::Index>(k)) -
+                                                pca.weight_min(static_cast<Eigen::Index>(k))))
+          << "component " << k + 1;
 }
 
 

@@ -2,6 +2,10 @@
 # ljspeech clips (linked, not copied): small model, few passes, seconds not minutes.
 # Skips (exit message) when ../shared/data is missing.
 if(NOT IS_DIRECTORY ${LJSPEECH})
+  # Under CI, which has ../shared beside the clone, a missing folder is a failure (issue 33).
+  if("$ENV{CI}" STREQUAL "true")
+    message(FATAL_ERROR "CI=true and ${LJSPEECH} is missing")
+  endif()
   message(STATUS "skipped: ${LJSPEECH} is missing")
   return()
 endif()
@@ -75,8 +79,11 @@ if(EXISTS ${OUT}/wrong/${name0}.lab)
 endif()
 run(hmm recognize --model ${OUT}/model --out ${OUT}/hyp --level phone ${wavs})
 run(hmm score --ref ${OUT}/ref --hyp ${OUT}/hyp --format json)
-if(NOT last_out MATCHES "\"accuracy\"")
-  message(FATAL_ERROR "score output has no accuracy:\n${last_out}")
+# Recognition must do better than chance, not only report a number: the small model
+# trained on these clips recognises them (its own training speech) well above 50 %.
+string(REGEX MATCH "\"accuracy\": *(-?[0-9.]+)" acc "${last_out}")
+if(NOT acc OR CMAKE_MATCH_1 LESS 50)
+  message(FATAL_ERROR "recognition of the training clips is not above 50 % accuracy:\n${last_out}")
 endif()
 # A bad request is refused clearly.
 execute_process(COMMAND ${SPEECHFACE} hmm align --model ${OUT}/nomodel --data ${OUT}/data --out ${OUT}/x

@@ -9,7 +9,7 @@
 # plus the lip-sync cost (mean marker / lip marker mm against the script's face) and the
 # words path's wall time. No setting is chosen here: every set is a test set.
 # Sets: pocketsphinx-testdata's dev clips (never librivox/), every 10th asterisk prompt
-# (Allison Smith, by name order, of those whose transcript the script check accepts), and
+# (Allison Smith, by name order; those whose transcript the script check accepts), and
 # every 5th LibriSpeech speaker of ../shared.
 # Usage: tools/bench/words.sh [BUILD_DIR] [MODEL] [OUT_DIR]
 set -euo pipefail
@@ -42,12 +42,11 @@ if [ -d "$sounds" ] && [ -f /usr/share/doc/asterisk-core-sounds-en/core-sounds-e
   while IFS= read -r line; do
     name=${line%%:*} text=${line#*: }
     [ -f "$sounds/$name.g722" ] || continue
+    n=$((n + 1)); [ $((n % 10)) -eq 0 ] || continue
     ffmpeg -loglevel error -y -i "$sounds/$name.g722" -ar 16000 -ac 1 "$out/asterisk/$name.wav" 2> /dev/null || continue
-    # Only prompts whose transcript the script check accepts (others differ from the audio).
-    if ! "$sf" animate "$out/asterisk/$name.wav" --model "$model" --text "$text" --out "$out/asterisk/.check.json" \
-         > /dev/null 2>&1; then rm "$out/asterisk/$name.wav"; continue; fi
-    n=$((n + 1))
-    if [ $((n % 10)) -eq 0 ]; then echo "$text" > "$out/asterisk/$name.txt"; else rm "$out/asterisk/$name.wav"; fi
+    # Only prompts whose transcript the script check accepts (some differ from the audio).
+    if "$sf" animate "$out/asterisk/$name.wav" --model "$model" --text "$text" --out "$out/asterisk/.check.json" \
+         > /dev/null 2>&1; then echo "$text" > "$out/asterisk/$name.txt"; else rm "$out/asterisk/$name.wav"; fi
   done
   rm -f "$out/asterisk/.check.json"
 fi
