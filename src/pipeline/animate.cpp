@@ -57,7 +57,7 @@ face::Method resolve_method(const face::FaceModelFile& model, const std::string&
 
 namespace {
 // The words' phones aligned as a script's (adapted, checked against free recognition). False,
-// with a message, when the check finds the audio does not follow them (misrecognised words):
+// with a message, when the check finds the audio does not follow words PocketSphinx is unsure of:
 // the caller then falls back to the phone loop.
 bool words_alignment(const SpeechFaceModel& model, const Eigen::MatrixXf& features, AnimationResult& result,
                      const AnimateOptions& options, StatePath& path) {
@@ -65,9 +65,13 @@ bool words_alignment(const SpeechFaceModel& model, const Eigen::MatrixXf& featur
   check.refuse = false;
   check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
   const ScriptAlignment aligned = align_script(model.phones, features, phones_of_words(model.phones.hmms, result.words), check);
-  if (!aligned.check.matches) {
-    std::fprintf(stderr, "animate: the recognised words do not fit the audio from %.2f s on; the phone loop instead\n",
-                 aligned.check.parting_time_s());
+  // The frame check doubts right scripts on voices the HMMs never heard (issue 36), so it
+  // overrules the words only where PocketSphinx is unsure of them too (a synthetic voice
+  // it mishears; a voice the HMMs know, whose doubt is then worth trusting).
+  if (!aligned.check.matches && mean_posterior(result.words) < kMinWordConfidence) {
+    std::fprintf(stderr, "animate: the recognised words do not fit the audio from %.2f s on and PocketSphinx is unsure "
+                 "of them (mean posterior %.2f); the phone loop instead\n",
+                 aligned.check.parting_time_s(), mean_posterior(result.words));
     return false;
   }
   result.script_check = aligned.check;

@@ -532,9 +532,10 @@ TEST(Words, AnotherVoiceWithoutAScriptFollowsItsWordsBetterThanThePhoneLoop) {
   EXPECT_GT(a_words, a_phones + 0.2);
 }
 
-// Words the audio does not follow (a recogniser's mistake, here another sentence's words)
-// are caught by the same check as a wrong script: that stretch falls back to the phone
-// loop, never to silence.
+// Words the audio does not follow (a recogniser's mistake, here another sentence's words),
+// which PocketSphinx is unsure of, are caught by the same check as a wrong script: the phone
+// loop instead, never silence. (Sure words stand even where the frames doubt them: the frame
+// check misjudges voices the HMMs never heard, issue 36.)
 TEST(Words, WordsTheAudioDoesNotFollowFallBackToThePhoneLoop) {
   const std::vector<float> samples = generated_speech("the quick brown fox jumps over the lazy dog", 1, 3);
   const SpeechFaceModel model = shipped_model();
@@ -544,6 +545,7 @@ TEST(Words, WordsTheAudioDoesNotFollowFallBackToThePhoneLoop) {
   for (const char* w : {"she", "sells", "sea", "shells", "by", "the", "sea", "shore", "all", "summer", "long"}) {
     words::RecognizedWord r;
     r.word = w;
+    r.posterior = 0.3;
     wrong.push_back(r);
   }
   const words::WordRecognizer recognizer;

@@ -86,8 +86,9 @@ d = {}
 for line in open(sys.argv[2], encoding="utf-8", errors="replace"):
     parts = line.split()
     if parts: d.setdefault(re.sub(r"\(\d+\)$", "", parts[0]), [re.sub(r"\d", "", p) for p in parts[1:]])
-for w in heard:
-    print("\n".join(d.get(w["word"], [])))
+# As the debug track's runs: a phone repeated across a word boundary is one run.
+phones = [p for w in heard for p in d.get(w["word"], [])]
+print("\n".join(p for i, p in enumerate(phones) if i == 0 or p != phones[i - 1]))
 EOF
   done
   echo "== $set: $(ls "$out/$set"/*.wav | wc -l) clips, $seconds s of speech"
