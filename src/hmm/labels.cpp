@@ -27,16 +27,21 @@ std::vector<std::string> split_words(const std::string& line) {
   return words;
 }
 
-// A plain decimal number, finite and within a label time's reach (a day, in seconds or in
-// 100 ns units): no nan, inf, hex floats or a digit string longer than int64 holds.
+// A plain decimal number, finite: no nan, inf or hex floats.
 bool is_number(const std::string& s) {
-  if (s.empty() || s.size() > 24) return false;
+  if (s.empty() || s.size() > 32) return false;
   for (const char c : s)
     if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
       return false;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v) && std::abs(v) <= 864000000000.0;
+  return end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+// A label time: a number within a day, in seconds or in 100 ns units, so that neither
+// llround nor strtoll can overflow.
+bool is_time(const std::string& s) {
+  return is_number(s) && std::abs(std::strtod(s.c_str(), nullptr)) <= 864000000000.0;
 }
 
 bool is_integer(const std::string& s) {
@@ -77,7 +82,7 @@ std::vector<Label> read_htk_lab(const fs::path& path) {
   // same layout (e.g. "0.000 0.450 sil"): when any time has one, the file is in seconds.
   bool seconds = false;
   for (const auto& [number, w] : lines) {
-    if (w.size() >= 3 && is_number(w[0]) && is_number(w[1])) {
+    if (w.size() >= 3 && is_time(w[0]) && is_time(w[1])) {
       seconds = seconds || !is_integer(w[0]) || !is_integer(w[1]);
     }
   }
@@ -98,7 +103,7 @@ std::vector<Label> read_htk_lab(const fs::path& path) {
     if (w.size() == 1 || (!is_number(w[0]) && w.size() >= 1)) {
       label.name = w[0];
       rest = 1;
-    } else if (w.size() >= 3 && is_number(w[0]) && is_number(w[1])) {
+    } else if (w.size() >= 3 && is_time(w[0]) && is_time(w[1])) {
       label.start = to_units(w[0]);
       label.end = to_units(w[1]);
       label.name = w[2];

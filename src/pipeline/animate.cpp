@@ -32,15 +32,19 @@ Recognizer default_recognizer(const std::string& language) {
 }
 
 namespace {
+// As a script's: the silence at both ends, an optional short pause between words. Empty,
+// with a message, when the model has no HMM for one of their phones (a model trained on
+// another phone set, e.g. a generated corpus's): the phone loop then.
 std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vector<words::RecognizedWord>& heard) {
-  // As a script's: the silence at both ends, an optional short pause between words.
   std::vector<std::string> phones = {set.silence_name};
   for (const words::RecognizedWord& w : heard) {
     if (phones.size() > 1 && set.short_pause_model() >= 0) phones.push_back(set.short_pause_name);
     for (const std::string& p : w.phones) {
-      if (set.find(p) < 0)
-        throw Error("the word \"" + w.word + "\" has the phone " + p + ", which the model has no HMM for (a model "
-                    "trained on another phone set: use --recognizer phones)");
+      if (set.find(p) < 0) {
+        std::fprintf(stderr, "animate: the model has no HMM for the phone %s (of \"%s\"), so it cannot align "
+                     "PocketSphinx's words; the phone loop instead\n", p.c_str(), w.word.c_str());
+        return {};
+      }
       phones.push_back(p);
     }
   }
@@ -64,7 +68,9 @@ bool words_alignment(const SpeechFaceModel& model, const Eigen::MatrixXf& featur
   ScriptCheckOptions check = options.script_check;
   check.refuse = false;
   check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
-  const ScriptAlignment aligned = align_script(model.phones, features, phones_of_words(model.phones.hmms, result.words), check);
+  const std::vector<std::string> phones = phones_of_words(model.phones.hmms, result.words);
+  if (phones.empty()) return false;
+  const ScriptAlignment aligned = align_script(model.phones, features, phones, check);
   // The frame check doubts right scripts on voices the HMMs never heard (issue 36), so it
   // overrules the words only where PocketSphinx is unsure of them too (a synthetic voice
   // it mishears; a voice the HMMs know, whose doubt is then worth trusting).

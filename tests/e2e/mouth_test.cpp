@@ -113,9 +113,12 @@ TEST(EndToEnd, TheRenderedMouthOpensOnVowelsAndClosesOnBilabials) {
   // 2026-12-16); only the goldens differ. The face follows the best path alone (posterior
   // scale 0) for the same reason; with the default blend the checks hold too (checked
   // 2026-12-22). Blinks and gaze shifts are off as well: the mouth is under test (the eyes
-  // have TheLidsCoverTheEyesWhenTheyBlink).
+  // have TheLidsCoverTheEyesWhenTheyBlink). The phone loop, not PocketSphinx's words (the
+  // English default since issue 34), for the same reason: the references are the phone
+  // loop's.
   ASSERT_EQ(run(exe + " animate " + (dir.path() / "speech.wav").string() + " --model " + (kSource / "assets/model").string() +
-                " --adapt off --posterior-scale 0 --no-eyes --no-brows --fps 25 --out " + (dir.path() / "anim.json").string()),
+                " --recognizer phones --adapt off --posterior-scale 0 --no-eyes --no-brows --fps 25 --out " +
+                (dir.path() / "anim.json").string()),
             0);
 
   std::vector<Shot> shots = pick_shots(utt.phones);
