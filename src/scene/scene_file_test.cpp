@@ -258,3 +258,13 @@ TEST(LastFrame, AnAnimationTooLongForTheFrameCounterIsAnError) {
 }
 
 }  // namespace speechface::scene
+
+namespace speechface::scene {
+TEST(SceneFile, TheRecognizerIsWordsOrPhonesAndWordsAreEnglish) {
+  const std::string head = "[head]\nrig = \"x\"\n[animation]\naudio = \"a.wav\"\nmodel = \"m\"\n";
+  EXPECT_EQ(parse_scene(head + "recognizer = \"phones\"\n", "/scenes/test.toml").animation.recognizer, "phones");
+  EXPECT_EQ(parse_scene(head, "/scenes/test.toml").animation.recognizer, "");
+  EXPECT_NE(error_of(head + "recognizer = \"word\"\n").find("[animation] recognizer"), std::string::npos);
+  EXPECT_NE(error_of(head + "language = \"ja\"\nrecognizer = \"words\"\n").find("words are English"), std::string::npos);
+}
+}  // namespace speechface::scene
