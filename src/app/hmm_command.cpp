@@ -134,6 +134,8 @@ void train(const TrainOptions& o) {
   model.info["data"] = sources.size() == 1 ? sources[0] : sources;
   if (check) {
     model.info["script_check"] = check->to_json();
+    for (const std::string& why : check->skipped)
+      std::fprintf(stderr, "hmm train: warning: the script check's calibration left out %s\n", why.c_str());
     std::fprintf(stderr,
                  "script check calibrated on %d held-out utterances with their own labels: largest gap %.2f (mean, %d "
                  "adapted) / %.2f (window) nats/frame -> limits %.2f / %.2f; with another's labels at least %.2f / %.2f\n",

@@ -699,3 +699,20 @@ TEST_F(ScriptOnManyVoices, LeadingSilenceAndNoiseAreNotAMismatch) {
 
 }  // namespace
 }  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+namespace {
+// Issue 33: an utterance the calibration cannot use is named in its report, not dropped.
+TEST(ScriptCalibration, AnUtteranceItCannotUseIsNamed) {
+  const SpeechFaceModel model = shipped_model();
+  hmm::TrainingUtterance tiny;
+  tiny.name = "three-frames";
+  tiny.features = Eigen::MatrixXf::Zero(3, model.phones.hmms.dimension());
+  tiny.phones = {"sil", "AA", "B", "K", "D", "EH", "sil"};
+  const ScriptCheckCalibration c = calibrate_script_check(model.phones, {tiny}, 1);
+  ASSERT_EQ(c.skipped.size(), 1u);
+  EXPECT_NE(c.skipped[0].find("three-frames: its labels do not align"), std::string::npos) << c.skipped[0];
+  EXPECT_EQ(c.to_json()["skipped"].size(), 1u);
+}
+}  // namespace
+}  // namespace speechface::pipeline

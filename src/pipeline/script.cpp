@@ -278,7 +278,8 @@ nlohmann::json ScriptCheckCalibration::to_json() const {
   return {{"utterances", utterances},       {"adapted", adapted},
           {"own_mean_max", own_mean_max},   {"own_window_max", own_window_max},
           {"wrong_mean_min", wrong_mean_min}, {"wrong_window_min", wrong_window_min},
-          {"max_mean_gap", max_mean_gap},   {"max_window_gap", max_window_gap}};
+          {"max_mean_gap", max_mean_gap},   {"max_window_gap", max_window_gap},
+          {"skipped", skipped}};
 }
 
 ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
@@ -287,6 +288,7 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
   struct Gaps {
     bool own = false, own_adapted = false, wrong = false;
     ScriptCheck own_check, wrong_check;
+    std::string skipped;  // why this utterance was left out, when it was
   };
   std::vector<Gaps> gaps(n);
   ScriptCheckOptions options;
@@ -300,7 +302,8 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
     SpeakerPass speaker;
     try {
       speaker = speaker_pass(model, u.features, options);
-    } catch (const Error&) {  // audio the model cannot decode: nothing to learn from it
+    } catch (const Error& e) {  // audio the model cannot decode: nothing to learn from it
+      gaps[k].skipped = u.name + ": not decoded (" + e.what() + ")";
       return;
     }
     try {
@@ -308,7 +311,8 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
       gaps[k].own = true;
       gaps[k].own_adapted = own.mllr.adapted;
       gaps[k].own_check = own.check;
-    } catch (const Error&) {  // labels the audio cannot hold: nothing to learn from it
+    } catch (const Error& e) {  // labels the audio cannot hold: nothing to learn from it
+      gaps[k].skipped = u.name + ": its labels do not align (" + e.what() + ")";
     }
     if (&other == &u) return;
     try {
@@ -320,6 +324,7 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
   ScriptCheckCalibration out;
   double wrong_mean = std::numeric_limits<double>::infinity(), wrong_window = wrong_mean;
   for (const Gaps& g : gaps) {
+    if (!g.skipped.empty()) out.skipped.push_back(g.skipped);
     if (g.own) {
       ++out.utterances;
       out.own_window_max = std::max(out.own_window_max, g.own_check.worst_gap);

@@ -169,6 +169,9 @@ struct ScriptCheckCalibration {
   double own_mean_max = 0, own_window_max = 0;
   double wrong_mean_min = 0, wrong_window_min = 0;  // another utterance's labels; 0: none fitted
   double max_mean_gap = 0, max_window_gap = 0;      // the limits
+  // Utterances left out, each with why (audio the model cannot decode, labels the audio
+  // cannot hold): said, not dropped in silence (issue 33).
+  std::vector<std::string> skipped;
   nlohmann::json to_json() const;
 };
 ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
