@@ -49,6 +49,12 @@ std::optional<long> parse_long(std::string_view field) {
   return value;
 }
 
+bool has_control_character(std::string_view s) {
+  for (const char c : s)
+    if (is_control_character(c)) return true;
+  return false;
+}
+
 std::string format_exact(double value) {
   char buffer[64];
   const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);

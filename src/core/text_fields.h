@@ -21,6 +21,11 @@ std::string_view strip_bom(std::string_view text);
 std::optional<double> parse_double(std::string_view field);
 std::optional<long> parse_long(std::string_view field);
 
+// A byte below 0x20 or DEL: a newline, tab or escape, which ends a line of a generated script
+// or corrupts a terminal. Names that go into scripts and paths refuse them (issue 35).
+inline bool is_control_character(char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }
+bool has_control_character(std::string_view s);
+
 // The shortest decimal text that reads back as exactly `value`.
 std::string format_exact(double value);
 

@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <sstream>
 
-
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/text_fields.h"
 #include "scene/scene_file.h"
 #include "render/exr.h"
 
@@ -48,10 +48,9 @@ std::vector<FrameRange> chunk_frames(const std::vector<int>& frames, int chunk) 
 std::string to_string(const FrameRange& r) { return std::to_string(r.first) + "-" + std::to_string(r.last); }
 
 void check_script_text(const std::string& value, const std::string& what) {
-  for (const char c : value)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
-      throw Error("farm: " + what + " \"" + printable(value) +
-                  "\" holds a control character (a newline, tab or escape); a name that goes into a job script may not");
+  if (text::has_control_character(value))
+    throw Error("farm: " + what + " \"" + printable(value) +
+                "\" holds a control character (a newline, tab or escape); a name that goes into a job script may not");
   // Open Job Description reads {{ ... }} in any string as a template expression.
   if (value.find("{{") != std::string::npos)
     throw Error("farm: " + what + " \"" + value + "\" holds \"{{\", which Open Job Description reads as a template expression");
@@ -69,12 +68,11 @@ void check_slurm_name(const std::string& value, const std::string& what, bool li
 std::string printable(const std::string& value) {
   std::string out;
   for (const char c : value) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u != 0x7f) {
+    if (!text::is_control_character(c)) {
       out += c;
     } else {
       char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(c));
       out += hex;
     }
   }

@@ -8,6 +8,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/subprocess.h"
+#include "core/text_fields.h"
 
 namespace speechface::pipeline {
 namespace fs = std::filesystem;
@@ -16,7 +17,7 @@ std::string gnuplot_quote(const std::string& text) {
   std::string out = "'";
   for (const char c : text) {
     if (c == '\'') out += "''";
-    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) out += '?';
+    else if (text::is_control_character(c)) out += '?';
     else out += c;
   }
   return out + "'";

@@ -15,8 +15,8 @@
 namespace speechface::render {
 
 namespace {
-constexpr double kMargin = 0.06;
-constexpr long kMaxSheetHeight = 32768;  // PNG readers and viewers give up beyond  // of the head box's larger side, on every side
+constexpr double kMargin = 0.06;          // of the head box's larger side, on every side
+constexpr long kMaxSheetHeight = 32768;  // a side; PNG readers and viewers give up beyond
 
 // The frames' colour is stored as half floats: rounding to them first makes a rendered frame
 // and the same frame read back by a resumed job give the same 8-bit value.

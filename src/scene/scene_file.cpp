@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/file.h"
+#include "core/text_fields.h"
 #include "core/toml_place.h"
 #include "core/error.h"
 
@@ -76,9 +77,8 @@ class Fields {
   fs::path path(std::string_view key, const std::vector<std::string>& extensions = {}) {
     const std::string s = string(key, "");
     if (s.empty()) return {};
-    for (const char c : s)
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
-        fail(*node(key), key, "a file name may not hold control characters (newlines, tabs, escapes)");
+    if (text::has_control_character(s))
+      fail(*node(key), key, "a file name may not hold control characters (newlines, tabs, escapes)");
     fs::path p(s);
     if (!extensions.empty() && std::find(extensions.begin(), extensions.end(), p.extension().string()) == extensions.end()) {
       std::string list;
@@ -236,9 +236,8 @@ void check_frame_pattern(const std::string& pattern) {
   if (pattern.find('/') != std::string::npos || pattern.find('\\') != std::string::npos || pattern == "." ||
       pattern.find("..") != std::string::npos)
     throw Error("output pattern \"" + pattern + "\" must be a file name inside the output folder (no /, \\ or ..)");
-  for (const char c : pattern)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
-      throw Error("output pattern \"" + pattern + "\" holds a control character");
+  if (text::has_control_character(pattern))
+    throw Error("output pattern \"" + pattern + "\" holds a control character");
   if (pattern.size() < 5 || pattern.substr(pattern.size() - 4) != ".exr")
     throw Error("output pattern \"" + pattern + "\": frames are OpenEXR files, so the name must end in .exr");
   if (pattern.size() > 200) throw Error("output pattern: at most 200 characters, got " + std::to_string(pattern.size()));
@@ -299,8 +298,8 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
              std::to_string(scene.render.width) + "x" + std::to_string(scene.render.height) + " is more than the " +
              std::to_string(kMaxFramePixels) + " pixels (7680x4320) a frame may have");
     o.fps = f.number("fps", o.fps, 1.0, 1000.0);
-    o.first_frame = f.integer("first_frame", 0, 0, 10'000'000);
-    o.last_frame = f.integer("last_frame", -1, o.first_frame, 10'000'000);
+    o.first_frame = f.integer("first_frame", 0, 0, kMaxFrame);
+    o.last_frame = f.integer("last_frame", -1, o.first_frame, kMaxFrame);
     o.aovs = f.strings("aovs", o.aovs, {"beauty", "Z", "N", "albedo", "id", "cryptomatte", "motion"});
     o.compression = f.choice("compression", o.compression, {"none", "zip", "zips", "piz", "rle", "pxr24", "b44", "dwaa", "dwab"});
     o.channel_names = f.choice("channel_names", o.channel_names, {"speechface", "blender"});

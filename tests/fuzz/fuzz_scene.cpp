@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/text_fields.h"
 #include "fuzz_input.h"
 #include "scene/scene_file.h"
 
@@ -23,11 +24,7 @@ bool finite_within(glm::vec3 v, float lo, float hi) {
     if (!std::isfinite(v[i]) || v[i] < lo || v[i] > hi) return false;
   return true;
 }
-bool plain_name(const std::string& s) {
-  for (const char c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
-  return true;
-}
+bool plain_name(const std::string& s) { return !speechface::text::has_control_character(s); }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
