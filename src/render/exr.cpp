@@ -200,13 +200,12 @@ Image read_image(const std::filesystem::path& path) {
   return image;
 }
 
-bool frame_is_complete(const std::filesystem::path& path) {
+std::optional<Image> read_complete_frame(const std::filesystem::path& path) {
   try {
-    read_image(path);
-    return true;
+    return read_image(path);
   } catch (const Error&) {
     OIIO::geterror();  // clear what OpenImageIO kept of it
-    return false;
+    return std::nullopt;
   }
 }
 

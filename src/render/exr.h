@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,9 +47,11 @@ inline constexpr int kMaxImageSide = 65536;
 inline constexpr long kMaxImageValues = 1L << 30;  // width x height x channels (4 GiB of floats)
 void check_image_size(const std::filesystem::path& path, int width, int height, int channels);
 
-// True when `path` is a regular file that reads back whole as an image: what --resume keeps
-// and `farm status` counts as present. A truncated file, an empty one or a folder is not.
-bool frame_is_complete(const std::filesystem::path& path);
+// The image when `path` is a regular file that reads back whole, else nothing: what --resume
+// keeps (and shows in the preview) and `farm status` counts as present. A truncated file, an
+// empty one or a folder is not.
+std::optional<Image> read_complete_frame(const std::filesystem::path& path);
+inline bool frame_is_complete(const std::filesystem::path& path) { return read_complete_frame(path).has_value(); }
 
 // "OpenImageIO 2.4.7" etc., for `speechface doctor`.
 std::string openimageio_version();

@@ -170,15 +170,15 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     const fs::path path = folder / scene::frame_file_name(scene.output.pattern, frame);
     // Resume keeps a frame only if it reads back whole; a damaged one is rendered again
     // (the atomic write replaces it), and a folder in its place is an error there.
-    const bool keep = options.resume && fs::exists(path) && frame_is_complete(path);
-    if (options.resume && fs::exists(path) && !keep && !options.quiet)
-      std::fprintf(stderr, "render: %s does not read back whole; rendering it again\n", path.c_str());
-    if (keep) {
-      if (preview || sheet) {
-        const Image resumed = read_image(path);
-        if (preview) preview->add(resumed);
-        if (sheet) sheet->add(resumed);
-      }
+    std::optional<Image> resumed;
+    if (options.resume && fs::exists(path)) {
+      resumed = read_complete_frame(path);  // read once: the check and the preview's pixels
+      if (!resumed && !options.quiet)
+        std::fprintf(stderr, "render: %s does not read back whole; rendering it again\n", path.c_str());
+    }
+    if (resumed) {
+      if (preview) preview->add(*resumed);
+      if (sheet) sheet->add(*resumed);
       ++result.skipped;
       progress.advance(1, "skipped " + path.filename().string());
       continue;
