@@ -54,17 +54,16 @@ void animate(const AnimateArgs& a) {
   options.fps = a.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
   options.posterior_scale = a.posterior_scale;
-  options.recognizer = a.recognizer.empty() ? pipeline::default_recognizer(a.language) : pipeline::parse_recognizer(a.recognizer);
-  if (options.recognizer == pipeline::Recognizer::words && a.language != "en")
-    throw Error("--recognizer words: PocketSphinx's model is English; use --recognizer phones for --lang " + a.language);
+  options.recognizer = pipeline::choose_recognizer(a.recognizer, a.language);
   options.eyes = a.eyes;
   options.brows.enabled = a.brows;
   options.brows.seed = a.eyes.seed;
   options.script_check.refuse = !a.trust_script;
   if (a.text_given || !a.text_file.empty()) {
-    options.script_phones = script_phones(a.text, a.text_file, a.language, a.word_pauses, a.wav);
+    const std::string script = script_text(a.text, a.text_file);
+    options.script_phones = script_phones(script, a.text_file, a.language, a.word_pauses, a.wav);
     // English scripts are also checked word by word against PocketSphinx (pipeline/script.h).
-    if (a.language == "en") options.script_words = pipeline::script_words(script_text(a.text, a.text_file));
+    if (a.language == "en") options.script_words = pipeline::script_words(script);
   }
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
   warn_if_the_script_was_trusted(a.out, result);
@@ -86,9 +85,8 @@ std::string script_text(const std::string& text, const fs::path& text_file) {
   return text_file.empty() ? text : read_file(text_file, "the script", kMaxScriptFileBytes);
 }
 
-std::vector<std::string> script_phones(const std::string& text, const fs::path& text_file, const std::string& language,
+std::vector<std::string> script_phones(const std::string& script, const fs::path& text_file, const std::string& language,
                                        bool word_pauses, const fs::path& wav) {
-  const std::string script = script_text(text, text_file);
   try {
     if (script.find_first_not_of(" \t\r\n") == std::string::npos)
       throw Error("the script is empty: give what is said, or leave it out to recognise the speech");
@@ -130,7 +128,7 @@ bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse
   options.fps = scene.output.fps;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt.empty() ? pipeline::kDefaultAdaptation : a.adapt);
   options.posterior_scale = a.posterior_scale.value_or(pipeline::kDefaultPosteriorScale);
-  options.recognizer = a.recognizer.empty() ? pipeline::default_recognizer(a.language) : pipeline::parse_recognizer(a.recognizer);
+  options.recognizer = pipeline::choose_recognizer(a.recognizer, a.language);
   options.eyes.enabled = a.eyes;
   options.eyes.seed = a.seed;
   options.brows.enabled = a.brows;

@@ -28,10 +28,11 @@ bool animate_scene_audio(scene::Scene& scene, const std::filesystem::path& folde
 // --text / --text-file (or a scene's text / text_file): the script's text, "" when none.
 std::string script_text(const std::string& text, const std::filesystem::path& text_file);
 
-// The script's phones (pipeline::phones_of_text) for `animate --text` and `hmm align --text`
-// of the recording `wav`; an empty or unpronounceable text, or one longer than the recording
-// can say (pipeline::check_script_length), is an Error naming --text or the text file.
-std::vector<std::string> script_phones(const std::string& text, const std::filesystem::path& text_file,
+// The phones (pipeline::phones_of_text) of `script` (script_text's) for `animate --text` and
+// `hmm align --text` of the recording `wav`; an empty or unpronounceable text, or one longer
+// than the recording can say (pipeline::check_script_length), is an Error naming --text or
+// `text_file` (empty: the script came from --text).
+std::vector<std::string> script_phones(const std::string& script, const std::filesystem::path& text_file,
                                        const std::string& language, bool word_pauses, const std::filesystem::path& wav);
 
 }  // namespace speechface::app

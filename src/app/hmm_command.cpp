@@ -176,7 +176,8 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   if (!o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
   if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = o.wavs.front();
-  const std::vector<std::string> phones = script_phones(o.text, o.text_file, o.language, o.word_pauses, wav);
+  const std::string script = script_text(o.text, o.text_file);
+  const std::vector<std::string> phones = script_phones(script, o.text_file, o.language, o.word_pauses, wav);
   const std::vector<float> samples = audio::read_speech(wav);
   const audio::RecordingFeatures speech{audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate};
   pipeline::ScriptAlignment aligned;
@@ -184,14 +185,10 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
     pipeline::ScriptCheckOptions check;
     check.refuse = !o.trust_script;
     // As animate --text: English scripts are checked word by word too.
-    std::optional<pipeline::WordCheck> words;
-    if (o.language == "en") {
-      words = pipeline::check_script_words(pipeline::script_words(script_text(o.text, o.text_file)),
-                                           words::WordRecognizer().recognize(samples));
-      if (words->decides) check.refuse = false;
-    }
-    aligned = pipeline::align_script(model, speech.features, phones, check);
-    if (words && words->decides) pipeline::judge_by_words(*words, !o.trust_script, aligned.check);
+    aligned = o.language == "en"
+                  ? pipeline::align_script_with_words(model, speech.features, phones, pipeline::script_words(script),
+                                                      words::WordRecognizer().recognize(samples), check)
+                  : pipeline::align_script(model, speech.features, phones, check);
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }

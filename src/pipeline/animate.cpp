@@ -31,6 +31,13 @@ Recognizer default_recognizer(const std::string& language) {
   return language == "en" ? Recognizer::words : Recognizer::phones;
 }
 
+Recognizer choose_recognizer(const std::string& name, const std::string& language) {
+  const Recognizer r = name.empty() ? default_recognizer(language) : parse_recognizer(name);
+  if (r == Recognizer::words && language != "en")
+    throw Error("--recognizer words: PocketSphinx's model is English; use --recognizer phones for --lang " + language);
+  return r;
+}
+
 namespace {
 // As a script's: the silence at both ends, an optional short pause between words. Empty,
 // with a message, when the model has no HMM for one of their phones (a model trained on
@@ -60,6 +67,11 @@ face::Method resolve_method(const face::FaceModelFile& model, const std::string&
 }
 
 namespace {
+// What PocketSphinx hears in `samples`, or the words the caller heard already.
+std::vector<words::RecognizedWord> hear_words(const AnimateOptions& options, std::span<const float> samples) {
+  return options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
+}
+
 // The words' phones aligned as a script's (adapted, checked against free recognition). False,
 // with a message, when the check finds the audio does not follow words PocketSphinx is unsure of:
 // the caller then falls back to the phone loop.
@@ -112,22 +124,24 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         // `--adapt off` turns the script path's speaker adaptation off too.
         ScriptCheckOptions check = options.script_check;
         check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
+        ScriptAlignment aligned;
         if (!options.script_words.empty() && (!samples.empty() || options.heard_words)) {
-          result.words = options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
-          result.word_check = check_script_words(options.script_words, result.words);
-          if (result.word_check->decides) check.refuse = false;  // decided below, with the words
+          result.words = hear_words(options, samples);
+          WordCheck words;
+          aligned = align_script_with_words(model.phones, features, *options.script_phones, options.script_words,
+                                            result.words, check, &words);
+          result.word_check = words;
+        } else {
+          aligned = align_script(model.phones, features, *options.script_phones, check);
         }
-        const ScriptAlignment aligned = align_script(model.phones, features, *options.script_phones, check);
         result.script_check = aligned.check;
-        if (result.word_check && result.word_check->decides)
-          judge_by_words(*result.word_check, options.script_check.refuse, result.script_check);
         if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
         path = to_state_path(set, aligned.path.frames);
         result.source = "script";
       } else {
         bool heard = false;
         if (options.recognizer == Recognizer::words && (!samples.empty() || options.heard_words)) {
-          result.words = options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
+          result.words = hear_words(options, samples);
           // No word at all (silence, a breath, noise): the closed mouth below, not invented
           // speech; misrecognised words the audio does not follow: the phone loop.
           // Even words PocketSphinx is unsure of beat the phone loop on real voices (their

@@ -38,6 +38,9 @@ Recognizer parse_recognizer(const std::string& name);  // "words" | "phones"; th
 const char* to_string(Recognizer r);
 // Words for English, the phone loop for every other language (PocketSphinx's model is en-us).
 Recognizer default_recognizer(const std::string& language);
+// `name` ("words" | "phones"; empty: default_recognizer) for `language`; words for another
+// language than English is an Error.
+Recognizer choose_recognizer(const std::string& name, const std::string& language);
 
 struct AnimateOptions {
   std::string method;  // a face::Method name; empty: the model's selected method (resolve_method)

@@ -365,4 +365,17 @@ ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf
   return align_after(model, speaker_pass(model, features, options), features, std::move(script), options);
 }
 
+ScriptAlignment align_script_with_words(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
+                                        std::vector<std::string> script, const std::vector<std::string>& script_words,
+                                        const std::vector<words::RecognizedWord>& heard,
+                                        const ScriptCheckOptions& options, WordCheck* word_check) {
+  const WordCheck words = check_script_words(script_words, heard);
+  if (word_check) *word_check = words;
+  ScriptCheckOptions frames = options;
+  if (words.decides) frames.refuse = false;  // the words decide below
+  ScriptAlignment aligned = align_script(model, features, std::move(script), frames);
+  if (words.decides) judge_by_words(words, options.refuse, aligned.check);
+  return aligned;
+}
+
 }  // namespace speechface::pipeline

@@ -184,4 +184,14 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                              std::vector<std::string> script, const ScriptCheckOptions& options = {});
 
+// align_script and the word check together, for an English script: `script_words` are its
+// words (script_words of the text), `heard` what PocketSphinx heard in the same recording.
+// Where the words decide (WordCheck::decides) they judge (judge_by_words, which throws with
+// options.refuse); else the frame check alone, as align_script. *word_check gets the words'
+// verdict when given.
+ScriptAlignment align_script_with_words(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
+                                        std::vector<std::string> script, const std::vector<std::string>& script_words,
+                                        const std::vector<words::RecognizedWord>& heard,
+                                        const ScriptCheckOptions& options = {}, WordCheck* word_check = nullptr);
+
 }  // namespace speechface::pipeline
