@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <cmath>
 #include <cstdlib>
@@ -43,8 +44,12 @@ std::mutex& lifecycle_lock() {
 // One decoder: one owner of the ps_decoder_t and its configuration.
 class Decoder {
  public:
-  explicit Decoder(const fs::path& model) {
-    const std::lock_guard<std::mutex> lock(lifecycle_lock());
+  // `shared`: false only in the probe's child process, which is single-threaded and may be
+  // ended by sphinxbase's exit() inside ps_init, whose exit handlers free the parent's
+  // decoders: holding the lock then would deadlock the child.
+  explicit Decoder(const fs::path& model, bool shared = true) : shared_(shared) {
+    std::unique_lock<std::mutex> lock(lifecycle_lock(), std::defer_lock);
+    if (shared_) lock.lock();
     // The library logs every setting to stderr unless told otherwise; our errors say enough.
     static std::once_flag quiet;
     std::call_once(quiet, [] { err_set_logfp(nullptr); });
@@ -64,7 +69,8 @@ class Decoder {
     }
   }
   ~Decoder() {
-    const std::lock_guard<std::mutex> lock(lifecycle_lock());
+    std::unique_lock<std::mutex> lock(lifecycle_lock(), std::defer_lock);
+    if (shared_) lock.lock();
     ps_free(decoder_);
     cmd_ln_free_r(config_);
   }
@@ -106,8 +112,34 @@ class Decoder {
   }
 
  private:
+  bool shared_ = true;
   cmd_ln_t* config_ = nullptr;
   ps_decoder_t* decoder_ = nullptr;
+};
+
+// Decoders are made as workers need them (loading one takes ~0.5 s) and handed back, so
+// there are never more than the threads that ran at once. One pool per recording: a decoder
+// carries state from one utterance to the next (its cepstral mean), so kept across
+// recordings it would make one recording's words depend on the one before.
+struct DecoderPool {
+  std::mutex lock;
+  std::vector<std::unique_ptr<Decoder>> idle;
+
+  std::unique_ptr<Decoder> take(const fs::path& model) {
+    {
+      const std::lock_guard<std::mutex> guard(lock);
+      if (!idle.empty()) {
+        std::unique_ptr<Decoder> d = std::move(idle.back());
+        idle.pop_back();
+        return d;
+      }
+    }
+    return std::make_unique<Decoder>(model);
+  }
+  void give_back(std::unique_ptr<Decoder> d) {
+    const std::lock_guard<std::mutex> guard(lock);
+    idle.push_back(std::move(d));
+  }
 };
 
 }  // namespace
@@ -210,11 +242,12 @@ WordRecognizer::WordRecognizer(WordRecognizerOptions options) : options_(std::mo
   // PocketSphinx ends the process (exit(1) inside sphinxbase's E_FATAL) on a model file it
   // cannot read, so a first decoder is made in a child process: a damaged model is then an
   // error naming it here, not the end of the program in a worker thread later.
+  std::fflush(nullptr);  // the child may exit() through stdio: nothing buffered to write twice
   const pid_t child = ::fork();
   if (child < 0) throw Error(std::string("cannot check the PocketSphinx model: fork: ") + std::strerror(errno));
   if (child == 0) {
     try {
-      Decoder probe(model);
+      Decoder probe(model, false);
     } catch (...) {
       ::_exit(2);
     }
@@ -233,26 +266,14 @@ WordRecognizer::~WordRecognizer() = default;
 std::vector<RecognizedWord> WordRecognizer::recognize(std::span<const float> samples) const {
   const std::vector<Chunk> chunks = speech_chunks(samples, options_);
   std::vector<std::vector<RecognizedWord>> found(chunks.size());
-  // Decoders are made as workers need them (loading one takes ~0.5 s) and handed back to a
-  // pool, so there are never more than the threads running at once.
-  std::mutex pool_lock;
-  std::vector<std::unique_ptr<Decoder>> pool;
+  DecoderPool pool;
   parallel_for(chunks.size(), options_.threads, [&](std::size_t c) {
-    std::unique_ptr<Decoder> decoder;
-    {
-      const std::lock_guard<std::mutex> lock(pool_lock);
-      if (!pool.empty()) {
-        decoder = std::move(pool.back());
-        pool.pop_back();
-      }
-    }
-    if (!decoder) decoder = std::make_unique<Decoder>(options_.model_dir);
+    std::unique_ptr<Decoder> decoder = pool.take(options_.model_dir);
     const Chunk& k = chunks[c];
     found[c] = decoder->decode(samples.subspan(k.first, k.last - k.first),
                                static_cast<double>(k.first) / (kFrameSamples / kFrameSeconds), dictionary_,
                                options_.min_word_posterior);
-    const std::lock_guard<std::mutex> lock(pool_lock);
-    pool.push_back(std::move(decoder));
+    pool.give_back(std::move(decoder));
   });
   std::vector<RecognizedWord> words;
   for (auto& f : found) words.insert(words.end(), std::make_move_iterator(f.begin()), std::make_move_iterator(f.end()));
