@@ -55,6 +55,8 @@ speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan 
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(render DEPS speechface_vk speechface_scene speechface_head sf::openimageio Imath::Imath glm::glm
                   nlohmann_json::nlohmann_json PkgConfig::MURMURHASH TEST_LABEL gpu)
+# ARKit / Oculus weights from the method's face on the default head, and their file formats.
+speechface_module(arkit  DEPS speechface_rig speechface_scene Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(export DEPS speechface_head speechface_scene TinyGLTF::TinyGLTF TEST_LABEL unit)
 # The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
 # speech and face modules and scene/, below app/.
@@ -80,8 +82,8 @@ add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_com
   src/app/hmm_score_command.cpp src/app/hmm_command.cpp
   src/app/model_command.cpp src/app/head_command.cpp src/app/rig_command.cpp
   src/app/face_command.cpp src/app/animate_command.cpp
-  src/app/export_command.cpp src/app/farm_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_farm speechface_pipeline speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
+  src/app/export_command.cpp src/app/farm_command.cpp src/app/arkit_command.cpp)
+target_link_libraries(speechface PRIVATE speechface_farm speechface_pipeline speechface_arkit speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)

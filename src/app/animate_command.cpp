@@ -26,7 +26,8 @@ struct AnimateArgs {
   fs::path wav, model, out;
   std::string method;  // empty: the model's cross-validated choice
   double fps = 25;
-  std::string format;  // json | csv; empty: from the extension of --out (json otherwise)
+  std::string format;  // json | csv | arkit-csv | arkit-json; empty: from the extension of --out (json otherwise)
+  fs::path head = "assets/head";  // the ARKit formats' head (its rig, arkit.json, binding)
   std::string text;
   fs::path text_file;
   std::string language = "en";
@@ -67,7 +68,10 @@ void animate(const AnimateArgs& a) {
   }
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
   warn_if_the_script_was_trusted(a.out, result);
-  pipeline::write_animation(a.out, result, a.format);
+  if (a.format.rfind("arkit-", 0) == 0)
+    write_arkit_track(a.out, a.format, result.animation, a.head);
+  else
+    pipeline::write_animation(a.out, result, a.format);
   const auto& c = result.synthesis.level_counts;
   std::printf("%s: %zu frames at %g fps (%.2f s), method %s, %s; 100 Hz lookups: %d psv, %d sv, %d v, %d fallback\n",
               a.out.c_str(), result.animation.frames.size(), a.fps, result.duration_s, face::to_string(result.method),
@@ -148,8 +152,12 @@ void add_animate_command(CLI::App& root) {
                   "Synthesis method (default: the one the model chose by cross-validation):\n" + face::method_help())
       ->check(CLI::IsMember(face::method_names()));
   cmd->add_option("--fps", a->fps, "Output frame rate")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
-  cmd->add_option("--format", a->format, "json or csv (default: from --out's extension)")
-      ->check(CLI::IsMember({"json", "csv"}));
+  cmd->add_option("--format", a->format,
+                  "json or csv (ANIM, default: from --out's extension); arkit-csv (Live Link Face's CSV) or arkit-json: "
+                  "ARKit's 52 weights solved on --head (docs/retarget.md)")
+      ->check(CLI::IsMember({"json", "csv", "arkit-csv", "arkit-json"}));
+  cmd->add_option("--head", a->head, "With --format arkit-*: the head whose ARKit shapes are solved (its rig, arkit.json)")
+      ->capture_default_str();
   cmd->add_option("--recognizer", a->recognizer,
                   "Without a script: words (PocketSphinx's English words, their phones aligned with the model; the "
                   "default for --lang en) or phones (the model's phone loop, the paper's method; the default otherwise)")

@@ -3,6 +3,11 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
+#include <string>
+
+#include "scene/animation.h"
+
 namespace speechface::app {
 
 void add_doctor_command(CLI::App& root);
@@ -20,6 +25,11 @@ void add_hmm_commands(CLI::App& hmm);
 void add_face_command(CLI::App& root);
 // `animate WAV --model MODEL --out ANIM` (src/app/animate_command.cpp).
 void add_animate_command(CLI::App& root);
+// `arkit ANIM --out TRACK` (src/app/arkit_command.cpp), and the writer `animate --format
+// arkit-csv|arkit-json` shares: solves `anim` on HEAD's ARKit shapes, writes OUT atomically.
+void add_arkit_command(CLI::App& root);
+void write_arkit_track(const std::filesystem::path& out, std::string format, const scene::Animation& anim,
+                       const std::filesystem::path& head_folder);
 // `export gltf` (src/app/export_command.cpp).
 void add_export_command(CLI::App& root);
 // `farm slurm` and `farm status` (src/app/farm_command.cpp).

@@ -5,7 +5,9 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "rig/head_generator.h"
 #include "rig/makehuman_head.h"
 
@@ -19,6 +21,7 @@ void add_head_command(CLI::App& root) {
     std::string style = "makehuman";
     std::filesystem::path source = "../shared/data/makehuman";
     std::filesystem::path binding = "assets/makehuman/binding.toml";
+    std::filesystem::path arkit = "../shared/data/arkit/hm08-targets";
     int meridians = rig::HeadOptions{}.meridians;
   };
   auto opts = std::make_shared<Options>();
@@ -30,6 +33,8 @@ void add_head_command(CLI::App& root) {
       ->capture_default_str();
   make->add_option("--source", opts->source, "makehuman: the MakeHuman data folder (base.obj)")->capture_default_str();
   make->add_option("--binding", opts->binding, "makehuman: marker binding of base.obj")->capture_default_str();
+  make->add_option("--arkit", opts->arkit, "makehuman: ARKit / Oculus .target files on base.obj (\"\": none)")
+      ->capture_default_str();
   make->add_option("--meridians", opts->meridians, "procedural: vertices around each ring about the mouth (multiple of 4)")
       ->check(CLI::Range(16, 512))
       ->capture_default_str();
@@ -43,8 +48,13 @@ void add_head_command(CLI::App& root) {
     } else {
       if (!std::filesystem::is_directory(opts->source))
         throw Error(opts->source.string() + ": not a folder (--source: MakeHuman's data, ../shared/data/makehuman)");
-      made = rig::import_makehuman_head(opts->source, opts->binding);
+      made = rig::import_makehuman_head(opts->source, opts->binding, opts->arkit);
       rig::write_makehuman_head(made, opts->binding, opts->out);
+      if (!made.arkit_shapes.empty()) {
+        // The targets' MIT licence travels with the shapes made from them.
+        const std::filesystem::path licence = opts->arkit / "LICENSE";
+        write_file_atomic(opts->out / "arkit-LICENSE", read_file(licence, "the ARKit targets' licence"));
+      }
     }
     std::printf("%s: %d vertices, %d faces, %zu groups\n%s: %zu markers\n", (opts->out / "head.obj").c_str(),
                 made.mesh.vertex_count(), made.mesh.face_count(), made.mesh.groups.size(),

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   speechface::app::add_face_command(root);
   speechface::app::add_animate_command(root);
   speechface::app::add_export_command(root);
+  speechface::app::add_arkit_command(root);
   speechface::app::add_farm_command(root);
   try {
     root.parse(argc, argv);

@@ -225,9 +225,22 @@ std::vector<Shape> read_shapes(const std::filesystem::path& path, int vertex_cou
 }
 
 void write_shapes(const std::filesystem::path& path, const std::vector<Shape>& shapes) {
-  json j = {{"format", kShapesFormat}, {"version", 1}, {"shapes", json::array()}};
-  for (const Shape& s : shapes) j["shapes"].push_back(shape_json(s));
-  write_file_atomic(path, j.dump(1) + "\n");
+  // One line per shape, each delta in its shortest form that reads back as the same float:
+  // the ARKit set (arkit.json) has 80,000 deltas, and a float widened to double prints as
+  // "0.10000000149011612", tripling the file with digits the float does not hold.
+  auto rounded = [](float x) {
+    const double short_form = std::round(static_cast<double>(x) * 1e4) / 1e4;
+    return static_cast<float>(short_form) == x ? short_form : static_cast<double>(x);
+  };
+  std::string text = std::string("{\"format\": \"") + kShapesFormat + "\", \"version\": 1, \"shapes\": [\n";
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    const Shape& s = shapes[i];
+    json d = json::array();
+    for (const Eigen::Vector3f& v : s.deltas) d.push_back(json::array({rounded(v.x()), rounded(v.y()), rounded(v.z())}));
+    const json line = {{"name", s.name}, {"vertices", s.vertices}, {"deltas", d}};
+    text += line.dump() + (i + 1 < shapes.size() ? ",\n" : "\n");
+  }
+  write_file_atomic(path, text + "]}\n");
 }
 
 }  // namespace speechface::head

@@ -32,6 +32,9 @@ struct GeneratedHead {
   // Named shapes on the mesh's vertices (the MakeHuman head's eyelids closing), written to
   // shapes.json beside head.obj; `rig build` carries them into the rig.
   std::vector<head::Shape> shapes;
+  // ARKit's 52 blendshapes then Oculus' 15 visemes on the mesh's vertices (arkit.json; not in
+  // the rig: `speechface arkit` solves their weights from the method's face).
+  std::vector<head::Shape> arkit_shapes;
 };
 
 // Deterministic: the same options give the same mesh, bit for bit, on one build.

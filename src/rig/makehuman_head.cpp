@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/shape_names.h"
 #include "rig/binding.h"
 
 namespace speechface::rig {
@@ -85,7 +86,8 @@ const std::pair<const char*, const char*> kShapeTargets[] = {{"eye-left-closure.
 
 // A MakeHuman target as a shape on the head region's vertices (original_vertex: region ->
 // base.obj), in mm.
-head::Shape read_target(const fs::path& file, const std::string& name, const std::vector<int>& original_vertex) {
+head::Shape read_target(const fs::path& file, const std::string& name, const std::vector<int>& original_vertex,
+                        bool may_be_empty = false) {
   std::map<int, int> region_vertex;
   for (size_t v = 0; v < original_vertex.size(); ++v)
     if (original_vertex[v] >= 0) region_vertex[original_vertex[v]] = static_cast<int>(v);
@@ -97,7 +99,7 @@ head::Shape read_target(const fs::path& file, const std::string& name, const std
     shape.vertices.push_back(it->second);
     shape.deltas.push_back(delta);
   }
-  if (shape.vertices.empty()) fail_in_file(file, "moves no vertex of the head region");
+  if (shape.vertices.empty() && !may_be_empty) fail_in_file(file, "moves no vertex of the head region");
   return shape;
 }
 
@@ -241,6 +243,17 @@ void replace_helper_teeth(GeneratedHead& head, const fs::path& teeth_obj) {
       v = renumbered[static_cast<size_t>(v)];
       if (v < 0) throw Error("the MakeHuman head: shape " + shape.name + " moves a helper tooth");
     }
+  // The ARKit shapes move the helper teeth too (jawOpen carries the lower ones): those
+  // vertices go with the helper; the modelled lower teeth follow the rig's jaw instead.
+  for (head::Shape& shape : head.arkit_shapes) {
+    head::Shape kept{shape.name, {}, {}};
+    for (size_t k = 0; k < shape.vertices.size(); ++k)
+      if (const int v = renumbered[static_cast<size_t>(shape.vertices[k])]; v >= 0) {
+        kept.vertices.push_back(v);
+        kept.deltas.push_back(shape.deltas[k]);
+      }
+    shape = std::move(kept);
+  }
   mesh = std::move(without.mesh);
   add_modelled_teeth(mesh, teeth_obj, Eigen::Vector3f(0.0f, -kIncisorDisplayMm, lining_back - kLipClearanceMm));
 }
@@ -279,7 +292,8 @@ head::Extracted makehuman_head_region(const fs::path& makehuman_dir, float neck_
   return head;
 }
 
-GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::path& binding) {
+GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::path& binding,
+                                    const fs::path& arkit_targets) {
   head::Extracted region = makehuman_head_region(makehuman_dir, kDefaultHeadNeckCutDm);
   // The binding is of base.obj in its own units and groups: resolve it on the region in dm.
   head::Mesh in_dm = region.mesh;
@@ -302,6 +316,14 @@ GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::pat
   GeneratedHead head;
   for (const auto& [file, name] : kShapeTargets)
     head.shapes.push_back(read_target(makehuman_dir / "targets" / file, name, region.original_vertex));
+  if (!arkit_targets.empty()) {
+    // ARKit's 52, then Oculus' 15 (core/shape_names.h order); viseme_sil is empty.
+    if (!fs::is_directory(arkit_targets)) throw Error(arkit_targets.string() + ": not a folder (the hm08 ARKit targets)");
+    for (const auto* set : {&arkit_shape_names(), &oculus_viseme_names()})
+      for (const std::string& name : *set)
+        head.arkit_shapes.push_back(
+            read_target(arkit_targets / (name + ".target"), name, region.original_vertex, /*may_be_empty=*/true));
+  }
   head.mesh = std::move(region.mesh);
   for (Eigen::Vector3f& p : head.mesh.positions) p -= origin;
   mark_mouth_interior(head.mesh);
@@ -339,6 +361,15 @@ void write_makehuman_head(const GeneratedHead& head, const fs::path& binding,
       << "(written by tools/makehuman_binding.py from the same mesh) moved with it. Both are made by\n"
       << "`tools/make-default-head` (`speechface head make --source DIR`), `rig/` by `speechface rig\n"
       << "build` from them and assets/model. CC0 needs no attribution; this file says where it came from.\n";
+  if (!head.arkit_shapes.empty()) {
+    head::write_shapes(folder / "arkit.json", head.arkit_shapes);
+    provenance
+        << "\n`arkit.json` holds Apple ARKit's 52 blendshapes and Oculus' 15 visemes on the same vertices,\n"
+        << "in mm: the TalkingHead project's MakeHuman targets for hm08 (`../shared/data/arkit/hm08-targets`,\n"
+        << "MIT licence, (c) 2023-2024 Mika Suominen; the licence is `arkit-LICENSE` beside this file),\n"
+        << "less the helper teeth the modelled ones replace. `speechface arkit` solves these shapes'\n"
+        << "weights from the method's face (docs/retarget.md).\n";
+  }
   write_file_atomic(folder / "PROVENANCE.md", provenance.str());
 }
 

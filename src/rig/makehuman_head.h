@@ -31,10 +31,13 @@ constexpr float kDefaultHeadNeckCutDm = 5.8f;
 // The head region moved so the origin is the middle of the closed mouth line (as the
 // procedural head's), with the markers of `binding` (a binding of base.obj in its own
 // units, e.g. assets/makehuman/binding.toml) moved with it and snapped onto the skin.
+// `arkit_targets`: a folder of ARKit / Oculus .target files on base.obj (../shared/data/arkit/
+// hm08-targets), read into GeneratedHead::arkit_shapes; empty: none.
 GeneratedHead import_makehuman_head(const std::filesystem::path& makehuman_dir,
-                                    const std::filesystem::path& binding);
+                                    const std::filesystem::path& binding,
+                                    const std::filesystem::path& arkit_targets = {});
 
-// head.obj + binding.toml + PROVENANCE.md into `folder`.
+// head.obj + binding.toml + PROVENANCE.md (+ arkit.json when the head has ARKit shapes) into `folder`.
 void write_makehuman_head(const GeneratedHead& head,
                           const std::filesystem::path& binding, const std::filesystem::path& folder);
 

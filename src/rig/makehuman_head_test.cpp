@@ -27,8 +27,8 @@ TEST(MakeHumanHead, CommittedAssetsAreUpToDate) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
   testing::TempDir dir;
   const fs::path binding = kSource / "assets/makehuman/binding.toml";
-  write_makehuman_head(import_makehuman_head(data / "makehuman", binding), binding, dir.path());
-  for (const char* file : {"head.obj", "binding.toml", "shapes.json", "PROVENANCE.md"})
+  write_makehuman_head(import_makehuman_head(data / "makehuman", binding, data / "arkit/hm08-targets"), binding, dir.path());
+  for (const char* file : {"head.obj", "binding.toml", "shapes.json", "arkit.json", "PROVENANCE.md"})
     EXPECT_TRUE(read_bytes(kSource / "assets/head" / file) == read_bytes(dir.path() / file))
         << "assets/head/" << file << " differs from what head make writes: run tools/make-default-head";
 }

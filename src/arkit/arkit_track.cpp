@@ -1,0 +1,137 @@
+#include "arkit/arkit_track.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/file.h"
+#include "core/shape_names.h"
+
+namespace speechface::arkit {
+namespace {
+using nlohmann::json;
+constexpr const char* kFormat = "speechface-arkit";
+
+std::string capitalised(std::string s) {
+  if (!s.empty()) s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
+  return s;
+}
+
+// SMPTE-style HH:MM:SS:FF and Live Link Face's sub-frame part (.mmm, 0 here: every row is
+// on a frame).
+std::string timecode(size_t frame, double fps) {
+  const long per_second = std::max(1L, std::lround(fps));
+  const long seconds = static_cast<long>(static_cast<double>(frame) / fps);
+  const long ff = static_cast<long>(frame) - std::lround(static_cast<double>(seconds) * fps);
+  char text[96];
+  std::snprintf(text, sizeof text, "%02ld:%02ld:%02ld:%02ld.000", seconds / 3600, seconds / 60 % 60, seconds % 60,
+                std::clamp(ff, 0L, per_second - 1));
+  return text;
+}
+
+}  // namespace
+
+const std::vector<std::string>& live_link_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = {"Timecode", "BlendShapeCount"};
+    for (const std::string& n : arkit_shape_names()) c.push_back(capitalised(n));
+    for (const char* r : {"HeadYaw", "HeadPitch", "HeadRoll", "LeftEyeYaw", "LeftEyePitch", "LeftEyeRoll", "RightEyeYaw",
+                          "RightEyePitch", "RightEyeRoll"})
+      c.push_back(r);
+    return c;
+  }();
+  return columns;
+}
+
+std::string live_link_csv(const ArkitTrack& track) {
+  std::string out;
+  for (size_t i = 0; i < live_link_columns().size(); ++i) out += (i ? "," : "") + live_link_columns()[i];
+  out += "\n";
+  const size_t count = live_link_columns().size() - 2;  // 61: the shapes and the rotations
+  char number[32];
+  for (size_t t = 0; t < track.frames.size(); ++t) {
+    const ArkitFrame& f = track.frames[t];
+    out += timecode(t, track.fps) + "," + std::to_string(count);
+    auto put = [&](float v) {
+      std::snprintf(number, sizeof number, ",%.6g", static_cast<double>(v));
+      out += number;
+    };
+    for (float w : f.arkit) put(w);
+    for (float v : {0.0f, 0.0f, 0.0f, f.left_eye_yaw, f.left_eye_pitch, 0.0f, f.right_eye_yaw, f.right_eye_pitch, 0.0f}) put(v);
+    out += "\n";
+  }
+  return out;
+}
+
+void write_live_link_csv(const std::filesystem::path& path, const ArkitTrack& track) {
+  write_file_atomic(path, live_link_csv(track));
+}
+
+void write_arkit_json(const std::filesystem::path& path, const ArkitTrack& track) {
+  auto priors = [](const SolvePriors& p) {
+    return json{{"l2", p.l2}, {"l1", p.l1}, {"symmetry", p.symmetry}, {"temporal", p.temporal}};
+  };
+  json j = {{"format", kFormat},
+            {"version", 1},
+            {"fps", track.fps},
+            {"arkit_names", arkit_shape_names()},
+            {"viseme_names", oculus_viseme_names()},
+            {"priors", {{"arkit", priors(track.priors)}, {"visemes", priors(track.viseme_priors)},
+                        {"chosen_by", "5-fold cross-validation over the fit points on faces of the model's range; "
+                                      "temporal: leaving every other frame out"},
+                        {"held_out_rms_mm", track.prior_held_out_rms_mm},
+                        {"unregularised_held_out_rms_mm", track.unregularised_held_out_rms_mm}}},
+            {"frames", json::array()}};
+  for (const ArkitFrame& f : track.frames)
+    j["frames"].push_back({{"arkit", f.arkit},
+                           {"visemes", f.visemes},
+                           {"eyes", {{"left_yaw", f.left_eye_yaw}, {"left_pitch", f.left_eye_pitch},
+                                     {"right_yaw", f.right_eye_yaw}, {"right_pitch", f.right_eye_pitch}}},
+                           {"marker_residual_mm", f.marker_residual_mm},
+                           {"lip_residual_mm", f.lip_residual_mm}});
+  write_file_atomic(path, j.dump(1) + "\n");
+}
+
+ArkitTrack read_arkit_json(const std::filesystem::path& path) {
+  json j;
+  try {
+    j = json::parse(read_file(path, "the ARKit track", kMaxAnimationFileBytes));
+  } catch (const json::exception& e) {
+    fail_in_file(path, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != kFormat) fail_in_file(path, std::string("\"format\" must be \"") + kFormat + "\"");
+  if (j.value("version", 0) > 1) fail_in_file(path, "written by a newer speechface");
+  ArkitTrack track;
+  if (!j.contains("fps") || !j["fps"].is_number() || !(j["fps"].get<double>() >= 1.0 && j["fps"].get<double>() <= 1000.0))
+    fail_in_file(path, "\"fps\" must be a number within 1..1000");
+  track.fps = j["fps"].get<double>();
+  if (j.value("arkit_names", json::array()) != json(arkit_shape_names()))
+    fail_in_file(path, "\"arkit_names\" must list ARKit's 52 shapes in Live Link Face's order");
+  if (!j.contains("frames") || !j["frames"].is_array()) fail_in_file(path, "no \"frames\" array");
+  for (size_t t = 0; t < j["frames"].size(); ++t) {
+    const json& f = j["frames"][t];
+    const std::string where = "frame " + std::to_string(t) + ": ";
+    ArkitFrame frame;
+    auto weights = [&](const char* key, auto& out) {
+      if (!f.is_object() || !f.contains(key) || !f[key].is_array() || f[key].size() != out.size())
+        fail_in_file(path, where + "\"" + key + "\" must hold " + std::to_string(out.size()) + " numbers");
+      for (size_t i = 0; i < out.size(); ++i) {
+        const json& v = f[key][i];
+        if (!v.is_number() || !(v.get<double>() >= 0.0 && v.get<double>() <= 1.0))
+          fail_in_file(path, where + "\"" + key + "\"[" + std::to_string(i) + "] must be a number within 0..1");
+        out[i] = v.get<float>();
+      }
+    };
+    weights("arkit", frame.arkit);
+    if (f.contains("visemes")) weights("visemes", frame.visemes);
+    track.frames.push_back(frame);
+  }
+  return track;
+}
+
+}  // namespace speechface::arkit
