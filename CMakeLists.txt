@@ -58,6 +58,9 @@ speechface_module(render DEPS speechface_vk speechface_scene speechface_head sf:
 # ARKit / Oculus weights from the method's face on the default head, and their file formats.
 speechface_module(arkit  DEPS speechface_rig speechface_scene Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(export DEPS speechface_head speechface_scene TinyGLTF::TinyGLTF TEST_LABEL unit)
+# A user's character (glTF, or FBX and the rest through assimp) with the ARKit track's
+# morph-weight animation added.
+speechface_module(retarget DEPS speechface_arkit TinyGLTF::TinyGLTF sf::assimp TEST_LABEL unit)
 # The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
 # speech and face modules and scene/, below app/.
 # PocketSphinx word recognition (English, speaker-independent): below pipeline/, which aligns
@@ -83,7 +86,7 @@ add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_com
   src/app/model_command.cpp src/app/head_command.cpp src/app/rig_command.cpp
   src/app/face_command.cpp src/app/animate_command.cpp
   src/app/export_command.cpp src/app/farm_command.cpp src/app/arkit_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_farm speechface_pipeline speechface_arkit speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
+target_link_libraries(speechface PRIVATE speechface_farm speechface_pipeline speechface_arkit speechface_retarget speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)

@@ -14,6 +14,16 @@ find_package(tinyobjloader CONFIG REQUIRED)
 # glTF export (src/export). Debian builds tinygltf as a shared library (README.Debian), so
 # no TINYGLTF_IMPLEMENTATION here and its bundled-JSON/stb choices stay inside it.
 find_package(TinyGLTF CONFIG REQUIRED)
+# Users' character rigs in FBX, COLLADA and the rest (src/retarget), converted to glTF by it.
+# Not through assimp's CMake target: it links libdraco directly, and Debian's libdraco
+# carries its own copy of tinygltf's symbols, which a direct link puts ahead of
+# libtinygltf's (TinyGLTF::LoadBinaryFromFile then jumps into draco's copy and crashes).
+# Linked alone, libassimp pulls libdraco in behind every direct library.
+find_path(ASSIMP_INCLUDE_DIR assimp/Importer.hpp REQUIRED)
+find_library(ASSIMP_LIBRARY assimp REQUIRED)
+add_library(sf::assimp INTERFACE IMPORTED)
+target_include_directories(sf::assimp INTERFACE ${ASSIMP_INCLUDE_DIR})
+target_link_libraries(sf::assimp INTERFACE ${ASSIMP_LIBRARY})
 
 # Audio in (libsndfile: WAV/FLAC/OGG headers and samples) and resampling (libsamplerate).
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)

@@ -134,6 +134,12 @@ add_test(NAME e2e.export_gltf
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/export_gltf.cmake)
 set_tests_properties(e2e.export_gltf PROPERTIES LABELS e2e)
 
+# Speech -> ARKit track -> a third-party character (Face Cap) speaking, validated.
+add_test(NAME e2e.retarget
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/retarget.sh $<TARGET_FILE:speechface> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/e2e_retarget)
+set_tests_properties(e2e.retarget PROPERTIES LABELS e2e TIMEOUT 300)
+
 # Audio-driven scenes: speech -> animation -> frames with the shipped model and rig.
 add_test(NAME e2e.audio_driven_scene
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_audio

@@ -14,6 +14,7 @@ packages=(
   libsndfile1-dev libsamplerate0-dev libespeak-ng-dev espeak-ng
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtinyobjloader-dev
   libtinygltf-dev  # `export gltf` (src/export)
+  libassimp-dev  # `retarget`: users' FBX/glTF characters (src/retarget)
   libmurmurhash-dev  # Cryptomatte ids (MurmurHash3_x86_32, src/render/cryptomatte)
   # tests, benchmarks, reference tools, previews
   libgtest-dev libgmock-dev libbenchmark-dev sptk ffmpeg bc python3
@@ -35,11 +36,21 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
 
-echo "install-deps: installing ${missing[*]}"
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# The Khronos glTF validator (npm's gltf-validator, not in Debian) for the retarget e2e test,
+# into tools/.npm (ignored by git), where npm is installed; the test says when it is absent.
+validator_dir="$(dirname "$0")/.npm"
+if command -v npm >/dev/null && [ ! -d "$validator_dir/node_modules/gltf-validator" ]; then
+  echo "install-deps: npm install gltf-validator (tools/.npm)"
+  mkdir -p "$validator_dir"
+  npm install --silent --no-audit --no-fund --prefix "$validator_dir" gltf-validator@2.0.0-dev.3.10 >/dev/null ||
+    echo "install-deps: warning: npm could not install gltf-validator; the retarget e2e test will say so" >&2
+fi
