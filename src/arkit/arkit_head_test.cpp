@@ -44,6 +44,8 @@ TEST(ArkitHead, TheShippedHeadHasEveryShapeAndMeasuresItsJaw) {
   EXPECT_EQ(head.markers.size(), 14u);
   EXPECT_GT(head.fit_points.size(), 500u);
   EXPECT_GT(head.lip_points.size(), 20u);
+  std::printf("fit points %zu (lips %zu); jawOpen = %.3f rad, eyeLookOut = %.3f rad\n", head.fit_points.size(),
+              head.lip_points.size(), head.jaw_open_radians, head.eye_look_radians);
   // jawOpen opens the mouth by some tens of degrees, not a hair and not a half turn.
   EXPECT_GT(head.jaw_open_radians, 5.0 * M_PI / 180.0);
   EXPECT_LT(head.jaw_open_radians, 45.0 * M_PI / 180.0);
