@@ -315,8 +315,8 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
     ArkitFrame mouth_only = f;
     for (size_t s = 0; s < names.size(); ++s)
       if (!solved_by_fit(names[s]) && static_cast<int>(s) != jaw_open) mouth_only.arkit[s] = 0.0f;
-    scene::FaceState without_eyes = anim.frames[t];
-    const std::vector<Eigen::Vector3f> method = method_face(head.rig, without_eyes, anim.has_jaw);
+    // method_face applies no eye or brow shape: the method's mouth alone.
+    const std::vector<Eigen::Vector3f> method = method_face(head.rig, anim.frames[t], anim.has_jaw);
     const std::vector<Eigen::Vector3f> shown = arkit_face(head, mouth_only);
     double marker_sum = 0.0, lip_sum = 0.0;
     for (const rig::MarkerBinding& m : head.markers) marker_sum += (marker_position(m, method) - marker_position(m, shown)).norm();
