@@ -53,14 +53,16 @@ speechface_module(head   DEPS speechface_core Eigen3::Eigen glm::glm tinyobjload
 speechface_module(rig    DEPS speechface_head speechface_face Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)
-speechface_module(render DEPS speechface_vk speechface_scene speechface_head sf::openimageio Imath::Imath glm::glm
+# A user's character file (glTF, FBX, ... through assimp) as a rig: its meshes and morph targets.
+speechface_module(character DEPS speechface_head sf::assimp sf::openimageio glm::glm TEST_LABEL unit)
+speechface_module(render DEPS speechface_vk speechface_scene speechface_head speechface_character sf::openimageio Imath::Imath glm::glm
                   nlohmann_json::nlohmann_json PkgConfig::MURMURHASH TEST_LABEL gpu)
 # ARKit / Oculus weights from the method's face on the default head, and their file formats.
 speechface_module(arkit  DEPS speechface_rig speechface_scene Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(export DEPS speechface_head speechface_scene TinyGLTF::TinyGLTF TEST_LABEL unit)
 # A user's character (glTF, or FBX and the rest through assimp) with the ARKit track's
 # morph-weight animation added.
-speechface_module(retarget DEPS speechface_arkit TinyGLTF::TinyGLTF sf::assimp TEST_LABEL unit)
+speechface_module(retarget DEPS speechface_arkit speechface_character TinyGLTF::TinyGLTF sf::assimp TEST_LABEL unit)
 # The jobs from audio to animation (model folder, animate, train_face, evaluate): above the
 # speech and face modules and scene/, below app/.
 # PocketSphinx word recognition (English, speaker-independent): below pipeline/, which aligns

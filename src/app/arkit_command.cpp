@@ -7,6 +7,8 @@
 #include "app/commands.h"
 #include "arkit/arkit_head.h"
 #include "arkit/arkit_track.h"
+#include "character/character.h"
+#include "scene/animation.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "retarget/retarget.h"
@@ -36,6 +38,26 @@ arkit::ArkitTrack track_of(const fs::path& anim, const fs::path& head_folder) {
 }
 
 }  // namespace
+
+bool solve_scene_shapes(scene::Scene& scene, const fs::path& folder, bool reuse) {
+  if (!character::is_character_file(scene.head.rig)) return false;
+  const fs::path cached = folder / "animation-shapes.json";
+  if (reuse && fs::exists(cached)) {
+    scene.animation.file = cached;
+    return false;
+  }
+  if (scene.animation.file.empty()) return false;  // a still gives its shapes itself (render says so)
+  scene::Animation anim = scene::read_animation(scene.animation.file);
+  if (anim.has_shapes) return false;
+  if (scene.head.arkit_head.empty())
+    throw Error(scene.file.string() + ": [head] rig " + scene.head.rig.filename().string() +
+                " is a character: name the head its ARKit shapes are solved on, e.g. arkit_head = \"../assets/head\"");
+  const arkit::ArkitTrack track = solve_checked(anim, scene.head.arkit_head);
+  fs::create_directories(folder);
+  scene::write_animation_json(cached, arkit::with_shapes(std::move(anim), track));
+  scene.animation.file = cached;
+  return true;
+}
 
 void write_arkit_track(const fs::path& out, std::string format, const scene::Animation& anim, const fs::path& head_folder) {
   if (format.empty()) format = out.extension() == ".csv" ? "arkit-csv" : "arkit-json";

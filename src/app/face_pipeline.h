@@ -25,6 +25,12 @@ void animate_speech(const std::filesystem::path& wav, const std::filesystem::pat
 // without audio is left as it is.
 bool animate_scene_audio(scene::Scene& scene, const std::filesystem::path& folder, bool reuse);
 
+// A character scene's ([head] rig a glTF / FBX, character/) animation with the ARKit /
+// Oculus shapes the character moves by: when the animation has none they are solved on
+// [head] arkit_head (arkit/) into FOLDER/animation-shapes.json, which becomes the scene's
+// animation; with `reuse` an existing one is kept. Returns whether it was made now.
+bool solve_scene_shapes(scene::Scene& scene, const std::filesystem::path& folder, bool reuse);
+
 // --text / --text-file (or a scene's text / text_file): the script's text, "" when none.
 std::string script_text(const std::string& text, const std::filesystem::path& text_file);
 

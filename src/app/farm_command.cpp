@@ -50,6 +50,8 @@ std::string ranges_text(const std::vector<int>& frames) {
 farm::FrameRange frames_of(scene::Scene& scene, const fs::path& out) {
   if (animate_scene_audio(scene, out, true))
     std::fprintf(stderr, "farm: animated %s once for every chunk\n", scene.animation.audio.c_str());
+  if (solve_scene_shapes(scene, out, true))
+    std::fprintf(stderr, "farm: solved the character's shapes once for every chunk\n");
   const double seconds = scene.animation.file.empty() ? 0.0 : scene::read_animation(scene.animation.file).duration();
   return farm::scene_frames(scene, seconds);
 }

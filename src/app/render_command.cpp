@@ -72,6 +72,7 @@ void add_render_command(CLI::App& root) {
     job.resume = o->resume;
     // Audio-driven: the animation is cached beside the frames; --resume reuses it.
     animate_scene_audio(scene, job.out.value_or(scene.output.folder), o->resume);
+    solve_scene_shapes(scene, job.out.value_or(scene.output.folder), o->resume);
     install_interrupt_handler();
     const render::RenderJobResult r = render::run_render_job(scene, job);
     std::printf("rendered %d frames (%d skipped) in %.2f s (set-up %.2f s)\n", r.rendered, r.skipped, r.seconds,

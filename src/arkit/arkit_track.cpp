@@ -134,4 +134,18 @@ ArkitTrack read_arkit_json(const std::filesystem::path& path) {
   return track;
 }
 
+scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track) {
+  if (track.frames.size() != anim.frames.size())
+    throw Error("the ARKit track has " + std::to_string(track.frames.size()) + " frames, the animation " +
+                std::to_string(anim.frames.size()));
+  for (size_t n = 0; n < anim.frames.size(); ++n) {
+    const ArkitFrame& f = track.frames[n];
+    std::vector<float>& shapes = anim.frames[n].shapes;
+    shapes.assign(f.arkit.begin(), f.arkit.end());
+    shapes.insert(shapes.end(), f.visemes.begin(), f.visemes.end());
+  }
+  anim.has_shapes = true;
+  return anim;
+}
+
 }  // namespace speechface::arkit

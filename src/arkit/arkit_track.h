@@ -23,4 +23,8 @@ void write_arkit_json(const std::filesystem::path& path, const ArkitTrack& track
 // Reads what write_arkit_json writes; errors name the file and the frame.
 ArkitTrack read_arkit_json(const std::filesystem::path& path);
 
+// `anim` with the track's shapes (FaceState::shapes: ARKit's 52 then Oculus' 15) on every
+// frame: what a character rig renders by. The track must have `anim`'s frames.
+scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track);
+
 }  // namespace speechface::arkit

@@ -28,6 +28,21 @@ const std::vector<std::string>& oculus_viseme_names() {
   return names;
 }
 
+const std::vector<std::string>& named_shape_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = arkit_shape_names();
+    n.insert(n.end(), oculus_viseme_names().begin(), oculus_viseme_names().end());
+    return n;
+  }();
+  return names;
+}
+
+int named_shape_index(std::string_view canonical) {
+  const std::vector<std::string>& names = named_shape_names();
+  const auto it = std::find(names.begin(), names.end(), canonical);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
 namespace {
 
 std::string lower(std::string_view s) {

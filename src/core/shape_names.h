@@ -14,6 +14,13 @@ const std::vector<std::string>& arkit_shape_names();
 // "viseme_sil", "viseme_PP", ... "viseme_U": the Oculus Lipsync set.
 const std::vector<std::string>& oculus_viseme_names();
 
+// Both sets, ARKit's then Oculus': the order of an animation's named shapes
+// (scene::FaceState::shapes).
+const std::vector<std::string>& named_shape_names();
+// The index of `canonical` (an ARKit or Oculus name as spelled above) in
+// named_shape_names(), or -1.
+int named_shape_index(std::string_view canonical);
+
 // A rig's morph-target name as an ARKit or Oculus name, or nothing. Accepted spellings:
 // the name itself, any letter case ("EyeBlinkLeft", Live Link's), Face Cap's and Reallusion's
 // "_L" / "_R" for "Left" / "Right" ("eyeBlink_L"), and a prefix before the last '.' or '|'

@@ -21,6 +21,7 @@
 #include "render/frame_writer.h"
 #include "render/contact_sheet.h"
 #include "render/preview_writer.h"
+#include "character/character.h"
 #include "head/head_loader.h"
 #include "scene/animation.h"
 #include "scene/materials.h"
@@ -41,6 +42,23 @@ void prepare_output_folder(const fs::path& folder, bool resume, bool quiet) {
     if (stale > 0 && !quiet)
       std::fprintf(stderr, "render: removed %d partial file(s) a killed render left in %s\n", stale, folder.c_str());
   }
+}
+
+SceneHead load_scene_head(const fs::path& rig, int subdivision_level) {
+  SceneHead out;
+  if (!character::is_character_file(rig)) {
+    out.geometry = head::load_head(rig, subdivision_level);
+    return out;
+  }
+  character::Character c = character::read_character(rig);
+  try {
+    out.geometry = head::head_from_rig(c.rig, subdivision_level);
+  } catch (const Error& e) {
+    fail_in_file(rig, e.what());
+  }
+  out.file_colours = std::move(c.base_colours);
+  out.character = true;
+  return out;
 }
 
 RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions& options) {
@@ -74,7 +92,15 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   prepare_output_folder(folder, options.resume, options.quiet);
 
   vk::Context ctx;
-  const head::HeadGeometry head = head::load_head(scene.head.rig, scene.render.subdivision_level);
+  const SceneHead scene_head = load_scene_head(scene.head.rig, scene.render.subdivision_level);
+  const head::HeadGeometry& head = scene_head.geometry;
+  // A character moves by its named shapes alone: an animation without them would render a
+  // still at rest, which is never what was asked.
+  if (scene_head.character && (animation ? !animation->has_shapes : scene.animation.constant.shapes.empty()))
+    throw Error(scene.file.string() + ": [head] rig " + scene.head.rig.filename().string() +
+                " is a character driven by ARKit / Oculus shape weights, and " +
+                (animation ? scene.animation.file.string() + " has none (`speechface arkit` solves them)"
+                           : std::string("[animation] gives none (shapes = { jawOpen = 0.5 })")));
   if (animation && animation->components > head.components && head.components > 0)
     throw Error(scene.animation.file.string() + ": " + std::to_string(animation->components) +
                 " components, but the rig has " + std::to_string(head.components));
@@ -87,7 +113,7 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
   std::vector<float> blur_storage;
   const scene::Camera camera =
       scene.camera_given ? scene.camera : portrait_camera(head, scene.render.width, scene.render.height);
-  Lighting lighting{scene.lights, scene::materials_for(head.objects, scene.head), std::nullopt};
+  Lighting lighting{scene.lights, scene::materials_for(head.objects, scene.head, scene_head.file_colours), std::nullopt};
   if (!scene.environment.empty()) lighting.environment = load_environment(scene.environment, scene.environment_intensity);
   // The id AOV's legend: id k (1-based) is the k-th name, comma-separated.
   std::string object_names;

@@ -2,6 +2,8 @@
 // EXR encoding overlapped with the next frame's GPU work.
 #pragma once
 #include <filesystem>
+#include <map>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -26,7 +28,17 @@ struct RenderJobResult {
   double setup_seconds = 0.0;  // of which before the first frame: animation, Vulkan, head refinement, pipelines
 };
 
-// The face state of every frame comes from the scene's animation (file or constant).
+// The head a scene's [head] rig names: a rig.json or an OBJ (head/), or a user's character
+// file (character/: glTF, FBX, ...) with the base colours its materials give.
+struct SceneHead {
+  head::HeadGeometry geometry;
+  std::map<std::string, glm::vec3> file_colours;
+  bool character = false;  // driven by the animation's ARKit / Oculus shapes, not its PCA weights
+};
+SceneHead load_scene_head(const std::filesystem::path& rig, int subdivision_level);
+
+// The face state of every frame comes from the scene's animation (file or constant). A
+// character rig needs the animation's shapes (scene::Animation::has_shapes).
 RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions& options);
 
 // Before any GPU work: creates `folder`, refuses it when it is not writable, and with

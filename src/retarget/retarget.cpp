@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "character/character.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -51,10 +52,7 @@ tinygltf::Model through_assimp(const fs::path& rig) {
     if (mesh->mNumAnimMeshes == 0) continue;
     tinygltf::Value::Array names;
     for (unsigned a = 0; a < mesh->mNumAnimMeshes; ++a) {
-      std::string name = mesh->mAnimMeshes[a]->mName.C_Str();
-      // FBX's blend-shape channels come as "DEFORMER.CHANNEL": the channel is the shape's name.
-      if (const size_t dot = name.rfind('.'); dot != std::string::npos) name = name.substr(dot + 1);
-      names.emplace_back(name);
+      names.emplace_back(character::anim_mesh_shape_name(mesh->mAnimMeshes[a]->mName.C_Str()));
     }
     for (tinygltf::Primitive& p : model.meshes[m].primitives)
       if (p.targets.size() != names.size()) fail_in_file(rig, "assimp's glTF of mesh " + std::string(mesh->mName.C_Str()) + " lost morph targets");

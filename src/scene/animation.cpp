@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/file.h"
+#include "core/shape_names.h"
 #include "core/error.h"
 #include "core/text_fields.h"
 #include "core/toml_place.h"
@@ -47,6 +48,18 @@ const EyeChannel* find_eye_channel(const std::string& name) {
   for (const EyeChannel& c : kEyeChannels)
     if (name == c.name) return &c;
   return nullptr;
+}
+
+// A file's shape name (any spelling canonical_shape_name knows) as its index in
+// named_shape_names(), or -1.
+int shape_index(const std::string& name) {
+  const std::optional<std::string> canonical = canonical_shape_name(name);
+  return canonical ? named_shape_index(*canonical) : -1;
+}
+
+// A shape's weight is a share of the rig's own shape: 0 (rest) .. 1 (the full shape).
+void check_shape_value(const std::string& name, double v, const std::function<void(const std::string&)>& fail) {
+  if (!(v >= 0.0 && v <= 1.0)) fail("shape " + name + " = " + std::to_string(v) + " (expected 0..1)");
 }
 
 // The numbers every animation holds to, whatever wrote it (issue 35): a frame rate a render
@@ -106,11 +119,13 @@ Animation parse_json_checked(const std::filesystem::path& path, const std::strin
   if (!frames.is_array()) fail_in_file(path, "\"frames\" must be an array");
   a.has_jaw = !frames.empty() && frames[0].contains("jaw_degrees");
   const bool eyes = !frames.empty() && frames[0].contains("channels");
+  a.has_shapes = !frames.empty() && frames[0].contains("shapes");
   for (size_t i = 0; i < frames.size(); ++i) {
     const nlohmann::json& f = frames[i];
     FaceState s;
     // Keys that every frame has or none: a frame without them would silently read as 0.
-    for (const auto& [key, first_has] : {std::pair{"jaw_degrees", a.has_jaw}, std::pair{"channels", eyes}})
+    for (const auto& [key, first_has] :
+         {std::pair{"jaw_degrees", a.has_jaw}, std::pair{"channels", eyes}, std::pair{"shapes", a.has_shapes}})
       if (f.contains(key) != first_has)
         fail_in_file(path, "frame " + std::to_string(i) + (first_has ? ": has no \"" : ": has \"") + key +
                                "\", unlike frame 0 (all frames or none)");
@@ -136,6 +151,19 @@ Animation parse_json_checked(const std::filesystem::path& path, const std::strin
         s.eyes.*(c->field) = static_cast<float>(value.get<double>() / c->file_per_unit);
       }
       a.has_eyes = true;
+    }
+    if (f.contains("shapes")) {
+      const nlohmann::json& sh = f["shapes"];
+      const std::string where = "frame " + std::to_string(i) + ": ";
+      if (!sh.is_object()) fail_in_file(path, where + "\"shapes\" must be an object of ARKit / Oculus name: weight");
+      s.shapes.assign(named_shape_names().size(), 0.0f);
+      for (const auto& [name, value] : sh.items()) {
+        const int k = shape_index(name);
+        if (k < 0) fail_in_file(path, where + "unknown shape: " + expected_one_of(name, named_shape_names()));
+        if (!value.is_number()) fail_in_file(path, where + "shape " + name + ": expected a number");
+        check_shape_value(name, value.get<double>(), [&](const std::string& m) { fail_in_file(path, where + m); });
+        s.shapes[static_cast<size_t>(k)] = static_cast<float>(value.get<double>());
+      }
     }
     a.frames.push_back(std::move(s));
   }
@@ -165,19 +193,24 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
   a.components = static_cast<int>(column) - 2;
   int jaw_column = -1;
   std::vector<std::pair<size_t, const EyeChannel*>> eye_columns;
+  std::vector<std::pair<size_t, int>> shape_columns;  // column, index in named_shape_names()
   for (; column < header.size(); ++column) {
     if (header[column] == "jaw_degrees" && jaw_column < 0) {
       jaw_column = static_cast<int>(column);
     } else if (const EyeChannel* c = find_eye_channel(header[column])) {
       eye_columns.emplace_back(column, c);
+    } else if (const int k = shape_index(header[column]); k >= 0) {
+      shape_columns.emplace_back(column, k);
     } else {
       std::vector<std::string> known = {"w" + std::to_string(a.components + 1), "jaw_degrees"};
       for (const std::string& n : eye_channel_names()) known.push_back(n);
+      for (const std::string& n : named_shape_names()) known.push_back(n);
       throw Error(FileLoc{path.string(), 1, 1}, "unknown column: " + expected_one_of(header[column], known));
     }
   }
   a.has_jaw = jaw_column >= 0;
   a.has_eyes = !eye_columns.empty();
+  a.has_shapes = !shape_columns.empty();
   std::vector<double> times;
   std::vector<int> lines;
   while (std::getline(in, line)) {
@@ -203,6 +236,12 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
       const double v = number(col, c->name);
       check_eye_value(*c, v, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, 1}, m); });
       s.eyes.*(c->field) = static_cast<float>(v / c->file_per_unit);
+    }
+    if (a.has_shapes) s.shapes.assign(named_shape_names().size(), 0.0f);
+    for (const auto& [col, k] : shape_columns) {
+      const double v = number(col, header[col].c_str());
+      check_shape_value(header[col], v, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, static_cast<int>(col) + 1}, m); });
+      s.shapes[static_cast<size_t>(k)] = static_cast<float>(v);
     }
     check_face(s, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, 1}, m); });
     a.frames.push_back(std::move(s));
@@ -253,9 +292,10 @@ const std::vector<std::string>& eye_channel_names() {
 float shape_share(const FaceState& face, const std::string& shape_name) {
   // A shape is driven by the channel of its name that is a share (0..1, unscaled): the lids'
   // and the brows', not the gaze angles.
-  const EyeChannel* c = find_eye_channel(shape_name);
-  if (!c || c->file_per_unit != 1.0 || c->lo != 0 || c->hi != 1) return 0.0f;
-  return face.eyes.*(c->field);
+  if (const EyeChannel* c = find_eye_channel(shape_name))
+    return c->file_per_unit == 1.0 && c->lo == 0 && c->hi == 1 ? face.eyes.*(c->field) : 0.0f;
+  const int k = face.shapes.empty() ? -1 : shape_index(shape_name);
+  return k >= 0 ? face.shapes[static_cast<size_t>(k)] : 0.0f;
 }
 
 glm::vec3 gaze_direction(const EyeState& eyes) {
@@ -278,6 +318,7 @@ FaceState Animation::at_time(double seconds) const {
   for (size_t k = 0; k < s.weights.size(); ++k) s.weights[k] += t * (frames[j].weights[k] - s.weights[k]);
   s.jaw_radians += t * (frames[j].jaw_radians - s.jaw_radians);
   for (const EyeChannel& c : kEyeChannels) s.eyes.*(c.field) += t * (frames[j].eyes.*(c.field) - s.eyes.*(c.field));
+  for (size_t k = 0; k < s.shapes.size() && k < frames[j].shapes.size(); ++k) s.shapes[k] += t * (frames[j].shapes[k] - s.shapes[k]);
   return s;
 }
 
@@ -308,6 +349,11 @@ nlohmann::json animation_to_json(const Animation& anim) {
       for (const EyeChannel& c : kEyeChannels) ch[c.name] = s.eyes.*(c.field) * c.file_per_unit;
       f["channels"] = std::move(ch);
     }
+    if (anim.has_shapes) {
+      nlohmann::json sh = nlohmann::json::object();
+      for (size_t k = 0; k < s.shapes.size(); ++k) sh[named_shape_names()[k]] = s.shapes[k];
+      f["shapes"] = std::move(sh);
+    }
     j["frames"].push_back(std::move(f));
   }
   return j;
@@ -320,6 +366,8 @@ void write_animation_csv(const std::filesystem::path& path, const Animation& ani
   if (anim.has_jaw) out << ",jaw_degrees";
   if (anim.has_eyes)
     for (const EyeChannel& c : kEyeChannels) out << ',' << c.name;
+  if (anim.has_shapes)
+    for (const std::string& n : named_shape_names()) out << ',' << n;
   out << '\n';
   out.precision(9);
   for (size_t n = 0; n < anim.frames.size(); ++n) {
@@ -328,6 +376,9 @@ void write_animation_csv(const std::filesystem::path& path, const Animation& ani
     if (anim.has_jaw) out << ',' << anim.frames[n].jaw_radians * 180.0 / kPi;
     if (anim.has_eyes)
       for (const EyeChannel& c : kEyeChannels) out << ',' << anim.frames[n].eyes.*(c.field) * c.file_per_unit;
+    if (anim.has_shapes)
+      for (size_t k = 0; k < named_shape_names().size(); ++k)
+        out << ',' << (k < anim.frames[n].shapes.size() ? anim.frames[n].shapes[k] : 0.0f);
     out << '\n';
   }
   write_file_atomic(path, out.str());

@@ -1,7 +1,8 @@
 // The animation file (ANIM): per output frame the PCA weights, the jaw angle and, optionally,
 // the eyes' named channels (blink_left, blink_right, gaze_yaw_degrees, gaze_pitch_degrees,
-// brow_raise_left, brow_raise_right).
-// JSON (docs/animation-format.md) or CSV with a header "frame,time,w1..wK[,jaw_degrees][,channels]".
+// brow_raise_left, brow_raise_right) and ARKit / Oculus shape weights (jawOpen, viseme_aa, ...).
+// JSON (docs/animation-format.md) or CSV with a header
+// "frame,time,w1..wK[,jaw_degrees][,channels][,shapes]".
 #pragma once
 #include <filesystem>
 #include <glm/vec3.hpp>
@@ -28,6 +29,9 @@ struct Animation {
   bool has_jaw = true;
   // True when the file carries the eye channels (FaceState::eyes); false: eyes at rest.
   bool has_eyes = false;
+  // True when the frames carry ARKit / Oculus shape weights (FaceState::shapes, solved by
+  // arkit/ for a character rig).
+  bool has_shapes = false;
 
   // The face at `seconds` (linear between frames, held at the ends).
   FaceState at_time(double seconds) const;
@@ -41,7 +45,9 @@ Animation rest_animation(double seconds, double fps, int components);
 const std::vector<std::string>& eye_channel_names();
 
 // The share of a rig's named shape in a frame: "blink_left" / "blink_right" from the lids,
-// "brow_raise_left" / "brow_raise_right" from the brows, 0 for a shape no channel drives.
+// "brow_raise_left" / "brow_raise_right" from the brows, an ARKit or Oculus name in any
+// spelling core/shape_names.h knows ("eyeBlink_L") from the frame's shapes, 0 for a shape
+// nothing drives.
 float shape_share(const FaceState& face, const std::string& shape_name);
 
 // The unit gaze direction of a frame in the head's frame (+z straight ahead).

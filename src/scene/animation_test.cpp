@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/shape_names.h"
 #include "testing.h"
 
 namespace speechface::scene {
@@ -93,6 +94,48 @@ TEST(Animation, AFileWithoutJawSaysSo) {
 }  // namespace speechface::scene
 
 namespace speechface::scene {
+// A character's ARKit / Oculus shapes survive JSON and CSV, drive a rig's shape in any of
+// its spellings, interpolate, and a name no set knows, or a weight past 1, is refused.
+TEST(Animation, CharacterShapesRoundTripAndAreChecked) {
+  testing::TempDir dir;
+  Animation a = sample();
+  a.has_shapes = true;
+  for (FaceState& f : a.frames) f.shapes.assign(named_shape_names().size(), 0.0f);
+  const int jaw = named_shape_index("jawOpen"), blink = named_shape_index("eyeBlinkLeft"), aa = named_shape_index("viseme_aa");
+  ASSERT_GE(jaw, 0);
+  a.frames[1].shapes[static_cast<size_t>(jaw)] = 0.8f;
+  a.frames[2].shapes[static_cast<size_t>(blink)] = 1.0f;
+  a.frames[2].shapes[static_cast<size_t>(aa)] = 0.25f;
+  for (const char* name : {"s.json", "s.csv"}) {
+    const auto path = dir.path() / name;
+    std::string(name).ends_with(".json") ? write_animation_json(path, a) : write_animation_csv(path, a);
+    const Animation b = read_animation(path);
+    EXPECT_TRUE(b.has_shapes) << name;
+    EXPECT_FLOAT_EQ(shape_share(b.frames[1], "jawOpen"), 0.8f) << name;
+    EXPECT_FLOAT_EQ(shape_share(b.frames[2], "eyeBlink_L"), 1.0f) << name << ": Face Cap's spelling";
+    EXPECT_FLOAT_EQ(shape_share(b.frames[2], "Face|EyeBlinkLeft"), 1.0f) << name << ": an exporter's prefix";
+    EXPECT_FLOAT_EQ(shape_share(b.frames[2], "viseme_aa"), 0.25f) << name;
+    EXPECT_EQ(shape_share(b.frames[2], "eyeBlinkRight"), 0.0f) << name;
+  }
+  EXPECT_FLOAT_EQ(shape_share(a.at_time(0.02), "jawOpen"), 0.4f);  // half-way between frames 0 and 1
+  EXPECT_EQ(shape_share(sample().frames[0], "jawOpen"), 0.0f) << "no shapes: nothing moves";
+
+  const auto csv = dir.path() / "typo.csv";
+  std::ofstream(csv) << "frame,time,w1,jawOpn\n0,0,1,0\n";
+  std::string e = testing::error_message([&] { read_animation(csv); });
+  EXPECT_NE(e.find("did you mean 'jawOpen'"), std::string::npos) << e;
+  const auto json = dir.path() / "past.json";
+  std::ofstream(json) << R"({"format": "speechface-anim", "version": 1, "fps": 25, "components": 1,
+      "frames": [{"weights": [0], "shapes": {"jawOpen": 1.5}}]})";
+  e = testing::error_message([&] { read_animation(json); });
+  EXPECT_NE(e.find("frame 0: shape jawOpen"), std::string::npos) << e;
+  const auto uneven = dir.path() / "uneven.json";
+  std::ofstream(uneven) << R"({"format": "speechface-anim", "version": 1, "fps": 25, "components": 1,
+      "frames": [{"weights": [0], "shapes": {"jawOpen": 0.5}}, {"weights": [0]}]})";
+  e = testing::error_message([&] { read_animation(uneven); });
+  EXPECT_NE(e.find("frame 1: has no \"shapes\""), std::string::npos) << e;
+}
+
 // The eye channels (blinks, gaze) survive JSON and CSV, interpolate like the weights, and a
 // channel the format does not know, or a lid past shut, is refused naming it.
 TEST(Animation, EyeChannelsRoundTripAndAreChecked) {

@@ -14,7 +14,8 @@ std::string material_key(const std::string& object_name) {
   return "skin";
 }
 
-std::vector<Material> materials_for(std::span<const std::string> objects, const HeadSettings& settings) {
+std::vector<Material> materials_for(std::span<const std::string> objects, const HeadSettings& settings,
+                                    const std::map<std::string, glm::vec3>& file_colours) {
   static const std::map<std::string, Material> defaults = [] {
     std::map<std::string, Material> d;
     Material skin;
@@ -71,7 +72,12 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
     const std::string key = material_key(object);
     auto it = settings.materials.find(object);  // an exact object name wins over its kind
     if (it == settings.materials.end()) it = settings.materials.find(key);
-    out.push_back(it != settings.materials.end() ? it->second : defaults.at(key));
+    if (it != settings.materials.end()) {
+      out.push_back(it->second);
+      continue;
+    }
+    out.push_back(defaults.at(key));
+    if (const auto c = file_colours.find(object); c != file_colours.end()) out.back().base_colour = c->second;
   }
   return out;
 }

@@ -2,6 +2,7 @@
 // tongue, palate, eyes) and the scene's [head.materials.*] overriding them, by exact
 // object name first, then by kind. The renderer and the glTF exporter read them here.
 #pragma once
+#include <map>
 #include <span>
 #include <string>
 #include <vector>
@@ -13,7 +14,9 @@ namespace speechface::scene {
 // "skin", "teeth", "gums", "tongue", "palate" or "eyes" for an object (group) name.
 std::string material_key(const std::string& object_name);
 
-// One material per object name, in order.
-std::vector<Material> materials_for(std::span<const std::string> objects, const HeadSettings& settings);
+// One material per object name, in order. `file_colours`: base colours a character file
+// gives its objects (character/): they replace the default's colour, never the scene's.
+std::vector<Material> materials_for(std::span<const std::string> objects, const HeadSettings& settings,
+                                    const std::map<std::string, glm::vec3>& file_colours = {});
 
 }  // namespace speechface::scene

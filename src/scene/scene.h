@@ -77,11 +77,14 @@ struct EyeState {
   float brow_raise_left = 0.0f, brow_raise_right = 0.0f;
 };
 
-// One frame's face state: PCA weights (in the model's units), the jaw angle and the eyes.
+// One frame's face state: PCA weights (in the model's units), the jaw angle and the eyes;
+// for a user's character rig, the ARKit / Oculus shapes' weights 0..1 (empty, or one per
+// core/shape_names.h's named_shape_names(), in that order).
 struct FaceState {
   std::vector<float> weights;
   float jaw_radians = 0.0f;
   EyeState eyes;
+  std::vector<float> shapes;
 };
 
 }  // namespace speechface::scene
@@ -108,7 +111,10 @@ struct OutputSettings {
 };
 
 struct HeadSettings {
-  std::filesystem::path rig;                   // a rig (see docs/rig-format.md) or an OBJ mesh
+  std::filesystem::path rig;                   // a rig (see docs/rig-format.md), an OBJ mesh or a character (glTF, FBX)
+  // A character's ARKit / Oculus shapes are solved on this head (its rig/ and arkit.json) from
+  // the face model's animation (docs/retarget.md).
+  std::filesystem::path arkit_head;
   std::map<std::string, Material> materials;   // by object name: skin, teeth, tongue, palate, eyes ...
 };
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/file.h"
+#include "core/shape_names.h"
 #include "core/text_fields.h"
 #include "core/toml_place.h"
 #include "core/error.h"
@@ -390,6 +391,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
   if (const toml::table* t = sub_table(root, "head", path)) {
     Fields f(*t, "[head]", path);
     scene.head.rig = f.path("rig");
+    scene.head.arkit_head = f.path("arkit_head");
     if (const toml::node* m = f.node("materials")) {
       if (!m->is_table()) f.fail(*m, "materials", "expected a table of [head.materials.NAME]");
       for (const auto& [name, value] : *m->as_table()) {
@@ -452,6 +454,19 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     scene.animation.constant.weights = f.floats("weights", -kMaxFaceWeight, kMaxFaceWeight);
     scene.animation.constant.jaw_radians =
         static_cast<float>(f.number("jaw_degrees", 0.0, -30.0, 60.0) * 3.14159265358979 / 180.0);
+    // A still of a character rig: its ARKit / Oculus shapes by name, each 0..1.
+    if (const toml::node* n = f.node("shapes")) {
+      if (!n->is_table()) f.fail(*n, "shapes", "expected a table of ARKit / Oculus name = weight, e.g. { jawOpen = 0.5 }");
+      std::vector<float>& shapes = scene.animation.constant.shapes;
+      shapes.assign(named_shape_names().size(), 0.0f);
+      for (const auto& [name, value] : *n->as_table()) {
+        const std::optional<std::string> canonical = canonical_shape_name(name.str());
+        if (!canonical) f.fail(value, "shapes", "unknown shape: " + expected_one_of(std::string(name.str()), named_shape_names()));
+        const std::optional<double> v = value.value<double>();
+        if (!v || !(*v >= 0.0 && *v <= 1.0)) f.fail(value, "shapes", std::string(name.str()) + ": expected a weight in [0, 1]");
+        shapes[static_cast<size_t>(named_shape_index(*canonical))] = static_cast<float>(*v);
+      }
+    }
     f.finish();
   }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scene/animation.h"
 #include "core/error.h"
 #include "testing.h"
 
@@ -266,5 +267,22 @@ TEST(SceneFile, TheRecognizerIsWordsOrPhonesAndWordsAreEnglish) {
   EXPECT_EQ(parse_scene(head, "/scenes/test.toml").animation.recognizer, "");
   EXPECT_NE(error_of(head + "recognizer = \"word\"\n").find("[animation] recognizer"), std::string::npos);
   EXPECT_NE(error_of(head + "language = \"ja\"\nrecognizer = \"words\"\n").find("words are English"), std::string::npos);
+}
+}  // namespace speechface::scene
+
+namespace speechface::scene {
+// A still of a character: its shapes by any spelling, a typo named, a weight past 1 refused.
+TEST(SceneFile, AStillOfACharacterGivesItsShapesByName) {
+  const Scene s = parse_scene("[head]\nrig = \"c.fbx\"\narkit_head = \"../assets/head\"\n[animation]\n"
+                              "shapes = { jawOpen = 0.5, eyeBlink_L = 1 }\n",
+                              "/scenes/test.toml");
+  EXPECT_EQ(s.head.arkit_head, "/scenes/../assets/head");
+  EXPECT_FLOAT_EQ(shape_share(s.animation.constant, "jawOpen"), 0.5f);
+  EXPECT_FLOAT_EQ(shape_share(s.animation.constant, "eyeBlinkLeft"), 1.0f);
+  std::string e = error_of("[head]\nrig = \"c.fbx\"\n[animation]\nshapes = { jawOpn = 0.5 }\n");
+  EXPECT_NE(e.find("test.toml:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'jawOpen'"), std::string::npos) << e;
+  e = error_of("[head]\nrig = \"c.fbx\"\n[animation]\nshapes = { jawOpen = 2 }\n");
+  EXPECT_NE(e.find("expected a weight in [0, 1]"), std::string::npos) << e;
 }
 }  // namespace speechface::scene

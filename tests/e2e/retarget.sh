@@ -30,6 +30,43 @@ if "$sf" retarget --rig assets/head/head.obj --anim "$out/track.json" --out "$ou
 grep -q 'head.obj.*no morph targets' "$out/err.txt" || fail "unclear error: $(cat "$out/err.txt")"
 [ ! -e "$out/none.glb" ] || fail "a half-written output"
 
+# The shipped character rendered speaking in a scene: the animation's ARKit weights solved once
+# into animation-shapes.json, its own blendshapes morphed; the same bytes twice.
+cat >"$out/character.toml" <<SCENE
+[output]
+folder = "frames"
+width = 160
+height = 120
+aovs = ["beauty", "id"]
+[head]
+rig = "$src/assets/characters/facecap/FaceCapHeadGeneric.fbx"
+arkit_head = "$src/assets/head"
+[animation]
+file = "$out/anim.json"
+SCENE
+"$sf" render "$out/character.toml" --frames 0-11 >/dev/null 2>"$out/render.log" || fail "the character scene: $(cat "$out/render.log")"
+[ -f "$out/frames/animation-shapes.json" ] || fail "no cached ARKit shapes beside the frames"
+grep -q '"jawOpen"' "$out/frames/animation-shapes.json" || fail "the cached animation has no jawOpen"
+"$sf" render "$out/character.toml" --frames 0-11 --out "$out/again" >/dev/null 2>&1
+for f in "$out"/frames/frame_00*.exr; do
+  cmp -s "$f" "$out/again/$(basename "$f")" || fail "$(basename "$f") differs between two renders"
+done
+oiiotool --info -v "$out/frames/frame_0000.exr" | grep -q 'speechface:objects: "head,eyeLeft,eyeRight,teeth"' ||
+  fail "the character's objects are not in the frame's metadata"
+# The mouth moves: some frame's beauty differs from the first's.
+moved=0
+for n in 03 06 09 11; do
+  d=$(oiiotool "$out/frames/frame_0000.exr" --ch R,G,B "$out/frames/frame_00$n.exr" --ch R,G,B --diff 2>&1 |
+      awk '/Max error/ { print $4 }' || true)
+  if awk -v d="${d:-0}" 'BEGIN { exit !(d + 0 > 0.02) }'; then moved=1; fi
+done
+[ "$moved" = 1 ] || fail "the character does not move"
+# Without the head to solve on: an error naming the key, nothing rendered.
+sed '/arkit_head/d' "$out/character.toml" >"$out/no_head.toml"
+if "$sf" render "$out/no_head.toml" --out "$out/none" 2>"$out/err.txt"; then fail "a character scene without arkit_head rendered"; fi
+grep -q 'arkit_head' "$out/err.txt" || fail "unclear error: $(cat "$out/err.txt")"
+if ls "$out"/none/*.exr >/dev/null 2>&1; then fail "frames rendered without the shapes"; fi
+
 shared=${SPEECHFACE_SHARED:-$src/../shared}/data
 if [ ! -f "$shared/arkit/facecap/FaceCapHeadGeneric.fbx" ]; then
   [ -z "${CI:-}" ] || fail "../shared/data is missing under CI"

@@ -28,12 +28,15 @@ std::vector<std::string> case_names() {
   return names;
 }
 
-// The rig every case uses, built once per process from the real MakeHuman head.
+// The rig every case uses, built once per process from the real MakeHuman head, and the
+// shipped characters beside it.
 const fs::path& rig_dir(const fs::path& data) {
   static testing::TempDir dir;
   static bool built = false;
   if (!built) {
     head::write_rig(dir.path() / "rig", testing::makehuman_head_rig(data));
+    // The shipped character rigs too, for cases of a user's own character (rig = "../characters/...").
+    fs::create_directory_symlink(fs::path(SPEECHFACE_SOURCE_DIR) / "assets/characters", dir.path() / "characters");
     built = true;
   }
   return dir.path();

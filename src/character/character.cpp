@@ -1,0 +1,324 @@
+#include "character/character.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "core/error.h"
+#include "core/file.h"
+#include "core/shape_names.h"
+#include "head/head_geometry.h"
+
+namespace speechface::character {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const fs::path& path) {
+  std::string e = path.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+// Millimetres per unit of the file's coordinates. glTF is metres by its specification; FBX
+// names its unit as centimetres per unit (UnitScaleFactor, 1 = cm), and assimp leaves the
+// coordinates in it. Other formats carry no unit assimp reports: taken as metres, glTF's.
+double mm_per_unit(const aiScene& scene, const std::string& ext) {
+  if (ext == ".fbx") {
+    float cm = 1.0f;  // assimp keeps it as a float
+    if (scene.mMetaData && scene.mMetaData->Get("UnitScaleFactor", cm) && cm > 0.0f && std::isfinite(cm)) return 10.0 * cm;
+    return 10.0;
+  }
+  return 1000.0;
+}
+
+glm::vec3 to_glm(const aiVector3D& v) { return {v.x, v.y, v.z}; }
+
+// A corner of the cage before welding: its position, its shapes' positions, its UV.
+struct Corner {
+  glm::vec3 position;
+  std::vector<glm::vec3> shape_deltas;  // one per shape of the character, 0 where the mesh has none
+};
+
+// sRGB-encoded 8-bit texture values to linear.
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+// A decoded texture: linear RGB, rows top to bottom.
+struct Texture {
+  int width = 0, height = 0;
+  std::vector<float> rgb;
+  glm::vec3 at(float u, float v) const {  // nearest texel; v up (glTF / assimp), wrapping
+    const float fu = u - std::floor(u), fv = v - std::floor(v);
+    const int x = std::clamp(static_cast<int>(fu * static_cast<float>(width)), 0, width - 1);
+    const int y = std::clamp(static_cast<int>((1.0f - fv) * static_cast<float>(height)), 0, height - 1);
+    const size_t i = (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 3;
+    return {rgb[i], rgb[i + 1], rgb[i + 2]};
+  }
+};
+
+std::optional<Texture> decode_texture(const fs::path& file, const std::string& name, const void* bytes, size_t size) {
+  std::unique_ptr<OIIO::ImageInput> in;
+  OIIO::Filesystem::IOMemReader memory(const_cast<void*>(bytes), size);
+  in = bytes ? OIIO::ImageInput::open(name, nullptr, &memory) : OIIO::ImageInput::open(name);
+  if (!in) {
+    std::fprintf(stderr, "%s: the texture %s does not decode (%s); its material's colour is used\n", file.c_str(),
+                 name.c_str(), OIIO::geterror().c_str());
+    return std::nullopt;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > 16384 || spec.height > 16384 || spec.nchannels < 1) return std::nullopt;
+  std::vector<float> pixels(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) * static_cast<size_t>(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) return std::nullopt;
+  // 8-bit images of colour are sRGB (glTF says so for base colour; FBX tools write them so).
+  const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.get_string_attribute("oiio:ColorSpace") == "sRGB";
+  Texture t;
+  t.width = spec.width;
+  t.height = spec.height;
+  t.rgb.resize(static_cast<size_t>(t.width) * static_cast<size_t>(t.height) * 3);
+  for (size_t p = 0; p < t.rgb.size() / 3; ++p)
+    for (size_t c = 0; c < 3; ++c) {
+      const float v = pixels[p * static_cast<size_t>(spec.nchannels) + std::min<size_t>(c, static_cast<size_t>(spec.nchannels) - 1)];
+      t.rgb[p * 3 + c] = srgb ? srgb_to_linear(v) : v;
+    }
+  return t;
+}
+
+// The material's base-colour texture: embedded in the file ("*0", or a name assimp kept with
+// the bytes), else a file beside the character (by the path it gives, then by its last name:
+// exporters write the artist's own absolute paths, "E:\Projects\...\head.png").
+std::optional<Texture> material_texture(const aiScene& scene, const aiMaterial& m, const fs::path& file) {
+  aiString path;
+  if (m.GetTexture(aiTextureType_BASE_COLOR, 0, &path) != AI_SUCCESS && m.GetTexture(aiTextureType_DIFFUSE, 0, &path) != AI_SUCCESS)
+    return std::nullopt;
+  const std::string name = path.C_Str();
+  if (const aiTexture* embedded = scene.GetEmbeddedTexture(path.C_Str())) {
+    if (embedded->mHeight != 0) return std::nullopt;  // raw texels: exporters do not write these
+    const std::string hint = embedded->achFormatHint[0] ? embedded->achFormatHint : "png";
+    return decode_texture(file, "embedded." + hint, embedded->pcData, embedded->mWidth);
+  }
+  std::string last = name.substr(name.find_last_of("/\\") == std::string::npos ? 0 : name.find_last_of("/\\") + 1);
+  for (const fs::path& candidate : {file.parent_path() / name, file.parent_path() / last}) {
+    std::error_code ec;
+    if (!fs::is_regular_file(candidate, ec)) continue;
+    require_regular_file(candidate, "the texture", kMaxImageFileBytes);
+    return decode_texture(file, candidate.string(), nullptr, 0);
+  }
+  std::fprintf(stderr, "%s: its texture %s is neither embedded nor beside it; its material's colour is used\n",
+               file.c_str(), name.c_str());
+  return std::nullopt;
+}
+
+// The base colour of a mesh's material: the texture's mean over the mesh's faces (each face's
+// UV centroid, weighted by its area), times the material's colour factor where the format
+// has one (glTF's baseColorFactor); the diffuse colour alone without a texture.
+std::optional<glm::vec3> mesh_colour(const aiScene& scene, const aiMesh& mesh, const fs::path& file) {
+  if (mesh.mMaterialIndex >= scene.mNumMaterials) return std::nullopt;
+  const aiMaterial& m = *scene.mMaterials[mesh.mMaterialIndex];
+  aiColor4D factor(1.0f, 1.0f, 1.0f, 1.0f);
+  const bool has_factor = m.Get(AI_MATKEY_BASE_COLOR, factor) == AI_SUCCESS;
+  aiColor4D diffuse;
+  const bool has_diffuse = m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS;
+  const std::optional<Texture> texture = mesh.HasTextureCoords(0) ? material_texture(scene, m, file) : std::nullopt;
+  if (!texture) {
+    if (has_factor) return glm::vec3(factor.r, factor.g, factor.b);
+    if (has_diffuse) return glm::vec3(diffuse.r, diffuse.g, diffuse.b);
+    return std::nullopt;
+  }
+  glm::dvec3 sum(0.0);
+  double area_sum = 0.0;
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+    const aiFace& face = mesh.mFaces[f];
+    if (face.mNumIndices < 3) continue;
+    glm::vec3 centre_uv(0.0f);
+    double area = 0.0;
+    for (unsigned k = 0; k < face.mNumIndices; ++k) centre_uv += to_glm(mesh.mTextureCoords[0][face.mIndices[k]]);
+    centre_uv /= static_cast<float>(face.mNumIndices);
+    for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+      const glm::vec3 a = to_glm(mesh.mVertices[face.mIndices[0]]), b = to_glm(mesh.mVertices[face.mIndices[k]]),
+                      c = to_glm(mesh.mVertices[face.mIndices[k + 1]]);
+      area += 0.5 * glm::length(glm::cross(b - a, c - a));
+    }
+    sum += area * glm::dvec3(texture->at(centre_uv.x, centre_uv.y));
+    area_sum += area;
+  }
+  if (area_sum <= 0.0) return std::nullopt;
+  const glm::vec3 mean(sum / area_sum);
+  return has_factor ? mean * glm::vec3(factor.r, factor.g, factor.b) : mean;
+}
+
+// One mesh placed by a node: the mesh and its world transform.
+struct Instance {
+  const aiMesh* mesh;
+  aiMatrix4x4 world;
+  std::string name;
+};
+
+void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, std::vector<Instance>& out) {
+  const aiMatrix4x4 world = parent * node.mTransformation;
+  for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+    const aiMesh* mesh = scene.mMeshes[node.mMeshes[i]];
+    std::string name = mesh->mName.length ? mesh->mName.C_Str() : node.mName.C_Str();
+    if (name.empty()) name = "mesh" + std::to_string(out.size());
+    out.push_back({mesh, world, name});
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], world, out);
+}
+
+}  // namespace
+
+bool is_character_file(const fs::path& path) {
+  const std::string e = lower_extension(path);
+  return e == ".glb" || e == ".gltf" || e == ".fbx" || e == ".dae";
+}
+
+std::string anim_mesh_shape_name(const std::string& anim_mesh_name) {
+  const size_t dot = anim_mesh_name.rfind('.');
+  return dot == std::string::npos ? anim_mesh_name : anim_mesh_name.substr(dot + 1);
+}
+
+Character read_character(const fs::path& path) {
+  require_regular_file(path, "the character", kMaxImageFileBytes);
+  Assimp::Importer importer;
+  // Polygons as the artist made them (quads refine best), no welding: corners are welded
+  // below by position and shapes, so that UV seams do not cut the surface.
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+  if (!scene || !scene->mRootNode) fail_in_file(path, std::string("cannot read the character: ") + importer.GetErrorString());
+  std::vector<Instance> instances;
+  collect(*scene, *scene->mRootNode, aiMatrix4x4(), instances);
+  std::erase_if(instances, [](const Instance& i) { return i.mesh->mNumVertices == 0 || !(i.mesh->mPrimitiveTypes & (aiPrimitiveType_TRIANGLE | aiPrimitiveType_POLYGON)); });
+  if (instances.empty()) fail_in_file(path, "the character has no polygon meshes");
+  if (instances.size() > head::kMaxObjects)
+    fail_in_file(path, std::to_string(instances.size()) + " meshes; the renderer draws at most " +
+                           std::to_string(head::kMaxObjects) + " (join some in the modelling tool)");
+
+  Character out;
+  const std::string ext = lower_extension(path);
+  out.mm_per_unit = mm_per_unit(*scene, ext);
+  const float scale = static_cast<float>(out.mm_per_unit);
+
+  // Every shape name of the character, in order of first appearance.
+  std::vector<std::string> shape_names;
+  for (const Instance& i : instances)
+    for (unsigned a = 0; a < i.mesh->mNumAnimMeshes; ++a) {
+      const aiAnimMesh* am = i.mesh->mAnimMeshes[a];
+      if (!am->mVertices || am->mNumVertices != i.mesh->mNumVertices)
+        fail_in_file(path, "mesh \"" + i.name + "\": morph target " + std::to_string(a) + " has " +
+                               std::to_string(am->mNumVertices) + " vertices, the mesh " + std::to_string(i.mesh->mNumVertices));
+      std::string name = anim_mesh_shape_name(am->mName.C_Str());
+      if (name.empty()) name = i.name + "_target" + std::to_string(a);
+      if (std::find(shape_names.begin(), shape_names.end(), name) == shape_names.end()) shape_names.push_back(name);
+    }
+
+  head::Mesh& cage = out.rig.cage;
+  std::vector<std::vector<glm::vec3>> deltas;  // per cage vertex, per shape
+  std::vector<std::string> used_names;
+  for (const Instance& inst : instances) {
+    const aiMesh& mesh = *inst.mesh;
+    std::string group = inst.name;
+    for (int n = 2; std::find(used_names.begin(), used_names.end(), group) != used_names.end(); ++n)
+      group = inst.name + "_" + std::to_string(n);
+    used_names.push_back(group);
+    const int group_index = static_cast<int>(cage.groups.size());
+    cage.groups.push_back(group);
+    aiMatrix3x3 linear(inst.world);
+    std::vector<int> shape_of_anim(mesh.mNumAnimMeshes);
+    for (unsigned a = 0; a < mesh.mNumAnimMeshes; ++a) {
+      std::string name = anim_mesh_shape_name(mesh.mAnimMeshes[a]->mName.C_Str());
+      if (name.empty()) name = inst.name + "_target" + std::to_string(a);
+      shape_of_anim[a] = static_cast<int>(std::find(shape_names.begin(), shape_names.end(), name) - shape_names.begin());
+    }
+    // Weld the mesh's vertices that share a position and every shape's position: assimp's
+    // FBX reader gives one vertex per face corner.
+    std::map<std::array<float, 3>, std::vector<int>> by_position;
+    std::vector<int> cage_vertex(mesh.mNumVertices);
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D w = inst.world * mesh.mVertices[v];
+      const glm::vec3 p = to_glm(w) * scale;
+      std::vector<glm::vec3> d(shape_names.size(), glm::vec3(0.0f));
+      for (unsigned a = 0; a < mesh.mNumAnimMeshes; ++a)
+        d[static_cast<size_t>(shape_of_anim[a])] = to_glm(linear * (mesh.mAnimMeshes[a]->mVertices[v] - mesh.mVertices[v])) * scale;
+      std::vector<int>& same = by_position[{p.x, p.y, p.z}];
+      int found = -1;
+      for (int c : same)
+        if (deltas[static_cast<size_t>(c)] == d) found = c;
+      if (found < 0) {
+        found = cage.vertex_count();
+        cage.positions.emplace_back(p.x, p.y, p.z);
+        deltas.push_back(std::move(d));
+        same.push_back(found);
+      }
+      cage_vertex[v] = found;
+    }
+    const bool uvs = mesh.HasTextureCoords(0);
+    std::map<std::array<float, 2>, int> uv_index;  // corners sharing a UV share its entry
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices < 3) continue;
+      // A face that welding collapsed (two corners on one vertex) cannot be refined.
+      std::vector<int> corners;
+      for (unsigned k = 0; k < face.mNumIndices; ++k) corners.push_back(cage_vertex[face.mIndices[k]]);
+      std::vector<int> sorted = corners;
+      std::sort(sorted.begin(), sorted.end());
+      if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) continue;
+      cage.face_sizes.push_back(static_cast<int>(corners.size()));
+      cage.face_group.push_back(group_index);
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        cage.face_vertices.push_back(corners[k]);
+        const aiVector3D t = uvs ? mesh.mTextureCoords[0][face.mIndices[k]] : aiVector3D(0.0f);
+        const auto [it, added] = uv_index.try_emplace({t.x, t.y}, static_cast<int>(cage.uvs.size()));
+        if (added) cage.uvs.emplace_back(t.x, t.y);
+        cage.face_uvs.push_back(it->second);
+      }
+    }
+    if (const std::optional<glm::vec3> colour = mesh_colour(*scene, mesh, path)) out.base_colours[group] = *colour;
+  }
+
+  // The mouth: where mouthClose moves the upper lip furthest down and the lower lip furthest
+  // up; the midpoint of the two becomes the origin (the renderer's cavity shading measures
+  // depth behind it, as on the default head).
+  for (size_t s = 0; s < shape_names.size() && !out.mouth_found; ++s) {
+    if (canonical_shape_name(shape_names[s]).value_or("") != "mouthClose") continue;
+    int upper = -1, lower = -1;
+    float down = 0.0f, up = 0.0f;
+    for (size_t v = 0; v < deltas.size(); ++v) {
+      const float dy = deltas[v][s].y;
+      if (dy < down) down = dy, upper = static_cast<int>(v);
+      if (dy > up) up = dy, lower = static_cast<int>(v);
+    }
+    if (upper < 0 || lower < 0) break;
+    const Eigen::Vector3f m = 0.5f * (cage.positions[static_cast<size_t>(upper)] + cage.positions[static_cast<size_t>(lower)]);
+    out.mouth = {m.x(), m.y(), m.z()};
+    out.mouth_found = true;
+  }
+  if (out.mouth_found)
+    for (Eigen::Vector3f& p : cage.positions) p -= Eigen::Vector3f(out.mouth.x, out.mouth.y, out.mouth.z);
+
+  for (size_t s = 0; s < shape_names.size(); ++s) {
+    head::Shape shape;
+    shape.name = shape_names[s];
+    for (size_t v = 0; v < deltas.size(); ++v)
+      if (glm::length(deltas[v][s]) > 1e-6f) {
+        shape.vertices.push_back(static_cast<int>(v));
+        shape.deltas.emplace_back(deltas[v][s].x, deltas[v][s].y, deltas[v][s].z);
+      }
+    out.rig.shapes.push_back(std::move(shape));
+  }
+  try {
+    out.rig.validate("the character");
+  } catch (const Error& e) {
+    fail_in_file(path, e.what());
+  }
+  return out;
+}
+
+}  // namespace speechface::character

@@ -1,0 +1,39 @@
+// A user's own character file (glTF/GLB, FBX, COLLADA: read with assimp) as a rig the
+// renderer draws: its meshes welded into one control cage (a group per mesh instance), its
+// morph targets as the rig's named shapes under the file's own names, in millimetres with
+// the origin between the lips (docs/retarget.md). No face model and no jaw bone: the
+// animation drives the character by its ARKit / Oculus shape weights.
+#pragma once
+#include <glm/vec3.hpp>
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "head/rig_file.h"
+
+namespace speechface::character {
+
+// True for the files read here (.glb, .gltf, .fbx, .dae, any case): a scene's [head] rig
+// may name one instead of a rig.json or an OBJ.
+bool is_character_file(const std::filesystem::path& path);
+
+struct Character {
+  head::Rig rig;  // cage (groups = meshes), shapes (morph targets by the file's names)
+  // Per group: the material's base colour (linear), times its base-colour texture's mean over
+  // the mesh's own UVs where it has one. Groups without a material colour are absent.
+  std::map<std::string, glm::vec3> base_colours;
+  double mm_per_unit = 1.0;        // the file's units, as millimetres
+  glm::vec3 mouth{0.0f};           // where the lips met, in the file's frame (mm): now the origin
+  bool mouth_found = false;        // from the mouthClose shape; without it the origin is the file's
+};
+
+// The morph target's shape name of an assimp anim mesh: FBX blend-shape channels come as
+// "DEFORMER.CHANNEL", the channel is the shape.
+std::string anim_mesh_shape_name(const std::string& anim_mesh_name);
+
+// Reads `path`; errors name it: not readable, no meshes, more meshes than the renderer draws,
+// a mesh whose morph targets do not match its vertices.
+Character read_character(const std::filesystem::path& path);
+
+}  // namespace speechface::character
