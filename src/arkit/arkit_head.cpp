@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/marker_layout.h"
 #include "core/shape_names.h"
+#include "head/head_geometry.h"
 
 namespace speechface::arkit {
 namespace fs = std::filesystem;
@@ -64,11 +65,44 @@ std::vector<int> group_vertices(const head::Mesh& mesh, const std::string& group
 // The jaw angle of a frame: its own, or (animations without a jaw track) the rig's degrees
 // per weight, as the renderer does.
 double jaw_radians_of(const head::Rig& rig, const scene::FaceState& face, bool has_jaw) {
-  if (has_jaw) return face.jaw_radians;
-  double degrees = 0.0;
-  for (size_t q = 0; q < std::min(face.weights.size(), rig.jaw.degrees_per_weight.size()); ++q)
-    degrees += rig.jaw.degrees_per_weight[q] * face.weights[q];
-  return degrees * M_PI / 180.0;
+  return has_jaw ? face.jaw_radians : head::jaw_radians_from_weights(rig.jaw.degrees_per_weight, face.weights);
+}
+
+int index_of_marker(const ArkitHead& head, const std::string& name) {
+  for (size_t i = 0; i < head.markers.size(); ++i)
+    if (head.markers[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+// The lips may part on the ARKit face only as far as they part on the method's. ARKit's
+// lip-parting shapes (mouthLowerDown, mouthUpperUp, mouthFunnel ...: whichever part the default
+// head's lip markers, measured here) open any ARKit rig's lips by their definition, while on
+// the default head a combination of them can also stand for the skin around closed lips (the
+// method's jaw closing past rest); on another sculptor's rig that combination opens the
+// mouth. So each such shape's weight per frame is bounded by the method's lip opening above
+// rest over the opening the shape makes alone: closed lips, no lip-parting shape.
+Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<const head::Shape*>& shapes,
+                                   const scene::Animation& anim) {
+  const int upper = index_of_marker(head, "lip_upper"), lower = index_of_marker(head, "lip_lower");
+  Eigen::MatrixXd bound = Eigen::MatrixXd::Ones(static_cast<long>(shapes.size()), static_cast<long>(anim.frames.size()));
+  if (upper < 0 || lower < 0) return bound;
+  const std::vector<Eigen::Vector3f>& rest = head.rig.cage.positions;
+  auto gap = [&](const std::vector<Eigen::Vector3f>& p) {
+    return (marker_position(head.markers[static_cast<size_t>(upper)], p) - marker_position(head.markers[static_cast<size_t>(lower)], p)).norm();
+  };
+  const double rest_gap = gap(rest);
+  std::vector<double> parting(shapes.size());
+  for (size_t s = 0; s < shapes.size(); ++s) {
+    std::vector<Eigen::Vector3f> p = rest;
+    for (size_t k = 0; k < shapes[s]->vertices.size(); ++k) p[static_cast<size_t>(shapes[s]->vertices[k])] += shapes[s]->deltas[k];
+    parting[s] = gap(p) - rest_gap;
+  }
+  for (size_t t = 0; t < anim.frames.size(); ++t) {
+    const double opening = std::max(0.0, gap(method_face(head.rig, anim.frames[t], anim.has_jaw)) - rest_gap);
+    for (size_t s = 0; s < shapes.size(); ++s)
+      if (parting[s] > 0.0) bound(static_cast<long>(s), static_cast<long>(t)) = std::min(1.0, opening / parting[s]);
+  }
+  return bound;
 }
 
 }  // namespace
@@ -279,7 +313,7 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
   targets_of(anim.frames, anim.has_jaw, mouth_b, viseme_b, &jaw_weights);
   track.priors.temporal = choose_temporal_prior(mouth, mouth_b, track.priors);
   track.viseme_priors.temporal = choose_temporal_prior(visemes, viseme_b, track.viseme_priors);
-  const Eigen::MatrixXd x = mouth.solve(mouth_b, track.priors);
+  const Eigen::MatrixXd x = mouth.solve(mouth_b, track.priors, {}, lip_opening_bounds(head, solved_shapes, anim));
   const Eigen::MatrixXd v = visemes.solve(viseme_b, track.viseme_priors);
 
   auto set = [&](ArkitFrame& f, const char* name, double value) {

@@ -16,17 +16,19 @@ ShapeSolver::ShapeSolver(const Eigen::MatrixXd& basis, std::vector<std::pair<int
 }
 
 Eigen::MatrixXd ShapeSolver::solve(const Eigen::MatrixXd& targets, const SolvePriors& priors,
-                                   const Eigen::VectorXd& frame_weight) const {
+                                   const Eigen::VectorXd& frame_weight, const Eigen::MatrixXd& upper) const {
   if (targets.rows() != basis_.rows()) throw Error("shape solve: targets and basis differ in rows");
-  return solve_normal(gram_, basis_.transpose() * targets, priors, frame_weight);
+  return solve_normal(gram_, basis_.transpose() * targets, priors, frame_weight, upper);
 }
 
 Eigen::MatrixXd ShapeSolver::solve_normal(const Eigen::MatrixXd& gram, const Eigen::MatrixXd& rhs,
-                                          const SolvePriors& priors, const Eigen::VectorXd& frame_weight) const {
+                                          const SolvePriors& priors, const Eigen::VectorXd& frame_weight,
+                                          const Eigen::MatrixXd& upper) const {
   const int S = static_cast<int>(gram.rows());
   const int F = static_cast<int>(rhs.cols());
   if (gram.cols() != S || rhs.rows() != S) throw Error("shape solve: normal equations of the wrong size");
   if (frame_weight.size() != 0 && frame_weight.size() != F) throw Error("shape solve: one frame weight per frame");
+  if (upper.size() != 0 && (upper.rows() != S || upper.cols() != F)) throw Error("shape solve: one upper bound per weight and frame");
   // The priors' scale: the mean diagonal of the full basis's A'A (one unit of weight moves
   // the points by about this much squared).
   const double scale = std::max(gram_.diagonal().mean(), std::numeric_limits<double>::min());
@@ -71,7 +73,8 @@ Eigen::MatrixXd ShapeSolver::solve_normal(const Eigen::MatrixXd& gram, const Eig
           if (t + 1 < F) numerator += tau * x(s, t + 1), denominator += tau;
         }
         // A shape that moves none of the points and has no prior holding it stays at 0.
-        const double value = denominator > 1e-12 * scale ? std::clamp(numerator / denominator, 0.0, 1.0) + 0.0 : 0.0;  // +0: never -0
+        const double hi = upper.size() ? std::clamp(upper(s, t), 0.0, 1.0) : 1.0;
+        const double value = denominator > 1e-12 * scale ? std::clamp(numerator / denominator, 0.0, hi) + 0.0 : 0.0;  // +0: never -0
         largest_change = std::max(largest_change, std::abs(value - old));
         x(s, t) = value;
       }

@@ -30,13 +30,14 @@ class ShapeSolver {
 
   // targets: one column per frame (rows as the basis). frame_weight (optional, one per
   // frame): how much each frame's data counts (0: only the priors hold it, used to test the
-  // temporal prior by leaving frames out). Returns shapes x frames, every value in [0, 1].
+  // temporal prior by leaving frames out). upper (optional, shapes x frames, each in [0, 1]):
+  // a tighter bound per weight and frame. Returns shapes x frames, every value in [0, 1].
   Eigen::MatrixXd solve(const Eigen::MatrixXd& targets, const SolvePriors& priors,
-                        const Eigen::VectorXd& frame_weight = {}) const;
+                        const Eigen::VectorXd& frame_weight = {}, const Eigen::MatrixXd& upper = {}) const;
 
   // The same from A'b directly (rows as shapes), for callers that fit subsets of rows.
   Eigen::MatrixXd solve_normal(const Eigen::MatrixXd& gram, const Eigen::MatrixXd& rhs, const SolvePriors& priors,
-                               const Eigen::VectorXd& frame_weight = {}) const;
+                               const Eigen::VectorXd& frame_weight = {}, const Eigen::MatrixXd& upper = {}) const;
 
   const Eigen::MatrixXd& basis() const { return basis_; }
   const Eigen::MatrixXd& gram() const { return gram_; }

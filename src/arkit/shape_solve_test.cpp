@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include "testing.h"
 
 namespace speechface::arkit {
 namespace {
@@ -33,6 +34,25 @@ TEST(ShapeSolve, KeepsEveryWeightWithinZeroAndOne) {
   EXPECT_GE(got.minCoeff(), 0.0);
   EXPECT_LE(got.maxCoeff(), 1.0);
   EXPECT_NEAR(got(0, 0), 1.0, 1e-9);  // pushed against the bound it exceeds
+}
+
+// A per-frame upper bound holds its weight (the lips' opening bound of solve_arkit) and the
+// other weights take up what they can of the fit.
+TEST(ShapeSolve, APerFrameUpperBoundHoldsItsWeight) {
+  const Eigen::MatrixXd A = random_basis(30, 3, 5);
+  Eigen::VectorXd x(3);
+  x << 0.8, 0.3, 0.5;
+  Eigen::MatrixXd targets(A.rows(), 2);
+  targets.col(0) = A * x, targets.col(1) = A * x;
+  Eigen::MatrixXd upper = Eigen::MatrixXd::Ones(3, 2);
+  upper(0, 1) = 0.2;  // frame 1: shape 0 at most 0.2
+  const Eigen::MatrixXd got = ShapeSolver(A, {}).solve(targets, {}, {}, upper);
+  EXPECT_NEAR(got(0, 0), 0.8, 1e-5) << "frame 0 is free";
+  EXPECT_NEAR(got(0, 1), 0.2, 1e-9) << "pushed against its bound";
+  EXPECT_GT(std::abs(got(1, 1) - 0.3) + std::abs(got(2, 1) - 0.5), 1e-3) << "the others moved to make up for it";
+  EXPECT_NE(speechface::testing::error_message([&] { ShapeSolver(A, {}).solve(targets, {}, {}, Eigen::MatrixXd::Ones(3, 1)); })
+                .find("upper bound"),
+            std::string::npos);
 }
 
 TEST(ShapeSolve, TheSymmetryPriorPullsPairsTogether) {

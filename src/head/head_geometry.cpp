@@ -56,11 +56,14 @@ std::vector<float> target_shares(const HeadGeometry& head, std::span<const float
   return shares;
 }
 
-float jaw_radians_from_weights(const HeadGeometry& head, std::span<const float> weights) {
+float jaw_radians_from_weights(std::span<const float> degrees_per_weight, std::span<const float> weights) {
   double degrees = 0.0;
-  for (size_t q = 0; q < std::min(weights.size(), head.jaw_degrees_per_weight.size()); ++q)
-    degrees += head.jaw_degrees_per_weight[q] * weights[q];
+  for (size_t q = 0; q < std::min(weights.size(), degrees_per_weight.size()); ++q) degrees += degrees_per_weight[q] * weights[q];
   return static_cast<float>(degrees * 3.14159265358979323846 / 180.0);
+}
+
+float jaw_radians_from_weights(const HeadGeometry& head, std::span<const float> weights) {
+  return jaw_radians_from_weights(head.jaw_degrees_per_weight, weights);
 }
 
 void build_vertex_faces(HeadGeometry& head) {

@@ -63,6 +63,8 @@ std::vector<float> target_shares(const HeadGeometry& head, std::span<const float
 // The jaw angle that follows from a frame's weights, for animations without a jaw track:
 // sum_q jaw_degrees_per_weight[q] * w_q, in radians (the jaw as the rig measured it).
 float jaw_radians_from_weights(const HeadGeometry& head, std::span<const float> weights);
+// The same rule on any degrees per weight (head::Rig's jaw.degrees_per_weight): the one place it is written.
+float jaw_radians_from_weights(std::span<const float> degrees_per_weight, std::span<const float> weights);
 
 // Fills vertex_face_offsets / vertex_faces from triangles (ascending triangle order).
 void build_vertex_faces(HeadGeometry& head);
