@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 
+#include "core/shape_names.h"
 #include "fixtures/makehuman_rig.h"
 #include "render/exr.h"
 #include "render/frame_writer.h"
@@ -69,6 +70,10 @@ void time_frames(benchmark::State& state, const head::HeadGeometry& head, const 
     scene::FaceState face;
     face.weights = {0.5f * static_cast<float>(n % 3) - 0.5f, 0.3f};
     face.jaw_radians = 0.1f;
+    // A character's named shapes (the default head has none of these names).
+    face.shapes.assign(named_shape_names().size(), 0.0f);
+    face.shapes[static_cast<size_t>(named_shape_index("jawOpen"))] = 0.2f * static_cast<float>(n % 3);
+    face.shapes[static_cast<size_t>(named_shape_index("mouthFunnel"))] = 0.3f;
     render::Image image = renderer.render(view, light, face, &previous, std::move(storage));
     benchmark::DoNotOptimize(image.pixels.data());
     storage = std::move(image.pixels);
@@ -119,6 +124,15 @@ void BM_ShippedHeadFrame(benchmark::State& state) {
   time_frames(state, shipped_head(), render::portrait_camera(shipped_head(), 1280, 720), render::default_aovs());
 }
 BENCHMARK(BM_ShippedHeadFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A user's character (the shipped Face Cap head, FBX through character/), its ARKit shapes
+// driven, framed as a scene without [camera] frames it: issue 31's 2x-the-floor measure.
+void BM_CharacterFrame(benchmark::State& state) {
+  static const render::SceneHead character = render::load_scene_head(
+      std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/characters/facecap/FaceCapHeadGeneric.fbx", 2);
+  time_frames(state, character.geometry, render::portrait_camera(character.geometry, 1280, 720), render::default_aovs());
+}
+BENCHMARK(BM_CharacterFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // What each AOV group adds to a frame: the groups of aov_names() up to range(0).
 void BM_AovCost(benchmark::State& state) {
