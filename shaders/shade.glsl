@@ -43,12 +43,16 @@ layout(std430, binding = 8) readonly buffer Setup { vec4 setup[]; };  // per tri
 // varies from run to run; what each pixel gets does not depend on it.
 layout(std430, binding = 9) buffer OtherSheets { uint other_sheets[]; };
 const uint kOtherGroups = 0u, kOtherCount = 3u, kFirstOther = 4u;
-layout(binding = 10) uniform sampler2DShadow shadow_map;
+// Per triangle corner (3 per triangle): the UVs, seams kept (head::HeadGeometry::corner_uvs).
+layout(std430, binding = 10) readonly buffer CornerUvs { vec2 corner_uv[]; };
+layout(binding = 11) uniform sampler2DShadow shadow_map;
 #ifdef MULTISAMPLED
-layout(binding = 11) uniform sampler2DMS visibility;
+layout(binding = 12) uniform sampler2DMS visibility;
 #else
-layout(binding = 11) uniform sampler2D visibility;
+layout(binding = 12) uniform sampler2D visibility;
 #endif
+// Every textured object's base colour, one layer each (render/textures.h), sRGB decoded by the sampler.
+layout(binding = 13) uniform sampler2DArray base_colour_textures;
 #include "lighting.glsl"
 
 layout(push_constant) uniform Params {
@@ -163,11 +167,37 @@ bool same_sheet(Surface s, float depth, vec3 facing, uint object) {
   return s.object == object && abs(s.depth - depth) <= 0.002 * s.depth && dot(s.facing, facing) >= 0.95;
 }
 
+// The albedo of a surface: its material's (surface_albedo), times its base-colour texture
+// where it has one (not on the procedural eyes). The mip level matches the pixel's footprint
+// (a compute pass has no derivatives): the world size one pixel covers at the surface (its
+// angle x the distance / the slant, the slant floored at 0.2 so grazing views blur rather
+// than alias) times the triangle's texels per world unit (its UV area in texels over its
+// area).
+vec3 albedo_of(Surface s, Material m, vec3 origin) {
+  vec3 albedo = surface_albedo(m, s.p.xyz, s.p.w);
+  for (uint i = 0u; i < once_if(m.crypto.z > 0u && m.params.z < 0.5); ++i) {
+    uint t = 3u * s.triangle;
+    vec2 a = corner_uv[t], b = corner_uv[t + 1u], c = corner_uv[t + 2u];
+    vec2 uv = s.weights.x * a + s.weights.y * b + s.weights.z * c;
+    vec3 pa = pos[s.corners.x].xyz;
+    float area = length(cross(pos[s.corners.y].xyz - pa, pos[s.corners.z].xyz - pa));
+    vec2 size = vec2(textureSize(base_colour_textures, 0).xy);
+    vec2 e1 = (b - a) * size, e2 = (c - a) * size;
+    float texels_per_unit = sqrt(abs(e1.x * e2.y - e1.y * e2.x) / max(area, 1e-12));
+    vec3 to_eye = origin - s.p.xyz;
+    float slant = max(abs(dot(s.facing, normalize(to_eye))), 0.2);
+    float lod = log2(max(texels_per_unit * frame.pixel.x * length(to_eye) / slant, 1e-6));
+    // v runs up the image (glTF, OBJ), the texture's rows down.
+    albedo *= textureLod(base_colour_textures, vec3(uv.x, 1.0 - uv.y, float(m.crypto.z - 1u)), lod).rgb;
+  }
+  return albedo;
+}
+
 // The beauty of one surface under the pixel centre (rgb, and alpha 1), and its albedo.
 vec4 shaded(Surface s, vec3 origin, out vec3 albedo) {
   Material m = frame.materials[s.object];
   vec3 v = normalize(origin - s.p.xyz);
-  albedo = surface_albedo(m, s.p.xyz, s.p.w);
+  albedo = albedo_of(s, m, origin);
   return vec4(lit_colour(m, s.p.xyz, s.n, v, albedo), 1.0);
 }
 
@@ -336,7 +366,7 @@ void main() {
   float depth = 0.0, object_id = 0.0;
   if (have_aov) {
     normal = aov.n;
-    if (kAlbedo >= 0) albedo = kBeauty >= 0 ? aov_albedo : surface_albedo(frame.materials[aov.object], aov.p.xyz, aov.p.w);
+    if (kAlbedo >= 0) albedo = kBeauty >= 0 ? aov_albedo : albedo_of(aov, frame.materials[aov.object], origin);
     depth = -(frame.view * vec4(aov.p.xyz, 1.0)).z;
     object_id = float(aov.object + 1u);
     if (kMotion >= 0) {

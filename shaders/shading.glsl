@@ -11,7 +11,8 @@ struct Material {
   vec4 eye_forward;     // xyz unit gaze, w: iris angular radius (radians)
   vec4 iris_colour;     // rgb
   vec4 lip_colour;      // rgb: the lips' albedo where the surface's lip share is 1; a: 1 when set
-  uvec4 crypto;         // x, y: Cryptomatte hashes (float bits) of the object's and its material's names
+  uvec4 crypto;         // x, y: Cryptomatte hashes (float bits) of the object's and its material's names;
+                        // z: its base-colour texture's layer + 1 (0: untextured; shade.glsl)
 };
 layout(std430, binding = 4) readonly buffer Frame {
   mat4 view_proj;
@@ -21,6 +22,7 @@ layout(std430, binding = 4) readonly buffer Frame {
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
   vec4 shadow;           // x: how far out along the normal the shadow map is looked up (world units)
+  vec4 pixel;            // x: the angle one pixel subtends at the image's centre (radians)
   uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: 1 when a
                          // light casts the shadow, w: always 1 (once_if)
   Light lights[4];

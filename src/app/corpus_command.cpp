@@ -6,6 +6,8 @@
 #include "core/error.h"
 #include "corpus/corpus.h"
 #include "corpus/corpus_check.h"
+#include "pipeline/corpus_speech.h"
+#include "words/word_recognizer.h"
 
 namespace speechface::app {
 
@@ -20,6 +22,22 @@ struct CorpusCheckOptions {
 void add_corpus_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand("corpus", "Audiovisual corpus folders (corpus.toml, wav/, lab/, markers/)");
   cmd->require_subcommand(1);
+  struct TranscribeArgs {
+    std::filesystem::path dir, out, dictionary = words::default_model_dir() / "cmudict-en-us.dict";
+  };
+  auto t = std::make_shared<TranscribeArgs>();
+  CLI::App* transcribe = cmd->add_subcommand(
+      "transcribe", "Read speech with transcripts (flac/ or wav/ + text/ID.txt, LibriSpeech's layout) -> wav/ + phones/ "
+                    "for `hmm train --data` (the dictionary's pronunciations, espeak-ng for words it lacks)");
+  transcribe->add_option("dir", t->dir, "Folder with flac/ID.flac (or wav/ID.wav) and text/ID.txt")->required();
+  transcribe->add_option("--out", t->out, "Folder to write wav/ (links) and phones/ into")->required();
+  transcribe->add_option("--dictionary", t->dictionary, "CMU pronouncing dictionary")->capture_default_str();
+  transcribe->callback([t] {
+    const pipeline::TranscribeReport r = pipeline::transcribe_speech(t->dir, t->out, words::read_dictionary(t->dictionary));
+    std::printf("%s: %d utterances transcribed into phones; %zu words spelled by espeak-ng (not in %s)%s\n",
+                t->out.c_str(), r.utterances, r.spelled_by_espeak.size(), t->dictionary.filename().c_str(),
+                r.without_text.empty() ? "" : (", " + std::to_string(r.without_text.size()) + " recordings without text skipped").c_str());
+  });
   auto opts = std::make_shared<CorpusCheckOptions>();
   CLI::App* check = cmd->add_subcommand(
       "check", "Check a corpus: counts, rates, audio/label/marker durations, unknown phones, gaps; exits 1 on errors");

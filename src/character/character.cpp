@@ -50,23 +50,10 @@ struct Corner {
   std::vector<glm::vec3> shape_deltas;  // one per shape of the character, 0 where the mesh has none
 };
 
-// sRGB-encoded 8-bit texture values to linear.
-float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-
-// A decoded texture: linear RGB, rows top to bottom.
-struct Texture {
-  int width = 0, height = 0;
-  std::vector<float> rgb;
-  glm::vec3 at(float u, float v) const {  // nearest texel; v up (glTF / assimp), wrapping
-    const float fu = u - std::floor(u), fv = v - std::floor(v);
-    const int x = std::clamp(static_cast<int>(fu * static_cast<float>(width)), 0, width - 1);
-    const int y = std::clamp(static_cast<int>((1.0f - fv) * static_cast<float>(height)), 0, height - 1);
-    const size_t i = (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 3;
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
-
-std::optional<Texture> decode_texture(const fs::path& file, const std::string& name, const void* bytes, size_t size) {
+// A texture as the renderer samples it: 8-bit RGBA, sRGB-encoded (what colour images in
+// character files are: glTF says so for base colour, FBX tools write them so).
+std::optional<head::ObjectTexture> decode_texture(const fs::path& file, const std::string& name, const void* bytes,
+                                                  size_t size) {
   std::unique_ptr<OIIO::ImageInput> in;
   OIIO::Filesystem::IOMemReader memory(const_cast<void*>(bytes), size);
   in = bytes ? OIIO::ImageInput::open(name, nullptr, &memory) : OIIO::ImageInput::open(name);
@@ -77,26 +64,25 @@ std::optional<Texture> decode_texture(const fs::path& file, const std::string& n
   }
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.width > 16384 || spec.height > 16384 || spec.nchannels < 1) return std::nullopt;
-  std::vector<float> pixels(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) * static_cast<size_t>(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) return std::nullopt;
-  // 8-bit images of colour are sRGB (glTF says so for base colour; FBX tools write them so).
-  const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.get_string_attribute("oiio:ColorSpace") == "sRGB";
-  Texture t;
+  const size_t n = static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height);
+  std::vector<uint8_t> pixels(n * static_cast<size_t>(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data())) return std::nullopt;
+  head::ObjectTexture t;
   t.width = spec.width;
   t.height = spec.height;
-  t.rgb.resize(static_cast<size_t>(t.width) * static_cast<size_t>(t.height) * 3);
-  for (size_t p = 0; p < t.rgb.size() / 3; ++p)
-    for (size_t c = 0; c < 3; ++c) {
-      const float v = pixels[p * static_cast<size_t>(spec.nchannels) + std::min<size_t>(c, static_cast<size_t>(spec.nchannels) - 1)];
-      t.rgb[p * 3 + c] = srgb ? srgb_to_linear(v) : v;
-    }
+  t.rgba.resize(n * 4);
+  const size_t nc = static_cast<size_t>(spec.nchannels);
+  for (size_t p = 0; p < n; ++p) {
+    for (size_t c = 0; c < 3; ++c) t.rgba[p * 4 + c] = pixels[p * nc + std::min(c, nc == 2 ? size_t{0} : nc - 1)];
+    t.rgba[p * 4 + 3] = nc == 4 ? pixels[p * nc + 3] : (nc == 2 ? pixels[p * nc + 1] : 255);
+  }
   return t;
 }
 
 // The material's base-colour texture: embedded in the file ("*0", or a name assimp kept with
 // the bytes), else a file beside the character (by the path it gives, then by its last name:
 // exporters write the artist's own absolute paths, "E:\Projects\...\head.png").
-std::optional<Texture> material_texture(const aiScene& scene, const aiMaterial& m, const fs::path& file) {
+std::optional<head::ObjectTexture> material_texture(const aiScene& scene, const aiMaterial& m, const fs::path& file) {
   aiString path;
   if (m.GetTexture(aiTextureType_BASE_COLOR, 0, &path) != AI_SUCCESS && m.GetTexture(aiTextureType_DIFFUSE, 0, &path) != AI_SUCCESS)
     return std::nullopt;
@@ -118,42 +104,24 @@ std::optional<Texture> material_texture(const aiScene& scene, const aiMaterial& 
   return std::nullopt;
 }
 
-// The base colour of a mesh's material: the texture's mean over the mesh's faces (each face's
-// UV centroid, weighted by its area), times the material's colour factor where the format
-// has one (glTF's baseColorFactor); the diffuse colour alone without a texture.
-std::optional<glm::vec3> mesh_colour(const aiScene& scene, const aiMesh& mesh, const fs::path& file) {
-  if (mesh.mMaterialIndex >= scene.mNumMaterials) return std::nullopt;
+// A mesh's material: its base-colour texture, if any, and its colour: glTF's baseColorFactor
+// (which multiplies the texture), else the diffuse colour when there is no texture; white
+// for a texture without a factor (FBX: the texture is the colour).
+struct MeshMaterial {
+  std::optional<glm::vec3> colour;
+  std::optional<head::ObjectTexture> texture;
+};
+MeshMaterial mesh_material(const aiScene& scene, const aiMesh& mesh, const fs::path& file) {
+  MeshMaterial out;
+  if (mesh.mMaterialIndex >= scene.mNumMaterials) return out;
   const aiMaterial& m = *scene.mMaterials[mesh.mMaterialIndex];
-  aiColor4D factor(1.0f, 1.0f, 1.0f, 1.0f);
+  aiColor4D factor(1.0f, 1.0f, 1.0f, 1.0f), diffuse;
   const bool has_factor = m.Get(AI_MATKEY_BASE_COLOR, factor) == AI_SUCCESS;
-  aiColor4D diffuse;
   const bool has_diffuse = m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS;
-  const std::optional<Texture> texture = mesh.HasTextureCoords(0) ? material_texture(scene, m, file) : std::nullopt;
-  if (!texture) {
-    if (has_factor) return glm::vec3(factor.r, factor.g, factor.b);
-    if (has_diffuse) return glm::vec3(diffuse.r, diffuse.g, diffuse.b);
-    return std::nullopt;
-  }
-  glm::dvec3 sum(0.0);
-  double area_sum = 0.0;
-  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-    const aiFace& face = mesh.mFaces[f];
-    if (face.mNumIndices < 3) continue;
-    glm::vec3 centre_uv(0.0f);
-    double area = 0.0;
-    for (unsigned k = 0; k < face.mNumIndices; ++k) centre_uv += to_glm(mesh.mTextureCoords[0][face.mIndices[k]]);
-    centre_uv /= static_cast<float>(face.mNumIndices);
-    for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
-      const glm::vec3 a = to_glm(mesh.mVertices[face.mIndices[0]]), b = to_glm(mesh.mVertices[face.mIndices[k]]),
-                      c = to_glm(mesh.mVertices[face.mIndices[k + 1]]);
-      area += 0.5 * glm::length(glm::cross(b - a, c - a));
-    }
-    sum += area * glm::dvec3(texture->at(centre_uv.x, centre_uv.y));
-    area_sum += area;
-  }
-  if (area_sum <= 0.0) return std::nullopt;
-  const glm::vec3 mean(sum / area_sum);
-  return has_factor ? mean * glm::vec3(factor.r, factor.g, factor.b) : mean;
+  if (mesh.HasTextureCoords(0)) out.texture = material_texture(scene, m, file);
+  if (has_factor || out.texture) out.colour = glm::vec3(factor.r, factor.g, factor.b);
+  else if (has_diffuse) out.colour = glm::vec3(diffuse.r, diffuse.g, diffuse.b);
+  return out;
 }
 
 // One mesh placed by a node: the mesh and its world transform.
@@ -280,7 +248,9 @@ Character read_character(const fs::path& path) {
         cage.face_uvs.push_back(it->second);
       }
     }
-    if (const std::optional<glm::vec3> colour = mesh_colour(*scene, mesh, path)) out.base_colours[group] = *colour;
+    MeshMaterial material = mesh_material(*scene, mesh, path);
+    if (material.colour) out.base_colours[group] = *material.colour;
+    if (material.texture) out.textures[group] = std::move(*material.texture);
   }
 
   // The mouth: where mouthClose moves the upper lip furthest down and the lower lip furthest

@@ -10,6 +10,7 @@
 #include <map>
 #include <string>
 
+#include "head/head_geometry.h"
 #include "head/rig_file.h"
 
 namespace speechface::character {
@@ -20,9 +21,10 @@ bool is_character_file(const std::filesystem::path& path);
 
 struct Character {
   head::Rig rig;  // cage (groups = meshes), shapes (morph targets by the file's names)
-  // Per group: the material's base colour (linear), times its base-colour texture's mean over
-  // the mesh's own UVs where it has one. Groups without a material colour are absent.
+  // Per group: the material's base colour (linear; with a texture, what multiplies it: glTF's
+  // baseColorFactor, white for FBX) and its base-colour texture. Absent: none in the file.
   std::map<std::string, glm::vec3> base_colours;
+  std::map<std::string, head::ObjectTexture> textures;
   double mm_per_unit = 1.0;        // the file's units, as millimetres
   glm::vec3 mouth{0.0f};           // where the lips met, in the file's frame (mm): now the origin
   bool mouth_found = false;        // from the mouthClose shape; without it the origin is the file's

@@ -69,11 +69,18 @@ TEST(CharacterFile, FaceCapReadsAsAHeadInMillimetresWithItsArkitShapes) {
   float lowest = 0.0f;
   for (const Eigen::Vector3f& d : jaw->deltas) lowest = std::min(lowest, d.y());
   EXPECT_LT(lowest, -5.0f);
-  // Its embedded texture is a grey clay: the skin's colour is its mean, grey, not the default's.
-  ASSERT_TRUE(c.base_colours.count("head"));
-  const glm::vec3 skin = c.base_colours.at("head");
-  EXPECT_GT(skin.r, 0.1f);
-  EXPECT_LT(std::abs(skin.r - skin.b), 0.05f) << "grey";
+  // Its embedded texture (a grey clay, 1024 x 1024) on every mesh, white multiplying it (FBX).
+  for (const std::string& g : c.rig.cage.groups) {
+    ASSERT_TRUE(c.textures.count(g)) << g;
+    EXPECT_EQ(c.textures.at(g).width, 1024);
+    EXPECT_EQ(c.textures.at(g).height, 1024);
+    EXPECT_EQ(c.base_colours.at(g), glm::vec3(1.0f)) << g;
+  }
+  const head::ObjectTexture& skin = c.textures.at("head");
+  double r = 0, b = 0;
+  for (size_t p = 0; p < skin.rgba.size(); p += 4) r += skin.rgba[p], b += skin.rgba[p + 2];
+  EXPECT_GT(r / (skin.rgba.size() / 4), 60.0);
+  EXPECT_LT(std::abs(r - b) / (skin.rgba.size() / 4), 8.0) << "grey";
 }
 
 TEST(CharacterFile, ItRefinesIntoTheRenderersGeometryWithItsShapesAsTargets) {

@@ -36,6 +36,11 @@ void HeadGeometry::validate() const {
     if (o >= objects.size()) fail("a triangle names an object out of range");
   if (objects.size() > kMaxObjects) fail("at most " + std::to_string(kMaxObjects) + " objects (submeshes) are supported");
   if (uvs.size() != nr) fail("UVs do not match the refined vertices");
+  if (corner_uvs.size() != triangles.size()) fail("corner UVs do not match the triangles");
+  if (!object_textures.empty() && object_textures.size() != objects.size()) fail("textures do not match the objects");
+  for (const ObjectTexture& t : object_textures)
+    if (!t.empty() && (t.width <= 0 || t.height <= 0 || t.rgba.size() != 4u * static_cast<size_t>(t.width) * static_cast<size_t>(t.height)))
+      fail("a texture's texels do not match its size");
   if (vertex_face_offsets.size() != nr + 1 || vertex_face_offsets.back() != vertex_faces.size())
     fail("vertex->face lists are malformed");
   if (object_centre.size() != objects.size()) fail("object centres do not match the objects");

@@ -13,6 +13,14 @@ namespace speechface::head {
 // Objects (submeshes, one material each) a head may have: the renderer's material table.
 inline constexpr size_t kMaxObjects = 12;
 
+// An object's base-colour texture: 8-bit RGBA, sRGB-encoded, rows top to bottom (v = 1 at
+// the top row, glTF's and OBJ's convention), sampled at the surface's UVs.
+struct ObjectTexture {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;
+  bool empty() const { return rgba.empty(); }
+};
+
 struct HeadGeometry {
   // Control cage (all submeshes concatenated).
   std::vector<glm::vec3> base;      // B: the closed-mouth base face
@@ -42,7 +50,9 @@ struct HeadGeometry {
   // (head::Refined), or of two levels above where those stay within 0.2 % of the head's
   // size of the surface (head_loader.cpp).
   std::vector<uint32_t> coarse_triangles;
-  std::vector<glm::vec2> uvs;             // per refined vertex
+  std::vector<glm::vec2> uvs;             // per refined vertex (a seam vertex: its first corner's)
+  std::vector<glm::vec2> corner_uvs;      // per triangle corner (3 per triangle): UV seams kept
+  std::vector<ObjectTexture> object_textures;  // per object, or empty; an empty entry: untextured
   std::vector<uint32_t> vertex_face_offsets, vertex_faces;  // incident triangles per refined vertex
 
   std::vector<std::string> objects;  // object id -> name: skin, teeth_upper, teeth_lower, tongue, palate, eye_left, eye_right

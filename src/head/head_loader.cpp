@@ -69,6 +69,10 @@ HeadGeometry build_head(const std::vector<HeadPart>& parts) {
       }
     }
     head.uvs.insert(head.uvs.end(), uv.begin(), uv.end());
+    for (size_t c = 0; c < r.triangles.size(); ++c) {
+      const Eigen::Vector2f t = c < r.triangle_uv_indices.size() ? r.uvs[r.triangle_uv_indices[c]] : Eigen::Vector2f::Zero();
+      head.corner_uvs.emplace_back(t.x(), t.y());
+    }
   }
   head.jaw_weight.assign(head.base.size(), 0.0f);
   head.lip_share.assign(head.base.size(), 0.0f);

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
+#include "pipeline/script.h"
 
 namespace speechface::pipeline {
 namespace fs = std::filesystem;
@@ -47,6 +50,43 @@ hmm::UtteranceFiles find_speech(const fs::path& dir, const std::string& list) {
     throw Error(dir.string() + ": neither a corpus folder (corpus.toml) nor the LJ Speech layout (wav/ + phones/)");
   }
   return files;
+}
+
+TranscribeReport transcribe_speech(const fs::path& dir, const fs::path& out, const words::Pronunciations& dictionary) {
+  const fs::path audio = fs::is_directory(dir / "flac") ? dir / "flac" : dir / "wav";
+  if (!fs::is_directory(audio) || !fs::is_directory(dir / "text"))
+    throw Error(dir.string() + ": expected flac/ID.flac (or wav/ID.wav) beside text/ID.txt");
+  std::vector<fs::path> recordings;
+  for (const auto& e : fs::directory_iterator(audio))
+    if (e.path().extension() == ".flac" || e.path().extension() == ".wav") recordings.push_back(e.path());
+  std::sort(recordings.begin(), recordings.end());
+  TranscribeReport report;
+  fs::create_directories(out / "wav");
+  fs::create_directories(out / "phones");
+  for (const fs::path& r : recordings) {
+    const std::string id = r.stem().string();
+    const fs::path text = dir / "text" / (id + ".txt");
+    if (!fs::exists(text)) {
+      report.without_text.push_back(id);
+      continue;
+    }
+    std::vector<std::string> phones;
+    try {
+      phones = phones_of_transcript(read_file(text, "the transcript", kMaxScriptFileBytes), dictionary, &report.spelled_by_espeak);
+    } catch (const Error& e) {
+      fail_in_file(text, e.what());
+    }
+    std::string line;
+    for (const std::string& p : phones) line += (line.empty() ? "" : " ") + p;
+    write_file_atomic(out / "phones" / (id + ".txt"), line + "\n");
+    const fs::path link = out / "wav" / (id + ".wav");
+    std::error_code ec;
+    fs::remove(link, ec);
+    fs::create_symlink(fs::absolute(r), link);
+    ++report.utterances;
+  }
+  if (report.utterances == 0) throw Error(dir.string() + ": no recording with its transcript");
+  return report;
 }
 
 std::vector<hmm::TrainingUtterance> load_speech(const corpus::Corpus& corpus, const std::vector<std::string>& names,

@@ -10,6 +10,7 @@
 #include "corpus/corpus.h"
 #include "hmm/train.h"
 #include "hmm/training_data.h"
+#include "words/word_recognizer.h"
 
 namespace speechface::pipeline {
 
@@ -20,6 +21,19 @@ hmm::UtteranceFiles corpus_speech_files(const corpus::Corpus& corpus, const std:
 // LJ Speech layout (every wav/NAME.wav with a phones/NAME.txt, sorted; no lists). Throws
 // Error naming what is missing or malformed.
 hmm::UtteranceFiles find_speech(const std::filesystem::path& dir, const std::string& list = "train");
+
+// Read speech with transcripts but no phones (LibriSpeech's layout: flac/ID.flac or
+// wav/ID.wav beside text/ID.txt) turned into the LJ Speech layout `hmm train` reads:
+// OUT/wav/ID.wav, a link to the recording (libsndfile reads FLAC by its content), and
+// OUT/phones/ID.txt, phones_of_transcript of its text. Utterances in sorted order; an
+// utterance without its text is skipped and listed. Errors name the file.
+struct TranscribeReport {
+  int utterances = 0;
+  std::vector<std::string> spelled_by_espeak;  // words the dictionary lacks
+  std::vector<std::string> without_text;
+};
+TranscribeReport transcribe_speech(const std::filesystem::path& dir, const std::filesystem::path& out,
+                                   const words::Pronunciations& dictionary);
 
 // `names` from corpus.train or corpus.test; on `threads` threads. Errors name the file.
 std::vector<hmm::TrainingUtterance> load_speech(const corpus::Corpus& corpus, const std::vector<std::string>& names,

@@ -39,6 +39,25 @@ std::vector<std::string> phones_of_text(const std::string& text, const std::stri
   return phones;
 }
 
+std::vector<std::string> phones_of_transcript(const std::string& text, const words::Pronunciations& dictionary,
+                                              std::vector<std::string>* spelled_by_espeak) {
+  const std::vector<std::string> words = script_words(text);
+  if (words.empty()) throw Error("the transcript \"" + text + "\" has no words");
+  std::vector<std::string> phones{"sil"};
+  for (const std::string& w : words) {
+    if (phones.size() > 1) phones.emplace_back("sp");
+    if (const auto it = dictionary.entries.find(w); it != dictionary.entries.end()) {
+      phones.insert(phones.end(), it->second.begin(), it->second.end());
+      continue;
+    }
+    for (const std::string& p : phones_of_text(w, "en"))
+      if (p != "sil" && p != "sp") phones.push_back(p);
+    if (spelled_by_espeak) spelled_by_espeak->push_back(w);
+  }
+  phones.emplace_back("sil");
+  return phones;
+}
+
 std::vector<std::string> script_words(const std::string& text) {
   std::vector<std::string> out;
   std::string word;

@@ -27,6 +27,15 @@ namespace speechface::pipeline {
 std::vector<std::string> phones_of_text(const std::string& text, const std::string& language,
                                         bool word_pauses = false);
 
+// The phones of an English transcript (what a reader said, words separated by spaces, as
+// LibriSpeech's), for training HMMs on speech without phone labels: each word's first
+// pronunciation in `dictionary` (PocketSphinx's cmudict: ARPAbet without stress), espeak-ng's
+// (phones_of_text) for a word it lacks; "sil" at both ends and "sp" between words (a tee
+// model: training may give it no frame). Words spelled by espeak-ng are added to
+// `spelled_by_espeak` when given. Throws Error for a transcript without words.
+std::vector<std::string> phones_of_transcript(const std::string& text, const words::Pronunciations& dictionary,
+                                              std::vector<std::string>* spelled_by_espeak = nullptr);
+
 // A script can say only so much in `audio_seconds`: at most kScriptBytesPerSecond bytes a
 // second (fast English is 15-20 characters a second, Japanese kana 3 bytes each, 8-10 a
 // second) plus kScriptBytesSlack. Checked before espeak-ng reads it, so a megabyte of text

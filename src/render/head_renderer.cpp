@@ -10,6 +10,7 @@
 #include <span>
 
 #include "core/parallel.h"
+#include "render/textures.h"
 #include "render/cryptomatte.h"
 #include "scene/animation.h"
 #include "scene/materials.h"
@@ -29,17 +30,20 @@ struct GpuLight {
 };
 struct GpuMaterial {
   glm::vec4 base_colour, params, subsurface, eye_centre, eye_forward, iris_colour, lip_colour;
-  glm::uvec4 crypto;  // Cryptomatte ids (float bits) of the object's name and its material's
+  // x, y: Cryptomatte ids (float bits) of the object's name and its material's; z: its
+  // base-colour texture's layer + 1 (0: untextured)
+  glm::uvec4 crypto;
 };
 struct GpuFrame {
   glm::mat4 view_proj, view, light_view_proj, inverse_view_proj;
   glm::vec4 camera_position, ambient, shadow;
+  glm::vec4 pixel;  // x: the angle one pixel subtends at the image's centre (radians), for texture level of detail
   glm::uvec4 counts;
   GpuLight lights[4];
   GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
   glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 4 * 64 + 4 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 4 * 64 + 5 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
 
 constexpr uint32_t kGroup = 64;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
@@ -184,7 +188,7 @@ struct HeadRenderer::Impl {
   vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined, previous_refined;
   vk::Buffer triangles, shadow_triangles;
   uint32_t shadow_index_count;
-  vk::Buffer vertex_face_offsets, vertex_faces, normals, uvs, triangle_object, frame, pixels;
+  vk::Buffer vertex_face_offsets, vertex_faces, normals, uvs, corner_uvs, triangle_object, frame, pixels;
   uint32_t tiles_across, tile_count;
   // shaders/tiles.glsl. The flags: per tile "covered" (cleared each frame), "every tile",
   // then per tile "holds the background" (kept from frame to frame, like `pixels`).
@@ -198,7 +202,11 @@ struct HeadRenderer::Impl {
   vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background, shade, shade_others;
   VkSampleCountFlagBits samples;
   std::unique_ptr<vk::Image> visibility, depth, shadow_map, floor_target;
-  vk::Sampler shadow_sampler, visibility_sampler;
+  vk::Sampler shadow_sampler, visibility_sampler, texture_sampler;
+  // The objects' base-colour textures as one array (render/textures.h; a white texel when
+  // none has one) and each object's layer + 1 (0: untextured).
+  std::unique_ptr<vk::Image> textures;
+  std::vector<uint32_t> texture_layer;
   std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, visibility_pipeline, flat_pipeline;
   // The instants a frame's stages end at, and the raster floor's pass (bench_render).
   std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
@@ -233,6 +241,7 @@ struct HeadRenderer::Impl {
         vertex_faces(make_buffer(c, head.vertex_faces)),
         normals(c, sizeof(glm::vec4) * head.refined_count()),
         uvs(make_buffer(c, head.uvs)),
+        corner_uvs(make_buffer(c, head.corner_uvs)),
         triangle_object(make_buffer(c, head.triangle_object)),
         frame(c, sizeof(GpuFrame)),
         pixels(c, sizeof(float) * static_cast<VkDeviceSize>(s.width) * s.height * layout.floats_per_pixel),
@@ -254,12 +263,13 @@ struct HeadRenderer::Impl {
         normal_pass(c, "normals.comp", 4, sizeof(uint32_t)),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
-        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 10, sizeof(ShadeParams), 2,
+        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 11, sizeof(ShadeParams), 3,
               shade_constants(layout, s.samples)),
-        shade_others(c, "shade_others.comp", 10, sizeof(ShadeParams), 2, shade_constants(layout, s.samples)),
+        shade_others(c, "shade_others.comp", 11, sizeof(ShadeParams), 3, shade_constants(layout, s.samples)),
         samples(sample_bits(c, s.samples)),
         shadow_sampler(c, true),
-        visibility_sampler(c, false) {
+        visibility_sampler(c, false),
+        texture_sampler(c, vk::Sampler::Mipmapped{}) {
     meta.components = head.components;
     meta.weight_min = head.weight_min;
     meta.weight_max = head.weight_max;
@@ -268,6 +278,14 @@ struct HeadRenderer::Impl {
     meta.objects = head.objects;
     meta.shape_names = head.shape_names;
     meta.object_centre = head.object_centre;
+    {
+      TextureArrayTexels t = texture_array_texels(head.object_textures, head.objects.size());
+      textures = std::make_unique<vk::Image>(c, t.width, t.height, VK_FORMAT_R8G8B8A8_SRGB,
+                                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                             static_cast<uint32_t>(t.levels.size()), t.mip_levels);
+      vk::upload_texels(c, *textures, t.levels);
+      texture_layer = std::move(t.object_layer);
+    }
     for (const std::string& o : head.objects)
       crypto_hashes.emplace_back(cryptomatte_hash(o), cryptomatte_hash(scene::material_key(o)));
 
@@ -475,6 +493,8 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   // cannot cover them where the light meets the surface squarely (its slope term
   // vanishes) without detaching shadows at grazing light.
   f.shadow = glm::vec4(2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)), 0.0f, 0.0f, 0.0f);
+  f.pixel = glm::vec4(2.0f * std::tan(0.5f * glm::radians(camera.fov_y_degrees)) / static_cast<float>(settings.height), 0.0f,
+                      0.0f, 0.0f);
   if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
   if (lighting.materials.size() != meta.objects.size())
     throw Error("render: " + std::to_string(meta.objects.size()) + " objects but " +
@@ -529,7 +549,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
   r.upload_face(face);
   GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius, face.eyes);
   for (size_t i = 0; i < r.crypto_hashes.size(); ++i)
-    params.materials[i].crypto = glm::uvec4(r.crypto_hashes[i], 0u, 0u);
+    params.materials[i].crypto = glm::uvec4(r.crypto_hashes[i], r.texture_layer[i], 0u);
   std::memcpy(r.frame.data(), &params, sizeof params);
   const bool has_shadow = params.lights[0].colour.a > 0.5f || params.lights[1].colour.a > 0.5f ||
                           params.lights[2].colour.a > 0.5f || params.lights[3].colour.a > 0.5f;
@@ -577,9 +597,10 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     const ShadeParams shade_params{background, glm::uvec4(w, h, r.tiles_across, 0)};
     const vk::Buffer* shade_io[] = {&r.refined, &r.normals, &r.triangles, &r.triangle_object, &r.frame,
                                     motion ? &r.previous_refined : &r.refined, &r.pixels, &r.tile_lists, &r.setup,
-                                    &r.other_sheets};
+                                    &r.other_sheets, &r.corner_uvs};
     const vk::SampledImage images[] = {{r.shadow_map->view(), r.shadow_sampler.handle()},
-                                       {r.visibility->view(), r.visibility_sampler.handle()}};
+                                       {r.visibility->view(), r.visibility_sampler.handle()},
+                                       {r.textures->view(), r.texture_sampler.handle()}};
     r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images);
     if (r.samples != VK_SAMPLE_COUNT_1_BIT) {  // one sample sees one sheet
       memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,

@@ -55,6 +55,7 @@ head::HeadGeometry cube_rig() {
   }
   g.stencil_offsets[8] = 8;
   g.uvs.assign(8, glm::vec2(0.5f));
+  g.corner_uvs.assign(g.triangles.size(), glm::vec2(0.5f));
   g.objects = {"skin"};
   g.object_centre = {glm::vec3(0.0f)};
   head::build_vertex_faces(g);

@@ -57,6 +57,13 @@ SceneHead load_scene_head(const fs::path& rig, int subdivision_level) {
     fail_in_file(rig, e.what());
   }
   out.file_colours = std::move(c.base_colours);
+  if (!c.textures.empty()) {
+    out.geometry.object_textures.resize(out.geometry.objects.size());
+    for (size_t o = 0; o < out.geometry.objects.size(); ++o)
+      if (auto t = c.textures.find(out.geometry.objects[o]); t != c.textures.end())
+        out.geometry.object_textures[o] = std::move(t->second);
+    out.geometry.validate();
+  }
   out.character = true;
   return out;
 }

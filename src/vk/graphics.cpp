@@ -171,6 +171,16 @@ Sampler::Sampler(const Context& ctx, bool depth_compare) : device_(ctx.device())
   check(vkCreateSampler(device_, &info, nullptr, &sampler_), "vkCreateSampler");
 }
 
+Sampler::Sampler(const Context& ctx, Mipmapped) : device_(ctx.device()) {
+  VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  info.magFilter = VK_FILTER_LINEAR;
+  info.minFilter = VK_FILTER_LINEAR;
+  info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  info.maxLod = VK_LOD_CLAMP_NONE;
+  check(vkCreateSampler(device_, &info, nullptr, &sampler_), "vkCreateSampler");
+}
+
 Sampler::~Sampler() { vkDestroySampler(device_, sampler_, nullptr); }
 
 }  // namespace speechface::vk

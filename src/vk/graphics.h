@@ -54,6 +54,9 @@ class GraphicsPipeline {
 class Sampler {
  public:
   Sampler(const Context& ctx, bool depth_compare);
+  // Textures: bilinear within and linear between mip levels, repeating (UVs wrap).
+  struct Mipmapped {};
+  Sampler(const Context& ctx, Mipmapped);
   ~Sampler();
   Sampler(const Sampler&) = delete;
   Sampler& operator=(const Sampler&) = delete;

@@ -3,6 +3,9 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
+#include <cstdint>
+#include <vector>
+
 #include "vk/context.h"
 
 namespace speechface::vk {
@@ -11,6 +14,9 @@ class Image {
  public:
   Image(const Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
         VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
+  // An array of `layers` images with `mip_levels` levels each, one 2-D array view (textures).
+  Image(const Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
+        uint32_t layers, uint32_t mip_levels);
   ~Image();
   Image(const Image&) = delete;
   Image& operator=(const Image&) = delete;
@@ -20,6 +26,8 @@ class Image {
   VkFormat format() const { return format_; }
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }
+  uint32_t layers() const { return layers_; }
+  uint32_t mip_levels() const { return mip_levels_; }
   VkImageAspectFlags aspect() const { return aspect_; }
 
   // Records a full-image layout transition with a conservative (all-commands) barrier.
@@ -32,7 +40,13 @@ class Image {
   VkImageView view_ = VK_NULL_HANDLE;
   VkFormat format_ = VK_FORMAT_UNDEFINED;
   VkImageAspectFlags aspect_ = VK_IMAGE_ASPECT_COLOR_BIT;
-  uint32_t width_ = 0, height_ = 0;
+  uint32_t width_ = 0, height_ = 0, layers_ = 1, mip_levels_ = 1;
+  void create(const Context& ctx, VkImageUsageFlags usage, VkSampleCountFlagBits samples, VkImageViewType view_type);
 };
+
+// RGBA8 texels of every layer's every mip level (levels[layer][mip], mip m of size
+// max(1, width >> m) x max(1, height >> m)) copied into `image` through a staging buffer;
+// the image is left in SHADER_READ_ONLY_OPTIMAL. Throws Error when the sizes disagree.
+void upload_texels(const Context& ctx, const Image& image, const std::vector<std::vector<std::vector<uint8_t>>>& levels);
 
 }  // namespace speechface::vk
