@@ -77,10 +77,6 @@ if(TARGET test_farm)
   find_package(yaml-cpp REQUIRED)
   target_link_libraries(test_farm PRIVATE yaml-cpp)
 endif()
-if(TARGET test_retarget)
-  # The character's measures on the demo sentence animate it with the shipped model.
-  target_link_libraries(test_retarget PRIVATE speechface_pipeline)
-endif()
 if(TARGET test_export)
   # The exporter's tests load back the default head (assets/) and the MakeHuman test rig.
   target_link_libraries(test_export PRIVATE speechface_fixtures)

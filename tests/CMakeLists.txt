@@ -156,6 +156,13 @@ add_dependencies(test_e2e_mouth speechface)
 speechface_warnings(test_e2e_mouth)
 gtest_discover_tests(test_e2e_mouth PROPERTIES LABELS "e2e;gpu" DISCOVERY_TIMEOUT 60)
 
+# A user's character speaking the demo sentence: lips, jaw and closures against the method's.
+add_executable(test_e2e_character e2e/character_test.cpp)
+target_link_libraries(test_e2e_character PRIVATE speechface_pipeline speechface_arkit speechface_character speechface_testing
+                      GTest::gtest_main)
+speechface_warnings(test_e2e_character)
+gtest_discover_tests(test_e2e_character PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
+
 # Faults against the real binary: SIGKILL + --resume, stale partials, two renders at once.
 add_executable(test_e2e_faults e2e/faults_test.cpp)
 target_link_libraries(test_e2e_faults PRIVATE speechface_core speechface_testing GTest::gtest_main)

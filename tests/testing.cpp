@@ -1,3 +1,4 @@
+#include <cmath>
 #include "testing.h"
 
 #include <unistd.h>
@@ -31,6 +32,15 @@ fs::path shared_data_dir() {
   const char* env = std::getenv("SPEECHFACE_SHARED");
   fs::path dir = env ? fs::path(env) / "data" : fs::path("../shared/data");
   return fs::is_directory(dir) ? fs::canonical(dir) : fs::path{};
+}
+
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < a.size(); ++i) sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+  return sab / std::sqrt(saa * sbb);
 }
 
 std::string error_message(const std::function<void()>& f) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -30,6 +31,9 @@ bool in_ci();
 
 // The message of the speechface::Error that `f` throws, or "(no error)".
 std::string error_message(const std::function<void()>& f);
+
+// Pearson's correlation of two equally long series (the lip-opening and jaw measures).
+double pearson(const std::vector<double>& a, const std::vector<double>& b);
 
 // A T made with no arguments, or null with the Error's message in *why: a Vulkan
 // context on a machine without a device, for SPEECHFACE_REQUIRE to skip or fail on.

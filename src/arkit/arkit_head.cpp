@@ -83,6 +83,9 @@ int index_of_marker(const ArkitHead& head, const std::string& name) {
 // rest over the opening the shape makes alone: closed lips, no lip-parting shape.
 Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<const head::Shape*>& shapes,
                                    const scene::Animation& anim) {
+  // Measured at the lip markers, where the method's face is trained (measured at the lips'
+  // middle vertices instead, the default head re-made from its own weights followed the
+  // method's lip opening at r 0.887 instead of 0.980 on the component sweep).
   const int upper = index_of_marker(head, "lip_upper"), lower = index_of_marker(head, "lip_lower");
   Eigen::MatrixXd bound = Eigen::MatrixXd::Ones(static_cast<long>(shapes.size()), static_cast<long>(anim.frames.size()));
   if (upper < 0 || lower < 0) return bound;
@@ -106,6 +109,17 @@ Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<cons
 }
 
 }  // namespace
+
+std::pair<int, int> lip_middles(const head::Shape& mouth_close) {
+  int upper = -1, lower = -1;
+  float down = 0.0f, up = 0.0f;
+  for (size_t k = 0; k < mouth_close.deltas.size(); ++k) {
+    const float dy = mouth_close.deltas[k].y();
+    if (dy < down) down = dy, upper = mouth_close.vertices[k];
+    if (dy > up) up = dy, lower = mouth_close.vertices[k];
+  }
+  return {upper, lower};
+}
 
 ArkitHead load_arkit_head(const fs::path& head_folder) {
   ArkitHead head;

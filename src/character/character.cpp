@@ -63,7 +63,13 @@ std::optional<head::ObjectTexture> decode_texture(const fs::path& file, const st
     return std::nullopt;
   }
   const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.width > 16384 || spec.height > 16384 || spec.nchannels < 1) return std::nullopt;
+  // 8K a side at most: the renderer filters textures in float (1 GiB at 8K) before it
+  // resizes them to its 4K limit (render/textures.h).
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > 8192 || spec.height > 8192 || spec.nchannels < 1) {
+    std::fprintf(stderr, "%s: the texture %s is %dx%d (at most 8192 a side are read); its material's colour is used\n",
+                 file.c_str(), name.c_str(), spec.width, spec.height);
+    return std::nullopt;
+  }
   const size_t n = static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height);
   std::vector<uint8_t> pixels(n * static_cast<size_t>(spec.nchannels));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data())) return std::nullopt;

@@ -9,14 +9,7 @@
 #include <fstream>
 
 #include "arkit/arkit_head.h"
-#include "arkit/arkit_track.h"
-#include "character/character.h"
 #include "core/error.h"
-#include "head/head_geometry.h"
-#include "pipeline/animate.h"
-#include "pipeline/model_folder.h"
-#include "pipeline/script.h"
-#include "scene/animation.h"
 #include "core/shape_names.h"
 #include "testing.h"
 
@@ -53,15 +46,6 @@ const arkit::ArkitTrack& speech_like_track(std::vector<double>* lip_gap = nullpt
   }();
   if (lip_gap) *lip_gap = gaps;
   return track;
-}
-
-double pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const double n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < a.size(); ++i) sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
-  return sab / std::sqrt(saa * sbb);
 }
 
 TEST(Retarget, TheFaceCapHeadGetsItsMorphTargetsAnimatedByName) {
@@ -124,7 +108,7 @@ TEST(Retarget, TheCharactersLipsFollowTheMethodsLips) {
     }
     rig_gap.push_back((pu - pl).Length());
   }
-  const double r = pearson(method_gap, rig_gap);
+  const double r = testing::pearson(method_gap, rig_gap);
   const arkit::ArkitHead own = arkit::load_arkit_head(kSource / "assets/head");
   std::vector<double> own_gap;
   for (const arkit::ArkitFrame& f : track.frames) {
@@ -132,93 +116,9 @@ TEST(Retarget, TheCharactersLipsFollowTheMethodsLips) {
     own_gap.push_back((arkit::marker_position(own.markers[0], p) - arkit::marker_position(own.markers[1], p)).norm());
   }
   std::printf("lip opening vs the method's face: Face Cap r = %.3f, the default head from its ARKit weights r = %.3f\n", r,
-              pearson(method_gap, own_gap));
+              testing::pearson(method_gap, own_gap));
   EXPECT_GE(r, 0.85);
-  EXPECT_GE(pearson(method_gap, own_gap), 0.95);
-}
-
-// Issue 31's measures on the demo sentence (make demo's speech and script, the shipped model
-// and head) for the Face Cap character as the renderer reads it (character/): its lip opening
-// (its lip middles found from its mouthClose shape) against the method's (the lip markers),
-// its chin (the vertex jawOpen lowers most) against the synthesised jaw angle, and closure:
-// on every frame where the method's lips are closed (within 10 % of their range above their
-// closed gap) the character's are within 10 % of its own range above its closed gap.
-TEST(Retarget, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
-  SPEECHFACE_REQUIRE_SHARED_DATA(data);
-  testing::TempDir dir;
-  const std::string sentence =
-      "Speech goes in, and a talking face comes out. Map the mouth, open the jaw, and close the lips.";
-  const fs::path wav = dir.path() / "speech.wav";
-  ASSERT_EQ(std::system(("espeak-ng -v en-us -s 140 -w '" + wav.string() + "' '" + sentence + "'").c_str()), 0);
-  pipeline::AnimateOptions options;
-  options.script_phones = pipeline::phones_of_text(sentence, "en", pipeline::kDefaultWordPauses);
-  options.script_words = pipeline::script_words(sentence);
-  const scene::Animation anim = pipeline::animate_file(wav, pipeline::load_model(kSource / "assets/model"), options).animation;
-  const arkit::ArkitHead head = arkit::load_arkit_head(kSource / "assets/head");
-  const arkit::ArkitTrack track = arkit::solve_arkit(head, anim);
-  const scene::Animation shaped = arkit::with_shapes(anim, track);
-
-  const character::Character c = character::read_character(kSource / "assets/characters/facecap/FaceCapHeadGeneric.fbx");
-  auto shape = [&](const std::string& canonical) -> const head::Shape& {
-    for (const head::Shape& s : c.rig.shapes)
-      if (canonical_shape_name(s.name).value_or("") == canonical) return s;
-    throw Error("no " + canonical);
-  };
-  auto extreme = [](const head::Shape& s, bool lowest) {
-    size_t best = 0;
-    for (size_t k = 1; k < s.deltas.size(); ++k)
-      if (lowest ? s.deltas[k].y() < s.deltas[best].y() : s.deltas[k].y() > s.deltas[best].y()) best = k;
-    return s.vertices[best];
-  };
-  const int upper = extreme(shape("mouthClose"), true), lower = extreme(shape("mouthClose"), false);
-  // The chin: the lowest of the vertices jawOpen moves by at least half its largest move (the
-  // one it moves most is on the lower lip, which mouthClose moves too).
-  const int chin = [&] {
-    const head::Shape& jaw = shape("jawOpen");
-    float most = 0.0f;
-    for (const Eigen::Vector3f& d : jaw.deltas) most = std::max(most, d.norm());
-    int best = -1;
-    for (size_t k = 0; k < jaw.vertices.size(); ++k)
-      if (jaw.deltas[k].norm() >= 0.5f * most &&
-          (best < 0 || c.rig.cage.positions[static_cast<size_t>(jaw.vertices[k])].y() < c.rig.cage.positions[static_cast<size_t>(best)].y()))
-        best = jaw.vertices[k];
-    return best;
-  }();
-  auto posed = [&](const scene::FaceState& f, int v) {
-    Eigen::Vector3f p = c.rig.cage.positions[static_cast<size_t>(v)];
-    for (const head::Shape& s : c.rig.shapes) {
-      const float w = scene::shape_share(f, s.name);
-      for (size_t k = 0; k < s.vertices.size(); ++k)
-        if (s.vertices[k] == v) p += w * s.deltas[k];
-    }
-    return p;
-  };
-  std::vector<double> method_gap, rig_gap, method_jaw, rig_chin;
-  for (size_t t = 0; t < anim.frames.size(); ++t) {
-    const std::vector<Eigen::Vector3f> p = arkit::method_face(head.rig, anim.frames[t], anim.has_jaw);
-    method_gap.push_back((arkit::marker_position(head.markers[0], p) - arkit::marker_position(head.markers[1], p)).norm());
-    rig_gap.push_back((posed(shaped.frames[t], upper) - posed(shaped.frames[t], lower)).norm());
-    method_jaw.push_back(anim.has_jaw ? anim.frames[t].jaw_radians
-                                      : head::jaw_radians_from_weights(head.rig.jaw.degrees_per_weight, anim.frames[t].weights));
-    rig_chin.push_back(-posed(shaped.frames[t], chin).y());
-  }
-  auto closed_frames = [](const std::vector<double>& gap) {
-    const auto [lo, hi] = std::minmax_element(gap.begin(), gap.end());
-    std::vector<bool> closed;
-    for (double g : gap) closed.push_back(g <= *lo + 0.1 * (*hi - *lo));
-    return closed;
-  };
-  const std::vector<bool> method_closed = closed_frames(method_gap), rig_closed = closed_frames(rig_gap);
-  int closures = 0, met = 0;
-  for (size_t t = 0; t < method_closed.size(); ++t)
-    if (method_closed[t]) ++closures, met += rig_closed[t] ? 1 : 0;
-  const double lips_r = pearson(method_gap, rig_gap), jaw_r = pearson(method_jaw, rig_chin);
-  std::printf("Face Cap on the demo sentence (%zu frames): lip opening r = %.3f, jaw r = %.3f, closed on %d of the "
-              "method's %d closed frames\n",
-              anim.frames.size(), lips_r, jaw_r, met, closures);
-  EXPECT_GE(jaw_r, 0.9);
-  EXPECT_GE(lips_r, 0.9);
-  EXPECT_GE(met, closures * 9 / 10);
+  EXPECT_GE(testing::pearson(method_gap, own_gap), 0.95);
 }
 
 TEST(Retarget, ARigWithoutMorphTargetsIsRefusedAndNothingIsWritten) {
