@@ -161,7 +161,8 @@ add_executable(test_e2e_character e2e/character_test.cpp)
 target_link_libraries(test_e2e_character PRIVATE speechface_pipeline speechface_arkit speechface_character speechface_testing
                       GTest::gtest_main)
 speechface_warnings(test_e2e_character)
-gtest_discover_tests(test_e2e_character PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_e2e_character PROPERTIES LABELS e2e
+                     ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
 
 # Faults against the real binary: SIGKILL + --resume, stale partials, two renders at once.
 add_executable(test_e2e_faults e2e/faults_test.cpp)

@@ -1,5 +1,6 @@
-#include <cmath>
 #include "testing.h"
+
+#include <cmath>
 
 #include <unistd.h>
 

@@ -716,3 +716,47 @@ TEST(ScriptCalibration, AnUtteranceItCannotUseIsNamed) {
 }
 }  // namespace
 }  // namespace speechface::pipeline
+
+namespace speechface::pipeline {
+// A transcript's phones: the dictionary's first pronunciation, espeak-ng for a word it lacks,
+// a tee pause between words, silence at both ends; an empty transcript is an error.
+TEST(Transcribe, PhonesOfATranscriptFromTheDictionaryAndEspeak) {
+  words::Pronunciations dict;
+  dict.entries["hello"] = {"HH", "AH", "L", "OW"};
+  dict.entries["hello(2)"] = {"HH", "EH", "L", "OW"};
+  std::vector<std::string> spelled;
+  const std::vector<std::string> p = phones_of_transcript("HELLO ZORBLAT", dict, &spelled);
+  ASSERT_GE(p.size(), 8u);
+  EXPECT_EQ(std::vector<std::string>(p.begin(), p.begin() + 6), (std::vector<std::string>{"sil", "HH", "AH", "L", "OW", "sp"}));
+  EXPECT_EQ(p.back(), "sil");
+  EXPECT_EQ(spelled, std::vector<std::string>{"zorblat"});
+  EXPECT_NE(testing::error_message([&] { phones_of_transcript("  ", dict); }).find("no words"), std::string::npos);
+}
+
+// A LibriSpeech-like folder (flac/ + text/) becomes wav/ links + phones/ that find_speech
+// reads as the LJ Speech layout; a recording without its text is listed, not trained on.
+TEST(Transcribe, AFolderOfReadSpeechBecomesTrainingSpeech) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  testing::TempDir dir;
+  const fs::path in = dir.path() / "in", out = dir.path() / "out";
+  fs::create_directories(in / "flac");
+  fs::create_directories(in / "text");
+  const fs::path libri = data / "librispeech";
+  std::vector<fs::path> flacs;
+  for (const auto& e : fs::directory_iterator(libri / "flac")) flacs.push_back(e.path());
+  std::sort(flacs.begin(), flacs.end());
+  for (int i = 0; i < 3; ++i) {
+    fs::copy_file(flacs[static_cast<size_t>(i)], in / "flac" / flacs[static_cast<size_t>(i)].filename());
+    if (i < 2) fs::copy_file(libri / "text" / (flacs[static_cast<size_t>(i)].stem().string() + ".txt"),
+                             in / "text" / (flacs[static_cast<size_t>(i)].stem().string() + ".txt"));
+  }
+  const TranscribeReport r = transcribe_speech(in, out, words::read_dictionary(words::default_model_dir() / "cmudict-en-us.dict"));
+  EXPECT_EQ(r.utterances, 2);
+  EXPECT_EQ(r.without_text, std::vector<std::string>{flacs[2].stem().string()});
+  const hmm::UtteranceFiles files = find_speech(out);
+  ASSERT_EQ(files.size(), 2u);
+  const std::vector<hmm::TrainingUtterance> u = hmm::load_utterances(files, 1);
+  ASSERT_EQ(u.size(), 2u);
+  EXPECT_GT(u[0].features.rows(), 100) << "the FLAC behind the .wav link decodes";
+}
+}  // namespace speechface::pipeline
