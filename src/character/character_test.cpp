@@ -79,8 +79,9 @@ TEST(CharacterFile, FaceCapReadsAsAHeadInMillimetresWithItsArkitShapes) {
   const head::ObjectTexture& skin = c.textures.at("head");
   double r = 0, b = 0;
   for (size_t p = 0; p < skin.rgba.size(); p += 4) r += skin.rgba[p], b += skin.rgba[p + 2];
-  EXPECT_GT(r / (skin.rgba.size() / 4), 60.0);
-  EXPECT_LT(std::abs(r - b) / (skin.rgba.size() / 4), 8.0) << "grey";
+  const double texels = static_cast<double>(skin.rgba.size() / 4);
+  EXPECT_GT(r / texels, 60.0);
+  EXPECT_LT(std::abs(r - b) / texels, 8.0) << "grey";
 }
 
 TEST(CharacterFile, ItRefinesIntoTheRenderersGeometryWithItsShapesAsTargets) {
