@@ -41,12 +41,12 @@ arkit::ArkitTrack track_of(const fs::path& anim, const fs::path& head_folder) {
 
 bool solve_scene_shapes(scene::Scene& scene, const fs::path& folder, bool reuse) {
   if (!character::is_character_file(scene.head.rig)) return false;
+  if (scene.animation.file.empty()) return false;  // a still gives its shapes itself (render says so)
   const fs::path cached = folder / "animation-shapes.json";
   if (reuse && fs::exists(cached)) {
     scene.animation.file = cached;
     return false;
   }
-  if (scene.animation.file.empty()) return false;  // a still gives its shapes itself (render says so)
   scene::Animation anim = scene::read_animation(scene.animation.file);
   if (anim.has_shapes) return false;
   if (scene.head.arkit_head.empty())

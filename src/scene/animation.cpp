@@ -238,10 +238,11 @@ Animation parse_csv(const std::filesystem::path& path, const std::string& text) 
       s.eyes.*(c->field) = static_cast<float>(v / c->file_per_unit);
     }
     if (a.has_shapes) s.shapes.assign(named_shape_names().size(), 0.0f);
-    for (const auto& [col, k] : shape_columns) {
+    for (const std::pair<size_t, int>& shape_column : shape_columns) {
+      const size_t col = shape_column.first;  // a plain variable: clang's lambdas cannot capture bindings
       const double v = number(col, header[col].c_str());
       check_shape_value(header[col], v, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, static_cast<int>(col) + 1}, m); });
-      s.shapes[static_cast<size_t>(k)] = static_cast<float>(v);
+      s.shapes[static_cast<size_t>(shape_column.second)] = static_cast<float>(v);
     }
     check_face(s, [&](const std::string& m) { throw Error(FileLoc{path.string(), line_no, 1}, m); });
     a.frames.push_back(std::move(s));
