@@ -59,3 +59,11 @@ bool in_ci() {
 }
 
 }  // namespace speechface::testing
+
+#if defined(__SANITIZE_ADDRESS__)
+// LeakSanitizer's suppressions for every test program (LSan calls this hook): leaks inside
+// Debian's libraries, not ours, each with the test that shows it.
+// - assimp 5.2.5's FBX reader leaks its parser's tokens when a file is cut mid-way and it
+//   throws from inside: CharacterFile.ABrokenFileIsAnErrorNamingIt.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libassimp.so\n"; }
+#endif
