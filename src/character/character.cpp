@@ -44,12 +44,6 @@ double mm_per_unit(const aiScene& scene, const std::string& ext) {
 
 glm::vec3 to_glm(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
-// A corner of the cage before welding: its position, its shapes' positions, its UV.
-struct Corner {
-  glm::vec3 position;
-  std::vector<glm::vec3> shape_deltas;  // one per shape of the character, 0 where the mesh has none
-};
-
 // A texture as the renderer samples it: 8-bit RGBA, sRGB-encoded (what colour images in
 // character files are: glTF says so for base colour, FBX tools write them so).
 std::optional<head::ObjectTexture> decode_texture(const fs::path& file, const std::string& name, const void* bytes,
@@ -137,6 +131,13 @@ struct Instance {
   std::string name;
 };
 
+// The shape name of an instance's morph target `a`: the file's, or one made from the mesh's
+// name when the file gives none.
+std::string target_name(const Instance& inst, unsigned a) {
+  std::string name = anim_mesh_shape_name(inst.mesh->mAnimMeshes[a]->mName.C_Str());
+  return name.empty() ? inst.name + "_target" + std::to_string(a) : name;
+}
+
 void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, std::vector<Instance>& out) {
   const aiMatrix4x4 world = parent * node.mTransformation;
   for (unsigned i = 0; i < node.mNumMeshes; ++i) {
@@ -188,8 +189,7 @@ Character read_character(const fs::path& path) {
       if (!am->mVertices || am->mNumVertices != i.mesh->mNumVertices)
         fail_in_file(path, "mesh \"" + i.name + "\": morph target " + std::to_string(a) + " has " +
                                std::to_string(am->mNumVertices) + " vertices, the mesh " + std::to_string(i.mesh->mNumVertices));
-      std::string name = anim_mesh_shape_name(am->mName.C_Str());
-      if (name.empty()) name = i.name + "_target" + std::to_string(a);
+      const std::string name = target_name(i, a);
       if (std::find(shape_names.begin(), shape_names.end(), name) == shape_names.end()) shape_names.push_back(name);
     }
 
@@ -207,8 +207,7 @@ Character read_character(const fs::path& path) {
     aiMatrix3x3 linear(inst.world);
     std::vector<int> shape_of_anim(mesh.mNumAnimMeshes);
     for (unsigned a = 0; a < mesh.mNumAnimMeshes; ++a) {
-      std::string name = anim_mesh_shape_name(mesh.mAnimMeshes[a]->mName.C_Str());
-      if (name.empty()) name = inst.name + "_target" + std::to_string(a);
+      const std::string name = target_name(inst, a);
       shape_of_anim[a] = static_cast<int>(std::find(shape_names.begin(), shape_names.end(), name) - shape_names.begin());
     }
     // Weld the mesh's vertices that share a position and every shape's position: assimp's
