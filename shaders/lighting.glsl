@@ -17,17 +17,30 @@ vec3 fresnel(float v_h, vec3 f0) {
   return f0 + (1.0 - f0) * (x2 * x2 * x);
 }
 
+// The key light's shadow at `p`: 1 lit, 0 shadowed. A light has a size, so its shadow
+// edge is a penumbra (frame.shadow.y wide, in the map's uv; 0: hard): a 5x5 grid of
+// bilinear depth comparisons across it, whose sum rises monotonically across a straight
+// edge. Only where the four corner taps disagree (the SIMD vectors near an edge, on
+// lavapipe) are the other 21 taken: in full light or full shadow four lookups decide.
 float shadow_factor(vec3 p) {
   vec4 l = frame.light_view_proj * vec4(p, 1.0);
   vec3 c = l.xyz / l.w;
   vec2 uv = c.xy * 0.5 + 0.5;
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || c.z > 1.0) return 1.0;
-  // One bilinear depth comparison (2x2 texels). At the default 2048 texels a texel is
-  // about 0.27 mm on the default head, under a pixel of a 720p portrait; the 3x3 tent of
-  // four such lookups this replaced was as far from a 4096-texel reference render (RMS
-  // 0.0029 against 0.0032 in sRGB on make demo's frame 40) at four times the cost on
-  // lavapipe, where every lookup is a gather per pixel (docs/benchmarks.md).
-  return textureLod(shadow_map, vec3(uv, c.z), 0.0);
+  float half_width = 0.5 * frame.shadow.y;
+  float corners = textureLod(shadow_map, vec3(uv + vec2(-half_width, -half_width), c.z), 0.0) +
+                  textureLod(shadow_map, vec3(uv + vec2(half_width, -half_width), c.z), 0.0) +
+                  textureLod(shadow_map, vec3(uv + vec2(-half_width, half_width), c.z), 0.0) +
+                  textureLod(shadow_map, vec3(uv + vec2(half_width, half_width), c.z), 0.0);
+  float lit = 0.25 * corners;
+  for (uint i = 0u; i < once_if(corners > 0.001 && corners < 3.999); ++i) {
+    float sum = 0.0;
+    for (int y = -2; y <= 2; ++y)
+      for (int x = -2; x <= 2; ++x)
+        sum += textureLod(shadow_map, vec3(uv + 0.5 * half_width * vec2(x, y), c.z), 0.0);
+    lit = sum / 25.0;
+  }
+  return lit;
 }
 
 // Linear, un-tone-mapped radiance leaving `p` towards the camera; `n` faces the viewer.

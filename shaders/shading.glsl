@@ -12,7 +12,8 @@ struct Material {
   vec4 iris_colour;     // rgb
   vec4 lip_colour;      // rgb: the lips' albedo where the surface's lip share is 1; a: 1 when set
   uvec4 crypto;         // x, y: Cryptomatte hashes (float bits) of the object's and its material's names;
-                        // z: its base-colour texture's layer + 1 (0: untextured; shade.glsl)
+                        // z: its base-colour texture's layer + 1 (0: untextured; shade.glsl); w: 1 when the
+                        // texture's alpha cuts it out, 2 when it is hidden (cutout.glsl)
 };
 layout(std430, binding = 4) readonly buffer Frame {
   mat4 view_proj;
@@ -22,11 +23,11 @@ layout(std430, binding = 4) readonly buffer Frame {
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
   vec4 shadow;           // x: how far out along the normal the shadow map is looked up (world units)
-  vec4 pixel;            // x: the angle one pixel subtends at the image's centre (radians)
+  vec4 pixel;            // x: the angle one pixel subtends at the image's centre (radians); yz: the image's size
   uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: 1 when a
                          // light casts the shadow, w: always 1 (once_if)
   Light lights[4];
-  Material materials[12];  // head::kMaxObjects
+  Material materials[16];  // head::kMaxObjects
   vec4 sh[9];            // environment radiance in 9 SH coefficients (rgb)
 } frame;
 

@@ -3,7 +3,7 @@
 // Shadow-map pass from the key light: depth only.
 layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
 layout(std430, binding = 1) readonly buffer Normals { vec4 nrm[]; };
-layout(std430, binding = 2) readonly buffer Uvs { vec2 uv[]; };
+layout(std430, binding = 2) readonly buffer CornerUvs { vec2 corner_uv[]; };
 layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
 #include "shading.glsl"
 

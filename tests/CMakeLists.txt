@@ -164,6 +164,12 @@ speechface_warnings(test_e2e_character)
 gtest_discover_tests(test_e2e_character PROPERTIES LABELS e2e
                      ENVIRONMENT "SPEECHFACE_SHARED=${PROJECT_SOURCE_DIR}/../shared" DISCOVERY_TIMEOUT 60)
 
+# Issue 32: the default head's look on make demo's sentence (incisors, teeth light, symmetry, neck).
+add_executable(test_e2e_look e2e/look_test.cpp)
+target_link_libraries(test_e2e_look PRIVATE speechface_pipeline speechface_render speechface_testing GTest::gtest_main)
+speechface_warnings(test_e2e_look)
+gtest_discover_tests(test_e2e_look PROPERTIES LABELS "e2e;gpu" DISCOVERY_TIMEOUT 60)
+
 # Faults against the real binary: SIGKILL + --resume, stale partials, two renders at once.
 add_executable(test_e2e_faults e2e/faults_test.cpp)
 target_link_libraries(test_e2e_faults PRIVATE speechface_core speechface_testing GTest::gtest_main)

@@ -4,7 +4,10 @@
 #include <filesystem>
 
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
+#include "head/followers.h"
 #include "face/model_file.h"
 #include "rig/binding.h"
 #include "rig/rig_builder.h"
@@ -17,6 +20,7 @@ namespace fs = std::filesystem;
 
 struct BuildOptions {
   fs::path mesh, binding, model, out, shapes;
+  std::vector<std::string> textures;  // GROUP=FILE
   rig::RigBuildOptions rig;
 };
 
@@ -28,7 +32,24 @@ void build(const BuildOptions& o) {
   for (const rig::MarkerBinding& b : rig::read_binding(o.binding, mesh)) markers.push_back({b.name, b.position, b.face});
   const face::FaceModelFile model = face::read_face_model(o.model);
   rig::RigBuildReport report;
-  head::Rig rig = rig::build_rig(mesh, markers, model.pca, o.rig, &report);
+  rig::RigBuildOptions options = o.rig;
+  // The head's followers (brows, lashes) take every difference shape: followers.json beside the mesh.
+  if (const fs::path followers = o.mesh.parent_path() / "followers.json"; fs::exists(followers))
+    options.followers = head::read_followers(followers, mesh.vertex_count());
+  head::Rig rig = rig::build_rig(mesh, markers, model.pca, options, &report);
+  // Textures are copied into the rig's folder, which stays self-contained (head/rig_file.h).
+  fs::create_directories(o.out);
+  for (const std::string& t : o.textures) {
+    const size_t eq = t.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == t.size())
+      throw Error("--texture " + t + ": expected GROUP=FILE (e.g. skin=skin.png)");
+    const std::string group = t.substr(0, eq);
+    const fs::path file = t.substr(eq + 1);
+    if (mesh.group_index(group) < 0) throw Error("--texture " + t + ": " + o.mesh.string() + " has no group '" + group + "'");
+    const std::string name = group + file.extension().string();
+    write_file_atomic(o.out / name, read_file(file, "the texture", kMaxImageFileBytes));
+    rig.textures[group] = name;
+  }
   // The head's named shapes (eyelids) ride along unchanged: shapes.json beside the mesh
   // unless --shapes names another file.
   const fs::path shapes = !o.shapes.empty() ? o.shapes : o.mesh.parent_path() / "shapes.json";
@@ -53,7 +74,9 @@ void info(const fs::path& path) {
     int max_level = 4;
     for (const head::RigPart& p : rig.parts)
       if (p.group == g) max_level = p.max_level;
-    std::printf("  %-14s %6d faces, max level %d\n", g.c_str(), faces, max_level);
+    const auto texture = rig.textures.find(g);
+    std::printf("  %-14s %6d faces, max level %d%s\n", g.c_str(), faces, max_level,
+                texture == rig.textures.end() ? "" : (", texture " + texture->second).c_str());
   }
   std::printf("components: %d\n", rig.components);
   for (int q = 0; q < rig.components; ++q) {
@@ -81,6 +104,7 @@ void add_rig_command(CLI::App& root) {
   b->add_option("--out", o->out, "Rig folder to write (rig.json + cage.obj)")->required();
   b->add_option("--shapes", o->shapes, "Named shapes of the mesh (shapes.json; default: the one beside --mesh, if any)")
       ->check(CLI::ExistingFile);
+  b->add_option("--texture", o->textures, "GROUP=IMAGE: a group's base-colour texture (copied into the rig), repeatable");
   b->add_option("--sigma", o->rig.cluster_sigma, "Cluster fall-off along the surface (mesh units)")->capture_default_str();
   b->add_option("--lip-smoothing", o->rig.lip_smoothing_passes, "Smoothing passes over the lips")->capture_default_str();
   b->callback([o] { build(*o); });

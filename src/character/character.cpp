@@ -45,28 +45,22 @@ double mm_per_unit(const aiScene& scene, const std::string& ext) {
 glm::vec3 to_glm(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
 // A texture as the renderer samples it: 8-bit RGBA, sRGB-encoded (what colour images in
-// character files are: glTF says so for base colour, FBX tools write them so).
-std::optional<head::ObjectTexture> decode_texture(const fs::path& file, const std::string& name, const void* bytes,
-                                                  size_t size) {
+// character files are: glTF says so for base colour, FBX tools write them so). `name`: the
+// file, or the format hint of `bytes`. Throws Error saying why it is not one.
+head::ObjectTexture decode_image(const std::string& name, const void* bytes, size_t size) {
   std::unique_ptr<OIIO::ImageInput> in;
   OIIO::Filesystem::IOMemReader memory(const_cast<void*>(bytes), size);
   in = bytes ? OIIO::ImageInput::open(name, nullptr, &memory) : OIIO::ImageInput::open(name);
-  if (!in) {
-    std::fprintf(stderr, "%s: the texture %s does not decode (%s); its material's colour is used\n", file.c_str(),
-                 name.c_str(), OIIO::geterror().c_str());
-    return std::nullopt;
-  }
+  if (!in) throw Error("does not decode (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();
   // 8K a side at most: the renderer filters textures in float (1 GiB at 8K) before it
   // resizes them to its 4K limit (render/textures.h).
-  if (spec.width <= 0 || spec.height <= 0 || spec.width > 8192 || spec.height > 8192 || spec.nchannels < 1) {
-    std::fprintf(stderr, "%s: the texture %s is %dx%d (at most 8192 a side are read); its material's colour is used\n",
-                 file.c_str(), name.c_str(), spec.width, spec.height);
-    return std::nullopt;
-  }
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > 8192 || spec.height > 8192 || spec.nchannels < 1)
+    throw Error("is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " (at most 8192 a side are read)");
   const size_t n = static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height);
   std::vector<uint8_t> pixels(n * static_cast<size_t>(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data())) return std::nullopt;
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data()))
+    throw Error("does not decode (" + in->geterror() + ")");
   head::ObjectTexture t;
   t.width = spec.width;
   t.height = spec.height;
@@ -77,6 +71,17 @@ std::optional<head::ObjectTexture> decode_texture(const fs::path& file, const st
     t.rgba[p * 4 + 3] = nc == 4 ? pixels[p * nc + 3] : (nc == 2 ? pixels[p * nc + 1] : 255);
   }
   return t;
+}
+
+// A character's texture is optional: one that does not decode leaves its material's colour.
+std::optional<head::ObjectTexture> decode_texture(const fs::path& file, const std::string& name, const void* bytes,
+                                                  size_t size) {
+  try {
+    return decode_image(name, bytes, size);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s: the texture %s %s; its material's colour is used\n", file.c_str(), name.c_str(), e.what());
+    return std::nullopt;
+  }
 }
 
 // The material's base-colour texture: embedded in the file ("*0", or a name assimp kept with
@@ -294,6 +299,15 @@ Character read_character(const fs::path& path) {
     fail_in_file(path, e.what());
   }
   return out;
+}
+
+head::ObjectTexture read_texture(const fs::path& image) {
+  require_regular_file(image, "the texture", kMaxImageFileBytes);
+  try {
+    return decode_image(image.string(), nullptr, 0);
+  } catch (const Error& e) {
+    fail_in_file(image, std::string("the texture ") + e.what());
+  }
 }
 
 }  // namespace speechface::character

@@ -34,6 +34,10 @@ struct Character {
 // "DEFORMER.CHANNEL", the channel is the shape.
 std::string anim_mesh_shape_name(const std::string& anim_mesh_name);
 
+// An image file (PNG, JPEG, ...: what OpenImageIO reads, at most 8K a side) as a base-colour
+// texture, sRGB-encoded. Throws Error naming the file.
+head::ObjectTexture read_texture(const std::filesystem::path& image);
+
 // Reads `path`; errors name it: not readable, no meshes, more meshes than the renderer draws,
 // a mesh whose morph targets do not match its vertices.
 Character read_character(const std::filesystem::path& path);

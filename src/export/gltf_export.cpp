@@ -5,7 +5,10 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -13,6 +16,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "core/version.h"
 #include "head/head_loader.h"
 #include "head/rig_file.h"
@@ -189,6 +193,34 @@ tinygltf::Material material(const std::string& name, const scene::Material& m) {
   out.pbrMetallicRoughness.metallicFactor = 0.0;
   out.pbrMetallicRoughness.roughnessFactor = m.roughness;
   return out;
+}
+
+// `image` (PNG or JPEG) embedded in the binary buffer as `m`'s base-colour texture; a cut-out
+// card's (hair) alpha masks it at one half, as the renderer's coverage does, seen from both sides.
+void add_base_colour_texture(tinygltf::Model& model, BinaryBuilder& bin, tinygltf::Material& m, const fs::path& image,
+                             bool cut_out) {
+  const std::string bytes = read_file(image, "the texture", kMaxImageFileBytes);
+  tinygltf::Image img;
+  img.name = image.stem().string();
+  img.bufferView = bin.view(bytes.data(), bytes.size(), 0);
+  img.mimeType = image.extension() == ".png" || image.extension() == ".PNG" ? "image/png" : "image/jpeg";
+  if (model.samplers.empty()) {
+    tinygltf::Sampler s;
+    s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    model.samplers.push_back(s);
+  }
+  tinygltf::Texture tex;
+  tex.sampler = 0;
+  tex.source = static_cast<int>(model.images.size());
+  model.images.push_back(std::move(img));
+  m.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size());
+  model.textures.push_back(tex);
+  if (cut_out) {
+    m.alphaMode = "MASK";
+    m.alphaCutoff = 0.5;
+    m.doubleSided = true;
+  }
 }
 
 // The refined surface at rest and at every target's reach (target_reach), in metres, and the
@@ -405,6 +437,16 @@ ExportHead load_export_head(const fs::path& rig_path, int level) {
   } catch (const Error& e) {
     fail_in_file(path, e.what());
   }
+  for (const auto& [group, file] : rig.textures) {
+    std::string ext = fs::path(file).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
+      std::fprintf(stderr, "%s: the texture %s is neither PNG nor JPEG, which glTF embeds; %s is exported untextured\n",
+                   path.c_str(), file.c_str(), group.c_str());
+      continue;
+    }
+    head.textures[group] = path.parent_path() / file;
+  }
   return head;
 }
 
@@ -431,19 +473,25 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   tinygltf::Mesh morphing, rigid;
   morphing.name = "head";
   rigid.name = "head_rigid";
-  const std::vector<scene::Material> materials = scene::materials_for(head.objects, scene::HeadSettings{});
+  // A textured object's colour is its texture's (as the renderer has it: render_job.cpp).
+  std::map<std::string, glm::vec3> texture_colours;
+  for (const auto& [object, file] : export_head.textures) texture_colours[object] = glm::vec3(1.0f);
+  const std::vector<scene::Material> materials = scene::materials_for(head.objects, scene::HeadSettings{}, texture_colours);
   std::vector<EyeJoint> eyes;  // joints 2, 3 ... of the skin
   for (uint32_t object = 0; object < head.objects.size(); ++object)
     if (materials[object].eye)
       eyes.push_back({object, static_cast<uint8_t>(2 + eyes.size()), head.object_centre[object] * scale});
   GltfStats s;
   for (uint32_t object = 0; object < head.objects.size(); ++object) {
+    if (materials[object].hidden) continue;  // the hair, which scenes show only when asked
     auto eye = std::find_if(eyes.begin(), eyes.end(), [&](const EyeJoint& e) { return e.object == object; });
     std::optional<tinygltf::Primitive> prim =
         object_primitive(bin, head, refined, object, eye == eyes.end() ? nullptr : &*eye, materials[object]);
     if (!prim) continue;
     prim->material = static_cast<int>(model.materials.size());
     model.materials.push_back(material(head.objects[object], materials[object]));
+    if (const auto t = export_head.textures.find(head.objects[object]); t != export_head.textures.end())
+      add_base_colour_texture(model, bin, model.materials.back(), t->second, scene::material_key(head.objects[object]) == "hair");
     ++s.primitives;
     s.vertices += model.accessors[static_cast<size_t>(prim->attributes.at("POSITION"))].count;
     s.triangles += model.accessors[static_cast<size_t>(prim->indices)].count / 3;

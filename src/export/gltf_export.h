@@ -6,6 +6,7 @@
 #pragma once
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "head/head_geometry.h"
@@ -17,6 +18,9 @@ namespace speechface::exporter {
 struct ExportHead {
   head::HeadGeometry geometry;
   double metres_per_unit = 0.001;  // glTF is in metres; rigs are in mm unless they say
+  // Base-colour images by object (a rig's textures, PNG or JPEG: what glTF embeds), the
+  // file's bytes as they are. Hair (brows, lashes) is exported alpha-masked by them.
+  std::map<std::string, std::filesystem::path> textures;
 };
 
 // RIG: a rig folder (RIG/rig.json), a rig.json, or a bare OBJ mesh (in mm), refined at

@@ -20,6 +20,7 @@
 #include "head/head_loader.h"
 #include "scene/animation.h"
 #include "testing.h"
+#include "scene/materials.h"
 
 namespace speechface {
 namespace fs = std::filesystem;
@@ -36,6 +37,13 @@ tinygltf::Model parse_glb(const std::string& bytes) {
     throw Error("tinygltf could not load the export: " + err);
   EXPECT_EQ(warn, "");
   return model;
+}
+
+// The objects an export carries: all but the hidden ones (the hair, shown only when a scene asks).
+size_t exported_objects(const head::HeadGeometry& g) {
+  size_t n = 0;
+  for (const scene::Material& m : scene::materials_for(g.objects, scene::HeadSettings{})) n += !m.hidden;
+  return n;
 }
 
 double component(const unsigned char* p, int type) {
@@ -257,7 +265,7 @@ FrameComparison compare_frame(const exporter::ExportHead& head, const scene::Ani
   for (const glm::vec3& p : want) lo = glm::min(lo, p), hi = glm::max(hi, p);
   FrameComparison c;
   c.head_size = glm::length(hi - lo) * unit;
-  EXPECT_EQ(got.size(), g.objects.size());
+  EXPECT_EQ(got.size(), exported_objects(g));
   std::vector<bool> seen(g.refined_count(), false);
   for (const PrimitiveFrame& p : got) {
     const size_t object = static_cast<size_t>(std::find(g.objects.begin(), g.objects.end(), p.object) - g.objects.begin());
@@ -311,6 +319,33 @@ TEST(GltfExport, MakeHumanHeadFramesMatchTheRenderer) {
   expect_frames_match(head, "MakeHuman head");
 }
 
+// Issue 32: the shipped rig's textures travel into the glTF (embedded, as the files' own
+// bytes), the textured objects' colour is the texture's, and the brows and lashes are masked
+// by their alpha as the renderer cuts them out (else they export as opaque cards).
+TEST(GltfExport, TheRigsTexturesAreEmbeddedAndTheBrowsAndLashesMasked) {
+  const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 0);
+  ASSERT_EQ(head.textures.size(), 4u) << "skin, brows, lashes, hair";
+  const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, sweep(head.geometry, 2, false)));
+  ASSERT_EQ(m.images.size(), 3u) << "the hair is hidden unless a scene asks for it";
+  for (const tinygltf::Image& image : m.images) {
+    EXPECT_EQ(image.mimeType, "image/png");
+    EXPECT_GT(image.width, 0) << "tinygltf decodes what it embeds: " << image.name;
+  }
+  int masked = 0;
+  for (const tinygltf::Material& material : m.materials) {
+    const bool textured = material.name == "skin" || material.name == "eyebrows" || material.name == "eyelashes";
+    EXPECT_EQ(material.pbrMetallicRoughness.baseColorTexture.index >= 0, textured) << material.name;
+    if (textured) {
+      EXPECT_EQ(material.pbrMetallicRoughness.baseColorFactor[0], 1.0) << material.name;
+    }
+    if (material.alphaMode == "MASK") {
+      ++masked;
+      EXPECT_TRUE(material.name == "eyebrows" || material.name == "eyelashes") << material.name;
+    }
+  }
+  EXPECT_EQ(masked, 2);
+}
+
 TEST(GltfExport, AccessorsDescribeTheirData) {
   const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 1);
   const head::HeadGeometry& g = head.geometry;
@@ -321,16 +356,17 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
   const tinygltf::Model m = parse_glb(bytes);
   EXPECT_EQ(stats.bytes, bytes.size());
   EXPECT_EQ(m.asset.version, "2.0");
-  // The skin and the mouth's lining (rigged with it) morph; the eyes, teeth and tongue of
-  // the default head do not.
+  // The skin, the mouth's lining and palate (rigged with it) and the brows and lashes that
+  // follow the skin morph; the eyes, teeth and tongue of the default head do not.
   ASSERT_EQ(m.meshes.size(), 2u);
   ASSERT_EQ(m.meshes[0].name, "head");
-  ASSERT_EQ(m.meshes[0].primitives.size(), 2u);
-  EXPECT_EQ(m.materials.at(static_cast<size_t>(m.meshes[0].primitives[0].material)).name, "skin");
-  EXPECT_EQ(m.materials.at(static_cast<size_t>(m.meshes[0].primitives[1].material)).name, "mouth");
-  EXPECT_EQ(m.meshes[1].primitives.size() + 2, g.objects.size());
-  EXPECT_EQ(stats.primitives, static_cast<int>(g.objects.size()));
-  EXPECT_EQ(m.materials.size(), g.objects.size());
+  const std::vector<std::string> morphing = {"skin", "mouth", "palate", "eyebrows", "eyelashes"};
+  ASSERT_EQ(m.meshes[0].primitives.size(), morphing.size());
+  for (size_t p = 0; p < morphing.size(); ++p)
+    EXPECT_EQ(m.materials.at(static_cast<size_t>(m.meshes[0].primitives[p].material)).name, morphing[p]);
+  EXPECT_EQ(m.meshes[1].primitives.size() + morphing.size(), exported_objects(g));
+  EXPECT_EQ(stats.primitives, static_cast<int>(exported_objects(g)));
+  EXPECT_EQ(m.materials.size(), exported_objects(g));
   const int targets = static_cast<int>(g.target_count());
   ASSERT_EQ(targets, 14);  // PCA1+ .. PCA5-, then the lids and brows: blink_left/right, brow_raise_left/right
 
@@ -371,10 +407,16 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
     for (const glm::vec3& n : vec3s(m, prim.attributes.at("NORMAL"))) EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
   }
   std::sort(objects.begin(), objects.end());
-  std::vector<std::string> want_objects = g.objects;
+  // One primitive per object but the hidden hair.
+  std::vector<std::string> want_objects;
+  size_t want_triangles = 0;
+  const std::vector<scene::Material> kinds = scene::materials_for(g.objects, scene::HeadSettings{});
+  for (size_t o = 0; o < g.objects.size(); ++o)
+    if (!kinds[o].hidden) want_objects.push_back(g.objects[o]);
+  for (size_t t = 0; t < g.triangle_count(); ++t) want_triangles += !kinds[g.triangle_object[t]].hidden;
   std::sort(want_objects.begin(), want_objects.end());
-  EXPECT_EQ(objects, want_objects);  // one primitive per object
-  EXPECT_EQ(triangles, g.triangle_count());
+  EXPECT_EQ(objects, want_objects);
+  EXPECT_EQ(triangles, want_triangles);
   // The skin's deltas are stored sparse (the frame comparisons decode them).
   EXPECT_GT(std::count_if(m.accessors.begin(), m.accessors.end(), [](const tinygltf::Accessor& a) { return a.sparse.isSparse; }),
             0);
@@ -438,7 +480,7 @@ TEST(GltfExport, TheEyesFollowTheGazeWithTheirIris) {
   const std::vector<PrimitiveFrame> rest = gltf_frame(m, 0), turned = gltf_frame(m, 1);
   int eyes = 0;
   for (size_t i = 0; i < rest.size(); ++i) {
-    if (rest[i].object.rfind("eye", 0) != 0) continue;
+    if (scene::material_key(rest[i].object) != "eyes") continue;
     ++eyes;
     const size_t object = static_cast<size_t>(std::find(g.objects.begin(), g.objects.end(), rest[i].object) - g.objects.begin());
     ASSERT_LT(object, g.objects.size());

@@ -11,7 +11,7 @@
 namespace speechface::head {
 
 // Objects (submeshes, one material each) a head may have: the renderer's material table.
-inline constexpr size_t kMaxObjects = 12;
+inline constexpr size_t kMaxObjects = 16;
 
 // An object's base-colour texture: 8-bit RGBA, sRGB-encoded, rows top to bottom (v = 1 at
 // the top row, glTF's and OBJ's convention), sampled at the surface's UVs.

@@ -150,6 +150,10 @@ HeadGeometry load_head(const std::filesystem::path& path, int level) {
   } else {
     fail_in_file(path, "expected a rig (rig.json) or an OBJ mesh");
   }
+  return load_head(rig, path, level);
+}
+
+HeadGeometry load_head(const head::Rig& rig, const std::filesystem::path& path, int level) {
   try {
     return head_from_rig(rig, level);
   } catch (const Error& e) {

@@ -28,5 +28,7 @@ HeadGeometry head_from_rig(const head::Rig& rig, int level);
 
 // RIG/rig.json, or a bare OBJ mesh (a rig without shapes: one part per group).
 HeadGeometry load_head(const std::filesystem::path& path, int level);
+// A rig already read from `path` (errors name it).
+HeadGeometry load_head(const head::Rig& rig, const std::filesystem::path& path, int level);
 
 }  // namespace speechface::head

@@ -112,6 +112,12 @@ void Rig::validate(const std::string& what) const {
       fail("lips name vertex " + std::to_string(lips.vertices[k]) + ", not in the cage");
     if (!(lips.weights[k] >= 0.0f && lips.weights[k] <= 1.0f)) fail("lips: a weight outside 0..1");
   }
+  for (const auto& [group, file] : textures) {
+    if (cage.group_index(group) < 0) fail("texture of '" + group + "': not a group of the cage");
+    const std::filesystem::path name = file;
+    if (name.empty() || name.is_absolute() || name.has_parent_path() || name == "." || name == "..")
+      fail("texture of '" + group + "' must name a file in the rig's folder, got \"" + file + "\"");
+  }
   if (units != "mm" && units != "cm" && units != "dm" && units != "m")
     fail("units \"" + units + "\" (expected mm, cm, dm or m)");
 }
@@ -164,6 +170,8 @@ Rig read_rig(const std::filesystem::path& rig_json) {
       rig.lips.vertices = integers(j["lips"].at("vertices"), rig_json, "lips vertices");
       rig.lips.weights = finite_floats(j["lips"].at("weights"), rig_json, "lips weights");
     }
+    if (j.contains("textures"))
+      for (const auto& [group, file] : j["textures"].items()) rig.textures[group] = file.get<std::string>();
     rig.validate(rig_json.string());
     return rig;
   } catch (const json::exception& e) {
@@ -197,6 +205,7 @@ void write_rig(const std::filesystem::path& dir, const Rig& rig) {
     j["shapes"] = json::array();
     for (const Shape& sh : rig.shapes) j["shapes"].push_back(shape_json(sh));
   }
+  if (!rig.textures.empty()) j["textures"] = rig.textures;
   write_obj(dir / "cage.obj", rig.cage);
   write_file_atomic(dir / "rig.json", j.dump(1) + "\n");
 }

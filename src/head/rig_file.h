@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,9 @@ struct Rig {
   Jaw jaw;
   std::vector<Shape> shapes;  // optional; names unique
   Region lips;                // optional
+  // Base-colour textures by group: an image file in the rig's folder (PNG, JPEG, ...:
+  // whatever OpenImageIO reads), sampled at the cage's UVs. Optional.
+  std::map<std::string, std::string> textures;
 
   // Throws Error("what: ...") when sizes or indices disagree.
   void validate(const std::string& what) const;

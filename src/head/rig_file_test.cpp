@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/file.h"
 #include "testing.h"
 
 namespace speechface::head {
@@ -74,6 +75,38 @@ TEST(RigShapes, TheShippedRigCarriesTheLidsOfItsHead) {
   for (size_t s = 0; s < rig.shapes.size(); ++s) {
     EXPECT_EQ(rig.shapes[s].name, head_shapes[s].name);
     EXPECT_EQ(rig.shapes[s].vertices, head_shapes[s].vertices);
+  }
+}
+
+// Issue 32: `rig info` of the shipped rig lists the palate, brows and lashes, the cards
+// unrefined, and its textures are files in the rig's folder.
+TEST(RigShapes, TheShippedRigHasAPalateBrowsAndLashesWithTheirTextures) {
+  const fs::path rig_json = fs::path(SPEECHFACE_SOURCE_DIR) / "assets/head/rig/rig.json";
+  const Rig rig = read_rig(rig_json);
+  for (const char* group : {"palate", "eyebrows", "eyelashes"}) EXPECT_GE(rig.cage.group_index(group), 0) << group;
+  for (const RigPart& p : rig.parts)
+    if (p.group == "eyebrows" || p.group == "eyelashes") {
+      EXPECT_EQ(p.max_level, 0) << p.group;
+    }
+  for (const char* group : {"skin", "eyebrows", "eyelashes"}) {
+    ASSERT_TRUE(rig.textures.count(group)) << "no texture for " << group;
+    EXPECT_TRUE(fs::is_regular_file(rig_json.parent_path() / rig.textures.at(group))) << rig.textures.at(group);
+  }
+}
+
+TEST(RigShapes, ATextureOutsideTheRigsFolderIsRefused) {
+  testing::TempDir dir;
+  fs::copy(fs::path(SPEECHFACE_SOURCE_DIR) / "assets/head/rig", dir.path() / "rig", fs::copy_options::recursive);
+  std::string text = read_file(dir.path() / "rig/rig.json", "rig");
+  const std::string from = "\"skin.png\"";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "\"../../etc/passwd\"");
+  std::ofstream(dir.path() / "rig/rig.json") << text;
+  try {
+    read_rig(dir.path() / "rig/rig.json");
+    FAIL() << "accepted a texture outside the rig's folder";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("must name a file in the rig's folder"), std::string::npos) << e.what();
   }
 }
 

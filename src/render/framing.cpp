@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "scene/materials.h"
 
 namespace speechface::render {
 
@@ -19,7 +20,7 @@ scene::Camera portrait_camera(const head::HeadGeometry& head, int width, int hei
   glm::vec3 eye{0.0f};
   int eyes = 0;
   for (size_t i = 0; i < head.objects.size() && i < head.object_centre.size(); ++i)
-    if (head.objects[i].rfind("eye", 0) == 0) {
+    if (scene::material_key(head.objects[i]) == "eyes") {  // not the brows or lashes
       eye += head.object_centre[i];
       ++eyes;
     }

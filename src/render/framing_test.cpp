@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "head/head_loader.h"
+#include "scene/materials.h"
 
 namespace speechface::render {
 namespace {
@@ -43,7 +44,7 @@ TEST(Framing, TheShippedHeadIsFramedAsAPortrait) {
     EXPECT_GT(std::max(top, -bottom), 0.7f) << "the head fills the frame rather than floating in it";
     int eyes = 0;
     for (size_t i = 0; i < head.objects.size(); ++i)
-      if (head.objects[i].rfind("eye", 0) == 0) {
+      if (scene::material_key(head.objects[i]) == "eyes") {
         ++eyes;
         // NDC y = +1 is the top: a third from the top is +1/3.
         EXPECT_NEAR(to_ndc(c, w, h, head.object_centre[i]).y, 1.0f / 3.0f, 0.04f) << head.objects[i];

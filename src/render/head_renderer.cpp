@@ -37,7 +37,8 @@ struct GpuMaterial {
 struct GpuFrame {
   glm::mat4 view_proj, view, light_view_proj, inverse_view_proj;
   glm::vec4 camera_position, ambient, shadow;
-  glm::vec4 pixel;  // x: the angle one pixel subtends at the image's centre (radians), for texture level of detail
+  glm::vec4 pixel;  // x: the angle one pixel subtends at the image's centre (radians), for texture level of
+                    // detail; y, z: the image's width and height in pixels
   glm::uvec4 counts;
   GpuLight lights[4];
   GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
@@ -158,8 +159,20 @@ struct FillParams {
 // The shadow map's casters: coarser levels of the same surface (head::HeadGeometry's
 // coarse_triangles: a quarter or a sixteenth of the triangles; the pass costs per triangle
 // on lavapipe) where the head has them, else the triangles themselves.
-const std::vector<uint32_t>& shadow_casters(const head::HeadGeometry& head) {
-  return head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles;
+// Hair (brows, lashes: cut-out cards, scene/materials.h) casts none: MakeHuman's own
+// materials say so, and a card's shadow would be its whole rectangle.
+std::vector<uint32_t> shadow_casters(const head::HeadGeometry& head) {
+  const std::vector<uint32_t>& casters = head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles;
+  std::vector<char> hair_vertex(head.refined_count(), 0);
+  bool any = false;
+  for (size_t t = 0; t < head.triangle_count(); ++t)
+    if (scene::material_key(head.objects[head.triangle_object[t]]) == "hair")
+      for (size_t k = 0; k < 3; ++k) hair_vertex[head.triangles[3 * t + k]] = 1, any = true;
+  if (!any) return casters;
+  std::vector<uint32_t> out;
+  for (size_t i = 0; i + 2 < casters.size(); i += 3)
+    if (!hair_vertex[casters[i]]) out.insert(out.end(), casters.begin() + static_cast<long>(i), casters.begin() + static_cast<long>(i) + 3);
+  return out;
 }
 
 // shade.glsl's specialization constants: samples, floats per pixel, then each AOV's first
@@ -188,7 +201,7 @@ struct HeadRenderer::Impl {
   vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined, previous_refined;
   vk::Buffer triangles, shadow_triangles;
   uint32_t shadow_index_count;
-  vk::Buffer vertex_face_offsets, vertex_faces, normals, uvs, corner_uvs, triangle_object, frame, pixels;
+  vk::Buffer vertex_face_offsets, vertex_faces, normals, corner_uvs, triangle_object, frame, pixels;
   uint32_t tiles_across, tile_count;
   // shaders/tiles.glsl. The flags: per tile "covered" (cleared each frame), "every tile",
   // then per tile "holds the background" (kept from frame to frame, like `pixels`).
@@ -207,6 +220,7 @@ struct HeadRenderer::Impl {
   // none has one) and each object's layer + 1 (0: untextured).
   std::unique_ptr<vk::Image> textures;
   std::vector<uint32_t> texture_layer;
+  std::vector<uint32_t> cut_out;  // per object: 1 where its texture's alpha cuts it out (shaders/cutout.glsl)
   std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, visibility_pipeline, flat_pipeline;
   // The instants a frame's stages end at, and the raster floor's pass (bench_render).
   std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
@@ -240,7 +254,6 @@ struct HeadRenderer::Impl {
         vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
         vertex_faces(make_buffer(c, head.vertex_faces)),
         normals(c, sizeof(glm::vec4) * head.refined_count()),
-        uvs(make_buffer(c, head.uvs)),
         corner_uvs(make_buffer(c, head.corner_uvs)),
         triangle_object(make_buffer(c, head.triangle_object)),
         frame(c, sizeof(GpuFrame)),
@@ -286,8 +299,10 @@ struct HeadRenderer::Impl {
       vk::upload_texels(c, *textures, t.levels);
       texture_layer = std::move(t.object_layer);
     }
-    for (const std::string& o : head.objects)
-      crypto_hashes.emplace_back(cryptomatte_hash(o), cryptomatte_hash(scene::material_key(o)));
+    for (size_t o = 0; o < head.objects.size(); ++o) {
+      crypto_hashes.emplace_back(cryptomatte_hash(head.objects[o]), cryptomatte_hash(scene::material_key(head.objects[o])));
+      cut_out.push_back(scene::material_key(head.objects[o]) == "hair" && texture_layer[o] > 0 ? 1u : 0u);
+    }
 
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (const glm::vec3& p : head.base) {
@@ -306,10 +321,11 @@ struct HeadRenderer::Impl {
     shadow_map = std::make_unique<vk::Image>(
         c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
 
-    const std::vector<const vk::Buffer*> raster_buffers = {&refined, &normals, &uvs, &triangle_object, &frame};
+    const std::vector<const vk::Buffer*> raster_buffers = {&refined, &normals, &corner_uvs, &triangle_object, &frame,
+                                                           &triangles};
     vk::GraphicsPipelineDesc shadow_desc;
     shadow_desc.vertex_shader = "shadow.vert";
-    shadow_desc.storage_buffers = 5;
+    shadow_desc.storage_buffers = 6;
     shadow_desc.depth_bias = true;
     // The map keeps the surfaces facing away from the light: a lit surface then never
     // compares against itself (no acne), everything behind an occluder still sees its far
@@ -322,11 +338,13 @@ struct HeadRenderer::Impl {
     vk::GraphicsPipelineDesc visibility_desc;
     visibility_desc.vertex_shader = "visibility.vert";
     visibility_desc.fragment_shader = "visibility.frag";
-    visibility_desc.storage_buffers = 5;
+    visibility_desc.storage_buffers = 6;
+    visibility_desc.samplers = 1;
+    visibility_desc.alpha_to_coverage = true;  // a cut-out card's strands cover samples as their alpha says
     visibility_desc.color_formats = {kVisibilityFormat};
     visibility_desc.samples = samples;
     visibility_pipeline = std::make_unique<vk::GraphicsPipeline>(c, visibility_desc);
-    visibility_pipeline->bind_resources(raster_buffers, {});
+    visibility_pipeline->bind_resources(raster_buffers, {{textures->view(), texture_sampler.handle()}});
 
     frame_clock = std::make_unique<vk::TimestampQueries>(
         c, std::vector<std::string>{"start", "morph", "jaw", "stencil", "normals", "shadow", "raster", "shade"});
@@ -419,7 +437,7 @@ double HeadRenderer::raster_floor_ms() {
     d.color_formats = {kFloorFormat};
     d.samples = r.samples;
     r.flat_pipeline = std::make_unique<vk::GraphicsPipeline>(r.ctx, d);
-    r.flat_pipeline->bind_resources({&r.refined, &r.normals, &r.uvs, &r.triangle_object, &r.frame}, {});
+    r.flat_pipeline->bind_resources({&r.refined, &r.normals, &r.corner_uvs, &r.triangle_object, &r.frame}, {});
   }
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
   // The first time twice, timing the second: the first touches the new target's memory
@@ -492,9 +510,12 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   // side within a texel or two; without the offset both show as acne. Depth bias alone
   // cannot cover them where the light meets the surface squarely (its slope term
   // vanishes) without detaching shadows at grazing light.
-  f.shadow = glm::vec4(2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)), 0.0f, 0.0f, 0.0f);
-  f.pixel = glm::vec4(2.0f * std::tan(0.5f * glm::radians(camera.fov_y_degrees)) / static_cast<float>(settings.height), 0.0f,
-                      0.0f, 0.0f);
+  // y: the key light's penumbra, from the head's units into the map's uv (the orthographic
+  // map spans 2 * radius; a point light's, about that at the head's centre).
+  f.shadow = glm::vec4(2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)),
+                       settings.shadow_penumbra / (2.0f * radius), 0.0f, 0.0f);
+  f.pixel = glm::vec4(2.0f * std::tan(0.5f * glm::radians(camera.fov_y_degrees)) / static_cast<float>(settings.height),
+                      static_cast<float>(settings.width), static_cast<float>(settings.height), 0.0f);
   if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
   if (lighting.materials.size() != meta.objects.size())
     throw Error("render: " + std::to_string(meta.objects.size()) + " objects but " +
@@ -549,7 +570,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
   r.upload_face(face);
   GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius, face.eyes);
   for (size_t i = 0; i < r.crypto_hashes.size(); ++i)
-    params.materials[i].crypto = glm::uvec4(r.crypto_hashes[i], r.texture_layer[i], 0u);
+    params.materials[i].crypto =
+        glm::uvec4(r.crypto_hashes[i], r.texture_layer[i], lighting.materials[i].hidden ? 2u : r.cut_out[i]);
   std::memcpy(r.frame.data(), &params, sizeof params);
   const bool has_shadow = params.lights[0].colour.a > 0.5f || params.lights[1].colour.a > 0.5f ||
                           params.lights[2].colour.a > 0.5f || params.lights[3].colour.a > 0.5f;

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <array>
 #include <random>
 
 #include "testing.h"
@@ -55,6 +56,34 @@ head::HeadGeometry cube_rig() {
   }
   g.stencil_offsets[8] = 8;
   g.uvs.assign(8, glm::vec2(0.5f));
+  g.corner_uvs.assign(g.triangles.size(), glm::vec2(0.5f));
+  g.objects = {"skin"};
+  g.object_centre = {glm::vec3(0.0f)};
+  head::build_vertex_faces(g);
+  return g;
+}
+
+
+// Flat quads at level 0 (identity stencils, no shapes), one object "skin": scenes built
+// for one property of the renderer. Each quad: four corners, counter-clockwise from its front.
+head::HeadGeometry quads_geometry(const std::vector<std::array<glm::vec3, 4>>& quads) {
+  head::HeadGeometry g;
+  for (const auto& q : quads) {
+    const uint32_t first = static_cast<uint32_t>(g.base.size());
+    for (const glm::vec3& p : q) g.base.push_back(p);
+    for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) g.triangles.push_back(first + k);
+    g.triangle_object.insert(g.triangle_object.end(), 2, 0u);
+  }
+  const size_t n = g.base.size();
+  g.jaw_weight.assign(n, 0.0f);
+  g.delta_offsets.assign(n + 1, 0u);
+  for (uint32_t v = 0; v < n; ++v) {
+    g.stencil_offsets.push_back(v);
+    g.stencil_indices.push_back(v);
+    g.stencil_weights.push_back(1.0f);
+  }
+  g.stencil_offsets.push_back(static_cast<uint32_t>(n));
+  g.uvs.assign(n, glm::vec2(0.5f));
   g.corner_uvs.assign(g.triangles.size(), glm::vec2(0.5f));
   g.objects = {"skin"};
   g.object_centre = {glm::vec3(0.0f)};
@@ -245,6 +274,66 @@ TEST(HeadRenderer, AFrameDoesNotDependOnTheFramesBeforeIt) {
     EXPECT_GT(share, 0.05);
     EXPECT_LT(share, 0.8);
   }
+}
+
+
+// Issue 32: a key light has a size, so a straight occluder's shadow edge is a penumbra that
+// rises smoothly. A floor lit at 45 deg past the top of a wall 100 mm high, seen at the
+// demo portrait's scale (0.35 mm a pixel at 720p): across the edge the floor's brightness
+// must rise without a step back over at least 3 pixels (10 % to 90 %). With the penumbra
+// set to 0 the same measure finds the hard edge of one lookup (under 2 pixels): it can fail.
+TEST(HeadRenderer, ASoftKeyLightsShadowEdgeRisesMonotonicallyOverPixels) {
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const head::HeadGeometry g = quads_geometry({
+      {glm::vec3(-300, -200, 0), glm::vec3(300, -200, 0), glm::vec3(300, 200, 0), glm::vec3(-300, 200, 0)},  // floor
+      // The wall: both its faces (the shadow map keeps one side of every surface).
+      {glm::vec3(-250, -200, 0), glm::vec3(-250, 200, 0), glm::vec3(-250, 200, 100), glm::vec3(-250, -200, 100)},
+      {glm::vec3(-250, -200, 0), glm::vec3(-250, -200, 100), glm::vec3(-250, 200, 100), glm::vec3(-250, 200, 0)},
+  });
+  Lighting lighting;
+  scene::Light key;
+  key.direction = glm::vec3(-1.0f, 0.0f, 1.0f);  // towards the light: the wall's top shades x < -150
+  key.shadow = true;
+  lighting.lights.push_back(key);
+  lighting.materials.push_back(scene::Material{});
+  scene::Camera camera;
+  camera.position = glm::vec3(-150.0f, 0.0f, 1000.0f);
+  camera.target = glm::vec3(-150.0f, 0.0f, 0.0f);
+  camera.fov_y_degrees = 14.5f;  // 254 mm over 720 rows: 0.35 mm a pixel
+  auto edge_width = [&](float penumbra, bool* monotonic) {
+    scene::RenderSettings settings;
+    settings.width = 1280;
+    settings.height = 720;
+    settings.shadow_penumbra = penumbra;
+    HeadRenderer renderer(*ctx, g, settings, {"beauty"});
+    const Image image = renderer.render(camera, lighting, scene::FaceState{});
+    const int R = image.channel_index("R");
+    // The middle row, from well inside the shadow to well inside the light (the edge is at
+    // the image's centre, x = 640).
+    std::vector<double> row;
+    for (int x = 600; x <= 680; ++x) row.push_back(image.at(x, 360, R));
+    const double dark = row.front(), lit = row.back();
+    EXPECT_GT(lit, 2.0 * dark) << "no shadow edge in the row";
+    *monotonic = true;
+    for (size_t i = 1; i < row.size(); ++i)
+      if (row[i] < row[i - 1] - 1e-3 * lit) *monotonic = false;
+    auto crossing = [&](double level) {
+      for (size_t i = 1; i < row.size(); ++i)
+        if (row[i] >= level && row[i - 1] < level)
+          return static_cast<double>(i - 1) + (level - row[i - 1]) / (row[i] - row[i - 1]);
+      return -1.0;
+    };
+    return crossing(dark + 0.9 * (lit - dark)) - crossing(dark + 0.1 * (lit - dark));
+  };
+  bool monotonic = false;
+  const double soft = edge_width(2.0f, &monotonic);
+  EXPECT_TRUE(monotonic) << "the penumbra steps back";
+  EXPECT_GE(soft, 3.0) << "a 2 mm penumbra rises over " << soft << " pixels";
+  const double hard = edge_width(0.0f, &monotonic);
+  std::printf("shadow edge, 10 %% to 90 %%: %.2f pixels with a 2 mm penumbra, %.2f with none\n", soft, hard);
+  EXPECT_LT(hard, 2.0) << "penumbra 0 should be the hard edge, got " << hard << " pixels";
 }
 
 TEST(HeadRenderer, RefusesSampleCountsTheDeviceLacks) {

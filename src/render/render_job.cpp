@@ -44,10 +44,34 @@ void prepare_output_folder(const fs::path& folder, bool resume, bool quiet) {
   }
 }
 
+namespace {
+// Textures by object name onto the geometry's objects (an object without one: untextured).
+void attach_textures(head::HeadGeometry& geometry, std::map<std::string, head::ObjectTexture> textures) {
+  if (textures.empty()) return;
+  geometry.object_textures.resize(geometry.objects.size());
+  for (size_t o = 0; o < geometry.objects.size(); ++o)
+    if (auto t = textures.find(geometry.objects[o]); t != textures.end()) geometry.object_textures[o] = std::move(t->second);
+  geometry.validate();
+}
+}  // namespace
+
 SceneHead load_scene_head(const fs::path& rig, int subdivision_level) {
   SceneHead out;
   if (!character::is_character_file(rig)) {
-    out.geometry = head::load_head(rig, subdivision_level);
+    if (rig.extension() != ".json") {
+      out.geometry = head::load_head(rig, subdivision_level);
+      return out;
+    }
+    // A rig's textures carry the colour: its objects' default colour becomes white (a
+    // scene's material still replaces it, and multiplies the texture).
+    const head::Rig r = head::read_rig(rig);
+    out.geometry = head::load_head(r, rig, subdivision_level);
+    std::map<std::string, head::ObjectTexture> textures;
+    for (const auto& [group, file] : r.textures) {
+      textures[group] = character::read_texture(rig.parent_path() / file);
+      out.file_colours[group] = glm::vec3(1.0f);
+    }
+    attach_textures(out.geometry, std::move(textures));
     return out;
   }
   character::Character c = character::read_character(rig);
@@ -57,13 +81,7 @@ SceneHead load_scene_head(const fs::path& rig, int subdivision_level) {
     fail_in_file(rig, e.what());
   }
   out.file_colours = std::move(c.base_colours);
-  if (!c.textures.empty()) {
-    out.geometry.object_textures.resize(out.geometry.objects.size());
-    for (size_t o = 0; o < out.geometry.objects.size(); ++o)
-      if (auto t = c.textures.find(out.geometry.objects[o]); t != c.textures.end())
-        out.geometry.object_textures[o] = std::move(t->second);
-    out.geometry.validate();
-  }
+  attach_textures(out.geometry, std::move(c.textures));
   out.character = true;
   return out;
 }

@@ -561,6 +561,7 @@ void write_head(const GeneratedHead& head, const std::filesystem::path& folder, 
   header.snap_groups = {"skin"};
   write_binding(folder / "binding.toml", header, head.markers);
   if (!head.shapes.empty()) head::write_shapes(folder / "shapes.json", head.shapes);
+  if (!head.followers.empty()) head::write_followers(folder / "followers.json", head.followers);
 }
 
 }  // namespace speechface::rig

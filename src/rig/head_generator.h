@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rig/binding.h"
+#include "head/followers.h"
 #include "head/mesh.h"
 #include "head/rig_file.h"
 
@@ -35,6 +36,9 @@ struct GeneratedHead {
   // ARKit's 52 blendshapes then Oculus' 15 visemes on the mesh's vertices (arkit.json; not in
   // the rig: `speechface arkit` solves their weights from the method's face).
   std::vector<head::Shape> arkit_shapes;
+  // Vertices that follow the skin (the MakeHuman head's eyebrows and eyelashes), written to
+  // followers.json beside head.obj; `rig build` spreads its difference shapes onto them.
+  std::vector<head::Follower> followers;
 };
 
 // Deterministic: the same options give the same mesh, bit for bit, on one build.

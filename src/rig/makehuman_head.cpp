@@ -1,7 +1,9 @@
 #include "rig/makehuman_head.h"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <fstream>
+#include <functional>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -11,6 +13,7 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "core/shape_names.h"
+#include "head/followers.h"
 #include "rig/binding.h"
 
 namespace speechface::rig {
@@ -19,6 +22,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr float kMillimetresPerUnit = 100.0f;  // MakeHuman's OBJ units are decimetres
+// The neck's column at the cut: hm08's neck is 9.5 cm wide there (|x| <= 0.47 dm up to the
+// jaw), its trapezius starts at |x| = 0.5 dm, 3 cm above the default cut at most.
+constexpr float kNeckHalfWidthDm = 0.5f, kNeckCollarDm = 0.3f;
 
 const std::map<std::string, std::string>& part_names() {
   static const std::map<std::string, std::string> names = {
@@ -48,6 +54,37 @@ std::map<std::string, std::string> marker_notes(const fs::path& binding) {
 }
 
 
+// A face's outward unit normal (Newell's method: counter-clockwise corners seen from outside).
+Eigen::Vector3f face_normal(const head::Mesh& mesh, const std::vector<int>& offsets, int f) {
+  const int n = offsets[f + 1] - offsets[f];
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+  for (int k = 0; k < n; ++k)
+    normal += mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(offsets[f] + k)])].cross(
+        mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(offsets[f] + (k + 1) % n)])]);
+  return normal.normalized();
+}
+
+Eigen::Vector3f face_centroid(const head::Mesh& mesh, const std::vector<int>& offsets, int f) {
+  Eigen::Vector3f c = Eigen::Vector3f::Zero();
+  for (int k = offsets[f]; k < offsets[f + 1]; ++k) c += mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])];
+  return c / static_cast<float>(offsets[f + 1] - offsets[f]);
+}
+
+// Moves the faces of group `from` that `take` picks into a new group `to`; returns how many.
+int split_group(head::Mesh& mesh, const std::string& from, const std::string& to,
+                const std::function<bool(const std::vector<int>& offsets, int face)>& take) {
+  const int source = mesh.group_index(from), target = static_cast<int>(mesh.groups.size());
+  mesh.groups.push_back(to);
+  const std::vector<int> offsets = mesh.face_offsets();
+  int moved = 0;
+  for (int f = 0; f < mesh.face_count(); ++f)
+    if (mesh.face_group[static_cast<size_t>(f)] == source && take(offsets, f)) {
+      mesh.face_group[static_cast<size_t>(f)] = target;
+      ++moved;
+    }
+  return moved;
+}
+
 // MakeHuman's body mesh carries its own mouth bag (the skin folds in at the lips and lines
 // the oral cavity). Those faces become group "mouth": a dark, wet inside (scene/materials.h
 // maps it to the palate's material) instead of skin lit like a cheek. A face is inside the
@@ -55,26 +92,13 @@ std::map<std::string, std::string> marker_notes(const fs::path& binding) {
 // cavity's centre rather than away from the head.
 void mark_mouth_interior(head::Mesh& mesh) {
   const Eigen::Vector3f cavity_centre(0.0f, -4.0f, -35.0f);
-  const int skin = mesh.group_index("skin");
-  const int mouth = static_cast<int>(mesh.groups.size());
-  mesh.groups.push_back("mouth");
-  const std::vector<int> offsets = mesh.face_offsets();
-  for (int f = 0; f < mesh.face_count(); ++f) {
-    if (mesh.face_group[static_cast<size_t>(f)] != skin) continue;
-    const int n = offsets[f + 1] - offsets[f];
-    Eigen::Vector3f centroid = Eigen::Vector3f::Zero(), normal = Eigen::Vector3f::Zero();
-    for (int k = 0; k < n; ++k) {
-      const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(offsets[f] + k)])];
-      const Eigen::Vector3f& q =
-          mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(offsets[f] + (k + 1) % n)])];
-      centroid += p / static_cast<float>(n);
-      normal += p.cross(q);  // Newell's method: the outward normal of a counter-clockwise face
-    }
+  split_group(mesh, "skin", "mouth", [&](const std::vector<int>& offsets, int f) {
+    const Eigen::Vector3f centroid = face_centroid(mesh, offsets, f), normal = face_normal(mesh, offsets, f);
     const Eigen::Vector3f to_centre = cavity_centre - centroid;
     const bool within = std::abs(centroid.x()) < 45.0f && centroid.y() > -40.0f && centroid.y() < 30.0f &&
                         centroid.z() < -3.0f && to_centre.norm() < 70.0f;
-    if (within && normal.normalized().dot(to_centre.normalized()) > 0.2f) mesh.face_group[static_cast<size_t>(f)] = mouth;
-  }
+    return within && normal.dot(to_centre.normalized()) > 0.2f;
+  });
 }
 
 // MakeHuman's targets that become the rig's named shapes: each lid's full closure, each
@@ -123,11 +147,6 @@ std::vector<std::vector<int>> connected_pieces(const head::Mesh& mesh) {
   return pieces;
 }
 
-Eigen::Vector3f face_centroid(const head::Mesh& mesh, const std::vector<int>& offsets, int f) {
-  Eigen::Vector3f c = Eigen::Vector3f::Zero();
-  for (int k = offsets[f]; k < offsets[f + 1]; ++k) c += mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])];
-  return c / static_cast<float>(offsets[f + 1] - offsets[f]);
-}
 
 // MakeHuman's modelled teeth (teeth_base.obj: 32 teeth and one piece of gums, in the base
 // mesh's units but where it was modelled, about 4 cm below this head's mouth) in place of
@@ -216,8 +235,9 @@ constexpr float kLipClearanceMm = 1.0f;
 
 // The helper teeth of a MakeHuman head (origin at the mouth, its lining marked) go and the
 // modelled ones come in (add_modelled_teeth): edge kIncisorDisplayMm below the mouth line,
-// labial face kLipClearanceMm behind the upper lip's lining. Shapes are renumbered with the mesh.
-void replace_helper_teeth(GeneratedHead& head, const fs::path& teeth_obj) {
+// labial face kLipClearanceMm behind the upper lip's lining. Shapes are renumbered with the mesh;
+// returns each old vertex's new index (-1: a helper tooth's, gone).
+std::vector<int> replace_helper_teeth(GeneratedHead& head, const fs::path& teeth_obj) {
   head::Mesh& mesh = head.mesh;
   const int upper = mesh.group_index("teeth_upper"), lower = mesh.group_index("teeth_lower"),
             lining = mesh.group_index("mouth");
@@ -256,6 +276,163 @@ void replace_helper_teeth(GeneratedHead& head, const fs::path& teeth_obj) {
   }
   mesh = std::move(without.mesh);
   add_modelled_teeth(mesh, teeth_obj, Eigen::Vector3f(0.0f, -kIncisorDisplayMm, lining_back - kLipClearanceMm));
+  return renumbered;
+}
+
+// The roof of the mouth bag becomes its own object, "palate": the faces behind the upper
+// incisors whose normal points down into the cavity (the hard and soft palate), so the rig
+// names it and a scene can give it its own material. The rest of the bag stays "mouth".
+void mark_palate(head::Mesh& mesh) {
+  const int roof = split_group(mesh, "mouth", "palate", [&](const std::vector<int>& offsets, int f) {
+    const Eigen::Vector3f c = face_centroid(mesh, offsets, f);
+    return c.z() < -12.0f && c.y() > -2.0f && face_normal(mesh, offsets, f).y() < -0.5f;
+  });
+  if (roof == 0) throw Error("the MakeHuman head: no face of the mouth bag is its roof (no palate)");
+}
+
+// A MakeHuman proxy (.mhclo, the data README): its mesh, in base.obj's units, and per proxy
+// vertex the (up to) three base.obj vertices it is fitted to with their weights.
+struct Proxy {
+  head::Mesh mesh;
+  std::vector<std::array<int, 3>> of;
+  std::vector<std::array<float, 3>> weights;
+};
+
+Proxy read_mhclo(const fs::path& mhclo, const head::Mesh& body) {
+  std::istringstream in(read_file(mhclo, "a MakeHuman proxy"));
+  std::string line, obj_name;
+  std::array<float, 3> scale{1.0f, 1.0f, 1.0f};
+  struct Line {
+    std::array<int, 3> of;
+    std::array<float, 3> w;
+    Eigen::Vector3f offset;
+  };
+  std::vector<Line> lines;
+  bool in_verts = false;
+  int line_no = 0;
+  auto vertex = [&](int i) -> const Eigen::Vector3f& {
+    if (i < 0 || i >= body.vertex_count())
+      throw Error(FileLoc{mhclo.string(), line_no, 1}, "vertex " + std::to_string(i) + " is not one of base.obj's");
+    return body.positions[static_cast<size_t>(i)];
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::istringstream fields(line);
+    std::string key;
+    if (!(fields >> key) || key[0] == '#') {
+      if (in_verts && !lines.empty()) in_verts = false;  // the first blank line ends the block
+      continue;
+    }
+    if (in_verts) {
+      std::vector<double> v{std::stod(key)};
+      for (double x; fields >> x;) v.push_back(x);
+      if (v.size() == 1) {
+        lines.push_back({{static_cast<int>(v[0]), static_cast<int>(v[0]), static_cast<int>(v[0])}, {1.0f, 0.0f, 0.0f},
+                         Eigen::Vector3f::Zero()});
+      } else if (v.size() == 9) {
+        Line l;
+        for (size_t k = 0; k < 3; ++k) l.of[k] = static_cast<int>(v[k]), l.w[k] = static_cast<float>(v[3 + k]);
+        l.offset = Eigen::Vector3f(static_cast<float>(v[6]), static_cast<float>(v[7]), static_cast<float>(v[8]));
+        lines.push_back(l);
+      } else {
+        throw Error(FileLoc{mhclo.string(), line_no, 1}, "expected \"i0 i1 i2 w0 w1 w2 dx dy dz\" or one vertex index");
+      }
+      for (int i : lines.back().of) vertex(i);
+      continue;
+    }
+    if (key == "obj_file") fields >> obj_name;
+    if (key == "verts") in_verts = true;
+    if (key == "x_scale" || key == "y_scale" || key == "z_scale") {
+      int a = -1, b = -1;
+      float denom = 0.0f;
+      if (!(fields >> a >> b >> denom) || !(denom > 0.0f))
+        throw Error(FileLoc{mhclo.string(), line_no, 1}, "expected \"" + key + " vA vB denominator\"");
+      const int axis = key[0] - 'x';
+      scale[static_cast<size_t>(axis)] = std::abs(vertex(a)[axis] - vertex(b)[axis]) / denom;
+    }
+  }
+  if (obj_name.empty()) fail_in_file(mhclo, "names no obj_file");
+  Proxy proxy;
+  proxy.mesh = head::read_obj(mhclo.parent_path() / obj_name);
+  if (static_cast<size_t>(proxy.mesh.vertex_count()) != lines.size())
+    fail_in_file(mhclo, "fits " + std::to_string(lines.size()) + " vertices, but " + obj_name + " has " +
+                            std::to_string(proxy.mesh.vertex_count()));
+  for (size_t v = 0; v < lines.size(); ++v) {
+    const Line& l = lines[v];
+    Eigen::Vector3f p = l.offset.cwiseProduct(Eigen::Vector3f(scale[0], scale[1], scale[2]));
+    for (size_t k = 0; k < 3; ++k) p += l.w[k] * body.positions[static_cast<size_t>(l.of[k])];
+    proxy.mesh.positions[v] = p;
+    proxy.of.push_back(l.of);
+    proxy.weights.push_back(l.w);
+  }
+  return proxy;
+}
+
+// The proxies the default head wears, as (folder under proxies/, .mhclo, object name).
+// The hair is drawn only where a scene asks ([head] hair = true, scene/materials.h).
+const std::array<std::array<const char*, 3>, 3> kProxies = {{{"eyebrow001", "eyebrow001.mhclo", "eyebrows"},
+                                                              {"eyelashes01", "eyelashes01.mhclo", "eyelashes"},
+                                                              {"hair-short02", "short02.mhclo", "hair"}}};
+
+// Appends a proxy to the head as one group, each vertex a follower of the skin: of the head
+// vertices its .mhclo fits it to, or, where those are helpers the head does not keep (the
+// eyelashes are copies of base.obj's lash helpers), of the three skin vertices nearest it,
+// weighted by inverse distance. `head_of_body`: base.obj vertex -> head vertex (-1: none).
+void add_proxy(GeneratedHead& head, const Proxy& proxy, const std::string& name, const std::vector<int>& head_of_body,
+               const Eigen::Vector3f& origin) {
+  head::Mesh& mesh = head.mesh;
+  const int skin = mesh.group_index("skin");
+  std::vector<char> on_skin(static_cast<size_t>(mesh.vertex_count()), 0);
+  {
+    const std::vector<int> offsets = mesh.face_offsets();
+    for (int f = 0; f < mesh.face_count(); ++f)
+      if (mesh.face_group[static_cast<size_t>(f)] == skin)
+        for (int k = offsets[f]; k < offsets[f + 1]; ++k) on_skin[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])] = 1;
+  }
+  const int base_vertex = mesh.vertex_count(), base_uv = static_cast<int>(mesh.uvs.size());
+  for (size_t v = 0; v < proxy.of.size(); ++v) {
+    const Eigen::Vector3f p = proxy.mesh.positions[v] * kMillimetresPerUnit - origin;
+    head::Follower f;
+    f.vertex = base_vertex + static_cast<int>(v);
+    bool fitted = true;
+    for (size_t k = 0; k < 3; ++k) {
+      const int h = proxy.weights[v][k] == 0.0f && k > 0 ? f.of[0] : head_of_body[static_cast<size_t>(proxy.of[v][k])];
+      if (h < 0 || !on_skin[static_cast<size_t>(h)]) fitted = false;
+      f.of[k] = h, f.weights[k] = proxy.weights[v][k];
+    }
+    if (!fitted) {
+      std::array<std::pair<float, int>, 3> nearest;
+      nearest.fill({1e30f, -1});
+      for (int u = 0; u < base_vertex; ++u) {
+        if (!on_skin[static_cast<size_t>(u)]) continue;
+        const float d = (mesh.positions[static_cast<size_t>(u)] - p).norm();
+        if (d < nearest[2].first) {
+          nearest[2] = {d, u};
+          std::sort(nearest.begin(), nearest.end());
+        }
+      }
+      float total = 0.0f;
+      for (const auto& [d, u] : nearest) total += 1.0f / std::max(d, 0.01f);
+      for (size_t k = 0; k < 3; ++k)
+        f.of[k] = nearest[k].second, f.weights[k] = 1.0f / std::max(nearest[k].first, 0.01f) / total;
+    }
+    mesh.positions.push_back(p);
+    head.followers.push_back(f);
+  }
+  const bool uvs = !mesh.face_uvs.empty();
+  if (uvs && proxy.mesh.face_uvs.empty()) throw Error("the MakeHuman proxy " + name + " has no UVs (the head has)");
+  if (uvs) mesh.uvs.insert(mesh.uvs.end(), proxy.mesh.uvs.begin(), proxy.mesh.uvs.end());
+  const int group = static_cast<int>(mesh.groups.size());
+  mesh.groups.push_back(name);
+  const std::vector<int> offsets = proxy.mesh.face_offsets();
+  for (int f = 0; f < proxy.mesh.face_count(); ++f) {
+    mesh.face_sizes.push_back(offsets[f + 1] - offsets[f]);
+    for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+      mesh.face_vertices.push_back(base_vertex + proxy.mesh.face_vertices[static_cast<size_t>(k)]);
+      if (uvs) mesh.face_uvs.push_back(base_uv + proxy.mesh.face_uvs[static_cast<size_t>(k)]);
+    }
+    mesh.face_group.push_back(group);
+  }
 }
 
 }  // namespace
@@ -286,7 +463,12 @@ head::Extracted makehuman_head_region(const fs::path& makehuman_dir, float neck_
     if (body.group_index(group) < 0) fail_in_file(obj, "no group \"" + group + "\" (is this MakeHuman's hm08 base.obj?)");
     groups.push_back(group);
   }
-  head::Extracted head = head::extract_groups(body, groups, [&](const Eigen::Vector3f& p) { return p.y() > neck_cut_dm; });
+  // Below the jaw the body widens into the trapezius, whose edge loops slope down to the
+  // shoulders: a plane cut alone leaves their faces as spikes either side of the neck (issue
+  // 32). Within kNeckCollarDm of the cut only the neck's own column is kept.
+  head::Extracted head = head::extract_groups(body, groups, [&](const Eigen::Vector3f& p) {
+    return p.y() > neck_cut_dm && (p.y() > neck_cut_dm + kNeckCollarDm || std::abs(p.x()) < kNeckHalfWidthDm);
+  });
   for (Eigen::Vector3f& p : head.mesh.positions) p *= kMillimetresPerUnit;
   for (std::string& g : head.mesh.groups) g = part_names().at(g);
   return head;
@@ -327,7 +509,20 @@ GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::pat
   head.mesh = std::move(region.mesh);
   for (Eigen::Vector3f& p : head.mesh.positions) p -= origin;
   mark_mouth_interior(head.mesh);
-  replace_helper_teeth(head, makehuman_dir / "teeth_base.obj");
+  const std::vector<int> renumbered = replace_helper_teeth(head, makehuman_dir / "teeth_base.obj");
+  mark_palate(head.mesh);
+  // The brows and lashes follow the skin (head/followers.h): every shape, the ones read
+  // above and the rig's difference shapes, moves them with it.
+  {
+    const head::Mesh body = head::read_obj(makehuman_dir / "base.obj");
+    std::vector<int> head_of_body(static_cast<size_t>(body.vertex_count()), -1);
+    for (size_t v = 0; v < region.original_vertex.size(); ++v)
+      head_of_body[static_cast<size_t>(region.original_vertex[v])] = renumbered[v];
+    for (const auto& [folder, file, name] : kProxies)
+      add_proxy(head, read_mhclo(makehuman_dir / "proxies" / folder / file, body), name, head_of_body, origin);
+    for (auto* shapes : {&head.shapes, &head.arkit_shapes})
+      for (head::Shape& shape : *shapes) head::spread_to_followers(shape.vertices, shape.deltas, head.followers);
+  }
   head::validate(head.mesh, "the MakeHuman head");
   const std::map<std::string, std::string> notes = marker_notes(binding);
   const int skin[] = {head.mesh.group_index("skin")};
@@ -360,7 +555,13 @@ void write_makehuman_head(const GeneratedHead& head, const fs::path& binding,
       << binding.filename().string() << "`\n"
       << "(written by tools/makehuman_binding.py from the same mesh) moved with it. Both are made by\n"
       << "`tools/make-default-head` (`speechface head make --source DIR`), `rig/` by `speechface rig\n"
-      << "build` from them and assets/model. CC0 needs no attribution; this file says where it came from.\n";
+      << "build` from them and assets/model. CC0 needs no attribution; this file says where it came from.\n\n"
+      << "The groups `eyebrows` and `eyelashes` are MakeHuman's CC0 proxies `eyebrow001` and `eyelashes01`\n"
+      << "(`proxies/` of the same folder), placed by their `.mhclo` fitting on base.obj; `followers.json` binds\n"
+      << "each of their vertices to the skin so every shape moves them (head/followers.h). The palate is the\n"
+      << "roof of base.obj's own mouth bag. The rig's textures (`rig/skin.png`, `rig/eyebrows.png`,\n"
+      << "`rig/eyelashes.png`) are MakeHuman's CC0 `skins/young_caucasian_female` diffuse texture and the two\n"
+      << "proxies' textures, copied by `rig build --texture` (tools/make-default-head).\n";
   if (!head.arkit_shapes.empty()) {
     head::write_shapes(folder / "arkit.json", head.arkit_shapes);
     provenance

@@ -15,6 +15,7 @@ namespace speechface::rig {
 
 // The head region of base.obj in `makehuman_dir`, in mm, in MakeHuman's frame (x to the
 // subject's left, y up, z forward): body faces whose corners all lie above `neck_cut_dm`
+// (and, within 3 cm of it, inside the neck's column: no shoulder faces)
 // (MakeHuman's units), and the eye, teeth and tongue helpers, renamed skin, eye_left,
 // eye_right, teeth_upper, teeth_lower, tongue. Throws Error naming the file when a group is
 // missing.

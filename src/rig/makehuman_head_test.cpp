@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "core/error.h"
+#include "head/followers.h"
 #include "head/mesh.h"
 #include "head/rig_file.h"
 #include "rig/rig_builder.h"
@@ -28,7 +31,7 @@ TEST(MakeHumanHead, CommittedAssetsAreUpToDate) {
   testing::TempDir dir;
   const fs::path binding = kSource / "assets/makehuman/binding.toml";
   write_makehuman_head(import_makehuman_head(data / "makehuman", binding, data / "arkit/hm08-targets"), binding, dir.path());
-  for (const char* file : {"head.obj", "binding.toml", "shapes.json", "arkit.json", "PROVENANCE.md"})
+  for (const char* file : {"head.obj", "binding.toml", "shapes.json", "arkit.json", "followers.json", "PROVENANCE.md"})
     EXPECT_TRUE(read_bytes(kSource / "assets/head" / file) == read_bytes(dir.path() / file))
         << "assets/head/" << file << " differs from what head make writes: run tools/make-default-head";
 }
@@ -46,8 +49,17 @@ TEST(MakeHumanHead, IsAHeadInMillimetresWithTheMouthAtTheOrigin) {
   EXPECT_LT(hi.y(), 220.0f);
   EXPECT_LT(lo.y(), -60.0f) << "the neck is cut above the chin";
   EXPECT_NEAR(hi.z(), 30.0f, 25.0f) << "the nose tip, in front of the mouth";
-  // Mirror-symmetric: as far to the left as to the right.
-  EXPECT_NEAR(hi.x(), -lo.x(), 2.0f);
+  // Mirror-symmetric: as far to the left as to the right (the skin: the hair has a parting).
+  const int skin = mesh.group_index("skin");
+  const std::vector<int> offsets = mesh.face_offsets();
+  float left = 0.0f, right = 0.0f;
+  for (int f = 0; f < mesh.face_count(); ++f)
+    if (mesh.face_group[static_cast<size_t>(f)] == skin)
+      for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+        const float x = mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])].x();
+        left = std::max(left, x), right = std::max(right, -x);
+      }
+  EXPECT_NEAR(left, right, 2.0f);
 }
 
 // MakeHuman's closure targets become the eyelids: each moves only its own side's lid (x
@@ -99,6 +111,77 @@ TEST(MakeHumanHead, TheBrowShapesLiftEachBrowUpwards) {
     EXPECT_LT(largest, 10.0f) << s.name;
   }
   EXPECT_EQ(brows, 2);
+}
+
+
+// Issue 32: the shipped head wears MakeHuman's brows and lashes, and they follow the skin:
+// every one of their vertices is a follower, the brow shapes lift each brow (and only its
+// side's), the lid shapes bring the upper lashes down with the lid.
+TEST(MakeHumanHead, TheBrowsAndLashesFollowTheBrowAndLidShapes) {
+  const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
+  const std::vector<head::Shape> shapes = head::read_shapes(kSource / "assets/head/shapes.json", mesh.vertex_count());
+  const std::vector<head::Follower> followers =
+      head::read_followers(kSource / "assets/head/followers.json", mesh.vertex_count());
+  std::vector<char> follows(static_cast<size_t>(mesh.vertex_count()), 0);
+  for (const head::Follower& f : followers) follows[static_cast<size_t>(f.vertex)] = 1;
+  std::map<std::string, std::set<int>> part;
+  const std::vector<int> offsets = mesh.face_offsets();
+  for (int f = 0; f < mesh.face_count(); ++f)
+    for (int k = offsets[f]; k < offsets[f + 1]; ++k)
+      part[mesh.groups[static_cast<size_t>(mesh.face_group[static_cast<size_t>(f)])]].insert(
+          mesh.face_vertices[static_cast<size_t>(k)]);
+  for (const char* group : {"eyebrows", "eyelashes", "palate"}) ASSERT_TRUE(part.count(group)) << "no " << group;
+  for (const char* group : {"eyebrows", "eyelashes"})
+    for (int v : part[group]) ASSERT_TRUE(follows[static_cast<size_t>(v)]) << group << " vertex " << v << " follows nothing";
+  // The largest upward (or, `down`, downward) move of the group's vertices on one side
+  // above `min_y`, in mm.
+  auto largest = [&](const std::string& shape, const std::string& group, float side, float min_y, bool down) {
+    std::map<int, Eigen::Vector3f> delta;
+    for (const head::Shape& s : shapes)
+      if (s.name == shape)
+        for (size_t k = 0; k < s.vertices.size(); ++k) delta[s.vertices[k]] = s.deltas[k];
+    float most = 0.0f;
+    for (int v : part[group]) {
+      const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(v)];
+      if (p.x() * side <= 0.0f || p.y() < min_y) continue;
+      if (const auto it = delta.find(v); it != delta.end()) most = std::max(most, down ? -it->second.y() : it->second.y());
+    }
+    return most;
+  };
+  for (const float side : {1.0f, -1.0f}) {
+    const std::string name = side > 0 ? "left" : "right", other = side > 0 ? "right" : "left";
+    // MakeHuman's brow targets lift the skin under the brow by 3-10 mm.
+    EXPECT_GT(largest("brow_raise_" + name, "eyebrows", side, 0.0f, false), 3.0f) << name << " brow";
+    EXPECT_EQ(largest("brow_raise_" + other, "eyebrows", side, 0.0f, false), 0.0f)
+        << "the " << other << " brow's shape moves the " << name << " brow";
+    // The upper lashes (above the eye's centre, 66 mm above the mouth) ride the closing lid
+    // down by most of its 10 mm travel.
+    EXPECT_GT(largest("blink_" + name, "eyelashes", side, 66.0f, true), 6.0f) << name << " upper lashes";
+  }
+}
+
+// Issue 32: a plane cut through hm08's neck leaves the trapezius' faces as spikes either
+// side of it. The lowest 3 cm of the shipped skin lie in the neck's column.
+TEST(MakeHumanHead, TheNeckEndsInItsOwnColumnWithoutShoulderSpikes) {
+  const head::Mesh mesh = head::read_obj(kSource / "assets/head/head.obj");
+  const int skin = mesh.group_index("skin");
+  const std::vector<int> offsets = mesh.face_offsets();
+  float lowest = 1e30f;
+  for (int f = 0; f < mesh.face_count(); ++f)
+    if (mesh.face_group[static_cast<size_t>(f)] == skin)
+      for (int k = offsets[f]; k < offsets[f + 1]; ++k)
+        lowest = std::min(lowest, mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])].y());
+  int low = 0;
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    if (mesh.face_group[static_cast<size_t>(f)] != skin) continue;
+    for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+      const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(mesh.face_vertices[static_cast<size_t>(k)])];
+      if (p.y() > lowest + 30.0f) continue;
+      ++low;
+      EXPECT_LT(std::abs(p.x()), 50.0f) << "a skin vertex at the neck's cut reaches out to x = " << p.x() << " mm";
+    }
+  }
+  EXPECT_GT(low, 20);
 }
 
 // The lips' colour covers the vermilion (the midline lip markers' vertices fully) and

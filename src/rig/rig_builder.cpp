@@ -373,8 +373,11 @@ head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& mark
   for (size_t g = 0; g < cage.groups.size(); ++g) {
     const bool skin = std::find(options.skin_groups.begin(), options.skin_groups.end(), cage.groups[g]) !=
                       options.skin_groups.end();
-    rig.parts.push_back({cage.groups[g], skin ? 4 : group_faces[g] > 500 ? 1 : 3});
+    const bool card = std::find(options.unrefined_groups.begin(), options.unrefined_groups.end(), cage.groups[g]) !=
+                      options.unrefined_groups.end();
+    rig.parts.push_back({cage.groups[g], skin ? 4 : card ? 0 : group_faces[g] > 500 ? 1 : 3});
   }
+  for (head::Target& t : rig.targets) head::spread_to_followers(t.vertices, t.deltas, options.followers);
   rig.lips = lip_region(cage);
   rig.validate("rig build");
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "face/pca.h"
+#include "head/followers.h"
 #include "head/mesh.h"
 #include "head/rig_file.h"
 
@@ -30,9 +31,15 @@ struct RigBuildOptions {
   float cluster_cutoff = 3.0f;
   // Laplacian smoothing passes over the lip region (the paper smoothed it by hand).
   int lip_smoothing_passes = 2;
-  // "mouth": the oral cavity joined to the lips (rig/makehuman_head.h) moves with them.
-  std::vector<std::string> skin_groups = {"skin", "mouth"};
+  // "mouth": the oral cavity joined to the lips (rig/makehuman_head.h) moves with them; its
+  // roof, "palate", is refined with it (parts meet without cracks only at one level).
+  std::vector<std::string> skin_groups = {"skin", "mouth", "palate"};
   std::vector<std::string> jaw_rigid_groups = {"teeth_lower", "gums_lower", "tongue"};
+  // Cards whose texture's alpha draws the shape (brows, lashes): never refined, which would
+  // only round their outline and shrink them off their texture.
+  std::vector<std::string> unrefined_groups = {"eyebrows", "eyelashes", "hair"};
+  // Vertices that follow the skin (head/followers.h): every difference shape moves them too.
+  std::vector<head::Follower> followers;
   // Markers that ride on the jaw: their motion against the head gives the jaw's axis.
   std::vector<std::string> jaw_markers = {"lip_lower", "lip_lower_side"};
   // Mirror the half-face markers to the other side (x -> -x); those within this

@@ -10,6 +10,8 @@ std::string material_key(const std::string& object_name) {
   if (has("gum")) return "gums";
   if (has("tongue")) return "tongue";
   if (has("palate") || has("mouth") || has("cavity")) return "palate";
+  // Before "eye": eyebrows and eyelashes are hair.
+  if (has("brow") || has("lash") || has("hair")) return "hair";
   if (has("eye")) return "eyes";
   return "skin";
 }
@@ -33,14 +35,17 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
     // Chosen on make demo's frames (tools/bench/look_stats): the GGX lobe at roughness 0.25
     // put the 99th percentile at 7.6x the median (chrome); this gives 3.3x and a median
     // half the skin's, with the cavity occlusion below.
+    // Issue 32: with the textured skin (brighter than the old flat colour) the teeth's median
+    // fell to 0.56 of the skin's on make demo's open vowels (tests/e2e/look_test.cpp); enamel
+    // white and less occlusion of the deep molars bring it back above 0.6.
     Material teeth;
-    teeth.base_colour = {0.82f, 0.78f, 0.70f};
+    teeth.base_colour = {0.90f, 0.87f, 0.80f};
     teeth.roughness = 0.6f;
     teeth.specular = 0.035f;
     teeth.subsurface = 0.8f;
     teeth.wrap = 0.6f;
     teeth.subsurface_tint = {1.0f, 0.9f, 0.8f};
-    teeth.cavity_depth = 100.0f;  // incisors (9 mm behind the lips) keep 91 % of the light, molars (45 mm) 64 %
+    teeth.cavity_depth = 150.0f;  // incisors (9 mm behind the lips) keep 94 % of the light, molars (45 mm) 74 %
     d["teeth"] = teeth;
     Material gums;  // attached gingiva: pink, moist, a little translucent
     gums.base_colour = {0.62f, 0.27f, 0.27f};
@@ -60,6 +65,15 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
     Material palate = tongue;
     palate.base_colour = {0.45f, 0.15f, 0.15f};
     d["palate"] = palate;
+    // Brows, lashes, hair: cards whose texture's alpha cuts out the strands (the renderer
+    // draws nothing where it is below one half). Keratin is a rough dielectric; thin
+    // strands let light through, hence the wrap. White: the texture is the colour.
+    Material hair;
+    hair.base_colour = {1.0f, 1.0f, 1.0f};
+    hair.roughness = 0.55f;
+    hair.specular = 0.046f;  // keratin, n ~ 1.55
+    hair.wrap = 0.5f;
+    d["hair"] = hair;
     Material eyes;
     eyes.eye = true;
     eyes.roughness = 0.08f;
@@ -69,6 +83,11 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
   }();
   std::vector<Material> out;
   for (const std::string& object : objects) {
+    if (object == "hair" && !settings.hair) {  // shown only when the scene asks
+      out.push_back(defaults.at("hair"));
+      out.back().hidden = true;
+      continue;
+    }
     const std::string key = material_key(object);
     auto it = settings.materials.find(object);  // an exact object name wins over its kind
     if (it == settings.materials.end()) it = settings.materials.find(key);
@@ -77,7 +96,12 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
       continue;
     }
     out.push_back(defaults.at(key));
-    if (const auto c = file_colours.find(object); c != file_colours.end()) out.back().base_colour = c->second;
+    // A file's colour (a character's material, a rig's texture) is the whole look of the
+    // object, lips included: the default's lip tint would colour them twice.
+    if (const auto c = file_colours.find(object); c != file_colours.end()) {
+      out.back().base_colour = c->second;
+      out.back().lip_colour = glm::vec3(-1.0f);
+    }
   }
   return out;
 }

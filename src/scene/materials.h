@@ -11,7 +11,8 @@
 
 namespace speechface::scene {
 
-// "skin", "teeth", "gums", "tongue", "palate" or "eyes" for an object (group) name.
+// "skin", "teeth", "gums", "tongue", "palate", "hair" (brows, lashes: cut out by their
+// texture's alpha) or "eyes" for an object (group) name.
 std::string material_key(const std::string& object_name);
 
 // One material per object name, in order. `file_colours`: base colours a character file

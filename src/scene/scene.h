@@ -50,6 +50,7 @@ struct Material {
   float cavity_depth = 0.0f;
   // The lips' albedo (linear) where the rig's lip region covers the surface; negative: no tint.
   glm::vec3 lip_colour{-1.0f};
+  bool hidden = false;  // not drawn at all (the hair, unless [head] hair = true)
 };
 
 struct RenderSettings {
@@ -60,6 +61,11 @@ struct RenderSettings {
   glm::vec3 background{0.05f, 0.05f, 0.06f};
   bool transparent = false;   // alpha 0 outside the head instead of the background colour
   int shadow_map_size = 2048;
+  // How wide the key light's shadow edges are, in the head's units (mm): a light of some
+  // size (a softbox) gives a penumbra, a point gives none (0: hard edges). 2 mm: the soft
+  // edge a studio key gives a nose's shadow a few cm away, and wider than a 720p portrait's
+  // pixel (0.35 mm) three times over.
+  float shadow_penumbra = 2.0f;
   glm::vec3 ambient{0.03f, 0.035f, 0.04f};
   // Motion blur baked into the beauty: the shutter's share of a frame (0 off .. 1), centred
   // on the frame's time, evaluated at `motion_blur_samples` evenly spaced sub-frame times.
@@ -116,6 +122,9 @@ struct HeadSettings {
   // the face model's animation (docs/retarget.md).
   std::filesystem::path arkit_head;
   std::map<std::string, Material> materials;   // by object name: skin, teeth, tongue, palate, eyes ...
+  // The head's hair (an object named "hair": the default head's MakeHuman short02) is drawn
+  // only when asked: the default head is shown bald, as the paper's is.
+  bool hair = false;
 };
 
 struct AnimationSettings {

@@ -392,6 +392,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     Fields f(*t, "[head]", path);
     scene.head.rig = f.path("rig");
     scene.head.arkit_head = f.path("arkit_head");
+    scene.head.hair = f.boolean("hair", scene.head.hair);
     if (const toml::node* m = f.node("materials")) {
       if (!m->is_table()) f.fail(*m, "materials", "expected a table of [head.materials.NAME]");
       for (const auto& [name, value] : *m->as_table()) {
@@ -479,6 +480,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     r.background = f.vec3("background", r.background, 0.0, 1e4);
     r.transparent = f.boolean("transparent", r.transparent);
     r.shadow_map_size = f.integer("shadow_map_size", r.shadow_map_size, 64, 8192);
+    r.shadow_penumbra = static_cast<float>(f.number("shadow_penumbra", r.shadow_penumbra, 0.0, 1000.0));
     r.motion_blur = static_cast<float>(f.number("motion_blur", r.motion_blur, 0.0, 1.0));
     r.motion_blur_samples = f.integer("motion_blur_samples", r.motion_blur_samples, 2, 64);
     f.finish();

@@ -23,6 +23,8 @@ struct GraphicsPipelineDesc {
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
   VkCullModeFlags cull = VK_CULL_MODE_NONE;
   bool depth_bias = false;  // slope-scaled bias for shadow maps
+  // The fragment's alpha (output 0) chooses how many of its samples it covers.
+  bool alpha_to_coverage = false;
 };
 
 class GraphicsPipeline {

@@ -15,7 +15,7 @@ file(WRITE ${OUT}/anim.csv "frame,time,w1,w2,w3,w4,w5
 execute_process(COMMAND ${SPEECHFACE} export gltf --rig ${SOURCE}/assets/head/rig --anim ${OUT}/anim.csv
                         --out ${OUT}/head.glb --level 1
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT out MATCHES "head.glb: [0-9]+ bytes, 9 primitives, .* 14 morph targets, 4 frames")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "head.glb: [0-9]+ bytes, 12 primitives, .* 14 morph targets, 4 frames")
   message(FATAL_ERROR "export gltf failed (${rc}): ${out}${err}")
 endif()
 file(READ ${OUT}/head.glb magic LIMIT 8 HEX)
@@ -24,7 +24,7 @@ if(NOT magic STREQUAL "676c544602000000")  # "glTF", version 2
 endif()
 if(ASSIMP)
   execute_process(COMMAND ${ASSIMP} info ${OUT}/head.glb RESULT_VARIABLE rc OUTPUT_VARIABLE info ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0 OR NOT info MATCHES "Meshes: +9\n" OR NOT info MATCHES "Animations: +1\n"
+  if(NOT rc EQUAL 0 OR NOT info MATCHES "Meshes: +12\n" OR NOT info MATCHES "Animations: +1\n"
      OR NOT info MATCHES "\\(head-0\\): \\[[0-9]+ / 4 / [0-9]+")
     message(FATAL_ERROR "assimp could not read head.glb as expected (${rc}):\n${info}${err}")
   endif()

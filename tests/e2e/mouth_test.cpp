@@ -268,7 +268,7 @@ TEST(EndToEnd, TheLidsCoverTheEyesWhenTheyBlink) {
         << "the shipped rig has no lid shape " << lid;
   std::set<float> eye_ids;
   for (size_t o = 0; o < head.objects.size(); ++o)
-    if (head.objects[o].starts_with("eye")) eye_ids.insert(static_cast<float>(o + 1));
+    if (scene::material_key(head.objects[o]) == "eyes") eye_ids.insert(static_cast<float>(o + 1));  // not brows, lashes
   ASSERT_EQ(eye_ids.size(), 2u);
   struct Look {
     int eye_pixels = 0;

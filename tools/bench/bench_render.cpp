@@ -51,9 +51,10 @@ render::Lighting lighting(const head::HeadGeometry& head) {
 
 // Renders frames of `head` and reports the mean per-stage GPU times and the raster floor.
 void time_frames(benchmark::State& state, const head::HeadGeometry& head, const scene::Camera& view,
-                 const std::vector<std::string>& aovs) {
+                 const std::vector<std::string>& aovs, float shadow_penumbra = scene::RenderSettings{}.shadow_penumbra) {
   vk::Context ctx;
   scene::RenderSettings settings;
+  settings.shadow_penumbra = shadow_penumbra;
   settings.width = 1280;
   settings.height = 720;
   settings.samples = 4;
@@ -112,18 +113,21 @@ void BM_HeadFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_HeadFrame)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The head every scene gets by default (assets/head: modelled teeth, lids, lips) framed as
-// a scene without [camera] frames it: the look the product ships.
+// The head every scene gets by default (assets/head: modelled teeth, lids, lips, palate,
+// brows and lashes, its textures) framed as a scene without [camera] frames it: the look the
+// product ships.
 const head::HeadGeometry& shipped_head() {
-  static const head::HeadGeometry head =
-      head::load_head(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/head/rig/rig.json", 2);
-  return head;
+  static const render::SceneHead head =
+      render::load_scene_head(std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/head/rig/rig.json", 2);
+  return head.geometry;
 }
 
+// Arg: the key light's penumbra in mm (issue 32: 2, the default; 0, the hard edge of one lookup).
 void BM_ShippedHeadFrame(benchmark::State& state) {
-  time_frames(state, shipped_head(), render::portrait_camera(shipped_head(), 1280, 720), render::default_aovs());
+  time_frames(state, shipped_head(), render::portrait_camera(shipped_head(), 1280, 720), render::default_aovs(),
+              static_cast<float>(state.range(0)));
 }
-BENCHMARK(BM_ShippedHeadFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShippedHeadFrame)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A user's character (the shipped Face Cap head, FBX through character/), its ARKit shapes
 // driven, framed as a scene without [camera] frames it: issue 31's 2x-the-floor measure.
