@@ -18,28 +18,31 @@ vec3 fresnel(float v_h, vec3 f0) {
 }
 
 // The key light's shadow at `p`: 1 lit, 0 shadowed. A light has a size, so its shadow
-// edge is a penumbra (frame.shadow.y wide, in the map's uv; 0: hard): a 5x5 grid of
-// bilinear depth comparisons across it, whose sum rises monotonically across a straight
-// edge. Only where the four corner taps disagree (the SIMD vectors near an edge, on
-// lavapipe) are the other 21 taken: in full light or full shadow four lookups decide.
+// edge is a penumbra (frame.shadow.y wide, in the map's uv; 0: hard, one bilinear
+// comparison): a 5x5 grid of bilinear depth comparisons across it, whose sum rises
+// monotonically across a straight edge. Only where the four corner taps disagree (the SIMD
+// vectors near an edge, on lavapipe) are the other 21 taken: in full light or full shadow
+// four lookups decide. (Point-sampled corner depths instead, a fetch each where a
+// comparison is a 2x2 gather, measured no faster: docs/benchmarks.md.)
 float shadow_factor(vec3 p) {
   vec4 l = frame.light_view_proj * vec4(p, 1.0);
   vec3 c = l.xyz / l.w;
   vec2 uv = c.xy * 0.5 + 0.5;
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || c.z > 1.0) return 1.0;
   float half_width = 0.5 * frame.shadow.y;
-  float corners = textureLod(shadow_map, vec3(uv + vec2(-half_width, -half_width), c.z), 0.0) +
-                  textureLod(shadow_map, vec3(uv + vec2(half_width, -half_width), c.z), 0.0) +
-                  textureLod(shadow_map, vec3(uv + vec2(-half_width, half_width), c.z), 0.0) +
-                  textureLod(shadow_map, vec3(uv + vec2(half_width, half_width), c.z), 0.0);
-  float lit = 0.25 * corners;
-  for (uint i = 0u; i < once_if(corners > 0.001 && corners < 3.999); ++i) {
-    float sum = 0.0;
-    for (int y = -2; y <= 2; ++y)
-      for (int x = -2; x <= 2; ++x)
-        sum += textureLod(shadow_map, vec3(uv + 0.5 * half_width * vec2(x, y), c.z), 0.0);
-    lit = sum / 25.0;
-  }
+  // Hard or soft; the loops have counts the compiler cannot know (shading.glsl's once_if),
+  // so lavapipe neither unrolls them (the unrolled kernel cost every pixel 14 ms at 720p
+  // even where it never ran) nor enters one that no pixel of a SIMD vector needs.
+  float lit = 1.0, corners = 0.0;
+  for (uint i = 0u; i < once_if(half_width <= 0.0); ++i) lit = textureLod(shadow_map, vec3(uv, c.z), 0.0);
+  for (uint k = 0u; k < 4u * once_if(half_width > 0.0); ++k)
+    corners += textureLod(shadow_map, vec3(uv + half_width * vec2(float(k & 1u) * 2.0 - 1.0, float(k >> 1) * 2.0 - 1.0), c.z), 0.0);
+  if (half_width > 0.0) lit = 0.25 * corners;
+  float sum = 0.0;
+  uint taps = 25u * once_if(corners > 0.001 && corners < 3.999);
+  for (uint k = 0u; k < taps; ++k)
+    sum += textureLod(shadow_map, vec3(uv + 0.5 * half_width * vec2(float(k % 5u) - 2.0, float(k / 5u) - 2.0), c.z), 0.0);
+  if (taps > 0u) lit = sum / 25.0;
   return lit;
 }
 

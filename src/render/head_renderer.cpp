@@ -93,11 +93,17 @@ VkRenderingAttachmentInfo depth_attachment(VkImageView view, bool keep) {
   return a;
 }
 
-// One raster pass over every refined triangle: clear the attachments, draw, end.
-// `pipeline` may be null: the pass only clears (a shadow map no light casts into).
-void draw_pass(VkCommandBuffer cmd, const vk::GraphicsPipeline* pipeline, const vk::Buffer& triangles,
-               uint32_t index_count, uint32_t width, uint32_t height,
-               std::span<const VkRenderingAttachmentInfo> colours, const VkRenderingAttachmentInfo& depth) {
+// One draw of a raster pass: `count` indices from `first_index` with `pipeline`, whose push
+// constant (when it has one) is the draw's first triangle.
+struct Draw {
+  const vk::GraphicsPipeline* pipeline;
+  uint32_t first_index, count;
+};
+
+// One raster pass: clear the attachments, the draws, end. `draws` may be empty: the pass
+// only clears (a shadow map no light casts into).
+void draw_pass(VkCommandBuffer cmd, std::span<const Draw> draws, const vk::Buffer& triangles, uint32_t width,
+               uint32_t height, std::span<const VkRenderingAttachmentInfo> colours, const VkRenderingAttachmentInfo& depth) {
   VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
   info.renderArea = {{0, 0}, {width, height}};
   info.layerCount = 1;
@@ -105,14 +111,15 @@ void draw_pass(VkCommandBuffer cmd, const vk::GraphicsPipeline* pipeline, const 
   info.pColorAttachments = colours.data();
   info.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &info);
-  if (pipeline) {
-    const VkViewport vp{0, 0, static_cast<float>(width), static_cast<float>(height), 0, 1};
-    const VkRect2D sc{{0, 0}, {width, height}};
+  const VkViewport vp{0, 0, static_cast<float>(width), static_cast<float>(height), 0, 1};
+  const VkRect2D sc{{0, 0}, {width, height}};
+  for (const Draw& d : draws) {
     vkCmdSetViewport(cmd, 0, 1, &vp);
     vkCmdSetScissor(cmd, 0, 1, &sc);
-    pipeline->bind(cmd, nullptr);
+    const uint32_t first_triangle = d.first_index / 3;
+    d.pipeline->bind(cmd, &first_triangle);
     vkCmdBindIndexBuffer(cmd, triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, index_count, 1, 0, 0, 0);
+    vkCmdDrawIndexed(cmd, d.count, 1, d.first_index, 0, 0);
   }
   vkCmdEndRendering(cmd);
 }
@@ -221,7 +228,8 @@ struct HeadRenderer::Impl {
   std::unique_ptr<vk::Image> textures;
   std::vector<uint32_t> texture_layer;
   std::vector<uint32_t> cut_out;  // per object: 1 where its texture's alpha cuts it out (shaders/cutout.glsl)
-  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, visibility_pipeline, flat_pipeline;
+  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, visibility_pipeline, cutout_pipeline, flat_pipeline;
+  std::vector<std::pair<Draw, uint32_t>> visibility_draws;  // (draw, its object): opaque objects, then the cut-out cards
   // The instants a frame's stages end at, and the raster floor's pass (bench_render).
   std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
 
@@ -339,12 +347,36 @@ struct HeadRenderer::Impl {
     visibility_desc.vertex_shader = "visibility.vert";
     visibility_desc.fragment_shader = "visibility.frag";
     visibility_desc.storage_buffers = 6;
-    visibility_desc.samplers = 1;
-    visibility_desc.alpha_to_coverage = true;  // a cut-out card's strands cover samples as their alpha says
+    visibility_desc.push_constant_bytes = sizeof(uint32_t);
     visibility_desc.color_formats = {kVisibilityFormat};
     visibility_desc.samples = samples;
     visibility_pipeline = std::make_unique<vk::GraphicsPipeline>(c, visibility_desc);
-    visibility_pipeline->bind_resources(raster_buffers, {{textures->view(), texture_sampler.handle()}});
+    visibility_pipeline->bind_resources(raster_buffers, {});
+    // The cut-out cards in draws of their own, after the opaque triangles: a fragment stage
+    // that can discard (and reads a texture) would cost every opaque fragment its early depth
+    // test (raster 59 -> 108 ms at 720p on lavapipe, one pipeline for both).
+    vk::GraphicsPipelineDesc cutout_desc = visibility_desc;
+    cutout_desc.fragment_shader = "cutout.frag";
+    cutout_desc.samplers = 1;
+    cutout_desc.alpha_to_coverage = true;  // a card's strands cover the samples their alpha says
+    cutout_pipeline = std::make_unique<vk::GraphicsPipeline>(c, cutout_desc);
+    cutout_pipeline->bind_resources(raster_buffers, {{textures->view(), texture_sampler.handle()}});
+    // A draw per run of one object's triangles (a head's objects are contiguous), the
+    // opaque ones first; a frame leaves out the objects its materials hide.
+    std::vector<std::pair<Draw, uint32_t>> opaque, cards;
+    for (size_t t = 0; t < head.triangle_count();) {
+      const uint32_t object = head.triangle_object[t];
+      size_t end = t;
+      while (end < head.triangle_count() && head.triangle_object[end] == object) ++end;
+      const bool card = scene::material_key(head.objects[object]) == "hair";
+      (card ? cards : opaque)
+          .push_back({{card ? cutout_pipeline.get() : visibility_pipeline.get(), static_cast<uint32_t>(3 * t),
+                       static_cast<uint32_t>(3 * (end - t))},
+                      object});
+      t = end;
+    }
+    visibility_draws = std::move(opaque);
+    visibility_draws.insert(visibility_draws.end(), cards.begin(), cards.end());
 
     frame_clock = std::make_unique<vk::TimestampQueries>(
         c, std::vector<std::string>{"start", "morph", "jaw", "stencil", "normals", "shadow", "raster", "shade"});
@@ -454,8 +486,8 @@ double HeadRenderer::raster_floor_ms() {
       r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
       r.floor_clock->write(cmd, "start", VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
       const VkRenderingAttachmentInfo colour = colour_attachment(target.view());
-      draw_pass(cmd, r.flat_pipeline.get(), r.triangles, static_cast<uint32_t>(r.triangle_count * 3), w, h, {&colour, 1},
-                depth_attachment(r.depth->view(), false));
+      const Draw all{r.flat_pipeline.get(), 0, static_cast<uint32_t>(r.triangle_count * 3)};
+      draw_pass(cmd, {&all, 1}, r.triangles, w, h, {&colour, 1}, depth_attachment(r.depth->view(), false));
       r.floor_clock->write(cmd, "end");
     });
     r.floor_clock->read();
@@ -581,12 +613,12 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.record_deform(cmd, true);
     r.record_surface(cmd, params.view_proj);
     r.frame_clock->write(cmd, "normals");
-    const uint32_t tri_indices = static_cast<uint32_t>(r.triangle_count * 3);
 
     // Shadow map from the key light (cleared to "far" = lit when no light casts).
     const uint32_t sm = static_cast<uint32_t>(r.settings.shadow_map_size);
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    draw_pass(cmd, has_shadow ? r.shadow_pipeline.get() : nullptr, r.shadow_triangles, r.shadow_index_count, sm, sm, {},
+    const Draw casters{r.shadow_pipeline.get(), 0, r.shadow_index_count};
+    draw_pass(cmd, {&casters, has_shadow ? 1u : 0u}, r.shadow_triangles, sm, sm, {},
               depth_attachment(r.shadow_map->view(), true));
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "shadow");
@@ -595,8 +627,10 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.visibility->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     r.depth->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     const VkRenderingAttachmentInfo ids = colour_attachment(r.visibility->view());
-    draw_pass(cmd, r.visibility_pipeline.get(), r.triangles, tri_indices, w, h, {&ids, 1},
-              depth_attachment(r.depth->view(), false));
+    std::vector<Draw> draws;
+    for (const auto& [draw, object] : r.visibility_draws)
+      if (!lighting.materials[object].hidden) draws.push_back(draw);
+    draw_pass(cmd, draws, r.triangles, w, h, {&ids, 1}, depth_attachment(r.depth->view(), false));
     r.visibility->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "raster");
 
