@@ -70,17 +70,50 @@ SkinGraph skin_graph(const head::Mesh& mesh, const std::vector<std::string>& gro
   return graph;
 }
 
-// Where a surface point enters the vertex graph: its face's corners when the face is
-// known, else its few nearest skin vertices; each with its straight-line distance.
+// The corners of `face` (none for -1).
+std::vector<int> face_corners(const head::Mesh& mesh, int face) {
+  if (face < 0) return {};
+  const std::vector<int> offsets = mesh.face_offsets();
+  return {mesh.face_vertices.begin() + offsets[face], mesh.face_vertices.begin() + offsets[face + 1]};
+}
+
+// The corners of the skin face that mirrors (x -> -x) the face with `corners`, each within
+// `tolerance` of a corner's mirror image: a face, not vertex by vertex, because where the
+// lips touch an upper- and a lower-lip vertex lie at one position, and only the face tells
+// them apart. Empty when there is none (an asymmetric mesh: the site is found by position).
+std::vector<int> mirrored_corners(const head::Mesh& mesh, const SkinGraph& graph, const std::vector<int>& corners,
+                                  float tolerance = 0.25f) {
+  if (corners.empty()) return {};
+  std::vector<Eigen::Vector3f> mirror;
+  for (int c : corners) {
+    const Eigen::Vector3f& p = mesh.positions[static_cast<size_t>(c)];
+    mirror.emplace_back(-p.x(), p.y(), p.z());
+  }
+  const std::vector<int> offsets = mesh.face_offsets();
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    if (offsets[f + 1] - offsets[f] != static_cast<int>(corners.size())) continue;
+    std::vector<int> matched;
+    for (const Eigen::Vector3f& m : mirror)
+      for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+        const int v = mesh.face_vertices[static_cast<size_t>(k)];
+        if (graph.in_skin[static_cast<size_t>(v)] && (mesh.positions[static_cast<size_t>(v)] - m).norm() < tolerance &&
+            std::find(matched.begin(), matched.end(), v) == matched.end()) {
+          matched.push_back(v);
+          break;
+        }
+      }
+    if (matched.size() == corners.size()) return matched;
+  }
+  return {};
+}
+
+// Where a surface point enters the vertex graph: its face's corners when they are known,
+// else its few nearest skin vertices; each with its straight-line distance.
 std::vector<std::pair<float, int>> entry_vertices(const head::Mesh& mesh, const SkinGraph& graph, const Eigen::Vector3f& p,
-                                                  int face) {
+                                                  const std::vector<int>& corners) {
   std::vector<std::pair<float, int>> nearest;
-  if (face >= 0) {
-    const std::vector<int> offsets = mesh.face_offsets();
-    for (int c = offsets[face]; c < offsets[face + 1]; ++c) {
-      const int v = mesh.face_vertices[static_cast<size_t>(c)];
-      nearest.push_back({(mesh.positions[static_cast<size_t>(v)] - p).norm(), v});
-    }
+  if (!corners.empty()) {
+    for (int v : corners) nearest.push_back({(mesh.positions[static_cast<size_t>(v)] - p).norm(), v});
     return nearest;
   }
   for (size_t v = 0; v < mesh.positions.size(); ++v)
@@ -213,25 +246,31 @@ head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& mark
   if (!(to_mesh.scale > 0.0) || !std::isfinite(to_mesh.scale))
     throw Error("rig build: the bound markers cannot fix the model-to-mesh alignment (collinear?)");
 
-  // Marker sites on the mesh: the bound ones, plus their mirror images across x = 0.
+  // Marker sites on the mesh: the bound ones, plus their mirror images across x = 0. A
+  // mirror image enters the surface through the mirror images of its original's face
+  // corners (issue 32): found by position instead, a lower-lip site of a closed mouth also
+  // took upper-lip vertices, and the right half of every difference shape moved 7 % more
+  // than the left (the opening's area 10 % larger on one side).
+  const SkinGraph graph = skin_graph(cage, options.skin_groups);
   struct Site {
     Eigen::Vector3f position;
     int marker;
     bool mirrored;
-    int face;  // -1 for mirror images: found by position
+    std::vector<int> corners;  // where it enters the surface; empty: by position
   };
   std::vector<Site> sites;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f p = mesh_pts.col(i).cast<float>();
-    sites.push_back({p, i, false, bound[model.marker_names[static_cast<size_t>(i)]]->face});
-    if (options.mirror && std::abs(p.x()) > options.midline) sites.push_back({{-p.x(), p.y(), p.z()}, i, true, -1});
+    const std::vector<int> corners = face_corners(cage, bound[model.marker_names[static_cast<size_t>(i)]]->face);
+    sites.push_back({p, i, false, corners});
+    if (options.mirror && std::abs(p.x()) > options.midline)
+      sites.push_back({{-p.x(), p.y(), p.z()}, i, true, mirrored_corners(cage, graph, corners)});
   }
-  const SkinGraph graph = skin_graph(cage, options.skin_groups);
   const float sigma = options.cluster_sigma, cutoff = options.cluster_cutoff * options.cluster_sigma;
   std::vector<std::vector<std::pair<float, int>>> entries;
   std::vector<std::vector<float>> geo;
   for (const Site& s : sites) {
-    entries.push_back(entry_vertices(cage, graph, s.position, s.face));
+    entries.push_back(entry_vertices(cage, graph, s.position, s.corners));
     geo.push_back(geodesic_from(cage, graph, entries.back(), cutoff));
   }
   auto kernel = [&](float d) { return d > cutoff ? 0.0 : std::exp(-static_cast<double>(d * d) / (sigma * sigma)); };

@@ -147,6 +147,38 @@ TEST(BuildRig, MarkersFollowThePcaModelAndTheLipsStayApart) {
   EXPECT_LT((deformed(open, sheet.upper.at({-10, 8})) - sheet.mesh.positions[static_cast<size_t>(sheet.upper.at({-10, 8}))]).norm(), 1e-3f);
 }
 
+// Issue 32: a marker's mirror image enters the surface through the mirror of its face, not
+// through the vertices nearest it, which where the lips touch are the upper and the lower
+// lip's alike: the mouth then opens as much on the right as on the left.
+TEST(BuildRig, TheMirroredHalfMovesAsTheBoundHalfDoes) {
+  const Sheet sheet = make_sheet();
+  const std::vector<Eigen::Vector3d> points = {{30, 0, 0}, {30, 0, 0}, {60, 0, 0}, {50, 50, 0}};
+  const std::vector<BoundMarker> markers = {{"lip_upper", {30, 0, 0}, sheet.face_above(3)},
+                                            {"lip_lower", {30, 0, 0}, sheet.face_below(3)},
+                                            {"lip_corner", {60, 0, 0}, -1},
+                                            {"cheek_1", {50, 50, 0}, -1}};
+  const face::PcaFaceBasis model = sheet_model(points, Eigen::Matrix3d::Identity(), 1.0, Eigen::Vector3d::Zero());
+  RigBuildOptions options;
+  options.lip_smoothing_passes = 0;
+  const head::Rig rig = build_rig(sheet.mesh, markers, model, options);
+  auto moved = [&](int v) {
+    Eigen::Vector3f d = Eigen::Vector3f::Zero();
+    for (const head::Target& t : rig.targets)
+      if (t.component == 0 && t.positive)
+        for (size_t k = 0; k < t.vertices.size(); ++k)
+          if (t.vertices[k] == v) d += t.deltas[k];
+    return d;
+  };
+  for (int i : {1, 2, 3, 4})
+    for (const auto* lip : {&sheet.upper, &sheet.lower}) {
+      const Eigen::Vector3f left = moved(lip->at({i, 0})), right = moved(lip->at({-i, 0}));
+      EXPECT_GT(std::abs(left.y()), 0.3f) << "the mouth opens at x = " << 10 * i;
+      EXPECT_NEAR(right.y(), left.y(), 0.02f * std::abs(left.y()))
+          << (lip == &sheet.upper ? "upper" : "lower") << " lip at x = +-" << 10 * i;
+      EXPECT_NEAR(right.x(), -left.x(), 0.02f * std::abs(left.y()));
+    }
+}
+
 TEST(BuildRig, AnUnboundModelMarkerIsAnError) {
   const Sheet sheet = make_sheet();
   const face::PcaFaceBasis model = sheet_model({{0, 0, 0}, {0, 0, 0}, {60, 0, 0}, {50, 50, 0}}, Eigen::Matrix3d::Identity(),
