@@ -324,21 +324,36 @@ Proxy read_mhclo(const fs::path& mhclo, const head::Mesh& body) {
       continue;
     }
     if (in_verts) {
-      std::vector<double> v{std::stod(key)};
-      for (double x; fields >> x;) v.push_back(x);
-      if (v.size() == 1) {
-        lines.push_back({{static_cast<int>(v[0]), static_cast<int>(v[0]), static_cast<int>(v[0])}, {1.0f, 0.0f, 0.0f},
-                         Eigen::Vector3f::Zero()});
-      } else if (v.size() == 9) {
-        Line l;
-        for (size_t k = 0; k < 3; ++k) l.of[k] = static_cast<int>(v[k]), l.w[k] = static_cast<float>(v[3 + k]);
-        l.offset = Eigen::Vector3f(static_cast<float>(v[6]), static_cast<float>(v[7]), static_cast<float>(v[8]));
-        lines.push_back(l);
+      std::istringstream numbers(line);
+      std::vector<double> v;
+      for (double x; numbers >> x;) v.push_back(x);
+      if (v.empty()) {
+        in_verts = false;  // a keyword (delete_verts ...) after the block
       } else {
-        throw Error(FileLoc{mhclo.string(), line_no, 1}, "expected \"i0 i1 i2 w0 w1 w2 dx dy dz\" or one vertex index");
+        const auto index = [&](double x) {
+          if (!(x >= 0.0 && x < 1e9) || x != std::floor(x))
+            throw Error(FileLoc{mhclo.string(), line_no, 1}, "a vertex index must be a whole number >= 0");
+          return static_cast<int>(x);
+        };
+        Line l{{}, {}, Eigen::Vector3f::Zero()};
+        if (v.size() == 1 && numbers.eof()) {
+          l.of.fill(index(v[0]));
+          l.w = {1.0f, 0.0f, 0.0f};
+        } else if (v.size() == 9 && numbers.eof()) {
+          for (size_t k = 0; k < 3; ++k) {
+            l.of[k] = index(v[k]);
+            if (!(std::abs(v[3 + k]) <= 10.0) || !(std::abs(v[6 + k]) <= 10.0))
+              throw Error(FileLoc{mhclo.string(), line_no, 1}, "weights and offsets must be finite numbers within +-10");
+            l.w[k] = static_cast<float>(v[3 + k]);
+            l.offset[static_cast<int>(k)] = static_cast<float>(v[6 + k]);
+          }
+        } else {
+          throw Error(FileLoc{mhclo.string(), line_no, 1}, "expected \"i0 i1 i2 w0 w1 w2 dx dy dz\" or one vertex index");
+        }
+        for (int i : l.of) vertex(i);
+        lines.push_back(l);
+        continue;
       }
-      for (int i : lines.back().of) vertex(i);
-      continue;
     }
     if (key == "obj_file") fields >> obj_name;
     if (key == "verts") in_verts = true;

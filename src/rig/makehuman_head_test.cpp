@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
@@ -209,6 +210,33 @@ TEST(MakeHumanHead, TheLipRegionIsTheVermilion) {
     EXPECT_LT(std::abs(p.x()), 32.0f);
     EXPECT_LT(p.y(), 16.0f);
     EXPECT_GT(p.y(), -18.0f);
+  }
+}
+
+// A proxy's .mhclo with a damaged fitting line: the error names the file and the line, and
+// what a line must be (a user's own MakeHuman folder, `head make --source`).
+TEST(MakeHumanHead, ADamagedProxyFittingIsAnErrorNamingItsLine) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  testing::TempDir dir;
+  const fs::path source = data / "makehuman", copy = dir.path() / "makehuman";
+  fs::create_directories(copy / "proxies" / "eyebrow001");
+  for (const auto& entry : fs::directory_iterator(source))
+    if (entry.path().filename() != "proxies") fs::create_symlink(entry.path(), copy / entry.path().filename());
+  for (const auto& entry : fs::directory_iterator(source / "proxies"))
+    if (entry.path().filename() != "eyebrow001") fs::create_symlink(entry.path(), copy / "proxies" / entry.path().filename());
+  fs::create_symlink(source / "proxies/eyebrow001/eyebrow001.obj", copy / "proxies/eyebrow001/eyebrow001.obj");
+  std::string text = read_bytes(source / "proxies/eyebrow001/eyebrow001.mhclo");
+  const size_t verts = text.find("verts 0\n");
+  ASSERT_NE(verts, std::string::npos);
+  const size_t first = verts + 8, end = text.find('\n', first);
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(first), '\n'));
+  for (const char* damage : {" 6951  6934 0.5 0.5", " 6951  6934  1e99 0.6 0.3 0.1 0 0 0", " 6951 6934 6933 nan 0.3 0.1 0 0 0"}) {
+    std::string bad = text;
+    bad.replace(first, end - first, damage);
+    std::ofstream(copy / "proxies/eyebrow001/eyebrow001.mhclo") << bad;
+    const std::string message = testing::error_message(
+        [&] { import_makehuman_head(copy, kSource / "assets/makehuman/binding.toml"); });
+    EXPECT_NE(message.find("eyebrow001.mhclo:" + std::to_string(line)), std::string::npos) << damage << ": " << message;
   }
 }
 
