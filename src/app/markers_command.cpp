@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "markers/c3d.h"
 #include "markers/gaps.h"
 #include "markers/head_motion.h"
@@ -19,11 +20,7 @@ namespace speechface::app {
 
 namespace {
 
-bool is_c3d(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".c3d";
-}
+bool is_c3d(const std::filesystem::path& file) { return lower_extension(file) == ".c3d"; }
 
 struct MarkersInfoOptions {
   std::filesystem::path file;

@@ -24,12 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lower_extension(const fs::path& path) {
-  std::string e = path.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
-
 // Millimetres per unit of the file's coordinates. glTF is metres by its specification; FBX
 // names its unit as centimetres per unit (UnitScaleFactor, 1 = cm), and assimp leaves the
 // coordinates in it. Other formats carry no unit assimp reports: taken as metres, glTF's.

@@ -1,5 +1,6 @@
 #include "core/file.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -36,6 +37,12 @@ std::uintmax_t require_regular_file(const fs::path& path, std::string_view what,
     fail_in_file(path, "is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) + " bytes " +
                            std::string(what) + " may hold (docs/reliability.md)");
   return size;
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string e = path.extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
 }
 
 std::string read_file(const fs::path& path, std::string_view what, std::uintmax_t max_bytes) {

@@ -25,6 +25,9 @@ inline constexpr std::uintmax_t kMaxAudioFileBytes = std::uintmax_t{8} << 30; //
 std::uintmax_t require_regular_file(const std::filesystem::path& path, std::string_view what,
                                     std::uintmax_t max_bytes = kMaxTextFileBytes);
 
+// `path`'s extension in lower case (".glb" for "Head.GLB"): how formats are told apart.
+std::string lower_extension(const std::filesystem::path& path);
+
 // The bytes of `path`, after require_regular_file. Throws Error.
 std::string read_file(const std::filesystem::path& path, std::string_view what = "the file",
                       std::uintmax_t max_bytes = kMaxTextFileBytes);

@@ -203,7 +203,7 @@ void add_base_colour_texture(tinygltf::Model& model, BinaryBuilder& bin, tinyglt
   tinygltf::Image img;
   img.name = image.stem().string();
   img.bufferView = bin.view(bytes.data(), bytes.size(), 0);
-  img.mimeType = image.extension() == ".png" || image.extension() == ".PNG" ? "image/png" : "image/jpeg";
+  img.mimeType = lower_extension(image) == ".png" ? "image/png" : "image/jpeg";
   if (model.samplers.empty()) {
     tinygltf::Sampler s;
     s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
@@ -438,8 +438,7 @@ ExportHead load_export_head(const fs::path& rig_path, int level) {
     fail_in_file(path, e.what());
   }
   for (const auto& [group, file] : rig.textures) {
-    std::string ext = fs::path(file).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lower_extension(file);
     if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
       std::fprintf(stderr, "%s: the texture %s is neither PNG nor JPEG, which glTF embeds; %s is exported untextured\n",
                    path.c_str(), file.c_str(), group.c_str());

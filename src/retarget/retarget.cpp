@@ -66,11 +66,7 @@ tinygltf::Model through_assimp(const fs::path& rig) {
 
 tinygltf::Model load_rig(const fs::path& rig) {
   require_regular_file(rig, "the rig", kMaxImageFileBytes);
-  const std::string ext = [&] {
-    std::string e = rig.extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return e;
-  }();
+  const std::string ext = lower_extension(rig);
   if (ext != ".glb" && ext != ".gltf") return through_assimp(rig);
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
