@@ -166,20 +166,31 @@ struct FillParams {
 // The shadow map's casters: coarser levels of the same surface (head::HeadGeometry's
 // coarse_triangles: a quarter or a sixteenth of the triangles; the pass costs per triangle
 // on lavapipe) where the head has them, else the triangles themselves.
-// Hair (brows, lashes: cut-out cards, scene/materials.h) casts none: MakeHuman's own
-// materials say so, and a card's shadow would be its whole rectangle.
-std::vector<uint32_t> shadow_casters(const head::HeadGeometry& head) {
-  const std::vector<uint32_t>& casters = head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles;
-  std::vector<char> hair_vertex(head.refined_count(), 0);
-  bool any = false;
+// Per object: whether it is a cut-out card (hair kind: brows, lashes, hair; scene/materials.h).
+std::vector<char> card_objects(const head::HeadGeometry& head) {
+  std::vector<char> card;
+  for (const std::string& o : head.objects) card.push_back(scene::material_key(o) == "hair");
+  return card;
+}
+
+// An index buffer and how many indices it holds.
+struct IndexBuffer {
+  vk::Buffer buffer;
+  uint32_t count;
+};
+
+// Cards cast none: MakeHuman's own materials say so, and a card's shadow would be its whole
+// rectangle.
+IndexBuffer shadow_casters(const vk::Context& ctx, const head::HeadGeometry& head, const std::vector<char>& card) {
+  const std::vector<uint32_t>& all = head.coarse_triangles.empty() ? head.triangles : head.coarse_triangles;
+  std::vector<char> card_vertex(head.refined_count(), 0);
   for (size_t t = 0; t < head.triangle_count(); ++t)
-    if (scene::material_key(head.objects[head.triangle_object[t]]) == "hair")
-      for (size_t k = 0; k < 3; ++k) hair_vertex[head.triangles[3 * t + k]] = 1, any = true;
-  if (!any) return casters;
-  std::vector<uint32_t> out;
-  for (size_t i = 0; i + 2 < casters.size(); i += 3)
-    if (!hair_vertex[casters[i]]) out.insert(out.end(), casters.begin() + static_cast<long>(i), casters.begin() + static_cast<long>(i) + 3);
-  return out;
+    if (card[head.triangle_object[t]])
+      for (size_t k = 0; k < 3; ++k) card_vertex[head.triangles[3 * t + k]] = 1;
+  std::vector<uint32_t> casters;
+  for (size_t i = 0; i + 2 < all.size(); i += 3)
+    if (!card_vertex[all[i]]) casters.insert(casters.end(), all.begin() + static_cast<long>(i), all.begin() + static_cast<long>(i) + 3);
+  return {make_buffer(ctx, casters, VK_BUFFER_USAGE_INDEX_BUFFER_BIT), static_cast<uint32_t>(casters.size())};
 }
 
 // shade.glsl's specialization constants: samples, floats per pixel, then each AOV's first
@@ -200,14 +211,15 @@ struct HeadRenderer::Impl {
   size_t control_count, refined_count, triangle_count;
   int components;
   head::HeadGeometry meta;  // sizes, ranges, jaw, object centres (the big arrays live on the GPU)
+  std::vector<char> card;   // per object: a cut-out card (card_objects)
   std::vector<glm::uvec2> crypto_hashes;  // per object: Cryptomatte ids of its name and its material's
   glm::vec3 bounds_centre{0.0f};
   float bounds_radius = 1.0f;
 
   vk::Buffer base, delta_offsets, deltas, shares, morphed, jaw_weight, deformed;
   vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined, previous_refined;
-  vk::Buffer triangles, shadow_triangles;
-  uint32_t shadow_index_count;
+  vk::Buffer triangles;
+  IndexBuffer shadow_triangles;  // the shadow map's casters
   vk::Buffer vertex_face_offsets, vertex_faces, normals, corner_uvs, triangle_object, frame, pixels;
   uint32_t tiles_across, tile_count;
   // shaders/tiles.glsl. The flags: per tile "covered" (cleared each frame), "every tile",
@@ -242,6 +254,7 @@ struct HeadRenderer::Impl {
         refined_count(head.refined_count()),
         triangle_count(head.triangle_count()),
         components(head.components),
+        card(card_objects(head)),
         base(make_buffer(c, control_points(head))),
         delta_offsets(make_buffer(c, head.delta_offsets)),
         deltas(make_buffer(c, head.deltas)),
@@ -257,8 +270,7 @@ struct HeadRenderer::Impl {
         previous_refined(c, sizeof(glm::vec4) * head.refined_count(),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT),
         triangles(make_buffer(c, head.triangles, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
-        shadow_triangles(make_buffer(c, shadow_casters(head), VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
-        shadow_index_count(static_cast<uint32_t>(shadow_casters(head).size())),
+        shadow_triangles(shadow_casters(c, head, card)),
         vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
         vertex_faces(make_buffer(c, head.vertex_faces)),
         normals(c, sizeof(glm::vec4) * head.refined_count()),
@@ -309,7 +321,7 @@ struct HeadRenderer::Impl {
     }
     for (size_t o = 0; o < head.objects.size(); ++o) {
       crypto_hashes.emplace_back(cryptomatte_hash(head.objects[o]), cryptomatte_hash(scene::material_key(head.objects[o])));
-      cut_out.push_back(scene::material_key(head.objects[o]) == "hair" && texture_layer[o] > 0 ? 1u : 0u);
+      cut_out.push_back(card[o] && texture_layer[o] > 0 ? 1u : 0u);
     }
 
     glm::vec3 lo(1e30f), hi(-1e30f);
@@ -368,9 +380,8 @@ struct HeadRenderer::Impl {
       const uint32_t object = head.triangle_object[t];
       size_t end = t;
       while (end < head.triangle_count() && head.triangle_object[end] == object) ++end;
-      const bool card = scene::material_key(head.objects[object]) == "hair";
-      (card ? cards : opaque)
-          .push_back({{card ? cutout_pipeline.get() : visibility_pipeline.get(), static_cast<uint32_t>(3 * t),
+      (card[object] ? cards : opaque)
+          .push_back({{card[object] ? cutout_pipeline.get() : visibility_pipeline.get(), static_cast<uint32_t>(3 * t),
                        static_cast<uint32_t>(3 * (end - t))},
                       object});
       t = end;
@@ -617,8 +628,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     // Shadow map from the key light (cleared to "far" = lit when no light casts).
     const uint32_t sm = static_cast<uint32_t>(r.settings.shadow_map_size);
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    const Draw casters{r.shadow_pipeline.get(), 0, r.shadow_index_count};
-    draw_pass(cmd, {&casters, has_shadow ? 1u : 0u}, r.shadow_triangles, sm, sm, {},
+    const Draw casters{r.shadow_pipeline.get(), 0, r.shadow_triangles.count};
+    draw_pass(cmd, {&casters, has_shadow ? 1u : 0u}, r.shadow_triangles.buffer, sm, sm, {},
               depth_attachment(r.shadow_map->view(), true));
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "shadow");

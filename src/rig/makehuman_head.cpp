@@ -148,6 +148,28 @@ std::vector<std::vector<int>> connected_pieces(const head::Mesh& mesh) {
 }
 
 
+// The group called `name`, made when the mesh has none.
+int group_named(head::Mesh& mesh, const std::string& name) {
+  int g = mesh.group_index(name);
+  if (g < 0) {
+    g = static_cast<int>(mesh.groups.size());
+    mesh.groups.push_back(name);
+  }
+  return g;
+}
+
+// Appends face f of `part` to `head` in `group`: its corners offset by `first_vertex` (where
+// part's vertices were appended) and, when `first_uv` >= 0, its UVs by `first_uv`.
+void append_face(head::Mesh& head, const head::Mesh& part, const std::vector<int>& offsets, int f, int first_vertex,
+                 int first_uv, int group) {
+  head.face_sizes.push_back(offsets[f + 1] - offsets[f]);
+  for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
+    head.face_vertices.push_back(first_vertex + part.face_vertices[static_cast<size_t>(k)]);
+    if (first_uv >= 0) head.face_uvs.push_back(first_uv + part.face_uvs[static_cast<size_t>(k)]);
+  }
+  head.face_group.push_back(group);
+}
+
 // MakeHuman's modelled teeth (teeth_base.obj: 32 teeth and one piece of gums, in the base
 // mesh's units but where it was modelled, about 4 cm below this head's mouth) in place of
 // the helper boxes, which Catmull-Clark shrinks into blobs hidden behind the lips (issue 15:
@@ -205,21 +227,8 @@ void add_modelled_teeth(head::Mesh& head, const fs::path& teeth_obj, const Eigen
   const bool uvs = !head.face_uvs.empty() && !teeth.face_uvs.empty();
   if (!head.face_uvs.empty() && !uvs) fail_in_file(teeth_obj, "has no UVs (the head has)");
   if (uvs) head.uvs.insert(head.uvs.end(), teeth.uvs.begin(), teeth.uvs.end());
-  auto group = [&](const std::string& name) {
-    int g = head.group_index(name);
-    if (g < 0) {
-      g = static_cast<int>(head.groups.size());
-      head.groups.push_back(name);
-    }
-    return g;
-  };
   auto append = [&](int f, const std::string& name) {
-    head.face_sizes.push_back(offsets[f + 1] - offsets[f]);
-    for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
-      head.face_vertices.push_back(base_vertex + teeth.face_vertices[static_cast<size_t>(k)]);
-      if (uvs) head.face_uvs.push_back(base_uv + teeth.face_uvs[static_cast<size_t>(k)]);
-    }
-    head.face_group.push_back(group(name));
+    append_face(head, teeth, offsets, f, base_vertex, uvs ? base_uv : -1, group_named(head, name));
   };
   for (const Tooth& t : tooth)
     for (int f : t.faces) append(f, above(t.centre) ? "teeth_upper" : "teeth_lower");
@@ -437,17 +446,27 @@ void add_proxy(GeneratedHead& head, const Proxy& proxy, const std::string& name,
   const bool uvs = !mesh.face_uvs.empty();
   if (uvs && proxy.mesh.face_uvs.empty()) throw Error("the MakeHuman proxy " + name + " has no UVs (the head has)");
   if (uvs) mesh.uvs.insert(mesh.uvs.end(), proxy.mesh.uvs.begin(), proxy.mesh.uvs.end());
-  const int group = static_cast<int>(mesh.groups.size());
-  mesh.groups.push_back(name);
+  const int group = group_named(mesh, name);
   const std::vector<int> offsets = proxy.mesh.face_offsets();
-  for (int f = 0; f < proxy.mesh.face_count(); ++f) {
-    mesh.face_sizes.push_back(offsets[f + 1] - offsets[f]);
-    for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
-      mesh.face_vertices.push_back(base_vertex + proxy.mesh.face_vertices[static_cast<size_t>(k)]);
-      if (uvs) mesh.face_uvs.push_back(base_uv + proxy.mesh.face_uvs[static_cast<size_t>(k)]);
-    }
-    mesh.face_group.push_back(group);
+  for (int f = 0; f < proxy.mesh.face_count(); ++f) append_face(mesh, proxy.mesh, offsets, f, base_vertex, uvs ? base_uv : -1, group);
+}
+
+// The head region of `body` (base.obj, read from `obj`): makehuman_head_region's.
+head::Extracted head_region_of(const head::Mesh& body, const fs::path& obj, float neck_cut_dm) {
+  std::vector<std::string> groups;
+  for (const auto& [group, name] : part_names()) {
+    if (body.group_index(group) < 0) fail_in_file(obj, "no group \"" + group + "\" (is this MakeHuman's hm08 base.obj?)");
+    groups.push_back(group);
   }
+  // Below the jaw the body widens into the trapezius, whose edge loops slope down to the
+  // shoulders: a plane cut alone leaves their faces as spikes either side of the neck (issue
+  // 32). Within kNeckCollarDm of the cut only the neck's own column is kept.
+  head::Extracted head = head::extract_groups(body, groups, [&](const Eigen::Vector3f& p) {
+    return p.y() > neck_cut_dm && (p.y() > neck_cut_dm + kNeckCollarDm || std::abs(p.x()) < kNeckHalfWidthDm);
+  });
+  for (Eigen::Vector3f& p : head.mesh.positions) p *= kMillimetresPerUnit;
+  for (std::string& g : head.mesh.groups) g = part_names().at(g);
+  return head;
 }
 
 }  // namespace
@@ -472,26 +491,15 @@ std::map<int, Eigen::Vector3f> read_makehuman_target(const fs::path& file) {
 
 head::Extracted makehuman_head_region(const fs::path& makehuman_dir, float neck_cut_dm) {
   const fs::path obj = makehuman_dir / "base.obj";
-  const head::Mesh body = head::read_obj(obj);
-  std::vector<std::string> groups;
-  for (const auto& [group, name] : part_names()) {
-    if (body.group_index(group) < 0) fail_in_file(obj, "no group \"" + group + "\" (is this MakeHuman's hm08 base.obj?)");
-    groups.push_back(group);
-  }
-  // Below the jaw the body widens into the trapezius, whose edge loops slope down to the
-  // shoulders: a plane cut alone leaves their faces as spikes either side of the neck (issue
-  // 32). Within kNeckCollarDm of the cut only the neck's own column is kept.
-  head::Extracted head = head::extract_groups(body, groups, [&](const Eigen::Vector3f& p) {
-    return p.y() > neck_cut_dm && (p.y() > neck_cut_dm + kNeckCollarDm || std::abs(p.x()) < kNeckHalfWidthDm);
-  });
-  for (Eigen::Vector3f& p : head.mesh.positions) p *= kMillimetresPerUnit;
-  for (std::string& g : head.mesh.groups) g = part_names().at(g);
-  return head;
+  return head_region_of(head::read_obj(obj), obj, neck_cut_dm);
 }
+
 
 GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::path& binding,
                                     const fs::path& arkit_targets) {
-  head::Extracted region = makehuman_head_region(makehuman_dir, kDefaultHeadNeckCutDm);
+  const fs::path base_obj = makehuman_dir / "base.obj";
+  const head::Mesh body = head::read_obj(base_obj);
+  head::Extracted region = head_region_of(body, base_obj, kDefaultHeadNeckCutDm);
   // The binding is of base.obj in its own units and groups: resolve it on the region in dm.
   head::Mesh in_dm = region.mesh;
   for (Eigen::Vector3f& p : in_dm.positions) p /= kMillimetresPerUnit;
@@ -529,7 +537,6 @@ GeneratedHead import_makehuman_head(const fs::path& makehuman_dir, const fs::pat
   // The brows and lashes follow the skin (head/followers.h): every shape, the ones read
   // above and the rig's difference shapes, moves them with it.
   {
-    const head::Mesh body = head::read_obj(makehuman_dir / "base.obj");
     std::vector<int> head_of_body(static_cast<size_t>(body.vertex_count()), -1);
     for (size_t v = 0; v < region.original_vertex.size(); ++v)
       head_of_body[static_cast<size_t>(region.original_vertex[v])] = renumbered[v];
