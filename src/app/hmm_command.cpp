@@ -172,7 +172,7 @@ void adapt(const AdaptOptions& o) {
 
 // `hmm align --text`: one recording against its script (espeak-ng's phones of the text),
 // with the same mismatch check as `animate --text`.
-void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
+void align_script(const AlignOptions& o, const hmm::PhoneModel& own) {
   if (!o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
   if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = o.wavs.front();
@@ -180,6 +180,8 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& model) {
   const std::vector<std::string> phones = script_phones(script, o.text_file, o.language, o.word_pauses, wav);
   const std::vector<float> samples = audio::read_speech(wav);
   const audio::RecordingFeatures speech{audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate};
+  const std::optional<hmm::PhoneModel> many_voices = hmm::load_many_voices(o.model, own);
+  const hmm::PhoneModel& model = hmm::hearing_model(own, many_voices, speech.features);
   pipeline::ScriptAlignment aligned;
   try {
     pipeline::ScriptCheckOptions check;
@@ -258,22 +260,32 @@ void recognize_words(const RecognizeOptions& o) {
 void recognize(const RecognizeOptions& o) {
   if (o.recognizer == "words") return recognize_words(o);
   hmm::PhoneModel model = hmm::load_phone_model(o.model);
-  if (o.lm_scale) model.decode.lm_scale = *o.lm_scale;
-  if (o.insertion_penalty) model.decode.insertion_penalty = *o.insertion_penalty;
+  std::optional<hmm::PhoneModel> many_voices = hmm::load_many_voices(o.model, model);
+  for (hmm::PhoneModel* m : {&model, many_voices ? &*many_voices : nullptr}) {
+    if (m && o.lm_scale) m->decode.lm_scale = *o.lm_scale;
+    if (m && o.insertion_penalty) m->decode.insertion_penalty = *o.insertion_penalty;
+  }
   for (const fs::path& wav : o.wavs) {
     hmm::DecodedPath path;
-    if (o.adapt != "off") {
+    const bool adapting = o.adapt != "off";
+    const std::vector<float> samples = adapting ? audio::read_speech(wav) : std::vector<float>{};
+    const Eigen::MatrixXf features = adapting ? audio::compute_features(samples) : audio::read_features(wav).features;
+    const hmm::PhoneModel& hearing = hmm::hearing_model(model, many_voices, features);
+    if (many_voices)
+      std::fprintf(stderr, "hmm recognize: %s: heard by the %s HMMs\n", wav.c_str(),
+                   &hearing == &model ? "model's own" : hmm::kManyVoicesFolder);
+    if (adapting) {
       pipeline::SpeakerOptions speaker;
       speaker.adaptation = pipeline::parse_adaptation(o.adapt);
       speaker.mllr.ridge_frames = o.adapt_ridge;
-      const pipeline::SpeakerRecognition r = pipeline::recognize_speaker(model, audio::read_speech(wav), speaker);
+      const pipeline::SpeakerRecognition r = pipeline::recognize_speaker(hearing, samples, speaker);
       std::fprintf(stderr, "hmm recognize: %s: %s\n", wav.c_str(), r.note.c_str());
       path = r.path;
     } else {
-      path = hmm::recognize_path(model.hmms, model.bigram, audio::read_features(wav).features, model.decode);
+      path = hmm::recognize_path(hearing.hmms, hearing.bigram, features, hearing.decode);
     }
     const fs::path lab = o.out / (wav.stem().string() + ".lab");
-    hmm::write_htk_lab(lab, path_labels(model, path, o.level, o.frame_times));
+    hmm::write_htk_lab(lab, path_labels(hearing, path, o.level, o.frame_times));
     std::printf("%s\n", lab.c_str());
   }
 }

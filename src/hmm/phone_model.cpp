@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/file.h"
 #include "core/error.h"
+#include "hmm/gmm.h"
 #include "hmm/mmf.h"
 #include "hmm/score.h"
 #include "core/parallel.h"
@@ -96,6 +97,49 @@ PhoneModel load_phone_model(const fs::path& dir) {
   if (fs::exists(boundaries_path))  // older folders have none: labels keep the frames' times
     model.boundaries = BoundaryOffsets::from_json(parse_json(boundaries_path), boundaries_path.string());
   return model;
+}
+
+std::optional<PhoneModel> load_many_voices(const fs::path& dir, const PhoneModel& own) {
+  const fs::path other_dir = dir / kManyVoicesFolder;
+  if (!fs::exists(other_dir)) return std::nullopt;
+  PhoneModel other = load_phone_model(other_dir);
+  const auto differ = [&](const std::string& why) {
+    throw Error(other_dir.string() + ": " + why + " (a many-voices model must have the phones and states of " +
+                dir.string() + ")");
+  };
+  if (other.hmms.dimension() != own.hmms.dimension())
+    differ(std::to_string(other.hmms.dimension()) + "-dimensional features, not " + std::to_string(own.hmms.dimension()));
+  if (other.hmms.model_count() != own.hmms.model_count())
+    differ(std::to_string(other.hmms.model_count()) + " phone models where the folder's own HMMs have " +
+           std::to_string(own.hmms.model_count()));
+  for (int m = 0; m < own.hmms.model_count(); ++m) {
+    const std::string& name = own.hmms.model_name(m);
+    const int o = other.hmms.find(name);
+    if (o < 0) differ("no model of \"" + name + "\"");
+    if (other.hmms.model(o).emitting_count() != own.hmms.model(m).emitting_count())
+      differ("\"" + name + "\" has " + std::to_string(other.hmms.model(o).emitting_count()) + " states, not " +
+             std::to_string(own.hmms.model(m).emitting_count()));
+  }
+  if (other.hmms.silence_name != own.hmms.silence_name) differ("its silence is \"" + other.hmms.silence_name + "\"");
+  return other;
+}
+
+double heard_log_likelihood(const PhoneModel& model, const Eigen::MatrixXf& features) {
+  if (features.rows() == 0) return 0;
+  const std::vector<FrameState> path = recognize(model.hmms, model.bigram, features, model.decode);
+  const GmmScorer scorer(model.hmms.pool_gmms());
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> x = features;
+  double total = 0;
+  for (std::size_t t = 0; t < path.size(); ++t)
+    total += scorer.log_likelihood(model.hmms.model(path[t].model).states.at(static_cast<std::size_t>(path[t].state)),
+                                   x.row(static_cast<Eigen::Index>(t)).data());
+  return total / static_cast<double>(path.size());
+}
+
+const PhoneModel& hearing_model(const PhoneModel& own, const std::optional<PhoneModel>& other,
+                                const Eigen::MatrixXf& features) {
+  if (!other || features.rows() == 0) return own;
+  return heard_log_likelihood(*other, features) > heard_log_likelihood(own, features) ? *other : own;
 }
 
 std::vector<std::vector<int>> aligned_model_sequences(const HmmSet& set, const std::vector<TrainingUtterance>& data,

@@ -4,8 +4,10 @@
 // (how it was trained), MODEL/boundaries.json (the phone-start offsets learnt from timed
 // labels, when the training data had any; hmm/boundary_offsets.h). And the recipe that makes one from training utterances.
 #pragma once
+#include <Eigen/Core>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,27 @@ inline constexpr const char* kBoundaryOffsetsFile = "boundaries.json";
 
 void save_phone_model(const std::filesystem::path& dir, const PhoneModel& model);  // each file atomic
 PhoneModel load_phone_model(const std::filesystem::path& dir);  // Errors name the file
+
+// A model folder may hold a second phone model, MODEL/many-voices/ (a `hmm train` folder over
+// the same phones and states, trained on many speakers: issue 34). The folder's own HMMs stay
+// the ones anything indexed by their states was trained through (the face tables), and keep
+// the voices they know best; a recording they hear worse than the many voices' HMMs do is
+// recognised and aligned with those (hearing_model). Keyed by phone and state number, a
+// state of either model means the same thing to the tables.
+inline constexpr const char* kManyVoicesFolder = "many-voices";
+// MODEL/many-voices when it exists, checked to have `own`'s phones with as many states each
+// (an Error naming the folder otherwise); empty when there is none.
+std::optional<PhoneModel> load_many_voices(const std::filesystem::path& dir, const PhoneModel& own);
+
+// How well `model` hears `features`: the acoustic log-likelihood per frame of its free
+// recognition's best path (state output densities only: the bigram, its scale and the
+// insertion penalty differ between models and say nothing about the voice).
+double heard_log_likelihood(const PhoneModel& model, const Eigen::MatrixXf& features);
+
+// `own`, or `other` when it hears `features` better: the speaker-cluster choice of classic
+// recognisers (male/female models picked by likelihood), with no threshold to tune.
+const PhoneModel& hearing_model(const PhoneModel& own, const std::optional<PhoneModel>& other,
+                                const Eigen::MatrixXf& features);
 
 struct RecipeOptions {
   TrainingOptions training;

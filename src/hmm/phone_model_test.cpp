@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 
 #include "core/error.h"
 #include "hmm/mmf.h"
@@ -89,6 +90,61 @@ TEST(PhoneModel, ABigramListingAPhoneTwiceOrAPositiveLogProbIsRefused) {
   const std::string p = testing::error_message([&] { PhoneBigram::from_json(positive, set, "b.json"); });
   EXPECT_NE(p.find("expected a log-probability <= 0"), std::string::npos) << p;
   EXPECT_NO_THROW(PhoneBigram::from_json(j, set, "b.json"));
+}
+
+}  // namespace
+}  // namespace speechface::hmm
+
+namespace speechface::hmm {
+namespace {
+
+// The same phones "spoken by another voice": every state's means moved by `shift`.
+HmmSet shifted(HmmSet set, double shift) {
+  for (std::size_t s = 0; s < set.states().size(); ++s)
+    for (Gaussian& g : set.state(static_cast<int>(s)).gmm.components) {
+      g.mean.array() += shift;
+      g.update_gconst();
+    }
+  return set;
+}
+
+PhoneModel phone_model_of(const HmmSet& set) { return PhoneModel{set, PhoneBigram::uniform(set.model_count()), {}, {}}; }
+
+TEST(ManyVoices, EachVoiceGoesToTheModelThatHearsItBetter) {
+  const HmmSet own_voice = testdata::true_models(), other_voice = shifted(own_voice, 2.5);
+  const PhoneModel own = phone_model_of(own_voice);
+  const std::optional<PhoneModel> many = phone_model_of(other_voice);
+  const std::vector<std::string> phones{"sil", "a", "b", "c", "d", "sil"};
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const Eigen::MatrixXf mine = testdata::draw(own_voice, phones, seed).utterance.features;
+    const Eigen::MatrixXf theirs = testdata::draw(other_voice, phones, seed).utterance.features;
+    EXPECT_EQ(&hearing_model(own, many, mine), &own);
+    EXPECT_EQ(&hearing_model(own, many, theirs), &*many);
+    EXPECT_GT(heard_log_likelihood(*many, theirs), heard_log_likelihood(own, theirs) + 1.0);
+  }
+  EXPECT_EQ(&hearing_model(own, std::nullopt, testdata::draw(other_voice, phones, 9).utterance.features), &own);
+}
+
+TEST(ManyVoices, AFolderWithOtherPhonesIsRefusedNamingIt) {
+  testing::TempDir dir;
+  const HmmSet set = testdata::true_models();
+  save_phone_model(dir.path() / "m", phone_model_of(set));
+  EXPECT_FALSE(load_many_voices(dir.path() / "m", load_phone_model(dir.path() / "m")).has_value());
+  save_phone_model(dir.path() / "m" / kManyVoicesFolder, phone_model_of(shifted(set, 1.0)));
+  EXPECT_TRUE(load_many_voices(dir.path() / "m", load_phone_model(dir.path() / "m")).has_value());
+  // One phone fewer: the tables would find no state for it.
+  HmmSet fewer(set.dimension());
+  for (int m = 0; m + 1 < set.model_count(); ++m) {
+    HmmModel copy = set.model(m);
+    for (int& s : copy.states) s = fewer.add_state(set.states()[static_cast<std::size_t>(s)]);
+    copy.transition = fewer.add_transition(set.transitions()[static_cast<std::size_t>(copy.transition)]);
+    fewer.add_model(copy);
+  }
+  save_phone_model(dir.path() / "m" / kManyVoicesFolder, phone_model_of(fewer));
+  const std::string message =
+      testing::error_message([&] { load_many_voices(dir.path() / "m", load_phone_model(dir.path() / "m")); });
+  EXPECT_NE(message.find(kManyVoicesFolder), std::string::npos) << message;
+  EXPECT_NE(message.find("4 phone models where the folder's own HMMs have 5"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -75,14 +75,14 @@ std::vector<words::RecognizedWord> hear_words(const AnimateOptions& options, std
 // The words' phones aligned as a script's (adapted, checked against free recognition). False,
 // with a message, when the check finds the audio does not follow words PocketSphinx is unsure of:
 // the caller then falls back to the phone loop.
-bool words_alignment(const SpeechFaceModel& model, const Eigen::MatrixXf& features, AnimationResult& result,
+bool words_alignment(const SpeechFaceModel& model, const hmm::PhoneModel& phones_model, const Eigen::MatrixXf& features, AnimationResult& result,
                      const AnimateOptions& options, StatePath& path) {
   ScriptCheckOptions check = options.script_check;
   check.refuse = false;
   check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
-  const std::vector<std::string> phones = phones_of_words(model.phones.hmms, result.words);
+  const std::vector<std::string> phones = phones_of_words(phones_model.hmms, result.words);
   if (phones.empty()) return false;
-  const ScriptAlignment aligned = align_script(model.phones, features, phones, check);
+  const ScriptAlignment aligned = align_script(phones_model, features, phones, check);
   // The frame check doubts right scripts on voices the HMMs never heard (issue 36), so it
   // overrules the words only where PocketSphinx is unsure of them too (a synthetic voice
   // it mishears; a voice the HMMs know, whose doubt is then worth trusting).
@@ -94,7 +94,7 @@ bool words_alignment(const SpeechFaceModel& model, const Eigen::MatrixXf& featur
   }
   result.script_check = aligned.check;
   if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
-  path = to_state_path(model.phones.hmms, aligned.path.frames);
+  path = table_state_path(model.phones, phones_model, features, aligned.path, check.adapt, check.mllr);
   return true;
 }
 }  // namespace
@@ -111,8 +111,6 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   result.method = resolve_method(model.face, options.method);
   result.duration_s = duration_s;
   result.frame_rate = model.face.frame_rate;
-  const hmm::HmmSet& set = model.phones.hmms;
-
   const int k = model.face.pca.num_components();
   StatePath path;
   // Without a script: how sure recognition was of each frame (uncertain_recognition.h).
@@ -120,6 +118,11 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   const bool blend = options.posterior_scale > 0;
   if (features.rows() > 0) {
     try {
+      // Which HMMs hear this voice (the model's own, or its many voices'): they recognise it
+      // and check the script; the own HMMs then place the states (table_state_path).
+      const hmm::PhoneModel& phones = model.hearing(features);
+      const hmm::HmmSet& set = phones.hmms;
+      result.hmms = model.is_many_voices(phones) ? hmm::kManyVoicesFolder : "own";
       if (options.script_phones) {
         // `--adapt off` turns the script path's speaker adaptation off too.
         ScriptCheckOptions check = options.script_check;
@@ -128,15 +131,15 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         if (!options.script_words.empty() && (!samples.empty() || options.heard_words)) {
           result.words = hear_words(options, samples);
           WordCheck words;
-          aligned = align_script_with_words(model.phones, features, *options.script_phones, options.script_words,
+          aligned = align_script_with_words(phones, features, *options.script_phones, options.script_words,
                                             result.words, check, &words);
           result.word_check = words;
         } else {
-          aligned = align_script(model.phones, features, *options.script_phones, check);
+          aligned = align_script(phones, features, *options.script_phones, check);
         }
         result.script_check = aligned.check;
         if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
-        path = to_state_path(set, aligned.path.frames);
+        path = table_state_path(model.phones, phones, features, aligned.path, check.adapt, check.mllr);
         result.source = "script";
       } else {
         bool heard = false;
@@ -146,21 +149,26 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
           // speech; misrecognised words the audio does not follow: the phone loop.
           // Even words PocketSphinx is unsure of beat the phone loop on real voices (their
           // phones are a dictionary's); where they are wrong the audio does not follow them.
-          heard = result.words.empty() || words_alignment(model, features, result, options, path);
+          heard = result.words.empty() || words_alignment(model, phones, features, result, options, path);
           if (heard) result.source = "words";
         }
+        // The face follows recognition's uncertainty with the HMMs it was trained through;
+        // the many voices' states are realigned to those (table_state_path), their
+        // posteriors are not.
+        const bool soft_faces = blend && !model.is_many_voices(phones);
         if (!heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
-          const SpeakerRecognition r = recognize_speaker(model.phones, samples, options.speaker);
-          path = to_state_path(set, r.path.frames);
-          if (blend)  // with the HMMs and features the path was decoded with (adapted, warped)
-            soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, model.phones.bigram, r.features,
-                                        model.phones.decode, options.posterior_scale);
+          const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker);
+          path = table_state_path(model.phones, phones, features, r.path, true, options.speaker.mllr);
+          if (soft_faces)  // with the HMMs and features the path was decoded with (adapted, warped)
+            soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, phones.bigram, r.features,
+                                        phones.decode, options.posterior_scale);
           result.adaptation = r.note;
           result.source = "recognised";
         } else if (!heard) {
-          path = to_state_path(set, hmm::recognize(set, model.phones.bigram, features, model.phones.decode));
-          if (blend)
-            soft = hmm::loop_posteriors(set, model.phones.bigram, features, model.phones.decode, options.posterior_scale);
+          path = table_state_path(model.phones, phones, features,
+                                  hmm::recognize_path(set, phones.bigram, features, phones.decode), false);
+          if (soft_faces)
+            soft = hmm::loop_posteriors(set, phones.bigram, features, phones.decode, options.posterior_scale);
           result.source = "recognised";
         }
       }
@@ -170,6 +178,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
                    1000 * duration_s, options.script_phones ? "align" : "recognise");
     }
   }
+  const hmm::HmmSet& set = model.phones.hmms;  // the path's states are the own HMMs' (table_state_path)
   if (path.phone.empty() && features.rows() > 0) {
     // Too short, or no word heard: every frame is the leading silence, whose mean is the
     // closed mouth.
@@ -243,7 +252,7 @@ nlohmann::json debug_json(const AnimationResult& result) {
                       {"phone", phone},            {"state", state},
                       {"prev_viseme", prev},       {"next_viseme", next},
                       {"backoff", level},          {"backoff_counts", counts},
-                      {"source", result.source}};
+                      {"source", result.source},   {"hmms", result.hmms}};
   if (result.source == "words" || !result.words.empty()) {
     nlohmann::json heard = nlohmann::json::array();
     for (const words::RecognizedWord& w : result.words)

@@ -83,6 +83,8 @@ struct AnimationResult {
   ScriptCheck script_check;   // with a script: how well it matched the audio
   std::optional<WordCheck> word_check;  // ... and its words, when they were checked
   std::string adaptation;     // what speaker adaptation did (empty: none asked for)
+  // Which HMMs heard the voice: "own" (the face model's) or "many-voices" (SpeechFaceModel::hearing).
+  std::string hmms = "own";
 };
 
 // The method a job uses: `requested` when given, else the one the model selected by

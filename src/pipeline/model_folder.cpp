@@ -12,6 +12,7 @@ SpeechFaceModel load_model(const fs::path& dir) {
   SpeechFaceModel model;
   model.face = face::read_face_model(dir);
   model.phones = hmm::load_phone_model(dir);
+  model.many_voices = hmm::load_many_voices(dir, model.phones);
   return model;
 }
 

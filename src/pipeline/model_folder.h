@@ -3,6 +3,7 @@
 // caller, so `face train`, `face eval`, `animate` and scenes read it the same way.
 #pragma once
 #include <filesystem>
+#include <optional>
 
 #include "face/model_file.h"
 #include "hmm/phone_model.h"
@@ -11,10 +12,20 @@ namespace speechface::pipeline {
 
 struct SpeechFaceModel {
   face::FaceModelFile face;
-  hmm::PhoneModel phones;
+  hmm::PhoneModel phones;  // the HMMs the face tables were trained through
+  // MODEL/many-voices/ when the folder has it (hmm/phone_model.h): the HMMs of many speakers,
+  // for the voices `phones` hears worse.
+  std::optional<hmm::PhoneModel> many_voices;
+
+  // The HMMs that recognise and align `features` (hmm::hearing_model of the two).
+  const hmm::PhoneModel& hearing(const Eigen::MatrixXf& features) const {
+    return hmm::hearing_model(phones, many_voices, features);
+  }
+  bool is_many_voices(const hmm::PhoneModel& m) const { return many_voices && &m == &*many_voices; }
 };
 
-// Reads MODEL/face.json and the HMM files beside it; errors name the folder and the file.
+// Reads MODEL/face.json, the HMM files beside it and MODEL/many-voices/ when there is one;
+// errors name the folder and the file.
 SpeechFaceModel load_model(const std::filesystem::path& dir);
 
 // Writes MODEL/face.json and copies the recogniser's files from `hmm_dir` (a folder from

@@ -9,8 +9,10 @@
 #include "audio/features.h"
 #include "core/error.h"
 #include "corpus/corpus.h"
+#include "corpus/espeak_speech.h"
 #include "corpus/generate.h"
 #include "hmm/phone_model.h"
+#include "hmm/score.h"
 #include "hmm/training_data.h"
 #include "pipeline/alignment.h"
 #include "pipeline/animate.h"
@@ -354,6 +356,87 @@ TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
 // "cards" clips (installed by tools/install-deps.sh), 1-3.5 s each.
 std::filesystem::path other_voice_clip(const std::string& name) {
   return std::filesystem::path("/usr/share/pocketsphinx/test/data/cards") / name;
+}
+
+// Issue 34: a reader neither HMM set was trained on (pocketsphinx-testdata's cards clips) is
+// heard by the many voices' HMMs, and their phone loop gets more of the transcripts' dictionary
+// phones right than the model's own HMMs do on the same clips.
+TEST(ManyVoices, AVoiceNeitherModelHeardGoesToTheManyVoicesAndIsRecognisedBetter) {
+  const std::filesystem::path list = other_voice_clip("cards.transcription");
+  if (!std::filesystem::exists(list)) GTEST_SKIP() << "pocketsphinx-testdata is not installed";
+  const SpeechFaceModel model = shipped_model();
+  ASSERT_TRUE(model.many_voices) << "assets/model/many-voices is missing";
+  const words::Pronunciations dictionary = words::read_dictionary(words::default_model_dir() / "cmudict-en-us.dict");
+  hmm::ScoreResult own, heard;
+  std::ifstream in(list);
+  std::string line;
+  int clips = 0;
+  while (std::getline(in, line)) {
+    // "<s> ten of clubs  </s> (001)"
+    const std::size_t open = line.find("<s>"), close = line.find("</s>"), id = line.rfind('(');
+    ASSERT_TRUE(open != std::string::npos && close != std::string::npos && id != std::string::npos) << line;
+    const std::string text = line.substr(open + 3, close - open - 3);
+    const Eigen::MatrixXf features = audio::read_features(other_voice_clip(line.substr(id + 1, 3) + ".wav")).features;
+    const hmm::PhoneModel& hearing = model.hearing(features);
+    EXPECT_TRUE(model.is_many_voices(hearing)) << line;
+    std::vector<hmm::Label> ref;
+    for (const std::string& p : phones_of_transcript(text, dictionary)) ref.push_back({.name = p});
+    const auto phones_of = [&](const hmm::PhoneModel& m) {
+      std::vector<hmm::Label> out;
+      for (const hmm::PhoneSegment& p : hmm::recognize_path(m.hmms, m.bigram, features, m.decode).phones)
+        out.push_back({.name = m.hmms.model_name(p.model)});
+      return hmm::normalise_for_scoring(out);
+    };
+    own += hmm::score_sequences(hmm::normalise_for_scoring(ref), phones_of(model.phones));
+    heard += hmm::score_sequences(hmm::normalise_for_scoring(ref), phones_of(hearing));
+    ++clips;
+  }
+  ASSERT_GE(clips, 5);
+  EXPECT_GT(heard.accuracy(), own.accuracy() + 5) << own.n << " phones";
+}
+
+// ... and the voice the model's own HMMs were made for (LJ Speech, in both sets' training)
+// stays with them: the many voices' HMMs, spread over 250 speakers, hear it worse.
+TEST(ManyVoices, TheOwnHmmsKeepTheVoiceTheyKnowBest) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(shared);
+  const SpeechFaceModel model = shipped_model();
+  ASSERT_TRUE(model.many_voices);
+  const hmm::UtteranceFiles files = find_speech(shared / "ljspeech", "train");
+  ASSERT_GE(files.wavs.size(), 3u);
+  for (std::size_t i = files.wavs.size() - 3; i < files.wavs.size(); ++i) {
+    const Eigen::MatrixXf features = audio::read_features(files.wavs[i]).features;
+    EXPECT_FALSE(model.is_many_voices(model.hearing(features))) << files.wavs[i];
+    EXPECT_GT(hmm::heard_log_likelihood(model.phones, features), hmm::heard_log_likelihood(*model.many_voices, features));
+  }
+}
+
+// Issue 36: espeak-ng's English voices, which PocketSphinx mishears (so the frame check
+// decides), are accepted with their own text and refused with another sentence's, as
+// `animate --text` runs (words heard, frame check with the HMMs that hear the voice).
+TEST(ScriptOnSyntheticVoices, EspeakNgsEnglishVoicesPassTheirOwnTextAndNotAnothers) {
+  const SpeechFaceModel model = shipped_model();
+  testing::TempDir dir;
+  const std::vector<std::string> texts{"hello world, this is a test",
+                                       "please call stella and ask her to bring these things with her from the store"};
+  const auto animate_with = [&](const std::filesystem::path& wav, const std::string& text) {
+    AnimateOptions options;
+    options.script_phones = phones_of_text(text, "en", kDefaultWordPauses);
+    options.script_words = script_words(text);
+    options.speaker.adaptation = parse_adaptation(kDefaultAdaptation);
+    options.eyes.enabled = false;
+    options.brows.enabled = false;
+    return animate_file(wav, model, options);
+  };
+  std::size_t i = 0;  // the voices take turns with the two sentences
+  for (const std::string voice : {"en", "en-us", "en-gb-x-rp", "en+f3", "en-us+m3"}) {
+    const corpus::EspeakUtterance said = corpus::synthesize_with_espeak(texts[i], {.name = voice});
+    const std::filesystem::path wav = dir.path() / (voice + ".wav");
+    corpus::write_wav(wav, said.samples, said.sample_rate);
+    EXPECT_NO_THROW(animate_with(wav, texts[i])) << voice << ": " << texts[i];
+    const std::string refused = testing::error_message([&] { animate_with(wav, texts[1 - i]); });
+    EXPECT_NE(refused.find("does not match the audio"), std::string::npos) << voice << ": " << refused;
+    i = 1 - i;
+  }
 }
 
 TEST(ScriptOnAnotherVoice, ItsOwnShortScriptPassesAndASimilarWrongOneIsRefused) {

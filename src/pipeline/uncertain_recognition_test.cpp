@@ -70,15 +70,19 @@ double marker_distance(const SpeechFaceModel& model, const AnimationResult& a, c
 }
 
 // A voice the shipped model never heard (pocketsphinx-testdata's cards clips, with their
-// transcription): the face from the audio alone comes closer to the face from the script
-// when it follows recognition's uncertainty than when it follows the best path.
+// transcription): with the model's own HMMs, the face from the audio alone comes closer to
+// the face from the script when it follows recognition's uncertainty than when it follows
+// the best path; the many voices' HMMs (which hear these clips) come closer than either.
 TEST(ExpectedFaceWeights, OnAnotherVoiceTheAudioAloneComesCloserToTheScriptsFace) {
   const std::filesystem::path cards = "/usr/share/pocketsphinx/test/data/cards";
   if (!std::filesystem::exists(cards / "cards.transcription")) GTEST_SKIP() << "pocketsphinx-testdata is not installed";
   const SpeechFaceModel model = shipped();
+  ASSERT_TRUE(model.many_voices);
+  SpeechFaceModel own_only = model;
+  own_only.many_voices.reset();
   std::ifstream in(cards / "cards.transcription");
   const std::regex line(R"(<s> (.*) </s> \((\d+)\))");
-  double sure_total = 0, expected_total = 0;
+  double sure_total = 0, expected_total = 0, many_total = 0;
   int clips = 0;
   for (std::string text; std::getline(in, text);) {
     std::smatch m;
@@ -90,14 +94,18 @@ TEST(ExpectedFaceWeights, OnAnotherVoiceTheAudioAloneComesCloserToTheScriptsFace
     sure.posterior_scale = 0;
     ASSERT_GT(expected.posterior_scale, 0);
     const AnimationResult reference = animate_file(wav, model, script);
-    const AnimationResult a = animate_file(wav, model, sure), b = animate_file(wav, model, expected);
+    const AnimationResult a = animate_file(wav, own_only, sure), b = animate_file(wav, own_only, expected);
+    const AnimationResult c = animate_file(wav, model, expected);
     EXPECT_EQ(a.synthesis.track.size(), b.synthesis.track.size());
+    EXPECT_EQ(c.hmms, hmm::kManyVoicesFolder);
     sure_total += marker_distance(model, a, reference);
     expected_total += marker_distance(model, b, reference);
+    many_total += marker_distance(model, c, reference);
     ++clips;
   }
   ASSERT_EQ(clips, 5);
   EXPECT_LT(expected_total, 0.97 * sure_total) << expected_total / clips << " against " << sure_total / clips << " mm";
+  EXPECT_LT(many_total, 0.9 * expected_total) << many_total / clips << " against " << expected_total / clips << " mm";
 }
 
 TEST(ExpectedFaceWeights, AScriptedAnimationIsTheSameAtEveryScale) {

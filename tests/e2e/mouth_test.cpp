@@ -115,7 +115,9 @@ TEST(EndToEnd, TheRenderedMouthOpensOnVowelsAndClosesOnBilabials) {
   // 2026-12-22). Blinks and gaze shifts are off as well: the mouth is under test (the eyes
   // have TheLidsCoverTheEyesWhenTheyBlink). The phone loop, not PocketSphinx's words (the
   // English default since issue 34), for the same reason: the references are the phone
-  // loop's.
+  // loop's. Since the model has many voices' HMMs (issue 34), the phone loop that hears
+  // this voice is theirs, its states placed by the own HMMs (re-blessed 2026-12-24: the
+  // closed AH of frame 38 went from 136 to 50 px, every open vowel opens as far or further).
   ASSERT_EQ(run(exe + " animate " + (dir.path() / "speech.wav").string() + " --model " + (kSource / "assets/model").string() +
                 " --recognizer phones --adapt off --posterior-scale 0 --no-eyes --no-brows --fps 25 --out " +
                 (dir.path() / "anim.json").string()),
