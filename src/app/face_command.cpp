@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct FaceTrainArgs {
-  fs::path corpus, hmm, out;
+  fs::path corpus, hmm, out, many_voices;
   int components = 5;
   double min_contribution = 0;
   int min_count = 1;
@@ -53,7 +53,7 @@ void train(const FaceTrainArgs& a) {
   options.progress = [&](std::size_t, std::size_t) { progress.advance(1); };
   const face::FaceModelFile model = pipeline::train_face(corpus, phones, options);
   progress.finish();
-  pipeline::save_model(a.out, model, a.hmm);
+  pipeline::save_model(a.out, model, a.hmm, a.many_voices);
   std::printf("%s: %d components (contribution", a.out.c_str(), model.pca.num_components());
   for (double c : model.pca.contribution) std::printf(" %.3f", c);
   std::printf("), %d utterances, %ld frames, %zu V / %zu SV / %zu PSV contexts\n", model.training_utterances,
@@ -111,6 +111,9 @@ void add_face_command(CLI::App& root) {
   CLI::App* train_cmd = face_cmd->add_subcommand("train", "Train the face model; MODEL gets face.json and the HMM files");
   train_cmd->add_option("--corpus", t->corpus, "Corpus folder (corpus.toml, train.list, wav/, lab/, markers/)")->required();
   train_cmd->add_option("--hmm", t->hmm, "Phone model folder from `speechface hmm train`")->required();
+  train_cmd->add_option("--many-voices", t->many_voices,
+                        "Another `hmm train` folder over the same phones (many speakers): MODEL/many-voices/, used for "
+                        "the recordings it hears better (docs/model-format.md)");
   train_cmd->add_option("--out", t->out, "Model folder to write")->required();
   train_cmd->add_option("--components", t->components, "PCA components K")->check(CLI::Range(1, 1000))->capture_default_str();
   train_cmd->add_option("--min-contribution", t->min_contribution,

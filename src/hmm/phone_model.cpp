@@ -99,13 +99,10 @@ PhoneModel load_phone_model(const fs::path& dir) {
   return model;
 }
 
-std::optional<PhoneModel> load_many_voices(const fs::path& dir, const PhoneModel& own) {
-  const fs::path other_dir = dir / kManyVoicesFolder;
-  if (!fs::exists(other_dir)) return std::nullopt;
-  PhoneModel other = load_phone_model(other_dir);
+void check_same_states(const PhoneModel& own, const PhoneModel& other, const fs::path& other_dir) {
   const auto differ = [&](const std::string& why) {
-    throw Error(other_dir.string() + ": " + why + " (a many-voices model must have the phones and states of " +
-                dir.string() + ")");
+    throw Error(other_dir.string() + ": " + why + " (a many-voices model must have the phones and states of the "
+                "folder's own HMMs)");
   };
   if (other.hmms.dimension() != own.hmms.dimension())
     differ(std::to_string(other.hmms.dimension()) + "-dimensional features, not " + std::to_string(own.hmms.dimension()));
@@ -121,6 +118,13 @@ std::optional<PhoneModel> load_many_voices(const fs::path& dir, const PhoneModel
              std::to_string(own.hmms.model(m).emitting_count()));
   }
   if (other.hmms.silence_name != own.hmms.silence_name) differ("its silence is \"" + other.hmms.silence_name + "\"");
+}
+
+std::optional<PhoneModel> load_many_voices(const fs::path& dir, const PhoneModel& own) {
+  const fs::path other_dir = dir / kManyVoicesFolder;
+  if (!fs::exists(other_dir)) return std::nullopt;
+  PhoneModel other = load_phone_model(other_dir);
+  check_same_states(own, other, other_dir);
   return other;
 }
 

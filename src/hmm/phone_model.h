@@ -44,6 +44,9 @@ inline constexpr const char* kManyVoicesFolder = "many-voices";
 // MODEL/many-voices when it exists, checked to have `own`'s phones with as many states each
 // (an Error naming the folder otherwise); empty when there is none.
 std::optional<PhoneModel> load_many_voices(const std::filesystem::path& dir, const PhoneModel& own);
+// The check load_many_voices makes: an Error naming `other_dir` unless `other` has `own`'s
+// phones, states per phone, silence and feature size.
+void check_same_states(const PhoneModel& own, const PhoneModel& other, const std::filesystem::path& other_dir);
 
 // How well `model` hears `features`: the acoustic log-likelihood per frame of its free
 // recognition's best path (state output densities only: the bigram, its scale and the

@@ -16,15 +16,34 @@ SpeechFaceModel load_model(const fs::path& dir) {
   return model;
 }
 
-void save_model(const fs::path& dir, const face::FaceModelFile& face, const fs::path& hmm_dir) {
-  face::write_face_model(dir, face);
-  for (const fs::directory_entry& entry : fs::directory_iterator(hmm_dir)) {
+namespace {
+// Every regular, non-hidden file of `from` (hidden: temporaries of atomic writes) into `to`,
+// each atomically; face.json is the caller's.
+void copy_hmm_files(const fs::path& from, const fs::path& to) {
+  fs::create_directories(to);
+  for (const fs::directory_entry& entry : fs::directory_iterator(from)) {
     if (!entry.is_regular_file() || entry.path().filename() == face::kFaceFileName) continue;
-    if (entry.path().filename().string().front() == '.') continue;  // temporaries of atomic writes
-    write_file_atomic(dir / entry.path().filename(), read_file(entry.path()));
+    if (entry.path().filename().string().front() == '.') continue;
+    write_file_atomic(to / entry.path().filename(), read_file(entry.path()));
   }
   // Offsets of an earlier model in this folder would move this one's labels.
-  if (!fs::exists(hmm_dir / hmm::kBoundaryOffsetsFile)) fs::remove(dir / hmm::kBoundaryOffsetsFile);
+  if (!fs::exists(from / hmm::kBoundaryOffsetsFile)) fs::remove(to / hmm::kBoundaryOffsetsFile);
+}
+}  // namespace
+
+void save_model(const fs::path& dir, const face::FaceModelFile& face, const fs::path& hmm_dir,
+                const fs::path& many_voices_dir) {
+  // A model folder given as the HMMs brings its many voices along, as it brings its files.
+  fs::path many = many_voices_dir;
+  if (many.empty() && fs::is_directory(hmm_dir / hmm::kManyVoicesFolder)) many = hmm_dir / hmm::kManyVoicesFolder;
+  if (!many.empty())  // refused before anything is written
+    hmm::check_same_states(hmm::load_phone_model(hmm_dir), hmm::load_phone_model(many), many);
+  face::write_face_model(dir, face);
+  copy_hmm_files(hmm_dir, dir);
+  const fs::path target = dir / hmm::kManyVoicesFolder;
+  if (!many.empty() && fs::exists(target) && fs::equivalent(many, target)) return;  // already in place
+  fs::remove_all(target);  // another model's many voices must not stay beside these HMMs
+  if (!many.empty()) copy_hmm_files(many, target);
 }
 
 }  // namespace speechface::pipeline

@@ -30,6 +30,11 @@ SpeechFaceModel load_model(const std::filesystem::path& dir);
 
 // Writes MODEL/face.json and copies the recogniser's files from `hmm_dir` (a folder from
 // `hmm train`) byte for byte, each atomically; hidden files (temporaries) are skipped.
-void save_model(const std::filesystem::path& dir, const face::FaceModelFile& face, const std::filesystem::path& hmm_dir);
+// `many_voices_dir` (another `hmm train` folder) is copied the same way into MODEL/many-voices/,
+// checked first to have the phones and states of `hmm_dir`'s HMMs; empty: `hmm_dir`'s own
+// many-voices/ when it has one (a model folder given as the HMMs), else none (a stale one
+// in MODEL would be another model's, and is removed).
+void save_model(const std::filesystem::path& dir, const face::FaceModelFile& face, const std::filesystem::path& hmm_dir,
+                const std::filesystem::path& many_voices_dir = {});
 
 }  // namespace speechface::pipeline

@@ -395,6 +395,22 @@ TEST(ManyVoices, AVoiceNeitherModelHeardGoesToTheManyVoicesAndIsRecognisedBetter
   EXPECT_GT(heard.accuracy(), own.accuracy() + 5) << own.n << " phones";
 }
 
+// `face train --hmm MODEL` brings MODEL's many voices along; HMMs of other phones given as
+// the many voices are refused, naming them, before anything is written.
+TEST(ManyVoices, SavingAModelCarriesTheManyVoicesAndRefusesOtherPhones) {
+  const std::filesystem::path shipped_dir = std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/model";
+  const SpeechFaceModel shipped = shipped_model();
+  testing::TempDir dir;
+  save_model(dir.path() / "carried", shipped.face, shipped_dir);
+  EXPECT_TRUE(load_model(dir.path() / "carried").many_voices.has_value());
+  const hmm::HmmSet other = hmm::testdata::true_models();
+  hmm::save_phone_model(dir.path() / "other", {other, hmm::PhoneBigram::uniform(other.model_count()), {}, {}});
+  const std::string message =
+      testing::error_message([&] { save_model(dir.path() / "refused", shipped.face, shipped_dir, dir.path() / "other"); });
+  EXPECT_NE(message.find((dir.path() / "other").string()), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "refused" / "face.json"));
+}
+
 // ... and the voice the model's own HMMs were made for (LJ Speech, in both sets' training)
 // stays with them: the many voices' HMMs, spread over 250 speakers, hear it worse.
 TEST(ManyVoices, TheOwnHmmsKeepTheVoiceTheyKnowBest) {
