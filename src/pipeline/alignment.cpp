@@ -19,25 +19,28 @@ StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameStat
 }
 
 StatePath table_state_path(const hmm::PhoneModel& own, const hmm::PhoneModel& hearing, const Eigen::MatrixXf& features,
-                           const hmm::DecodedPath& heard, bool adapt, const hmm::AdaptationOptions& mllr) {
+                           const hmm::DecodedPath& heard, std::vector<std::string> phones, bool adapt,
+                           const hmm::AdaptationOptions& mllr) {
   if (&own == &hearing) return to_state_path(own.hmms, heard.frames);
-  std::vector<std::string> phones;
-  phones.reserve(heard.phones.size());
-  for (const hmm::PhoneSegment& p : heard.phones) phones.push_back(hearing.hmms.model_name(p.model));
-  std::vector<hmm::FrameState> states;
+  if (phones.empty())
+    for (const hmm::PhoneSegment& p : heard.phones) phones.push_back(hearing.hmms.model_name(p.model));
+  if (own.hmms.short_pause_model() < 0) std::erase(phones, own.hmms.short_pause_name);
   try {
-    states = hmm::force_align(own.hmms, features, phones);
+    hmm::HmmSet adapted;
+    hmm::AdaptationReport report;
+    if (adapt) {
+      // Along free recognition, not the phones' alignment: on 21 asterisk prompts the face of
+      // the words came 0.371 mm from the script's this way and 0.426 mm with supervised MLLR
+      // (docs/benchmarks.md); the script check adapts the same way.
+      const std::vector<hmm::FrameState> along = hmm::recognize(own.hmms, own.bigram, features, own.decode);
+      adapted = hmm::adapt_means(own.hmms, {&features}, {along}, mllr, &report);
+    }
+    return to_state_path(own.hmms, hmm::force_align(report.adapted ? adapted : own.hmms, features, phones));
   } catch (const Error&) {
     // Both sets have the same phones and states, so a path the hearing HMMs found has room
     // for the own ones; should it not, their states by phone and number are the next best.
     return to_state_path(hearing.hmms, heard.frames);
   }
-  if (adapt) {
-    hmm::AdaptationReport report;
-    const hmm::HmmSet adapted = hmm::adapt_means(own.hmms, {&features}, {states}, mllr, &report);
-    if (report.adapted) states = hmm::force_align(adapted, features, phones);
-  }
-  return to_state_path(own.hmms, states);
 }
 
 StatePath force_align(const hmm::PhoneModel& phones, const hmm::TrainingUtterance& u) {

@@ -20,16 +20,18 @@ struct StatePath {
 };
 StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameState>& frames);
 
-// The states the face tables are read with, for a recording whose phones `heard` was found
-// by `hearing` (SpeechFaceModel::hearing). The tables were trained through the model's own
-// HMMs (`own`), and the state boundaries of two HMM sets sit differently even where their
-// phones agree (the silence's states mean different things, a phone's middle state starts a
-// frame or two apart), so the many voices' HMMs decide *what* is said and the own HMMs *when*:
-// `heard`'s phones, pauses included, are force-aligned with the own HMMs, their means first
-// adapted to the recording along that alignment (supervised MLLR: the phones are known) when
-// `adapt`. With `hearing` the own HMMs, `heard`'s own states.
+// The states the face tables are read with, for a recording the HMMs `hearing`
+// (SpeechFaceModel::hearing) recognised or aligned as `heard`. The tables were trained
+// through the model's own HMMs (`own`), and the state boundaries of two HMM sets sit
+// differently even where their phones agree (the silence's states mean different things, a
+// phone's middle state starts a frame or two apart), so the many voices' HMMs decide *what*
+// is said and the own HMMs *when*: `phones` (a script's or the words' phones with their
+// optional pauses; empty: `heard`'s phones, pauses included) are force-aligned with the own
+// HMMs, their means first adapted to the recording when `adapt` (unsupervised, along the own
+// HMMs' free recognition, as the script check adapts). With `hearing` the own HMMs: `heard`.
 StatePath table_state_path(const hmm::PhoneModel& own, const hmm::PhoneModel& hearing, const Eigen::MatrixXf& features,
-                           const hmm::DecodedPath& heard, bool adapt, const hmm::AdaptationOptions& mllr = {});
+                           const hmm::DecodedPath& heard, std::vector<std::string> phones, bool adapt,
+                           const hmm::AdaptationOptions& mllr = {});
 
 // Forced alignment of one utterance to its labelled phones; the error names the utterance.
 StatePath force_align(const hmm::PhoneModel& phones, const hmm::TrainingUtterance& utterance);

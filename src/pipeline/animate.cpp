@@ -94,7 +94,7 @@ bool words_alignment(const SpeechFaceModel& model, const hmm::PhoneModel& phones
   }
   result.script_check = aligned.check;
   if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
-  path = table_state_path(model.phones, phones_model, features, aligned.path, check.adapt, check.mllr);
+  path = table_state_path(model.phones, phones_model, features, aligned.path, phones, check.adapt, check.mllr);
   return true;
 }
 }  // namespace
@@ -139,7 +139,8 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         }
         result.script_check = aligned.check;
         if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
-        path = table_state_path(model.phones, phones, features, aligned.path, check.adapt, check.mllr);
+        path = table_state_path(model.phones, phones, features, aligned.path, *options.script_phones, check.adapt,
+                                check.mllr);
         result.source = "script";
       } else {
         bool heard = false;
@@ -158,7 +159,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         const bool soft_faces = blend && !model.is_many_voices(phones);
         if (!heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
           const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker);
-          path = table_state_path(model.phones, phones, features, r.path, true, options.speaker.mllr);
+          path = table_state_path(model.phones, phones, features, r.path, {}, true, options.speaker.mllr);
           if (soft_faces)  // with the HMMs and features the path was decoded with (adapted, warped)
             soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, phones.bigram, r.features,
                                         phones.decode, options.posterior_scale);
@@ -166,7 +167,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
           result.source = "recognised";
         } else if (!heard) {
           path = table_state_path(model.phones, phones, features,
-                                  hmm::recognize_path(set, phones.bigram, features, phones.decode), false);
+                                  hmm::recognize_path(set, phones.bigram, features, phones.decode), {}, false);
           if (soft_faces)
             soft = hmm::loop_posteriors(set, phones.bigram, features, phones.decode, options.posterior_scale);
           result.source = "recognised";
