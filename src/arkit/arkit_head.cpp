@@ -81,30 +81,33 @@ int index_of_marker(const ArkitHead& head, const std::string& name) {
 // method's jaw closing past rest); on another sculptor's rig that combination opens the
 // mouth. So each such shape's weight per frame is bounded by the method's lip opening above
 // rest over the opening the shape makes alone: closed lips, no lip-parting shape.
-Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<const head::Shape*>& shapes,
-                                   const scene::Animation& anim) {
+// The lip markers' gap in `positions`, mm; -1 when the head has no lip markers.
+double lip_marker_gap(const ArkitHead& head, const std::vector<Eigen::Vector3f>& positions) {
   // Measured at the lip markers, where the method's face is trained (measured at the lips'
   // middle vertices instead, the default head re-made from its own weights followed the
   // method's lip opening at r 0.887 instead of 0.980 on the component sweep).
   const int upper = index_of_marker(head, "lip_upper"), lower = index_of_marker(head, "lip_lower");
-  Eigen::MatrixXd bound = Eigen::MatrixXd::Ones(static_cast<long>(shapes.size()), static_cast<long>(anim.frames.size()));
-  if (upper < 0 || lower < 0) return bound;
+  if (upper < 0 || lower < 0) return -1.0;
+  return (marker_position(head.markers[static_cast<size_t>(upper)], positions) -
+          marker_position(head.markers[static_cast<size_t>(lower)], positions)).norm();
+}
+
+// `openings`: the method's lip opening above rest per frame (mm, >= 0).
+Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<const head::Shape*>& shapes,
+                                   const std::vector<double>& openings) {
+  Eigen::MatrixXd bound = Eigen::MatrixXd::Ones(static_cast<long>(shapes.size()), static_cast<long>(openings.size()));
   const std::vector<Eigen::Vector3f>& rest = head.rig.cage.positions;
-  auto gap = [&](const std::vector<Eigen::Vector3f>& p) {
-    return (marker_position(head.markers[static_cast<size_t>(upper)], p) - marker_position(head.markers[static_cast<size_t>(lower)], p)).norm();
-  };
-  const double rest_gap = gap(rest);
+  const double rest_gap = lip_marker_gap(head, rest);
+  if (rest_gap < 0) return bound;
   std::vector<double> parting(shapes.size());
   for (size_t s = 0; s < shapes.size(); ++s) {
     std::vector<Eigen::Vector3f> p = rest;
     for (size_t k = 0; k < shapes[s]->vertices.size(); ++k) p[static_cast<size_t>(shapes[s]->vertices[k])] += shapes[s]->deltas[k];
-    parting[s] = gap(p) - rest_gap;
+    parting[s] = lip_marker_gap(head, p) - rest_gap;
   }
-  for (size_t t = 0; t < anim.frames.size(); ++t) {
-    const double opening = std::max(0.0, gap(method_face(head.rig, anim.frames[t], anim.has_jaw)) - rest_gap);
+  for (size_t t = 0; t < openings.size(); ++t)
     for (size_t s = 0; s < shapes.size(); ++s)
-      if (parting[s] > 0.0) bound(static_cast<long>(s), static_cast<long>(t)) = std::min(1.0, opening / parting[s]);
-  }
+      if (parting[s] > 0.0) bound(static_cast<long>(s), static_cast<long>(t)) = std::min(1.0, openings[t] / parting[s]);
   return bound;
 }
 
@@ -294,17 +297,33 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
   for (const head::Shape& s : head.visemes) viseme_shapes.push_back(&s);
   const ShapeSolver visemes(basis_of(viseme_shapes, head.fit_points), {});
 
-  // Targets: the method's face less what jawOpen (the jaw angle) explains, for the mouth
-  // solve; the whole face for the visemes (they carry their own jaw).
+  // What the solve needs of the method's face at each frame, taken from one evaluation of
+  // it (the method_face of a frame is the costly part): the targets (the whole face at the
+  // fit points for the visemes, which carry their own jaw; less what jawOpen, the jaw
+  // angle, explains for the mouth solve), the lip opening that bounds the lip-parting shapes,
+  // and, when `report` is given, the markers and lip points the fit is reported at.
   auto jaw_open_weight = [&](double jaw) { return std::clamp(jaw / head.jaw_open_radians, 0.0, 1.0); };
+  const double rest_gap = lip_marker_gap(head, rest);
+  struct Reported {
+    std::vector<Eigen::Vector3f> markers, lips;
+  };
   auto targets_of = [&](const std::vector<scene::FaceState>& faces, bool has_jaw, Eigen::MatrixXd& mouth_b,
-                        Eigen::MatrixXd& viseme_b, std::vector<double>* jaw_weights) {
+                        Eigen::MatrixXd& viseme_b, std::vector<double>* jaw_weights, std::vector<double>* openings,
+                        std::vector<Reported>* report) {
     mouth_b.resize(mouth.rows(), static_cast<long>(faces.size()));
     viseme_b.resize(visemes.rows(), static_cast<long>(faces.size()));
     for (size_t t = 0; t < faces.size(); ++t) {
-      const Eigen::VectorXd whole = at_points(method_face(head.rig, faces[t], has_jaw), rest, head.fit_points);
+      // method_face applies no eye or brow shape: the method's mouth alone.
+      const std::vector<Eigen::Vector3f> face = method_face(head.rig, faces[t], has_jaw);
+      const Eigen::VectorXd whole = at_points(face, rest, head.fit_points);
       const double j = jaw_open_weight(jaw_radians_of(head.rig, faces[t], has_jaw));
       if (jaw_weights) jaw_weights->push_back(j);
+      if (openings) openings->push_back(rest_gap < 0 ? 0.0 : std::max(0.0, lip_marker_gap(head, face) - rest_gap));
+      if (report) {
+        Reported& r = report->emplace_back();
+        for (const rig::MarkerBinding& m : head.markers) r.markers.push_back(marker_position(m, face));
+        for (int p : head.lip_points) r.lips.push_back(face[static_cast<size_t>(p)]);
+      }
       viseme_b.col(static_cast<long>(t)) = whole;
       mouth_b.col(static_cast<long>(t)) = whole - j * jaw_open_column;
     }
@@ -312,7 +331,7 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
 
   // Priors from the model's range, by cross-validation over the fit points.
   Eigen::MatrixXd sample_mouth, sample_visemes;
-  targets_of(model_range_samples(head.rig, 40), false, sample_mouth, sample_visemes, nullptr);
+  targets_of(model_range_samples(head.rig, 40), false, sample_mouth, sample_visemes, nullptr, nullptr, nullptr);
   const PriorChoice mouth_choice = choose_priors_by_cross_validation(mouth, sample_mouth);
   const PriorChoice viseme_choice = choose_priors_by_cross_validation(visemes, sample_visemes);
   track.priors = mouth_choice.priors;
@@ -323,11 +342,12 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
   if (anim.frames.empty()) return track;
 
   Eigen::MatrixXd mouth_b, viseme_b;
-  std::vector<double> jaw_weights;
-  targets_of(anim.frames, anim.has_jaw, mouth_b, viseme_b, &jaw_weights);
+  std::vector<double> jaw_weights, openings;
+  std::vector<Reported> method;
+  targets_of(anim.frames, anim.has_jaw, mouth_b, viseme_b, &jaw_weights, &openings, &method);
   track.priors.temporal = choose_temporal_prior(mouth, mouth_b, track.priors);
   track.viseme_priors.temporal = choose_temporal_prior(visemes, viseme_b, track.viseme_priors);
-  const Eigen::MatrixXd x = mouth.solve(mouth_b, track.priors, {}, lip_opening_bounds(head, solved_shapes, anim));
+  const Eigen::MatrixXd x = mouth.solve(mouth_b, track.priors, {}, lip_opening_bounds(head, solved_shapes, openings));
   const Eigen::MatrixXd v = visemes.solve(viseme_b, track.viseme_priors);
 
   auto set = [&](ArkitFrame& f, const char* name, double value) {
@@ -363,12 +383,12 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
     ArkitFrame mouth_only = f;
     for (size_t s = 0; s < names.size(); ++s)
       if (!solved_by_fit(names[s]) && static_cast<int>(s) != jaw_open) mouth_only.arkit[s] = 0.0f;
-    // method_face applies no eye or brow shape: the method's mouth alone.
-    const std::vector<Eigen::Vector3f> method = method_face(head.rig, anim.frames[t], anim.has_jaw);
     const std::vector<Eigen::Vector3f> shown = arkit_face(head, mouth_only);
     double marker_sum = 0.0, lip_sum = 0.0;
-    for (const rig::MarkerBinding& m : head.markers) marker_sum += (marker_position(m, method) - marker_position(m, shown)).norm();
-    for (int p : head.lip_points) lip_sum += (method[static_cast<size_t>(p)] - shown[static_cast<size_t>(p)]).norm();
+    for (size_t i = 0; i < head.markers.size(); ++i)
+      marker_sum += (method[t].markers[i] - marker_position(head.markers[i], shown)).norm();
+    for (size_t i = 0; i < head.lip_points.size(); ++i)
+      lip_sum += (method[t].lips[i] - shown[static_cast<size_t>(head.lip_points[i])]).norm();
     f.marker_residual_mm = head.markers.empty() ? 0.0f : static_cast<float>(marker_sum / static_cast<double>(head.markers.size()));
     f.lip_residual_mm = head.lip_points.empty() ? 0.0f : static_cast<float>(lip_sum / static_cast<double>(head.lip_points.size()));
   }
