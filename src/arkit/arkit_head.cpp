@@ -113,17 +113,6 @@ Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<cons
 
 }  // namespace
 
-std::pair<int, int> lip_middles(const head::Shape& mouth_close) {
-  int upper = -1, lower = -1;
-  float down = 0.0f, up = 0.0f;
-  for (size_t k = 0; k < mouth_close.deltas.size(); ++k) {
-    const float dy = mouth_close.deltas[k].y();
-    if (dy < down) down = dy, upper = mouth_close.vertices[k];
-    if (dy > up) up = dy, lower = mouth_close.vertices[k];
-  }
-  return {upper, lower};
-}
-
 ArkitHead load_arkit_head(const fs::path& head_folder) {
   ArkitHead head;
   head.rig = head::read_rig(head_folder / "rig" / "rig.json");

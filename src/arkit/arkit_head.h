@@ -63,11 +63,6 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim);
 // The default head's cage moved by a frame's ARKit weights (what a rig with these shapes shows).
 std::vector<Eigen::Vector3f> arkit_face(const ArkitHead& head, const ArkitFrame& frame);
 
-// The lip middles of a head with ARKit shapes: the vertices its mouthClose moves furthest
-// down (the upper lip's) and up (the lower lip's), -1 when it moves none; found the same way
-// on any rig (the tests' lip opening of a character).
-std::pair<int, int> lip_middles(const head::Shape& mouth_close);
-
 // A marker's position on cage positions (its face's barycentric point).
 Eigen::Vector3f marker_position(const rig::MarkerBinding& marker, const std::vector<Eigen::Vector3f>& positions);
 

@@ -257,26 +257,6 @@ Character read_character(const fs::path& path) {
     if (material.texture) out.textures[group] = std::move(*material.texture);
   }
 
-  // The mouth: where mouthClose moves the upper lip furthest down and the lower lip furthest
-  // up; the midpoint of the two becomes the origin (the renderer's cavity shading measures
-  // depth behind it, as on the default head).
-  for (size_t s = 0; s < shape_names.size() && !out.mouth_found; ++s) {
-    if (canonical_shape_name(shape_names[s]).value_or("") != "mouthClose") continue;
-    int upper = -1, lower = -1;
-    float down = 0.0f, up = 0.0f;
-    for (size_t v = 0; v < deltas.size(); ++v) {
-      const float dy = deltas[v][s].y;
-      if (dy < down) down = dy, upper = static_cast<int>(v);
-      if (dy > up) up = dy, lower = static_cast<int>(v);
-    }
-    if (upper < 0 || lower < 0) break;
-    const Eigen::Vector3f m = 0.5f * (cage.positions[static_cast<size_t>(upper)] + cage.positions[static_cast<size_t>(lower)]);
-    out.mouth = {m.x(), m.y(), m.z()};
-    out.mouth_found = true;
-  }
-  if (out.mouth_found)
-    for (Eigen::Vector3f& p : cage.positions) p -= Eigen::Vector3f(out.mouth.x, out.mouth.y, out.mouth.z);
-
   for (size_t s = 0; s < shape_names.size(); ++s) {
     head::Shape shape;
     shape.name = shape_names[s];
@@ -287,6 +267,21 @@ Character read_character(const fs::path& path) {
       }
     out.rig.shapes.push_back(std::move(shape));
   }
+
+  // The mouth: the midpoint of mouthClose's lip middles (head::lip_middles) becomes the
+  // origin (the renderer's cavity shading measures depth behind it, as on the default head).
+  for (const head::Shape& shape : out.rig.shapes) {
+    if (canonical_shape_name(shape.name).value_or("") != "mouthClose") continue;
+    const auto [upper, lower] = head::lip_middles(shape);
+    if (upper < 0 || lower < 0) break;
+    const Eigen::Vector3f m = 0.5f * (cage.positions[static_cast<size_t>(upper)] + cage.positions[static_cast<size_t>(lower)]);
+    out.mouth = {m.x(), m.y(), m.z()};
+    out.mouth_found = true;
+    break;
+  }
+  if (out.mouth_found)
+    for (Eigen::Vector3f& p : cage.positions) p -= Eigen::Vector3f(out.mouth.x, out.mouth.y, out.mouth.z);
+
   try {
     out.rig.validate("the character");
   } catch (const Error& e) {

@@ -252,4 +252,15 @@ void write_shapes(const std::filesystem::path& path, const std::vector<Shape>& s
   write_file_atomic(path, text + "]}\n");
 }
 
+std::pair<int, int> lip_middles(const Shape& mouth_close) {
+  int upper = -1, lower = -1;
+  float down = 0.0f, up = 0.0f;
+  for (size_t k = 0; k < mouth_close.deltas.size(); ++k) {
+    const float dy = mouth_close.deltas[k].y();
+    if (dy < down) down = dy, upper = mouth_close.vertices[k];
+    if (dy > up) up = dy, lower = mouth_close.vertices[k];
+  }
+  return {upper, lower};
+}
+
 }  // namespace speechface::head

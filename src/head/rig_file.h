@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "head/mesh.h"
@@ -32,6 +33,11 @@ struct Shape {
   std::vector<int> vertices;
   std::vector<Eigen::Vector3f> deltas;
 };
+
+// The lip middles of a head with ARKit shapes: the vertices its mouthClose moves furthest
+// down (the upper lip's) and up (the lower lip's), -1 when it moves none; found the same way
+// on any rig (the default head's ARKit solve, a user's character's mouth).
+std::pair<int, int> lip_middles(const Shape& mouth_close);
 
 // Where the skin takes the lips' colour: per listed vertex a share 0..1 (the vermilion 1,
 // fading to 0 at its border). Empty: the skin is one colour.

@@ -51,7 +51,7 @@ TEST(Character, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
       if (canonical_shape_name(s.name).value_or("") == canonical) return s;
     throw Error("no " + canonical);
   };
-  const auto [upper, lower] = arkit::lip_middles(shape("mouthClose"));
+  const auto [upper, lower] = head::lip_middles(shape("mouthClose"));
   // The chin: the lowest of the vertices jawOpen moves by at least half its largest move (the
   // one it moves most is on the lower lip, which mouthClose moves too).
   const int chin = [&] {
