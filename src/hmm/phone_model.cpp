@@ -105,7 +105,8 @@ void check_same_states(const PhoneModel& own, const PhoneModel& other, const fs:
                 "folder's own HMMs)");
   };
   if (other.hmms.dimension() != own.hmms.dimension())
-    differ(std::to_string(other.hmms.dimension()) + "-dimensional features, not " + std::to_string(own.hmms.dimension()));
+    differ(std::to_string(other.hmms.dimension()) + "-dimensional features, not " +
+           std::to_string(own.hmms.dimension()));
   if (other.hmms.model_count() != own.hmms.model_count())
     differ(std::to_string(other.hmms.model_count()) + " phone models where the folder's own HMMs have " +
            std::to_string(own.hmms.model_count()));

@@ -75,14 +75,15 @@ std::vector<words::RecognizedWord> hear_words(const AnimateOptions& options, std
 // The words' phones aligned as a script's (adapted, checked against free recognition). False,
 // with a message, when the check finds the audio does not follow words PocketSphinx is unsure of:
 // the caller then falls back to the phone loop.
-bool words_alignment(const SpeechFaceModel& model, const hmm::PhoneModel& phones_model, const Eigen::MatrixXf& features, AnimationResult& result,
-                     const AnimateOptions& options, StatePath& path) {
+// `hearing`: the HMMs that hear the voice (SpeechFaceModel::hearing).
+bool words_alignment(const SpeechFaceModel& model, const hmm::PhoneModel& hearing, const Eigen::MatrixXf& features,
+                     AnimationResult& result, const AnimateOptions& options, StatePath& path) {
   ScriptCheckOptions check = options.script_check;
   check.refuse = false;
   check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
-  const std::vector<std::string> phones = phones_of_words(phones_model.hmms, result.words);
+  const std::vector<std::string> phones = phones_of_words(hearing.hmms, result.words);
   if (phones.empty()) return false;
-  const ScriptAlignment aligned = align_script(phones_model, features, phones, check);
+  const ScriptAlignment aligned = align_script(hearing, features, phones, check);
   // The frame check doubts right scripts on voices the HMMs never heard (issue 36), so it
   // overrules the words only where PocketSphinx is unsure of them too (a synthetic voice
   // it mishears; a voice the HMMs know, whose doubt is then worth trusting).
@@ -94,7 +95,7 @@ bool words_alignment(const SpeechFaceModel& model, const hmm::PhoneModel& phones
   }
   result.script_check = aligned.check;
   if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
-  path = table_state_path(model.phones, phones_model, features, aligned.path, phones, check.adapt, check.mllr);
+  path = table_state_path(model.phones, hearing, features, aligned.path, phones, check.adapt, check.mllr);
   return true;
 }
 }  // namespace
@@ -159,7 +160,9 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         const bool soft_faces = blend && !model.is_many_voices(phones);
         if (!heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
           const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker);
-          path = table_state_path(model.phones, phones, features, r.path, {}, true, options.speaker.mllr);
+          const Adaptation a = options.speaker.adaptation;
+          const bool mllr = a == Adaptation::mllr || a == Adaptation::on;
+          path = table_state_path(model.phones, phones, features, r.path, {}, mllr, options.speaker.mllr);
           if (soft_faces)  // with the HMMs and features the path was decoded with (adapted, warped)
             soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, phones.bigram, r.features,
                                         phones.decode, options.posterior_scale);
