@@ -42,7 +42,7 @@ speechface_module(audio  DEPS speechface_core Eigen3::Eigen PkgConfig::SNDFILE P
 speechface_module(hmm    DEPS speechface_audio Eigen3::Eigen TEST_LABEL unit)
 # Marker files (TRC, C3D, CSV), gap filling, head-motion removal: no espeak-ng.
 speechface_module(markers DEPS speechface_core Eigen3::Eigen TEST_LABEL unit)
-speechface_module(corpus DEPS speechface_markers speechface_core Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+speechface_module(corpus DEPS speechface_markers speechface_hmm speechface_core Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                          PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::ESPEAK TEST_LABEL unit)
 speechface_module(face   DEPS speechface_core Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders)

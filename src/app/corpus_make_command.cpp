@@ -3,17 +3,11 @@
 #include <cstdio>
 #include <memory>
 
-#include <algorithm>
-#include <cmath>
-
 #include "app/commands.h"
-#include "core/parallel.h"
-#include "hmm/phone_model.h"
-#include "audio/audio.h"
-#include "audio/features.h"
 #include "core/error.h"
 #include "corpus/generate.h"
-#include "hmm/labels.h"
+#include "hmm/phone_model.h"
+#include "pipeline/corpus_speech.h"
 
 namespace speechface::app {
 
@@ -32,51 +26,6 @@ struct CorpusMakeArgs {
   std::filesystem::path audio_from, hmm;
 };
 
-namespace fs = std::filesystem;
-
-// Real speech for --audio-from: DIR/wav/NAME.wav with DIR/phones/NAME.txt (or
-// DIR/lab/NAME.lab), in name order; each forced-aligned with the phone HMMs so the
-// articulatory model moves with the phones as they were really spoken.
-std::vector<corpus::RecordedUtterance> recordings(const fs::path& dir, const fs::path& hmm_dir, int count) {
-  const hmm::PhoneModel model = hmm::load_phone_model(hmm_dir);
-  std::vector<fs::path> wavs;
-  if (!fs::is_directory(dir / "wav")) fail_in_file(dir, "--audio-from expects a folder with wav/ and phones/ (or lab/)");
-  for (const auto& e : fs::directory_iterator(dir / "wav"))
-    if (e.path().extension() == ".wav") wavs.push_back(e.path());
-  std::sort(wavs.begin(), wavs.end());
-  if (static_cast<int>(wavs.size()) > count) wavs.resize(static_cast<size_t>(count));
-  std::vector<corpus::RecordedUtterance> out(wavs.size());
-  parallel_for(wavs.size(), 0, [&](std::size_t i) {
-    const std::string name = wavs[i].stem().string();
-    fs::path labels = dir / "phones" / (name + ".txt");
-    if (!fs::exists(labels)) labels = dir / "lab" / (name + ".lab");
-    if (!fs::exists(labels)) fail_in_file(wavs[i], "no phones/" + name + ".txt or lab/" + name + ".lab beside it");
-    std::vector<std::string> phones;
-    for (const hmm::Label& l : hmm::read_labels(labels)) phones.push_back(hmm::fold_stress(l.name));
-    const std::vector<float> speech = audio::read_speech(wavs[i]);
-    const hmm::DecodedPath path = hmm::force_align_path(model.hmms, audio::compute_features(speech), phones);
-    corpus::RecordedUtterance& r = out[i];
-    r.name = name;
-    r.samples.reserve(speech.size());
-    for (float x : speech) r.samples.push_back(static_cast<int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)));
-    const int64_t total = static_cast<int64_t>(r.samples.size());
-    // The same times `hmm align` writes: frames' window centres, phone starts moved by the
-    // model's learnt offsets (hmm/boundary_offsets.h), so the face moves where a labeller
-    // would have put the phones, as in a generated corpus.
-    auto sample_at = [&](int64_t units) {
-      return std::min<int64_t>(units * corpus::kCorpusSampleRate / 10'000'000, total);
-    };
-    for (const hmm::Label& l : hmm::path_labels(model.hmms, path, false, model.boundaries)) {
-      const int64_t start = sample_at(l.start), end = sample_at(l.end);
-      // Aligners' "spoken noise" (spn: a laugh, a cough) moves the face like a pause.
-      const std::string phone = l.name == "spn" ? "sp" : l.name;
-      if (end > start) r.phones.push_back({phone, start, end});
-    }
-    if (r.phones.empty()) fail_in_file(wavs[i], "the alignment found no phones");
-    r.phones.back().end = total;  // the last phone runs to the end of the audio
-  });
-  return out;
-}
 }  // namespace
 
 void add_corpus_make_command(CLI::App& corpus) {
@@ -122,7 +71,8 @@ void add_corpus_make_command(CLI::App& corpus) {
     if (!args->audio_from.empty()) {
       if (args->hmm.empty()) throw Error("--audio-from needs --hmm MODEL to align the recordings");
       s = corpus::make_corpus_from_recordings(options, args->audio_from.string(),
-                                              recordings(args->audio_from, args->hmm, options.train + options.test));
+                                              pipeline::aligned_recordings(args->audio_from, hmm::load_phone_model(args->hmm),
+                                                                                   options.train + options.test));
     } else {
       s = corpus::make_corpus(options);
     }

@@ -105,12 +105,7 @@ void train(const TrainOptions& o) {
   recipe.training.segment_tolerance = o.segment_tolerance;
   recipe.training.iterations = o.iterations;
   recipe.training.threads = o.threads;
-  // corpus.toml's silence_phones: the first is the leading / trailing silence; the short
-  // pause is "sp" when listed (["silB", "silE", "sp"] keeps silE an ordinary model), else
-  // the last entry.
-  const auto& sil = silence_phones;
-  if (!sil.empty()) recipe.training.silence = sil.front();
-  if (std::find(sil.begin(), sil.end(), "sp") == sil.end() && sil.size() > 1) recipe.training.short_pause = sil.back();
+  recipe.training.pauses = PauseNames::from_silence_phones(silence_phones);
   // One progress step per Baum-Welch iteration (the note carries the likelihood); the
   // recipe says how many it will make.
   Progress progress("hmm train", static_cast<size_t>(hmm::recipe_steps(data, recipe)), "iterations");

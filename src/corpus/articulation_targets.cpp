@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/phones.h"
 
 namespace speechface::corpus::detail {
 
@@ -77,10 +78,17 @@ PhoneGesture weak(Articulation target) { return consonant(Place::weak, target, a
 
 using Table = std::map<std::string, PhoneGesture, std::less<>>;
 
+// The generated corpus's silence (a closed, resting mouth) and short pause, by the default
+// names its corpus.toml lists.
+void add_pauses(Table& t) {
+  const PauseNames names;
+  t[names.silence] = silence(0.3);
+  t[names.short_pause] = consonant(Place::pause, at(0.1, 1, 0, 0), at(0.5, 0.5, 0.5, 0.5, 1, 1), 25);
+}
+
 Table english_table() {
   Table t;
-  t["sil"] = silence(0.3);
-  t["sp"] = consonant(Place::pause, at(0.1, 1, 0, 0), at(0.5, 0.5, 0.5, 0.5, 1, 1), 25);
+  add_pauses(t);
   t["IY"] = vowel(at(0.20, 6, 0.9, 0));
   t["IH"] = vowel(at(0.30, 8, 0.6, 0));
   t["EH"] = vowel(at(0.50, 11, 0.5, 0));
@@ -117,8 +125,7 @@ Table english_table() {
 
 Table japanese_table() {
   Table t;
-  t["sil"] = silence(0.3);
-  t["sp"] = consonant(Place::pause, at(0.1, 1, 0, 0), at(0.5, 0.5, 0.5, 0.5, 1, 1), 25);
+  add_pauses(t);
   // Japanese /u/ is compressed rather than rounded; /o/ is rounded.
   const std::pair<const char*, Articulation> vowels[] = {
       {"a", at(0.85, 13, 0.2, 0)}, {"i", at(0.25, 6, 0.7, 0)}, {"u", at(0.3, 5, 0.2, 0.2)},

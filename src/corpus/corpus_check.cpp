@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/phones.h"
+#include "hmm/labels.h"
 #include "markers/gaps.h"
 #include "markers/markers.h"
 #include "core/text_fields.h"
@@ -43,74 +43,22 @@ AudioFacts read_audio_facts(const fs::path& path) {
 }
 
 struct LabelFacts {
-  double end_seconds = 0;
-  std::vector<std::string> phones;
+  std::optional<double> end_seconds;  // none for labels without times
+  std::vector<std::string> phones;    // stress folded, as training reads them
 };
 
-// Only as much of the label formats as the checks need (the end time and the phone
-// names); the full label I/O, with MLFs and TextGrid tiers, lives in src/hmm/.
-LabelFacts read_htk_lab(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) fail_in_file(path, "cannot open for reading");
+// Through the one label reader (hmm/labels.h), so `corpus check` accepts exactly what
+// training reads: HTK .lab in 100 ns units or in seconds, state-level labels, untimed phone
+// lines, Praat TextGrids long or short.
+LabelFacts read_label_facts(const fs::path& path, const PauseNames& pauses) {
   LabelFacts facts;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const std::string_view text = text::trim(line);
-    if (text.empty()) continue;
-    if (text == "///") break;  // alternative transcriptions follow: the first one counts
-    std::istringstream fields{std::string(text)};
-    std::string start_text, end_text, phone;
-    fields >> start_text >> end_text >> phone;
-    const auto start = text::parse_long(start_text);
-    const auto end = text::parse_long(end_text);
-    if (!start || !end || phone.empty())
-      throw Error(FileLoc{path.string(), number}, "expected 'start end phone' with times in 100 ns units");
-    if (*end < *start) throw Error(FileLoc{path.string(), number}, "the end time is before the start time");
-    facts.end_seconds = std::max(facts.end_seconds, static_cast<double>(*end) * 1e-7);
-    facts.phones.push_back(phone);
+  for (const hmm::Label& l : hmm::read_labels(path, pauses)) {
+    if (l.end >= 0) facts.end_seconds = std::max(facts.end_seconds.value_or(0.0), static_cast<double>(l.end) * 1e-7);
+    if (l.state > 0 && !facts.phones.empty()) continue;  // a later state of a state-level label's phone
+    facts.phones.push_back(hmm::fold_stress(l.name));
   }
   if (facts.phones.empty()) fail_in_file(path, "no labels: expected 'start end phone' lines");
   return facts;
-}
-
-std::string quoted_value(std::string_view text) {
-  const size_t open = text.find('"');
-  const size_t close = text.rfind('"');
-  return open == std::string_view::npos || close <= open ? std::string() : std::string(text.substr(open + 1, close - open - 1));
-}
-
-// Praat's long TextGrid form: the "phones" interval tier's intervals (xmax, text).
-LabelFacts read_textgrid_phones(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) fail_in_file(path, "cannot open for reading");
-  LabelFacts facts;
-  std::string line;
-  bool in_phones = false, in_interval = false, found = false;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const std::string_view text = text::trim(line);
-    if (text.rfind("item [", 0) == 0) {
-      in_phones = in_interval = false;
-    } else if (text.rfind("name =", 0) == 0) {
-      in_phones = quoted_value(text) == "phones";
-      found = found || in_phones;
-    } else if (in_phones && text.rfind("intervals [", 0) == 0) {
-      in_interval = true;
-    } else if (in_phones && in_interval && text.rfind("xmax =", 0) == 0) {
-      const auto end = text::parse_double(text.substr(6));
-      if (!end) throw Error(FileLoc{path.string(), number}, "expected 'xmax = SECONDS'");
-      facts.end_seconds = std::max(facts.end_seconds, *end);
-    } else if (in_phones && in_interval && text.rfind("text =", 0) == 0) {
-      const std::string phone = quoted_value(text);
-      if (!phone.empty()) facts.phones.push_back(phone);
-    }
-  }
-  if (!found) fail_in_file(path, "expected an interval tier named \"phones\" (Praat long text format)");
-  if (facts.phones.empty()) fail_in_file(path, "no labels: the \"phones\" tier has no interval with a phone in it");
-  return facts;
-}
-
-LabelFacts read_label_facts(const fs::path& path) {
-  return path.extension() == ".TextGrid" ? read_textgrid_phones(path) : read_htk_lab(path);
 }
 
 std::string seconds(double s) {
@@ -122,7 +70,7 @@ std::string seconds(double s) {
 class Checker {
  public:
   Checker(const Corpus& corpus, const CheckOptions& options, CheckReport& report)
-      : corpus_(corpus), options_(options), report_(report) {
+      : corpus_(corpus), options_(options), report_(report), pauses_(PauseNames::from_silence_phones(corpus.silence_phones)) {
     for (const auto& names : {corpus.face_markers, corpus.head_markers})
       corpus_markers_.insert(corpus_markers_.end(), names.begin(), names.end());
   }
@@ -131,7 +79,7 @@ class Checker {
     UtteranceSummary summary;
     summary.name = name;
     summary.set = set;
-    bool have_audio = false, have_labels = false, have_markers = false;
+    bool have_audio = false, have_labels = false, have_markers = false, label_times = false;
     try {
       const AudioFacts audio = read_audio_facts(corpus_.wav(name));
       summary.audio_seconds = audio.seconds;
@@ -143,11 +91,13 @@ class Checker {
       report_.errors.push_back(e.what());
     }
     try {
-      const LabelFacts labels = read_label_facts(corpus_.lab(name));
-      if (labels.phones.empty()) throw Error(corpus_.lab(name).string() + ": no phones in the label file");
-      summary.label_end_seconds = labels.end_seconds;
+      const LabelFacts labels = read_label_facts(corpus_.lab(name), pauses_);
+      label_times = labels.end_seconds.has_value();
+      summary.label_end_seconds = labels.end_seconds.value_or(0.0);
       phones_[set].insert(labels.phones.begin(), labels.phones.end());
       for (const std::string& phone : labels.phones) phone_users_[set][phone].insert(name);
+      if (std::all_of(labels.phones.begin(), labels.phones.end(), [&](const std::string& p) { return is_silence(p); }))
+        warn(corpus_.lab(name).string() + ": only silence phones: nothing is said in this utterance");
       if (set == "train" && corpus_.base_face == "leading-silence" && !is_silence(labels.phones.front()))
         warn(corpus_.lab(name).string() + ": starts with '" + labels.phones.front() +
              "', not a silence phone: it adds nothing to the closed-mouth base face");
@@ -161,7 +111,7 @@ class Checker {
     } catch (const Error& e) {
       report_.errors.push_back(e.what());
     }
-    if (have_audio && have_labels) {
+    if (have_audio && have_labels && label_times) {
       const double off = summary.label_end_seconds - summary.audio_seconds;
       const std::string what = corpus_.lab(name).string() + ": labels end at " + seconds(summary.label_end_seconds) +
                                ", the audio at " + seconds(summary.audio_seconds);
@@ -259,6 +209,7 @@ class Checker {
   const Corpus& corpus_;
   const CheckOptions& options_;
   CheckReport& report_;
+  const PauseNames pauses_;
   std::vector<std::string> corpus_markers_;
   std::map<std::string, std::set<std::string>> phones_;
   std::map<std::string, std::map<std::string, std::set<std::string>>> phone_users_;

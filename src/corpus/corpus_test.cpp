@@ -234,17 +234,19 @@ TEST(CorpusCheck, ReadsTextGridPhones) {
   EXPECT_DOUBLE_EQ(report.utterances[0].label_end_seconds, 1.0);
 }
 
-TEST(CorpusCheck, ATextGridWithOnlyAnEmptyIntervalIsAnErrorNotACrash) {
+TEST(CorpusCheck, ATextGridWithOnlyAnEmptyIntervalIsSilenceAsTrainingReadsIt) {
   // Issue 19's crash: a valid long-form TextGrid whose phones tier holds one empty interval.
+  // An empty interval is the corpus's silence (hmm/labels.h, the one reader training uses
+  // too), so the check reads one silence and says nothing is said.
   testing::TempDir dir;
   make_corpus(dir.path(), 1, 0);
   fs::remove(dir.path() / "lab" / "utt0.lab");
   write_text(dir.path() / "lab" / "utt0.TextGrid",
              long_textgrid(1, "        intervals [1]:\n            xmin = 0\n            xmax = 1\n            text = \"\"\n"));
   const CheckReport report = check_corpus(load_corpus(dir.path()));
-  EXPECT_FALSE(report.ok());
-  ASSERT_FALSE(report.errors.empty());
-  EXPECT_NE(report.errors.front().find("utt0.TextGrid: no labels"), std::string::npos) << report.to_text();
+  EXPECT_TRUE(report.ok()) << report.to_text();
+  EXPECT_EQ(report.training_phones, (std::vector<std::string>{"sil"}));
+  EXPECT_TRUE(mentions(report.warnings, "utt0.TextGrid: only silence phones")) << report.to_text();
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/phones.h"
 #include "corpus/generate_random.h"
 
 namespace speechface::corpus {
@@ -108,7 +109,7 @@ GeneratedUtterance generate_utterance(Language language, const std::string& text
   out.samples.resize(signal.size());
   src_float_to_short_array(signal.data(), out.samples.data(), static_cast<int>(signal.size()));
 
-  out.phones.push_back({"sil", 0, 0});
+  out.phones.push_back({PauseNames{}.silence, 0, 0});
   for (const TimedPhone& p : spoken) {
     const int64_t start = lead + to_corpus_rate(p.start, speech.sample_rate);
     const int64_t end = std::min(lead + to_corpus_rate(p.end, speech.sample_rate), total);
@@ -117,7 +118,7 @@ GeneratedUtterance generate_utterance(Language language, const std::string& text
     out.phones.push_back({p.phone, start, end});
   }
   if (out.phones.size() < 2) throw Error("espeak-ng gave no usable phones for \"" + text + "\"");
-  out.phones.push_back({"sil", out.phones.back().end, total});
+  out.phones.push_back({PauseNames{}.silence, out.phones.back().end, total});
 
   AnimationOptions animation;
   animation.variation = variation.tokens;
@@ -184,7 +185,7 @@ void write_corpus_files(const CorpusMakeOptions& options, const std::string& tra
        << "units = \"mm\"\n"
        << "face_markers = " << toml_string_array(face_marker_names()) << "\n"
        << "head_markers = " << toml_string_array(head_marker_names()) << "\n"
-       << "silence_phones = [\"sil\", \"sp\"]\n"
+       << "silence_phones = " << toml_string_array(default_silence_phones()) << "\n"
        << "# The closed-mouth base face: the frames inside the leading silence of every\n"
        << "# training utterance.\n"
        << "base_face = \"leading-silence\"\n";

@@ -4,13 +4,17 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/phones.h"
 
 namespace speechface::corpus {
 
 namespace {
 
+// The generator writes the default pause names (its corpus.toml lists them).
+const PauseNames kPauses;
+
 const std::vector<std::string> kEnglishPhones = {
-    "sil", "sp",
+    kPauses.silence, kPauses.short_pause,
     // vowels
     "AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER", "EY", "IH", "IY", "OW", "OY", "UH", "UW",
     // consonants
@@ -18,7 +22,7 @@ const std::vector<std::string> kEnglishPhones = {
     "T", "TH", "V", "W", "Y", "Z", "ZH"};
 
 const std::vector<std::string> kJapanesePhones = {
-    "sil", "sp",
+    kPauses.silence, kPauses.short_pause,
     "a", "i", "u", "e", "o", "a:", "i:", "u:", "e:", "o:",
     "N", "q",
     "k", "ky", "g", "gy", "s", "sh", "z", "j", "t", "ts", "ch", "d", "dy", "n", "ny",
@@ -127,7 +131,7 @@ std::vector<TimedPhone> english_phones(const std::vector<Segment>& segments, con
       continue;
     }
     if (is_pause(s.name)) {
-      if (out.empty() || out.back().phone != "sp") out.push_back({"sp", s.start, s.end});
+      if (out.empty() || out.back().phone != kPauses.short_pause) out.push_back({kPauses.short_pause, s.start, s.end});
       else out.back().end = s.end;
       continue;
     }
@@ -148,7 +152,7 @@ std::vector<TimedPhone> japanese_phones(const std::vector<Segment>& segments, co
   std::vector<bool> word_start;  // per entry of base
   for (const Segment& s : segments) {
     if (is_pause(s.name)) {
-      base.push_back({"sp", s.start, s.end});
+      base.push_back({kPauses.short_pause, s.start, s.end});
       word_start.push_back(false);
       continue;
     }
@@ -187,7 +191,7 @@ std::vector<TimedPhone> japanese_phones(const std::vector<Segment>& segments, co
       out.back().end = p.end;
       continue;
     }
-    if (p.phone == "sp" && !out.empty() && out.back().phone == "sp") {
+    if (p.phone == kPauses.short_pause && !out.empty() && out.back().phone == kPauses.short_pause) {
       out.back().end = p.end;
       continue;
     }
@@ -215,7 +219,7 @@ const std::vector<std::string>& phone_set(Language language) {
 std::vector<TimedPhone> phones_from_espeak(Language language, const std::vector<EspeakPhoneme>& events,
                                            const std::string& text) {
   const std::vector<Segment> segments = speech_segments(events);
-  if (segments.empty()) throw Error("espeak-ng gave no phonemes for \"" + text + "\"");
+  if (segments.empty()) return {};
   return language == Language::english ? english_phones(segments, text) : japanese_phones(segments, text);
 }
 

@@ -34,9 +34,10 @@ struct TimedPhone {
 
 // Maps espeak's phoneme events (times in its samples) to phones of `language`. An espeak
 // phoneme that is two phones (the diphthong + r of "air", a syllabic "@L") is split in
-// equal halves. Pauses inside the speech become "sp"; the speech ends at the final
-// event. `text` names the utterance in errors: an espeak mnemonic without a mapping
-// throws Error, so a word list can never yield labels outside phone_set().
+// equal halves. Pauses inside the speech become the short pause (PauseNames); the speech
+// ends at the final event; events without speech give no phones (empty). `text` names the
+// utterance in errors: an espeak mnemonic without a mapping throws Error, so a word list can
+// never yield labels outside phone_set().
 std::vector<TimedPhone> phones_from_espeak(Language language, const std::vector<EspeakPhoneme>& events,
                                            const std::string& text);
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/phones.h"
 #include "hmm/gmm.h"
 
 namespace speechface::hmm {
@@ -51,10 +52,9 @@ class HmmSet {
   // "~o" header: feature kind written between <NULLD> and <DIAGC> ("USER": our own).
   std::string parameter_kind = "USER";
   // Models with a special role (looked up by name; -1 when the set has none).
-  std::string silence_name = "sil";      // leading / trailing silence
-  std::string short_pause_name = "sp";   // optional short pause (a tee model)
-  int silence_model() const { return find(silence_name); }
-  int short_pause_model() const { return find(short_pause_name); }
+  PauseNames pauses;  // the silence and the optional short pause (a tee model), by the names trained
+  int silence_model() const { return find(pauses.silence); }
+  int short_pause_model() const { return find(pauses.short_pause); }
   // `model` is the silence or the short pause (no speech in it).
   bool is_pause(int model) const { return model >= 0 && (model == silence_model() || model == short_pause_model()); }
 

@@ -318,7 +318,7 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-std::vector<Label> read_textgrid_phones(const fs::path& path) {
+std::vector<Label> read_textgrid_phones(const fs::path& path, const PauseNames& pauses) {
   TokenReader in(path, textgrid_tokens(path, to_utf8(read_file(path, "the label file"))));
   if (in.string("the file type") != "ooTextFile") {
     throw Error(FileLoc{path.string(), in.line()}, "not a Praat text file; expected File type = \"ooTextFile\"");
@@ -352,7 +352,7 @@ std::vector<Label> read_textgrid_phones(const fs::path& path) {
         const std::string text = trim(in.string("interval text"));
         if (xmin > xmax) throw Error(FileLoc{path.string(), line}, "interval with xmin > xmax");
         tier.intervals.push_back({std::llround(xmin * kHtkUnitsPerSecond), std::llround(xmax * kHtkUnitsPerSecond),
-                                  text.empty() ? "sil" : text, -1});
+                                  text.empty() ? pauses.silence : text, -1});
       }
       interval_tiers.push_back(std::move(tier));
     } else if (cls == "TextTier") {
@@ -390,10 +390,10 @@ std::vector<std::string> read_phone_sequence(const fs::path& path) {
   return phones;
 }
 
-std::vector<Label> read_labels(const fs::path& path) {
+std::vector<Label> read_labels(const fs::path& path, const PauseNames& pauses) {
   const std::string ext = lower(path.extension().string());
   if (ext == ".lab") return read_htk_lab(path);
-  if (ext == ".textgrid") return read_textgrid_phones(path);
+  if (ext == ".textgrid") return read_textgrid_phones(path, pauses);
   if (ext == ".txt") {
     std::vector<Label> labels;
     for (std::string& p : read_phone_sequence(path)) labels.push_back({-1, -1, std::move(p), -1});

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/phones.h"
+
 namespace speechface::hmm {
 
 struct Label {
@@ -40,15 +42,17 @@ int64_t label_time_at_frame(int frame, int frames);
 
 // Praat TextGrid, long ("ooTextFile" with item [n]: ...) or short text format. Reads the
 // interval tier named "phones" (or the first interval tier whose name contains "phone");
-// empty intervals become "sil". Times are converted to HTK units.
-std::vector<Label> read_textgrid_phones(const std::filesystem::path& path);
+// empty intervals become `pauses.silence` (the corpus's own silence). Times are converted to
+// HTK units.
+std::vector<Label> read_textgrid_phones(const std::filesystem::path& path, const PauseNames& pauses = {});
 
 // Whitespace-separated phones, as ljspeech/phones/*.txt.
 std::vector<std::string> read_phone_sequence(const std::filesystem::path& path);
 
 // By extension: .lab (HTK), .TextGrid (Praat, any case), .txt (sequence, labels without
-// times). Anything else is an Error naming the file.
-std::vector<Label> read_labels(const std::filesystem::path& path);
+// times). Anything else is an Error naming the file. The one label reader: training,
+// `corpus check`, `corpus make --audio-from` and scoring all read labels through it.
+std::vector<Label> read_labels(const std::filesystem::path& path, const PauseNames& pauses = {});
 
 // Drops ARPAbet stress digits: "AH0" -> "AH", "ER1" -> "ER"; other names unchanged.
 std::string fold_stress(std::string_view phone);

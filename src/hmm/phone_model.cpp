@@ -55,8 +55,8 @@ void save_phone_model(const fs::path& dir, const PhoneModel& model) {
   write_file_atomic(dir / "bigram.json", bigram.dump(1) + "\n");
   nlohmann::json info = model.info;
   info["format"] = "speechface-phone-model 1";
-  info["silence_model"] = model.hmms.silence_name;
-  info["short_pause_model"] = model.hmms.short_pause_name;
+  info["silence_model"] = model.hmms.pauses.silence;
+  info["short_pause_model"] = model.hmms.pauses.short_pause;
   write_file_atomic(dir / "info.json", info.dump(2) + "\n");
   // A folder rewritten with a model trained without times must not keep another's offsets.
   if (model.boundaries.empty()) fs::remove(dir / kBoundaryOffsetsFile);
@@ -81,8 +81,8 @@ PhoneModel load_phone_model(const fs::path& dir) {
   }
   const fs::path info_path = dir / "info.json";
   model.info = parse_json(info_path);
-  model.hmms.silence_name = model.info.value("silence_model", std::string("sil"));
-  model.hmms.short_pause_name = model.info.value("short_pause_model", std::string("sp"));
+  model.hmms.pauses.silence = model.info.value("silence_model", PauseNames{}.silence);
+  model.hmms.pauses.short_pause = model.info.value("short_pause_model", PauseNames{}.short_pause);
   const fs::path bigram_path = dir / "bigram.json";
   const nlohmann::json bigram = parse_json(bigram_path);
   model.bigram = PhoneBigram::from_json(bigram, model.hmms, bigram_path.string());
@@ -118,7 +118,7 @@ void check_same_states(const PhoneModel& own, const PhoneModel& other, const fs:
       differ("\"" + name + "\" has " + std::to_string(other.hmms.model(o).emitting_count()) + " states, not " +
              std::to_string(own.hmms.model(m).emitting_count()));
   }
-  if (other.hmms.silence_name != own.hmms.silence_name) differ("its silence is \"" + other.hmms.silence_name + "\"");
+  if (other.hmms.pauses.silence != own.hmms.pauses.silence) differ("its silence is \"" + other.hmms.pauses.silence + "\"");
 }
 
 std::optional<PhoneModel> load_many_voices(const fs::path& dir, const PhoneModel& own) {

@@ -231,19 +231,18 @@ HmmSet flat_start(const std::vector<TrainingUtterance>& data, const TrainingOpti
     if (u.phones.empty()) throw Error("utterance " + u.name + ": the phone sequence is empty");
     names.insert(u.phones.begin(), u.phones.end());
   }
-  names.erase(options.silence);
-  const bool has_short_pause = names.erase(options.short_pause) > 0;
-  std::vector<std::string> order{options.silence};
-  if (has_short_pause) order.push_back(options.short_pause);
+  names.erase(options.pauses.silence);
+  const bool has_short_pause = names.erase(options.pauses.short_pause) > 0;
+  std::vector<std::string> order{options.pauses.silence};
+  if (has_short_pause) order.push_back(options.pauses.short_pause);
   order.insert(order.end(), names.begin(), names.end());
 
   HmmSet set(dim);
-  set.silence_name = options.silence;
-  set.short_pause_name = options.short_pause;
+  set.pauses = options.pauses;
   const Gaussian global = global_gaussian(data, dim);
   set.variance_floor = options.variance_floor_fraction * global.variance;
   for (const std::string& name : order) {
-    const bool sil = name == options.silence, sp = name == options.short_pause;
+    const bool sil = name == options.pauses.silence, sp = name == options.pauses.short_pause;
     const int emitting = sp ? 1 : 3;
     HmmModel m;
     m.name = name;

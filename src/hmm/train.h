@@ -60,8 +60,7 @@ struct TrainingOptions {
   // best of 2, 3, 4, 6); with the boundary offsets 91.5 / 92.9 %; recognition of two other
   // espeak-ng voices 58.2 / 72.6 %Acc free, 57.3 / 67.8 % at 2 frames.
   int segment_tolerance = -1;
-  std::string silence = "sil";
-  std::string short_pause = "sp";
+  PauseNames pauses;  // which of the labels' phones are the silence and the short pause
   std::function<void(const IterationReport&)> progress;  // called after every iteration
 };
 

@@ -31,12 +31,13 @@ void UtteranceFiles::add(std::string name, fs::path wav, fs::path label) {
 std::vector<TrainingUtterance> load_utterances(const UtteranceFiles& folder, int threads) {
   const std::size_t count = folder.names.size();
   std::vector<TrainingUtterance> out(count);
+  const PauseNames pauses = PauseNames::from_silence_phones(folder.silence_phones);
   parallel_for(count, threads, [&](std::size_t i) {
         TrainingUtterance& u = out[i];
         u.name = folder.names[i];
         u.features = audio::read_features(folder.wavs[i]).features;
         int64_t last_end = 0;
-        for (const Label& l : read_labels(folder.labels[i])) {
+        for (const Label& l : read_labels(folder.labels[i], pauses)) {
           last_end = std::max(last_end, l.end);
           if (l.state > 0 && !u.phones.empty()) {  // later states of a state-level label
             if (l.end >= 0) u.segments.back().second = frame_at_label_time(l.end);

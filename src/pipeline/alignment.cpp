@@ -24,7 +24,7 @@ StatePath table_state_path(const hmm::PhoneModel& own, const hmm::PhoneModel& he
   if (&own == &hearing) return to_state_path(own.hmms, heard.frames);
   if (phones.empty())
     for (const hmm::PhoneSegment& p : heard.phones) phones.push_back(hearing.hmms.model_name(p.model));
-  if (own.hmms.short_pause_model() < 0) std::erase(phones, own.hmms.short_pause_name);
+  if (own.hmms.short_pause_model() < 0) std::erase(phones, own.hmms.pauses.short_pause);
   try {
     hmm::HmmSet adapted;
     hmm::AdaptationReport report;

@@ -43,9 +43,9 @@ namespace {
 // with a message, when the model has no HMM for one of their phones (a model trained on
 // another phone set, e.g. a generated corpus's): the phone loop then.
 std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vector<words::RecognizedWord>& heard) {
-  std::vector<std::string> phones = {set.silence_name};
+  std::vector<std::string> phones = {set.pauses.silence};
   for (const words::RecognizedWord& w : heard) {
-    if (phones.size() > 1 && set.short_pause_model() >= 0) phones.push_back(set.short_pause_name);
+    if (phones.size() > 1 && set.short_pause_model() >= 0) phones.push_back(set.pauses.short_pause);
     for (const std::string& p : w.phones) {
       if (set.find(p) < 0) {
         std::fprintf(stderr, "animate: the model has no HMM for the phone %s (of \"%s\"), so it cannot align "
@@ -55,7 +55,7 @@ std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vect
       phones.push_back(p);
     }
   }
-  phones.push_back(set.silence_name);
+  phones.push_back(set.pauses.silence);
   return phones;
 }
 }  // namespace
@@ -186,7 +186,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   if (path.phone.empty() && features.rows() > 0) {
     // Too short, or no word heard: every frame is the leading silence, whose mean is the
     // closed mouth.
-    path.phone.assign(static_cast<std::size_t>(features.rows()), set.silence_name);
+    path.phone.assign(static_cast<std::size_t>(features.rows()), set.pauses.silence);
     path.state.assign(static_cast<std::size_t>(features.rows()), 0);
     if (result.source.empty()) result.source = "too-short";
   }

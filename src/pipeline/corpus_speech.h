@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "corpus/corpus.h"
+#include "corpus/generate.h"
+#include "hmm/phone_model.h"
 #include "hmm/train.h"
 #include "hmm/training_data.h"
 #include "words/word_recognizer.h"
@@ -34,6 +36,13 @@ struct TranscribeReport {
 };
 TranscribeReport transcribe_speech(const std::filesystem::path& dir, const std::filesystem::path& out,
                                    const words::Pronunciations& dictionary);
+
+// Real speech for `corpus make --audio-from`: the first `count` recordings of `dir` (a corpus
+// folder or the LJ Speech layout, find_speech; wav/NAME.wav with phones/NAME.txt or
+// lab/NAME.lab), each forced-aligned with `model`'s HMMs so the articulatory model moves with
+// the phones as they were really spoken; pauses by the generated corpus's (default) names.
+std::vector<corpus::RecordedUtterance> aligned_recordings(const std::filesystem::path& dir, const hmm::PhoneModel& model,
+                                                          int count, int threads = 0);
 
 // `names` from corpus.train or corpus.test; on `threads` threads. Errors name the file.
 std::vector<hmm::TrainingUtterance> load_speech(const corpus::Corpus& corpus, const std::vector<std::string>& names,

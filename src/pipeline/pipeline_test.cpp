@@ -341,7 +341,7 @@ TEST(ShippedModel, AModelWithoutTheNewKeysLoadsAndAnimatesAsBefore) {
   EXPECT_EQ(r.animation.frames.size(), 8u);
   // ... and the mouth it names: every frame looked up as the silence, every weight within
   // 5 % of its component's range of the closed-mouth base (an open vowel sits at 30-90 %).
-  for (const face::FrameDebug& f : r.synthesis.track) EXPECT_EQ(f.phone, model.phones.hmms.silence_name);
+  for (const face::FrameDebug& f : r.synthesis.track) EXPECT_EQ(f.phone, model.phones.hmms.pauses.silence);
   const face::PcaFaceBasis& pca = model.face.pca;
   for (const scene::FaceState& f : r.animation.frames)
     for (std::size_t k = 0; k < f.weights.size(); ++k)
@@ -624,9 +624,9 @@ TEST(Words, AnotherVoiceWithoutAScriptFollowsItsWordsBetterThanThePhoneLoop) {
   const AnimationResult by_words = animate_file(clip, model, words), by_phones = animate_file(clip, model, phones);
   EXPECT_EQ(by_words.source, "words");
   EXPECT_GT(by_words.words.size(), 5u);
-  const auto ref = phone_runs(reference.synthesis, set.silence_name, set.short_pause_name);
-  const double a_words = phone_accuracy(ref, phone_runs(by_words.synthesis, set.silence_name, set.short_pause_name));
-  const double a_phones = phone_accuracy(ref, phone_runs(by_phones.synthesis, set.silence_name, set.short_pause_name));
+  const auto ref = phone_runs(reference.synthesis, set.pauses.silence, set.pauses.short_pause);
+  const double a_words = phone_accuracy(ref, phone_runs(by_words.synthesis, set.pauses.silence, set.pauses.short_pause));
+  const double a_phones = phone_accuracy(ref, phone_runs(by_phones.synthesis, set.pauses.silence, set.pauses.short_pause));
   EXPECT_GT(a_words, 0.6) << "phone loop: " << a_phones;
   EXPECT_GT(a_words, a_phones + 0.2);
 }
@@ -678,7 +678,7 @@ TEST(Words, NoWordsGiveTheClosedMouth) {
     const AnimationResult r = animate(audio::compute_features(samples), 2.0, model, o, "quiet", samples);
     EXPECT_EQ(r.source, "words");
     EXPECT_TRUE(r.words.empty());
-    for (const face::FrameDebug& f : r.synthesis.track) EXPECT_EQ(f.phone, model.phones.hmms.silence_name);
+    for (const face::FrameDebug& f : r.synthesis.track) EXPECT_EQ(f.phone, model.phones.hmms.pauses.silence);
   }
 }
 

@@ -16,45 +16,49 @@
 
 namespace speechface::pipeline {
 
-std::vector<std::string> phones_of_text(const std::string& text, const std::string& language, bool word_pauses) {
+std::vector<std::string> phones_of_text(const std::string& text, const std::string& language, bool word_pauses,
+                                        const PauseNames& pauses) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error("the script is empty");
   const corpus::Language lang = corpus::parse_language(language);
   corpus::EspeakVoice voice;
   voice.name = corpus::espeak_voice_name(lang);
-  const std::string unpronounceable = "the script \"" + text + "\" has nothing espeak-ng can pronounce";
-  std::vector<std::string> phones{"sil"};
-  try {
-    const corpus::EspeakUtterance speech = corpus::synthesize_with_espeak(text, voice);
-    for (const corpus::TimedPhone& p : corpus::phones_from_espeak(lang, speech.phonemes, text)) {
-      if (word_pauses && p.word_start && phones.back() != "sil" && phones.back() != "sp") phones.emplace_back("sp");
-      phones.push_back(p.phone);
+  // espeak-ng's phones come with the default pause names (corpus/generate_phones.h); the
+  // script takes the model's.
+  const PauseNames espeak;
+  std::vector<std::string> phones{pauses.silence};
+  bool spoken = false;
+  const corpus::EspeakUtterance speech = corpus::synthesize_with_espeak(text, voice);
+  for (const corpus::TimedPhone& p : corpus::phones_from_espeak(lang, speech.phonemes, text)) {
+    if (espeak.is_pause(p.phone)) {
+      if (!pauses.is_pause(phones.back())) phones.push_back(pauses.short_pause);
+      continue;
     }
-  } catch (const Error& e) {
-    if (std::string(e.what()).find("no phonemes") != std::string::npos) throw Error(unpronounceable);
-    throw;
+    if (word_pauses && p.word_start && !pauses.is_pause(phones.back())) phones.push_back(pauses.short_pause);
+    phones.push_back(p.phone);
+    spoken = true;
   }
-  const bool any = std::any_of(phones.begin(), phones.end(), [](const std::string& p) { return p != "sil" && p != "sp"; });
-  if (!any) throw Error(unpronounceable);
-  phones.emplace_back("sil");
+  if (!spoken) throw Error("the script \"" + text + "\" has nothing espeak-ng can pronounce");
+  if (phones.back() == pauses.short_pause) phones.pop_back();
+  phones.push_back(pauses.silence);
   return phones;
 }
 
 std::vector<std::string> phones_of_transcript(const std::string& text, const words::Pronunciations& dictionary,
-                                              std::vector<std::string>* spelled_by_espeak) {
+                                              std::vector<std::string>* spelled_by_espeak, const PauseNames& pauses) {
   const std::vector<std::string> words = script_words(text);
   if (words.empty()) throw Error("the transcript \"" + text + "\" has no words");
-  std::vector<std::string> phones{"sil"};
+  std::vector<std::string> phones{pauses.silence};
   for (const std::string& w : words) {
-    if (phones.size() > 1) phones.emplace_back("sp");
+    if (phones.size() > 1) phones.push_back(pauses.short_pause);
     if (const auto it = dictionary.entries.find(w); it != dictionary.entries.end()) {
       phones.insert(phones.end(), it->second.begin(), it->second.end());
       continue;
     }
-    for (const std::string& p : phones_of_text(w, "en"))
-      if (p != "sil" && p != "sp") phones.push_back(p);
+    for (const std::string& p : phones_of_text(w, "en", false, pauses))
+      if (!pauses.is_pause(p)) phones.push_back(p);
     if (spelled_by_espeak) spelled_by_espeak->push_back(w);
   }
-  phones.emplace_back("sil");
+  phones.push_back(pauses.silence);
   return phones;
 }
 
@@ -266,7 +270,7 @@ SpeakerPass speaker_pass(const hmm::PhoneModel& model, const Eigen::MatrixXf& fe
 ScriptAlignment align_after(const hmm::PhoneModel& model, const SpeakerPass& speaker, const Eigen::MatrixXf& features,
                             std::vector<std::string> script, const ScriptCheckOptions& options) {
   // Pauses at punctuation are optional, and only where the recogniser has a pause model.
-  if (model.hmms.short_pause_model() < 0) std::erase(script, model.hmms.short_pause_name);
+  if (model.hmms.short_pause_model() < 0) std::erase(script, model.hmms.pauses.short_pause);
   ScriptAlignment out;
   out.mllr = speaker.mllr;
   const hmm::HmmSet& set = speaker.set(model);

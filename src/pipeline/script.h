@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/phones.h"
 #include "hmm/adaptation.h"
 #include "hmm/decode.h"
 #include "hmm/hmm_set.h"
@@ -21,20 +22,23 @@
 namespace speechface::pipeline {
 
 // The phones espeak-ng reads in `text` (UTF-8; numbers and punctuation as espeak reads
-// them; a pause at punctuation becomes "sp"), with "sil" at both ends. `language` en | ja.
-// `word_pauses` puts an "sp" between any two words as well (a tee model: the alignment
-// may give it no frame). Throws Error for an empty or unpronounceable text.
+// them; a pause at punctuation becomes the short pause), with the silence at both ends, by
+// `pauses`' names (the model's: a model trained on silB / pau aligns to its own). `language`
+// en | ja. `word_pauses` puts a short pause between any two words as well (a tee model: the
+// alignment may give it no frame). Throws Error for an empty or unpronounceable text.
 std::vector<std::string> phones_of_text(const std::string& text, const std::string& language,
-                                        bool word_pauses = false);
+                                        bool word_pauses = false, const PauseNames& pauses = {});
 
 // The phones of an English transcript (what a reader said, words separated by spaces, as
 // LibriSpeech's), for training HMMs on speech without phone labels: each word's first
 // pronunciation in `dictionary` (PocketSphinx's cmudict: ARPAbet without stress), espeak-ng's
-// (phones_of_text) for a word it lacks; "sil" at both ends and "sp" between words (a tee
-// model: training may give it no frame). Words spelled by espeak-ng are added to
-// `spelled_by_espeak` when given. Throws Error for a transcript without words.
+// (phones_of_text) for a word it lacks; the silence at both ends and the short pause between
+// words (a tee model: training may give it no frame), by `pauses`' names. Words spelled by
+// espeak-ng are added to `spelled_by_espeak` when given. Throws Error for a transcript
+// without words.
 std::vector<std::string> phones_of_transcript(const std::string& text, const words::Pronunciations& dictionary,
-                                              std::vector<std::string>* spelled_by_espeak = nullptr);
+                                              std::vector<std::string>* spelled_by_espeak = nullptr,
+                                              const PauseNames& pauses = {});
 
 // A script can say only so much in `audio_seconds`: at most kScriptBytesPerSecond bytes a
 // second (fast English is 15-20 characters a second, Japanese kana 3 bytes each, 8-10 a
