@@ -1,27 +1,21 @@
 // `speechface hmm train | align | recognize`: phone HMMs on real speech (hmm/).
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <iterator>
 #include <optional>
 
-#include <nlohmann/json.hpp>
-
 #include "app/commands.h"
-#include "audio/audio.h"
-#include "audio/features.h"
+#include "app/face_pipeline.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "words/word_recognizer.h"
 #include "core/progress.h"
 #include "hmm/labels.h"
 #include "hmm/phone_model.h"
-#include "hmm/training_data.h"
-#include "app/face_pipeline.h"
 #include "pipeline/corpus_speech.h"
+#include "pipeline/hmm_jobs.h"
 #include "pipeline/script.h"
 #include "pipeline/speaker.h"
+#include "words/word_recognizer.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;
@@ -80,35 +74,20 @@ struct AdaptOptions {
   int threads = 0;
 };
 
-// The labels of a path, phone starts moved by the model's learnt offsets unless --frame-times.
-std::vector<hmm::Label> path_labels(const hmm::PhoneModel& model, const hmm::DecodedPath& path,
-                                    const std::string& level, bool frame_times) {
-  return hmm::path_labels(model.hmms, path, level == "state", frame_times ? hmm::BoundaryOffsets{} : model.boundaries);
-}
-
 void train(const TrainOptions& o) {
-  std::vector<hmm::TrainingUtterance> data;
-  std::vector<std::string> silence_phones;
-  for (const fs::path& dir : o.data) {
-    const hmm::UtteranceFiles folder = pipeline::find_speech(dir, o.list);
-    if (!silence_phones.empty() && folder.silence_phones != silence_phones)
-      throw Error(dir.string() + ": its silence phones differ from those of " + o.data.front().string() +
-                  " (corpus.toml silence_phones); one model needs one silence set");
-    silence_phones = folder.silence_phones;
-    std::fprintf(stderr, "reading %zu utterances from %s\n", folder.names.size(), dir.c_str());
-    std::vector<hmm::TrainingUtterance> part = hmm::load_utterances(folder, o.threads);
-    data.insert(data.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
-  }
+  const pipeline::TrainingSpeech speech =
+      pipeline::read_training_speech(o.data, o.list, o.threads, [](const fs::path& dir, size_t utterances) {
+        std::fprintf(stderr, "reading %zu utterances from %s\n", utterances, dir.c_str());
+      });
   hmm::RecipeOptions recipe;
   recipe.training.mixtures = o.mixtures;
   recipe.training.min_frames_per_component = o.min_frames;
   recipe.training.segment_tolerance = o.segment_tolerance;
   recipe.training.iterations = o.iterations;
   recipe.training.threads = o.threads;
-  recipe.training.pauses = PauseNames::from_silence_phones(silence_phones);
   // One progress step per Baum-Welch iteration (the note carries the likelihood); the
   // recipe says how many it will make.
-  Progress progress("hmm train", static_cast<size_t>(hmm::recipe_steps(data, recipe)), "iterations");
+  Progress progress("hmm train", static_cast<size_t>(hmm::recipe_steps(speech.utterances, recipe)), "iterations");
   recipe.training.progress = [&](const hmm::IterationReport& r) {
     char note[160];
     std::snprintf(note, sizeof note, "%s, %d mix, iteration %d/%d: log-likelihood/frame %.3f (%.1f s)", r.stage.c_str(),
@@ -116,19 +95,9 @@ void train(const TrainOptions& o) {
     progress.advance(1, note);
   };
   recipe.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-  // The script check's limits for this model (animate --text, hmm align --text), from
-  // speech the model has not been trained on.
-  std::optional<pipeline::ScriptCheckCalibration> check;
-  recipe.on_heldout = [&](const hmm::PhoneModel& tuned, const std::vector<hmm::TrainingUtterance>& heldout) {
-    check = pipeline::calibrate_script_check(tuned, heldout, o.threads);
-  };
-  hmm::PhoneModel model = hmm::train_phone_model(data, recipe);
+  const pipeline::TrainedHmms trained = pipeline::train_hmms(speech, o.data, recipe, o.threads);
   progress.finish();
-  nlohmann::json sources = nlohmann::json::array();
-  for (const fs::path& dir : o.data) sources.push_back(fs::absolute(dir).lexically_normal().string());
-  model.info["data"] = sources.size() == 1 ? sources[0] : sources;
-  if (check) {
-    model.info["script_check"] = check->to_json();
+  if (const auto& check = trained.script_check) {
     for (const std::string& why : check->skipped)
       std::fprintf(stderr, "hmm train: warning: the script check's calibration left out %s\n", why.c_str());
     std::fprintf(stderr,
@@ -137,21 +106,16 @@ void train(const TrainOptions& o) {
                  check->utterances, check->own_mean_max, check->adapted, check->own_window_max, check->max_mean_gap,
                  check->max_window_gap, check->wrong_mean_min, check->wrong_window_min);
   }
-  hmm::save_phone_model(o.out, model);
+  hmm::save_phone_model(o.out, trained.model);
   std::printf("%s: %d phone models, %d mixtures, LM scale %.1f, insertion penalty %.1f\n", o.out.c_str(),
-              model.hmms.model_count(), o.mixtures, model.decode.lm_scale, model.decode.insertion_penalty);
+              trained.model.hmms.model_count(), o.mixtures, trained.model.decode.lm_scale,
+              trained.model.decode.insertion_penalty);
 }
 
 // One speaker's recordings -> an adapted model folder (the face model beside it is kept).
 void adapt(const AdaptOptions& o) {
-  if (o.data.empty() == o.wavs.empty()) throw Error("hmm adapt: give --data DIR (with labels) or WAV files, not both");
+  const std::vector<hmm::TrainingUtterance> speech = pipeline::speaker_speech(o.data, o.list, o.wavs, o.threads);
   const hmm::PhoneModel model = hmm::load_phone_model(o.model);
-  std::vector<hmm::TrainingUtterance> speech;
-  if (!o.data.empty()) {
-    speech = hmm::load_utterances(pipeline::find_speech(o.data, o.list), o.threads);
-  } else {
-    for (const fs::path& wav : o.wavs) speech.push_back({wav.stem().string(), audio::read_features(wav).features, {}, {}});
-  }
   hmm::AdaptationOptions options;
   options.ridge_frames = o.ridge;
   hmm::AdaptationReport report;
@@ -165,37 +129,27 @@ void adapt(const AdaptOptions& o) {
               report.log_likelihood_before, report.log_likelihood_after);
 }
 
-// `hmm align --text`: one recording against its script (espeak-ng's phones of the text),
-// with the same mismatch check as `animate --text`.
+// `hmm align --text`: one recording against its script, with the same mismatch check as
+// `animate --text`.
 void align_script(const AlignOptions& o, const hmm::PhoneModel& own) {
   if (!o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
   if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = o.wavs.front();
   const std::string script = script_text(o.text, o.text_file);
-  const std::vector<std::string> phones = script_phones(script, o.text_file, o.language, o.word_pauses, wav);
-  const std::vector<float> samples = audio::read_speech(wav);
-  const audio::RecordingFeatures speech{audio::compute_features(samples), static_cast<double>(samples.size()) / audio::kSampleRate};
   const std::optional<hmm::PhoneModel> many_voices = hmm::load_many_voices(o.model, own);
-  const hmm::PhoneModel& model = hmm::hearing_model(own, many_voices, speech.features);
-  pipeline::ScriptAlignment aligned;
-  try {
-    pipeline::ScriptCheckOptions check;
-    check.refuse = !o.trust_script;
-    // As animate --text: English scripts are checked word by word too.
-    aligned = o.language == "en"
-                  ? pipeline::align_script_with_words(model, speech.features, phones, pipeline::script_words(script),
-                                                      words::WordRecognizer().recognize(samples), check)
-                  : pipeline::align_script(model, speech.features, phones, check);
-  } catch (const Error& e) {
-    throw Error(wav.string() + ": " + e.what());
-  }
-  if (!aligned.check.matches)
+  pipeline::ScriptCheckOptions check;
+  check.refuse = !o.trust_script;
+  // As animate --text: English scripts are checked word by word too.
+  const pipeline::RecordingAlignment r = pipeline::align_recording(
+      own, many_voices, wav, script_phones(script, o.text_file, o.language, o.word_pauses, wav),
+      o.language == "en" ? pipeline::script_words(script) : std::vector<std::string>{}, check);
+  if (!r.aligned.check.matches)
     std::fprintf(stderr, "hmm align: warning: %s: the script does not match the audio from %.2f s on; aligned to it "
-                 "anyway (--trust-script)\n", wav.c_str(), aligned.check.parting_time_s());
+                 "anyway (--trust-script)\n", wav.c_str(), r.aligned.check.parting_time_s());
   const fs::path lab = o.out / (wav.stem().string() + ".lab");
-  hmm::write_htk_lab(lab, path_labels(model, aligned.path, o.level, o.frame_times));
+  hmm::write_htk_lab(lab, pipeline::path_labels(*r.hmms, r.aligned.path, o.level == "state", o.frame_times));
   std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", lab.c_str(),
-              aligned.check.mean_gap, aligned.check.worst_gap, pipeline::mllr_note(aligned.mllr).c_str());
+              r.aligned.check.mean_gap, r.aligned.check.worst_gap, pipeline::mllr_note(r.aligned.mllr).c_str());
 }
 
 void align(const AlignOptions& o) {
@@ -203,84 +157,44 @@ void align(const AlignOptions& o) {
   if (o.text_given || !o.text_file.empty()) return align_script(o, model);
   if (o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV");
   if (!o.wavs.empty()) throw Error("hmm align: WAV files are aligned with --text or --text-file; a corpus with --data");
-  const hmm::UtteranceFiles folder = pipeline::find_speech(o.data, o.list);
-  const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(folder, o.threads);
-  Progress progress("hmm align", data.size(), "utterances");
-  for (const hmm::TrainingUtterance& u : data) {
-    hmm::DecodedPath path;
-    try {
-      path = hmm::force_align_path(model.hmms, u.features, u.phones);
-    } catch (const Error& e) {
-      throw Error(u.name + ": " + e.what());
-    }
-    hmm::write_htk_lab(o.out / (u.name + ".lab"), path_labels(model, path, o.level, o.frame_times));
-    progress.advance();
-  }
-}
-
-// A model's phone-start offsets learnt from a timed corpus, without retraining its HMMs:
-// boundaries.json written into the model folder, the other files untouched.
-void boundaries(const BoundariesOptions& o) {
-  hmm::PhoneModel model = hmm::load_phone_model(o.model);
-  const std::vector<hmm::TrainingUtterance> data = hmm::load_utterances(pipeline::find_speech(o.data, o.list), o.threads);
-  const std::vector<hmm::BoundaryError> starts = hmm::boundary_errors(model.hmms, data, o.threads);
-  if (starts.empty())
-    throw Error(o.data.string() + ": no phone starts with times in its " + o.list +
-                " list (boundary offsets are learnt from timed labels: .lab with times, or .TextGrid)");
-  const hmm::BoundaryOffsets offsets = hmm::fit_boundary_offsets(starts);
-  const fs::path out = o.model / hmm::kBoundaryOffsetsFile;
-  write_file_atomic(out, offsets.to_json().dump(1) + "\n");
-  std::printf("%s (from %s): %s\n", out.c_str(), o.data.c_str(), hmm::report_fit(starts, offsets).summary().c_str());
-}
-
-// `hmm recognize --recognizer words`: PocketSphinx's words, a word-level .lab per recording
-// (no HMMs of ours involved: what the words path of animate starts from).
-// Each line "start end word posterior" (HTK's optional score field holds the posterior).
-void recognize_words(const RecognizeOptions& o) {
-  const words::WordRecognizer recognizer;
-  for (const fs::path& wav : o.wavs) {
-    std::string text;
-    char line[512];
-    for (const words::RecognizedWord& w : recognizer.recognize(audio::read_speech(wav))) {
-      std::snprintf(line, sizeof line, "%lld %lld %s %.4f\n", std::llround(w.start_s * 1e7), std::llround(w.end_s * 1e7),
-                    w.word.c_str(), w.posterior);
-      text += line;
-    }
-    const fs::path lab = o.out / (wav.stem().string() + ".lab");
-    write_file_atomic(lab, text);
-    std::printf("%s\n", lab.c_str());
-  }
+  std::optional<Progress> progress;
+  pipeline::align_folder(model, o.data, o.list, o.out, o.level == "state", o.frame_times, o.threads, [&](size_t, size_t of) {
+    if (!progress) progress.emplace("hmm align", of, "utterances");
+    progress->advance();
+  });
 }
 
 void recognize(const RecognizeOptions& o) {
-  if (o.recognizer == "words") return recognize_words(o);
-  hmm::PhoneModel model = hmm::load_phone_model(o.model);
-  std::optional<hmm::PhoneModel> many_voices = hmm::load_many_voices(o.model, model);
-  for (hmm::PhoneModel* m : {&model, many_voices ? &*many_voices : nullptr}) {
-    if (m && o.lm_scale) m->decode.lm_scale = *o.lm_scale;
-    if (m && o.insertion_penalty) m->decode.insertion_penalty = *o.insertion_penalty;
+  std::optional<words::WordRecognizer> words;
+  std::optional<hmm::PhoneModel> model, many_voices;
+  if (o.recognizer == "words") {
+    words.emplace();
+  } else {
+    model = hmm::load_phone_model(o.model);
+    many_voices = hmm::load_many_voices(o.model, *model);
+    for (hmm::PhoneModel* m : {&*model, many_voices ? &*many_voices : nullptr}) {
+      if (m && o.lm_scale) m->decode.lm_scale = *o.lm_scale;
+      if (m && o.insertion_penalty) m->decode.insertion_penalty = *o.insertion_penalty;
+    }
+  }
+  std::optional<pipeline::SpeakerOptions> speaker;
+  if (o.adapt != "off") {
+    speaker.emplace();
+    speaker->adaptation = pipeline::parse_adaptation(o.adapt);
+    speaker->mllr.ridge_frames = o.adapt_ridge;
   }
   for (const fs::path& wav : o.wavs) {
-    hmm::DecodedPath path;
-    const bool adapting = o.adapt != "off";
-    const std::vector<float> samples = adapting ? audio::read_speech(wav) : std::vector<float>{};
-    const Eigen::MatrixXf features = adapting ? audio::compute_features(samples) : audio::read_features(wav).features;
-    const hmm::PhoneModel& hearing = hmm::hearing_model(model, many_voices, features);
-    if (many_voices)
-      std::fprintf(stderr, "hmm recognize: %s: heard by the %s HMMs\n", wav.c_str(),
-                   &hearing == &model ? "model's own" : hmm::kManyVoicesFolder);
-    if (adapting) {
-      pipeline::SpeakerOptions speaker;
-      speaker.adaptation = pipeline::parse_adaptation(o.adapt);
-      speaker.mllr.ridge_frames = o.adapt_ridge;
-      const pipeline::SpeakerRecognition r = pipeline::recognize_speaker(hearing, samples, speaker);
-      std::fprintf(stderr, "hmm recognize: %s: %s\n", wav.c_str(), r.note.c_str());
-      path = r.path;
-    } else {
-      path = hmm::recognize_path(hearing.hmms, hearing.bigram, features, hearing.decode);
-    }
     const fs::path lab = o.out / (wav.stem().string() + ".lab");
-    hmm::write_htk_lab(lab, path_labels(hearing, path, o.level, o.frame_times));
+    if (words) {
+      write_file_atomic(lab, pipeline::word_label_text(*words, wav));
+    } else {
+      const pipeline::Recognition r = pipeline::recognize_recording(*model, many_voices, wav, speaker);
+      if (many_voices)
+        std::fprintf(stderr, "hmm recognize: %s: heard by the %s HMMs\n", wav.c_str(),
+                     r.hmms == &*model ? "model's own" : hmm::kManyVoicesFolder);
+      if (!r.adaptation.empty()) std::fprintf(stderr, "hmm recognize: %s: %s\n", wav.c_str(), r.adaptation.c_str());
+      hmm::write_htk_lab(lab, pipeline::path_labels(*r.hmms, r.path, o.level == "state", o.frame_times));
+    }
     std::printf("%s\n", lab.c_str());
   }
 }
@@ -355,7 +269,10 @@ void add_hmm_commands(CLI::App& hmm) {
   bound_cmd->add_option("--data", b->data, "Corpus folder whose labels carry times")->required();
   bound_cmd->add_option("--list", b->list, "Corpus list to learn from: train or test")->capture_default_str();
   bound_cmd->add_option("--threads", b->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
-  bound_cmd->callback([b] { boundaries(*b); });
+  bound_cmd->callback([b] {
+    const pipeline::LearntBoundaries learnt = pipeline::learn_boundaries(b->model, b->data, b->list, b->threads);
+    std::printf("%s (from %s): %s\n", learnt.file.c_str(), b->data.c_str(), learnt.summary.c_str());
+  });
 
   auto r = std::make_shared<RecognizeOptions>();
   CLI::App* rec_cmd = hmm.add_subcommand("recognize", "Free phone recognition (content unknown) to .lab files");

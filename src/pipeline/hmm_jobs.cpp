@@ -1,0 +1,142 @@
+#include "pipeline/hmm_jobs.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iterator>
+
+#include "audio/audio.h"
+#include "audio/features.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "hmm/training_data.h"
+#include "pipeline/corpus_speech.h"
+#include "words/word_recognizer.h"
+
+namespace speechface::pipeline {
+namespace fs = std::filesystem;
+
+TrainingSpeech read_training_speech(const std::vector<fs::path>& folders, const std::string& list, int threads,
+                                    const std::function<void(const fs::path&, size_t)>& on_folder) {
+  TrainingSpeech speech;
+  std::optional<std::vector<std::string>> silence_phones;
+  for (const fs::path& dir : folders) {
+    const hmm::UtteranceFiles folder = find_speech(dir, list);
+    if (silence_phones && folder.silence_phones != *silence_phones)
+      throw Error(dir.string() + ": its silence phones differ from those of " + folders.front().string() +
+                  " (corpus.toml silence_phones); one model needs one silence set");
+    silence_phones = folder.silence_phones;
+    if (on_folder) on_folder(dir, folder.size());
+    std::vector<hmm::TrainingUtterance> part = hmm::load_utterances(folder, threads);
+    speech.utterances.insert(speech.utterances.end(), std::make_move_iterator(part.begin()),
+                             std::make_move_iterator(part.end()));
+  }
+  if (silence_phones) speech.pauses = PauseNames::from_silence_phones(*silence_phones);
+  return speech;
+}
+
+TrainedHmms train_hmms(const TrainingSpeech& speech, const std::vector<fs::path>& folders, hmm::RecipeOptions recipe,
+                       int threads) {
+  recipe.training.pauses = speech.pauses;
+  TrainedHmms trained;
+  // The script check's limits for this model (animate --text, hmm align --text), from
+  // speech the model has not been trained on.
+  recipe.on_heldout = [&](const hmm::PhoneModel& tuned, const std::vector<hmm::TrainingUtterance>& heldout) {
+    trained.script_check = calibrate_script_check(tuned, heldout, threads);
+  };
+  trained.model = hmm::train_phone_model(speech.utterances, recipe);
+  nlohmann::json sources = nlohmann::json::array();
+  for (const fs::path& dir : folders) sources.push_back(fs::absolute(dir).lexically_normal().string());
+  trained.model.info["data"] = sources.size() == 1 ? sources[0] : sources;
+  if (trained.script_check) trained.model.info["script_check"] = trained.script_check->to_json();
+  return trained;
+}
+
+std::vector<hmm::TrainingUtterance> speaker_speech(const fs::path& data, const std::string& list,
+                                                   const std::vector<fs::path>& wavs, int threads) {
+  if (data.empty() == wavs.empty()) throw Error("hmm adapt: give --data DIR (with labels) or WAV files, not both");
+  if (!data.empty()) return hmm::load_utterances(find_speech(data, list), threads);
+  std::vector<hmm::TrainingUtterance> speech;
+  for (const fs::path& wav : wavs) speech.push_back({wav.stem().string(), audio::read_features(wav).features, {}, {}});
+  return speech;
+}
+
+std::vector<hmm::Label> path_labels(const hmm::PhoneModel& model, const hmm::DecodedPath& path, bool states,
+                                    bool frame_times) {
+  return hmm::path_labels(model.hmms, path, states, frame_times ? hmm::BoundaryOffsets{} : model.boundaries);
+}
+
+void align_folder(const hmm::PhoneModel& model, const fs::path& data, const std::string& list, const fs::path& out,
+                  bool states, bool frame_times, int threads, const std::function<void(size_t, size_t)>& on_utterance) {
+  const std::vector<hmm::TrainingUtterance> speech = hmm::load_utterances(find_speech(data, list), threads);
+  for (size_t i = 0; i < speech.size(); ++i) {
+    const hmm::TrainingUtterance& u = speech[i];
+    hmm::DecodedPath path;
+    try {
+      path = hmm::force_align_path(model.hmms, u.features, u.phones);
+    } catch (const Error& e) {
+      throw Error(u.name + ": " + e.what());
+    }
+    hmm::write_htk_lab(out / (u.name + ".lab"), path_labels(model, path, states, frame_times));
+    if (on_utterance) on_utterance(i + 1, speech.size());
+  }
+}
+
+RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,
+                                   const fs::path& wav, const std::vector<std::string>& phones,
+                                   const std::vector<std::string>& words, const ScriptCheckOptions& check) {
+  const std::vector<float> samples = audio::read_speech(wav);
+  const Eigen::MatrixXf features = audio::compute_features(samples);
+  RecordingAlignment r;
+  r.hmms = &hmm::hearing_model(own, many_voices, features);
+  try {
+    r.aligned = words.empty() ? align_script(*r.hmms, features, phones, check)
+                              : align_script_with_words(*r.hmms, features, phones, words,
+                                                        words::WordRecognizer().recognize(samples), check);
+  } catch (const Error& e) {
+    throw Error(wav.string() + ": " + e.what());
+  }
+  return r;
+}
+
+LearntBoundaries learn_boundaries(const fs::path& model_dir, const fs::path& data, const std::string& list, int threads) {
+  const hmm::PhoneModel model = hmm::load_phone_model(model_dir);
+  const std::vector<hmm::TrainingUtterance> speech = hmm::load_utterances(find_speech(data, list), threads);
+  const std::vector<hmm::BoundaryError> starts = hmm::boundary_errors(model.hmms, speech, threads);
+  if (starts.empty())
+    throw Error(data.string() + ": no phone starts with times in its " + list +
+                " list (boundary offsets are learnt from timed labels: .lab with times, or .TextGrid)");
+  const hmm::BoundaryOffsets offsets = hmm::fit_boundary_offsets(starts);
+  LearntBoundaries learnt{model_dir / hmm::kBoundaryOffsetsFile, hmm::report_fit(starts, offsets).summary()};
+  write_file_atomic(learnt.file, offsets.to_json().dump(1) + "\n");
+  return learnt;
+}
+
+std::string word_label_text(const words::WordRecognizer& recognizer, const fs::path& wav) {
+  std::string text;
+  char line[512];
+  for (const words::RecognizedWord& w : recognizer.recognize(audio::read_speech(wav))) {
+    std::snprintf(line, sizeof line, "%lld %lld %s %.4f\n", std::llround(w.start_s * 1e7), std::llround(w.end_s * 1e7),
+                  w.word.c_str(), w.posterior);
+    text += line;
+  }
+  return text;
+}
+
+Recognition recognize_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,
+                                const fs::path& wav, const std::optional<SpeakerOptions>& speaker) {
+  Recognition r;
+  if (!speaker || speaker->adaptation == Adaptation::off) {
+    const Eigen::MatrixXf features = audio::read_features(wav).features;
+    r.hmms = &hmm::hearing_model(own, many_voices, features);
+    r.path = hmm::recognize_path(r.hmms->hmms, r.hmms->bigram, features, r.hmms->decode);
+    return r;
+  }
+  const std::vector<float> samples = audio::read_speech(wav);
+  r.hmms = &hmm::hearing_model(own, many_voices, audio::compute_features(samples));
+  SpeakerRecognition heard = recognize_speaker(*r.hmms, samples, *speaker);
+  r.path = std::move(heard.path);
+  r.adaptation = std::move(heard.note);
+  return r;
+}
+
+}  // namespace speechface::pipeline
