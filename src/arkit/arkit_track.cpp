@@ -148,4 +148,45 @@ scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track) {
   return anim;
 }
 
+ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::path& head_folder) {
+  const ArkitHead head = load_arkit_head(head_folder);
+  if (anim.components != head.rig.components)
+    throw Error("the animation has " + std::to_string(anim.components) + " face components but " +
+                (head_folder / "rig").string() + " was built for " + std::to_string(head.rig.components) +
+                " (`speechface rig build` with the animation's model)");
+  return solve_arkit(head, anim);
+}
+
+ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder) {
+  if (anim.extension() == ".json" &&
+      read_file(anim, "the animation", kMaxAnimationFileBytes).find(std::string("\"") + kFormat + "\"") != std::string::npos)
+    return read_arkit_json(anim);
+  return solve_on_head(scene::read_animation(anim), head_folder);
+}
+
+ArkitTrack write_solved_track(const std::filesystem::path& out, std::string format, const scene::Animation& anim,
+                              const std::filesystem::path& head_folder) {
+  if (format.empty()) format = out.extension() == ".csv" ? "arkit-csv" : "arkit-json";
+  if (format != "arkit-csv" && format != "arkit-json")
+    throw Error(out.string() + ": unknown ARKit format '" + format + "' (expected arkit-csv or arkit-json)");
+  ArkitTrack track = solve_on_head(anim, head_folder);
+  if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+  if (format == "arkit-csv")
+    write_live_link_csv(out, track);
+  else
+    write_arkit_json(out, track);
+  return track;
+}
+
+TrackFit track_fit(const ArkitTrack& track) {
+  TrackFit fit;
+  for (const ArkitFrame& f : track.frames) {
+    fit.marker_mean_mm += f.marker_residual_mm, fit.lip_mean_mm += f.lip_residual_mm;
+    fit.marker_worst_mm = std::max(fit.marker_worst_mm, static_cast<double>(f.marker_residual_mm));
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(track.frames.size()));
+  fit.marker_mean_mm /= n, fit.lip_mean_mm /= n;
+  return fit;
+}
+
 }  // namespace speechface::arkit

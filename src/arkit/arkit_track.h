@@ -27,4 +27,24 @@ ArkitTrack read_arkit_json(const std::filesystem::path& path);
 // frame: what a character rig renders by. The track must have `anim`'s frames.
 scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track);
 
+// `anim` solved (solve_arkit) on the head folder `head_folder` (load_arkit_head), whose rig
+// must have been built for the animation's components: an Error saying to rebuild it else.
+ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::path& head_folder);
+// The track of the file `anim`: one write_arkit_json wrote, as it is; an animation of the
+// face model (scene::read_animation), solved on `head_folder`.
+ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder);
+
+// `anim` solved on `head_folder` and written to `out` (its folder made) as `format`:
+// arkit-csv (Live Link Face) or arkit-json; empty: by out's extension (.csv, else json).
+// Another format is an Error before anything is solved. Returns the track written.
+ArkitTrack write_solved_track(const std::filesystem::path& out, std::string format, const scene::Animation& anim,
+                              const std::filesystem::path& head_folder);
+
+// How closely a track remakes the method's face, over its frames (0 without frames).
+struct TrackFit {
+  double marker_mean_mm = 0, marker_worst_mm = 0;  // the face markers: mean, and the worst frame's
+  double lip_mean_mm = 0;
+};
+TrackFit track_fit(const ArkitTrack& track);
+
 }  // namespace speechface::arkit

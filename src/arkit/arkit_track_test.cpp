@@ -5,7 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/file.h"
 #include "core/shape_names.h"
+#include "head/rig_file.h"
 #include "testing.h"
 
 namespace speechface::arkit {
@@ -64,6 +66,63 @@ TEST(ArkitTrack, JsonReadsBackAndRefusesWeightsOutsideTheBox) {
   const std::string e = testing::error_message([&] { read_arkit_json(dir.path() / "bad.json"); });
   EXPECT_NE(e.find("bad.json"), std::string::npos) << e;
   EXPECT_NE(e.find("frame 1"), std::string::npos) << e;
+}
+
+const std::filesystem::path kHead = std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/head";
+
+// `arkit ANIM --out` and `animate --format arkit-*`: the format by name or extension, checked
+// before the solve; the rig must have the animation's components.
+TEST(ArkitTrack, ASolvedTrackIsWrittenInTheFormatAskedAndFitsTheMethodsFace) {
+  testing::TempDir dir;
+  const int components = head::read_rig(kHead / "rig/rig.json").components;
+  const scene::Animation rest = scene::rest_animation(0.2, 25.0, components);
+  const ArkitTrack csv = write_solved_track(dir.path() / "sub" / "t.csv", "", rest, kHead);
+  EXPECT_EQ(csv.frames.size(), rest.frames.size());
+  EXPECT_EQ(read_file(dir.path() / "sub" / "t.csv", "the track").rfind("Timecode,BlendShapeCount,", 0), 0u);
+  const ArkitTrack json = write_solved_track(dir.path() / "t.data", "arkit-json", rest, kHead);
+  EXPECT_EQ(read_arkit_json(dir.path() / "t.data").frames.size(), rest.frames.size());
+  const TrackFit fit = track_fit(json);
+  EXPECT_LT(fit.marker_mean_mm, 0.5) << "rest is rest";
+  EXPECT_GE(fit.marker_worst_mm, fit.marker_mean_mm);
+
+  EXPECT_NE(testing::error_message([&] { write_solved_track(dir.path() / "t.csv", "fbx", rest, "/no/such/head"); })
+                .find("unknown ARKit format 'fbx'"),
+            std::string::npos)
+      << "the format is checked before the head is read";
+  const std::string message = testing::error_message(
+      [&] { write_solved_track(dir.path() / "u.csv", "", scene::rest_animation(0.2, 25.0, components + 1), kHead); });
+  EXPECT_NE(message.find("face components but"), std::string::npos) << message;
+  EXPECT_NE(message.find("rig build"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "u.csv"));
+}
+
+// `retarget --anim`: a track `speechface arkit` wrote is read as it is, an animation solved.
+TEST(ArkitTrack, ReadOrSolveTakesATrackAsItIsAndSolvesAnAnimation) {
+  testing::TempDir dir;
+  ArkitTrack track;
+  track.fps = 30.0;
+  track.frames.resize(2);
+  track.frames[1].arkit[17] = 0.75f;
+  write_arkit_json(dir.path() / "track.json", track);
+  const ArkitTrack read = read_or_solve_track(dir.path() / "track.json", "/no/such/head");
+  ASSERT_EQ(read.frames.size(), 2u);
+  EXPECT_EQ(read.frames[1].arkit[17], 0.75f);
+  EXPECT_EQ(read.fps, 30.0);
+  const int components = head::read_rig(kHead / "rig/rig.json").components;
+  scene::write_animation_json(dir.path() / "anim.json", scene::rest_animation(0.2, 25.0, components));
+  EXPECT_EQ(read_or_solve_track(dir.path() / "anim.json", kHead).frames.size(), 5u);
+}
+
+TEST(ArkitTrack, TheFitIsTheMeanAndWorstOverFrames) {
+  ArkitTrack track;
+  EXPECT_EQ(track_fit(track).marker_mean_mm, 0.0);
+  track.frames.resize(2);
+  track.frames[0].marker_residual_mm = 1.0f, track.frames[0].lip_residual_mm = 2.0f;
+  track.frames[1].marker_residual_mm = 3.0f, track.frames[1].lip_residual_mm = 4.0f;
+  const TrackFit fit = track_fit(track);
+  EXPECT_DOUBLE_EQ(fit.marker_mean_mm, 2.0);
+  EXPECT_DOUBLE_EQ(fit.marker_worst_mm, 3.0);
+  EXPECT_DOUBLE_EQ(fit.lip_mean_mm, 3.0);
 }
 
 }  // namespace
