@@ -1,5 +1,10 @@
 #include "render/test_scene.h"
 
+#include <string>
+
+#include "core/version.h"
+#include "render/render_job.h"
+#include "scene/scene.h"
 #include "vk/compute.h"
 
 namespace speechface::render {
@@ -32,6 +37,24 @@ Image render_test_scene(const vk::Context& ctx, int width, int height, float tim
     image.pixels[i * 5 + 4] = z[i];
   }
   return image;
+}
+
+void render_test_scene_frames(const std::filesystem::path& out, int width, int height, int frames, bool resume,
+                              const std::function<void(const std::filesystem::path&)>& written) {
+  prepare_output_folder(out, resume);
+  vk::Context ctx;
+  for (int f = 0; f < frames; ++f) {
+    const std::filesystem::path path = out / scene::frame_file_name("frame_{:04d}.exr", f);
+    if (resume && std::filesystem::exists(path)) continue;
+    const Image image = render_test_scene(ctx, width, height, static_cast<float>(f) / 25.0f);
+    write_exr(path, image,
+              {.metadata = {{"speechface:version", kVersion},
+                            {"speechface:frame", std::to_string(f)},
+                            {"speechface:scene", "builtin:test"},
+                            {"vulkan:device", ctx.info().name},
+                            {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}}});
+    if (written) written(path);
+  }
 }
 
 }  // namespace speechface::render

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <memory>
+#include <OpenImageIO/imageio.h>
 
+#include <memory>
+#include <vector>
+
+#include "core/version.h"
 #include "testing.h"
 
 namespace speechface::render {
@@ -26,6 +30,36 @@ TEST(TestScene, SphereIsLitAndDeterministic) {
   EXPECT_EQ(a.at(0, 0, Z), 0.0f);
   // The light comes from the upper left: that side of the sphere is brighter.
   EXPECT_GT(a.at(26, 20, R), a.at(38, 28, R));
+}
+
+// `render --test-scene`: the frames, their metadata (read back by OpenImageIO), and
+// --resume keeping a frame already there.
+TEST(TestScene, FramesAreWrittenWithTheirMetadataAndResumeKeepsThem) {
+  std::string why;
+  SPEECHFACE_REQUIRE(testing::try_create<vk::Context>(&why), "no Vulkan device: " << why);
+  testing::TempDir dir;
+  const std::filesystem::path out = dir.path() / "frames";
+  std::vector<std::filesystem::path> written;
+  render_test_scene_frames(out, 32, 24, 2, false, [&](const std::filesystem::path& p) { written.push_back(p); });
+  ASSERT_EQ(written, (std::vector<std::filesystem::path>{out / "frame_0000.exr", out / "frame_0001.exr"}));
+  auto in = OIIO::ImageInput::open((out / "frame_0001.exr").string());
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  EXPECT_EQ(spec.width, 32);
+  EXPECT_EQ(spec.height, 24);
+  EXPECT_EQ(spec.nchannels, 5);
+  EXPECT_EQ(spec.get_string_attribute("speechface:version"), kVersion);
+  EXPECT_EQ(spec.get_string_attribute("speechface:frame"), "1");
+  EXPECT_EQ(spec.get_string_attribute("speechface:scene"), "builtin:test");
+  EXPECT_FALSE(spec.get_string_attribute("vulkan:device").empty());
+  in->close();
+
+  std::filesystem::remove(out / "frame_0001.exr");
+  const auto kept = std::filesystem::last_write_time(out / "frame_0000.exr");
+  written.clear();
+  render_test_scene_frames(out, 32, 24, 3, true, [&](const std::filesystem::path& p) { written.push_back(p); });
+  EXPECT_EQ(written, (std::vector<std::filesystem::path>{out / "frame_0001.exr", out / "frame_0002.exr"}));
+  EXPECT_EQ(std::filesystem::last_write_time(out / "frame_0000.exr"), kept);
 }
 
 }  // namespace speechface::render
