@@ -70,8 +70,14 @@ speechface_module(retarget DEPS speechface_arkit speechface_character TinyGLTF::
 speechface_module(words DEPS speechface_audio sf::pocketsphinx TEST_LABEL unit)
 speechface_module(pipeline DEPS speechface_corpus speechface_hmm speechface_face speechface_scene speechface_words
                   TEST_LABEL unit)
-# Job templates for render farms (Slurm arrays, Open Job Description) and the frame scan.
-speechface_module(farm DEPS speechface_render speechface_scene sf::openimageio TEST_LABEL unit)
+# A scene from its inputs to its frames: an audio-driven scene's animation (pipeline/), a
+# character's ARKit shapes (arkit/), then the render (render/); what `render` and every farm
+# chunk run.
+speechface_module(production DEPS speechface_pipeline speechface_arkit speechface_character speechface_render
+                  TEST_LABEL gpu)
+# Job templates for render farms (Slurm arrays, Open Job Description), the frame scan, and a
+# scene's farm job planned from its file (through production/).
+speechface_module(farm DEPS speechface_production speechface_render speechface_scene sf::openimageio TEST_LABEL unit)
 if(TARGET test_farm)
   # The Open Job Description template is read back by a real YAML parser.
   find_package(yaml-cpp REQUIRED)
@@ -88,7 +94,7 @@ add_executable(speechface src/app/main.cpp src/app/doctor.cpp src/app/render_com
   src/app/model_command.cpp src/app/head_command.cpp src/app/rig_command.cpp
   src/app/face_command.cpp src/app/animate_command.cpp
   src/app/export_command.cpp src/app/farm_command.cpp src/app/arkit_command.cpp)
-target_link_libraries(speechface PRIVATE speechface_farm speechface_pipeline speechface_arkit speechface_retarget speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
+target_link_libraries(speechface PRIVATE speechface_farm speechface_production speechface_pipeline speechface_arkit speechface_retarget speechface_export speechface_render speechface_corpus speechface_hmm speechface_face speechface_rig
                       sf::opensubdiv Eigen3::Eigen CLI11::CLI11)
 target_include_directories(speechface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 speechface_warnings(speechface)

@@ -25,7 +25,7 @@ add_test(NAME e2e.render_scene
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/render_scene.cmake)
 set_tests_properties(e2e.render_scene PROPERTIES LABELS "e2e;gpu")
 add_test(NAME e2e.bad_option COMMAND speechface render --test-scene --width 0)
-# The method a scene names is checked against the face model's registry (app/, not scene/)
+# The method a scene names is checked against the face model's registry (production/, not scene/)
 # before any work, with the scene's file:line and a suggestion.
 add_test(NAME e2e.scene_bad_method COMMAND sh -c
   "sed -e 's/^model = .*/&\\nmethod = \"psv-mgee\"/' -e 's|\"[.][.]/|\"${PROJECT_SOURCE_DIR}/|g' ${PROJECT_SOURCE_DIR}/scenes/demo.toml > bad_method.toml && $<TARGET_FILE:speechface> render bad_method.toml"

@@ -1,21 +1,15 @@
 // `speechface animate WAV --model MODEL --out ANIM`: option parsing and printing around
 // pipeline::animate (pipeline/animate.h has the job itself).
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "app/commands.h"
-#include "app/face_pipeline.h"
-#include "audio/audio.h"
-#include "core/error.h"
-#include "core/file.h"
-#include "core/toml_place.h"
 #include "face/synthesis.h"
 #include "pipeline/animate.h"
 #include "pipeline/script.h"
-#include "scene/scene_file.h"
+#include "pipeline/speech_input.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;
@@ -41,13 +35,6 @@ struct AnimateArgs {
   double posterior_scale = pipeline::kDefaultPosteriorScale;
 };
 
-// With --trust-script a mismatching script is animated anyway; say where it parts.
-void warn_if_the_script_was_trusted(const fs::path& out, const pipeline::AnimationResult& result) {
-  if (result.source == "script" && !result.script_check.matches)
-    std::fprintf(stderr, "animate: warning: %s: the script does not match the audio from %.2f s on; aligned to it anyway "
-                 "(trusted)\n", out.c_str(), result.script_check.parting_time_s());
-}
-
 void animate(const AnimateArgs& a) {
   const pipeline::SpeechFaceModel model = pipeline::load_model(a.model);
   pipeline::AnimateOptions options;
@@ -61,13 +48,14 @@ void animate(const AnimateArgs& a) {
   options.brows.seed = a.eyes.seed;
   options.script_check.refuse = !a.trust_script;
   if (a.text_given || !a.text_file.empty()) {
-    const std::string script = script_text(a.text, a.text_file);
-    options.script_phones = script_phones(script, a.text_file, a.language, a.word_pauses, a.wav);
+    const std::string script = pipeline::script_text(a.text, a.text_file);
+    options.script_phones = pipeline::script_phones(script, a.text_file, a.language, a.word_pauses, a.wav);
     // English scripts are also checked word by word against PocketSphinx (pipeline/script.h).
     if (a.language == "en") options.script_words = pipeline::script_words(script);
   }
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
-  warn_if_the_script_was_trusted(a.out, result);
+  if (const std::string w = pipeline::trusted_script_mismatch(result); !w.empty())
+    std::fprintf(stderr, "animate: warning: %s: %s\n", a.out.c_str(), w.c_str());
   if (a.format.rfind("arkit-", 0) == 0)
     write_arkit_track(a.out, a.format, result.animation, a.head);
   else
@@ -83,64 +71,6 @@ void animate(const AnimateArgs& a) {
 }
 
 }  // namespace
-
-std::string script_text(const std::string& text, const fs::path& text_file) {
-  if (!text.empty() && !text_file.empty()) throw Error("give --text or --text-file, not both");
-  return text_file.empty() ? text : read_file(text_file, "the script", kMaxScriptFileBytes);
-}
-
-std::vector<std::string> script_phones(const std::string& script, const fs::path& text_file, const std::string& language,
-                                       bool word_pauses, const fs::path& wav) {
-  try {
-    if (script.find_first_not_of(" \t\r\n") == std::string::npos)
-      throw Error("the script is empty: give what is said, or leave it out to recognise the speech");
-    pipeline::check_script_length(script, audio::duration_seconds(wav));
-    return pipeline::phones_of_text(script, language, word_pauses);
-  } catch (const Error& e) {
-    throw Error((text_file.empty() ? std::string("--text") : text_file.string()) + ": " + e.what());
-  }
-}
-
-void animate_speech(const fs::path& wav, const fs::path& model, const fs::path& out, pipeline::AnimateOptions options,
-                    const std::string& script, const std::string& language) {
-  if (!script.empty()) {
-    pipeline::check_script_length(script, audio::duration_seconds(wav));
-    options.script_phones = pipeline::phones_of_text(script, language, pipeline::kDefaultWordPauses);
-    if (language == "en") options.script_words = pipeline::script_words(script);
-  }
-  const pipeline::AnimationResult result = pipeline::animate_file(wav, pipeline::load_model(model), options);
-  warn_if_the_script_was_trusted(out, result);
-  pipeline::write_animation(out, result);
-}
-
-scene::Scene load_render_scene(const fs::path& path) {
-  scene::Scene scene = scene::load_scene(path);
-  const std::string& method = scene.animation.method;
-  const std::vector<std::string> names = face::method_names();
-  if (!method.empty() && std::find(names.begin(), names.end(), method) == names.end())
-    throw Error(scene.animation.method_place, "[animation] method: " + expected_one_of(method, names));
-  return scene;
-}
-
-bool animate_scene_audio(scene::Scene& scene, const fs::path& folder, bool reuse) {
-  if (scene.animation.audio.empty()) return false;
-  scene.animation.file = folder / "animation.json";
-  if (reuse && fs::exists(scene.animation.file)) return false;
-  const scene::AnimationSettings& a = scene.animation;
-  pipeline::AnimateOptions options;
-  options.method = a.method;
-  options.fps = scene.output.fps;
-  options.speaker.adaptation = pipeline::parse_adaptation(a.adapt.empty() ? pipeline::kDefaultAdaptation : a.adapt);
-  options.posterior_scale = a.posterior_scale.value_or(pipeline::kDefaultPosteriorScale);
-  options.recognizer = pipeline::choose_recognizer(a.recognizer, a.language);
-  options.eyes.enabled = a.eyes;
-  options.eyes.seed = a.seed;
-  options.brows.enabled = a.brows;
-  options.brows.seed = a.seed;
-  options.script_check.refuse = !a.trust_script;
-  animate_speech(a.audio, a.model, a.file, options, script_text(a.text, a.text_file), a.language);
-  return true;
-}
 
 void add_animate_command(CLI::App& root) {
   auto a = std::make_shared<AnimateArgs>();

@@ -1,84 +1,28 @@
 // `speechface arkit ANIM --out OUT.csv|.json`: the ARKit weights of an animation, solved on
-// the default head (arkit/); also what `animate --format arkit-*` writes.
+// the default head (arkit/); also what `animate --format arkit-*` writes. `speechface
+// retarget`: a user's character animated by them (retarget/). Option parsing and printing.
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
-#include "arkit/arkit_head.h"
 #include "arkit/arkit_track.h"
-#include "character/character.h"
-#include "scene/animation.h"
-#include "core/error.h"
-#include "core/file.h"
 #include "retarget/retarget.h"
+#include "scene/animation.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;
 
-namespace {
-
-arkit::ArkitTrack solve_checked(const scene::Animation& anim, const fs::path& head_folder, arkit::ArkitHead* loaded = nullptr) {
-  arkit::ArkitHead head = arkit::load_arkit_head(head_folder);
-  if (anim.components != head.rig.components)
-    throw Error("the animation has " + std::to_string(anim.components) + " face components but " +
-                (head_folder / "rig").string() + " was built for " + std::to_string(head.rig.components) +
-                " (`speechface rig build` with the animation's model)");
-  arkit::ArkitTrack track = arkit::solve_arkit(head, anim);
-  if (loaded) *loaded = std::move(head);
-  return track;
-}
-
-// ANIM as an ARKit track: a track written by `speechface arkit` as it is, an animation of
-// the face model solved on the head.
-arkit::ArkitTrack track_of(const fs::path& anim, const fs::path& head_folder) {
-  if (anim.extension() == ".json" && read_file(anim, "the animation", kMaxAnimationFileBytes).find("\"speechface-arkit\"") != std::string::npos)
-    return arkit::read_arkit_json(anim);
-  return solve_checked(scene::read_animation(anim), head_folder);
-}
-
-}  // namespace
-
-bool solve_scene_shapes(scene::Scene& scene, const fs::path& folder, bool reuse) {
-  if (!character::is_character_file(scene.head.rig)) return false;
-  if (scene.animation.file.empty()) return false;  // a still gives its shapes itself (render says so)
-  const fs::path cached = folder / "animation-shapes.json";
-  if (reuse && fs::exists(cached)) {
-    scene.animation.file = cached;
-    return false;
-  }
-  scene::Animation anim = scene::read_animation(scene.animation.file);
-  if (anim.has_shapes) return false;
-  if (scene.head.arkit_head.empty())
-    throw Error(scene.file.string() + ": [head] rig " + scene.head.rig.filename().string() +
-                " is a character: name the head its ARKit shapes are solved on, e.g. arkit_head = \"../assets/head\"");
-  const arkit::ArkitTrack track = solve_checked(anim, scene.head.arkit_head);
-  fs::create_directories(folder);
-  scene::write_animation_json(cached, arkit::with_shapes(std::move(anim), track));
-  scene.animation.file = cached;
-  return true;
-}
-
 void write_arkit_track(const fs::path& out, std::string format, const scene::Animation& anim, const fs::path& head_folder) {
-  if (format.empty()) format = out.extension() == ".csv" ? "arkit-csv" : "arkit-json";
-  if (format != "arkit-csv" && format != "arkit-json")
-    throw Error(out.string() + ": unknown ARKit format '" + format + "' (expected arkit-csv or arkit-json)");
-  const arkit::ArkitTrack track = solve_checked(anim, head_folder);
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
-  if (format == "arkit-csv")
-    arkit::write_live_link_csv(out, track);
-  else
-    arkit::write_arkit_json(out, track);
-  double marker = 0.0, lip = 0.0, worst = 0.0;
-  for (const arkit::ArkitFrame& f : track.frames) {
-    marker += f.marker_residual_mm, lip += f.lip_residual_mm;
-    worst = std::max(worst, static_cast<double>(f.marker_residual_mm));
-  }
-  const double n = std::max<double>(1.0, static_cast<double>(track.frames.size()));
+  const arkit::ArkitTrack track = arkit::write_solved_track(out, std::move(format), anim, head_folder);
+  const arkit::TrackFit fit = arkit::track_fit(track);
   std::printf("%s: %zu frames of ARKit weights at %g fps; fit to the method's face: markers %.2f mm mean (worst frame "
               "%.2f), lips %.2f mm; priors (cross-validated) l2 %g, l1 %g, symmetry %g, temporal %g\n",
-              out.c_str(), track.frames.size(), track.fps, marker / n, worst, lip / n, track.priors.l2, track.priors.l1,
-              track.priors.symmetry, track.priors.temporal);
+              out.c_str(), track.frames.size(), track.fps, fit.marker_mean_mm, fit.marker_worst_mm, fit.lip_mean_mm,
+              track.priors.l2, track.priors.l1, track.priors.symmetry, track.priors.temporal);
 }
 
 void add_arkit_command(CLI::App& root) {
@@ -110,7 +54,7 @@ void add_arkit_command(CLI::App& root) {
   retarget->add_option("--names", r->names, "A JSON name map {\"rig name\": \"ARKit name\"} for other spellings");
   retarget->add_option("--head", r->head, "Head folder the animation is solved on")->capture_default_str();
   retarget->callback([r] {
-    const arkit::ArkitTrack track = track_of(r->anim, r->head);
+    const arkit::ArkitTrack track = arkit::read_or_solve_track(r->anim, r->head);
     const auto names = r->names.empty() ? std::map<std::string, std::string>{} : retarget::read_name_map(r->names);
     const retarget::RetargetReport report = retarget::retarget_file(r->rig, track, names, r->out);
     std::printf("%s: %d frames on %d mesh(es); %zu morph targets driven, %zu not (held at 0)\n", r->out.c_str(),

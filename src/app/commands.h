@@ -6,12 +6,16 @@
 #include <filesystem>
 #include <string>
 
+#include "production/scene_job.h"
 #include "scene/animation.h"
 
 namespace speechface::app {
 
 void add_doctor_command(CLI::App& root);
 void add_render_command(CLI::App& root);
+// "animate: warning: ANIM: ..." on stderr when an audio-driven scene's trusted script did
+// not match its audio (render and farm slurm; src/app/render_command.cpp).
+void print_script_warning(const scene::Scene& scene, const production::PreparedScene& prepared);
 void add_head_command(CLI::App& root);
 void add_markers_command(CLI::App& root);
 void add_corpus_command(CLI::App& root);
@@ -26,7 +30,7 @@ void add_face_command(CLI::App& root);
 // `animate WAV --model MODEL --out ANIM` (src/app/animate_command.cpp).
 void add_animate_command(CLI::App& root);
 // `arkit ANIM --out TRACK` (src/app/arkit_command.cpp), and the writer `animate --format
-// arkit-csv|arkit-json` shares: solves `anim` on HEAD's ARKit shapes, writes OUT atomically.
+// arkit-csv|arkit-json` shares: arkit::write_solved_track, then its fit printed.
 void add_arkit_command(CLI::App& root);
 void write_arkit_track(const std::filesystem::path& out, std::string format, const scene::Animation& anim,
                        const std::filesystem::path& head_folder);

@@ -1,17 +1,13 @@
 // `speechface render SCENE [--frames A-B] [--out DIR] [--resume]`, and the built-in
-// test scene (`--test-scene`) that needs no assets.
-#include <csignal>
+// test scene (`--test-scene`) that needs no assets: option parsing and printing around
+// production/scene_job.h and render/test_scene.h.
 #include <cstdio>
 #include <filesystem>
 
 #include "app/commands.h"
-#include "app/face_pipeline.h"
 #include "core/error.h"
 #include "core/interrupt.h"
-#include "core/version.h"
-#include "render/render_job.h"
 #include "render/test_scene.h"
-#include "scene/scene_file.h"
 
 namespace speechface::app {
 
@@ -26,25 +22,12 @@ struct RenderOptions {
   int height = 360;
   int test_frames = 1;
 };
-
-void render_test_scene(const RenderOptions& o) {
-  const std::filesystem::path out = o.out.empty() ? "out/render" : o.out;
-  render::prepare_output_folder(out, o.resume);
-  vk::Context ctx;
-  for (int f = 0; f < o.test_frames; ++f) {
-    if (o.resume && std::filesystem::exists(out / scene::frame_file_name("frame_{:04d}.exr", f))) continue;
-    render::Image image = render::render_test_scene(ctx, o.width, o.height, static_cast<float>(f) / 25.0f);
-    const std::filesystem::path path = out / scene::frame_file_name("frame_{:04d}.exr", f);
-    render::write_exr(path, image,
-                      {.metadata = {{"speechface:version", kVersion},
-                                    {"speechface:frame", std::to_string(f)},
-                                    {"speechface:scene", "builtin:test"},
-                                    {"vulkan:device", ctx.info().name},
-                                    {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}}});
-    std::printf("%s\n", path.c_str());
-  }
-}
 }  // namespace
+
+void print_script_warning(const scene::Scene& scene, const production::PreparedScene& prepared) {
+  if (!prepared.warning.empty())
+    std::fprintf(stderr, "animate: warning: %s: %s\n", scene.animation.file.c_str(), prepared.warning.c_str());
+}
 
 void add_render_command(CLI::App& root) {
   auto o = std::make_shared<RenderOptions>();
@@ -59,9 +42,12 @@ void add_render_command(CLI::App& root) {
   cmd->add_option("--height", o->height, "Test scene: height")->check(CLI::Range(1, 16384));
   cmd->add_option("--test-frames", o->test_frames, "Test scene: frame count")->check(CLI::Range(1, 100000));
   cmd->callback([o] {
-    if (o->test_scene) return render_test_scene(*o);
+    if (o->test_scene)
+      return render::render_test_scene_frames(o->out.empty() ? "out/render" : o->out, o->width, o->height,
+                                              o->test_frames, o->resume,
+                                              [](const std::filesystem::path& p) { std::printf("%s\n", p.c_str()); });
     if (o->scene.empty()) throw Error("render: give a scene file (or --test-scene)");
-    scene::Scene scene = load_render_scene(o->scene);
+    const scene::Scene scene = production::load_render_scene(o->scene);
     render::RenderJobOptions job;
     if (!o->frames.empty()) {
       const scene::FrameRange r = scene::parse_frame_range(o->frames);
@@ -70,11 +56,11 @@ void add_render_command(CLI::App& root) {
     }
     if (!o->out.empty()) job.out = o->out;
     job.resume = o->resume;
-    // Audio-driven: the animation is cached beside the frames; --resume reuses it.
-    animate_scene_audio(scene, job.out.value_or(scene.output.folder), o->resume);
-    solve_scene_shapes(scene, job.out.value_or(scene.output.folder), o->resume);
-    install_interrupt_handler();
-    const render::RenderJobResult r = render::run_render_job(scene, job);
+    const render::RenderJobResult r =
+        production::render_scene(scene, job, [](const scene::Scene& s, const production::PreparedScene& p) {
+          print_script_warning(s, p);
+          install_interrupt_handler();
+        }).result;
     std::printf("rendered %d frames (%d skipped) in %.2f s (set-up %.2f s)\n", r.rendered, r.skipped, r.seconds,
                 r.setup_seconds);
   });

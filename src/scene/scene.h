@@ -133,7 +133,7 @@ struct AnimationSettings {
   // (`speechface animate`) and caches it as `file` in the output folder.
   std::filesystem::path audio, model;
   std::string method;          // a face::Method name; empty: the model's cross-validated choice
-  FileLoc method_place;        // where the scene names it (app checks the name: scene/ has no face model)
+  FileLoc method_place;        // where the scene names it (production/ checks the name: scene/ has no face model)
   // The script, when known: the audio is force-aligned to its phones (pipeline/script.h).
   std::string text;
   std::filesystem::path text_file;

@@ -1,0 +1,35 @@
+// What a user gives the animate job besides the model: a recording, and its script as text
+// or a text file. The script is read and turned into phones here, with errors that name
+// where the script came from (--text or the file), so `animate --text`, `hmm align --text`
+// and audio-driven scenes refuse a bad script in the same words.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pipeline/animate.h"
+
+namespace speechface::pipeline {
+
+// --text / --text-file (or a scene's text / text_file): the script's text, "" when none.
+// Both given is an Error; the file is read whole (at most kMaxScriptFileBytes).
+std::string script_text(const std::string& text, const std::filesystem::path& text_file);
+
+// The phones (phones_of_text) of `script` (script_text's) for the recording `wav`; an empty
+// or unpronounceable text, or one longer than the recording can say (check_script_length),
+// is an Error naming `text_file` (empty: the script came from --text).
+std::vector<std::string> script_phones(const std::string& script, const std::filesystem::path& text_file,
+                                       const std::string& language, bool word_pauses, const std::filesystem::path& wav);
+
+// With --trust-script a mismatching script is animated anyway: where it parts from the
+// audio, for the caller's warning; "" when it matched or there was no script.
+std::string trusted_script_mismatch(const AnimationResult& result);
+
+// Speech in `wav` -> the ANIM file `out` (what audio-driven scenes run before they render).
+// `script`: the text when known (forced alignment, word pauses on), in `language`; its
+// English words are checked against PocketSphinx too. Returns the result written.
+AnimationResult animate_speech(const std::filesystem::path& wav, const std::filesystem::path& model,
+                               const std::filesystem::path& out, AnimateOptions options,
+                               const std::string& script = "", const std::string& language = "en");
+
+}  // namespace speechface::pipeline
