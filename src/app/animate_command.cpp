@@ -49,7 +49,8 @@ void animate(const AnimateArgs& a) {
   options.script_check.refuse = !a.trust_script;
   if (a.text_given || !a.text_file.empty()) {
     const std::string script = pipeline::script_text(a.text, a.text_file);
-    options.script_phones = pipeline::script_phones(script, a.text_file, a.language, a.word_pauses, a.wav);
+    options.script_phones =
+        pipeline::script_phones(script, a.text_file, a.language, a.word_pauses, a.wav, model.phones.hmms.pauses);
     // English scripts are also checked word by word against PocketSphinx (pipeline/script.h).
     if (a.language == "en") options.script_words = pipeline::script_words(script);
   }

@@ -5,7 +5,6 @@
 #include <optional>
 
 #include "app/commands.h"
-#include "app/face_pipeline.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -15,6 +14,7 @@
 #include "pipeline/hmm_jobs.h"
 #include "pipeline/script.h"
 #include "pipeline/speaker.h"
+#include "pipeline/speech_input.h"
 #include "words/word_recognizer.h"
 
 namespace speechface::app {
@@ -135,13 +135,13 @@ void align_script(const AlignOptions& o, const hmm::PhoneModel& own) {
   if (!o.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
   if (o.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = o.wavs.front();
-  const std::string script = script_text(o.text, o.text_file);
+  const std::string script = pipeline::script_text(o.text, o.text_file);
   const std::optional<hmm::PhoneModel> many_voices = hmm::load_many_voices(o.model, own);
   pipeline::ScriptCheckOptions check;
   check.refuse = !o.trust_script;
   // As animate --text: English scripts are checked word by word too.
   const pipeline::RecordingAlignment r = pipeline::align_recording(
-      own, many_voices, wav, script_phones(script, o.text_file, o.language, o.word_pauses, wav),
+      own, many_voices, wav, pipeline::script_phones(script, o.text_file, o.language, o.word_pauses, wav, own.hmms.pauses),
       o.language == "en" ? pipeline::script_words(script) : std::vector<std::string>{}, check);
   if (!r.aligned.check.matches)
     std::fprintf(stderr, "hmm align: warning: %s: the script does not match the audio from %.2f s on; aligned to it "

@@ -16,12 +16,12 @@ std::string script_text(const std::string& text, const fs::path& text_file) {
 }
 
 std::vector<std::string> script_phones(const std::string& script, const fs::path& text_file, const std::string& language,
-                                       bool word_pauses, const fs::path& wav) {
+                                       bool word_pauses, const fs::path& wav, const PauseNames& pauses) {
   try {
     if (script.find_first_not_of(" \t\r\n") == std::string::npos)
       throw Error("the script is empty: give what is said, or leave it out to recognise the speech");
     check_script_length(script, audio::duration_seconds(wav));
-    return phones_of_text(script, language, word_pauses);
+    return phones_of_text(script, language, word_pauses, pauses);
   } catch (const Error& e) {
     throw Error((text_file.empty() ? std::string("--text") : text_file.string()) + ": " + e.what());
   }
@@ -37,12 +37,13 @@ std::string trusted_script_mismatch(const AnimationResult& result) {
 
 AnimationResult animate_speech(const fs::path& wav, const fs::path& model, const fs::path& out, AnimateOptions options,
                                const std::string& script, const std::string& language) {
+  const SpeechFaceModel speech_face = load_model(model);
   if (!script.empty()) {
     check_script_length(script, audio::duration_seconds(wav));
-    options.script_phones = phones_of_text(script, language, kDefaultWordPauses);
+    options.script_phones = phones_of_text(script, language, kDefaultWordPauses, speech_face.phones.hmms.pauses);
     if (language == "en") options.script_words = script_words(script);
   }
-  AnimationResult result = animate_file(wav, load_model(model), options);
+  AnimationResult result = animate_file(wav, speech_face, options);
   write_animation(out, result);
   return result;
 }

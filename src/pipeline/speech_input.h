@@ -15,11 +15,13 @@ namespace speechface::pipeline {
 // Both given is an Error; the file is read whole (at most kMaxScriptFileBytes).
 std::string script_text(const std::string& text, const std::filesystem::path& text_file);
 
-// The phones (phones_of_text) of `script` (script_text's) for the recording `wav`; an empty
+// The phones (phones_of_text, by `pauses`' names: the model's) of `script` (script_text's)
+// for the recording `wav`; an empty
 // or unpronounceable text, or one longer than the recording can say (check_script_length),
 // is an Error naming `text_file` (empty: the script came from --text).
 std::vector<std::string> script_phones(const std::string& script, const std::filesystem::path& text_file,
-                                       const std::string& language, bool word_pauses, const std::filesystem::path& wav);
+                                       const std::string& language, bool word_pauses, const std::filesystem::path& wav,
+                                       const PauseNames& pauses);
 
 // With --trust-script a mismatching script is animated anyway: where it parts from the
 // audio, for the caller's warning; "" when it matched or there was no script.

@@ -37,14 +37,14 @@ TEST(SpeechInput, TheScriptComesFromTheTextOrItsFileNotBoth) {
 TEST(SpeechInput, ScriptPhonesRefuseAnEmptyOrTooLongScriptByWhereItCameFrom) {
   testing::TempDir dir;
   const fs::path wav = speech(dir.path(), "Papa bought a map.");
-  const std::vector<std::string> phones = script_phones("Papa bought a map.", "", "en", kDefaultWordPauses, wav);
+  const std::vector<std::string> phones = script_phones("Papa bought a map.", "", "en", kDefaultWordPauses, wav, {});
   EXPECT_EQ(phones, phones_of_text("Papa bought a map.", "en", kDefaultWordPauses));
   EXPECT_EQ(phones.front(), "sil");
-  const std::string empty = testing::error_message([&] { script_phones(" \n\t", "", "en", true, wav); });
+  const std::string empty = testing::error_message([&] { script_phones(" \n\t", "", "en", true, wav, {}); });
   EXPECT_EQ(empty.rfind("--text: the script is empty", 0), 0u) << empty;
   const fs::path file = dir.path() / "script.txt";
   const std::string too_long =
-      testing::error_message([&] { script_phones(std::string(5000, 'a'), file, "en", true, wav); });
+      testing::error_message([&] { script_phones(std::string(5000, 'a'), file, "en", true, wav, {}); });
   EXPECT_EQ(too_long.rfind(file.string() + ": ", 0), 0u) << too_long;
 }
 
