@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <set>
@@ -14,6 +15,13 @@
 #include "hmm/sequence_graph.h"
 
 namespace speechface::hmm {
+
+std::string IterationReport::summary() const {
+  char text[160];
+  std::snprintf(text, sizeof text, "%s, %d mix, iteration %d/%d: log-likelihood/frame %.3f (%.1f s)", stage.c_str(),
+                mixtures, iteration, iterations, log_likelihood_per_frame, seconds);
+  return text;
+}
 namespace {
 
 // Sufficient statistics of one re-estimation, for every pool state and matrix.

@@ -35,6 +35,7 @@ struct IterationReport {
   long frames = 0;
   int utterances = 0;
   double seconds = 0.0;
+  std::string summary() const;  // "STAGE, M mix, iteration I/N: log-likelihood/frame L (S s)"
 };
 
 struct TrainingOptions {

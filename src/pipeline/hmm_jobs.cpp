@@ -60,6 +60,17 @@ std::vector<hmm::TrainingUtterance> speaker_speech(const fs::path& data, const s
   return speech;
 }
 
+hmm::AdaptationReport adapt_model_folder(const fs::path& model, const std::vector<hmm::TrainingUtterance>& speech,
+                                         const hmm::AdaptationOptions& options, const fs::path& out) {
+  hmm::AdaptationReport report;
+  const hmm::PhoneModel adapted = adapt_to_speaker(hmm::load_phone_model(model), speech, options, &report);
+  if (!report.adapted) throw Error("hmm adapt: not adapted: " + report.reason + " (nothing written)");
+  hmm::save_phone_model(out, adapted);
+  if (fs::exists(model / "face.json") && !fs::equivalent(model, out))
+    fs::copy_file(model / "face.json", out / "face.json", fs::copy_options::overwrite_existing);
+  return report;
+}
+
 std::vector<hmm::Label> path_labels(const hmm::PhoneModel& model, const hmm::DecodedPath& path, bool states,
                                     bool frame_times) {
   return hmm::path_labels(model.hmms, path, states, frame_times ? hmm::BoundaryOffsets{} : model.boundaries);
@@ -120,6 +131,17 @@ std::string word_label_text(const words::WordRecognizer& recognizer, const fs::p
     text += line;
   }
   return text;
+}
+
+RecognitionModels load_recognition_models(const fs::path& model, std::optional<double> lm_scale,
+                                          std::optional<double> insertion_penalty) {
+  RecognitionModels models{hmm::load_phone_model(model), std::nullopt};
+  models.many_voices = hmm::load_many_voices(model, models.own);
+  for (hmm::PhoneModel* m : {&models.own, models.many_voices ? &*models.many_voices : nullptr}) {
+    if (m && lm_scale) m->decode.lm_scale = *lm_scale;
+    if (m && insertion_penalty) m->decode.insertion_penalty = *insertion_penalty;
+  }
+  return models;
 }
 
 Recognition recognize_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,

@@ -45,6 +45,13 @@ TrainedHmms train_hmms(const TrainingSpeech& speech, const std::vector<std::file
 std::vector<hmm::TrainingUtterance> speaker_speech(const std::filesystem::path& data, const std::string& list,
                                                    const std::vector<std::filesystem::path>& wavs, int threads = 0);
 
+// `hmm adapt`: the model folder `model` adapted to `speech` (adapt_to_speaker) written as the
+// model folder `out`; the face model beside the HMMs (face.json) comes along, so an adapted
+// speechface model animates as before. Nothing is written when too little speech adapted
+// nothing (an Error with the reason).
+hmm::AdaptationReport adapt_model_folder(const std::filesystem::path& model, const std::vector<hmm::TrainingUtterance>& speech,
+                                         const hmm::AdaptationOptions& options, const std::filesystem::path& out);
+
 // The labels of a path: phone starts moved by the model's learnt offsets unless
 // `frame_times`; state-level labels when `states`.
 std::vector<hmm::Label> path_labels(const hmm::PhoneModel& model, const hmm::DecodedPath& path, bool states,
@@ -79,6 +86,15 @@ LearntBoundaries learn_boundaries(const std::filesystem::path& model, const std:
 // `hmm recognize --recognizer words`: PocketSphinx's words of a recording as a word-level
 // .lab's text, a line "start end word posterior" each (HTK's score field holds the posterior).
 std::string word_label_text(const words::WordRecognizer& recognizer, const std::filesystem::path& wav);
+
+// `hmm recognize`'s HMMs: the model folder's own and, when it has them, its many voices',
+// the decoder's LM scale and insertion penalty of both overridden where given.
+struct RecognitionModels {
+  hmm::PhoneModel own;
+  std::optional<hmm::PhoneModel> many_voices;
+};
+RecognitionModels load_recognition_models(const std::filesystem::path& model, std::optional<double> lm_scale,
+                                          std::optional<double> insertion_penalty);
 
 // `hmm recognize`: free phone recognition of one recording by the HMMs that hear it, with
 // unsupervised adaptation when `speaker.adaptation` is not off.

@@ -297,6 +297,16 @@ ScriptAlignment align_after(const hmm::PhoneModel& model, const SpeakerPass& spe
 
 }  // namespace
 
+std::string ScriptCheckCalibration::summary() const {
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "script check calibrated on %d held-out utterances with their own labels: largest gap %.2f (mean, %d "
+                "adapted) / %.2f (window) nats/frame -> limits %.2f / %.2f; with another's labels at least %.2f / %.2f",
+                utterances, own_mean_max, adapted, own_window_max, max_mean_gap, max_window_gap, wrong_mean_min,
+                wrong_window_min);
+  return text;
+}
+
 nlohmann::json ScriptCheckCalibration::to_json() const {
   return {{"utterances", utterances},       {"adapted", adapted},
           {"own_mean_max", own_mean_max},   {"own_window_max", own_window_max},

@@ -186,6 +186,7 @@ struct ScriptCheckCalibration {
   // cannot hold): said, not dropped in silence (issue 33).
   std::vector<std::string> skipped;
   nlohmann::json to_json() const;
+  std::string summary() const;  // one line for the user: on what, the gaps seen, the limits
 };
 ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
                                               const std::vector<hmm::TrainingUtterance>& utterances, int threads = 0);
