@@ -94,6 +94,10 @@ add_test(NAME e2e.hmm_score
          COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_hmm_score
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/hmm_score.cmake)
 set_tests_properties(e2e.hmm_score PROPERTIES LABELS e2e)
+add_test(NAME e2e.head_make_same_bytes
+         COMMAND ${CMAKE_COMMAND} -DSPEECHFACE=$<TARGET_FILE:speechface> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/e2e_head_make
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/head_make.cmake)
+set_tests_properties(e2e.head_make_same_bytes PROPERTIES LABELS e2e)
 add_test(NAME e2e.model_info_missing COMMAND speechface model info ${CMAKE_CURRENT_BINARY_DIR}/no-such-model)
 set_tests_properties(e2e.model_info_missing PROPERTIES LABELS e2e WILL_FAIL TRUE)
 

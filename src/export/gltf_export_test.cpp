@@ -453,10 +453,18 @@ TEST(GltfExport, AccessorsDescribeTheirData) {
     EXPECT_NEAR(times[n], static_cast<double>(n) / 30.0, 1e-6);
     const int mesh_node = 2, jaw_node = m.skins[0].joints[1];  // node 2: the morphing mesh
     ASSERT_EQ(m.nodes[mesh_node].mesh, 0);
+    // The shares by their definition (docs/export-format.md), not by the exporter's own function:
+    // w >= 0 drives PCA'q+ by w / reach+, w < 0 drives PCA'q- by w / reach- (both >= 0),
+    // the other of the pair stays 0; the lids and brows are not animated here.
     const std::vector<double> shares = key(m, mesh_node, "weights", n);
-    const std::vector<float> want = head::target_shares(g, anim.frames[n].weights);
-    ASSERT_EQ(shares.size(), want.size());
-    for (size_t t = 0; t < want.size(); ++t) EXPECT_EQ(shares[t], want[t]);  // in the rig's range: reach 1
+    ASSERT_EQ(shares.size(), static_cast<size_t>(targets));
+    const std::vector<float>& w = anim.frames[n].weights;
+    for (size_t q = 0; q < g.weight_max.size(); ++q) {
+      const float wq = q < w.size() ? w[q] : 0.0f;
+      EXPECT_NEAR(shares[2 * q], wq > 0 ? wq / g.weight_max[q] : 0.0f, 1e-6) << "frame " << n << " PCA" << q + 1 << "+";
+      EXPECT_NEAR(shares[2 * q + 1], wq < 0 ? wq / g.weight_min[q] : 0.0f, 1e-6) << "frame " << n << " PCA" << q + 1 << "-";
+    }
+    for (size_t t = 2 * g.weight_max.size(); t < shares.size(); ++t) EXPECT_EQ(shares[t], 0.0) << "frame " << n;
     const std::vector<double> q = key(m, jaw_node, "rotation", n);
     ASSERT_EQ(q.size(), 4u);
     EXPECT_NEAR(2.0 * std::acos(std::clamp(q[3], -1.0, 1.0)), anim.frames[n].jaw_radians, 1e-5);

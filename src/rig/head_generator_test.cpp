@@ -40,15 +40,20 @@ std::set<int> group_vertices(const head::Mesh& mesh, const std::string& group) {
   return vertices;
 }
 
-TEST(HeadGenerator, SameCommandWritesTheSameBytes) {
-  testing::TempDir a, b;
-  write_head(head(), a.path());
-  write_head(generate_head(), b.path());
-  for (const char* file : {"head.obj", "binding.toml"}) {
-    const std::string first = read_bytes(a.path() / file);
-    EXPECT_GT(first.size(), 1000u) << file;
-    EXPECT_EQ(first, read_bytes(b.path() / file)) << file;
-  }
+// Two processes writing the same bytes: e2e.head_make_same_bytes (tests/e2e/head_make.cmake).
+TEST(HeadGenerator, WhatIsWrittenReadsBackAsTheHeadGenerated) {
+  testing::TempDir dir;
+  write_head(head(), dir.path());
+  const std::string obj = read_bytes(dir.path() / "head.obj");
+  EXPECT_GT(obj.size(), 1000u);
+  const head::Mesh back = head::read_obj(dir.path() / "head.obj");
+  ASSERT_EQ(back.vertex_count(), head().mesh.vertex_count());
+  ASSERT_EQ(back.face_count(), head().mesh.face_count());
+  EXPECT_EQ(back.face_vertices, head().mesh.face_vertices);
+  float worst = 0;
+  for (int v = 0; v < back.vertex_count(); ++v)
+    worst = std::max(worst, (back.positions[static_cast<size_t>(v)] - head().mesh.positions[static_cast<size_t>(v)]).norm());
+  EXPECT_LT(worst, 1e-4f);  // written with enough digits for a tenth of a micrometre
 }
 
 TEST(HeadGenerator, HasEveryGroup) {
