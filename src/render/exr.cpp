@@ -14,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/version.h"
 
 namespace speechface::render {
 
@@ -210,5 +211,14 @@ std::optional<Image> read_complete_frame(const std::filesystem::path& path) {
 }
 
 std::string openimageio_version() { return std::string("OpenImageIO ") + OIIO_VERSION_STRING; }
+
+std::vector<std::pair<std::string, std::string>> frame_provenance(int frame, const std::string& scene,
+                                                                  const std::string& device, const std::string& driver) {
+  return {{"speechface:version", kVersion},
+          {"speechface:frame", std::to_string(frame)},
+          {"speechface:scene", scene},
+          {"vulkan:device", device},
+          {"vulkan:driver", driver}};
+}
 
 }  // namespace speechface::render

@@ -38,6 +38,13 @@ struct ExrOptions {
 
 void write_exr(const std::filesystem::path& path, const Image& image, const ExrOptions& options = {});
 
+// The provenance every rendered frame carries, written in one place for the scene renderer
+// and the built-in test scene: speechface:version, speechface:frame, speechface:scene (the
+// scene file's name, or "builtin:test"), vulkan:device and vulkan:driver ("NAME INFO"). A
+// render adds what only it knows (the scene's hash, its objects, cryptomatte) after these.
+std::vector<std::pair<std::string, std::string>> frame_provenance(int frame, const std::string& scene,
+                                                                  const std::string& device, const std::string& driver);
+
 // Reads every channel as float; throws Error naming the file when it cannot. Only regular
 // files of at most kMaxImageFileBytes (core/file.h) are opened, and a header claiming more
 // than check_image_size allows is refused before anything is allocated for it.

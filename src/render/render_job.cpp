@@ -14,7 +14,6 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/progress.h"
-#include "core/version.h"
 #include "render/camera_metadata.h"
 #include "render/cryptomatte.h"
 #include "render/framing.h"
@@ -265,13 +264,9 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     StageTimings& m = result.mean_timings;
     m.morph += t.morph, m.jaw += t.jaw, m.stencils += t.stencils, m.normals += t.normals;
     m.shadow += t.shadow, m.raster += t.raster, m.shade += t.shade, m.readback += t.readback;
-    exr.metadata = {{"speechface:version", kVersion},
-                    {"speechface:frame", std::to_string(frame)},
-                    {"speechface:scene", scene.file.filename().string()},
-                    {"speechface:scene_hash", scene.hash},
-                    {"speechface:objects", object_names},
-                    {"vulkan:device", ctx.info().name},
-                    {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}};
+    exr.metadata = frame_provenance(frame, scene.file.filename().string(), ctx.info().name,
+                                    ctx.info().driver_name + " " + ctx.info().driver_info);
+    exr.metadata.insert(exr.metadata.end(), {{"speechface:scene_hash", scene.hash}, {"speechface:objects", object_names}});
     exr.metadata.insert(exr.metadata.end(), crypto_metadata.begin(), crypto_metadata.end());
     const CameraMetadata cam = camera_metadata(camera, scene.render.width, scene.render.height);
     exr.matrices = {{"worldToCamera", exr_matrix(cam.world_to_camera)}, {"worldToNDC", exr_matrix(cam.world_to_ndc)}};

@@ -2,7 +2,6 @@
 
 #include <string>
 
-#include "core/version.h"
 #include "render/render_job.h"
 #include "scene/scene.h"
 #include "vk/compute.h"
@@ -48,11 +47,8 @@ void render_test_scene_frames(const std::filesystem::path& out, int width, int h
     if (resume && std::filesystem::exists(path)) continue;
     const Image image = render_test_scene(ctx, width, height, static_cast<float>(f) / 25.0f);
     write_exr(path, image,
-              {.metadata = {{"speechface:version", kVersion},
-                            {"speechface:frame", std::to_string(f)},
-                            {"speechface:scene", "builtin:test"},
-                            {"vulkan:device", ctx.info().name},
-                            {"vulkan:driver", ctx.info().driver_name + " " + ctx.info().driver_info}}});
+              {.metadata = frame_provenance(f, "builtin:test", ctx.info().name,
+                                            ctx.info().driver_name + " " + ctx.info().driver_info)});
     if (written) written(path);
   }
 }
