@@ -51,9 +51,10 @@ std::vector<std::string> phone_names(const hmm::HmmSet& set, const hmm::DecodedP
 
 // HTK's VTLN search: the warp whose features give the recognised phones of the first
 // `options.vtln_seconds` the highest forced-alignment likelihood; coarse grid, then
-// +-fine_step around its best. 1 when no warp's features can carry the phones.
+// +-fine_step around its best. 1 when no warp's features can carry the phones; `unusable`
+// counts the warps left out so (their features too short for the phones), for the note.
 float choose_warp(const hmm::HmmSet& set, std::span<const float> samples, const hmm::DecodedPath& path,
-                  const std::vector<std::string>& phones, const SpeakerOptions& options) {
+                  const std::vector<std::string>& phones, const SpeakerOptions& options, int& unusable) {
   const int limit = static_cast<int>(options.vtln_seconds * 100);
   std::size_t count = 0;
   int end_frame = 0;
@@ -71,7 +72,7 @@ float choose_warp(const hmm::HmmSet& set, std::span<const float> samples, const 
       const double ll = hmm::force_align_path(set, audio::compute_features(prefix, f), prefix_phones).log_likelihood;
       if (ll > best_aligned) best_aligned = ll, best = warp;
     } catch (const Error&) {
-      // This warp's features cannot carry the phones (too short): not a candidate.
+      ++unusable;  // this warp's features cannot carry the phones (too short): not a candidate
     }
   };
   for (const float warp : options.warps) score(warp);
@@ -103,7 +104,9 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
       out.note = "no VTLN (" + std::to_string(speech) + " speech frames, fewer than " +
                  std::to_string(kMinVtlnSpeechFrames) + ")";
     } else {
-      out.warp = choose_warp(set, samples, out.path, phones, options);
+      int unusable = 0;
+      out.warp = choose_warp(set, samples, out.path, phones, options, unusable);
+      bool recognised_again = false;
       if (out.warp != 1.0f) {
         audio::FeatureOptions f;
         f.warp = out.warp;
@@ -116,6 +119,7 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
             out.path = hmm::force_align_path(set, out.features, phones);
             aligned = true;
           } catch (const Error&) {
+            recognised_again = true;  // the phones do not fit the warped frames: recognise them instead
           }
         }
         if (!aligned) out.path = hmm::recognize_path(set, model.bigram, out.features, model.decode);
@@ -123,6 +127,9 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
       char note[64];
       std::snprintf(note, sizeof note, "VTLN warp %.2f", out.warp);
       out.note = note;
+      // The search's fallbacks are said, not taken in silence (issue 33).
+      if (unusable > 0) out.note += " (" + std::to_string(unusable) + " warps too short for the phones left out)";
+      if (recognised_again) out.note += " (recognised again: the phones did not align to the warped features)";
     }
   }
   if (mllr) {
