@@ -50,6 +50,12 @@ speechface_shader_library(speechface_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders
 # HeadGeometry with its CPU morph; no Vulkan, no OpenImageIO, no face model.
 speechface_module(head   DEPS speechface_core Eigen3::Eigen glm::glm tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json
                          sf::opensubdiv TEST_LABEL unit)
+# Making a rig, and the heads it is made on: the default heads (procedural, MakeHuman's), their
+# marker binding, and the rig builder (difference shapes and jaw from the face model). Why the
+# rig *file* (head::Rig, rig.json) is not here: the renderer and the glTF exporter read it and
+# must not link the face model, so its type and reader sit one level down, in head/; rig/
+# writes what head/ reads. The head makers are here, not in head/, because they make the
+# binding (rig/binding.h) the rig builder consumes: authoring on one side, reading on the other.
 speechface_module(rig    DEPS speechface_head speechface_face Eigen3::Eigen nlohmann_json::nlohmann_json TEST_LABEL unit)
 speechface_module(vk     DEPS speechface_core speechface_shaders Vulkan::Vulkan TEST_LABEL gpu)
 speechface_module(scene  DEPS speechface_core glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json TEST_LABEL unit)

@@ -1,6 +1,8 @@
 // A rig: the control cage with its objects, the difference shapes PCA'q+ / PCA'q- as
 // sparse deltas, and the jaw. On disk: RIG/rig.json + the cage OBJ beside it
-// (docs/rig-format.md). Built by `speechface rig build`, read by the renderer.
+// (docs/rig-format.md). Built by `speechface rig build` (rig/rig_builder.h), read by the
+// renderer and the exporter: that is why the type lives in head/, which they link, and not in
+// rig/, which links the face model they must not need.
 #pragma once
 #include <Eigen/Core>
 

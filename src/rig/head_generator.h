@@ -3,6 +3,8 @@
 // adult head in millimetres. The rings around the mouth pole are the lip contours, the
 // innermost rings continue inward as the oral cavity. Construction, dimensions and frame:
 // docs/head-model.md.
+// A head maker lives in rig/ (not head/, which reads heads) because it makes the marker
+// binding the rig builder consumes (rig/binding.h): `speechface head make` is authoring.
 #pragma once
 #include <filesystem>
 #include <utility>

@@ -3,6 +3,8 @@
 // way the rig and the materials expect. `speechface head make` (the default style) writes it
 // to assets/head/ with its marker binding, so the product ships the asset and never needs
 // ../shared at run time. Provenance and licence: assets/head/PROVENANCE.md, docs/head-model.md.
+// A head maker lives in rig/ (not head/, which reads heads) because it makes the marker
+// binding the rig builder consumes (rig/binding.h): `speechface head make` is authoring.
 #pragma once
 #include <Eigen/Core>
 #include <filesystem>
