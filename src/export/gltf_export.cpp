@@ -472,10 +472,11 @@ std::string gltf_binary(const ExportHead& export_head, const scene::Animation& a
   tinygltf::Mesh morphing, rigid;
   morphing.name = "head";
   rigid.name = "head_rigid";
-  // A textured object's colour is its texture's (as the renderer has it: render_job.cpp).
-  std::map<std::string, glm::vec3> texture_colours;
-  for (const auto& [object, file] : export_head.textures) texture_colours[object] = glm::vec3(1.0f);
-  const std::vector<scene::Material> materials = scene::materials_for(head.objects, scene::HeadSettings{}, texture_colours);
+  // A textured object's colour is its texture's, as the renderer has it.
+  std::vector<std::string> textured;
+  for (const auto& [object, file] : export_head.textures) textured.push_back(object);
+  const std::vector<scene::Material> materials =
+      scene::materials_for(head.objects, scene::HeadSettings{}, scene::textured_object_colours(textured));
   std::vector<EyeJoint> eyes;  // joints 2, 3 ... of the skin
   for (uint32_t object = 0; object < head.objects.size(); ++object)
     if (materials[object].eye)

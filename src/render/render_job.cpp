@@ -61,15 +61,16 @@ SceneHead load_scene_head(const fs::path& rig, int subdivision_level) {
       out.geometry = head::load_head(rig, subdivision_level);
       return out;
     }
-    // A rig's textures carry the colour: its objects' default colour becomes white (a
-    // scene's material still replaces it, and multiplies the texture).
+    // A rig's textures carry the colour of their objects (scene::textured_object_colours).
     const head::Rig r = head::read_rig(rig);
     out.geometry = head::load_head(r, rig, subdivision_level);
     std::map<std::string, head::ObjectTexture> textures;
+    std::vector<std::string> textured;
     for (const auto& [group, file] : r.textures) {
       textures[group] = character::read_texture(rig.parent_path() / file);
-      out.file_colours[group] = glm::vec3(1.0f);
+      textured.push_back(group);
     }
+    out.file_colours = scene::textured_object_colours(textured);
     attach_textures(out.geometry, std::move(textures));
     return out;
   }

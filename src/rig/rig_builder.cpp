@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/object_kind.h"
 
 namespace speechface::rig {
 
@@ -412,8 +413,9 @@ head::Rig build_rig(const head::Mesh& cage, const std::vector<BoundMarker>& mark
   for (size_t g = 0; g < cage.groups.size(); ++g) {
     const bool skin = std::find(options.skin_groups.begin(), options.skin_groups.end(), cage.groups[g]) !=
                       options.skin_groups.end();
-    const bool card = std::find(options.unrefined_groups.begin(), options.unrefined_groups.end(), cage.groups[g]) !=
-                      options.unrefined_groups.end();
+    // Cards whose texture's alpha draws the shape (brows, lashes, hair): never refined, which
+    // would only round their outline and shrink them off their texture.
+    const bool card = object_kind(cage.groups[g]) == "hair";
     rig.parts.push_back({cage.groups[g], skin ? 4 : card ? 0 : group_faces[g] > 500 ? 1 : 3});
   }
   for (head::Target& t : rig.targets) head::spread_to_followers(t.vertices, t.deltas, options.followers);

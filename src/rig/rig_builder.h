@@ -35,9 +35,6 @@ struct RigBuildOptions {
   // roof, "palate", is refined with it (parts meet without cracks only at one level).
   std::vector<std::string> skin_groups = {"skin", "mouth", "palate"};
   std::vector<std::string> jaw_rigid_groups = {"teeth_lower", "gums_lower", "tongue"};
-  // Cards whose texture's alpha draws the shape (brows, lashes): never refined, which would
-  // only round their outline and shrink them off their texture.
-  std::vector<std::string> unrefined_groups = {"eyebrows", "eyelashes", "hair"};
   // Vertices that follow the skin (head/followers.h): every difference shape moves them too.
   std::vector<head::Follower> followers;
   // Markers that ride on the jaw: their motion against the head gives the jaw's axis.

@@ -2,18 +2,16 @@
 
 #include <map>
 
+#include "core/object_kind.h"
+
 namespace speechface::scene {
 
-std::string material_key(const std::string& object_name) {
-  auto has = [&](const char* s) { return object_name.find(s) != std::string::npos; };
-  if (has("teeth") || has("tooth")) return "teeth";
-  if (has("gum")) return "gums";
-  if (has("tongue")) return "tongue";
-  if (has("palate") || has("mouth") || has("cavity")) return "palate";
-  // Before "eye": eyebrows and eyelashes are hair.
-  if (has("brow") || has("lash") || has("hair")) return "hair";
-  if (has("eye")) return "eyes";
-  return "skin";
+std::string material_key(const std::string& object_name) { return object_kind(object_name); }
+
+std::map<std::string, glm::vec3> textured_object_colours(std::span<const std::string> textured_objects) {
+  std::map<std::string, glm::vec3> colours;
+  for (const std::string& object : textured_objects) colours[object] = glm::vec3(1.0f);
+  return colours;
 }
 
 std::vector<Material> materials_for(std::span<const std::string> objects, const HeadSettings& settings,

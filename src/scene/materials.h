@@ -12,8 +12,13 @@
 namespace speechface::scene {
 
 // "skin", "teeth", "gums", "tongue", "palate", "hair" (brows, lashes: cut out by their
-// texture's alpha) or "eyes" for an object (group) name.
+// texture's alpha) or "eyes" for an object (group) name: core/object_kind.h's rule.
 std::string material_key(const std::string& object_name);
+
+// The file colours of objects a texture colours: white, so the texture carries the colour
+// (a scene's material still replaces it, and multiplies the texture). The renderer and the
+// glTF exporter pass these to materials_for for a rig's textured objects.
+std::map<std::string, glm::vec3> textured_object_colours(std::span<const std::string> textured_objects);
 
 // One material per object name, in order. `file_colours`: base colours a character file
 // gives its objects (character/): they replace the default's colour, never the scene's.
