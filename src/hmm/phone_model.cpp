@@ -129,9 +129,10 @@ std::optional<PhoneModel> load_many_voices(const fs::path& dir, const PhoneModel
   return other;
 }
 
-double heard_log_likelihood(const PhoneModel& model, const Eigen::MatrixXf& features) {
+double heard_log_likelihood(const PhoneModel& model, const Eigen::MatrixXf& features, const DecodedPath* recognised) {
   if (features.rows() == 0) return 0;
-  const std::vector<FrameState> path = recognize(model.hmms, model.bigram, features, model.decode);
+  const std::vector<FrameState> path =
+      recognised ? recognised->frames : recognize(model.hmms, model.bigram, features, model.decode);
   const GmmScorer scorer(model.hmms.pool_gmms());
   const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> x = features;
   double total = 0;
@@ -141,10 +142,21 @@ double heard_log_likelihood(const PhoneModel& model, const Eigen::MatrixXf& feat
   return total / static_cast<double>(path.size());
 }
 
+Hearing hear(const PhoneModel& own, const std::optional<PhoneModel>& other, const Eigen::MatrixXf& features) {
+  Hearing h{&own, std::nullopt, std::nullopt};
+  if (!other || features.rows() == 0) return h;
+  DecodedPath by_own = recognize_path(own.hmms, own.bigram, features, own.decode);
+  DecodedPath by_other = recognize_path(other->hmms, other->bigram, features, other->decode);
+  const bool other_hears = heard_log_likelihood(*other, features, &by_other) > heard_log_likelihood(own, features, &by_own);
+  h.model = other_hears ? &*other : &own;
+  h.heard = other_hears ? std::move(by_other) : by_own;
+  h.own = std::move(by_own);
+  return h;
+}
+
 const PhoneModel& hearing_model(const PhoneModel& own, const std::optional<PhoneModel>& other,
                                 const Eigen::MatrixXf& features) {
-  if (!other || features.rows() == 0) return own;
-  return heard_log_likelihood(*other, features) > heard_log_likelihood(own, features) ? *other : own;
+  return *hear(own, other, features).model;
 }
 
 std::vector<std::vector<int>> aligned_model_sequences(const HmmSet& set, const std::vector<TrainingUtterance>& data,

@@ -49,12 +49,21 @@ std::optional<PhoneModel> load_many_voices(const std::filesystem::path& dir, con
 void check_same_states(const PhoneModel& own, const PhoneModel& other, const std::filesystem::path& other_dir);
 
 // How well `model` hears `features`: the acoustic log-likelihood per frame of its free
-// recognition's best path (state output densities only: the bigram, its scale and the
-// insertion penalty differ between models and say nothing about the voice).
-double heard_log_likelihood(const PhoneModel& model, const Eigen::MatrixXf& features);
+// recognition's best path (`path`, or decoded here; state output densities only: the bigram,
+// its scale and the insertion penalty differ between models and say nothing about the voice).
+double heard_log_likelihood(const PhoneModel& model, const Eigen::MatrixXf& features, const DecodedPath* path = nullptr);
 
 // `own`, or `other` when it hears `features` better: the speaker-cluster choice of classic
-// recognisers (male/female models picked by likelihood), with no threshold to tune.
+// recognisers (male/female models picked by likelihood), with no threshold to tune. The
+// free recognitions the choice was made on come with it, so what recognises the recording
+// afterwards (the script check, speaker adaptation, the own HMMs' realignment) need not
+// decode it again. With one set (no `other`, or no frames) nothing is decoded.
+struct Hearing {
+  const PhoneModel* model = nullptr;  // the set that hears the recording best
+  std::optional<DecodedPath> heard;   // `model`'s unadapted free recognition
+  std::optional<DecodedPath> own;     // `own`'s (the same path as `heard` when `model` is `own`)
+};
+Hearing hear(const PhoneModel& own, const std::optional<PhoneModel>& other, const Eigen::MatrixXf& features);
 const PhoneModel& hearing_model(const PhoneModel& own, const std::optional<PhoneModel>& other,
                                 const Eigen::MatrixXf& features);
 

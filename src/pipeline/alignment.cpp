@@ -20,7 +20,7 @@ StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameStat
 
 StatePath table_state_path(const hmm::PhoneModel& own, const hmm::PhoneModel& hearing, const Eigen::MatrixXf& features,
                            const hmm::DecodedPath& heard, std::vector<std::string> phones, bool adapt,
-                           const hmm::AdaptationOptions& mllr) {
+                           const hmm::AdaptationOptions& mllr, const hmm::DecodedPath* own_recognised) {
   if (&own == &hearing) return to_state_path(own.hmms, heard.frames);
   if (phones.empty())
     for (const hmm::PhoneSegment& p : heard.phones) phones.push_back(hearing.hmms.model_name(p.model));
@@ -32,7 +32,8 @@ StatePath table_state_path(const hmm::PhoneModel& own, const hmm::PhoneModel& he
       // Along free recognition, not the phones' alignment: on 21 asterisk prompts the face of
       // the words came 0.371 mm from the script's this way and 0.426 mm with supervised MLLR
       // (docs/benchmarks.md); the script check adapts the same way.
-      const std::vector<hmm::FrameState> along = hmm::recognize(own.hmms, own.bigram, features, own.decode);
+      const std::vector<hmm::FrameState> along =
+          own_recognised ? own_recognised->frames : hmm::recognize(own.hmms, own.bigram, features, own.decode);
       adapted = hmm::adapt_means(own.hmms, {&features}, {along}, mllr, &report);
     }
     return to_state_path(own.hmms, hmm::force_align(report.adapted ? adapted : own.hmms, features, phones));

@@ -28,10 +28,11 @@ StatePath to_state_path(const hmm::HmmSet& set, const std::vector<hmm::FrameStat
 // is said and the own HMMs *when*: `phones` (a script's or the words' phones with their
 // optional pauses; empty: `heard`'s phones, pauses included) are force-aligned with the own
 // HMMs, their means first adapted to the recording when `adapt` (unsupervised, along the own
-// HMMs' free recognition, as the script check adapts). With `hearing` the own HMMs: `heard`.
+// HMMs' free recognition, as the script check adapts; `own_recognised`: that recognition when
+// the caller has it, hmm::Hearing::own). With `hearing` the own HMMs: `heard`.
 StatePath table_state_path(const hmm::PhoneModel& own, const hmm::PhoneModel& hearing, const Eigen::MatrixXf& features,
                            const hmm::DecodedPath& heard, std::vector<std::string> phones, bool adapt,
-                           const hmm::AdaptationOptions& mllr = {});
+                           const hmm::AdaptationOptions& mllr = {}, const hmm::DecodedPath* own_recognised = nullptr);
 
 // Forced alignment of one utterance to its labelled phones; the error names the utterance.
 StatePath force_align(const hmm::PhoneModel& phones, const hmm::TrainingUtterance& utterance);

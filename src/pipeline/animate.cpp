@@ -75,15 +75,16 @@ std::vector<words::RecognizedWord> hear_words(const AnimateOptions& options, std
 // The words' phones aligned as a script's (adapted, checked against free recognition). False,
 // with a message, when the check finds the audio does not follow words PocketSphinx is unsure of:
 // the caller then falls back to the phone loop.
-// `hearing`: the HMMs that hear the voice (SpeechFaceModel::hearing).
-bool words_alignment(const SpeechFaceModel& model, const hmm::PhoneModel& hearing, const Eigen::MatrixXf& features,
+// `hearing`: the HMMs that hear the voice, with the recognitions they were chosen on
+// (SpeechFaceModel::hear).
+bool words_alignment(const SpeechFaceModel& model, const hmm::Hearing& hearing, const Eigen::MatrixXf& features,
                      AnimationResult& result, const AnimateOptions& options, StatePath& path) {
   ScriptCheckOptions check = options.script_check;
   check.refuse = false;
   check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
-  const std::vector<std::string> phones = phones_of_words(hearing.hmms, result.words);
+  const std::vector<std::string> phones = phones_of_words(hearing.model->hmms, result.words);
   if (phones.empty()) return false;
-  const ScriptAlignment aligned = align_script(hearing, features, phones, check);
+  const ScriptAlignment aligned = align_script(*hearing.model, features, phones, check, hearing.heard ? &*hearing.heard : nullptr);
   // The frame check doubts right scripts on voices the HMMs never heard (issue 36), so it
   // overrules the words only where PocketSphinx is unsure of them too (a synthetic voice
   // it mishears; a voice the HMMs know, whose doubt is then worth trusting).
@@ -95,7 +96,8 @@ bool words_alignment(const SpeechFaceModel& model, const hmm::PhoneModel& hearin
   }
   result.script_check = aligned.check;
   if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
-  path = table_state_path(model.phones, hearing, features, aligned.path, phones, check.adapt, check.mllr);
+  path = table_state_path(model.phones, *hearing.model, features, aligned.path, phones, check.adapt, check.mllr,
+                          hearing.own ? &*hearing.own : nullptr);
   return true;
 }
 }  // namespace
@@ -121,8 +123,12 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
     try {
       // Which HMMs hear this voice (the model's own, or its many voices'): they recognise it
       // and check the script; the own HMMs then place the states (table_state_path).
-      const hmm::PhoneModel& phones = model.hearing(features);
+      // The free recognitions the choice was made on are reused below, not decoded again.
+      const hmm::Hearing hearing = model.hear(features);
+      const hmm::PhoneModel& phones = *hearing.model;
       const hmm::HmmSet& set = phones.hmms;
+      const hmm::DecodedPath* heard = hearing.heard ? &*hearing.heard : nullptr;
+      const hmm::DecodedPath* own_heard = hearing.own ? &*hearing.own : nullptr;
       result.hmms = model.is_many_voices(phones) ? hmm::kManyVoicesFolder : "own";
       if (options.script_phones) {
         // `--adapt off` turns the script path's speaker adaptation off too.
@@ -133,44 +139,45 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
           result.words = hear_words(options, samples);
           WordCheck words;
           aligned = align_script_with_words(phones, features, *options.script_phones, options.script_words,
-                                            result.words, check, &words);
+                                            result.words, check, &words, heard);
           result.word_check = words;
         } else {
-          aligned = align_script(phones, features, *options.script_phones, check);
+          aligned = align_script(phones, features, *options.script_phones, check, heard);
         }
         result.script_check = aligned.check;
         if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
         path = table_state_path(model.phones, phones, features, aligned.path, *options.script_phones, check.adapt,
-                                check.mllr);
+                                check.mllr, own_heard);
         result.source = "script";
       } else {
-        bool heard = false;
+        bool words_heard = false;
         if (options.recognizer == Recognizer::words && (!samples.empty() || options.heard_words)) {
           result.words = hear_words(options, samples);
           // No word at all (silence, a breath, noise): the closed mouth below, not invented
           // speech; misrecognised words the audio does not follow: the phone loop.
           // Even words PocketSphinx is unsure of beat the phone loop on real voices (their
           // phones are a dictionary's); where they are wrong the audio does not follow them.
-          heard = result.words.empty() || words_alignment(model, phones, features, result, options, path);
-          if (heard) result.source = "words";
+          words_heard = result.words.empty() || words_alignment(model, hearing, features, result, options, path);
+          if (words_heard) result.source = "words";
         }
         // The face follows recognition's uncertainty with the HMMs it was trained through;
         // the many voices' states are realigned to those (table_state_path), their
         // posteriors are not.
         const bool soft_faces = blend && !model.is_many_voices(phones);
-        if (!heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
-          const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker);
+        if (!words_heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
+          const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker, heard);
           const Adaptation a = options.speaker.adaptation;
           const bool mllr = a == Adaptation::mllr || a == Adaptation::on;
-          path = table_state_path(model.phones, phones, features, r.path, {}, mllr, options.speaker.mllr);
+          path = table_state_path(model.phones, phones, features, r.path, {}, mllr, options.speaker.mllr, own_heard);
           if (soft_faces)  // with the HMMs and features the path was decoded with (adapted, warped)
             soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, phones.bigram, r.features,
                                         phones.decode, options.posterior_scale);
           result.adaptation = r.note;
           result.source = "recognised";
-        } else if (!heard) {
+        } else if (!words_heard) {
           path = table_state_path(model.phones, phones, features,
-                                  hmm::recognize_path(set, phones.bigram, features, phones.decode), {}, false);
+                                  heard ? *heard : hmm::recognize_path(set, phones.bigram, features, phones.decode), {},
+                                  false);
           if (soft_faces)
             soft = hmm::loop_posteriors(set, phones.bigram, features, phones.decode, options.posterior_scale);
           result.source = "recognised";

@@ -98,11 +98,13 @@ RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::option
   const std::vector<float> samples = audio::read_speech(wav);
   const Eigen::MatrixXf features = audio::compute_features(samples);
   RecordingAlignment r;
-  r.hmms = &hmm::hearing_model(own, many_voices, features);
+  const hmm::Hearing hearing = hmm::hear(own, many_voices, features);
+  const hmm::DecodedPath* heard = hearing.heard ? &*hearing.heard : nullptr;
+  r.hmms = hearing.model;
   try {
-    r.aligned = words.empty() ? align_script(*r.hmms, features, phones, check)
+    r.aligned = words.empty() ? align_script(*r.hmms, features, phones, check, heard)
                               : align_script_with_words(*r.hmms, features, phones, words,
-                                                        words::WordRecognizer().recognize(samples), check);
+                                                        words::WordRecognizer().recognize(samples), check, nullptr, heard);
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }
@@ -147,15 +149,19 @@ RecognitionModels load_recognition_models(const fs::path& model, std::optional<d
 Recognition recognize_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,
                                 const fs::path& wav, const std::optional<SpeakerOptions>& speaker) {
   Recognition r;
+  // The free recognitions the choice of HMMs was made on are reused, not decoded again.
   if (!speaker || speaker->adaptation == Adaptation::off) {
     const Eigen::MatrixXf features = audio::read_features(wav).features;
-    r.hmms = &hmm::hearing_model(own, many_voices, features);
-    r.path = hmm::recognize_path(r.hmms->hmms, r.hmms->bigram, features, r.hmms->decode);
+    hmm::Hearing hearing = hmm::hear(own, many_voices, features);
+    r.hmms = hearing.model;
+    r.path = hearing.heard ? std::move(*hearing.heard)
+                           : hmm::recognize_path(r.hmms->hmms, r.hmms->bigram, features, r.hmms->decode);
     return r;
   }
   const std::vector<float> samples = audio::read_speech(wav);
-  r.hmms = &hmm::hearing_model(own, many_voices, audio::compute_features(samples));
-  SpeakerRecognition heard = recognize_speaker(*r.hmms, samples, *speaker);
+  const hmm::Hearing hearing = hmm::hear(own, many_voices, audio::compute_features(samples));
+  r.hmms = hearing.model;
+  SpeakerRecognition heard = recognize_speaker(*r.hmms, samples, *speaker, hearing.heard ? &*hearing.heard : nullptr);
   r.path = std::move(heard.path);
   r.adaptation = std::move(heard.note);
   return r;

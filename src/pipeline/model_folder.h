@@ -21,6 +21,8 @@ struct SpeechFaceModel {
   const hmm::PhoneModel& hearing(const Eigen::MatrixXf& features) const {
     return hmm::hearing_model(phones, many_voices, features);
   }
+  // The same choice with the free recognitions it was made on (hmm::hear).
+  hmm::Hearing hear(const Eigen::MatrixXf& features) const { return hmm::hear(phones, many_voices, features); }
   bool is_many_voices(const hmm::PhoneModel& m) const { return many_voices && &m == &*many_voices; }
 };
 

@@ -254,9 +254,9 @@ struct SpeakerPass {
 };
 
 SpeakerPass speaker_pass(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
-                         const ScriptCheckOptions& options) {
+                         const ScriptCheckOptions& options, const hmm::DecodedPath* recognised = nullptr) {
   SpeakerPass out;
-  out.recognised = hmm::recognize(model.hmms, model.bigram, features, model.decode);
+  out.recognised = recognised ? recognised->frames : hmm::recognize(model.hmms, model.bigram, features, model.decode);
   if (options.adapt) {
     // Unsupervised, along the recogniser's path: the speaker is normalised without
     // looking at the candidate script, so a wrong script is not fitted by the transform.
@@ -386,7 +386,8 @@ void check_script_length(std::string_view text, double audio_seconds) {
 }
 
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
-                             std::vector<std::string> script, const ScriptCheckOptions& requested) {
+                             std::vector<std::string> script, const ScriptCheckOptions& requested,
+                             const hmm::DecodedPath* recognised) {
   // Every phone but a pause takes a frame at least: a script longer than that cannot be
   // aligned, and saying so costs nothing.
   std::size_t spoken = 0;
@@ -395,18 +396,19 @@ ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf
     throw Error("the script has " + std::to_string(spoken) + " phones, more than the " + std::to_string(features.rows()) +
                 " frames of the audio (" + std::to_string(static_cast<double>(features.rows()) / 100.0) + " s): the script is longer than the speech");
   const ScriptCheckOptions options = with_model_limits(model, requested);
-  return align_after(model, speaker_pass(model, features, options), features, std::move(script), options);
+  return align_after(model, speaker_pass(model, features, options, recognised), features, std::move(script), options);
 }
 
 ScriptAlignment align_script_with_words(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                                         std::vector<std::string> script, const std::vector<std::string>& script_words,
                                         const std::vector<words::RecognizedWord>& heard,
-                                        const ScriptCheckOptions& options, WordCheck* word_check) {
+                                        const ScriptCheckOptions& options, WordCheck* word_check,
+                                        const hmm::DecodedPath* recognised) {
   const WordCheck words = check_script_words(script_words, heard);
   if (word_check) *word_check = words;
   ScriptCheckOptions frames = options;
   if (words.decides) frames.refuse = false;  // the words decide below
-  ScriptAlignment aligned = align_script(model, features, std::move(script), frames);
+  ScriptAlignment aligned = align_script(model, features, std::move(script), frames, recognised);
   if (words.decides) judge_by_words(words, options.refuse, aligned.check);
   return aligned;
 }

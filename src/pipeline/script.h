@@ -194,9 +194,12 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
 // Force-aligns `features` to `script` (phones_of_text; its pauses are dropped where the set
 // has no pause model) after adapting to the speaker (options.adapt), then checks the path
 // against free recognition with the same model. A script that does not match throws Error
-// saying from what time on and by how much (unless !options.refuse).
+// saying from what time on and by how much (unless !options.refuse). `recognised`: `model`'s
+// unadapted free recognition of `features` when the caller has it (hmm::Hearing), not decoded
+// again.
 ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
-                             std::vector<std::string> script, const ScriptCheckOptions& options = {});
+                             std::vector<std::string> script, const ScriptCheckOptions& options = {},
+                             const hmm::DecodedPath* recognised = nullptr);
 
 // align_script and the word check together, for an English script: `script_words` are its
 // words (script_words of the text), `heard` what PocketSphinx heard in the same recording.
@@ -206,6 +209,7 @@ ScriptAlignment align_script(const hmm::PhoneModel& model, const Eigen::MatrixXf
 ScriptAlignment align_script_with_words(const hmm::PhoneModel& model, const Eigen::MatrixXf& features,
                                         std::vector<std::string> script, const std::vector<std::string>& script_words,
                                         const std::vector<words::RecognizedWord>& heard,
-                                        const ScriptCheckOptions& options = {}, WordCheck* word_check = nullptr);
+                                        const ScriptCheckOptions& options = {}, WordCheck* word_check = nullptr,
+                                        const hmm::DecodedPath* recognised = nullptr);
 
 }  // namespace speechface::pipeline
