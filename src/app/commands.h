@@ -41,4 +41,9 @@ void add_farm_command(CLI::App& root);
 // `corpus make`, registered on the `corpus` subcommand add_corpus_command creates.
 void add_corpus_make_command(CLI::App& corpus);
 
+// `--threads N`, checked alike wherever a job runs on threads; `what` says which ("E-step threads").
+inline CLI::Option* add_threads_option(CLI::App* cmd, int& threads, const std::string& what = "Threads") {
+  return cmd->add_option("--threads", threads, what + " (0: all cores)")->check(CLI::Range(0, 1024));
+}
+
 }  // namespace speechface::app

@@ -19,14 +19,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The options bind to the pipeline's own structs, whose defaults are the commands'.
 struct FaceTrainArgs {
   fs::path corpus, hmm, out, many_voices;
-  int components = 5;
-  double min_contribution = 0;
-  int min_count = 1;
-  double mge_ridge = face::GenerationTrainingOptions{}.ridge;
-  int folds = face::SelectionOptions{}.folds;
-  int threads = 0;
+  pipeline::TrainFaceOptions options = pipeline::default_train_face_options();
 };
 
 struct FaceEvalArgs {
@@ -34,21 +30,14 @@ struct FaceEvalArgs {
   std::string format = "json";
   std::string plot_utterance;
   fs::path plot_out;
-  int threads = 0;
+  pipeline::EvaluateOptions options;
 };
 
 void train(const FaceTrainArgs& a) {
   const corpus::Corpus corpus = corpus::load_corpus(a.corpus);
   const hmm::PhoneModel phones = hmm::load_phone_model(a.hmm);
   std::fprintf(stderr, "face train: reading %zu training utterances of %s\n", corpus.train.size(), a.corpus.c_str());
-  pipeline::TrainFaceOptions options = pipeline::default_train_face_options();
-  options.face.pca.components = a.components;
-  options.face.pca.min_contribution = a.min_contribution;
-  options.face.mapping.min_count = a.min_count;
-  options.face.generation->ridge = a.mge_ridge;
-  if (a.folds < 2) options.face.selection.reset();
-  else options.face.selection->folds = a.folds;
-  options.threads = a.threads;
+  pipeline::TrainFaceOptions options = a.options;
   Progress progress("face train: align + markers", corpus.train.size(), "utterances");
   options.progress = [&](std::size_t, std::size_t) { progress.advance(1); };
   const face::FaceModelFile model = pipeline::train_face(corpus, phones, options);
@@ -68,29 +57,17 @@ void eval(const FaceEvalArgs& a) {
   if (!a.plot_utterance.empty() && a.plot_out.empty()) throw Error("--plot needs --plot-out FILE.png");
   const pipeline::SpeechFaceModel model = pipeline::load_model(a.model);
   const corpus::Corpus corpus = corpus::load_corpus(a.corpus);
-  pipeline::EvaluateOptions options;
-  options.threads = a.threads;
-  std::unique_ptr<Progress> progress;
-  std::string current;
-  options.progress = [&](const std::string& list, std::size_t, std::size_t total) {
-    if (list != current) {
-      if (progress) progress->finish();
-      progress = std::make_unique<Progress>("face eval: " + list, total, "utterances");
-      current = list;
-    }
-    progress->advance(1);
-  };
+  pipeline::EvaluateOptions options = a.options;
+  StagedProgress progress("face eval", "utterances");
+  options.progress = [&](const std::string& list, std::size_t, std::size_t total) { progress.advance(list, total); };
   options.note = [](const std::string& line) { std::fprintf(stderr, "face eval: %s\n", line.c_str()); };
   const pipeline::Evaluation result = pipeline::evaluate(model, corpus, options);
-  if (progress) progress->finish();
+  progress.finish();
   std::fprintf(stderr, "face eval: phone accuracy %%Acc closed %.1f %%, open %.1f %%\n", result.closed.score.accuracy(),
                result.open.score.n > 0 ? result.open.score.accuracy() : NAN);
 
   if (!a.plot_utterance.empty()) {
-    const face::EvalUtterance* found = nullptr;
-    for (const pipeline::EvaluatedList* l : {&result.open, &result.closed})
-      for (const face::EvalUtterance& u : l->decoded)
-        if (!found && u.name == a.plot_utterance) found = &u;
+    const face::EvalUtterance* found = pipeline::find_decoded(result, a.plot_utterance);
     if (!found) throw Error("--plot: no utterance '" + a.plot_utterance + "' in train.list or test.list of " + a.corpus.string());
     pipeline::plot_utterance(model, *found, a.plot_out);
     std::fprintf(stderr, "face eval: plot of %s written to %s\n", found->name.c_str(), a.plot_out.c_str());
@@ -115,24 +92,25 @@ void add_face_command(CLI::App& root) {
                         "Another `hmm train` folder over the same phones (many speakers): MODEL/many-voices/, used for "
                         "the recordings it hears better (docs/model-format.md)");
   train_cmd->add_option("--out", t->out, "Model folder to write")->required();
-  train_cmd->add_option("--components", t->components, "PCA components K")->check(CLI::Range(1, 1000))->capture_default_str();
-  train_cmd->add_option("--min-contribution", t->min_contribution,
+  face::FaceTrainOptions& f = t->options.face;
+  train_cmd->add_option("--components", f.pca.components, "PCA components K")->check(CLI::Range(1, 1000))->capture_default_str();
+  train_cmd->add_option("--min-contribution", f.pca.min_contribution,
                         "Instead of K: the smallest K whose cumulative contribution reaches this (0..1)")
       ->check(CLI::Range(0.0, 1.0));
-  train_cmd->add_option("--min-count", t->min_count,
+  train_cmd->add_option("--min-count", f.mapping.min_count,
                         "Contexts with fewer training frames back off (PSV -> SV -> V; docs/face-model.md)")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  train_cmd->add_option("--mge-ridge", t->mge_ridge,
+  train_cmd->add_option("--mge-ridge", f.generation->ridge,
                         "Pull of the *-mge means towards the ML means, in frames (docs/face-model.md)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  train_cmd->add_option("--folds", t->folds,
+  train_cmd->add_option("--folds", f.selection->folds,
                         "Cross-validation folds over train.list that choose the default method, shrinkage and MGE "
                         "ridge (< 2: no selection, --mge-ridge kept)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  train_cmd->add_option("--threads", t->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
+  add_threads_option(train_cmd, t->options.threads);
   train_cmd->callback([t] { train(*t); });
 
   auto e = std::make_shared<FaceEvalArgs>();
@@ -142,7 +120,7 @@ void add_face_command(CLI::App& root) {
   eval_cmd->add_option("--format", e->format, "Output format")->check(CLI::IsMember({"json", "md"}))->capture_default_str();
   eval_cmd->add_option("--plot", e->plot_utterance, "Utterance to plot (PCA1-3 over time: recording, v, psv, psv-mlpg, v-mge)");
   eval_cmd->add_option("--plot-out", e->plot_out, "PNG file for --plot");
-  eval_cmd->add_option("--threads", e->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
+  add_threads_option(eval_cmd, e->options.threads);
   eval_cmd->callback([e] { eval(*e); });
 }
 

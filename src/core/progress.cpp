@@ -41,4 +41,13 @@ void Progress::finish() {
   if (tty_ && done_ > 0) std::fprintf(stderr, "\n");
 }
 
+void StagedProgress::advance(const std::string& stage, size_t total) {
+  if (!bar_ || stage != stage_) {
+    if (bar_) bar_->finish();
+    bar_.emplace(stage.empty() ? label_ : label_ + ": " + stage, total, unit_);
+    stage_ = stage;
+  }
+  bar_->advance();
+}
+
 }  // namespace speechface

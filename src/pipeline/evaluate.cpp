@@ -85,4 +85,11 @@ Evaluation evaluate(const SpeechFaceModel& model, const corpus::Corpus& corpus, 
   return out;
 }
 
+const face::EvalUtterance* find_decoded(const Evaluation& evaluation, const std::string& name) {
+  for (const EvaluatedList* list : {&evaluation.open, &evaluation.closed})
+    for (const face::EvalUtterance& u : list->decoded)
+      if (u.name == name) return &u;
+  return nullptr;
+}
+
 }  // namespace speechface::pipeline

@@ -36,4 +36,8 @@ EvaluatedList evaluate_list(const SpeechFaceModel& model, const corpus::Corpus& 
                             const EvaluateOptions& options = {});
 Evaluation evaluate(const SpeechFaceModel& model, const corpus::Corpus& corpus, const EvaluateOptions& options = {});
 
+// The utterance `name` as decoded from its audio (`face eval --plot`), looked up in the open
+// set first, then the closed; null when neither list holds it.
+const face::EvalUtterance* find_decoded(const Evaluation& evaluation, const std::string& name);
+
 }  // namespace speechface::pipeline

@@ -130,6 +130,15 @@ TEST_F(PipelineTest, TrainingNeverReadsTheTestList) {
   EXPECT_EQ(face::face_model_to_json(again), face::face_model_to_json(model_->face));
 }
 
+TEST_F(PipelineTest, FewerThanTwoFoldsTrainWithoutSelection) {
+  // `face train --folds 1`: no cross-validation (one fold cannot hold any utterance out).
+  TrainFaceOptions options = default_train_face_options();
+  options.face.selection->folds = 1;
+  const face::FaceModelFile model = train_face(*corpus_, model_->phones, options);
+  EXPECT_TRUE(model.selection.method.empty());
+  EXPECT_EQ(model.selection.folds, 0);
+}
+
 TEST_F(PipelineTest, AnimateRecognisedSpeech) {
   const std::string utt = corpus_->test.front();
   AnimateOptions options;
@@ -246,6 +255,17 @@ TEST_F(PipelineTest, EvaluateReportsTheDefaultMethodAndEveryMethod) {
   const auto j = e.table.to_json();
   EXPECT_EQ(j.at("default_method"), model_->face.selection.method);
   EXPECT_GT(j.at("cross_validation").at("error_mm").get<double>(), 0);
+}
+
+TEST(Evaluate, FindDecodedLooksInTheOpenSetFirstThenTheClosed) {
+  Evaluation e;
+  e.closed.decoded = {{"a", Eigen::MatrixXd::Zero(1, 1), {}, {}}, {"b", Eigen::MatrixXd::Zero(2, 1), {}, {}}};
+  e.open.decoded = {{"b", Eigen::MatrixXd::Zero(3, 1), {}, {}}};
+  ASSERT_NE(find_decoded(e, "a"), nullptr);
+  EXPECT_EQ(find_decoded(e, "a"), &e.closed.decoded[0]);
+  EXPECT_EQ(find_decoded(e, "b"), &e.open.decoded[0]);
+  EXPECT_EQ(find_decoded(e, "c"), nullptr);
+  EXPECT_EQ(find_decoded(e, ""), nullptr);
 }
 
 TEST_F(PipelineTest, WriteAnimationIsJsonWithTheDebugTrackOrCsvBesideIt) {

@@ -37,6 +37,7 @@ face::FaceModelFile train_face(const corpus::Corpus& corpus, const hmm::PhoneMod
   });
   options.face.mapping.silence_phones = corpus.silence_phones;
   options.face.marker_names = corpus.face_markers;
+  if (options.face.selection && options.face.selection->folds < 2) options.face.selection.reset();
   if (options.face.selection) options.face.selection->threads = options.threads;
   return face::train_face_model(utterances, options.face);
 }

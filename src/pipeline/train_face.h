@@ -14,7 +14,9 @@
 namespace speechface::pipeline {
 
 struct TrainFaceOptions {
-  face::FaceTrainOptions face;  // silence phones and marker names are taken from the corpus
+  // Silence phones and marker names are taken from the corpus. A selection of fewer than 2
+  // folds is none (`face train --folds 0`): the options' method, shrinkage and ridge are kept.
+  face::FaceTrainOptions face;
   int threads = 0;
   // Called once per aligned utterance (from worker threads, one at a time).
   std::function<void(std::size_t done, std::size_t total)> progress;
