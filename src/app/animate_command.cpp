@@ -8,7 +8,6 @@
 #include "app/commands.h"
 #include "face/synthesis.h"
 #include "pipeline/animate.h"
-#include "pipeline/script.h"
 #include "pipeline/speech_input.h"
 
 namespace speechface::app {
@@ -16,43 +15,30 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The job's options bind to pipeline::AnimateOptions (its defaults are the command's); the
+// rest is what the command reads or chooses before the job.
 struct AnimateArgs {
   fs::path wav, model, out;
-  std::string method;  // empty: the model's cross-validated choice
-  double fps = 25;
+  pipeline::AnimateOptions options;
   std::string format;  // json | csv | arkit-csv | arkit-json; empty: from the extension of --out (json otherwise)
   fs::path head = "assets/head";  // the ARKit formats' head (its rig, arkit.json, binding)
-  std::string text;
-  fs::path text_file;
-  std::string language = "en";
+  pipeline::ScriptInput script;
   std::string adapt = pipeline::kDefaultAdaptation;
-  bool word_pauses = pipeline::kDefaultWordPauses;
-  pipeline::EyeMotionOptions eyes;
-  bool brows = true;
   bool trust_script = false;
-  bool text_given = false;  // --text was on the command line, even as ""
-  std::string recognizer;   // words | phones; empty: the language's default
-  double posterior_scale = pipeline::kDefaultPosteriorScale;
+  std::string recognizer;  // words | phones; empty: the language's default
 };
 
 void animate(const AnimateArgs& a) {
   const pipeline::SpeechFaceModel model = pipeline::load_model(a.model);
-  pipeline::AnimateOptions options;
-  options.method = a.method;
-  options.fps = a.fps;
+  pipeline::AnimateOptions options = a.options;
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
-  options.posterior_scale = a.posterior_scale;
-  options.recognizer = pipeline::choose_recognizer(a.recognizer, a.language);
-  options.eyes = a.eyes;
-  options.brows.enabled = a.brows;
-  options.brows.seed = a.eyes.seed;
+  options.recognizer = pipeline::choose_recognizer(a.recognizer, a.script.language);
+  options.brows.seed = options.eyes.seed;  // --seed: one for the eyes and the brows
   options.script_check.refuse = !a.trust_script;
-  if (a.text_given || !a.text_file.empty()) {
-    const std::string script = pipeline::script_text(a.text, a.text_file);
-    options.script_phones =
-        pipeline::script_phones(script, a.text_file, a.language, a.word_pauses, a.wav, model.phones.hmms.pauses);
-    // English scripts are also checked word by word against PocketSphinx (pipeline/script.h).
-    if (a.language == "en") options.script_words = pipeline::script_words(script);
+  if (a.script.given()) {
+    pipeline::ScriptTarget script = pipeline::read_script(a.script, a.wav, model.phones.hmms.pauses);
+    options.script_phones = std::move(script.phones);
+    options.script_words = std::move(script.words);
   }
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
   if (const std::string w = pipeline::trusted_script_mismatch(result); !w.empty())
@@ -63,7 +49,7 @@ void animate(const AnimateArgs& a) {
     pipeline::write_animation(a.out, result, a.format);
   const auto& c = result.synthesis.level_counts;
   std::printf("%s: %zu frames at %g fps (%.2f s), method %s, %s; 100 Hz lookups: %d psv, %d sv, %d v, %d fallback\n",
-              a.out.c_str(), result.animation.frames.size(), a.fps, result.duration_s, face::to_string(result.method),
+              a.out.c_str(), result.animation.frames.size(), options.fps, result.duration_s, face::to_string(result.method),
               result.source.c_str(), c[0], c[1], c[2], c[3]);
   if (!result.adaptation.empty()) std::printf("%s: speaker adaptation: %s\n", a.out.c_str(), result.adaptation.c_str());
   if (options.script_phones && result.script_check.matches)
@@ -79,10 +65,10 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("WAV", a->wav, "Speech file (any rate, any channels)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--model", a->model, "Model folder from `speechface face train`")->required();
   cmd->add_option("--out", a->out, "Animation file to write")->required();
-  cmd->add_option("--method", a->method,
+  cmd->add_option("--method", a->options.method,
                   "Synthesis method (default: the one the model chose by cross-validation):\n" + face::method_help())
       ->check(CLI::IsMember(face::method_names()));
-  cmd->add_option("--fps", a->fps, "Output frame rate")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  cmd->add_option("--fps", a->options.fps, "Output frame rate")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   cmd->add_option("--format", a->format,
                   "json or csv (ANIM, default: from --out's extension); arkit-csv (Live Link Face's CSV) or arkit-json: "
                   "ARKit's 52 weights solved on --head (docs/retarget.md)")
@@ -93,31 +79,31 @@ void add_animate_command(CLI::App& root) {
                   "Without a script: words (PocketSphinx's English words, their phones aligned with the model; the "
                   "default for --lang en) or phones (the model's phone loop, the paper's method; the default otherwise)")
       ->check(CLI::IsMember({"words", "phones"}));
-  cmd->add_option("--text", a->text, "The script (what is said): forced alignment instead of recognition");
-  cmd->add_option("--text-file", a->text_file, "The script from a UTF-8 text file");
-  cmd->add_option("--lang", a->language, "Language of the script (en, ja)")->check(CLI::IsMember({"en", "ja"}))
+  cmd->add_option("--text", a->script.text, "The script (what is said): forced alignment instead of recognition");
+  cmd->add_option("--text-file", a->script.text_file, "The script from a UTF-8 text file");
+  cmd->add_option("--lang", a->script.language, "Language of the script (en, ja)")->check(CLI::IsMember({"en", "ja"}))
       ->capture_default_str();
   cmd->add_flag("--trust-script", a->trust_script,
                 "With a script: align to it even where the check says it does not match the audio (a warning, not an error)");
-  cmd->add_flag("--word-pauses,!--no-word-pauses", a->word_pauses,
+  cmd->add_flag("--word-pauses,!--no-word-pauses", a->script.word_pauses,
                 "With a script: allow a short pause between any two words, not only at punctuation (default on)");
   cmd->add_option("--adapt", a->adapt,
                   "Speaker adaptation of the recognition: on (VTLN + MLLR), vtln, mllr, off (docs/benchmarks.md)")
       ->check(CLI::IsMember(pipeline::adaptation_names()))
       ->capture_default_str();
-  cmd->add_option("--posterior-scale", a->posterior_scale,
+  cmd->add_option("--posterior-scale", a->options.posterior_scale,
                   "Without a script: each frame's face is the expected one under recognition's posteriors, with the "
                   "log scores scaled by this first (0: the best path alone; docs/benchmarks.md)")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
-  cmd->add_flag("--eyes,!--no-eyes", a->eyes.enabled,
+  cmd->add_flag("--eyes,!--no-eyes", a->options.eyes.enabled,
                 "Blinks, small gaze shifts and lids that follow the gaze (default on; docs/animation-format.md)");
-  cmd->add_flag("--brows,!--no-brows", a->brows,
+  cmd->add_flag("--brows,!--no-brows", a->options.brows.enabled,
                 "Brow raises on the speech's pitch accents (default on; docs/animation-format.md)");
-  cmd->add_option("--seed", a->eyes.seed, "Seed of the blinks, gaze shifts and brow raises: the same seed, the same face")
+  cmd->add_option("--seed", a->options.eyes.seed, "Seed of the blinks, gaze shifts and brow raises: the same seed, the same face")
       ->capture_default_str();
   cmd->callback([a, cmd] {
-    a->text_given = cmd->count("--text") > 0;
+    a->script.text_given = cmd->count("--text") > 0;
     animate(*a);
   });
 }

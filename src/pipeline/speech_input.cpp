@@ -27,6 +27,14 @@ std::vector<std::string> script_phones(const std::string& script, const fs::path
   }
 }
 
+ScriptTarget read_script(const ScriptInput& input, const fs::path& wav, const PauseNames& pauses) {
+  const std::string script = script_text(input.text, input.text_file);
+  ScriptTarget target;
+  target.phones = script_phones(script, input.text_file, input.language, input.word_pauses, wav, pauses);
+  if (input.language == "en") target.words = script_words(script);
+  return target;
+}
+
 std::string trusted_script_mismatch(const AnimationResult& result) {
   if (result.source != "script" || result.script_check.matches) return "";
   char text[160];

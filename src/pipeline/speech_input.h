@@ -23,6 +23,25 @@ std::vector<std::string> script_phones(const std::string& script, const std::fil
                                        const std::string& language, bool word_pauses, const std::filesystem::path& wav,
                                        const PauseNames& pauses);
 
+// A script as a user gives it: --text or --text-file, --lang, --word-pauses (one struct the
+// commands bind, so `animate --text` and `hmm align --text` read a script alike).
+struct ScriptInput {
+  std::string text;
+  std::filesystem::path text_file;
+  bool text_given = false;  // --text was on the command line, even as "": an empty script is an Error, not none
+  std::string language = "en";
+  bool word_pauses = kDefaultWordPauses;
+  bool given() const { return text_given || !text_file.empty(); }
+};
+
+// What a given script aligns to: its phones (script_phones of script_text) for the recording
+// `wav` and, for English, its words (script_words), which the mismatch check also hears
+// through PocketSphinx. Errors as script_text's and script_phones'.
+struct ScriptTarget {
+  std::vector<std::string> phones, words;
+};
+ScriptTarget read_script(const ScriptInput& input, const std::filesystem::path& wav, const PauseNames& pauses);
+
 // With --trust-script a mismatching script is animated anyway: where it parts from the
 // audio, for the caller's warning; "" when it matched or there was no script.
 std::string trusted_script_mismatch(const AnimationResult& result);

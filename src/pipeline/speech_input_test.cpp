@@ -48,6 +48,32 @@ TEST(SpeechInput, ScriptPhonesRefuseAnEmptyOrTooLongScriptByWhereItCameFrom) {
   EXPECT_EQ(too_long.rfind(file.string() + ": ", 0), 0u) << too_long;
 }
 
+// A script from the command line: its phones, and its words where PocketSphinx can check them.
+TEST(SpeechInput, ReadScriptGivesThePhonesAndTheEnglishWords) {
+  testing::TempDir dir;
+  const fs::path wav = speech(dir.path(), "Papa bought a map.");
+  ScriptInput input;
+  EXPECT_FALSE(input.given());
+  input.text_given = true;
+  EXPECT_TRUE(input.given()) << "--text \"\" is a script (an empty one), not none";
+  EXPECT_EQ(testing::error_message([&] { read_script(input, wav, {}); }).rfind("--text: the script is empty", 0), 0u);
+  input.text = "Papa bought a map.";
+  const ScriptTarget en = read_script(input, wav, {});
+  EXPECT_EQ(en.phones, script_phones(input.text, "", "en", kDefaultWordPauses, wav, {}));
+  EXPECT_EQ(en.words, script_words(input.text));
+  ScriptInput file;
+  file.text_file = dir.path() / "script.txt";
+  std::ofstream(file.text_file) << "Papa bought a map.\n";
+  EXPECT_TRUE(file.given());
+  file.word_pauses = false;
+  EXPECT_EQ(read_script(file, wav, {}).phones, script_phones(input.text, file.text_file, "en", false, wav, {}));
+  input.language = "ja";
+  input.text = "これはペンです。";
+  const ScriptTarget ja = read_script(input, wav, {});
+  EXPECT_FALSE(ja.phones.empty());
+  EXPECT_TRUE(ja.words.empty()) << "PocketSphinx hears English only";
+}
+
 TEST(SpeechInput, ATrustedMismatchSaysWhereTheScriptParts) {
   AnimationResult result;
   result.source = "script";
