@@ -12,17 +12,12 @@
 namespace speechface::app {
 
 namespace {
+// The generator's options are bound directly (their defaults are the command's); language
+// and model are named on the command line and parsed when it runs.
 struct CorpusMakeArgs {
+  corpus::CorpusMakeOptions options;
   std::string language;
-  std::filesystem::path out;
-  int train = 216;
-  int test = 100;
-  uint64_t seed = 1;
-  bool sentences = false;
-  bool force = false;
-  std::string variation = "none";
-  std::string model = "cohen-massaro";
-  int repeats = 1;
+  std::string model = corpus::model_name(corpus::CorpusMakeOptions{}.model);
   std::filesystem::path audio_from, hmm;
 };
 
@@ -33,13 +28,13 @@ void add_corpus_make_command(CLI::App& corpus) {
   CLI::App* cmd = corpus.add_subcommand(
       "make", "Generate a corpus: espeak-ng speech, HTK phone labels and 3-D face markers from an articulatory model");
   cmd->add_option("--lang", args->language, "Language: en or ja")->required()->check(CLI::IsMember({"en", "ja"}));
-  cmd->add_option("--out", args->out, "Corpus folder to create")->required();
-  cmd->add_option("--train", args->train, "Training (\"closed\") utterances")->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--test", args->test, "Test (\"open\") utterances")->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Speaker (voice, pitch, rate, face) and motion seed")->capture_default_str();
-  cmd->add_flag("--sentences", args->sentences, "Speak the sentence list instead of the word list");
-  cmd->add_flag("--force", args->force, "Write into a folder that is not empty");
-  cmd->add_option("--variation", args->variation,
+  cmd->add_option("--out", args->options.out, "Corpus folder to create")->required();
+  cmd->add_option("--train", args->options.train, "Training (\"closed\") utterances")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--test", args->options.test, "Test (\"open\") utterances")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--seed", args->options.seed, "Speaker (voice, pitch, rate, face) and motion seed")->capture_default_str();
+  cmd->add_flag("--sentences", args->options.sentences, "Speak the sentence list instead of the word list");
+  cmd->add_flag("--force", args->options.force, "Write into a folder that is not empty");
+  cmd->add_option("--variation", args->options.variation,
                   "none: every token of a word alike; speech: token-to-token variation of rate, effort, targets and "
                   "timing (docs/corpus-model.md)")
       ->check(CLI::IsMember({"none", "speech"}))
@@ -49,22 +44,14 @@ void add_corpus_make_command(CLI::App& corpus) {
                   "carrier + superposed consonants + second-order dynamics; docs/corpus-model.md)")
       ->check(CLI::IsMember({"cohen-massaro", "ohman"}))
       ->capture_default_str();
-  cmd->add_option("--repeat", args->repeats, "Tokens of every training prompt")->check(CLI::Range(1, 20))->capture_default_str();
+  cmd->add_option("--repeat", args->options.repeats, "Tokens of every training prompt")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_option("--audio-from", args->audio_from,
                   "Recorded speech instead of espeak-ng: DIR/wav/*.wav + DIR/phones/*.txt (e.g. ../shared/data/ljspeech)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--hmm", args->hmm, "Phone HMMs (a model folder) that align --audio-from's speech");
   cmd->callback([args] {
-    corpus::CorpusMakeOptions options;
+    corpus::CorpusMakeOptions options = args->options;
     options.language = corpus::parse_language(args->language);
-    options.out = args->out;
-    options.train = args->train;
-    options.test = args->test;
-    options.seed = args->seed;
-    options.sentences = args->sentences;
-    options.force = args->force;
-    options.variation = args->variation;
-    options.repeats = args->repeats;
     options.model = corpus::coarticulation_model(args->model);
     const auto t0 = std::chrono::steady_clock::now();
     corpus::CorpusSummary s;
