@@ -1,5 +1,8 @@
 #include "pipeline/model_folder.h"
 
+#include <algorithm>
+#include <vector>
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -44,6 +47,18 @@ void save_model(const fs::path& dir, const face::FaceModelFile& face, const fs::
   if (!many.empty() && fs::exists(target) && fs::equivalent(many, target)) return;  // already in place
   fs::remove_all(target);  // another model's many voices must not stay beside these HMMs
   if (!many.empty()) copy_hmm_files(many, target);
+}
+
+std::string describe_model_folder(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a folder (expected a model folder)");
+  std::string text = "model           " + dir.string() + "\n" + face::summarize(face::read_face_model(dir));
+  std::vector<std::string> names;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir))
+    names.push_back(entry.path().filename().string() + (entry.is_directory() ? "/" : ""));
+  std::sort(names.begin(), names.end());  // the same lines on every file system
+  text += "files          ";
+  for (const std::string& name : names) text += " " + name;
+  return text + "\n";
 }
 
 }  // namespace speechface::pipeline

@@ -4,6 +4,7 @@
 #pragma once
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include "face/model_file.h"
 #include "hmm/phone_model.h"
@@ -36,5 +37,10 @@ SpeechFaceModel load_model(const std::filesystem::path& dir);
 // in MODEL would be another model's, and is removed).
 void save_model(const std::filesystem::path& dir, const face::FaceModelFile& face, const std::filesystem::path& hmm_dir,
                 const std::filesystem::path& many_voices_dir = {});
+
+// `model info`: the folder, face.json summarised (face::summarize) and the folder's entries by
+// name (folders with a trailing /), as lines of text. Reads face.json alone, so a folder whose
+// HMM files are missing is still described. Throws Error when `dir` is not a folder.
+std::string describe_model_folder(const std::filesystem::path& dir);
 
 }  // namespace speechface::pipeline

@@ -381,6 +381,17 @@ std::filesystem::path other_voice_clip(const std::string& name) {
 // Issue 34: a reader neither HMM set was trained on (pocketsphinx-testdata's cards clips) is
 // heard by the many voices' HMMs, and their phone loop gets more of the transcripts' dictionary
 // phones right than the model's own HMMs do on the same clips.
+// `model info`: the summary and the folder's entries in name order; a file is no model folder.
+TEST(ModelFolder, DescribeSummarisesFaceJsonAndListsTheFolder) {
+  const fs::path shipped = fs::path(SPEECHFACE_SOURCE_DIR) / "assets/model";
+  const std::string text = describe_model_folder(shipped);
+  EXPECT_EQ(text.rfind("model           " + shipped.string() + "\n" +
+                           face::summarize(face::read_face_model(shipped)) + "files           ", 0), 0u) << text;
+  EXPECT_NE(text.find(" face.json hmmdefs.mmf info.json many-voices/ phones.list\n"), std::string::npos) << text;
+  EXPECT_EQ(testing::error_message([&] { describe_model_folder(shipped / "face.json"); }),
+            (shipped / "face.json").string() + ": not a folder (expected a model folder)");
+}
+
 TEST(ManyVoices, AVoiceNeitherModelHeardGoesToTheManyVoicesAndIsRecognisedBetter) {
   const std::filesystem::path list = other_voice_clip("cards.transcription");
   if (!std::filesystem::exists(list)) GTEST_SKIP() << "pocketsphinx-testdata is not installed";
