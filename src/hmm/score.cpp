@@ -4,12 +4,23 @@
 #include <cctype>
 #include <map>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
 
 namespace speechface::hmm {
 
 double ScoreResult::percent_correct() const { return n > 0 ? 100.0 * correct / n : 0.0; }
 double ScoreResult::accuracy() const { return n > 0 ? 100.0 * (correct - insertions) / n : 0.0; }
+
+nlohmann::json ScoreResult::to_json() const {
+  return {{"n", n},
+          {"correct", percent_correct()},
+          {"accuracy", accuracy()},
+          {"substitutions", substitutions},
+          {"deletions", deletions},
+          {"insertions", insertions}};
+}
 
 ScoreResult& ScoreResult::operator+=(const ScoreResult& o) {
   n += o.n;

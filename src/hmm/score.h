@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "core/phones.h"
 #include "hmm/labels.h"
 
@@ -19,6 +21,9 @@ struct ScoreResult {
   double percent_correct() const;  // 100 H / N
   double accuracy() const;         // 100 (H - I) / N
   ScoreResult& operator+=(const ScoreResult& other);
+  // `hmm score --format json`: n, correct (%Corr), accuracy (%Acc), substitutions, deletions,
+  // insertions.
+  nlohmann::json to_json() const;
 };
 
 // Aligns hyp to ref with HTK's costs (substitution 10, deletion 7, insertion 7, match 0),

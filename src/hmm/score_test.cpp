@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <fstream>
 #include <sstream>
 
@@ -59,6 +61,17 @@ TEST(Score, PercentagesAsHResults) {
   const ScoreResult empty = score_sequences({}, words("a"));
   EXPECT_EQ(empty.insertions, 1);
   EXPECT_EQ(empty.percent_correct(), 0.0);  // no reference: 0, not NaN
+}
+
+TEST(Score, JsonHasThePercentagesAndTheCounts) {
+  const nlohmann::json j = score_sequences(words("sh iy hh ae d y er"), words("sh iy ae d aa y er er")).to_json();
+  EXPECT_EQ(j.at("n"), 7);
+  EXPECT_NEAR(j.at("correct").get<double>(), 100.0 * 6 / 7, 1e-9);
+  EXPECT_NEAR(j.at("accuracy").get<double>(), 100.0 * (6 - 2) / 7, 1e-9);
+  EXPECT_EQ(j.at("substitutions"), 0);
+  EXPECT_EQ(j.at("deletions"), 1);
+  EXPECT_EQ(j.at("insertions"), 2);
+  EXPECT_EQ(j.size(), 6u);
 }
 
 TEST(Score, NormalisationFoldsStressDropsSilenceAndCountsPhonesOnce) {
