@@ -3,13 +3,12 @@
 // retarget`: a user's character animated by them (retarget/). Option parsing and printing.
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "app/commands.h"
 #include "arkit/arkit_track.h"
+#include "core/text_fields.h"
 #include "retarget/retarget.h"
 #include "scene/animation.h"
 
@@ -55,19 +54,14 @@ void add_arkit_command(CLI::App& root) {
   retarget->add_option("--head", r->head, "Head folder the animation is solved on")->capture_default_str();
   retarget->callback([r] {
     const arkit::ArkitTrack track = arkit::read_or_solve_track(r->anim, r->head);
-    const auto names = r->names.empty() ? std::map<std::string, std::string>{} : retarget::read_name_map(r->names);
-    const retarget::RetargetReport report = retarget::retarget_file(r->rig, track, names, r->out);
+    const retarget::RetargetReport report = retarget::retarget_file(r->rig, track, retarget::read_name_map(r->names), r->out);
     std::printf("%s: %d frames on %d mesh(es); %zu morph targets driven, %zu not (held at 0)\n", r->out.c_str(),
                 report.frames, report.meshes, report.driven.size(), report.not_driven.size());
-    auto list = [](const std::vector<std::string>& v) {
-      std::string s;
-      for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
-      return s;
-    };
-    if (!report.not_driven.empty()) std::printf("%s: not ARKit or Oculus names: %s\n", r->out.c_str(), list(report.not_driven).c_str());
+    if (!report.not_driven.empty())
+      std::printf("%s: not ARKit or Oculus names: %s\n", r->out.c_str(), text::join(report.not_driven, ", ").c_str());
     if (!report.missing.empty())
       std::fprintf(stderr, "retarget: warning: %s has no %s, which the animation moves\n", r->rig.c_str(),
-                   list(report.missing).c_str());
+                   text::join(report.missing, ", ").c_str());
   });
 }
 

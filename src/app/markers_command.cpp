@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "app/commands.h"
@@ -24,18 +23,10 @@ void print_info(const MarkersInfoOptions& opts) {
   if (m.truncated())
     std::fprintf(stderr, "speechface: warning: %s: truncated: holds %d of the %d frames it declares\n", opts.file.c_str(),
                  m.held_frames, m.declared_frames);
-  // Labels from other vendors may hold bytes that are not UTF-8: shown as U+FFFD, not a crash.
-  const auto text = [](const nlohmann::ordered_json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); };
-  if (opts.format == "json") {
-    std::printf("%s\n", m.info.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
-    return;
-  }
-  std::printf("file: %s\n", opts.file.c_str());
-  for (const auto& [key, value] : m.info.items())
-    if (key != "labels") std::printf("%s: %s\n", key.c_str(), value.is_string() ? value.get<std::string>().c_str() : text(value).c_str());
-  std::string labels;
-  for (const std::string& l : m.labels) labels += (labels.empty() ? "" : " ") + l;
-  std::printf("labels: %s\n", labels.c_str());
+  if (opts.format == "json")
+    std::printf("%s\n", m.to_json_text().c_str());
+  else
+    std::printf("file: %s\n%s", opts.file.c_str(), m.to_text().c_str());
 }
 
 struct MarkersConvertOptions {

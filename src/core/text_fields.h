@@ -1,5 +1,5 @@
 // Small text helpers of the line-oriented readers (TRC, CSV markers, corpus lists):
-// fields, trimming, BOMs, exact numbers.
+// fields, trimming, BOMs, exact numbers; lists joined for messages.
 #pragma once
 #include <optional>
 #include <string>
@@ -25,6 +25,9 @@ std::optional<long> parse_long(std::string_view field);
 // or corrupts a terminal. Names that go into scripts and paths refuse them (issue 35).
 inline bool is_control_character(char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }
 bool has_control_character(std::string_view s);
+
+// The items with `sep` between them ("a, b"); "" for none.
+std::string join(const std::vector<std::string>& items, std::string_view sep);
 
 // The shortest decimal text that reads back as exactly `value`.
 std::string format_exact(double value);

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/text_fields.h"
 #include "markers/c3d.h"
 #include "markers/head_motion.h"
 #include "markers/markers.h"
@@ -47,6 +48,18 @@ MarkerFileInfo describe_marker_file(const fs::path& file) {
   for (const auto& [key, value] : c3d_facts.items()) info[key] = value;
   result.labels = std::move(data.labels);
   return result;
+}
+
+std::string MarkerFileInfo::to_text() const {
+  const auto json = [](const nlohmann::ordered_json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); };
+  std::string out;
+  for (const auto& [key, value] : info.items())
+    if (key != "labels") out += key + ": " + (value.is_string() ? value.get<std::string>() : json(value)) + "\n";
+  return out + "labels: " + text::join(labels, " ") + "\n";
+}
+
+std::string MarkerFileInfo::to_json_text() const {
+  return info.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::optional<GapReport> convert_marker_file(const fs::path& in, const fs::path& out, const ConvertOptions& options) {

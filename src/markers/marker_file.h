@@ -20,6 +20,11 @@ struct MarkerFileInfo {
   // A truncated C3D is described, not refused: the complete frames it holds of those it declares.
   int held_frames = 0, declared_frames = 0;
   bool truncated() const { return held_frames < declared_frames; }
+  // `markers info`: "key: value" lines in `info`'s order, then "labels: " and the labels
+  // space-separated, each line ending in a newline; or `info` as JSON indented by 2. Bytes
+  // that are not UTF-8 stay as they are in a text value and show as U+FFFD in JSON.
+  std::string to_text() const;
+  std::string to_json_text() const;
 };
 // TRC, C3D or CSV by extension (read_markers). Throws Error naming the file.
 MarkerFileInfo describe_marker_file(const std::filesystem::path& file);

@@ -39,6 +39,19 @@ TEST(MarkerFile, InfoCountsTheGapsAndKeepsTheDocumentedOrder) {
   EXPECT_DOUBLE_EQ(m.info["duration"].get<double>(), 0.1);
   EXPECT_EQ(m.labels, (std::vector<std::string>{"nose", "chin"}));
   EXPECT_FALSE(m.truncated());
+  EXPECT_EQ(m.to_text(), "markers: 2\nrate: 100.0\nframes: 10\nfirst_frame: 1\nunits: mm\nduration: 0.1\ngaps: 2\n"
+                         "labels: nose chin\n");
+  EXPECT_EQ(m.to_json_text().rfind("{\n  \"markers\": 2,\n  \"rate\": 100.0,", 0), 0u) << m.to_json_text();
+}
+
+// Another vendor's label bytes (Latin-1 here) are kept in the text and replaced in the JSON.
+TEST(MarkerFile, LabelsThatAreNotUtf8StillPrint) {
+  MarkerFileInfo m;
+  m.labels = {"\xe9_IAS", "nose"};
+  m.info["units"] = "\xe9";
+  m.info["labels"] = m.labels;
+  EXPECT_EQ(m.to_text(), "units: \xe9\nlabels: \xe9_IAS nose\n");
+  EXPECT_NE(m.to_json_text().find("\"\xef\xbf\xbd_IAS\""), std::string::npos) << m.to_json_text();
 }
 
 // A truncated C3D is described (what it declares and holds), not refused.

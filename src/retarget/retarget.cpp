@@ -229,6 +229,7 @@ std::string retarget_glb(const fs::path& rig, const arkit::ArkitTrack& track,
 }
 
 std::map<std::string, std::string> read_name_map(const fs::path& path) {
+  if (path.empty()) return {};
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_file(path, "the name map"));

@@ -40,6 +40,7 @@ std::string retarget_glb(const std::filesystem::path& rig, const arkit::ArkitTra
 std::vector<RigTargets> rig_targets(const std::filesystem::path& rig);
 
 // A JSON object {"rig name": "ARKit or Oculus name", ...}; errors name the file and the entry.
+// An empty path (no --names): no map.
 std::map<std::string, std::string> read_name_map(const std::filesystem::path& path);
 
 // Reads RIG and TRACK, writes OUT (.glb) atomically.

@@ -139,6 +139,9 @@ TEST(Retarget, AMalformedGlbGetsAClearError) {
   EXPECT_FALSE(fs::exists(dir.path() / "out.glb"));
 }
 
+// `retarget` without --names: an empty path reads as no map, not as a missing file.
+TEST(Retarget, AnEmptyNameMapPathIsNoMap) { EXPECT_TRUE(read_name_map("").empty()); }
+
 // Targets with names nobody knows: the error lists them; a name map makes them speak.
 TEST(Retarget, UnknownNamesAreListedAndANameMapDrivesThem) {
   SPEECHFACE_REQUIRE_SHARED_DATA(data);
