@@ -7,13 +7,14 @@
 
 #include "app/commands.h"
 #include "export/gltf_export.h"
+#include "scene/scene.h"
 
 namespace speechface::app {
 
 namespace {
 struct GltfArgs {
   std::filesystem::path rig, anim, out;
-  int level = 2;
+  int level = scene::RenderSettings{}.subdivision_level;  // a scene's default
 };
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "render/test_scene.h"
+#include "scene/scene.h"
 
 namespace speechface::app {
 
@@ -18,8 +19,8 @@ struct RenderOptions {
   std::filesystem::path out;
   bool resume = false;
   bool test_scene = false;
-  int width = 640;
-  int height = 360;
+  int width = scene::RenderSettings{}.width;  // the test scene's size: a scene's default
+  int height = scene::RenderSettings{}.height;
   int test_frames = 1;
 };
 }  // namespace
