@@ -13,8 +13,6 @@ namespace speechface::app {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path rig_json(const fs::path& p) { return fs::is_directory(p) ? p / "rig.json" : p; }
-
 void build(const rig::RigFolderOptions& o) {
   const rig::RigFolder made = rig::build_rig_folder(o);
   const head::Rig& rig = made.rig;
@@ -46,7 +44,7 @@ void add_rig_command(CLI::App& root) {
   auto path = std::make_shared<fs::path>();
   CLI::App* i = rig->add_subcommand("info", "Components, ranges, jaw axis and vertex counts of a rig");
   i->add_option("rig", *path, "Rig folder or rig.json")->required();
-  i->callback([path] { std::printf("%s", rig::summarize_rig(head::read_rig(rig_json(*path))).c_str()); });
+  i->callback([path] { std::printf("%s", rig::summarize_rig(*path).c_str()); });
 }
 
 }  // namespace speechface::app

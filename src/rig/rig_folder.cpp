@@ -84,6 +84,10 @@ std::string summarize_rig(const head::Rig& rig) {
   return s;
 }
 
+std::string summarize_rig(const fs::path& rig) {
+  return summarize_rig(head::read_rig(fs::is_directory(rig) ? rig / "rig.json" : rig));
+}
+
 GeneratedHead make_default_head(const DefaultHeadOptions& o) {
   GeneratedHead made;
   if (o.style == "procedural") {

@@ -33,6 +33,8 @@ RigFolder build_rig_folder(const RigFolderOptions& options);
 // texture), each component's range, the vertices its PCA'+ and PCA'- shapes move and its
 // jaw rotation, and the jaw's pivot and axis. Lines of text, each ending in a newline.
 std::string summarize_rig(const head::Rig& rig);
+// The same for `rig`, a rig folder or its rig.json (what `rig info` is given).
+std::string summarize_rig(const std::filesystem::path& rig);
 
 struct DefaultHeadOptions {
   std::filesystem::path out = "assets/head";

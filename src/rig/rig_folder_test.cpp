@@ -37,6 +37,8 @@ TEST(RigFolder, TheShippedHeadIsRiggedIntoASelfContainedFolder) {
   EXPECT_NE(info.find(", texture skin.png\n"), std::string::npos) << info;
   EXPECT_NE(info.find("  PCA1: ["), std::string::npos) << info;
   EXPECT_NE(info.find("weighted vertices\n"), std::string::npos) << info;
+  EXPECT_EQ(summarize_rig(o.out), info) << "the folder reads as its rig.json";
+  EXPECT_EQ(summarize_rig(o.out / "rig.json"), info);
 
   o.textures = {"beard=x.png"};
   EXPECT_NE(testing::error_message([&] { build_rig_folder(o); }).find("has no group 'beard'"), std::string::npos);
