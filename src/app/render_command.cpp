@@ -12,26 +12,21 @@
 
 namespace speechface::app {
 
-namespace {
-struct RenderOptions {
-  std::filesystem::path scene;
-  std::string frames;
-  std::filesystem::path out;
-  bool resume = false;
-  bool test_scene = false;
-  int width = scene::RenderSettings{}.width;  // the test scene's size: a scene's default
-  int height = scene::RenderSettings{}.height;
-  int test_frames = 1;
-};
-}  // namespace
-
 void print_script_warning(const scene::Scene& scene, const production::PreparedScene& prepared) {
   if (!prepared.warning.empty())
     std::fprintf(stderr, "animate: warning: %s: %s\n", scene.animation.file.c_str(), prepared.warning.c_str());
 }
 
 void add_render_command(CLI::App& root) {
-  auto o = std::make_shared<RenderOptions>();
+  struct RenderArgs {
+    std::filesystem::path scene, out;
+    std::string frames;
+    bool resume = false, test_scene = false;
+    int width = scene::RenderSettings{}.width;  // the test scene's size: a scene's default
+    int height = scene::RenderSettings{}.height;
+    int test_frames = 1;
+  };
+  auto o = std::make_shared<RenderArgs>();
   CLI::App* cmd = root.add_subcommand("render", "Render a scene file to an EXR sequence");
   auto* scene_opt = cmd->add_option("scene", o->scene, "Scene file (TOML, docs/scene-format.md)");
   auto* test_opt = cmd->add_flag("--test-scene", o->test_scene, "Render the built-in test scene (needs no assets)");
@@ -49,14 +44,7 @@ void add_render_command(CLI::App& root) {
                                               [](const std::filesystem::path& p) { std::printf("%s\n", p.c_str()); });
     if (o->scene.empty()) throw Error("render: give a scene file (or --test-scene)");
     const scene::Scene scene = production::load_render_scene(o->scene);
-    render::RenderJobOptions job;
-    if (!o->frames.empty()) {
-      const scene::FrameRange r = scene::parse_frame_range(o->frames);
-      job.first_frame = r.first;
-      job.last_frame = r.last;
-    }
-    if (!o->out.empty()) job.out = o->out;
-    job.resume = o->resume;
+    const render::RenderJobOptions job = render::render_job_options(o->frames, o->out, o->resume);
     const render::RenderJobResult r =
         production::render_scene(scene, job, [](const scene::Scene& s, const production::PreparedScene& p) {
           print_script_warning(s, p);

@@ -31,6 +31,18 @@ namespace speechface::render {
 
 namespace fs = std::filesystem;
 
+RenderJobOptions render_job_options(const std::string& frames, const fs::path& out, bool resume) {
+  RenderJobOptions job;
+  if (!frames.empty()) {
+    const scene::FrameRange range = scene::parse_frame_range(frames);
+    job.first_frame = range.first;
+    job.last_frame = range.last;
+  }
+  if (!out.empty()) job.out = out;
+  job.resume = resume;
+  return job;
+}
+
 void prepare_output_folder(const fs::path& folder, bool resume, bool quiet) {
   std::error_code ec;
   fs::create_directories(folder, ec);

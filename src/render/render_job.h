@@ -21,6 +21,10 @@ struct RenderJobOptions {
   bool quiet = false;
 };
 
+// `render`'s --frames ("A-B" or "N", scene::parse_frame_range; "": the scene's range), --out
+// ("": the scene's folder) and --resume as a job's options.
+RenderJobOptions render_job_options(const std::string& frames, const std::filesystem::path& out, bool resume);
+
 struct RenderJobResult {
   int rendered = 0, skipped = 0;
   StageTimings mean_timings;  // per rendered frame
