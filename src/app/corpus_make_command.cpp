@@ -6,24 +6,19 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "corpus/generate.h"
-#include "hmm/phone_model.h"
 #include "pipeline/corpus_speech.h"
 
 namespace speechface::app {
 
-namespace {
-// The generator's options are bound directly (their defaults are the command's); language
-// and model are named on the command line and parsed when it runs.
-struct CorpusMakeArgs {
-  corpus::CorpusMakeOptions options;
-  std::string language;
-  std::string model = corpus::model_name(corpus::CorpusMakeOptions{}.model);
-  std::filesystem::path audio_from, hmm;
-};
-
-}  // namespace
-
 void add_corpus_make_command(CLI::App& corpus) {
+  // The generator's options are bound directly (their defaults are the command's); language
+  // and model are named on the command line and parsed when it runs.
+  struct CorpusMakeArgs {
+    corpus::CorpusMakeOptions options;
+    std::string language;
+    std::string model = corpus::model_name(corpus::CorpusMakeOptions{}.model);
+    std::filesystem::path audio_from, hmm;
+  };
   auto args = std::make_shared<CorpusMakeArgs>();
   CLI::App* cmd = corpus.add_subcommand(
       "make", "Generate a corpus: espeak-ng speech, HTK phone labels and 3-D face markers from an articulatory model");
@@ -53,16 +48,11 @@ void add_corpus_make_command(CLI::App& corpus) {
     corpus::CorpusMakeOptions options = args->options;
     options.language = corpus::parse_language(args->language);
     options.model = corpus::coarticulation_model(args->model);
+    if (!args->audio_from.empty() && args->hmm.empty()) throw Error("--audio-from needs --hmm MODEL to align the recordings");
     const auto t0 = std::chrono::steady_clock::now();
-    corpus::CorpusSummary s;
-    if (!args->audio_from.empty()) {
-      if (args->hmm.empty()) throw Error("--audio-from needs --hmm MODEL to align the recordings");
-      s = corpus::make_corpus_from_recordings(options, args->audio_from.string(),
-                                              pipeline::aligned_recordings(args->audio_from, hmm::load_phone_model(args->hmm),
-                                                                                   options.train + options.test));
-    } else {
-      s = corpus::make_corpus(options);
-    }
+    const corpus::CorpusSummary s = args->audio_from.empty()
+                                        ? corpus::make_corpus(options)
+                                        : pipeline::make_corpus_from_audio(options, args->audio_from, args->hmm);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s: %d training + %d test utterances, %.1f s of speech, made in %.1f s\n",
                 options.out.c_str(), s.train, s.test, s.audio_seconds, seconds);

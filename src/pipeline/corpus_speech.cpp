@@ -153,4 +153,10 @@ std::vector<corpus::RecordedUtterance> aligned_recordings(const fs::path& dir, c
   return out;
 }
 
+corpus::CorpusSummary make_corpus_from_audio(const corpus::CorpusMakeOptions& options, const fs::path& dir,
+                                             const fs::path& model) {
+  return corpus::make_corpus_from_recordings(
+      options, dir.string(), aligned_recordings(dir, hmm::load_phone_model(model), options.train + options.test));
+}
+
 }  // namespace speechface::pipeline

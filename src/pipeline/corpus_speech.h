@@ -43,6 +43,10 @@ TranscribeReport transcribe_speech(const std::filesystem::path& dir, const std::
 // the phones as they were really spoken; pauses by the generated corpus's (default) names.
 std::vector<corpus::RecordedUtterance> aligned_recordings(const std::filesystem::path& dir, const hmm::PhoneModel& model,
                                                           int count, int threads = 0);
+// `corpus make --audio-from DIR --hmm MODEL`: the corpus of DIR's first options.train +
+// options.test recordings, aligned with the HMMs of the folder MODEL.
+corpus::CorpusSummary make_corpus_from_audio(const corpus::CorpusMakeOptions& options, const std::filesystem::path& dir,
+                                             const std::filesystem::path& model);
 
 // `names` from corpus.train or corpus.test; on `threads` threads. Errors name the file.
 std::vector<hmm::TrainingUtterance> load_speech(const corpus::Corpus& corpus, const std::vector<std::string>& names,

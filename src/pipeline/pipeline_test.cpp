@@ -139,6 +139,22 @@ TEST_F(PipelineTest, FewerThanTwoFoldsTrainWithoutSelection) {
   EXPECT_EQ(model.selection.folds, 0);
 }
 
+// `corpus make --audio-from` on a corpus folder: its first recordings, aligned with the HMMs
+// of a model folder, move the articulatory model.
+TEST_F(PipelineTest, MakeCorpusFromAudioTakesTheFirstRecordingsAlignedByTheModel) {
+  corpus::CorpusMakeOptions options;
+  options.out = dir_->path() / "from-audio";
+  options.train = 2;
+  options.test = 1;
+  const corpus::CorpusSummary s = make_corpus_from_audio(options, corpus_->root, dir_->path() / "hmm");
+  EXPECT_EQ(s.train, 2);
+  EXPECT_EQ(s.test, 1);
+  EXPECT_GT(s.audio_seconds, 0);
+  const corpus::Corpus made = corpus::load_corpus(options.out);
+  EXPECT_EQ(made.train.size(), 2u);
+  EXPECT_EQ(made.test.size(), 1u);
+}
+
 TEST_F(PipelineTest, AnimateRecognisedSpeech) {
   const std::string utt = corpus_->test.front();
   AnimateOptions options;
