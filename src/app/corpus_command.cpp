@@ -11,14 +11,6 @@
 
 namespace speechface::app {
 
-namespace {
-struct CorpusCheckOptions {
-  std::filesystem::path dir;
-  std::string format = "text";
-  corpus::CheckOptions check;
-};
-}  // namespace
-
 void add_corpus_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand("corpus", "Audiovisual corpus folders (corpus.toml, wav/, lab/, markers/)");
   cmd->require_subcommand(1);
@@ -38,7 +30,12 @@ void add_corpus_command(CLI::App& root) {
                 t->out.c_str(), r.utterances, r.spelled_by_espeak.size(), t->dictionary.filename().c_str(),
                 r.without_text.empty() ? "" : (", " + std::to_string(r.without_text.size()) + " recordings without text skipped").c_str());
   });
-  auto opts = std::make_shared<CorpusCheckOptions>();
+  struct CheckArgs {
+    std::filesystem::path dir;
+    std::string format = "text";
+    corpus::CheckOptions check;
+  };
+  auto opts = std::make_shared<CheckArgs>();
   CLI::App* check = cmd->add_subcommand(
       "check", "Check a corpus: counts, rates, audio/label/marker durations, unknown phones, gaps; exits 1 on errors");
   check->add_option("dir", opts->dir, "Corpus folder")->required();

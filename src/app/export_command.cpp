@@ -11,16 +11,13 @@
 
 namespace speechface::app {
 
-namespace {
-struct GltfArgs {
-  std::filesystem::path rig, anim, out;
-  int level = scene::RenderSettings{}.subdivision_level;  // a scene's default
-};
-}  // namespace
-
 void add_export_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand("export", "Export a head and its animation for other tools");
   cmd->require_subcommand(1);
+  struct GltfArgs {
+    std::filesystem::path rig, anim, out;
+    int level = scene::RenderSettings{}.subdivision_level;  // a scene's default
+  };
   auto a = std::make_shared<GltfArgs>();
   CLI::App* gltf = cmd->add_subcommand("gltf", "Binary glTF 2.0 (.glb): refined head, morph targets, jaw and eye joints, animation");
   gltf->add_option("--rig", a->rig, "Rig folder, its rig.json, or an OBJ mesh")->required();

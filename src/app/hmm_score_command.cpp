@@ -11,16 +11,12 @@
 
 namespace speechface::app {
 
-namespace {
-struct ScoreOptions {
-  std::filesystem::path ref;
-  std::filesystem::path hyp;
-  std::string format = "text";
-};
-}  // namespace
-
 void add_hmm_score_command(CLI::App& hmm) {
-  auto opts = std::make_shared<ScoreOptions>();
+  struct ScoreArgs {
+    std::filesystem::path ref, hyp;
+    std::string format = "text";
+  };
+  auto opts = std::make_shared<ScoreArgs>();
   CLI::App* cmd = hmm.add_subcommand("score", "Phone %Corr and %Acc of hypotheses against references (HResults-style)");
   cmd->add_option("--ref", opts->ref, "Folder of reference labels (.lab, .txt phone sequences, .TextGrid)")->required();
   cmd->add_option("--hyp", opts->hyp, "Folder of hypothesis labels, matched to the references by file name")->required();
