@@ -45,13 +45,13 @@ void slurm(SlurmArgs& a) {
   std::printf("submitted: array job %s, final job %s\n", ids.array.c_str(), ids.final.c_str());
 }
 
-int status(const StatusArgs& a) {
+void status(const StatusArgs& a) {
   const farm::ExpectedFrames e = farm::expected_frames(a.out, a.scene, a.frames);
   const farm::FrameStatus s = farm::scan_frames(a.out, e.pattern, e.frames.first, e.frames.last);
   std::printf("%s: frames %d-%d: %zu present, %zu missing, %zu unreadable\n", a.out.c_str(), e.frames.first,
               e.frames.last, s.present.size(), s.missing.size(), s.unreadable.size());
   std::printf("missing: %s\nunreadable: %s\n", farm::runs_text(s.missing).c_str(), farm::runs_text(s.unreadable).c_str());
-  return s.complete() ? 0 : 1;
+  if (!s.complete()) throw Error("farm status: frames are missing or unreadable in " + a.out.string());
 }
 
 }  // namespace
@@ -72,9 +72,7 @@ void add_farm_command(CLI::App& root) {
   status_cmd->add_option("OUT", t->out, "Output folder")->required();
   status_cmd->add_option("--scene", t->scene, "The scene (gives the frame range and file pattern; default: the plan farm slurm left in OUT/farm)");
   status_cmd->add_option("--frames", t->frames, "Frame range A-B instead of the scene's");
-  status_cmd->callback([t] {
-    if (status(*t) != 0) throw Error("farm status: frames are missing or unreadable in " + t->out.string());
-  });
+  status_cmd->callback([t] { status(*t); });
 }
 
 }  // namespace speechface::app
