@@ -24,7 +24,6 @@ struct AnimateArgs {
   fs::path head = "assets/head";  // the ARKit formats' head (its rig, arkit.json, binding)
   pipeline::ScriptInput script;
   std::string adapt = pipeline::kDefaultAdaptation;
-  bool trust_script = false;
   std::string recognizer;  // words | phones; empty: the language's default
 };
 
@@ -34,7 +33,6 @@ void animate(const AnimateArgs& a) {
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
   options.recognizer = pipeline::choose_recognizer(a.recognizer, a.script.language);
   options.brows.seed = options.eyes.seed;  // --seed: one for the eyes and the brows
-  options.script_check.refuse = !a.trust_script;
   if (a.script.given()) {
     pipeline::ScriptTarget script = pipeline::read_script(a.script, a.wav, model.phones.hmms.pauses);
     options.script_phones = std::move(script.phones);
@@ -83,8 +81,8 @@ void add_animate_command(CLI::App& root) {
   cmd->add_option("--text-file", a->script.text_file, "The script from a UTF-8 text file");
   cmd->add_option("--lang", a->script.language, "Language of the script (en, ja)")->check(CLI::IsMember({"en", "ja"}))
       ->capture_default_str();
-  cmd->add_flag("--trust-script", a->trust_script,
-                "With a script: align to it even where the check says it does not match the audio (a warning, not an error)");
+  cmd->add_flag_callback("--trust-script", [a] { a->options.script_check.refuse = false; },
+                         "With a script: align to it even where the check says it does not match the audio (a warning, not an error)");
   cmd->add_flag("--word-pauses,!--no-word-pauses", a->script.word_pauses,
                 "With a script: allow a short pause between any two words, not only at punctuation (default on)");
   cmd->add_option("--adapt", a->adapt,
