@@ -130,6 +130,31 @@ TEST_F(PipelineTest, TrainingNeverReadsTheTestList) {
   EXPECT_EQ(face::face_model_to_json(again), face::face_model_to_json(model_->face));
 }
 
+TEST_F(PipelineTest, FewerThanTwoFoldsTrainWithoutSelection) {
+  // `face train --folds 1`: no cross-validation (one fold cannot hold any utterance out).
+  TrainFaceOptions options = default_train_face_options();
+  options.face.selection->folds = 1;
+  const face::FaceModelFile model = train_face(*corpus_, model_->phones, options);
+  EXPECT_TRUE(model.selection.method.empty());
+  EXPECT_EQ(model.selection.folds, 0);
+}
+
+// `corpus make --audio-from` on a corpus folder: its first recordings, aligned with the HMMs
+// of a model folder, move the articulatory model.
+TEST_F(PipelineTest, MakeCorpusFromAudioTakesTheFirstRecordingsAlignedByTheModel) {
+  corpus::CorpusMakeOptions options;
+  options.out = dir_->path() / "from-audio";
+  options.train = 2;
+  options.test = 1;
+  const corpus::CorpusSummary s = make_corpus_from_audio(options, corpus_->root, dir_->path() / "hmm");
+  EXPECT_EQ(s.train, 2);
+  EXPECT_EQ(s.test, 1);
+  EXPECT_GT(s.audio_seconds, 0);
+  const corpus::Corpus made = corpus::load_corpus(options.out);
+  EXPECT_EQ(made.train.size(), 2u);
+  EXPECT_EQ(made.test.size(), 1u);
+}
+
 TEST_F(PipelineTest, AnimateRecognisedSpeech) {
   const std::string utt = corpus_->test.front();
   AnimateOptions options;
@@ -248,6 +273,17 @@ TEST_F(PipelineTest, EvaluateReportsTheDefaultMethodAndEveryMethod) {
   EXPECT_GT(j.at("cross_validation").at("error_mm").get<double>(), 0);
 }
 
+TEST(Evaluate, FindDecodedLooksInTheOpenSetFirstThenTheClosed) {
+  Evaluation e;
+  e.closed.decoded = {{"a", Eigen::MatrixXd::Zero(1, 1), {}, {}}, {"b", Eigen::MatrixXd::Zero(2, 1), {}, {}}};
+  e.open.decoded = {{"b", Eigen::MatrixXd::Zero(3, 1), {}, {}}};
+  ASSERT_NE(find_decoded(e, "a"), nullptr);
+  EXPECT_EQ(find_decoded(e, "a"), &e.closed.decoded[0]);
+  EXPECT_EQ(find_decoded(e, "b"), &e.open.decoded[0]);
+  EXPECT_EQ(find_decoded(e, "c"), nullptr);
+  EXPECT_EQ(find_decoded(e, ""), nullptr);
+}
+
 TEST_F(PipelineTest, WriteAnimationIsJsonWithTheDebugTrackOrCsvBesideIt) {
   AnimateOptions options;
   const AnimationResult r = animate_file(corpus_->wav(corpus_->train.front()), *model_, options);
@@ -361,6 +397,17 @@ std::filesystem::path other_voice_clip(const std::string& name) {
 // Issue 34: a reader neither HMM set was trained on (pocketsphinx-testdata's cards clips) is
 // heard by the many voices' HMMs, and their phone loop gets more of the transcripts' dictionary
 // phones right than the model's own HMMs do on the same clips.
+// `model info`: the summary and the folder's entries in name order; a file is no model folder.
+TEST(ModelFolder, DescribeSummarisesFaceJsonAndListsTheFolder) {
+  const fs::path shipped = fs::path(SPEECHFACE_SOURCE_DIR) / "assets/model";
+  const std::string text = describe_model_folder(shipped);
+  EXPECT_EQ(text.rfind("model           " + shipped.string() + "\n" +
+                           face::summarize(face::read_face_model(shipped)) + "files           ", 0), 0u) << text;
+  EXPECT_NE(text.find(" face.json hmmdefs.mmf info.json many-voices/ phones.list\n"), std::string::npos) << text;
+  EXPECT_EQ(testing::error_message([&] { describe_model_folder(shipped / "face.json"); }),
+            (shipped / "face.json").string() + ": not a folder (expected a model folder)");
+}
+
 TEST(ManyVoices, AVoiceNeitherModelHeardGoesToTheManyVoicesAndIsRecognisedBetter) {
   const std::filesystem::path list = other_voice_clip("cards.transcription");
   if (!std::filesystem::exists(list)) GTEST_SKIP() << "pocketsphinx-testdata is not installed";
