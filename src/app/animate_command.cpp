@@ -33,11 +33,7 @@ void animate(const AnimateArgs& a) {
   options.speaker.adaptation = pipeline::parse_adaptation(a.adapt);
   options.recognizer = pipeline::choose_recognizer(a.recognizer, a.script.language);
   options.brows.seed = options.eyes.seed;  // --seed: one for the eyes and the brows
-  if (a.script.given()) {
-    pipeline::ScriptTarget script = pipeline::read_script(a.script, a.wav, model.phones.hmms.pauses);
-    options.script_phones = std::move(script.phones);
-    options.script_words = std::move(script.words);
-  }
+  pipeline::set_script(options, a.script, a.wav, model.phones.hmms.pauses);
   const pipeline::AnimationResult result = pipeline::animate_file(a.wav, model, options);
   if (const std::string w = pipeline::trusted_script_mismatch(result); !w.empty())
     std::fprintf(stderr, "animate: warning: %s: %s\n", a.out.c_str(), w.c_str());
@@ -87,13 +83,11 @@ void add_animate_command(CLI::App& root) {
                 "With a script: allow a short pause between any two words, not only at punctuation (default on)");
   cmd->add_option("--adapt", a->adapt,
                   "Speaker adaptation of the recognition: on (VTLN + MLLR), vtln, mllr, off (docs/benchmarks.md)")
-      ->check(CLI::IsMember(pipeline::adaptation_names()))
-      ->capture_default_str();
+      ->check(CLI::IsMember(pipeline::adaptation_names()))->capture_default_str();
   cmd->add_option("--posterior-scale", a->options.posterior_scale,
                   "Without a script: each frame's face is the expected one under recognition's posteriors, with the "
                   "log scores scaled by this first (0: the best path alone; docs/benchmarks.md)")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   cmd->add_flag("--eyes,!--no-eyes", a->options.eyes.enabled,
                 "Blinks, small gaze shifts and lids that follow the gaze (default on; docs/animation-format.md)");
   cmd->add_flag("--brows,!--no-brows", a->options.brows.enabled,

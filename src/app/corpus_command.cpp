@@ -41,8 +41,7 @@ void add_corpus_command(CLI::App& root) {
   check->add_option("dir", opts->dir, "Corpus folder")->required();
   check->add_option("--format", opts->format, "Output format")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
   check->add_option("--max-gap", opts->check.max_gap_seconds, "Longest marker gap (s) that is interpolated, not warned about")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::PositiveNumber)->capture_default_str();
   check->callback([opts] {
     const corpus::CheckReport report = corpus::check_corpus(corpus::load_corpus(opts->dir), opts->check);
     if (opts->format == "json")

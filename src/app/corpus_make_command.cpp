@@ -32,13 +32,11 @@ void add_corpus_make_command(CLI::App& corpus) {
   cmd->add_option("--variation", args->options.variation,
                   "none: every token of a word alike; speech: token-to-token variation of rate, effort, targets and "
                   "timing (docs/corpus-model.md)")
-      ->check(CLI::IsMember({"none", "speech"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"none", "speech"}))->capture_default_str();
   cmd->add_option("--model", args->model,
                   "Coarticulation model moving the markers: cohen-massaro (dominance functions) or ohman (vowel-to-vowel "
                   "carrier + superposed consonants + second-order dynamics; docs/corpus-model.md)")
-      ->check(CLI::IsMember({"cohen-massaro", "ohman"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"cohen-massaro", "ohman"}))->capture_default_str();
   cmd->add_option("--repeat", args->options.repeats, "Tokens of every training prompt")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_option("--audio-from", args->audio_from,
                   "Recorded speech instead of espeak-ng: DIR/wav/*.wav + DIR/phones/*.txt (e.g. ../shared/data/ljspeech)")

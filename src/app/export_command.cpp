@@ -24,8 +24,7 @@ void add_export_command(CLI::App& root) {
   gltf->add_option("--anim", a->anim, "Animation file (JSON or CSV, docs/animation-format.md)")->required();
   gltf->add_option("--out", a->out, "Output .glb file")->required();
   gltf->add_option("--level", a->level, "Subdivision level, as a scene's [render] subdivision")
-      ->check(CLI::Range(0, 4))
-      ->capture_default_str();
+      ->check(CLI::Range(0, 4))->capture_default_str();
   gltf->callback([a] {
     const auto start = std::chrono::steady_clock::now();
     const exporter::GltfStats s = exporter::export_gltf(a->rig, a->anim, a->out, a->level);

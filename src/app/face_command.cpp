@@ -99,17 +99,14 @@ void add_face_command(CLI::App& root) {
       ->check(CLI::Range(0.0, 1.0));
   train_cmd->add_option("--min-count", f.mapping.min_count,
                         "Contexts with fewer training frames back off (PSV -> SV -> V; docs/face-model.md)")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
+      ->check(CLI::Range(1, 1000000))->capture_default_str();
   train_cmd->add_option("--mge-ridge", f.generation->ridge,
                         "Pull of the *-mge means towards the ML means, in frames (docs/face-model.md)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::PositiveNumber)->capture_default_str();
   train_cmd->add_option("--folds", f.selection->folds,
                         "Cross-validation folds over train.list that choose the default method, shrinkage and MGE "
                         "ridge (< 2: no selection, --mge-ridge kept)")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
+      ->check(CLI::Range(0, 1000))->capture_default_str();
   add_threads_option(train_cmd, t->options.threads);
   train_cmd->callback([t] { train(*t); });
 

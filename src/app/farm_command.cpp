@@ -10,7 +10,6 @@
 #include "farm/scene_plan.h"
 
 namespace speechface::app {
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -20,7 +19,7 @@ struct SlurmArgs {
 };
 
 struct StatusArgs {
-  fs::path out, scene;
+  std::filesystem::path out, scene;
   std::string frames;
 };
 

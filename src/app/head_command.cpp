@@ -18,15 +18,13 @@ void add_head_command(CLI::App& root) {
       "make", "Make the default head: OBJ control cage with groups + marker binding (docs/head-model.md)");
   make->add_option("--out", opts->out, "Output folder (gets head.obj and binding.toml)")->capture_default_str();
   make->add_option("--style", opts->style, "makehuman: MakeHuman's CC0 head (what assets/head ships); procedural: generated")
-      ->check(CLI::IsMember({"makehuman", "procedural"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"makehuman", "procedural"}))->capture_default_str();
   make->add_option("--source", opts->source, "makehuman: the MakeHuman data folder (base.obj)")->capture_default_str();
   make->add_option("--binding", opts->binding, "makehuman: marker binding of base.obj")->capture_default_str();
   make->add_option("--arkit", opts->arkit, "makehuman: ARKit / Oculus .target files on base.obj (\"\": none)")
       ->capture_default_str();
   make->add_option("--meridians", opts->meridians, "procedural: vertices around each ring about the mouth (multiple of 4)")
-      ->check(CLI::Range(16, 512))
-      ->capture_default_str();
+      ->check(CLI::Range(16, 512))->capture_default_str();
   make->callback([opts] {
     const rig::GeneratedHead made = rig::make_default_head(*opts);
     std::printf("%s: %d vertices, %d faces, %zu groups\n%s: %zu markers\n", (opts->out / "head.obj").c_str(),

@@ -5,17 +5,12 @@
 #include <optional>
 
 #include "app/commands.h"
-#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
-#include "hmm/labels.h"
 #include "hmm/phone_model.h"
-#include "pipeline/corpus_speech.h"
 #include "pipeline/hmm_jobs.h"
-#include "pipeline/script.h"
 #include "pipeline/speaker.h"
 #include "pipeline/speech_input.h"
-#include "words/word_recognizer.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;
@@ -36,7 +31,7 @@ struct LabelArgs {
 
 void add_list_and_threads(CLI::App* cmd, FolderArgs& f, const std::string& use, const std::string& threads) {
   cmd->add_option("--list", f.list, "Corpus list to " + use + ": train or test")->capture_default_str();
-  cmd->add_option("--threads", f.threads, threads + " (0: all cores)")->check(CLI::Range(0, 1024));
+  add_threads_option(cmd, f.threads, threads);
 }
 
 void add_label_options(CLI::App* cmd, LabelArgs& l) {
@@ -57,12 +52,8 @@ struct AlignArgs {
   LabelArgs labels;
   // Script mode: one recording and its text instead of a labelled corpus.
   std::vector<fs::path> wavs;
-  std::string text;
-  fs::path text_file;
-  std::string language = "en";
-  bool word_pauses = pipeline::kDefaultWordPauses;
-  bool trust_script = false;
-  bool text_given = false;  // --text was on the command line, even as ""
+  pipeline::ScriptInput script;
+  pipeline::ScriptCheckOptions check;
 };
 
 struct RecognizeArgs {
@@ -82,7 +73,6 @@ struct AdaptArgs {
 };
 
 void train(TrainArgs& a) {
-  a.recipe.training.threads = a.folder.threads;
   const pipeline::TrainingSpeech speech =
       pipeline::read_training_speech(a.data, a.folder.list, a.folder.threads, [](const fs::path& dir, size_t utterances) {
         std::fprintf(stderr, "reading %zu utterances from %s\n", utterances, dir.c_str());
@@ -122,27 +112,20 @@ void align_script(const AlignArgs& a, const hmm::PhoneModel& own) {
     throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV, not both");
   if (a.wavs.size() != 1) throw Error("hmm align --text: give exactly one WAV (the recording the script belongs to)");
   const fs::path& wav = a.wavs.front();
-  const std::string script = pipeline::script_text(a.text, a.text_file);
-  pipeline::ScriptCheckOptions check;
-  check.refuse = !a.trust_script;
-  // As animate --text: English scripts are checked word by word too.
-  const pipeline::RecordingAlignment r = pipeline::align_recording(
-      own, hmm::load_many_voices(a.folder.model, own), wav,
-      pipeline::script_phones(script, a.text_file, a.language, a.word_pauses, wav, own.hmms.pauses),
-      a.language == "en" ? pipeline::script_words(script) : std::vector<std::string>{}, check);
+  const pipeline::RecordingAlignment r = pipeline::align_recording(own, hmm::load_many_voices(a.folder.model, own), wav,
+                                                                   a.script, a.check, a.folder.out, a.labels.states(),
+                                                                   a.labels.frame_times);
   if (!r.aligned.check.matches)
     std::fprintf(stderr, "hmm align: warning: %s: the script does not match the audio from %.2f s on; aligned to it "
                  "anyway (--trust-script)\n", wav.c_str(), r.aligned.check.parting_time_s());
-  const fs::path lab = a.folder.out / (wav.stem().string() + ".lab");
-  hmm::write_htk_lab(lab, pipeline::path_labels(*r.hmms, r.aligned.path, a.labels.states(), a.labels.frame_times));
-  std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", lab.c_str(),
+  std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", r.lab.c_str(),
               r.aligned.check.mean_gap, r.aligned.check.worst_gap, pipeline::mllr_note(r.aligned.mllr).c_str());
 }
 
 void align(const AlignArgs& a) {
   const FolderArgs& f = a.folder;
   const hmm::PhoneModel model = hmm::load_phone_model(f.model);
-  if (a.text_given || !a.text_file.empty()) return align_script(a, model);
+  if (a.script.given()) return align_script(a, model);
   if (f.data.empty()) throw Error("hmm align: give --data (a labelled corpus) or --text/--text-file with a WAV");
   if (!a.wavs.empty()) throw Error("hmm align: WAV files are aligned with --text or --text-file; a corpus with --data");
   std::optional<Progress> progress;
@@ -154,27 +137,14 @@ void align(const AlignArgs& a) {
 }
 
 void recognize(const RecognizeArgs& a) {
-  std::optional<words::WordRecognizer> words;
-  std::optional<pipeline::RecognitionModels> models;
-  if (a.recognizer == "words") words.emplace();
-  else if (a.model.empty()) throw Error("hmm recognize: --model is required for --recognizer phones");
-  else models = pipeline::load_recognition_models(a.model, a.lm_scale, a.insertion_penalty);
-  std::optional<pipeline::SpeakerOptions> speaker;
-  if (a.adapt != "off") speaker = pipeline::SpeakerOptions{.adaptation = pipeline::parse_adaptation(a.adapt), .mllr = a.mllr};
-  for (const fs::path& wav : a.wavs) {
-    const fs::path lab = a.out / (wav.stem().string() + ".lab");
-    if (words) {
-      write_file_atomic(lab, pipeline::word_label_text(*words, wav));
-    } else {
-      const pipeline::Recognition r = pipeline::recognize_recording(models->own, models->many_voices, wav, speaker);
-      if (models->many_voices)
-        std::fprintf(stderr, "hmm recognize: %s: heard by the %s HMMs\n", wav.c_str(),
-                     r.hmms == &models->own ? "model's own" : hmm::kManyVoicesFolder);
-      if (!r.adaptation.empty()) std::fprintf(stderr, "hmm recognize: %s: %s\n", wav.c_str(), r.adaptation.c_str());
-      hmm::write_htk_lab(lab, pipeline::path_labels(*r.hmms, r.path, a.labels.states(), a.labels.frame_times));
-    }
+  pipeline::RecognizeJob job{.states = a.labels.states(), .frame_times = a.labels.frame_times};
+  if (a.recognizer == "phones" && a.model.empty()) throw Error("hmm recognize: --model is required for --recognizer phones");
+  if (a.recognizer == "phones") job.models = pipeline::load_recognition_models(a.model, a.lm_scale, a.insertion_penalty);
+  if (a.adapt != "off") job.speaker = pipeline::SpeakerOptions{.adaptation = pipeline::parse_adaptation(a.adapt), .mllr = a.mllr};
+  pipeline::recognize_to_labels(job, a.wavs, a.out, [](const fs::path& wav, const fs::path& lab, const auto& notes) {
+    for (const std::string& note : notes) std::fprintf(stderr, "hmm recognize: %s: %s\n", wav.c_str(), note.c_str());
     std::printf("%s\n", lab.c_str());
-  }
+  });
 }
 
 }  // namespace
@@ -189,15 +159,12 @@ void add_hmm_commands(CLI::App& hmm) {
   train_cmd->add_option("--mixtures", training.mixtures, "Most Gaussians per state")->check(CLI::Range(1, 256))->capture_default_str();
   train_cmd->add_option("--min-frames-per-component", training.min_frames_per_component,
                         "A state splits only while each Gaussian keeps this many training frames (0: always)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   train_cmd->add_option("--segment-tolerance", training.segment_tolerance,
                         "Timed labels: frames a phone's states may stray outside its labelled segment (-1: free)")
-      ->check(CLI::Range(-1, 1000))
-      ->capture_default_str();
+      ->check(CLI::Range(-1, 1000))->capture_default_str();
   train_cmd->add_option("--iterations", training.iterations, "Baum-Welch iterations per mixture stage")
-      ->check(CLI::Range(1, 100))
-      ->capture_default_str();
+      ->check(CLI::Range(1, 100))->capture_default_str();
   add_list_and_threads(train_cmd, t->folder, "train on", "E-step threads");
   train_cmd->callback([t] { train(*t); });
 
@@ -209,18 +176,17 @@ void add_hmm_commands(CLI::App& hmm) {
   align_cmd->add_option("--out", a->folder.out, "Folder for NAME.lab")->required();
   add_list_and_threads(align_cmd, a->folder, "align", "Feature threads");
   add_label_options(align_cmd, a->labels);
-  align_cmd->add_option("--text", a->text, "The script of the one WAV given (what is said)");
-  align_cmd->add_option("--text-file", a->text_file, "The script from a UTF-8 text file");
-  align_cmd->add_option("--lang", a->language, "Language of the script (en, ja)")
-      ->check(CLI::IsMember({"en", "ja"}))
-      ->capture_default_str();
-  align_cmd->add_flag("--trust-script", a->trust_script,
-                      "With --text: write the alignment even where the check says the script does not match (a warning)");
-  align_cmd->add_flag("--word-pauses,!--no-word-pauses", a->word_pauses,
+  align_cmd->add_option("--text", a->script.text, "The script of the one WAV given (what is said)");
+  align_cmd->add_option("--text-file", a->script.text_file, "The script from a UTF-8 text file");
+  align_cmd->add_option("--lang", a->script.language, "Language of the script (en, ja)")
+      ->check(CLI::IsMember({"en", "ja"}))->capture_default_str();
+  align_cmd->add_flag_callback("--trust-script", [a] { a->check.refuse = false; },
+                               "With --text: write the alignment even where the check says the script does not match (a warning)");
+  align_cmd->add_flag("--word-pauses,!--no-word-pauses", a->script.word_pauses,
                       "Allow a short pause between any two words, not only at punctuation (default on)");
   align_cmd->add_option("wav", a->wavs, "With --text: the recording")->check(CLI::ExistingFile);
   align_cmd->callback([a, align_cmd] {
-    a->text_given = align_cmd->count("--text") > 0;
+    a->script.text_given = align_cmd->count("--text") > 0;
     align(*a);
   });
 
@@ -231,8 +197,7 @@ void add_hmm_commands(CLI::App& hmm) {
   adapt_cmd->add_option("--out", d->folder.out, "Adapted model folder to write")->required();
   add_list_and_threads(adapt_cmd, d->folder, "use", "Feature threads");
   adapt_cmd->add_option("--ridge", d->mllr.ridge_frames, "Prior of the transform towards identity, in frames")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::PositiveNumber)->capture_default_str();
   adapt_cmd->add_option("wavs", d->wavs, "The speaker's recordings without labels (unsupervised)")->check(CLI::ExistingFile);
   adapt_cmd->callback([d] { adapt(*d); });
 
@@ -252,18 +217,15 @@ void add_hmm_commands(CLI::App& hmm) {
   rec_cmd->add_option("--model", r->model, "Model folder from `hmm train` (not used by --recognizer words)");
   rec_cmd->add_option("--recognizer", r->recognizer,
                       "phones (the model's phone loop) or words (PocketSphinx's English words, word-level labels)")
-      ->check(CLI::IsMember({"phones", "words"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"phones", "words"}))->capture_default_str();
   rec_cmd->add_option("--out", r->out, "Folder for NAME.lab")->required();
   add_label_options(rec_cmd, r->labels);
   rec_cmd->add_option("--lm-scale", r->lm_scale, "Override the model's tuned LM scale")->check(CLI::Range(0.0, 100.0));
   rec_cmd->add_option("--insertion-penalty", r->insertion_penalty, "Override the model's tuned insertion penalty");
   rec_cmd->add_option("--adapt", r->adapt, "Unsupervised speaker adaptation: vtln (filterbank warp), mllr (mean transform), on (both), off")
-      ->check(CLI::IsMember(pipeline::adaptation_names()))
-      ->capture_default_str();
+      ->check(CLI::IsMember(pipeline::adaptation_names()))->capture_default_str();
   rec_cmd->add_option("--adapt-ridge", r->mllr.ridge_frames, "Prior of the MLLR transform towards identity, in frames")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::PositiveNumber)->capture_default_str();
   rec_cmd->add_option("wavs", r->wavs, "Speech files")->required()->check(CLI::ExistingFile);
   rec_cmd->callback([r] { recognize(*r); });
 }

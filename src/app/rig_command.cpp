@@ -11,7 +11,6 @@
 namespace speechface::app {
 
 namespace {
-namespace fs = std::filesystem;
 
 void build(const rig::RigFolderOptions& o) {
   const rig::RigFolder made = rig::build_rig_folder(o);
@@ -41,7 +40,7 @@ void add_rig_command(CLI::App& root) {
   b->add_option("--sigma", o->rig.cluster_sigma, "Cluster fall-off along the surface (mesh units)")->capture_default_str();
   b->add_option("--lip-smoothing", o->rig.lip_smoothing_passes, "Smoothing passes over the lips")->capture_default_str();
   b->callback([o] { build(*o); });
-  auto path = std::make_shared<fs::path>();
+  auto path = std::make_shared<std::filesystem::path>();
   CLI::App* i = rig->add_subcommand("info", "Components, ranges, jaw axis and vertex counts of a rig");
   i->add_option("rig", *path, "Rig folder or rig.json")->required();
   i->callback([path] { std::printf("%s", rig::summarize_rig(*path).c_str()); });

@@ -37,6 +37,7 @@ TrainingSpeech read_training_speech(const std::vector<fs::path>& folders, const 
 TrainedHmms train_hmms(const TrainingSpeech& speech, const std::vector<fs::path>& folders, hmm::RecipeOptions recipe,
                        int threads) {
   recipe.training.pauses = speech.pauses;
+  recipe.training.threads = threads;
   TrainedHmms trained;
   // The script check's limits for this model (animate --text, hmm align --text), from
   // speech the model has not been trained on.
@@ -93,8 +94,11 @@ void align_folder(const hmm::PhoneModel& model, const fs::path& data, const std:
 }
 
 RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,
-                                   const fs::path& wav, const std::vector<std::string>& phones,
-                                   const std::vector<std::string>& words, const ScriptCheckOptions& check) {
+                                   const fs::path& wav, const ScriptInput& script, const ScriptCheckOptions& check,
+                                   const fs::path& out, bool states, bool frame_times) {
+  const ScriptTarget target = read_script(script, wav, own.hmms.pauses);
+  const std::vector<std::string>& phones = target.phones;
+  const std::vector<std::string>& words = target.words;
   const std::vector<float> samples = audio::read_speech(wav);
   const Eigen::MatrixXf features = audio::compute_features(samples);
   RecordingAlignment r;
@@ -108,6 +112,8 @@ RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::option
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }
+  r.lab = out / (wav.stem().string() + ".lab");
+  hmm::write_htk_lab(r.lab, path_labels(*r.hmms, r.aligned.path, states, frame_times));
   return r;
 }
 
@@ -165,6 +171,27 @@ Recognition recognize_recording(const hmm::PhoneModel& own, const std::optional<
   r.path = std::move(heard.path);
   r.adaptation = std::move(heard.note);
   return r;
+}
+
+void recognize_to_labels(const RecognizeJob& job, const std::vector<fs::path>& wavs, const fs::path& out,
+                         const std::function<void(const fs::path&, const fs::path&, const std::vector<std::string>&)>& on_written) {
+  std::optional<words::WordRecognizer> words;
+  if (!job.models) words.emplace();
+  for (const fs::path& wav : wavs) {
+    const fs::path lab = out / (wav.stem().string() + ".lab");
+    std::vector<std::string> notes;
+    if (words) {
+      write_file_atomic(lab, word_label_text(*words, wav));
+    } else {
+      const Recognition r = recognize_recording(job.models->own, job.models->many_voices, wav, job.speaker);
+      if (job.models->many_voices)
+        notes.push_back(std::string("heard by the ") + (r.hmms == &job.models->own ? "model's own" : hmm::kManyVoicesFolder) +
+                        " HMMs");
+      if (!r.adaptation.empty()) notes.push_back(r.adaptation);
+      hmm::write_htk_lab(lab, path_labels(*r.hmms, r.path, job.states, job.frame_times));
+    }
+    if (on_written) on_written(wav, lab, notes);
+  }
 }
 
 }  // namespace speechface::pipeline

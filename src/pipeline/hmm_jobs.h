@@ -14,6 +14,7 @@
 #include "hmm/phone_model.h"
 #include "pipeline/script.h"
 #include "pipeline/speaker.h"
+#include "pipeline/speech_input.h"
 #include "words/word_recognizer.h"
 
 namespace speechface::pipeline {
@@ -30,7 +31,8 @@ TrainingSpeech read_training_speech(const std::vector<std::filesystem::path>& fo
                                     int threads = 0,
                                     const std::function<void(const std::filesystem::path&, size_t)>& on_folder = {});
 
-// `hmm train`: the phone model of `speech` by `recipe` (its pauses set from the speech),
+// `hmm train`: the phone model of `speech` by `recipe` (its pauses set from the speech, its
+// E-step on `threads`),
 // with the script check's limits calibrated on the held-out utterances (info.json
 // "script_check") and the source folders recorded (info.json "data").
 struct TrainedHmms {
@@ -63,16 +65,20 @@ void align_folder(const hmm::PhoneModel& model, const std::filesystem::path& dat
                   const std::filesystem::path& out, bool states, bool frame_times, int threads = 0,
                   const std::function<void(size_t, size_t)>& on_utterance = {});
 
-// `hmm align --text`: one recording against its script's phones (`phones`, and for English
-// `words`, checked word by word against PocketSphinx as animate --text is), by the HMMs that
-// hear the voice (the model's own or its many voices', hmm::hearing_model). Errors name `wav`.
+// `hmm align --text`: one recording against its script (read_script: its phones by `own`'s
+// pause names, and for English its words, checked word by word against PocketSphinx as
+// animate --text is), by the HMMs that hear the voice (the model's own or its many voices',
+// hmm::hear), written to OUT/NAME.lab (state-level when `states`; phone starts at the frames'
+// own boundaries when `frame_times`). Errors name `wav`, or --text / the script file.
 struct RecordingAlignment {
   ScriptAlignment aligned;
   const hmm::PhoneModel* hmms = nullptr;  // `own` or `many_voices`'s set that aligned it
+  std::filesystem::path lab;              // the label file written
 };
 RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,
-                                   const std::filesystem::path& wav, const std::vector<std::string>& phones,
-                                   const std::vector<std::string>& words, const ScriptCheckOptions& check);
+                                   const std::filesystem::path& wav, const ScriptInput& script,
+                                   const ScriptCheckOptions& check, const std::filesystem::path& out, bool states,
+                                   bool frame_times);
 
 // `hmm boundaries`: the model folder's phone-start offsets learnt from a timed corpus, written
 // into MODEL/boundaries.json (HMMs untouched). Returns the file and the fit's summary line.
@@ -105,5 +111,20 @@ struct Recognition {
 };
 Recognition recognize_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,
                                 const std::filesystem::path& wav, const std::optional<SpeakerOptions>& speaker);
+
+// `hmm recognize` of several recordings, each into OUT/NAME.lab: PocketSphinx's words (no
+// `models`: word_label_text), or the phone loop of the HMMs that hear it (recognize_recording,
+// `speaker`'s adaptation when given; state-level labels when `states`, phone starts at the
+// frames' own boundaries when `frame_times`). `on_written(wav, lab, notes)` after each file, the
+// notes what the user should hear of it (which HMMs heard it, what adaptation did).
+struct RecognizeJob {
+  std::optional<RecognitionModels> models;  // none: PocketSphinx's words
+  std::optional<SpeakerOptions> speaker;
+  bool states = true, frame_times = false;
+};
+void recognize_to_labels(const RecognizeJob& job, const std::vector<std::filesystem::path>& wavs,
+                         const std::filesystem::path& out,
+                         const std::function<void(const std::filesystem::path&, const std::filesystem::path&,
+                                                  const std::vector<std::string>&)>& on_written);
 
 }  // namespace speechface::pipeline

@@ -35,6 +35,13 @@ ScriptTarget read_script(const ScriptInput& input, const fs::path& wav, const Pa
   return target;
 }
 
+void set_script(AnimateOptions& options, const ScriptInput& input, const fs::path& wav, const PauseNames& pauses) {
+  if (!input.given()) return;
+  ScriptTarget script = read_script(input, wav, pauses);
+  options.script_phones = std::move(script.phones);
+  options.script_words = std::move(script.words);
+}
+
 std::string trusted_script_mismatch(const AnimationResult& result) {
   if (result.source != "script" || result.script_check.matches) return "";
   char text[160];

@@ -31,7 +31,7 @@ struct ScriptInput {
   bool text_given = false;  // --text was on the command line, even as "": an empty script is an Error, not none
   std::string language = "en";
   bool word_pauses = kDefaultWordPauses;
-  bool given() const { return text_given || !text_file.empty(); }
+  bool given() const { return text_given || !text.empty() || !text_file.empty(); }
 };
 
 // What a given script aligns to: its phones (script_phones of script_text) for the recording
@@ -41,6 +41,9 @@ struct ScriptTarget {
   std::vector<std::string> phones, words;
 };
 ScriptTarget read_script(const ScriptInput& input, const std::filesystem::path& wav, const PauseNames& pauses);
+// The same into an animate job: its script_phones and script_words, when a script is given.
+void set_script(AnimateOptions& options, const ScriptInput& input, const std::filesystem::path& wav,
+                const PauseNames& pauses);
 
 // With --trust-script a mismatching script is animated anyway: where it parts from the
 // audio, for the caller's warning; "" when it matched or there was no script.

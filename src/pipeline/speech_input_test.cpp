@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -72,6 +74,24 @@ TEST(SpeechInput, ReadScriptGivesThePhonesAndTheEnglishWords) {
   const ScriptTarget ja = read_script(input, wav, {});
   EXPECT_FALSE(ja.phones.empty());
   EXPECT_TRUE(ja.words.empty()) << "PocketSphinx hears English only";
+}
+
+TEST(SpeechInput, SetScriptFillsAnAnimateJobOnlyWhenAScriptIsGivenByTheModelsPauses) {
+  testing::TempDir dir;
+  const fs::path wav = speech(dir.path(), "Papa bought a map.");
+  AnimateOptions options;
+  set_script(options, ScriptInput{}, wav, {});
+  EXPECT_FALSE(options.script_phones) << "no script: recognition";
+  EXPECT_TRUE(options.script_words.empty());
+  ScriptInput input;
+  input.text = "Papa bought a map.";
+  const PauseNames paper{"silB", "pau"};
+  set_script(options, input, wav, paper);
+  ASSERT_TRUE(options.script_phones);
+  EXPECT_EQ(options.script_phones->front(), "silB");
+  EXPECT_EQ(options.script_phones->back(), "silB");
+  EXPECT_NE(std::find(options.script_phones->begin(), options.script_phones->end(), "pau"), options.script_phones->end());
+  EXPECT_EQ(options.script_words, script_words(input.text));
 }
 
 TEST(SpeechInput, ATrustedMismatchSaysWhereTheScriptParts) {
