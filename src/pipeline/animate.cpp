@@ -165,7 +165,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         // posteriors are not.
         const bool soft_faces = blend && !model.is_many_voices(phones);
         if (!words_heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
-          const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker, heard);
+          const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker, &features, heard);
           const Adaptation a = options.speaker.adaptation;
           const bool mllr = a == Adaptation::mllr || a == Adaptation::on;
           path = table_state_path(model.phones, phones, features, r.path, {}, mllr, options.speaker.mllr, own_heard);

@@ -97,8 +97,6 @@ RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::option
                                    const fs::path& wav, const ScriptInput& script, const ScriptCheckOptions& check,
                                    const fs::path& out, bool states, bool frame_times) {
   const ScriptTarget target = read_script(script, wav, own.hmms.pauses);
-  const std::vector<std::string>& phones = target.phones;
-  const std::vector<std::string>& words = target.words;
   const std::vector<float> samples = audio::read_speech(wav);
   const Eigen::MatrixXf features = audio::compute_features(samples);
   RecordingAlignment r;
@@ -106,9 +104,10 @@ RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::option
   const hmm::DecodedPath* heard = hearing.heard ? &*hearing.heard : nullptr;
   r.hmms = hearing.model;
   try {
-    r.aligned = words.empty() ? align_script(*r.hmms, features, phones, check, heard)
-                              : align_script_with_words(*r.hmms, features, phones, words,
-                                                        words::WordRecognizer().recognize(samples), check, nullptr, heard);
+    r.aligned = target.words.empty() ? align_script(*r.hmms, features, target.phones, check, heard)
+                                     : align_script_with_words(*r.hmms, features, target.phones, target.words,
+                                                               words::WordRecognizer().recognize(samples), check,
+                                                               nullptr, heard);
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }
@@ -165,9 +164,11 @@ Recognition recognize_recording(const hmm::PhoneModel& own, const std::optional<
     return r;
   }
   const std::vector<float> samples = audio::read_speech(wav);
-  const hmm::Hearing hearing = hmm::hear(own, many_voices, audio::compute_features(samples));
+  const Eigen::MatrixXf features = audio::compute_features(samples);
+  const hmm::Hearing hearing = hmm::hear(own, many_voices, features);
   r.hmms = hearing.model;
-  SpeakerRecognition heard = recognize_speaker(*r.hmms, samples, *speaker, hearing.heard ? &*hearing.heard : nullptr);
+  SpeakerRecognition heard =
+      recognize_speaker(*r.hmms, samples, *speaker, &features, hearing.heard ? &*hearing.heard : nullptr);
   r.path = std::move(heard.path);
   r.adaptation = std::move(heard.note);
   return r;

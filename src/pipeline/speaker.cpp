@@ -90,10 +90,11 @@ std::string mllr_note(const hmm::AdaptationReport& report) {
 }
 
 SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
-                                     const SpeakerOptions& options, const hmm::DecodedPath* recognised) {
+                                     const SpeakerOptions& options, const Eigen::MatrixXf* features,
+                                     const hmm::DecodedPath* recognised) {
   const hmm::HmmSet& set = model.hmms;
   SpeakerRecognition out;
-  out.features = audio::compute_features(samples);
+  out.features = features ? *features : audio::compute_features(samples);
   out.path = recognised ? *recognised : hmm::recognize_path(set, model.bigram, out.features, model.decode);
   const bool vtln = options.adaptation == Adaptation::vtln || options.adaptation == Adaptation::on;
   const bool mllr = options.adaptation == Adaptation::mllr || options.adaptation == Adaptation::on;

@@ -48,10 +48,12 @@ struct SpeakerRecognition {
 // "MLLR on N frames" or "no MLLR (why)": the user's line about one adaptation.
 std::string mllr_note(const hmm::AdaptationReport& report);
 
-// `samples`: 16 kHz mono speech. `recognised`: `model`'s unadapted free recognition of the
-// samples' features when the caller has it (hmm::Hearing), not decoded again.
+// `samples`: 16 kHz mono speech. `features` (audio::compute_features of the samples) and
+// `recognised` (`model`'s unadapted free recognition of them, hmm::Hearing) when the caller
+// has them: not computed or decoded again.
 SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
-                                     const SpeakerOptions& options, const hmm::DecodedPath* recognised = nullptr);
+                                     const SpeakerOptions& options, const Eigen::MatrixXf* features = nullptr,
+                                     const hmm::DecodedPath* recognised = nullptr);
 
 }  // namespace speechface::pipeline
 
