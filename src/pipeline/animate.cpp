@@ -39,23 +39,23 @@ Recognizer choose_recognizer(const std::string& name, const std::string& languag
 }
 
 namespace {
-// As a script's: the silence at both ends, an optional short pause between words. Empty,
-// with a message, when the model has no HMM for one of their phones (a model trained on
-// another phone set, e.g. a generated corpus's): the phone loop then.
+// The heard words read as a script is (phones_of_text: espeak-ng, the model's pause names, a
+// short pause between words), not by the pronunciation PocketSphinx chose: where the words are
+// right the face is then the script's face, which is what the words path stands in for; its
+// dictionary's variants ("or(2)" = ER where a script reads AO R) made the two differ where
+// nothing was misheard (docs/benchmarks.md, "The words read as a script"). Empty, with a
+// message, when the model has no HMM for one of their phones (a model trained on another phone
+// set, e.g. a generated corpus's): the phone loop then.
 std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vector<words::RecognizedWord>& heard) {
-  std::vector<std::string> phones = {set.pauses.silence};
-  for (const words::RecognizedWord& w : heard) {
-    if (phones.size() > 1 && set.short_pause_model() >= 0) phones.push_back(set.pauses.short_pause);
-    for (const std::string& p : w.phones) {
-      if (set.find(p) < 0) {
-        std::fprintf(stderr, "animate: the model has no HMM for the phone %s (of \"%s\"), so it cannot align "
-                     "PocketSphinx's words; the phone loop instead\n", p.c_str(), w.word.c_str());
-        return {};
-      }
-      phones.push_back(p);
+  std::string text;
+  for (const words::RecognizedWord& w : heard) text += (text.empty() ? "" : " ") + w.word;
+  std::vector<std::string> phones = phones_of_text(text, "en", kDefaultWordPauses, set.pauses);
+  for (const std::string& p : phones)
+    if (set.find(p) < 0) {
+      std::fprintf(stderr, "animate: the model has no HMM for the phone %s (of \"%s\"), so it cannot align "
+                   "PocketSphinx's words; the phone loop instead\n", p.c_str(), text.c_str());
+      return {};
     }
-  }
-  phones.push_back(set.pauses.silence);
   return phones;
 }
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 
 #include "audio/audio.h"
@@ -676,6 +677,37 @@ TEST(Words, AnotherVoiceWithoutAScriptFollowsItsWordsBetterThanThePhoneLoop) {
   const double a_phones = phone_accuracy(ref, phone_runs(by_phones.synthesis, set.pauses.silence, set.pauses.short_pause));
   EXPECT_GT(a_words, 0.6) << "phone loop: " << a_phones;
   EXPECT_GT(a_words, a_phones + 0.2);
+}
+
+// Where PocketSphinx hears the words right, the face without a script is the script's face:
+// the heard words are read as a script is (espeak-ng), not by the dictionary variant the
+// decoder picked ("or(2)" = ER, "thirty" with a D, "and" as AH N D). pocketsphinx-testdata's
+// clips, a reader neither HMM set heard.
+TEST(Words, RightWordsGiveTheScriptsPhones) {
+  const SpeechFaceModel model = shipped_model();
+  const hmm::HmmSet& set = model.phones.hmms;
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"numbers", "thirty three four or six ninety two"},
+                                   {"something", "go somewhere and do something"}}) {
+    std::ifstream in("/usr/share/pocketsphinx/test/data/" + name + ".raw", std::ios::binary);
+    std::vector<float> samples;
+    for (std::int16_t v = 0; in.read(reinterpret_cast<char*>(&v), sizeof v);) samples.push_back(static_cast<float>(v) / 32768.0f);
+    ASSERT_GT(samples.size(), 16000u) << name << ": pocketsphinx-testdata is not installed (tools/install-deps.sh)";
+    const Eigen::MatrixXf features = audio::compute_features(samples);
+    const double seconds = static_cast<double>(samples.size()) / 16000.0;
+    AnimateOptions words, script;
+    words.recognizer = Recognizer::words;
+    const AnimationResult heard = animate(features, seconds, model, words, name, samples);
+    ASSERT_EQ(heard.source, "words") << name;
+    std::vector<std::string> spelled;
+    for (const words::RecognizedWord& w : heard.words) spelled.push_back(w.word);
+    ASSERT_EQ(spelled, script_words(text)) << name << ": PocketSphinx misheard, so this clip cannot tell";
+    script.script_phones = phones_of_text(text, "en", kDefaultWordPauses, set.pauses);
+    script.script_check.refuse = false;
+    const AnimationResult scripted = animate(features, seconds, model, script, name, samples);
+    EXPECT_EQ(phone_runs(heard.synthesis, set.pauses.silence, set.pauses.short_pause),
+              phone_runs(scripted.synthesis, set.pauses.silence, set.pauses.short_pause))
+        << name;
+  }
 }
 
 // Words the audio does not follow (a recogniser's mistake, here another sentence's words),

@@ -4,7 +4,10 @@
 # phones of the transcript force-aligned); against it, with no script:
 #   words   `animate --recognizer words`  (PocketSphinx's words, their phones aligned by our HMMs)
 #   phones  `animate --recognizer phones` (our phone loop, adapted: the paper's method)
-#   ps      PocketSphinx's words turned into cmudict phones, no alignment (the peer)
+#   ps      PocketSphinx's words turned into cmudict phones (each word's first), no alignment
+#           (the peer)
+#   ps-script  PocketSphinx's words turned into phones as the script path turns a script into
+#           them (espeak-ng; the words path reads them so): `animate --text WORDS --trust-script`
 # Scored as HResults does (`speechface hmm score`: %Acc, stress folded, silences ignored),
 # plus the lip-sync cost (mean marker / lip marker mm against the script's face) and the
 # words path's wall time. No setting is chosen here: every set is a test set.
@@ -66,7 +69,7 @@ runs() {  # the debug track's phone runs, one a line (hmm score drops the silenc
 }
 for set in dev asterisk libri; do
   ls "$out/$set"/*.wav > /dev/null 2>&1 || continue
-  mkdir -p "$out/$set"/{ref,words,phones,ps}
+  mkdir -p "$out/$set"/{ref,words,phones,ps,ps-script}
   seconds=0 words_wall=0
   for wav in "$out/$set"/*.wav; do
     name=$(basename "$wav" .wav)
@@ -79,6 +82,12 @@ for set in dev asterisk libri; do
     runs "$out/$set/$name.script.json" > "$out/$set/ref/$name.txt"
     runs "$out/$set/$name.words.json" > "$out/$set/words/$name.txt"
     runs "$out/$set/$name.phones.json" > "$out/$set/phones/$name.txt"
+    heard=$(python3 -c "import json,sys; print(' '.join(w['word'] for w in json.load(open(sys.argv[1]))['debug'].get('words', [])))" "$out/$set/$name.words.json")
+    if [ -n "$heard" ] && "$sf" animate "$wav" --model "$model" --text "$heard" --trust-script --out "$out/$set/$name.ps-script.json" > /dev/null 2>&1; then
+      runs "$out/$set/$name.ps-script.json" > "$out/$set/ps-script/$name.txt"
+    else
+      echo sil > "$out/$set/ps-script/$name.txt"  # nothing heard: nothing said
+    fi
     python3 - "$out/$set/$name.words.json" /usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict > "$out/$set/ps/$name.txt" << 'EOF'
 import json, re, sys
 heard = json.load(open(sys.argv[1]))["debug"].get("words", [])
@@ -92,7 +101,7 @@ print("\n".join(p for i, p in enumerate(phones) if i == 0 or p != phones[i - 1])
 EOF
   done
   echo "== $set: $(ls "$out/$set"/*.wav | wc -l) clips, $seconds s of speech"
-  for hyp in words phones ps; do echo "-- $hyp"; "$sf" hmm score --ref "$out/$set/ref" --hyp "$out/$set/$hyp" | tail -n 2; done
+  for hyp in words phones ps ps-script; do echo "-- $hyp"; "$sf" hmm score --ref "$out/$set/ref" --hyp "$out/$set/$hyp" | tail -n 2; done
   for hyp in words phones; do
     python3 - "$model/face.json" "$out/$set" "$hyp" "$here/lipsync_cost.py" << 'EOF'
 import glob, os, subprocess, sys
