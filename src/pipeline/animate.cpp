@@ -1,5 +1,6 @@
 #include "pipeline/animate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -67,14 +68,39 @@ face::Method resolve_method(const face::FaceModelFile& model, const std::string&
 }
 
 namespace {
+// Words the audio does not follow in only part of a recording keep the rest: at most this
+// share of its frames goes to the phone loop, more and the whole does (a recording misheard
+// throughout).
+constexpr double kMaxLoopShare = 0.5;
+
+// `stretches` widened to the boundaries of the phones of `path` they start and end in, so
+// that no phone is cut short by the loop's states standing in (merged where they then meet).
+std::vector<ScriptCheck::Stretch> whole_phones(const StatePath& path, const std::vector<ScriptCheck::Stretch>& stretches) {
+  const int n = static_cast<int>(path.phone.size());
+  std::vector<ScriptCheck::Stretch> out;
+  for (ScriptCheck::Stretch s : stretches) {
+    s.first = std::clamp(s.first, 0, n);
+    s.last = std::clamp(s.last, s.first, n);
+    while (s.first > 0 && s.first < n && path.phone[static_cast<std::size_t>(s.first - 1)] == path.phone[static_cast<std::size_t>(s.first)])
+      --s.first;
+    while (s.last > 0 && s.last < n && path.phone[static_cast<std::size_t>(s.last)] == path.phone[static_cast<std::size_t>(s.last - 1)])
+      ++s.last;
+    if (!out.empty() && out.back().last >= s.first) out.back().last = std::max(out.back().last, s.last);
+    else if (s.last > s.first) out.push_back(s);
+  }
+  return out;
+}
+
 // What PocketSphinx hears in `samples`, or the words the caller heard already.
 std::vector<words::RecognizedWord> hear_words(const AnimateOptions& options, std::span<const float> samples) {
   return options.heard_words ? *options.heard_words : words::WordRecognizer(options.words).recognize(samples);
 }
 
 // The words' phones aligned as a script's (adapted, checked against free recognition). False,
-// with a message, when the check finds the audio does not follow words PocketSphinx is unsure of:
-// the caller then falls back to the phone loop.
+// with a message, when the audio does not follow words PocketSphinx is unsure of throughout
+// (the check's mean, or windows over most of the recording): the caller then takes the phone
+// loop. Where it does not follow them only in stretches, those go to result.loop_stretches
+// and the caller puts the phone loop's states there: the words' elsewhere.
 // `hearing`: the HMMs that hear the voice, with the recognitions they were chosen on
 // (SpeechFaceModel::hear).
 bool words_alignment(const SpeechFaceModel& model, const hmm::Hearing& hearing, const Eigen::MatrixXf& features,
@@ -88,17 +114,38 @@ bool words_alignment(const SpeechFaceModel& model, const hmm::Hearing& hearing, 
   // The frame check doubts right scripts on voices the HMMs never heard (issue 36), so it
   // overrules the words only where PocketSphinx is unsure of them too (a synthetic voice
   // it mishears; a voice the HMMs know, whose doubt is then worth trusting).
-  if (!aligned.check.matches && mean_posterior(result.words) < kMinWordConfidence) {
-    std::fprintf(stderr, "animate: the recognised words do not fit the audio from %.2f s on and PocketSphinx is unsure "
-                 "of them (mean posterior %.2f); the phone loop instead\n",
-                 aligned.check.parting_time_s(), mean_posterior(result.words));
-    return false;
+  const bool doubted = !aligned.check.matches && mean_posterior(result.words) < kMinWordConfidence;
+  if (doubted) {
+    int frames_doubted = 0;
+    for (const ScriptCheck::Stretch& s : aligned.check.doubted) frames_doubted += s.last - s.first;
+    if (aligned.check.doubted.empty() || frames_doubted > kMaxLoopShare * static_cast<double>(features.rows())) {
+      std::fprintf(stderr, "animate: the recognised words do not fit the audio from %.2f s on and PocketSphinx is unsure "
+                   "of them (mean posterior %.2f); the phone loop instead\n",
+                   aligned.check.parting_time_s(), mean_posterior(result.words));
+      return false;
+    }
   }
   result.script_check = aligned.check;
   if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
   path = table_state_path(model.phones, *hearing.model, features, aligned.path, phones, check.adapt, check.mllr,
                           hearing.own ? &*hearing.own : nullptr);
+  if (doubted) {
+    result.loop_stretches = whole_phones(path, aligned.check.doubted);
+    for (const ScriptCheck::Stretch& s : result.loop_stretches)
+      std::fprintf(stderr, "animate: the recognised words do not fit the audio from %.2f to %.2f s and PocketSphinx is "
+                   "unsure of them (mean posterior %.2f); the phone loop there\n",
+                   audio::frame_time(s.first), audio::frame_time(s.last), mean_posterior(result.words));
+  }
   return true;
+}
+
+// `path` with `loop`'s states on `stretches`' frames.
+void splice(StatePath& path, const StatePath& loop, const std::vector<ScriptCheck::Stretch>& stretches) {
+  for (const ScriptCheck::Stretch& s : stretches)
+    for (int t = s.first; t < s.last && t < static_cast<int>(std::min(path.phone.size(), loop.phone.size())); ++t) {
+      path.phone[static_cast<std::size_t>(t)] = loop.phone[static_cast<std::size_t>(t)];
+      path.state[static_cast<std::size_t>(t)] = loop.state[static_cast<std::size_t>(t)];
+    }
 }
 }  // namespace
 
@@ -164,23 +211,29 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         // the many voices' states are realigned to those (table_state_path), their
         // posteriors are not.
         const bool soft_faces = blend && !model.is_many_voices(phones);
-        if (!words_heard && options.speaker.adaptation != Adaptation::off && !samples.empty()) {
-          const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker, &features, heard);
-          const Adaptation a = options.speaker.adaptation;
-          const bool mllr = a == Adaptation::mllr || a == Adaptation::on;
-          path = table_state_path(model.phones, phones, features, r.path, {}, mllr, options.speaker.mllr, own_heard);
-          if (soft_faces)  // with the HMMs and features the path was decoded with (adapted, warped)
-            soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, phones.bigram, r.features,
-                                        phones.decode, options.posterior_scale);
-          result.adaptation = r.note;
-          result.source = "recognised";
-        } else if (!words_heard) {
-          path = table_state_path(model.phones, phones, features,
+        // The phone loop's states, adapted to the speaker unless adaptation is off; with
+        // `soft`, the posteriors the face then follows.
+        auto loop_path = [&](bool with_soft) {
+          if (options.speaker.adaptation != Adaptation::off && !samples.empty()) {
+            const SpeakerRecognition r = recognize_speaker(phones, samples, options.speaker, &features, heard);
+            const Adaptation a = options.speaker.adaptation;
+            const bool mllr = a == Adaptation::mllr || a == Adaptation::on;
+            if (with_soft)  // with the HMMs and features the path was decoded with (adapted, warped)
+              soft = hmm::loop_posteriors(r.adapted ? *r.adapted : set, phones.bigram, r.features,
+                                          phones.decode, options.posterior_scale);
+            if (!words_heard) result.adaptation = r.note;
+            return table_state_path(model.phones, phones, features, r.path, {}, mllr, options.speaker.mllr, own_heard);
+          }
+          if (with_soft) soft = hmm::loop_posteriors(set, phones.bigram, features, phones.decode, options.posterior_scale);
+          return table_state_path(model.phones, phones, features,
                                   heard ? *heard : hmm::recognize_path(set, phones.bigram, features, phones.decode), {},
                                   false);
-          if (soft_faces)
-            soft = hmm::loop_posteriors(set, phones.bigram, features, phones.decode, options.posterior_scale);
+        };
+        if (!words_heard) {
+          path = loop_path(soft_faces);
           result.source = "recognised";
+        } else if (!result.loop_stretches.empty()) {
+          splice(path, loop_path(false), result.loop_stretches);
         }
       }
     } catch (const Error& e) {
@@ -269,6 +322,12 @@ nlohmann::json debug_json(const AnimationResult& result) {
     for (const words::RecognizedWord& w : result.words)
       heard.push_back({{"word", w.word}, {"start", w.start_s}, {"end", w.end_s}, {"posterior", w.posterior}});
     j["words"] = std::move(heard);
+  }
+  if (!result.loop_stretches.empty()) {
+    nlohmann::json stretches = nlohmann::json::array();
+    for (const ScriptCheck::Stretch& stretch : result.loop_stretches)
+      stretches.push_back({{"start", audio::frame_time(stretch.first)}, {"end", audio::frame_time(stretch.last)}});
+    j["phone_loop_stretches"] = std::move(stretches);
   }
   return j;
 }

@@ -80,6 +80,9 @@ struct AnimationResult {
   double frame_rate = 100;    // of the debug track
   std::string source;         // "recognised", "words", "script" or "too-short"
   std::vector<words::RecognizedWord> words;  // with the words recogniser: what it heard
+  // With the words recogniser: the feature frames where the audio does not follow the heard
+  // words (which PocketSphinx was unsure of), so the phone loop's states stand in there.
+  std::vector<ScriptCheck::Stretch> loop_stretches;
   ScriptCheck script_check;   // with a script: how well it matched the audio
   std::optional<WordCheck> word_check;  // ... and its words, when they were checked
   std::string adaptation;     // what speaker adaptation did (empty: none asked for)

@@ -742,6 +742,57 @@ TEST(Words, WordsTheAudioDoesNotFollowFallBackToThePhoneLoop) {
   EXPECT_EQ(animate(audio::compute_features(samples), seconds, model, o, "fox", samples).source, "words");
 }
 
+// Words the audio follows only in part (PocketSphinx unsure, its last words wrong): the phone
+// loop stands in where they part, the right words keep their phones elsewhere; never silence.
+TEST(Words, WordsTheAudioFollowsInPartKeepThatPart) {
+  const std::vector<float> samples = generated_speech("the quick brown fox jumps over the lazy dog", 1, 3);
+  const SpeechFaceModel model = shipped_model();
+  const hmm::HmmSet& set = model.phones.hmms;
+  const words::WordRecognizer recognizer;
+  std::vector<words::RecognizedWord> heard;
+  for (const char* w : {"the", "quick", "brown", "fox", "jumps", "over", "the", "sea", "shells", "she", "sells"}) {
+    words::RecognizedWord r;
+    r.word = w;
+    r.posterior = 0.3;
+    r.phones = recognizer.dictionary().entries.at(r.word);
+    heard.push_back(r);
+  }
+  AnimateOptions o;
+  o.recognizer = Recognizer::words;
+  o.heard_words = heard;
+  const Eigen::MatrixXf features = audio::compute_features(samples);
+  const double seconds = static_cast<double>(samples.size()) / 16000.0;
+  const AnimationResult r = animate(features, seconds, model, o, "fox", samples);
+  ASSERT_EQ(r.source, "words");
+  ASSERT_FALSE(r.loop_stretches.empty()) << "the wrong words' stretch goes to the phone loop";
+  const int frames = static_cast<int>(features.rows());
+  int looped = 0;
+  for (const ScriptCheck::Stretch& s : r.loop_stretches) {
+    EXPECT_GT(s.first, frames * 2 / 5) << "the right words' part keeps them";
+    looped += s.last - s.first;
+  }
+  EXPECT_LE(looped, frames / 2);
+  // Before the first stretch: the right words' phones.
+  face::Synthesis head = r.synthesis;
+  head.track.resize(static_cast<std::size_t>(r.loop_stretches.front().first));
+  const std::vector<std::string> runs = phone_runs(head, set.pauses.silence, set.pauses.short_pause);
+  const std::vector<std::string> quick_brown_fox = {"K", "W", "IH", "K", "B", "R", "AW", "N", "F", "AA", "K", "S"};
+  EXPECT_NE(std::search(runs.begin(), runs.end(), quick_brown_fox.begin(), quick_brown_fox.end()), runs.end());
+  // In the stretches: the phone loop's states, as the phone loop alone animates them.
+  AnimateOptions loop;
+  loop.recognizer = Recognizer::phones;
+  loop.posterior_scale = 0;
+  const AnimationResult by_loop = animate(features, seconds, model, loop, "fox", samples);
+  int speech = 0;
+  for (const ScriptCheck::Stretch& s : r.loop_stretches)
+    for (int t = s.first; t < s.last; ++t) {
+      const auto i = static_cast<std::size_t>(t);
+      EXPECT_EQ(r.synthesis.track[i].phone, by_loop.synthesis.track[i].phone) << "frame " << t;
+      speech += set.is_pause(set.find(r.synthesis.track[i].phone)) ? 0 : 1;
+    }
+  EXPECT_GT(speech, looped / 2) << "the stand-in is speech, not silence";
+}
+
 // Silence, a tone or noise holds no words: the closed mouth (every frame the silence).
 TEST(Words, NoWordsGiveTheClosedMouth) {
   const SpeechFaceModel model = shipped_model();

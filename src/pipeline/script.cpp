@@ -210,9 +210,12 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
       out.worst_gap = median;
       out.worst_window_s = audio::frame_time(static_cast<int>(t));
     }
-    if (median > options.max_window_gap && out.break_time_s < 0) {
+    if (median > options.max_window_gap) {
       out.matches = false;
-      out.break_time_s = audio::frame_time(static_cast<int>(t));
+      if (out.break_time_s < 0) out.break_time_s = audio::frame_time(static_cast<int>(t));
+      const int first = static_cast<int>(t), last = static_cast<int>(t + w);
+      if (!out.doubted.empty() && out.doubted.back().last >= first) out.doubted.back().last = last;
+      else out.doubted.push_back({first, last});
     }
   }
   if (out.mean_gap > options.max_mean_gap) out.matches = false;

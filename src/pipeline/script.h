@@ -92,6 +92,12 @@ struct ScriptCheck {
   double worst_gap = 0;      // of the worst window
   double worst_window_s = 0; // where the worst window starts
   double break_time_s = -1;  // start of the first window over the limit; < 0 when none
+  // The frames of the windows over the window limit, overlapping windows merged: where the
+  // script (or the heard words) and the audio part, [first, last) feature frames.
+  struct Stretch {
+    int first = 0, last = 0;
+  };
+  std::vector<Stretch> doubted;
 
   // Where audio and script part: the first window over its limit, else (a mismatch spread
   // too thinly for any window, caught by the mean) the worst window.
