@@ -167,6 +167,34 @@ bool same_sheet(Surface s, float depth, vec3 facing, uint object) {
   return s.object == object && abs(s.depth - depth) <= 0.002 * s.depth && dot(s.facing, facing) >= 0.95;
 }
 
+// An eye with a texture: its iris centred on the image, the iris's edge a quarter of the
+// width from the centre (render/textures.h, centred_iris), read by the angle from the gaze
+// axis and the azimuth around it, as the procedural eye is; the image fades into the
+// procedural sclera over its outer fifth. The mip level: the image's texels per radian of
+// the eye's surface times the radians one pixel covers there (its angle x distance / the
+// eye's radius / the slant).
+vec3 eye_texel(Surface s, Material m, vec3 origin, vec3 procedural) {
+  const float edge_share = 0.25;
+  vec3 d = s.p.xyz - m.eye_centre.xyz;
+  float radius = max(length(d), 1e-6);
+  d /= radius;
+  vec3 f = normalize(m.eye_forward.xyz);
+  float angle = acos(clamp(dot(d, f), -1.0, 1.0));
+  float r = edge_share * angle / m.eye_forward.w;  // from the image's centre, in widths
+  vec3 side = normalize(cross(vec3(0.0, 1.0, 0.0), f));  // the viewer's right, facing the eye
+  vec3 up = cross(f, side);
+  vec2 across = vec2(dot(d, side), dot(d, up));
+  vec2 dir = length(across) > 1e-6 ? normalize(across) : vec2(1.0, 0.0);
+  vec2 uv = vec2(0.5) + min(r, 0.5) * vec2(dir.x, -dir.y);  // rows run down the image
+  vec2 size = vec2(textureSize(base_colour_textures, 0).xy);
+  float texels_per_radian = edge_share * size.x / m.eye_forward.w;
+  vec3 to_eye = origin - s.p.xyz;
+  float slant = max(abs(dot(s.facing, normalize(to_eye))), 0.2);
+  float lod = log2(max(texels_per_radian * frame.pixel.x * length(to_eye) / (radius * slant), 1e-6));
+  vec3 image = textureLod(base_colour_textures, vec3(uv, float(m.crypto.z - 1u)), lod).rgb;
+  return mix(image, procedural, smoothstep(0.4, 0.5, r));
+}
+
 // The albedo of a surface: its material's (surface_albedo), times its base-colour texture
 // where it has one (not on the procedural eyes). The mip level matches the pixel's footprint
 // (a compute pass has no derivatives): the world size one pixel covers at the surface (its
@@ -190,6 +218,7 @@ vec3 albedo_of(Surface s, Material m, vec3 origin) {
     // v runs up the image (glTF, OBJ), the texture's rows down.
     albedo *= textureLod(base_colour_textures, vec3(uv.x, 1.0 - uv.y, float(m.crypto.z - 1u)), lod).rgb;
   }
+  for (uint i = 0u; i < once_if(m.crypto.z > 0u && m.params.z > 0.5); ++i) albedo = eye_texel(s, m, origin, albedo);
   return albedo;
 }
 

@@ -16,6 +16,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/object_kind.h"
 #include "core/file.h"
 #include "core/version.h"
 #include "head/head_loader.h"
@@ -438,6 +439,9 @@ ExportHead load_export_head(const fs::path& rig_path, int level) {
     fail_in_file(path, e.what());
   }
   for (const auto& [group, file] : rig.textures) {
+    // An eye's texture is read by the gaze angle, not the UVs (docs/rig-format.md): glTF has
+    // no such lookup, so the eyes export in their colour.
+    if (object_kind(group) == "eyes") continue;
     const std::string ext = lower_extension(file);
     if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
       std::fprintf(stderr, "%s: the texture %s is neither PNG nor JPEG, which glTF embeds; %s is exported untextured\n",

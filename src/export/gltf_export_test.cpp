@@ -324,7 +324,7 @@ TEST(GltfExport, MakeHumanHeadFramesMatchTheRenderer) {
 // by their alpha as the renderer cuts them out (else they export as opaque cards).
 TEST(GltfExport, TheRigsTexturesAreEmbeddedAndTheBrowsAndLashesMasked) {
   const exporter::ExportHead head = exporter::load_export_head(kSource / "assets/head/rig", 0);
-  ASSERT_EQ(head.textures.size(), 4u) << "skin, brows, lashes, hair";
+  ASSERT_EQ(head.textures.size(), 4u) << "skin, brows, lashes, hair: not the eyes, read by the gaze angle";
   const tinygltf::Model m = parse_glb(exporter::gltf_binary(head, sweep(head.geometry, 2, false)));
   ASSERT_EQ(m.images.size(), 3u) << "the hair is hidden unless a scene asks for it";
   for (const tinygltf::Image& image : m.images) {

@@ -6,9 +6,12 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <optional>
 #include <span>
 
+#include "core/object_kind.h"
 #include "core/parallel.h"
 #include "render/textures.h"
 #include "render/cryptomatte.h"
@@ -312,7 +315,20 @@ struct HeadRenderer::Impl {
     meta.shape_names = head.shape_names;
     meta.object_centre = head.object_centre;
     {
-      TextureArrayTexels t = texture_array_texels(head.object_textures, head.objects.size());
+      // An eye's texture is read by the gaze angle (shade.glsl), so it is its iris, centred;
+      // one that shows no iris leaves the procedural eye, said rather than drawn wrong.
+      std::vector<head::ObjectTexture> object_textures = head.object_textures;
+      for (size_t o = 0; o < object_textures.size() && o < head.objects.size(); ++o) {
+        if (object_textures[o].empty() || object_kind(head.objects[o]) != "eyes") continue;
+        if (const std::optional<IrisDisc> iris = find_iris(object_textures[o])) {
+          object_textures[o] = centred_iris(object_textures[o], *iris);
+        } else {
+          std::fprintf(stderr, "render: %s's texture shows no iris (a near-black pupil in a lighter ring): the "
+                       "procedural eye instead\n", head.objects[o].c_str());
+          object_textures[o] = {};
+        }
+      }
+      TextureArrayTexels t = texture_array_texels(object_textures, head.objects.size());
       textures = std::make_unique<vk::Image>(c, t.width, t.height, VK_FORMAT_R8G8B8A8_SRGB,
                                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                                              static_cast<uint32_t>(t.levels.size()), t.mip_levels);

@@ -583,7 +583,9 @@ void write_makehuman_head(const GeneratedHead& head, const fs::path& binding,
       << "each of their vertices to the skin so every shape moves them (head/followers.h). The palate is the\n"
       << "roof of base.obj's own mouth bag. The rig's textures (`rig/skin.png`, `rig/eyebrows.png`,\n"
       << "`rig/eyelashes.png`) are MakeHuman's CC0 `skins/young_caucasian_female` diffuse texture and the two\n"
-      << "proxies' textures, copied by `rig build --texture` (tools/make-default-head).\n";
+      << "proxies' textures, copied by `rig build --texture` (tools/make-default-head). `rig/eye_left.png`\n"
+      << "(both eyes use it) is MakeHuman's CC0 `proxies/eyes-high-poly/brown_eye.png`, copied the same way;\n"
+      << "the renderer finds one of its two irises and reads it by the gaze angle (render/textures.h).\n";
   if (!head.arkit_shapes.empty()) {
     head::write_shapes(folder / "arkit.json", head.arkit_shapes);
     provenance

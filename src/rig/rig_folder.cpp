@@ -1,6 +1,7 @@
 #include "rig/rig_folder.h"
 
 #include <cstdio>
+#include <map>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -26,7 +27,9 @@ RigFolder build_rig_folder(const RigFolderOptions& o) {
   head::Rig& rig = result.rig;
   rig = build_rig(mesh, markers, model.pca, options, &result.report);
   // Textures are copied into the rig's folder, which stays self-contained (head/rig_file.h).
+  // One image given to several groups (both eyes) is copied once, under the first one's name.
   fs::create_directories(o.out);
+  std::map<fs::path, std::string> copied;
   for (const std::string& t : o.textures) {
     const size_t eq = t.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == t.size())
@@ -34,9 +37,14 @@ RigFolder build_rig_folder(const RigFolderOptions& o) {
     const std::string group = t.substr(0, eq);
     const fs::path file = t.substr(eq + 1);
     if (mesh.group_index(group) < 0) throw Error("--texture " + t + ": " + o.mesh.string() + " has no group '" + group + "'");
+    if (const auto same = copied.find(file.lexically_normal()); same != copied.end()) {
+      rig.textures[group] = same->second;
+      continue;
+    }
     const std::string name = group + file.extension().string();
     write_file_atomic(o.out / name, read_file(file, "the texture", kMaxImageFileBytes));
     rig.textures[group] = name;
+    copied[file.lexically_normal()] = name;
   }
   // The head's named shapes (eyelids) ride along unchanged: shapes.json beside the mesh
   // unless --shapes names another file.

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -286,13 +287,16 @@ TEST(EndToEnd, TheLidsCoverTheEyesWhenTheyBlink) {
     render::run_render_job(scene, job);
     OIIO::ImageBuf image((scene.output.folder / scene::frame_file_name(scene.output.pattern, 0)).string());
     EXPECT_TRUE(image.read());
-    const int id = image.spec().channelindex("id"), albedo = image.spec().channelindex("albedo.R");
+    const int id = image.spec().channelindex("id");
+    // The albedo's three channels: a brown iris differs from the sclera less in red than in green.
+    const std::array<int, 3> albedo = {image.spec().channelindex("albedo.R"), image.spec().channelindex("albedo.G"),
+                                       image.spec().channelindex("albedo.B")};
     Look look;
     for (int y = 0; y < 360; ++y)
       for (int x = 0; x < 640; ++x)
         if (eye_ids.count(image.getchannel(x, y, 0, id))) {
           ++look.eye_pixels;
-          look.albedo_sum += image.getchannel(x, y, 0, albedo);
+          for (const int c : albedo) look.albedo_sum += image.getchannel(x, y, 0, c);
         }
     return look;
   };
