@@ -47,7 +47,7 @@ void add_arkit_command(CLI::App& root) {
       "retarget", "Your character speaks: RIG (.glb/.gltf, or .fbx and more through assimp) + ANIM -> OUT.glb with its "
                   "morph targets animated by ARKit / Oculus name (docs/retarget.md)");
   retarget->add_option("--rig", r->rig, "The character: glTF/GLB, FBX, ... with ARKit or Oculus morph targets")->required();
-  retarget->add_option("--anim", r->anim, "ANIM (face-model animation, solved on --head) or a `speechface arkit` .json track")
+  retarget->add_option("--anim", r->anim, "ANIM (face-model animation, solved on --head), a `speechface arkit` .json track or a Live Link Face .csv")
       ->required();
   retarget->add_option("--out", r->out, "The animated character (.glb)")->required();
   retarget->add_option("--names", r->names, "A JSON name map {\"rig name\": \"ARKit name\"} for other spellings");

@@ -3,14 +3,18 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string_view>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/shape_names.h"
+#include "core/text_fields.h"
 
 namespace speechface::arkit {
 namespace {
@@ -97,10 +101,11 @@ void write_arkit_json(const std::filesystem::path& path, const ArkitTrack& track
   write_file_atomic(path, j.dump(1) + "\n");
 }
 
-ArkitTrack read_arkit_json(const std::filesystem::path& path) {
+namespace {
+ArkitTrack arkit_json_track(const std::filesystem::path& path, const std::string& text) {
   json j;
   try {
-    j = json::parse(read_file(path, "the ARKit track", kMaxAnimationFileBytes));
+    j = json::parse(text);
   } catch (const json::exception& e) {
     fail_in_file(path, std::string("not valid JSON: ") + e.what());
   }
@@ -133,6 +138,104 @@ ArkitTrack read_arkit_json(const std::filesystem::path& path) {
   }
   return track;
 }
+}  // namespace
+
+ArkitTrack read_arkit_json(const std::filesystem::path& path) {
+  return arkit_json_track(path, read_file(path, "the ARKit track", kMaxAnimationFileBytes));
+}
+
+namespace {
+constexpr std::string_view kLiveLinkStart = "Timecode,BlendShapeCount";
+
+// HH:MM:SS:FF (Live Link Face adds .mmm): the whole seconds and the frame within the second.
+bool read_timecode(std::string_view field, long& seconds, long& frame) {
+  const std::string_view tc = field.substr(0, field.find('.'));
+  const std::vector<std::string_view> parts = text::split_fields(tc, ':');
+  if (parts.size() != 4) return false;
+  long v[4];
+  for (int i = 0; i < 4; ++i) {
+    const std::optional<long> n = text::parse_long(parts[static_cast<size_t>(i)]);
+    if (!n || *n < 0) return false;
+    v[i] = *n;
+  }
+  seconds = v[0] * 3600 + v[1] * 60 + v[2];
+  frame = v[3];
+  return true;
+}
+
+ArkitTrack live_link_track(const std::filesystem::path& path, std::string_view text) {
+  text = text::strip_bom(text);
+  std::vector<std::string_view> lines;
+  for (size_t at = 0; at < text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    if (!text::trim(text.substr(at, end - at)).empty()) lines.push_back(text.substr(at, end - at));
+    at = end + 1;
+  }
+  if (lines.empty()) fail_in_file(path, "empty: expected Live Link Face's header (Timecode,BlendShapeCount,...)");
+  const std::vector<std::string_view> header = text::split_fields(text::trim(lines[0]), ',');
+  // Each ARKit shape's column, by name in any of the spellings rigs use (EyeBlinkLeft, eyeBlink_L).
+  std::array<int, 52> shape_column;
+  shape_column.fill(-1);
+  int left_yaw = -1, left_pitch = -1, right_yaw = -1, right_pitch = -1;
+  for (size_t c = 0; c < header.size(); ++c) {
+    const std::string name(text::trim(header[c]));
+    if (name == "LeftEyeYaw") left_yaw = static_cast<int>(c);
+    if (name == "LeftEyePitch") left_pitch = static_cast<int>(c);
+    if (name == "RightEyeYaw") right_yaw = static_cast<int>(c);
+    if (name == "RightEyePitch") right_pitch = static_cast<int>(c);
+    if (const std::optional<std::string> canonical = canonical_shape_name(name)) {
+      const auto& names = arkit_shape_names();
+      const auto it = std::find(names.begin(), names.end(), *canonical);
+      if (it != names.end()) shape_column[static_cast<size_t>(it - names.begin())] = static_cast<int>(c);
+    }
+  }
+  std::vector<std::string> missing;
+  for (size_t i = 0; i < shape_column.size(); ++i)
+    if (shape_column[i] < 0) missing.push_back(capitalised(arkit_shape_names()[i]));
+  if (!missing.empty())
+    fail_in_file(path, "line 1: Live Link Face's header has all 52 ARKit shapes; missing " + text::join(missing, ", "));
+  ArkitTrack track;
+  long first_second = -1, last_second = -1, top_frame = 0;
+  for (size_t l = 1; l < lines.size(); ++l) {
+    const std::string where = "line " + std::to_string(l + 1) + ": ";
+    const std::vector<std::string_view> fields = text::split_fields(text::trim(lines[l]), ',');
+    if (fields.size() != header.size())
+      fail_in_file(path, where + std::to_string(fields.size()) + " fields where the header has " + std::to_string(header.size()));
+    long second = 0, frame_in_second = 0;
+    if (!read_timecode(text::trim(fields[0]), second, frame_in_second))
+      fail_in_file(path, where + "the timecode \"" + std::string(fields[0]) + "\" is not HH:MM:SS:FF[.mmm]");
+    if (first_second < 0) first_second = second;
+    last_second = second;
+    top_frame = std::max(top_frame, frame_in_second);
+    ArkitFrame f;
+    auto number = [&](int column, double lo, double hi) {
+      const std::optional<double> v = text::parse_double(fields[static_cast<size_t>(column)]);
+      if (!v || !(*v >= lo && *v <= hi))
+        fail_in_file(path, where + std::string(text::trim(header[static_cast<size_t>(column)])) + ": \"" +
+                               std::string(fields[static_cast<size_t>(column)]) + "\" is not a number within " +
+                               text::format_exact(lo) + ".." + text::format_exact(hi));
+      return static_cast<float>(*v);
+    };
+    for (size_t i = 0; i < shape_column.size(); ++i) f.arkit[i] = number(shape_column[i], 0.0, 1.0);
+    // Eye rotations in radians, as Live Link Face writes them (a quarter turn is past any eye).
+    for (auto [column, out] : {std::pair{left_yaw, &f.left_eye_yaw}, std::pair{left_pitch, &f.left_eye_pitch},
+                               std::pair{right_yaw, &f.right_eye_yaw}, std::pair{right_pitch, &f.right_eye_pitch}})
+      if (column >= 0) *out = number(column, -1.5707963, 1.5707963);
+    track.frames.push_back(f);
+  }
+  if (track.frames.empty()) fail_in_file(path, "no frames after the header");
+  // The rate: frames count 0 .. fps-1 within each second, so a track that reaches into a
+  // second whole second shows it; a shorter one cannot say, and a guess would time it wrong.
+  if (last_second - first_second < 1 || top_frame < 1)
+    fail_in_file(path, "its timecodes span less than a second, too little to tell the frame rate from");
+  track.fps = static_cast<double>(top_frame + 1);
+  return track;
+}
+}  // namespace
+
+ArkitTrack read_live_link_csv(const std::filesystem::path& path) {
+  return live_link_track(path, read_file(path, "the Live Link Face CSV", kMaxAnimationFileBytes));
+}
 
 scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track) {
   if (track.frames.size() != anim.frames.size())
@@ -158,9 +261,14 @@ ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::pa
 }
 
 ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder) {
-  if (anim.extension() == ".json" &&
-      read_file(anim, "the animation", kMaxAnimationFileBytes).find(std::string("\"") + kFormat + "\"") != std::string::npos)
-    return read_arkit_json(anim);
+  // Read once, told apart by content: a track is used as it is, an animation solved.
+  if (anim.extension() == ".json" || anim.extension() == ".csv") {
+    const std::string text = read_file(anim, "the animation", kMaxAnimationFileBytes);
+    if (anim.extension() == ".json" && text.find(std::string("\"") + kFormat + "\"") != std::string::npos)
+      return arkit_json_track(anim, text);
+    if (anim.extension() == ".csv" && text::strip_bom(text).substr(0, kLiveLinkStart.size()) == kLiveLinkStart)
+      return live_link_track(anim, text);
+  }
   return solve_on_head(scene::read_animation(anim), head_folder);
 }
 

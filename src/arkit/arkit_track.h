@@ -15,6 +15,12 @@ const std::vector<std::string>& live_link_columns();
 // rotations 0 (the method's face is head-stabilised), eye rotations in radians.
 std::string live_link_csv(const ArkitTrack& track);
 void write_live_link_csv(const std::filesystem::path& path, const ArkitTrack& track);
+// Reads a Live Link Face CSV (ours, or one recorded on an iPhone): the 52 shapes' columns by
+// name in any spelling rigs use (EyeBlinkLeft, eyeBlink_L), each within 0..1, the eyes'
+// yaw and pitch when present; the frame rate from the timecodes (HH:MM:SS:FF[.mmm], FF
+// counting 0 .. fps-1), so the file must span at least one whole second. Errors name the file
+// and the line.
+ArkitTrack read_live_link_csv(const std::filesystem::path& path);
 
 // {"format": "speechface-arkit", "version": 1, "fps", "arkit_names", "viseme_names",
 //  "priors", "frames": [{"arkit": [52], "visemes": [15], "eyes": {...}, "marker_residual_mm",
@@ -30,8 +36,8 @@ scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track);
 // `anim` solved (solve_arkit) on the head folder `head_folder` (load_arkit_head), whose rig
 // must have been built for the animation's components: an Error saying to rebuild it else.
 ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::path& head_folder);
-// The track of the file `anim`: one write_arkit_json wrote, as it is; an animation of the
-// face model (scene::read_animation), solved on `head_folder`.
+// The track of the file `anim`: one write_arkit_json wrote or a Live Link Face CSV, as it is;
+// an animation of the face model (scene::read_animation), solved on `head_folder`.
 ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder);
 
 // `anim` solved on `head_folder` and written to `out` (its folder made) as `format`:

@@ -113,6 +113,66 @@ TEST(ArkitTrack, ReadOrSolveTakesATrackAsItIsAndSolvesAnAnimation) {
   EXPECT_EQ(read_or_solve_track(dir.path() / "anim.json", kHead).frames.size(), 5u);
 }
 
+// Live Link Face's CSV in (`retarget --anim X.csv`): ours reads back; a recorded one, whose
+// columns are found by name (any order, Live Link's or Face Cap's spelling, a BOM and CRLF
+// lines) reads too; what it lacks or holds wrong is an error naming the file and the line.
+TEST(ArkitTrack, LiveLinkCsvReadsBackByColumnName) {
+  testing::TempDir dir;
+  ArkitTrack track;
+  track.fps = 25.0;
+  track.frames.resize(30);  // 1.2 s: the timecodes reach into a second second
+  for (size_t t = 0; t < track.frames.size(); ++t) {
+    track.frames[t].arkit[17] = static_cast<float>(t) / 29.0f;  // jawOpen
+    track.frames[t].left_eye_yaw = 0.125f;
+  }
+  write_live_link_csv(dir.path() / "ours.csv", track);
+  const ArkitTrack back = read_live_link_csv(dir.path() / "ours.csv");
+  EXPECT_EQ(back.fps, 25.0);
+  ASSERT_EQ(back.frames.size(), 30u);
+  for (size_t t = 0; t < back.frames.size(); ++t) EXPECT_NEAR(back.frames[t].arkit[17], track.frames[t].arkit[17], 1e-6f);
+  EXPECT_EQ(back.frames[3].left_eye_yaw, 0.125f);
+  const ArkitTrack via = read_or_solve_track(dir.path() / "ours.csv", "/no/such/head");  // read, not solved
+  EXPECT_EQ(via.frames.size(), 30u);
+
+  // A recording's layout: columns reversed, Face Cap's "_L" spelling, a BOM, CRLF, 60 fps.
+  const auto& names = arkit_shape_names();
+  std::string header = "\xEF\xBB\xBFTimecode,BlendShapeCount";
+  for (size_t i = names.size(); i-- > 0;) {
+    std::string n = names[i];
+    if (n.size() > 4 && n.compare(n.size() - 4, 4, "Left") == 0) n = n.substr(0, n.size() - 4) + "_L";
+    header += "," + n;
+  }
+  std::string csv = header + "\r\n";
+  for (int f = 0; f < 70; ++f) {
+    csv += "00:00:" + std::string(f < 60 ? "00" : "01") + ":" + std::to_string(f % 60) + ".000,52";
+    for (size_t i = names.size(); i-- > 0;) csv += names[i] == "jawOpen" ? ",0.5" : ",0";
+    csv += "\r\n";
+  }
+  std::ofstream(dir.path() / "phone.csv", std::ios::binary) << csv;
+  const ArkitTrack phone = read_live_link_csv(dir.path() / "phone.csv");
+  EXPECT_EQ(phone.fps, 60.0);
+  ASSERT_EQ(phone.frames.size(), 70u);
+  EXPECT_EQ(phone.frames[65].arkit[17], 0.5f);
+  EXPECT_EQ(phone.frames[65].arkit[0], 0.0f);
+
+  auto error_of = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir.path() / name, std::ios::binary) << text;
+    return testing::error_message([&] { read_live_link_csv(dir.path() / name); });
+  };
+  std::string no_jaw = csv;
+  no_jaw.replace(no_jaw.find(",jawOpen"), 8, ",jawOpem");
+  const std::string missing = error_of("missing.csv", no_jaw);
+  EXPECT_NE(missing.find("missing.csv"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("missing JawOpen"), std::string::npos) << missing;
+  std::string big = csv;
+  big.replace(big.find(",0.5"), 4, ",1.5");
+  const std::string outside = error_of("big.csv", big);
+  EXPECT_NE(outside.find("line 2"), std::string::npos) << outside;
+  EXPECT_NE(outside.find("jawOpen"), std::string::npos) << outside;
+  const std::string short_one = error_of("short.csv", csv.substr(0, csv.find("00:00:00:20")));
+  EXPECT_NE(short_one.find("less than a second"), std::string::npos) << short_one;
+}
+
 TEST(ArkitTrack, TheFitIsTheMeanAndWorstOverFrames) {
   ArkitTrack track;
   EXPECT_EQ(track_fit(track).marker_mean_mm, 0.0);
