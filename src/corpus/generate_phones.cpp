@@ -114,7 +114,19 @@ std::vector<Segment> speech_segments(const std::vector<EspeakPhoneme>& all_event
   std::vector<Segment> out;
   for (size_t i = 0; i + 1 < events.size(); ++i) {
     const int64_t end = events[i + 1].start_sample;
-    if (end <= events[i].start_sample) continue;
+    if (end <= events[i].start_sample) {
+      // espeak-ng times some phonemes with none of their own: a clause-final "l" after a
+      // vowel ("well.", "tell,") starts where the pause does, its sound inside the vowel's
+      // span. It is still said: it takes the last third of the phoneme before it (dropped, a
+      // script's phones lacked it and the script check refused their recordings, issue 36).
+      if (!is_pause(events[i].name) && !out.empty() && !is_pause(out.back().name) && out.back().end == events[i].start_sample &&
+          out.back().end - out.back().start >= 3) {
+        const int64_t end_before = out.back().end;
+        out.back().end = out.back().start + 2 * (end_before - out.back().start) / 3;
+        out.push_back({events[i].name, out.back().end, end_before, word_start[i]});
+      }
+      continue;
+    }
     out.push_back({events[i].name, events[i].start_sample, end, word_start[i]});
   }
   while (!out.empty() && is_pause(out.back().name)) out.pop_back();

@@ -454,6 +454,27 @@ TEST(EnglishPhones, SplitsTwoPhoneMnemonicsAndMapsPauses) {
   EXPECT_EQ(p[4].end, 500);
 }
 
+// espeak-ng gives a clause-final "l" after a vowel no time of its own ("well": l and the
+// pause start on the same sample); it is said, so it takes the vowel's last third, not
+// nothing (a script "... of a well" lost its L and the script check refused its recording).
+TEST(EnglishPhones, APhonemeEspeakGivesNoTimeTakesTheLastThirdOfTheOneBefore) {
+  const std::vector<EspeakPhoneme> events = {{"w", 0}, {"E", 90}, {"l", 390}, {"_:", 390}, {"_", 400}};
+  const std::vector<TimedPhone> p = phones_from_espeak(Language::english, events, "well");
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[1].phone, "EH");
+  EXPECT_EQ(p[1].end, 290);
+  EXPECT_EQ(p[2].phone, "L");
+  EXPECT_EQ(p[2].start, 290);
+  EXPECT_EQ(p[2].end, 390);
+  // The same from espeak-ng itself.
+  EspeakVoice voice;
+  voice.name = "en-us";
+  std::vector<std::string> said;
+  for (const TimedPhone& t : phones_from_espeak(Language::english, synthesize_with_espeak("tell", voice).phonemes, "tell"))
+    said.push_back(t.phone);
+  EXPECT_EQ(said, (std::vector<std::string>{"T", "EH", "L"}));
+}
+
 TEST(HtkLabels, Use100NanosecondUnits) {
   EXPECT_EQ(htk_labels({{"sil", 0, 8000}, {"a", 8000, 8160}}, 16000), "0 5000000 sil\n5000000 5100000 a\n");
 }
