@@ -44,7 +44,7 @@ namespace {
 // short pause between words), not by the pronunciation PocketSphinx chose: where the words are
 // right the face is then the script's face, which is what the words path stands in for; its
 // dictionary's variants ("or(2)" = ER where a script reads AO R) made the two differ where
-// nothing was misheard (docs/benchmarks.md, "The words read as a script"). Empty, with a
+// nothing was misheard (docs/benchmarks.md, "The heard words read as a script is"). Empty, with a
 // message, when the model has no HMM for one of their phones (a model trained on another phone
 // set, e.g. a generated corpus's): the phone loop then.
 std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vector<words::RecognizedWord>& heard) {

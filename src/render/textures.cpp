@@ -99,17 +99,16 @@ constexpr double kMinPupilShare = 2e-4;   // of the image's pixels: smaller dark
 std::optional<IrisDisc> find_iris(const head::ObjectTexture& t) {
   const int w = t.width, h = t.height;
   if (t.empty() || w < 16 || h < 16) return std::nullopt;
-  // The largest 4-connected blob of near-black pixels.
-  std::vector<int> label(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  // The largest 4-connected blob of near-black pixels (a byte per pixel marks those seen).
+  std::vector<uint8_t> seen(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
   std::vector<int> stack;
   long best_area = 0;
   double best_x = 0, best_y = 0;
-  int next = 0;
   for (int y0 = 0; y0 < h; ++y0)
     for (int x0 = 0; x0 < w; ++x0) {
       const int start = y0 * w + x0;
-      if (label[static_cast<std::size_t>(start)] != 0 || display_luma(t, x0, y0) >= kPupilLuma) continue;
-      label[static_cast<std::size_t>(start)] = ++next;
+      if (seen[static_cast<std::size_t>(start)] != 0 || display_luma(t, x0, y0) >= kPupilLuma) continue;
+      seen[static_cast<std::size_t>(start)] = 1;
       stack.assign(1, start);
       long area = 0;
       double sx = 0, sy = 0;
@@ -122,8 +121,8 @@ std::optional<IrisDisc> find_iris(const head::ObjectTexture& t) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
           const int j = ny * w + nx;
-          if (label[static_cast<std::size_t>(j)] != 0 || display_luma(t, nx, ny) >= kPupilLuma) continue;
-          label[static_cast<std::size_t>(j)] = next;
+          if (seen[static_cast<std::size_t>(j)] != 0 || display_luma(t, nx, ny) >= kPupilLuma) continue;
+          seen[static_cast<std::size_t>(j)] = 1;
           stack.push_back(j);
         }
       }
