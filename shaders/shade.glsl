@@ -175,17 +175,12 @@ bool same_sheet(Surface s, float depth, vec3 facing, uint object) {
 // eye's radius / the slant).
 vec3 eye_texel(Surface s, Material m, vec3 origin, vec3 procedural) {
   const float edge_share = 0.25;
-  vec3 d = s.p.xyz - m.eye_centre.xyz;
-  float radius = max(length(d), 1e-6);
-  d /= radius;
-  vec3 f = normalize(m.eye_forward.xyz);
-  float angle = acos(clamp(dot(d, f), -1.0, 1.0));
-  float r = edge_share * angle / m.eye_forward.w;  // from the image's centre, in widths
-  vec3 side = normalize(cross(vec3(0.0, 1.0, 0.0), f));  // the viewer's right, facing the eye
-  vec3 up = cross(f, side);
-  vec2 across = vec2(dot(d, side), dot(d, up));
-  vec2 dir = length(across) > 1e-6 ? normalize(across) : vec2(1.0, 0.0);
-  vec2 uv = vec2(0.5) + min(r, 0.5) * vec2(dir.x, -dir.y);  // rows run down the image
+  EyePoint e = eye_point(m, s.p.xyz);
+  float radius = max(length(s.p.xyz - m.eye_centre.xyz), 1e-6);
+  float r = edge_share * e.angle / m.eye_forward.w;  // from the image's centre, in widths
+  // The image as the viewer facing the eye sees it: its right is the eye's -x; rows run down.
+  vec2 dir = length(e.across) > 1e-6 ? normalize(e.across) : vec2(-1.0, 0.0);
+  vec2 uv = vec2(0.5) + min(r, 0.5) * vec2(-dir.x, -dir.y);
   vec2 size = vec2(textureSize(base_colour_textures, 0).xy);
   float texels_per_radian = edge_share * size.x / m.eye_forward.w;
   vec3 to_eye = origin - s.p.xyz;

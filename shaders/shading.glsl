@@ -48,17 +48,28 @@ vec3 sh_irradiance(vec3 n) {
                + 0.546274 * (n.x * n.x - n.y * n.y) * frame.sh[8].rgb);
 }
 
-// Eye: sclera, iris with radial fibres and a limbal ring, pupil; by angle from the gaze axis.
-vec3 eye_albedo(Material m, vec3 p) {
+// Where a point of an eye lies, by the gaze: its angle from the gaze axis (radians), and its
+// direction across the axis, x towards the eye's own left (the viewer's right is -x), y up.
+struct EyePoint {
+  float angle;
+  vec2 across;
+};
+EyePoint eye_point(Material m, vec3 p) {
   vec3 d = normalize(p - m.eye_centre.xyz);
   vec3 f = normalize(m.eye_forward.xyz);
-  float angle = acos(clamp(dot(d, f), -1.0, 1.0));
+  vec3 side = normalize(cross(f, vec3(0.0, 1.0, 0.0)));
+  vec3 up = cross(side, f);
+  return EyePoint(acos(clamp(dot(d, f), -1.0, 1.0)), vec2(dot(d, side), dot(d, up)));
+}
+
+// Eye: sclera, iris with radial fibres and a limbal ring, pupil; by angle from the gaze axis.
+vec3 eye_albedo(Material m, vec3 p) {
+  EyePoint e = eye_point(m, p);
+  float angle = e.angle;
   float iris = m.eye_forward.w;
   if (angle < iris * 0.42) return vec3(0.012);
   if (angle < iris) {
-    vec3 side = normalize(cross(f, vec3(0.0, 1.0, 0.0)));
-    vec3 up = cross(side, f);
-    float phi = atan(dot(d, up), dot(d, side));
+    float phi = atan(e.across.y, e.across.x);
     float fibres = 0.75 + 0.25 * sin(phi * 37.0) * sin(phi * 11.0 + angle * 40.0);
     float ring = smoothstep(iris * 0.8, iris, angle);
     return m.iris_colour.rgb * fibres * (1.0 - 0.7 * ring);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <optional>
 #include <string_view>
+#include <utility>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -165,14 +166,13 @@ bool read_timecode(std::string_view field, long& seconds, long& frame) {
 
 ArkitTrack live_link_track(const std::filesystem::path& path, std::string_view text) {
   text = text::strip_bom(text);
-  std::vector<std::string_view> lines;
-  for (size_t at = 0; at < text.size();) {
-    const size_t end = std::min(text.find('\n', at), text.size());
-    if (!text::trim(text.substr(at, end - at)).empty()) lines.push_back(text.substr(at, end - at));
-    at = end + 1;
-  }
+  // The lines that hold something, each with its number in the file (blank ones skipped).
+  const std::vector<std::string_view> all = text::split_fields(text, '\n');
+  std::vector<std::pair<size_t, std::string_view>> lines;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (!text::trim(all[i]).empty()) lines.emplace_back(i + 1, text::trim(all[i]));
   if (lines.empty()) fail_in_file(path, "empty: expected Live Link Face's header (Timecode,BlendShapeCount,...)");
-  const std::vector<std::string_view> header = text::split_fields(text::trim(lines[0]), ',');
+  const std::vector<std::string_view> header = text::split_fields(lines[0].second, ',');
   // Each ARKit shape's column, by name in any of the spellings rigs use (EyeBlinkLeft, eyeBlink_L).
   std::array<int, 52> shape_column;
   shape_column.fill(-1);
@@ -193,12 +193,13 @@ ArkitTrack live_link_track(const std::filesystem::path& path, std::string_view t
   for (size_t i = 0; i < shape_column.size(); ++i)
     if (shape_column[i] < 0) missing.push_back(capitalised(arkit_shape_names()[i]));
   if (!missing.empty())
-    fail_in_file(path, "line 1: Live Link Face's header has all 52 ARKit shapes; missing " + text::join(missing, ", "));
+    fail_in_file(path, "line " + std::to_string(lines[0].first) + ": Live Link Face's header has all 52 ARKit shapes; missing " +
+                           text::join(missing, ", "));
   ArkitTrack track;
   long first_second = -1, last_second = -1, top_frame = 0;
   for (size_t l = 1; l < lines.size(); ++l) {
-    const std::string where = "line " + std::to_string(l + 1) + ": ";
-    const std::vector<std::string_view> fields = text::split_fields(text::trim(lines[l]), ',');
+    const std::string where = "line " + std::to_string(lines[l].first) + ": ";
+    const std::vector<std::string_view> fields = text::split_fields(lines[l].second, ',');
     if (fields.size() != header.size())
       fail_in_file(path, where + std::to_string(fields.size()) + " fields where the header has " + std::to_string(header.size()));
     long second = 0, frame_in_second = 0;

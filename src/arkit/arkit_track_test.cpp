@@ -169,6 +169,10 @@ TEST(ArkitTrack, LiveLinkCsvReadsBackByColumnName) {
   const std::string outside = error_of("big.csv", big);
   EXPECT_NE(outside.find("line 2"), std::string::npos) << outside;
   EXPECT_NE(outside.find("jawOpen"), std::string::npos) << outside;
+  std::string spaced = big;  // a blank line after the header: the error names the file's own line
+  spaced.insert(spaced.find("\r\n") + 2, "\r\n");
+  const std::string blank = error_of("spaced.csv", spaced);
+  EXPECT_NE(blank.find("line 3"), std::string::npos) << blank;
   const std::string short_one = error_of("short.csv", csv.substr(0, csv.find("00:00:00:20")));
   EXPECT_NE(short_one.find("less than a second"), std::string::npos) << short_one;
 }

@@ -16,8 +16,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/object_kind.h"
 #include "core/file.h"
+#include "core/object_kind.h"
 #include "core/version.h"
 #include "head/head_loader.h"
 #include "head/rig_file.h"
