@@ -149,14 +149,17 @@ namespace {
 constexpr std::string_view kLiveLinkStart = "Timecode,BlendShapeCount";
 
 // HH:MM:SS:FF (Live Link Face adds .mmm): the whole seconds and the frame within the second.
+// Each part within its range (hours below 100,000, minutes and seconds below 60, frames below
+// 1000, the JSON track's fps limit), so no timecode overflows or sets an absurd rate.
 bool read_timecode(std::string_view field, long& seconds, long& frame) {
   const std::string_view tc = field.substr(0, field.find('.'));
   const std::vector<std::string_view> parts = text::split_fields(tc, ':');
   if (parts.size() != 4) return false;
+  constexpr long kBelow[4] = {100000, 60, 60, 1000};
   long v[4];
   for (int i = 0; i < 4; ++i) {
     const std::optional<long> n = text::parse_long(parts[static_cast<size_t>(i)]);
-    if (!n || *n < 0) return false;
+    if (!n || *n < 0 || *n >= kBelow[i]) return false;
     v[i] = *n;
   }
   seconds = v[0] * 3600 + v[1] * 60 + v[2];
@@ -204,7 +207,8 @@ ArkitTrack live_link_track(const std::filesystem::path& path, std::string_view t
       fail_in_file(path, where + std::to_string(fields.size()) + " fields where the header has " + std::to_string(header.size()));
     long second = 0, frame_in_second = 0;
     if (!read_timecode(text::trim(fields[0]), second, frame_in_second))
-      fail_in_file(path, where + "the timecode \"" + std::string(fields[0]) + "\" is not HH:MM:SS:FF[.mmm]");
+      fail_in_file(path, where + "the timecode \"" + std::string(fields[0]) +
+                             "\" is not HH:MM:SS:FF[.mmm] (minutes and seconds 0-59, frames 0-999)");
     if (first_second < 0) first_second = second;
     last_second = second;
     top_frame = std::max(top_frame, frame_in_second);

@@ -173,6 +173,11 @@ TEST(ArkitTrack, LiveLinkCsvReadsBackByColumnName) {
   spaced.insert(spaced.find("\r\n") + 2, "\r\n");
   const std::string blank = error_of("spaced.csv", spaced);
   EXPECT_NE(blank.find("line 3"), std::string::npos) << blank;
+  std::string absurd = csv;  // a frame number past any rate: refused, not taken as the fps
+  absurd.replace(absurd.find("00:00:00:3."), 11, "00:00:00:99999999999.");
+  const std::string timecode = error_of("absurd.csv", absurd);
+  EXPECT_NE(timecode.find("line 5"), std::string::npos) << timecode;
+  EXPECT_NE(timecode.find("HH:MM:SS:FF"), std::string::npos) << timecode;
   const std::string short_one = error_of("short.csv", csv.substr(0, csv.find("00:00:00:20")));
   EXPECT_NE(short_one.find("less than a second"), std::string::npos) << short_one;
 }
