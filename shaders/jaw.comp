@@ -2,7 +2,7 @@
 // Pass 2, jaw: rotate each control vertex about the jaw axis (through `pivot`, along
 // `axis`) by angle * weight[v]; weight 1 moves rigidly (lower teeth, tongue), the skin
 // fades from 1 on the chin to 0 above the lip corners.
-layout(local_size_x = 64) in;
+layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer In { vec4 morphed[]; };
 layout(std430, binding = 1) readonly buffer Weights { float weight[]; };
 layout(std430, binding = 2) writeonly buffer Out { vec4 deformed[]; };

@@ -7,7 +7,7 @@
 // Counts each list's groups for its indirect dispatch. The lists' order varies from run to
 // run; what is written per pixel does not depend on it.
 #include "tiles.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) buffer TileFlags {
   uint covered[];  // per tile, then "every tile"; then per tile: its pixels hold the background

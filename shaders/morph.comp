@@ -2,7 +2,7 @@
 // Pass 1, morph on the control cage: P = B + sum_t share[t] * delta[v][t], the sparse
 // per-vertex list of difference-shape deltas (t = 2q: PCA'q+, t = 2q+1: PCA'q-).
 // A gather per vertex in a fixed order: no atomics, the same bits every run.
-layout(local_size_x = 64) in;
+layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer Base { vec4 base[]; };
 layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };
 layout(std430, binding = 2) readonly buffer Deltas { vec4 deltas[]; };  // xyz = delta, w = target index

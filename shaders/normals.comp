@@ -1,7 +1,7 @@
 #version 450
 // Pass 4b, normals: each refined vertex sums the area-weighted normals of its incident
 // triangles (triangle_setup.comp) in a fixed order (no float atomics, so the bits never change).
-layout(local_size_x = 64) in;
+layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer FaceNormals { vec4 face_normal[]; };
 layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };
 layout(std430, binding = 2) readonly buffer Faces { uint faces[]; };

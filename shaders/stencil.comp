@@ -1,7 +1,7 @@
 #version 450
 // Pass 3, OpenSubdiv: refined[r] = sum_j weight[j] * control[index[j]] over the
 // stencil of refined vertex r (Far::StencilTable flattened to CSR on the CPU).
-layout(local_size_x = 64) in;
+layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer Control { vec4 control[]; };
 layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };
 layout(std430, binding = 2) readonly buffer Indices { uint indices[]; };

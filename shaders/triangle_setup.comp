@@ -13,7 +13,7 @@
 //   shading pass handles; an unmarked one is background for certain. A triangle reaching
 //   behind the camera marks every tile.
 #include "tiles.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
 layout(std430, binding = 1) readonly buffer Triangles { uint tri[]; };

@@ -49,7 +49,10 @@ struct GpuFrame {
 };
 static_assert(sizeof(GpuFrame) == 4 * 64 + 5 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
 
-constexpr uint32_t kGroup = 64;
+// The per-vertex and per-triangle passes' workgroup (their shaders' local_size_x): lavapipe
+// pays a start-up per workgroup, and 256 made the set-up and normals 1 ms (of 8.4) faster
+// than 64 at the shipped head's 180k triangles (docs/benchmarks.md).
+constexpr uint32_t kGroup = 256;
 uint32_t groups(size_t n) { return static_cast<uint32_t>((n + kGroup - 1) / kGroup); }
 
 template <class T>
