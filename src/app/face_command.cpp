@@ -13,6 +13,7 @@
 #include "pipeline/model_folder.h"
 #include "pipeline/plot.h"
 #include "pipeline/train_face.h"
+#include "face/training.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;
@@ -51,6 +52,37 @@ void train(const FaceTrainArgs& a) {
     std::printf("%s: default method %s (%d-fold CV E %.3f mm; shrinkage %g, MGE ridge %g frames)\n", a.out.c_str(),
                 model.selection.method.c_str(), model.selection.folds, model.selection.error_mm,
                 model.selection.shrinkage, model.selection.ridge);
+}
+
+struct FaceClosureArgs {
+  fs::path model, corpus;
+  face::ClosureSelection options;
+};
+
+// Adds (or replaces) the lip closure of a model trained before it, learned from the corpus's
+// train.list as `face train` would, the rest of face.json untouched.
+void closure(const FaceClosureArgs& a) {
+  pipeline::SpeechFaceModel model = pipeline::load_model(a.model);
+  const corpus::Corpus corpus = corpus::load_corpus(a.corpus);
+  Progress progress("face closure: align + markers", corpus.train.size(), "utterances");
+  const std::vector<face::AlignedFaceUtterance> utterances = pipeline::align_training_faces(
+      corpus, model.phones, a.options.threads, [&](std::size_t, std::size_t) { progress.advance(1); });
+  progress.finish();
+  model.face.closure = face::lip_closure_for(model.face, utterances, a.options);
+  face::write_face_model(a.model, model.face);
+  const face::LipClosure& c = model.face.closure;
+  for (const face::ClosureCandidate& k : c.candidates)
+    std::printf("  %-10s held-out E %.4f mm, lip closure %.3f mm\n",
+                k.taper_frames < 0 ? "off" : ("taper " + std::to_string(k.taper_frames)).c_str(), k.error_mm, k.closure_mm);
+  if (c.phones.empty()) {
+    std::printf("%s: no lip closure (%s)\n", a.model.c_str(),
+                c.candidates.empty() ? "no phone closes the lips in the corpus, or no lip markers" : "held-out E is lowest without");
+    return;
+  }
+  std::string phones;
+  for (const std::string& p : c.phones) phones += " " + p;
+  std::printf("%s: lips close on%s to %.2f mm, faded over %d frames (%d-fold cross-validation)\n", a.model.c_str(),
+              phones.c_str(), c.opening_mm, c.taper_frames, c.folds);
 }
 
 void eval(const FaceEvalArgs& a) {
@@ -109,6 +141,16 @@ void add_face_command(CLI::App& root) {
       ->check(CLI::Range(0, 1000))->capture_default_str();
   add_threads_option(train_cmd, t->options.threads);
   train_cmd->callback([t] { train(*t); });
+
+  auto c = std::make_shared<FaceClosureArgs>();
+  CLI::App* closure_cmd = face_cmd->add_subcommand(
+      "closure", "Add lip closure on the phones that close the lips to a model trained before it (docs/face-model.md)");
+  closure_cmd->add_option("--model", c->model, "Model folder to update (its face.json)")->required();
+  closure_cmd->add_option("--corpus", c->corpus, "The corpus it was trained on (train.list only is read)")->required();
+  closure_cmd->add_option("--folds", c->options.folds, "Cross-validation folds over train.list that choose the taper")
+      ->check(CLI::Range(2, 1000))->capture_default_str();
+  add_threads_option(closure_cmd, c->options.threads);
+  closure_cmd->callback([c] { closure(*c); });
 
   auto e = std::make_shared<FaceEvalArgs>();
   CLI::App* eval_cmd = face_cmd->add_subcommand("eval", "E (mm) per method on the closed and open sets, decoded from the audio");

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "face/lip_closure.h"
 
 namespace speechface::face {
 
@@ -44,14 +45,22 @@ ErrorSum marker_error(const PcaFaceBasis& model, const Eigen::MatrixXd& recorded
   return e;
 }
 
+Eigen::MatrixXd synthesize_face(const PcaFaceBasis& model, const MappingTables& tables, const EvalUtterance& utterance,
+                                Method method, const LipClosure* closure) {
+  Eigen::MatrixXd weights = synthesize(tables, utterance.phone, utterance.state, method);
+  if (closure) close_lips(*closure, LipGap(model), utterance.phone, weights);
+  return weights;
+}
+
 std::map<std::string, double> evaluate_set(const PcaFaceBasis& model, const MappingTables& tables,
-                                           const std::vector<EvalUtterance>& set, const std::vector<Method>& methods) {
+                                           const std::vector<EvalUtterance>& set, const std::vector<Method>& methods,
+                                           const LipClosure* closure) {
   std::map<std::string, double> out;
   for (Method m : methods) {
     ErrorSum total;
     for (const EvalUtterance& u : set) {
       try {
-        total.add(marker_error(model, u.markers, synthesize(tables, u.phone, u.state, m)));
+        total.add(marker_error(model, u.markers, synthesize_face(model, tables, u, m, closure)));
       } catch (const Error& e) {
         throw Error("utterance '" + u.name + "': " + e.what());
       }
@@ -61,34 +70,40 @@ std::map<std::string, double> evaluate_set(const PcaFaceBasis& model, const Mapp
   return out;
 }
 
-std::map<std::string, double> evaluate_lip_closure(const PcaFaceBasis& model, const MappingTables& tables,
-                                                   const std::vector<EvalUtterance>& set,
-                                                   const std::vector<Method>& methods, const LipClosureOptions& options) {
+ErrorSum lip_closure_error(const PcaFaceBasis& model, const MappingTables& tables, const EvalUtterance& u,
+                           const Eigen::MatrixXd& weights, const LipClosureOptions& options) {
   const auto index = [&](const char* name) -> Eigen::Index {
     for (std::size_t i = 0; i < model.marker_names.size(); ++i)
       if (model.marker_names[i] == name) return static_cast<Eigen::Index>(i);
     return -1;
   };
+  ErrorSum out;
   const Eigen::Index upper = index("lip_upper"), lower = index("lip_lower");
-  if (upper < 0 || lower < 0) return {};
+  if (upper < 0 || lower < 0) return out;
   auto gap = [&](const auto& frame) { return (frame.segment(3 * upper, 3) - frame.segment(3 * lower, 3)).norm(); };
   const double base_gap = gap(model.base);
+  const Eigen::MatrixXd synthesized = model.reconstruct_frames(weights);
+  const Eigen::Index n = std::min({synthesized.rows(), u.markers.rows(), static_cast<Eigen::Index>(u.phone.size())});
+  for (Eigen::Index t = 0; t < n; ++t) {
+    if (tables.is_silence(u.phone[static_cast<std::size_t>(t)])) continue;
+    const double recorded = gap(u.markers.row(t).transpose());
+    if (!std::isfinite(recorded) || recorded > base_gap + options.shut_margin_mm) continue;
+    out.sum_mm += std::abs(gap(synthesized.row(t).transpose()) - recorded);
+    ++out.count;
+  }
+  return out;
+}
+
+std::map<std::string, double> evaluate_lip_closure(const PcaFaceBasis& model, const MappingTables& tables,
+                                                   const std::vector<EvalUtterance>& set,
+                                                   const std::vector<Method>& methods, const LipClosureOptions& options,
+                                                   const LipClosure* closure) {
+  if (LipGap(model).per_weight.cols() == 0) return {};
   std::map<std::string, double> out;
   for (Method m : methods) {
-    double sum = 0;
-    long count = 0;
-    for (const EvalUtterance& u : set) {
-      const Eigen::MatrixXd synthesized = model.reconstruct_frames(synthesize(tables, u.phone, u.state, m));
-      const Eigen::Index n = std::min(synthesized.rows(), u.markers.rows());
-      for (Eigen::Index t = 0; t < n; ++t) {
-        if (tables.is_silence(u.phone[static_cast<std::size_t>(t)])) continue;
-        const double recorded = gap(u.markers.row(t).transpose());
-        if (!std::isfinite(recorded) || recorded > base_gap + options.shut_margin_mm) continue;
-        sum += std::abs(gap(synthesized.row(t).transpose()) - recorded);
-        ++count;
-      }
-    }
-    out[to_string(m)] = count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
+    ErrorSum total;
+    for (const EvalUtterance& u : set) total.add(lip_closure_error(model, tables, u, synthesize_face(model, tables, u, m, closure), options));
+    out[to_string(m)] = total.mean();  // NaN when no frame was shut
   }
   return out;
 }

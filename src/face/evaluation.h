@@ -36,9 +36,13 @@ struct EvalUtterance {
   std::vector<int> state;
 };
 
-// Method name -> E (mm) pooled over the set.
+struct LipClosure;  // face/lip_closure.h
+
+// Method name -> E (mm) pooled over the set; with `closure`, each method's face with the
+// lips closed by it (face/lip_closure.h), as the model synthesises.
 std::map<std::string, double> evaluate_set(const PcaFaceBasis& model, const MappingTables& tables,
-                                           const std::vector<EvalUtterance>& set, const std::vector<Method>& methods);
+                                           const std::vector<EvalUtterance>& set, const std::vector<Method>& methods,
+                                           const LipClosure* closure = nullptr);
 
 // Beyond the paper's E: lip closure, which E averages away (a bilabial lasts a few frames).
 // At the speech frames (not silence in the state path) where the recording's lips are shut
@@ -50,7 +54,15 @@ struct LipClosureOptions {
 };
 std::map<std::string, double> evaluate_lip_closure(const PcaFaceBasis& model, const MappingTables& tables,
                                                    const std::vector<EvalUtterance>& set,
-                                                   const std::vector<Method>& methods, const LipClosureOptions& options = {});
+                                                   const std::vector<Method>& methods, const LipClosureOptions& options = {},
+                                                   const LipClosure* closure = nullptr);
+// The same for one utterance's synthesized weights (frames x K): the sum and count of its
+// shut frames' gap errors (count 0 without lip markers or shut frames).
+ErrorSum lip_closure_error(const PcaFaceBasis& model, const MappingTables& tables, const EvalUtterance& utterance,
+                           const Eigen::MatrixXd& weights, const LipClosureOptions& options = {});
+// What the model synthesises for an utterance: `method` on the tables, then `closure` if given.
+Eigen::MatrixXd synthesize_face(const PcaFaceBasis& model, const MappingTables& tables, const EvalUtterance& utterance,
+                                Method method, const LipClosure* closure);
 
 // Table 1: closed (training list) and open (test list) sets x methods, from the decoded state
 // path; the *_forced maps hold E with the forced alignment (mapping error alone).

@@ -176,6 +176,14 @@ std::string face_model_to_json(const FaceModelFile& model) {
                       {"folds", s.folds},   {"error_mm", s.error_mm},   {"closure_mm", s.closure_mm},
                       {"candidates", rows}};
   }
+  const LipClosure& c = model.closure;
+  if (!c.phones.empty() || !c.candidates.empty()) {
+    ordered rows = ordered::array();
+    for (const ClosureCandidate& k : c.candidates)
+      rows.push_back({{"taper_frames", k.taper_frames}, {"error_mm", k.error_mm}, {"closure_mm", k.closure_mm}});
+    j["closure"] = {{"phones", c.phones}, {"opening_mm", c.opening_mm}, {"taper_frames", c.taper_frames},
+                    {"folds", c.folds},   {"candidates", rows}};
+  }
   return j.dump(1) + "\n";
 }
 
@@ -330,6 +338,24 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
                               r.number(r.field(rows[i], "closure_mm", at), at + ".closure_mm")});
     }
   }
+  if (j.contains("closure")) {
+    const json& cj = j.at("closure");
+    LipClosure& c = m.closure;
+    c.phones = r.strings(r.field(cj, "phones", "closure"), "closure.phones");
+    c.opening_mm = r.number(r.field(cj, "opening_mm", "closure"), "closure.opening_mm");
+    c.taper_frames = static_cast<int>(r.integer(r.field(cj, "taper_frames", "closure"), "closure.taper_frames", 0, 1000));
+    c.folds = static_cast<int>(r.integer(r.field(cj, "folds", "closure"), "closure.folds", 0, 1000000));
+    const json& rows = r.field(cj, "candidates", "closure");
+    if (!rows.is_array()) r.fail("closure.candidates", "expected an array");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string at = Reader::index("closure.candidates", i);
+      c.candidates.push_back({static_cast<int>(r.integer(r.field(rows[i], "taper_frames", at), at + ".taper_frames", -1, 1000)),
+                              r.number(r.field(rows[i], "error_mm", at), at + ".error_mm"),
+                              r.number(r.field(rows[i], "closure_mm", at), at + ".closure_mm")});
+    }
+    if (!c.phones.empty() && !LipGap(m.pca).known())
+      r.fail("closure.phones", "the face model has no lip_upper and lip_lower markers whose gap could close");
+  }
   return m;
 }
 
@@ -394,6 +420,15 @@ std::string summarize(const FaceModelFile& model) {
         << s.candidates.size() << " candidates: CV E " << std::setprecision(3) << s.error_mm << " mm";
     if (s.closure_mm >= 0) out << ", lip closure " << s.closure_mm << " mm";
     out << "\n";
+  }
+  const LipClosure& c = model.closure;
+  if (!c.phones.empty()) {
+    out << "lips close on  ";
+    for (const std::string& phone : c.phones) out << " " << phone;
+    out << " (to " << std::setprecision(2) << c.opening_mm << " mm, faded over " << c.taper_frames << " frames; "
+        << c.folds << "-fold cross-validation)\n";
+  } else if (!c.candidates.empty()) {
+    out << "lips close on   nothing: cross-validation kept the tables' own lips\n";
   }
   return out.str();
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "face/cross_validation.h"
+#include "face/lip_closure.h"
 #include "face/mapping.h"
 #include "face/pca.h"
 
@@ -26,6 +27,8 @@ struct FaceModelFile {
   // The method chosen by cross-validation inside the training set, with the CV table
   // (face.json "selection"; absent in models trained before it: method stays empty).
   MethodSelection selection;
+  // Lips closed on the phones that close them (face.json "closure", optional; face/lip_closure.h).
+  LipClosure closure;
 };
 
 // Writes MODEL/face.json atomically (creating MODEL/); never leaves a half-written file.

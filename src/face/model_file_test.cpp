@@ -51,6 +51,7 @@ void expect_same(const FaceModelFile& a, const FaceModelFile& b) {
   EXPECT_EQ(a.pca_subsample, b.pca_subsample);
   EXPECT_EQ(a.training_utterances, b.training_utterances);
   EXPECT_EQ(a.training_frames, b.training_frames);
+  EXPECT_EQ(a.closure, b.closure);
 }
 
 TEST(ModelFile, RoundTripsExactly) {
@@ -60,6 +61,13 @@ TEST(ModelFile, RoundTripsExactly) {
   model.tables.shrinkage = 10;  // as cross-validation leaves them (face train)
   model.tables.method_shrinkage = {{"psv-map", 30.0}, {"sv-map", 10.0}, {"psv-map-mlpg", 3.0}};
   ASSERT_EQ(model.tables.psv.begin()->second.generation_mean.size(), 3 * model.tables.components);  // MGE means travel too
+  // And a lip closure, on a face whose first two markers are the lips.
+  model.pca.marker_names[0] = "lip_upper", model.pca.marker_names[1] = "lip_lower";
+  model.closure.phones = {"B", "M", "P"};
+  model.closure.opening_mm = -0.031;
+  model.closure.taper_frames = 8;
+  model.closure.folds = 5;
+  model.closure.candidates = {{-1, 0.589, 0.887}, {0, 0.5888, 0.851}, {8, 0.5887, 0.792}};
   write_face_model(dir.path() / "MODEL", model);
   const FaceModelFile back = read_face_model(dir.path() / "MODEL");
   expect_same(model, back);
@@ -126,6 +134,17 @@ TEST(ModelFile, BadFilesSayWhereAndWhat) {
             std::string::npos);
   EXPECT_NE(error_of([](nlohmann::json& j) { j["mapping"]["method_shrinkage"] = {{"sv-map", -1.0}}; })
                 .find("mapping.method_shrinkage.sv-map: expected a number >= 0"),
+            std::string::npos);
+  // A lip closure needs lips to close (this face's markers are m1..m6), and its table its fields.
+  const nlohmann::json closure = {{"phones", {"M"}}, {"opening_mm", 0.0}, {"taper_frames", 2}, {"folds", 5},
+                                  {"candidates", nlohmann::json::array({{{"taper_frames", -1}, {"error_mm", 0.5}, {"closure_mm", 0.9}}})}};
+  EXPECT_NE(error_of([&](nlohmann::json& j) { j["closure"] = closure; })
+                .find("closure.phones: the face model has no lip_upper and lip_lower markers"),
+            std::string::npos);
+  EXPECT_NE(error_of([&](nlohmann::json& j) {
+              j["closure"] = closure;
+              j["closure"]["candidates"][0]["taper_frames"] = -2;
+            }).find("closure.candidates[0].taper_frames: expected an integer in [-1, 1000]"),
             std::string::npos);
 
   try {

@@ -26,6 +26,9 @@ enum class Method {
 };
 const char* to_string(Method method);          // "v", "sv", "psv", "v-mlpg", ..., "psv-map-mlpg"
 Method parse_method(const std::string& name);  // throws Error listing the names
+// What a model without a cross-validated choice synthesises with: the lowest lip-closure
+// error on the generated corpora (docs/results.md).
+inline constexpr Method kFallbackMethod = Method::psv_mge;
 std::vector<Method> all_methods();
 std::vector<std::string> method_names();
 // One line per method: "name: what it does" (for --help and docs).

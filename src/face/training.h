@@ -31,6 +31,9 @@ struct FaceTrainOptions {
   // K-fold cross-validation over the training utterances picks the method, the shrinkage
   // and the MGE ridge (face/cross_validation.h); none if unset (the options above are kept).
   std::optional<SelectionOptions> selection;
+  // Lips closed on the phones that close them, the taper chosen by cross-validation inside the
+  // training set (face/lip_closure.h); none if unset.
+  std::optional<ClosureSelection> closure;
   std::vector<std::string> marker_names;  // N names, or empty
   std::optional<Eigen::VectorXd> base;    // else: mean of every utterance's leading silence
   int base_skip_tail_frames = 0;  // leave out the last frames of each leading silence (anticipation)
@@ -38,5 +41,10 @@ struct FaceTrainOptions {
 };
 
 FaceModelFile train_face_model(const std::vector<AlignedFaceUtterance>& utterances, const FaceTrainOptions& options);
+
+// The lip closure a trained model would have learned from these utterances (its own PCA, tables'
+// options, method and MGE ridge): `speechface face closure` adds it to a model trained before it.
+LipClosure lip_closure_for(const FaceModelFile& model, const std::vector<AlignedFaceUtterance>& utterances,
+                           const ClosureSelection& options, int max_length_mismatch = 2);
 
 }  // namespace speechface::face

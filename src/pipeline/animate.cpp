@@ -64,7 +64,7 @@ std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vect
 face::Method resolve_method(const face::FaceModelFile& model, const std::string& requested) {
   if (!requested.empty()) return face::parse_method(requested);
   if (!model.selection.method.empty()) return face::parse_method(model.selection.method);
-  return face::Method::psv_mge;  // lowest lip-closure error on the generated corpora (docs/results.md)
+  return face::kFallbackMethod;
 }
 
 namespace {
@@ -255,6 +255,9 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
   if (soft.gamma.rows() > 0 && soft.gamma.rows() == result.synthesis.weights.rows())
     result.synthesis.weights =
         expected_face_weights(model.face.tables, set, soft, path, result.synthesis.weights);
+  // Lips closed on the phones that close them (face/lip_closure.h; off in models without).
+  if (!path.phone.empty())
+    face::close_lips(model.face.closure, face::LipGap(model.face.pca), path.phone, result.synthesis.weights);
 
   // 100 Hz -> fps. Feature frame t is centred at frame_time(t); output frame j shows j / fps.
   const long frames = std::lround(duration_s * options.fps);

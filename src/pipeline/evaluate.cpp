@@ -69,12 +69,12 @@ Evaluation evaluate(const SpeechFaceModel& model, const corpus::Corpus& corpus, 
   const face::PcaFaceBasis& pca = model.face.pca;
   const face::MappingTables& tables = model.face.tables;
   face::TableResult& table = out.table;
-  table.closed = face::evaluate_set(pca, tables, out.closed.decoded, methods);
-  if (!out.closed.forced.empty()) table.closed_forced = face::evaluate_set(pca, tables, out.closed.forced, methods);
-  if (!out.open.decoded.empty()) table.open = face::evaluate_set(pca, tables, out.open.decoded, methods);
-  if (!out.open.forced.empty()) table.open_forced = face::evaluate_set(pca, tables, out.open.forced, methods);
-  table.closure_closed = face::evaluate_lip_closure(pca, tables, out.closed.decoded, methods);
-  if (!out.open.decoded.empty()) table.closure_open = face::evaluate_lip_closure(pca, tables, out.open.decoded, methods);
+  table.closed = face::evaluate_set(pca, tables, out.closed.decoded, methods, &model.face.closure);
+  if (!out.closed.forced.empty()) table.closed_forced = face::evaluate_set(pca, tables, out.closed.forced, methods, &model.face.closure);
+  if (!out.open.decoded.empty()) table.open = face::evaluate_set(pca, tables, out.open.decoded, methods, &model.face.closure);
+  if (!out.open.forced.empty()) table.open_forced = face::evaluate_set(pca, tables, out.open.forced, methods, &model.face.closure);
+  table.closure_closed = face::evaluate_lip_closure(pca, tables, out.closed.decoded, methods, {}, &model.face.closure);
+  if (!out.open.decoded.empty()) table.closure_open = face::evaluate_lip_closure(pca, tables, out.open.decoded, methods, {}, &model.face.closure);
   table.components = pca.num_components();
   table.contribution = pca.contribution;
   // The paper's recogniser is judged on unseen speech: the open set when there is one.

@@ -27,4 +27,10 @@ TrainFaceOptions default_train_face_options();
 
 face::FaceModelFile train_face(const corpus::Corpus& corpus, const hmm::PhoneModel& phones, TrainFaceOptions options);
 
+// Its first step: every train.list utterance forced-aligned, with its markers on the 100 Hz
+// feature frames (`progress` as above).
+std::vector<face::AlignedFaceUtterance> align_training_faces(const corpus::Corpus& corpus, const hmm::PhoneModel& phones,
+                                                             int threads,
+                                                             const std::function<void(std::size_t, std::size_t)>& progress);
+
 }  // namespace speechface::pipeline
