@@ -89,7 +89,7 @@ TEST(Character, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
   const double rig_closed_gap = (c.rig.cage.positions[static_cast<size_t>(upper)] - c.rig.cage.positions[static_cast<size_t>(lower)]).norm();
   const double method_rest_gap = (arkit::marker_position(head.markers[0], head.rig.cage.positions) -
                                   arkit::marker_position(head.markers[1], head.rig.cage.positions)).norm();
-  int closures = 0, met = 0;
+  int closures = 0, met = 0, method_closed = 0;
   const std::vector<face::FrameDebug>& track100 = result.synthesis.track;
   for (size_t i = 0; i < track100.size();) {
     const std::string& p = track100[i].phone;
@@ -106,6 +106,7 @@ TEST(Character, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
       double mgap = 1e30;
       for (long k = std::max(0L, f - 1); k <= std::min<long>(f + 1, static_cast<long>(rig_gap.size()) - 1); ++k)
         mgap = std::min(mgap, method_gap[static_cast<size_t>(k)]);
+      method_closed += mgap <= method_rest_gap ? 1 : 0;
       std::printf("  %s at %.2f s: Face Cap's lip gap %.2f mm (closed %.2f), the method's lip markers %.2f mm (rest %.2f)\n",
                   p.c_str(), middle_s, gap, rig_closed_gap, mgap, method_rest_gap);
     }
@@ -117,11 +118,14 @@ TEST(Character, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
               anim.frames.size(), lips_r, jaw_r, met, closures);
   EXPECT_GE(jaw_r, 0.9);
   EXPECT_GE(lips_r, 0.9);
-  // The issue asks every bilabial; 5 of the 7 today (the shipped model): "Map" at 2.75 s
-  // stays 0.76 mm open, the P at 5.13 s 0.40 mm (the bound is 0.40), docs/retarget.md.
-  // The bound catches a regression.
+  // The method's own lips close on every bilabial (the model's lip closure, face/lip_closure.h:
+  // without it "Map" at 2.75 s stayed 0.73 mm open).
   EXPECT_GT(closures, 3);
-  EXPECT_GE(met, closures - 2);
+  EXPECT_EQ(method_closed, closures);
+  // The issue asks every bilabial of Face Cap; 6 of the 7 today: the P at 5.13 s misses the
+  // bound by 0.01 mm while the method's lips are pressed (docs/retarget.md). The bound
+  // catches a regression.
+  EXPECT_GE(met, closures - 1);
 }
 
 }  // namespace
