@@ -138,6 +138,11 @@ LipClosure choose_lip_closure(const PcaFaceBasis& pca, const std::vector<Aligned
     std::vector<std::size_t> held_out;
     for (std::size_t u = 0; u < aligned.size(); ++u)
       (u % static_cast<std::size_t>(k) == fold ? held_out.push_back(u) : train.push_back(aligned[u]));
+    std::vector<Eigen::MatrixXd> train_markers;
+    for (std::size_t u = 0; u < aligned.size(); ++u)
+      if (u % static_cast<std::size_t>(k) != fold) train_markers.push_back(markers[u]);
+    // What closes, learned like the rest from the other folds only.
+    LipClosure fold_closure = learn_lip_closure(pca, train, train_markers, mapping.silence_phones);
     MappingTables tables = train_mapping(train, mapping);
     if (uses_generation_means(method))
       for (BackoffLevel level : {BackoffLevel::v, BackoffLevel::sv, BackoffLevel::psv})
@@ -148,9 +153,8 @@ LipClosure choose_lip_closure(const PcaFaceBasis& pca, const std::vector<Aligned
       for (std::size_t c = 0; c < tapers.size(); ++c) {
         Eigen::MatrixXd weights = plain;
         if (tapers[c] >= 0) {
-          LipClosure candidate = learned;
-          candidate.taper_frames = tapers[c];
-          close_lips(candidate, gap, utterance.phone, weights);
+          fold_closure.taper_frames = tapers[c];
+          close_lips(fold_closure, gap, utterance.phone, weights);
         }
         per_fold[fold][c].error.add(marker_error(pca, utterance.markers, weights));
         per_fold[fold][c].closure.add(lip_closure_error(pca, tables, utterance, weights));

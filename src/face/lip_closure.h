@@ -76,9 +76,10 @@ struct ClosureSelection {
   int threads = 0;
 };
 
-// learn_lip_closure, then the taper (or no closure) with the lowest held-out E: per fold the
-// tables (and, for an *-mge method, their MGE means with `generation`) are trained on the other
-// folds and `method` synthesises the held-out utterances. Off when fewer than 2 utterances.
+// learn_lip_closure on all utterances, with the taper (or no closure) of the lowest held-out E:
+// per fold the closing phones and opening, the tables (and, for an *-mge method, their MGE
+// means with `generation`) are learned from the other folds and `method` synthesises the
+// held-out utterances. Off when fewer than 2 utterances or nothing closes.
 LipClosure choose_lip_closure(const PcaFaceBasis& pca, const std::vector<AlignedUtterance>& aligned,
                               const std::vector<Eigen::MatrixXd>& markers, const MappingOptions& mapping, Method method,
                               const GenerationTrainingOptions& generation, const ClosureSelection& options);
