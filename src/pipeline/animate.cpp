@@ -326,6 +326,21 @@ nlohmann::json debug_json(const AnimationResult& result) {
       heard.push_back({{"word", w.word}, {"start", w.start_s}, {"end", w.end_s}, {"posterior", w.posterior}});
     j["words"] = std::move(heard);
   }
+  // How well the script (or the heard words, read as one) fits the audio: what the check's
+  // limits were compared with, so a user sees how near a refusal the recording came.
+  if (result.source == "script" || result.source == "words") {
+    const ScriptCheck& c = result.script_check;
+    nlohmann::json check = {{"matches", c.matches},
+                            {"mean_gap", c.mean_gap},
+                            {"worst_window_gap", c.worst_gap},
+                            {"worst_window_start", c.worst_window_s}};
+    if (result.word_check) {
+      const WordCheck& w = *result.word_check;
+      check["words"] = {{"script_words", w.script_words}, {"heard_words", w.heard_words}, {"matched", w.matched},
+                        {"agreement", w.agreement},       {"confidence", w.confidence},   {"decides", w.decides}};
+    }
+    j["script_check"] = std::move(check);
+  }
   if (!result.loop_stretches.empty()) {
     nlohmann::json stretches = nlohmann::json::array();
     for (const ScriptCheck::Stretch& stretch : result.loop_stretches)

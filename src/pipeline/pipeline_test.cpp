@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "audio/audio.h"
 #include "audio/features.h"
@@ -183,6 +184,13 @@ TEST_F(PipelineTest, ScriptGuidedAnimationFollowsTheScript) {
   EXPECT_EQ(r.source, "script");
   EXPECT_TRUE(r.script_check.matches) << r.script_check.worst_gap;
   std::printf("correct script: worst window median gap %.2f, mean gap %.2f\n", r.script_check.worst_gap, r.script_check.mean_gap);
+  // The debug output says what the check measured.
+  const nlohmann::json debug = debug_json(r);
+  ASSERT_TRUE(debug.contains("script_check"));
+  EXPECT_TRUE(debug["script_check"]["matches"].get<bool>());
+  EXPECT_DOUBLE_EQ(debug["script_check"]["mean_gap"].get<double>(), r.script_check.mean_gap);
+  EXPECT_DOUBLE_EQ(debug["script_check"]["worst_window_gap"].get<double>(), r.script_check.worst_gap);
+  EXPECT_FALSE(debug_json(animate_file(corpus_->wav(utt), *model_, AnimateOptions{})).contains("script_check"));
   // The debug track's phone sequence is the script's (silences aside).
   std::vector<std::string> seen;
   for (const face::FrameDebug& f : r.synthesis.track)
