@@ -72,14 +72,10 @@ std::map<std::string, double> evaluate_set(const PcaFaceBasis& model, const Mapp
 
 ErrorSum lip_closure_error(const PcaFaceBasis& model, const MappingTables& tables, const EvalUtterance& u,
                            const Eigen::MatrixXd& weights, const LipClosureOptions& options) {
-  const auto index = [&](const char* name) -> Eigen::Index {
-    for (std::size_t i = 0; i < model.marker_names.size(); ++i)
-      if (model.marker_names[i] == name) return static_cast<Eigen::Index>(i);
-    return -1;
-  };
   ErrorSum out;
-  const Eigen::Index upper = index("lip_upper"), lower = index("lip_lower");
-  if (upper < 0 || lower < 0) return out;
+  const LipGap lips(model);  // which markers are the lips
+  if (!lips.known()) return out;
+  const Eigen::Index upper = lips.upper, lower = lips.lower;
   auto gap = [&](const auto& frame) { return (frame.segment(3 * upper, 3) - frame.segment(3 * lower, 3)).norm(); };
   const double base_gap = gap(model.base);
   const Eigen::MatrixXd synthesized = model.reconstruct_frames(weights);
@@ -98,7 +94,7 @@ std::map<std::string, double> evaluate_lip_closure(const PcaFaceBasis& model, co
                                                    const std::vector<EvalUtterance>& set,
                                                    const std::vector<Method>& methods, const LipClosureOptions& options,
                                                    const LipClosure* closure) {
-  if (LipGap(model).per_weight.cols() == 0) return {};
+  if (!LipGap(model).known()) return {};
   std::map<std::string, double> out;
   for (Method m : methods) {
     ErrorSum total;
