@@ -9,11 +9,11 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "face/training.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/model_folder.h"
 #include "pipeline/plot.h"
 #include "pipeline/train_face.h"
-#include "face/training.h"
 
 namespace speechface::app {
 namespace fs = std::filesystem;

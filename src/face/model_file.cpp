@@ -359,6 +359,10 @@ FaceModelFile face_model_from_json(const std::string& text, const std::string& s
   return m;
 }
 
+Method default_method(const FaceModelFile& model) {
+  return model.selection.method.empty() ? kFallbackMethod : parse_method(model.selection.method);
+}
+
 std::string summarize(const FaceModelFile& model) {
   const PcaFaceBasis& p = model.pca;
   const MappingTables& t = model.tables;
@@ -414,7 +418,7 @@ std::string summarize(const FaceModelFile& model) {
         << " frames (its cross-validated best)\n";
   const MethodSelection& s = model.selection;
   if (s.method.empty()) {
-    out << "default method  psv-mge (no cross-validated selection in this model)\n";
+    out << "default method  " << to_string(kFallbackMethod) << " (no cross-validated selection in this model)\n";
   } else {
     out << "default method  " << s.method << ", chosen by " << s.folds << "-fold cross-validation over "
         << s.candidates.size() << " candidates: CV E " << std::setprecision(3) << s.error_mm << " mm";

@@ -9,6 +9,7 @@
 #include "face/lip_closure.h"
 #include "face/mapping.h"
 #include "face/pca.h"
+#include "face/synthesis.h"
 
 namespace speechface::face {
 
@@ -35,6 +36,9 @@ struct FaceModelFile {
 void write_face_model(const std::filesystem::path& model_dir, const FaceModelFile& model);
 // Reads and validates MODEL/face.json; throws Error naming the file and the field at fault.
 FaceModelFile read_face_model(const std::filesystem::path& model_dir);
+// What the model synthesises with unless told otherwise: its cross-validated method, else
+// kFallbackMethod (models trained before the selection).
+Method default_method(const FaceModelFile& model);
 
 // A few human-readable lines: markers, components and contributions, visemes, table sizes,
 // training counts (what `speechface model info` prints).

@@ -42,10 +42,6 @@ std::vector<AlignedUtterance> projected(const PcaFaceBasis& pca, const std::vect
   }
   return aligned;
 }
-
-Method synthesis_method(const FaceModelFile& model) {
-  return model.selection.method.empty() ? kFallbackMethod : parse_method(model.selection.method);
-}
 }  // namespace
 
 FaceModelFile train_face_model(const std::vector<AlignedFaceUtterance>& utterances, const FaceTrainOptions& options) {
@@ -90,7 +86,7 @@ FaceModelFile train_face_model(const std::vector<AlignedFaceUtterance>& utteranc
     for (BackoffLevel level : {BackoffLevel::v, BackoffLevel::sv, BackoffLevel::psv})
       train_generation_means(out.tables, level, aligned, *generation);
   if (options.closure)
-    out.closure = choose_lip_closure(out.pca, aligned, markers, options.mapping, synthesis_method(out),
+    out.closure = choose_lip_closure(out.pca, aligned, markers, options.mapping, default_method(out),
                                      generation.value_or(GenerationTrainingOptions{}), *options.closure);
   out.pca_subsample = options.pca.subsample;
   out.training_utterances = static_cast<int>(utterances.size());
@@ -113,7 +109,7 @@ LipClosure lip_closure_for(const FaceModelFile& model, const std::vector<Aligned
   GenerationTrainingOptions generation;
   if (model.selection.ridge > 0) generation.ridge = model.selection.ridge;
   return choose_lip_closure(model.pca, projected(model.pca, utterances, markers), markers, mapping,
-                            synthesis_method(model), generation, options);
+                            default_method(model), generation, options);
 }
 
 }  // namespace speechface::face

@@ -62,9 +62,7 @@ std::vector<std::string> phones_of_words(const hmm::HmmSet& set, const std::vect
 }  // namespace
 
 face::Method resolve_method(const face::FaceModelFile& model, const std::string& requested) {
-  if (!requested.empty()) return face::parse_method(requested);
-  if (!model.selection.method.empty()) return face::parse_method(model.selection.method);
-  return face::kFallbackMethod;
+  return requested.empty() ? face::default_method(model) : face::parse_method(requested);
 }
 
 namespace {
