@@ -4,10 +4,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/commands.h"
 #include "arkit/arkit_track.h"
+#include "character/character.h"
+#include "core/error.h"
 #include "core/text_fields.h"
 #include "retarget/retarget.h"
 #include "scene/animation.h"
@@ -53,7 +56,14 @@ void add_arkit_command(CLI::App& root) {
   retarget->add_option("--names", r->names, "A JSON name map {\"rig name\": \"ARKit name\"} for other spellings");
   retarget->add_option("--head", r->head, "Head folder the animation is solved on")->capture_default_str();
   retarget->callback([r] {
-    const arkit::ArkitTrack track = arkit::read_or_solve_track(r->anim, r->head);
+    // Solved for the rig when it reads as a character (its lips bound the lip-parting shapes,
+    // solve_arkit); one that does not is left to retarget_file, which says what is wrong with it.
+    std::optional<character::Character> driven;
+    try {
+      driven = character::read_character(r->rig);
+    } catch (const Error&) {
+    }
+    const arkit::ArkitTrack track = arkit::read_or_solve_track(r->anim, r->head, driven ? &driven->rig : nullptr);
     const retarget::RetargetReport report = retarget::retarget_file(r->rig, track, retarget::read_name_map(r->names), r->out);
     std::printf("%s: %d frames on %d mesh(es); %zu morph targets driven, %zu not (held at 0)\n", r->out.c_str(),
                 report.frames, report.meshes, report.driven.size(), report.not_driven.size());

@@ -92,9 +92,43 @@ double lip_marker_gap(const ArkitHead& head, const std::vector<Eigen::Vector3f>&
           marker_position(head.markers[static_cast<size_t>(lower)], positions)).norm();
 }
 
-// `openings`: the method's lip opening above rest per frame (mm, >= 0).
+// How far each of `shapes` parts the lip middles of `driven` (head::lip_middles of its
+// mouthClose; the 3-D distance, as a user sees a gap), by the shape of the same ARKit name
+// in any spelling; 0 for a shape the rig lacks or that closes its lips, all 0 for a rig
+// without mouthClose.
+std::vector<double> parting_on(const head::Rig& driven, const std::vector<const head::Shape*>& shapes) {
+  std::vector<double> parting(shapes.size(), 0.0);
+  const head::Shape* close = nullptr;
+  std::map<std::string, const head::Shape*> by_name;
+  for (const head::Shape& s : driven.shapes)
+    if (const auto name = canonical_shape_name(s.name)) {
+      by_name[*name] = &s;
+      if (*name == "mouthClose") close = &s;
+    }
+  if (!close) return parting;
+  const auto [upper, lower] = head::lip_middles(*close);
+  if (upper < 0 || lower < 0) return parting;
+  const std::vector<Eigen::Vector3f>& rest = driven.cage.positions;
+  const Eigen::Vector3f gap = rest[static_cast<size_t>(upper)] - rest[static_cast<size_t>(lower)];
+  for (size_t s = 0; s < shapes.size(); ++s) {
+    const auto it = by_name.find(shapes[s]->name);
+    if (it == by_name.end()) continue;
+    Eigen::Vector3f moved = gap;
+    for (size_t k = 0; k < it->second->vertices.size(); ++k) {
+      if (it->second->vertices[k] == upper) moved += it->second->deltas[k];
+      if (it->second->vertices[k] == lower) moved -= it->second->deltas[k];
+    }
+    parting[s] = std::max(0.0, static_cast<double>(moved.norm() - gap.norm()));
+  }
+  return parting;
+}
+
+// `openings`: the method's lip opening above rest per frame (mm, >= 0). `driven`: the rig the
+// weights will drive, when known: a shape is bounded by the opening it makes there too (a
+// shape that leaves the default head's lips together may part another sculptor's: Face
+// Cap's mouthRollUpper lifts its upper lip's middle off the lower one).
 Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<const head::Shape*>& shapes,
-                                   const std::vector<double>& openings) {
+                                   const std::vector<double>& openings, const head::Rig* driven) {
   Eigen::MatrixXd bound = Eigen::MatrixXd::Ones(static_cast<long>(shapes.size()), static_cast<long>(openings.size()));
   const std::vector<Eigen::Vector3f>& rest = head.rig.cage.positions;
   const double rest_gap = lip_marker_gap(head, rest);
@@ -105,9 +139,11 @@ Eigen::MatrixXd lip_opening_bounds(const ArkitHead& head, const std::vector<cons
     for (size_t k = 0; k < shapes[s]->vertices.size(); ++k) p[static_cast<size_t>(shapes[s]->vertices[k])] += shapes[s]->deltas[k];
     parting[s] = lip_marker_gap(head, p) - rest_gap;
   }
+  const std::vector<double> driven_parting = driven ? parting_on(*driven, shapes) : std::vector<double>(shapes.size(), 0.0);
   for (size_t t = 0; t < openings.size(); ++t)
     for (size_t s = 0; s < shapes.size(); ++s)
-      if (parting[s] > 0.0) bound(static_cast<long>(s), static_cast<long>(t)) = std::min(1.0, openings[t] / parting[s]);
+      for (const double p : {parting[s], driven_parting[s]})
+        if (p > 0.0) bound(static_cast<long>(s), static_cast<long>(t)) = std::min(bound(static_cast<long>(s), static_cast<long>(t)), openings[t] / p);
   return bound;
 }
 
@@ -261,7 +297,7 @@ struct Fit {
 
 }  // namespace
 
-ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
+ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim, const head::Rig* driven) {
   const std::vector<std::string>& names = arkit_shape_names();
   const std::vector<Eigen::Vector3f>& rest = head.rig.cage.positions;
   const int jaw_open = index_of(names, "jawOpen");
@@ -336,7 +372,7 @@ ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim) {
   targets_of(anim.frames, anim.has_jaw, mouth_b, viseme_b, &jaw_weights, &openings, &method);
   track.priors.temporal = choose_temporal_prior(mouth, mouth_b, track.priors);
   track.viseme_priors.temporal = choose_temporal_prior(visemes, viseme_b, track.viseme_priors);
-  const Eigen::MatrixXd x = mouth.solve(mouth_b, track.priors, {}, lip_opening_bounds(head, solved_shapes, openings));
+  const Eigen::MatrixXd x = mouth.solve(mouth_b, track.priors, {}, lip_opening_bounds(head, solved_shapes, openings, driven));
   const Eigen::MatrixXd v = visemes.solve(viseme_b, track.viseme_priors);
 
   auto set = [&](ArkitFrame& f, const char* name, double value) {

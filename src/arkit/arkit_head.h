@@ -57,8 +57,9 @@ std::vector<Eigen::Vector3f> method_face(const head::Rig& rig, const scene::Face
 // cheek and nose shape by ShapeSolver on the fit points with priors chosen by
 // cross-validation on faces drawn from the model's range (never the animation itself; only
 // the temporal prior is chosen on the sequence, by leaving frames out). The visemes: their
-// own solve on the whole face.
-ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim);
+// own solve on the whole face. `driven`: the rig the weights will drive, when known (a
+// scene's character, retarget's --rig): the lip-parting bound then also holds on its lips.
+ArkitTrack solve_arkit(const ArkitHead& head, const scene::Animation& anim, const head::Rig* driven = nullptr);
 
 // The default head's cage moved by a frame's ARKit weights (what a rig with these shapes shows).
 std::vector<Eigen::Vector3f> arkit_face(const ArkitHead& head, const ArkitFrame& frame);

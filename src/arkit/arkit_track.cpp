@@ -256,16 +256,17 @@ scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track) {
   return anim;
 }
 
-ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::path& head_folder) {
+ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::path& head_folder, const head::Rig* driven) {
   const ArkitHead head = load_arkit_head(head_folder);
   if (anim.components != head.rig.components)
     throw Error("the animation has " + std::to_string(anim.components) + " face components but " +
                 (head_folder / "rig").string() + " was built for " + std::to_string(head.rig.components) +
                 " (`speechface rig build` with the animation's model)");
-  return solve_arkit(head, anim);
+  return solve_arkit(head, anim, driven);
 }
 
-ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder) {
+ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder,
+                               const head::Rig* driven) {
   // Read once, told apart by content: a track is used as it is, an animation solved.
   if (anim.extension() == ".json" || anim.extension() == ".csv") {
     const std::string text = read_file(anim, "the animation", kMaxAnimationFileBytes);
@@ -274,7 +275,7 @@ ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::fil
     if (anim.extension() == ".csv" && text::strip_bom(text).substr(0, kLiveLinkStart.size()) == kLiveLinkStart)
       return live_link_track(anim, text);
   }
-  return solve_on_head(scene::read_animation(anim), head_folder);
+  return solve_on_head(scene::read_animation(anim), head_folder, driven);
 }
 
 ArkitTrack write_solved_track(const std::filesystem::path& out, std::string format, const scene::Animation& anim,

@@ -35,10 +35,13 @@ scene::Animation with_shapes(scene::Animation anim, const ArkitTrack& track);
 
 // `anim` solved (solve_arkit) on the head folder `head_folder` (load_arkit_head), whose rig
 // must have been built for the animation's components: an Error saying to rebuild it else.
-ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::path& head_folder);
+// `driven`: the rig the track will drive, when known (solve_arkit).
+ArkitTrack solve_on_head(const scene::Animation& anim, const std::filesystem::path& head_folder,
+                         const head::Rig* driven = nullptr);
 // The track of the file `anim`: one write_arkit_json wrote or a Live Link Face CSV, as it is;
-// an animation of the face model (scene::read_animation), solved on `head_folder`.
-ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder);
+// an animation of the face model (scene::read_animation), solved on `head_folder` for `driven`.
+ArkitTrack read_or_solve_track(const std::filesystem::path& anim, const std::filesystem::path& head_folder,
+                               const head::Rig* driven = nullptr);
 
 // `anim` solved on `head_folder` and written to `out` (its folder made) as `format`:
 // arkit-csv (Live Link Face) or arkit-json; empty: by out's extension (.csv, else json).

@@ -60,7 +60,9 @@ bool solve_scene_shapes(scene::Scene& scene, const fs::path& folder, bool reuse)
   if (scene.head.arkit_head.empty())
     throw Error(scene.file.string() + ": [head] rig " + scene.head.rig.filename().string() +
                 " is a character: name the head its ARKit shapes are solved on, e.g. arkit_head = \"../assets/head\"");
-  const arkit::ArkitTrack track = arkit::solve_on_head(anim, scene.head.arkit_head);
+  // Solved for this character: its own lips bound the lip-parting shapes too (solve_arkit).
+  const character::Character driven = character::read_character(scene.head.rig);
+  const arkit::ArkitTrack track = arkit::solve_on_head(anim, scene.head.arkit_head, &driven.rig);
   fs::create_directories(folder);
   scene::write_animation_json(cached, arkit::with_shapes(std::move(anim), track));
   scene.animation.file = cached;

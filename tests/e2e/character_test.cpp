@@ -42,10 +42,11 @@ TEST(Character, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
   const pipeline::AnimationResult result = pipeline::animate_file(wav, pipeline::load_model(kSource / "assets/model"), options);
   const scene::Animation& anim = result.animation;
   const arkit::ArkitHead head = arkit::load_arkit_head(kSource / "assets/head");
-  const arkit::ArkitTrack track = arkit::solve_arkit(head, anim);
+  const character::Character c = character::read_character(kSource / "assets/characters/facecap/FaceCapHeadGeneric.fbx");
+  // Solved for Face Cap, as a scene with it does (production/scene_job.cpp).
+  const arkit::ArkitTrack track = arkit::solve_arkit(head, anim, &c.rig);
   const scene::Animation shaped = arkit::with_shapes(anim, track);
 
-  const character::Character c = character::read_character(kSource / "assets/characters/facecap/FaceCapHeadGeneric.fbx");
   auto shape = [&](const std::string& canonical) -> const head::Shape& {
     for (const head::Shape& s : c.rig.shapes)
       if (canonical_shape_name(s.name).value_or("") == canonical) return s;
@@ -113,6 +114,9 @@ TEST(Character, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
     i = j;
   }
   const double lips_r = testing::pearson(method_gap, rig_gap), jaw_r = testing::pearson(method_jaw, rig_chin);
+  const arkit::TrackFit fit = arkit::track_fit(track);
+  std::printf("the default head re-made from its ARKit weights: markers %.3f mm, lips %.3f mm from the method's face\n",
+              fit.marker_mean_mm, fit.lip_mean_mm);
   std::printf("Face Cap on the demo sentence (%zu frames): lip opening r = %.3f, jaw r = %.3f, closed on %d of the "
               "sentence's %d bilabials\n",
               anim.frames.size(), lips_r, jaw_r, met, closures);
@@ -122,10 +126,9 @@ TEST(Character, FaceCapSpeaksTheDemoSentenceWithTheMethodsLipsAndJaw) {
   // without it "Map" at 2.75 s stayed 0.73 mm open).
   EXPECT_GT(closures, 3);
   EXPECT_EQ(method_closed, closures);
-  // The issue asks every bilabial of Face Cap; 6 of the 7 today: the P at 5.13 s misses the
-  // bound by 0.01 mm while the method's lips are pressed (docs/retarget.md). The bound
-  // catches a regression.
-  EXPECT_GE(met, closures - 1);
+  // And Face Cap's on every one (issue 31): solved for Face Cap, whose mouthRollUpper parts
+  // its lips where the default head's does not (6 of 7 before: the P at 5.13 s, 4.39 mm).
+  EXPECT_EQ(met, closures);
 }
 
 }  // namespace
