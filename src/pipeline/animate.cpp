@@ -331,7 +331,9 @@ nlohmann::json debug_json(const AnimationResult& result) {
     nlohmann::json check = {{"matches", c.matches},
                             {"mean_gap", c.mean_gap},
                             {"worst_window_gap", c.worst_gap},
-                            {"worst_window_start", c.worst_window_s}};
+                            {"worst_window_start", c.worst_window_s},
+                            {"null_mean_gap", c.null_mean_gap},
+                            {"null_worst_window_gap", c.null_worst_gap}};
     if (result.word_check) {
       const WordCheck& w = *result.word_check;
       check["words"] = {{"script_words", w.script_words}, {"heard_words", w.heard_words}, {"matched", w.matched},

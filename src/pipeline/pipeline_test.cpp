@@ -499,15 +499,35 @@ TEST(ScriptOnSyntheticVoices, EspeakNgsEnglishVoicesPassTheirOwnTextAndNotAnothe
     options.brows.enabled = false;
     return animate_file(wav, model, options);
   };
+  struct Case {
+    std::string voice, own, other;
+  };
+  std::vector<Case> cases;
   std::size_t i = 0;  // the voices take turns with the two sentences
   for (const std::string voice : {"en", "en-us", "en-gb-x-rp", "en+f3", "en-us+m3"}) {
-    const corpus::EspeakUtterance said = corpus::synthesize_with_espeak(texts[i], {.name = voice});
-    const std::filesystem::path wav = dir.path() / (voice + ".wav");
-    corpus::write_wav(wav, said.samples, said.sample_rate);
-    EXPECT_NO_THROW(animate_with(wav, texts[i])) << voice << ": " << texts[i];
-    const std::string refused = testing::error_message([&] { animate_with(wav, texts[1 - i]); });
-    EXPECT_NE(refused.find("does not match the audio"), std::string::npos) << voice << ": " << refused;
+    cases.push_back({voice, texts[i], texts[1 - i]});
     i = 1 - i;
+  }
+  // Refused by its own text while the mean had an absolute limit alone (3.53 nats/frame here
+  // against 3.4): a voice the HMMs follow poorly, whose every script falls far (its null, the
+  // script backwards, 6.9); by the share of its null (0.51) it matches. Written by espeak-ng's
+  // command line instead the share is 0.56, over the limit: docs/benchmarks.md.
+  cases.push_back({"en+f3", "the birch canoe slid on the smooth planks", texts[0]});
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const corpus::EspeakUtterance said = corpus::synthesize_with_espeak(c.own, {.name = c.voice});
+    const std::filesystem::path wav = dir.path() / (c.voice + "_" + std::to_string(k) + ".wav");
+    corpus::write_wav(wav, said.samples, said.sample_rate);
+    EXPECT_NO_THROW({
+      const AnimationResult r = animate_with(wav, c.own);
+      std::printf("%s: \"%s\": mean gap %.2f, null %.2f, worst window %.2f\n", c.voice.c_str(), c.own.c_str(),
+                  r.script_check.mean_gap, r.script_check.null_mean_gap, r.script_check.worst_gap);
+      if (k + 1 == cases.size()) {
+        EXPECT_GT(r.script_check.mean_gap, ScriptCheckOptions{}.max_mean_gap) << "the null decides";
+      }
+    }) << c.voice << ": " << c.own;
+    const std::string refused = testing::error_message([&] { animate_with(wav, c.other); });
+    EXPECT_NE(refused.find("does not match the audio"), std::string::npos) << c.voice << ": " << refused;
   }
 }
 
@@ -558,6 +578,32 @@ TEST(ScriptOnAnotherVoice, TheModelsCalibratedLimitsReplaceTheDefaults) {
             std::string::npos);
 }
 
+// A model's limits are worked out from the evidence its calibration kept, against today's
+// defaults: a model whose own labels fell far gets raised limits, one whose evidence is thin
+// or contradicted the defaults, and a calibration that kept only limits those limits.
+TEST(ScriptCalibration, AModelsLimitsComeFromTheEvidenceItsCalibrationKept) {
+  hmm::PhoneModel model;
+  const ScriptCheckOptions defaults;
+  EXPECT_EQ(with_model_limits(model).max_mean_gap, defaults.max_mean_gap);  // not calibrated
+  model.info["script_check"] = {{"utterances", 20}, {"adapted", 20}, {"shared", 20},
+                                {"own_mean_max", 4.0},  {"wrong_mean_min", 9.0},
+                                {"own_window_max", 12.0}, {"wrong_window_min", 10.0},  // contradicted
+                                {"own_share_max", 0.9},  {"wrong_share_min", 1.3},
+                                {"max_mean_gap", 1.0},  {"max_window_gap", 1.0}};     // written by older defaults
+  const ScriptCheckOptions limits = with_model_limits(model);
+  EXPECT_DOUBLE_EQ(limits.max_mean_gap, std::max(defaults.max_mean_gap, std::min(1.25 * 4.0, 0.5 * (4.0 + 9.0))));
+  EXPECT_DOUBLE_EQ(limits.max_window_gap, defaults.max_window_gap);
+  EXPECT_DOUBLE_EQ(limits.max_mean_share, std::max(defaults.max_mean_share, std::min(1.25 * 0.9, 0.5 * (0.9 + 1.3))));
+  model.info["script_check"]["adapted"] = 3;  // too few to raise the mean's limit
+  EXPECT_DOUBLE_EQ(with_model_limits(model).max_mean_gap, defaults.max_mean_gap);
+  model.info["script_check"] = {{"max_mean_gap", 5.5}, {"max_window_gap", 9.5}};  // limits only
+  EXPECT_DOUBLE_EQ(with_model_limits(model).max_mean_gap, 5.5);
+  EXPECT_DOUBLE_EQ(with_model_limits(model).max_window_gap, 9.5);
+  ScriptCheckOptions own;
+  own.model_limits = false;
+  EXPECT_DOUBLE_EQ(with_model_limits(model, own).max_mean_gap, defaults.max_mean_gap);
+}
+
 TEST(ScriptCalibration, TheShippedModelsOwnSpeechStaysUnderItsLimitsAndWrongLabelsAbove) {
   SPEECHFACE_REQUIRE_SHARED_DATA(shared);
   const SpeechFaceModel model = shipped_model();
@@ -573,6 +619,12 @@ TEST(ScriptCalibration, TheShippedModelsOwnSpeechStaysUnderItsLimitsAndWrongLabe
   EXPECT_GE(c.max_mean_gap, ScriptCheckOptions{}.max_mean_gap);
   EXPECT_GE(c.max_window_gap, ScriptCheckOptions{}.max_window_gap);
   EXPECT_LT(c.max_window_gap, c.wrong_window_min);
+  // The mean's share of each utterance's null: small for its own labels, near 1 for another's.
+  EXPECT_EQ(c.shared, 6);
+  EXPECT_LT(c.own_share_max, ScriptCheckOptions{}.max_mean_share);
+  EXPECT_GT(c.wrong_share_min, c.own_share_max);
+  EXPECT_GE(c.max_mean_share, ScriptCheckOptions{}.max_mean_share);
+  EXPECT_LT(c.max_mean_share, c.wrong_share_min);
   // Too few utterances to judge by: the defaults.
   files.names.resize(2), files.wavs.resize(2), files.labels.resize(2);
   const ScriptCheckCalibration few = calibrate_script_check(model.phones, hmm::load_utterances(files, 2), 2);
@@ -915,6 +967,31 @@ TEST_F(ScriptOnManyVoices, OwnScriptsPassOthersAndHalvesAreRefused) {
     const std::string halved = testing::error_message([&] { animate_file(clip, model, with_script(half_text)); });
     EXPECT_NE(halved.find("does not match the audio from"), std::string::npos) << ids[k] << ": " << halved;
   }
+}
+
+// The frame check alone (what decides where PocketSphinx does not follow the voice) on two
+// readers where its absolute limits failed: 254's own script, whose edited pause (digital
+// silence, 3.34-3.58 s) made a window 16 nats/frame below free recognition, is accepted; 1040
+// read with 1069's script, under both absolute limits (mean 3.36, worst window 7.7), is
+// refused by the share of its null (3.50).
+TEST_F(ScriptOnManyVoices, TheFrameCheckHoldsWhereItsAbsoluteLimitsFailed) {
+  SPEECHFACE_REQUIRE_SHARED_DATA(data);
+  const SpeechFaceModel model = shipped_model();
+  auto frames_only = [&](const std::string& clip, const std::string& text) {
+    const Eigen::MatrixXf features = audio::read_features(data / "librispeech" / "flac" / (clip + ".flac")).features;
+    const hmm::Hearing hearing = model.hear(features);
+    ScriptCheckOptions options;
+    options.refuse = false;
+    return align_script(*hearing.model, features, phones_of_text(text_of(data, text), "en", kDefaultWordPauses), options,
+                        hearing.heard ? &*hearing.heard : nullptr)
+        .check;
+  };
+  const ScriptCheck own = frames_only("254-12312-0000", "254-12312-0000");
+  EXPECT_TRUE(own.matches) << "worst window " << own.worst_gap << " at " << own.worst_window_s << " s";
+  const ScriptCheck wrong = frames_only("1040-133433-0000", "1069-133699-0000");
+  EXPECT_FALSE(wrong.matches) << "mean " << wrong.mean_gap << ", null " << wrong.null_mean_gap;
+  EXPECT_LT(wrong.worst_gap, ScriptCheckOptions{}.max_window_gap) << "no window catches it: the mean does";
+  EXPECT_GT(wrong.mean_share(), ScriptCheckOptions{}.max_mean_share);
 }
 
 TEST_F(ScriptOnManyVoices, LeadingSilenceAndNoiseAreNotAMismatch) {

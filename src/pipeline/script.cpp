@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "audio/features.h"
 #include "core/error.h"
@@ -182,7 +183,7 @@ void judge_by_words(const WordCheck& words, bool refuse, ScriptCheck& check) {
 
 ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features,
                          const std::vector<hmm::FrameState>& aligned, const std::vector<hmm::FrameState>& recognised,
-                         const ScriptCheckOptions& options) {
+                         const ScriptCheckOptions& options, NullGaps null) {
   const std::size_t n = std::min({aligned.size(), recognised.size(), static_cast<std::size_t>(features.rows())});
   ScriptCheck out;
   if (n == 0) return out;
@@ -191,13 +192,25 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
   auto score = [&](const hmm::FrameState& f, std::size_t t) {
     return scorer.log_likelihood(set.model(f.model).states.at(static_cast<std::size_t>(f.state)), x.row(static_cast<Eigen::Index>(t)).data());
   };
-  std::vector<double> gap(n);
+  // Digital silence (samples exactly zero: LibriSpeech's edited pauses, synthetic voices'
+  // leading and trailing silence) gives feature frames identical to their neighbours, which
+  // no recorded sound does. The HMMs never saw such frames and free recognition outscores any
+  // script's pause there by 10-20 nats a frame; they say nothing about the script, so they
+  // count as agreeing (gap 0) and stay out of the mean. A LibriSpeech reader's own script was
+  // refused so at a 0.25 s edited pause (docs/benchmarks.md, "The script check against its own null").
+  std::vector<double> gap(n, 0.0);
   double total = 0;
+  std::size_t informative = 0;
   for (std::size_t t = 0; t < n; ++t) {
+    const auto row = static_cast<Eigen::Index>(t);
+    const bool repeated = (t > 0 && features.row(row) == features.row(row - 1)) ||
+                          (t + 1 < static_cast<std::size_t>(features.rows()) && features.row(row) == features.row(row + 1));
+    if (repeated) continue;
     gap[t] = score(recognised[t], t) - score(aligned[t], t);
     total += gap[t];
+    ++informative;
   }
-  out.mean_gap = total / static_cast<double>(n);
+  out.mean_gap = informative > 0 ? total / static_cast<double>(informative) : 0.0;
   // The window's median, not its mean: a few boundary frames where the two paths sit in
   // different states can differ by hundreds of nats, and say nothing about the script.
   const std::size_t w = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, options.window_frames)));
@@ -218,7 +231,10 @@ ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features
       else out.doubted.push_back({first, last});
     }
   }
-  if (out.mean_gap > options.max_mean_gap) out.matches = false;
+  out.null_mean_gap = null.mean;
+  out.null_worst_gap = null.worst;
+  const bool near_null = null.mean < 0 || out.mean_gap > options.max_mean_share * null.mean;
+  if (out.mean_gap > options.max_mean_gap && near_null) out.matches = false;
   return out;
 }
 
@@ -228,17 +244,6 @@ constexpr double kCalibrationMargin = 1.25;
 constexpr std::size_t kCalibrationUtterances = 60;
 constexpr int kMinCalibrationUtterances = 5;
 
-// The model's calibrated limits (info.json "script_check") in place of the defaults.
-ScriptCheckOptions with_model_limits(const hmm::PhoneModel& model, ScriptCheckOptions options) {
-  if (!options.model_limits || !model.info.contains("script_check")) return options;
-  const nlohmann::json& limits = model.info["script_check"];
-  if (limits.contains("max_mean_gap") && limits["max_mean_gap"].is_number())
-    options.max_mean_gap = limits["max_mean_gap"].get<double>();
-  if (limits.contains("max_window_gap") && limits["max_window_gap"].is_number())
-    options.max_window_gap = limits["max_window_gap"].get<double>();
-  return options;
-}
-
 // Raised above `fallback` only on enough evidence: at least kMinCalibrationUtterances own
 // gaps, and wrong scripts that score worse than all of them; never past half-way to the
 // best wrong script, so the limit still refuses what the calibration saw refused.
@@ -246,6 +251,33 @@ double calibrated_limit(double fallback, int own_count, double own_max, double w
   if (own_count < kMinCalibrationUtterances || wrong_min <= own_max) return fallback;
   return std::max(fallback, std::min(kCalibrationMargin * own_max, 0.5 * (own_max + wrong_min)));
 }
+
+}  // namespace
+
+ScriptCheckOptions with_model_limits(const hmm::PhoneModel& model, ScriptCheckOptions options) {
+  if (!options.model_limits || !model.info.contains("script_check")) return options;
+  const nlohmann::json& c = model.info["script_check"];
+  auto number = [&](const char* key) -> std::optional<double> {
+    return c.contains(key) && c[key].is_number() ? std::optional(c[key].get<double>()) : std::nullopt;
+  };
+  auto count = [&](const char* key) { return static_cast<int>(number(key).value_or(0.0)); };
+  const auto own_mean = number("own_mean_max"), wrong_mean = number("wrong_mean_min");
+  const auto own_window = number("own_window_max"), wrong_window = number("wrong_window_min");
+  const auto own_share = number("own_share_max"), wrong_share = number("wrong_share_min");
+  if (own_mean && wrong_mean)
+    options.max_mean_gap = calibrated_limit(options.max_mean_gap, count("adapted"), *own_mean, *wrong_mean);
+  else if (const auto limit = number("max_mean_gap"))
+    options.max_mean_gap = *limit;
+  if (own_window && wrong_window)
+    options.max_window_gap = calibrated_limit(options.max_window_gap, count("utterances"), *own_window, *wrong_window);
+  else if (const auto limit = number("max_window_gap"))
+    options.max_window_gap = *limit;
+  if (own_share && wrong_share)
+    options.max_mean_share = calibrated_limit(options.max_mean_share, count("shared"), *own_share, *wrong_share);
+  return options;
+}
+
+namespace {
 
 // What the check needs of the audio alone, the same for every script of one recording: the
 // model adapted to the speaker (when there was enough speech) and free recognition with it.
@@ -269,6 +301,23 @@ SpeakerPass speaker_pass(const hmm::PhoneModel& model, const Eigen::MatrixXf& fe
   return out;
 }
 
+// The recording's null (ScriptCheck::null_mean_gap): the script's phones backwards, pauses
+// and all, so that it has the script's phones and length and cannot follow the speech. Not
+// measured ({}) when it does not align.
+NullGaps null_gaps(const hmm::HmmSet& set, const SpeakerPass& speaker, const Eigen::MatrixXf& features,
+                   std::vector<std::string> script, const ScriptCheckOptions& options) {
+  std::reverse(script.begin(), script.end());
+  try {
+    ScriptCheckOptions unlimited = options;
+    unlimited.max_mean_gap = unlimited.max_window_gap = std::numeric_limits<double>::infinity();
+    const ScriptCheck c =
+        check_script(set, features, hmm::force_align_path(set, features, script).frames, speaker.recognised, unlimited);
+    return {c.mean_gap, c.worst_gap};
+  } catch (const Error&) {
+    return {};
+  }
+}
+
 // align_script once the speaker pass is done.
 ScriptAlignment align_after(const hmm::PhoneModel& model, const SpeakerPass& speaker, const Eigen::MatrixXf& features,
                             std::vector<std::string> script, const ScriptCheckOptions& options) {
@@ -281,17 +330,22 @@ ScriptAlignment align_after(const hmm::PhoneModel& model, const SpeakerPass& spe
   // The mean limit was chosen on adapted models; below 1 s of speech only the windows judge.
   ScriptCheckOptions limits = options;
   if (!out.mllr.adapted) limits.max_mean_gap = std::numeric_limits<double>::infinity();
-  out.check = check_script(set, features, out.path.frames, speaker.recognised, limits);
+  const NullGaps null = std::isfinite(limits.max_mean_gap) ? null_gaps(set, speaker, features, script, options) : NullGaps{};
+  out.check = check_script(set, features, out.path.frames, speaker.recognised, limits, null);
   if (!out.check.matches && options.refuse) {
-    char why[320];
+    char why[480];
     if (out.check.break_time_s >= 0) {
       std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (the aligned path's median is "
                     "%.1f nats per frame below free recognition there; matching speech stays below %.1f)",
                     out.check.parting_time_s(), out.check.worst_gap, options.max_window_gap);
     } else {
+      char share[96] = "";
+      if (out.check.null_mean_gap > 0)
+        std::snprintf(share, sizeof share, ", %.0f %% of what the script read backwards falls (matching speech: under %.0f %%)",
+                      100.0 * out.check.mean_share(), 100.0 * limits.max_mean_share);
       std::snprintf(why, sizeof why, "the script does not match the audio from %.2f s on (over the whole clip the "
-                    "aligned path is %.2f nats per frame below free recognition; matching speech stays below %.1f)",
-                    out.check.parting_time_s(), out.check.mean_gap, options.max_mean_gap);
+                    "aligned path is %.2f nats per frame below free recognition%s; matching speech stays below %.1f)",
+                    out.check.parting_time_s(), out.check.mean_gap, share, limits.max_mean_gap);
     }
     throw Error(why);
   }
@@ -304,9 +358,10 @@ std::string ScriptCheckCalibration::summary() const {
   char text[400];
   std::snprintf(text, sizeof text,
                 "script check calibrated on %d held-out utterances with their own labels: largest gap %.2f (mean, %d "
-                "adapted) / %.2f (window) nats/frame -> limits %.2f / %.2f; with another's labels at least %.2f / %.2f",
-                utterances, own_mean_max, adapted, own_window_max, max_mean_gap, max_window_gap, wrong_mean_min,
-                wrong_window_min);
+                "adapted) / %.2f (window) nats/frame, share of the null %.2f -> limits %.2f / %.2f / %.2f; with "
+                "another's labels at least %.2f / %.2f / %.2f",
+                utterances, own_mean_max, adapted, own_window_max, own_share_max, max_mean_gap, max_window_gap,
+                max_mean_share, wrong_mean_min, wrong_window_min, wrong_share_min);
   return text;
 }
 
@@ -315,6 +370,8 @@ nlohmann::json ScriptCheckCalibration::to_json() const {
           {"own_mean_max", own_mean_max},   {"own_window_max", own_window_max},
           {"wrong_mean_min", wrong_mean_min}, {"wrong_window_min", wrong_window_min},
           {"max_mean_gap", max_mean_gap},   {"max_window_gap", max_window_gap},
+          {"shared", shared},               {"own_share_max", own_share_max},
+          {"wrong_share_min", wrong_share_min}, {"max_mean_share", max_mean_share},
           {"skipped", skipped}};
 }
 
@@ -358,24 +415,29 @@ ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
     }
   });
   ScriptCheckCalibration out;
-  double wrong_mean = std::numeric_limits<double>::infinity(), wrong_window = wrong_mean;
+  double wrong_mean = std::numeric_limits<double>::infinity(), wrong_window = wrong_mean, wrong_share = wrong_mean;
   for (const Gaps& g : gaps) {
     if (!g.skipped.empty()) out.skipped.push_back(g.skipped);
     if (g.own) {
       ++out.utterances;
       out.own_window_max = std::max(out.own_window_max, g.own_check.worst_gap);
       if (g.own_adapted) ++out.adapted, out.own_mean_max = std::max(out.own_mean_max, g.own_check.mean_gap);
+      if (g.own_adapted && g.own_check.null_mean_gap > 0)
+        ++out.shared, out.own_share_max = std::max(out.own_share_max, g.own_check.mean_share());
     }
     if (g.wrong) {
       wrong_mean = std::min(wrong_mean, g.wrong_check.mean_gap);
       wrong_window = std::min(wrong_window, g.wrong_check.worst_gap);
+      if (g.wrong_check.null_mean_gap > 0) wrong_share = std::min(wrong_share, g.wrong_check.mean_share());
     }
   }
   out.wrong_mean_min = std::isfinite(wrong_mean) ? wrong_mean : 0.0;
   out.wrong_window_min = std::isfinite(wrong_window) ? wrong_window : 0.0;
+  out.wrong_share_min = std::isfinite(wrong_share) ? wrong_share : 0.0;
   const ScriptCheckOptions defaults;
   out.max_mean_gap = calibrated_limit(defaults.max_mean_gap, out.adapted, out.own_mean_max, out.wrong_mean_min);
   out.max_window_gap = calibrated_limit(defaults.max_window_gap, out.utterances, out.own_window_max, out.wrong_window_min);
+  out.max_mean_share = calibrated_limit(defaults.max_mean_share, out.shared, out.own_share_max, out.wrong_share_min);
   return out;
 }
 

@@ -61,16 +61,21 @@ struct ScriptCheckOptions {
   // over it really differ from the speech ("e.g." read as "for example", "Messrs.").
   double max_window_gap = 8.0;
   int window_frames = 50;  // 0.5 s
-  // The mean gap over the whole clip above which the script is taken not to match either:
-  // it catches a wrong text whose mismatch is spread too thinly to fill a window. Chosen
-  // with `adapt` on, on the 30 LJ Speech clips above and 48 sentences of four flite voices
-  // (other speakers, synthetic): the largest own-text mean is 3.26 nats/frame (flite's slt),
-  // the smallest wrong-text mean 2.11-6.5 depending on the voice; 3.4 is the smallest limit
-  // that refuses no own text there (docs/benchmarks.md, "The mismatch check on other voices").
-  // Applied only when the speaker adaptation ran (1 s of speech or more), as it was chosen,
-  // and for the shipped model: the gaps' scale depends on the model (a small model trained
-  // on a few words has 3.7 on its own words).
-  double max_mean_gap = 3.4;
+  // The whole clip's mean gap catches a wrong text whose mismatch is spread too thinly to
+  // fill a window. It refuses when the mean is over `max_mean_gap` and over `max_mean_share`
+  // of the recording's null (ScriptCheck::null_mean_gap): how far a script that cannot match,
+  // this one's phones backwards, falls below free recognition on this voice with this model.
+  // The absolute limit alone (3.4, chosen on the shipped model's voices) could not hold across
+  // voices: a voice the HMMs follow poorly scores every script far below free recognition,
+  // right or wrong; the share measures that per recording. On the 251 LibriSpeech readers of
+  // ../shared (tools/bench/script_check_null.sh, .py) own scripts' shares are at most 0.23
+  // (median 0.07), another reader's at least 0.70 (5th percentile 0.89). Both limits chosen by
+  // 10-fold cross-validation over those speakers on a grid (fewest errors, ties to the middle
+  // of the best range): every fold chose 2.0 and 0.55 (docs/benchmarks.md, "The script check
+  // against its own null"). Applied only when the speaker adaptation ran (1 s of speech or
+  // more), as they were chosen. A model's calibration (calibrate_script_check) may raise them.
+  double max_mean_gap = 2.0;
+  double max_mean_share = 0.55;
   // Adapt the means to the speaker by MLLR before the check and the final alignment,
   // unsupervised (along free recognition's path, not the candidate script's, so that a wrong
   // script is not fitted by the transform): a voice far from the training voice then looks
@@ -91,6 +96,12 @@ struct ScriptCheck {
   double mean_gap = 0;       // over the whole utterance, nats per frame
   double worst_gap = 0;      // of the worst window
   double worst_window_s = 0; // where the worst window starts
+  // The mean gap of the script's phones in reverse order, aligned to the same audio by the
+  // same (adapted) model: a script of the same phones and length that cannot match. < 0: not
+  // measured (no mean criterion: under 1 s of speech, or the reversed script did not align).
+  double null_mean_gap = -1;
+  double null_worst_gap = -1;  // the null's worst window, reported beside it
+  double mean_share() const { return null_mean_gap > 0 ? mean_gap / null_mean_gap : 0.0; }
   double break_time_s = -1;  // start of the first window over the limit; < 0 when none
   // The frames of the windows over the window limit, overlapping windows merged: where the
   // script (or the heard words) and the audio part, [first, last) feature frames.
@@ -162,10 +173,15 @@ WordCheck check_script_words(const std::vector<std::string>& script, const std::
 // phrase). Sets check.matches and break_time_s; throws Error with `refuse` when it fails.
 void judge_by_words(const WordCheck& words, bool refuse, ScriptCheck& check);
 
-// `aligned` and `recognised`: the state per frame of the same features.
+// `aligned` and `recognised`: the state per frame of the same features. `null`: the
+// recording's null (ScriptCheck::null_mean_gap), < 0 when not measured: the mean criterion
+// is then the absolute limit alone.
+struct NullGaps {
+  double mean = -1, worst = -1;
+};
 ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features,
                          const std::vector<hmm::FrameState>& aligned, const std::vector<hmm::FrameState>& recognised,
-                         const ScriptCheckOptions& options = {});
+                         const ScriptCheckOptions& options = {}, NullGaps null = {});
 
 struct ScriptAlignment {
   hmm::DecodedPath path;  // the state per feature frame, and the phones
@@ -182,12 +198,19 @@ struct ScriptAlignment {
 // the smallest wrong-label gap, and only from 5 or more own gaps (the mean's: from clips
 // long enough to adapt) that every wrong script's exceeds; else the default stays.
 // `hmm train` runs it on the utterances it holds out, with the model not trained on them.
+// The share of the null rises the same way, on the own labels' largest share and the wrong
+// labels' smallest. The evidence is kept with the limits, and a model's limits are worked out
+// from it again when it is loaded (with_model_limits), so a later change of the defaults
+// reaches models calibrated before it.
 struct ScriptCheckCalibration {
   int utterances = 0;                  // checked with their own labels
   int adapted = 0;                     // of those, long enough for the mean criterion
   double own_mean_max = 0, own_window_max = 0;
   double wrong_mean_min = 0, wrong_window_min = 0;  // another utterance's labels; 0: none fitted
+  int shared = 0;                      // adapted own checks whose null was measured
+  double own_share_max = 0, wrong_share_min = 0;    // mean / null
   double max_mean_gap = 0, max_window_gap = 0;      // the limits
+  double max_mean_share = 0;
   // Utterances left out, each with why (audio the model cannot decode, labels the audio
   // cannot hold): said, not dropped in silence (issue 33).
   std::vector<std::string> skipped;
@@ -196,6 +219,12 @@ struct ScriptCheckCalibration {
 };
 ScriptCheckCalibration calibrate_script_check(const hmm::PhoneModel& model,
                                               const std::vector<hmm::TrainingUtterance>& utterances, int threads = 0);
+
+// The limits `model` checks scripts with: `options`' unless `hmm train` calibrated the model
+// (info.json "script_check") and options.model_limits; then each is worked out again from the
+// evidence the calibration kept (calibrated_limit on today's defaults, so a later change of
+// them reaches models calibrated before it), or, for a calibration that kept none, as written.
+ScriptCheckOptions with_model_limits(const hmm::PhoneModel& model, ScriptCheckOptions options = {});
 
 // Force-aligns `features` to `script` (phones_of_text; its pauses are dropped where the set
 // has no pause model) after adapting to the speaker (options.adapt), then checks the path

@@ -10,19 +10,8 @@ model=${2:-assets/model}
 out=${3:-out/bench/espeak_script_check}
 sf="$build/speechface"
 rm -rf "$out"; mkdir -p "$out"
-# Harvard sentences (IEEE 1969, list 1) and the two of the issue's own tries.
-sentences=(
-  "hello world, this is a test"
-  "please call stella and ask her to bring these things with her from the store"
-  "the birch canoe slid on the smooth planks"
-  "glue the sheet to the dark blue background"
-  "it's easy to tell the depth of a well"
-  "these days a chicken leg is a rare dish"
-  "rice is often served in round bowls"
-  "the juice of lemons makes fine punch"
-  "the box was thrown beside the parked truck"
-  "the hogs were fed chopped corn and garbage"
-)
+# The issue's own two tries and Harvard sentences (IEEE 1969, list 1), one a line.
+mapfile -t sentences < "$(dirname "$0")/script_sentences.txt"
 n=${#sentences[@]}
 printf 'voice\town refused\tother accepted\theard by\n'
 for voice in en en-us en-gb-x-rp en+f3 en-us+m3 en-gb-scotland en+m7 en-us+f4; do
