@@ -98,16 +98,11 @@ double lip_marker_gap(const ArkitHead& head, const std::vector<Eigen::Vector3f>&
 // without mouthClose.
 std::vector<double> parting_on(const head::Rig& driven, const std::vector<const head::Shape*>& shapes) {
   std::vector<double> parting(shapes.size(), 0.0);
-  const head::Shape* close = nullptr;
+  const auto [upper, lower] = head::lip_middles(driven.shapes);
+  if (upper < 0 || lower < 0) return parting;
   std::map<std::string, const head::Shape*> by_name;
   for (const head::Shape& s : driven.shapes)
-    if (const auto name = canonical_shape_name(s.name)) {
-      by_name[*name] = &s;
-      if (*name == "mouthClose") close = &s;
-    }
-  if (!close) return parting;
-  const auto [upper, lower] = head::lip_middles(*close);
-  if (upper < 0 || lower < 0) return parting;
+    if (const auto name = canonical_shape_name(s.name)) by_name[*name] = &s;
   const std::vector<Eigen::Vector3f>& rest = driven.cage.positions;
   const Eigen::Vector3f gap = rest[static_cast<size_t>(upper)] - rest[static_cast<size_t>(lower)];
   for (size_t s = 0; s < shapes.size(); ++s) {

@@ -16,7 +16,6 @@
 
 #include "core/error.h"
 #include "core/file.h"
-#include "core/shape_names.h"
 #include "head/head_geometry.h"
 
 namespace speechface::character {
@@ -270,14 +269,10 @@ Character read_character(const fs::path& path) {
 
   // The mouth: the midpoint of mouthClose's lip middles (head::lip_middles) becomes the
   // origin (the renderer's cavity shading measures depth behind it, as on the default head).
-  for (const head::Shape& shape : out.rig.shapes) {
-    if (canonical_shape_name(shape.name).value_or("") != "mouthClose") continue;
-    const auto [upper, lower] = head::lip_middles(shape);
-    if (upper < 0 || lower < 0) break;
+  if (const auto [upper, lower] = head::lip_middles(out.rig.shapes); upper >= 0 && lower >= 0) {
     const Eigen::Vector3f m = 0.5f * (cage.positions[static_cast<size_t>(upper)] + cage.positions[static_cast<size_t>(lower)]);
     out.mouth = {m.x(), m.y(), m.z()};
     out.mouth_found = true;
-    break;
   }
   if (out.mouth_found)
     for (Eigen::Vector3f& p : cage.positions) p -= Eigen::Vector3f(out.mouth.x, out.mouth.y, out.mouth.z);

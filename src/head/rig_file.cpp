@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/shape_names.h"
 
 namespace speechface::head {
 
@@ -261,6 +262,12 @@ std::pair<int, int> lip_middles(const Shape& mouth_close) {
     if (dy > up) up = dy, lower = mouth_close.vertices[k];
   }
   return {upper, lower};
+}
+
+std::pair<int, int> lip_middles(const std::vector<Shape>& shapes) {
+  for (const Shape& s : shapes)
+    if (canonical_shape_name(s.name).value_or("") == "mouthClose") return lip_middles(s);
+  return {-1, -1};
 }
 
 }  // namespace speechface::head

@@ -40,6 +40,9 @@ struct Shape {
 // down (the upper lip's) and up (the lower lip's), -1 when it moves none; found the same way
 // on any rig (the default head's ARKit solve, a user's character's mouth).
 std::pair<int, int> lip_middles(const Shape& mouth_close);
+// The same of a rig's shapes: its mouthClose found by ARKit name in any spelling
+// (canonical_shape_name); {-1, -1} for a rig without one.
+std::pair<int, int> lip_middles(const std::vector<Shape>& shapes);
 
 // Where the skin takes the lips' colour: per listed vertex a share 0..1 (the vermilion 1,
 // fading to 0 at its border). Empty: the skin is one colour.

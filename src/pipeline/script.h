@@ -173,12 +173,12 @@ WordCheck check_script_words(const std::vector<std::string>& script, const std::
 // phrase). Sets check.matches and break_time_s; throws Error with `refuse` when it fails.
 void judge_by_words(const WordCheck& words, bool refuse, ScriptCheck& check);
 
-// `aligned` and `recognised`: the state per frame of the same features. `null`: the
-// recording's null (ScriptCheck::null_mean_gap), < 0 when not measured: the mean criterion
-// is then the absolute limit alone.
+// The recording's null (ScriptCheck::null_mean_gap, null_worst_gap); < 0: not measured.
 struct NullGaps {
   double mean = -1, worst = -1;
 };
+// `aligned` and `recognised`: the state per frame of the same features. `null`: without one
+// the mean criterion is the absolute limit alone.
 ScriptCheck check_script(const hmm::HmmSet& set, const Eigen::MatrixXf& features,
                          const std::vector<hmm::FrameState>& aligned, const std::vector<hmm::FrameState>& recognised,
                          const ScriptCheckOptions& options = {}, NullGaps null = {});
