@@ -594,6 +594,8 @@ TEST(ScriptCalibration, AModelsLimitsComeFromTheEvidenceItsCalibrationKept) {
   EXPECT_DOUBLE_EQ(limits.max_mean_gap, std::max(defaults.max_mean_gap, std::min(1.25 * 4.0, 0.5 * (4.0 + 9.0))));
   EXPECT_DOUBLE_EQ(limits.max_window_gap, defaults.max_window_gap);
   EXPECT_DOUBLE_EQ(limits.max_mean_share, std::max(defaults.max_mean_share, std::min(1.25 * 0.9, 0.5 * (0.9 + 1.3))));
+  model.info["script_check"]["adapted"] = 1e300;  // a count no int holds: as many as it holds
+  EXPECT_DOUBLE_EQ(with_model_limits(model).max_mean_gap, limits.max_mean_gap);
   model.info["script_check"]["adapted"] = 3;  // too few to raise the mean's limit
   EXPECT_DOUBLE_EQ(with_model_limits(model).max_mean_gap, defaults.max_mean_gap);
   model.info["script_check"] = {{"max_mean_gap", 5.5}, {"max_window_gap", 9.5}};  // limits only

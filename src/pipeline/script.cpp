@@ -260,7 +260,8 @@ ScriptCheckOptions with_model_limits(const hmm::PhoneModel& model, ScriptCheckOp
   auto number = [&](const char* key) -> std::optional<double> {
     return c.contains(key) && c[key].is_number() ? std::optional(c[key].get<double>()) : std::nullopt;
   };
-  auto count = [&](const char* key) { return static_cast<int>(number(key).value_or(0.0)); };
+  // A count from a file: held to what an int holds before it becomes one.
+  auto count = [&](const char* key) { return static_cast<int>(std::clamp(number(key).value_or(0.0), 0.0, 1e9)); };
   const auto own_mean = number("own_mean_max"), wrong_mean = number("wrong_mean_min");
   const auto own_window = number("own_window_max"), wrong_window = number("wrong_window_min");
   const auto own_share = number("own_share_max"), wrong_share = number("wrong_share_min");
