@@ -180,17 +180,32 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         ScriptCheckOptions check = options.script_check;
         check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
         ScriptAlignment aligned;
+        // The script is checked and aligned on features warped to the speaker's vocal tract
+        // when the adaptation includes VTLN: the warp is chosen on free recognition's phones,
+        // never the script's, so a wrong script is not fitted by it. A voice far from the
+        // training voices (espeak-ng's en+f3: warp 0.90) otherwise scores its right script
+        // like a wrong one (docs/benchmarks.md, "VTLN in the script check").
+        const Adaptation a = options.speaker.adaptation;
+        SpeakerRecognition speaker;
+        if ((a == Adaptation::vtln || a == Adaptation::on) && check.adapt && !samples.empty()) {
+          SpeakerOptions vtln = options.speaker;
+          vtln.adaptation = Adaptation::vtln;
+          speaker = recognize_speaker(phones, samples, vtln, &features, heard);
+        }
+        const bool warped = speaker.warp != 1.0f;
+        const Eigen::MatrixXf& checked = warped ? speaker.features : features;
+        const hmm::DecodedPath* checked_heard = warped ? &speaker.path : heard;
         if (!options.script_words.empty() && (!samples.empty() || options.heard_words)) {
           result.words = hear_words(options, samples);
           WordCheck words;
-          aligned = align_script_with_words(phones, features, *options.script_phones, options.script_words,
-                                            result.words, check, &words, heard);
+          aligned = align_script_with_words(phones, checked, *options.script_phones, options.script_words,
+                                            result.words, check, &words, checked_heard);
           result.word_check = words;
         } else {
-          aligned = align_script(phones, features, *options.script_phones, check, heard);
+          aligned = align_script(phones, checked, *options.script_phones, check, checked_heard);
         }
         result.script_check = aligned.check;
-        if (check.adapt) result.adaptation = mllr_note(aligned.mllr);
+        if (check.adapt) result.adaptation = (speaker.note.empty() ? "" : speaker.note + ", ") + mllr_note(aligned.mllr);
         path = table_state_path(model.phones, phones, features, aligned.path, *options.script_phones, check.adapt,
                                 check.mllr, own_heard);
         result.source = "script";

@@ -60,7 +60,8 @@ struct AnimateOptions {
   // With the words recogniser: words already heard (another recogniser's, a subtitle file's),
   // used instead of running PocketSphinx.
   std::optional<std::vector<words::RecognizedWord>> heard_words;
-  // Speaker adaptation of the recognition (pipeline/speaker.h); not used with a script.
+  // Speaker adaptation of the recognition (pipeline/speaker.h). With a script, its VTLN warps
+  // the features the script is checked and aligned on, and `off` turns the check's MLLR off too.
   SpeakerOptions speaker;
   // Without a script: the face under recognition's uncertainty, with the log scores scaled
   // by this before forward-backward (pipeline/uncertain_recognition.h); 0: the best path alone.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -485,19 +486,25 @@ TEST(ManyVoices, TheOwnHmmsKeepTheVoiceTheyKnowBest) {
 // Issue 36: espeak-ng's English voices, which PocketSphinx mishears (so the frame check
 // decides), are accepted with their own text and refused with another sentence's, as
 // `animate --text` runs (words heard, frame check with the HMMs that hear the voice).
+// `animate --text TEXT` as the command runs it (its words heard too), with `adaptation` (the
+// command's default unless said), without the eyes' and brows' motion.
+AnimateOptions script_options(const std::string& text, Adaptation adaptation = parse_adaptation(kDefaultAdaptation)) {
+  AnimateOptions options;
+  options.script_phones = phones_of_text(text, "en", kDefaultWordPauses);
+  options.script_words = script_words(text);
+  options.speaker.adaptation = adaptation;
+  options.eyes.enabled = false;
+  options.brows.enabled = false;
+  return options;
+}
+
 TEST(ScriptOnSyntheticVoices, EspeakNgsEnglishVoicesPassTheirOwnTextAndNotAnothers) {
   const SpeechFaceModel model = shipped_model();
   testing::TempDir dir;
   const std::vector<std::string> texts{"hello world, this is a test",
                                        "please call stella and ask her to bring these things with her from the store"};
   const auto animate_with = [&](const std::filesystem::path& wav, const std::string& text) {
-    AnimateOptions options;
-    options.script_phones = phones_of_text(text, "en", kDefaultWordPauses);
-    options.script_words = script_words(text);
-    options.speaker.adaptation = parse_adaptation(kDefaultAdaptation);
-    options.eyes.enabled = false;
-    options.brows.enabled = false;
-    return animate_file(wav, model, options);
+    return animate_file(wav, model, script_options(text));
   };
   struct Case {
     std::string voice, own, other;
@@ -509,9 +516,10 @@ TEST(ScriptOnSyntheticVoices, EspeakNgsEnglishVoicesPassTheirOwnTextAndNotAnothe
     i = 1 - i;
   }
   // Refused by its own text while the mean had an absolute limit alone (3.53 nats/frame here
-  // against 3.4): a voice the HMMs follow poorly, whose every script falls far (its null, the
-  // script backwards, 6.9); by the share of its null (0.51) it matches. Written by espeak-ng's
-  // command line instead the share is 0.56, over the limit: docs/benchmarks.md.
+  // against 3.4, unwarped): a voice the HMMs follow poorly, whose every script falls far (its
+  // null, the script backwards, 6.9); by the share of its null (0.51 unwarped, 0.41 on the
+  // VTLN-warped features animate checks now) it matches. As espeak-ng's command line says it:
+  // AHighVoicesScriptIsCheckedOnFeaturesWarpedToIt.
   cases.push_back({"en+f3", "the birch canoe slid on the smooth planks", texts[0]});
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];
@@ -529,6 +537,32 @@ TEST(ScriptOnSyntheticVoices, EspeakNgsEnglishVoicesPassTheirOwnTextAndNotAnothe
     const std::string refused = testing::error_message([&] { animate_with(wav, c.other); });
     EXPECT_NE(refused.find("does not match the audio"), std::string::npos) << c.voice << ": " << refused;
   }
+}
+
+// Issue 36: the birch canoe as espeak-ng's command line says it with en+f3 (faster and higher
+// than the library's call above): checked on the features as they are, its right script fell
+// to 0.56 of its null, over the 0.55 limit, and was refused; on features warped to the voice
+// (VTLN chosen on free recognition, warp 0.90) it is 0.44, while another sentence still falls
+// as far as its null.
+TEST(ScriptOnSyntheticVoices, AHighVoicesScriptIsCheckedOnFeaturesWarpedToIt) {
+  const SpeechFaceModel model = shipped_model();
+  testing::TempDir dir;
+  const std::string own = "the birch canoe slid on the smooth planks", other = "glue the sheet to the dark blue background";
+  const fs::path wav = dir.path() / "en_f3_birch.wav";
+  ASSERT_EQ(std::system(("espeak-ng -v en+f3 -w '" + wav.string() + "' '" + own + "'").c_str()), 0);
+  ASSERT_EQ(std::string(kDefaultAdaptation), "on");
+  const AnimationResult r = animate_file(wav, model, script_options(own));
+  std::printf("%s; mean gap %.2f, null %.2f\n", r.adaptation.c_str(), r.script_check.mean_gap, r.script_check.null_mean_gap);
+  EXPECT_TRUE(r.script_check.matches);
+  EXPECT_NE(r.adaptation.find("VTLN warp 0.9"), std::string::npos) << r.adaptation;
+  EXPECT_LT(r.script_check.mean_share(), ScriptCheckOptions{}.max_mean_share);
+  EXPECT_NE(testing::error_message([&] { animate_file(wav, model, script_options(other)); }).find("does not match the audio"),
+            std::string::npos);
+  // MLLR alone (no warp) leaves this voice's right script where a wrong one lies.
+  AnimateOptions mllr_only = script_options(own, Adaptation::mllr);
+  mllr_only.script_check.refuse = false;
+  const AnimationResult unwarped = animate_file(wav, model, mllr_only);
+  EXPECT_GT(unwarped.script_check.mean_share(), r.script_check.mean_share() + 0.05);
 }
 
 TEST(ScriptOnAnotherVoice, ItsOwnShortScriptPassesAndASimilarWrongOneIsRefused) {

@@ -72,8 +72,10 @@ struct ScriptCheckOptions {
   // (median 0.07), another reader's at least 0.70 (5th percentile 0.89). Both limits chosen by
   // 10-fold cross-validation over those speakers on a grid (fewest errors, ties to the middle
   // of the best range): every fold chose 2.0 and 0.55 (docs/benchmarks.md, "The script check
-  // against its own null"). Applied only when the speaker adaptation ran (1 s of speech or
-  // more), as they were chosen. A model's calibration (calibrate_script_check) may raise them.
+  // against its own null"), and chose them again when `animate` came to check scripts on
+  // VTLN-warped features ("VTLN in the script check"). Applied only when the speaker
+  // adaptation ran (1 s of speech or more), as they were chosen. A model's calibration
+  // (calibrate_script_check) may raise them.
   double max_mean_gap = 2.0;
   double max_mean_share = 0.55;
   // Adapt the means to the speaker by MLLR before the check and the final alignment,
