@@ -321,9 +321,12 @@ void main() {
 #ifdef SHADE_OTHERS
   // The sheets the first pass left (it chose the AOVs' surface and the sheets): added to
   // the beauty it wrote.
+  // Over the left sheets' bits, lowest first (the order of k): lavapipe runs a loop as often
+  // as the busiest pixel of a SIMD vector needs, so looping over every distinct triangle
+  // shaded each vector once per triangle (3-4 times) to add the one or two sheets left.
   vec4 others_beauty = vec4(0.0);
-  for (uint k = 0u; k < distinct; ++k) {
-    if ((left & (1u << k)) == 0u) continue;
+  for (uint bits = left; bits != 0u; bits &= bits - 1u) {
+    const uint k = uint(findLSB(bits));
     vec3 unused;
     others_beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, unused);
   }
