@@ -11,11 +11,25 @@ layout(std430, binding = 5) readonly buffer Triangles { uint triangles[]; };
 #include "cutout.glsl"
 
 layout(push_constant) uniform Draw { uint first_triangle; } draw;
-layout(location = 0) out vec4 out_triangle;  // the target has one channel: alpha only decides coverage
+layout(location = 0) out float out_triangle;
 
+// A 4 x 4 ordered (Bayer) dither, in [0, 1): the offset of a pixel's coverage count.
+const float kDither[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
+
+// Alpha to coverage, dithered: the card keeps round-down(alpha x samples + the pixel's
+// dither) of the pixel's samples. The fixed-function alpha to coverage gives every pixel of
+// one alpha the same count, so a strand's soft alpha fell into samples + 1 flat tones (5 at
+// MSAA 4: brows posterised at a close-up), and lavapipe's rounds up (alpha 0.3 kept 2 of 4
+// samples: the brows denser than their texture); dithered, the counts of a pixel's neighbours
+// average to its alpha (HeadRenderer.ACardsAlphaIsItsMeanCoverage). The same pixel always gets the same dither: renders stay deterministic.
 void main() {
   uint t = draw.first_triangle + uint(gl_PrimitiveID);
   float alpha = coverage(t);
-  if (alpha < 0.5 / float(frame.counts.w * 8u)) discard;  // no sample at any sample count
-  out_triangle = vec4(float(t + 1u), 0.0, 0.0, alpha);
+  ivec2 px = ivec2(gl_FragCoord.xy) & 3;
+  float dither = (kDither[px.y * 4 + px.x] + 0.5) / 16.0;
+  const int samples = int(frame.pixel.w);
+  int count = clamp(int(floor(alpha * float(samples) + dither)), 0, samples);
+  if (count == 0) discard;
+  gl_SampleMask[0] = int((1u << uint(count)) - 1u);
+  out_triangle = float(t + 1u);
 }

@@ -1,7 +1,8 @@
 // Brows, lashes and hair are cards whose base-colour texture's alpha draws the strands.
-// The visibility pass turns that alpha into coverage (alpha to coverage: with 4 samples a
-// strand of alpha 0.3 keeps one sample's triangle, the skin behind it the other three),
-// so the shading pass blends strand and skin by it without sorting anything. Needs
+// The visibility pass turns that alpha into coverage (cutout.frag, dithered alpha to
+// coverage: with 4 samples a strand of alpha 0.3 keeps one sample's triangle at most pixels
+// and two at some, the skin behind it the rest), so the shading pass blends strand and skin
+// by it without sorting anything. Needs
 // shading.glsl's Frame, the refined positions `pos`, the triangles' corners `triangles`,
 // their UVs `corner_uv` (per corner: a UV seam, as the hair's parting, keeps both sides)
 // and the texture array.

@@ -23,7 +23,8 @@ layout(std430, binding = 4) readonly buffer Frame {
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
   vec4 shadow;           // x: how far out along the normal the shadow map is looked up (world units)
-  vec4 pixel;            // x: the angle one pixel subtends at the image's centre (radians); yz: the image's size
+  vec4 pixel;            // x: the angle one pixel subtends at the image's centre (radians); yz: the image's
+                         // size; w: the samples per pixel
   uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: 1 when a
                          // light casts the shadow, w: always 1 (once_if)
   Light lights[4];

@@ -41,7 +41,7 @@ struct GpuFrame {
   glm::mat4 view_proj, view, light_view_proj, inverse_view_proj;
   glm::vec4 camera_position, ambient, shadow;
   glm::vec4 pixel;  // x: the angle one pixel subtends at the image's centre (radians), for texture level of
-                    // detail; y, z: the image's width and height in pixels
+                    // detail; y, z: the image's width and height in pixels; w: the samples per pixel
   glm::uvec4 counts;
   GpuLight lights[4];
   GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
@@ -389,7 +389,7 @@ struct HeadRenderer::Impl {
     vk::GraphicsPipelineDesc cutout_desc = visibility_desc;
     cutout_desc.fragment_shader = "cutout.frag";
     cutout_desc.samplers = 1;
-    cutout_desc.alpha_to_coverage = true;  // a card's strands cover the samples their alpha says
+    cutout_desc.alpha_to_coverage = false;  // cutout.frag writes its own, dithered
     cutout_pipeline = std::make_unique<vk::GraphicsPipeline>(c, cutout_desc);
     cutout_pipeline->bind_resources(raster_buffers, {{textures->view(), texture_sampler.handle()}});
     // A draw per run of one object's triangles (a head's objects are contiguous), the
@@ -631,6 +631,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
   }
   r.upload_face(face);
   GpuFrame params = frame_params(camera, lighting, r.settings, r.meta, r.bounds_centre, r.bounds_radius, face.eyes);
+  params.pixel.w = static_cast<float>(r.samples);  // the samples a cut-out card dithers its coverage over
   for (size_t i = 0; i < r.crypto_hashes.size(); ++i)
     params.materials[i].crypto =
         glm::uvec4(r.crypto_hashes[i], r.texture_layer[i], lighting.materials[i].hidden ? 2u : r.cut_out[i]);

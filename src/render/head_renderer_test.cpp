@@ -10,6 +10,7 @@
 
 #include <array>
 #include <random>
+#include <set>
 
 #include "testing.h"
 
@@ -334,6 +335,59 @@ TEST(HeadRenderer, ASoftKeyLightsShadowEdgeRisesMonotonicallyOverPixels) {
   const double hard = edge_width(0.0f, &monotonic);
   std::printf("shadow edge, 10 %% to 90 %%: %.2f pixels with a 2 mm penumbra, %.2f with none\n", soft, hard);
   EXPECT_LT(hard, 2.0) << "penumbra 0 should be the hard edge, got " << hard << " pixels";
+}
+
+// A card's alpha becomes coverage (cutout.frag): a black brow card of alpha 0.3 in front of a
+// lit white quad leaves it 0.7 of its light on average, as blending would. Fixed-function alpha
+// to coverage gave every pixel of one alpha the same count of the 4 samples (1 or 2: 0.75 or
+// 0.5 of the light, the brows' soft alpha in 5 flat tones); the dithered count varies from
+// pixel to pixel so that its mean is the alpha.
+TEST(HeadRenderer, ACardsAlphaIsItsMeanCoverage) {
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  head::HeadGeometry g = quads_geometry({
+      {glm::vec3(-100, -100, 0), glm::vec3(100, -100, 0), glm::vec3(100, 100, 0), glm::vec3(-100, 100, 0)},
+      {glm::vec3(-60, -60, 10), glm::vec3(60, -60, 10), glm::vec3(60, 60, 10), glm::vec3(-60, 60, 10)},
+  });
+  g.objects = {"skin", "eyebrows"};
+  g.object_centre.assign(2, glm::vec3(0.0f));
+  g.triangle_object = {0, 0, 1, 1};
+  head::ObjectTexture strands{8, 8, {}};
+  for (int i = 0; i < 64; ++i) strands.rgba.insert(strands.rgba.end(), {255, 255, 255, 77});  // alpha 0.302
+  g.object_textures = {head::ObjectTexture{}, strands};
+  Lighting lighting;
+  scene::Light key;
+  key.direction = glm::vec3(0.0f, 0.0f, 1.0f);
+  lighting.lights.push_back(key);
+  scene::Material white, black;
+  white.base_colour = glm::vec3(1.0f);
+  black.base_colour = glm::vec3(0.0f);
+  white.specular = black.specular = 0.0f;
+  lighting.materials = {white, black};
+  scene::Camera camera;
+  camera.position = glm::vec3(0.0f, 0.0f, 400.0f);
+  camera.fov_y_degrees = 30.0f;
+  auto mean_red = [&](const Lighting& l) {
+    HeadRenderer renderer(*ctx, g, small_image(160, 160, 4), {"beauty"});
+    const Image image = renderer.render(camera, l, scene::FaceState{});
+    double sum = 0.0;
+    std::set<float> values;
+    for (int y = 60; y < 100; ++y)
+      for (int x = 60; x < 100; ++x) {
+        sum += image.at(x, y, 0);
+        values.insert(image.at(x, y, 0));
+      }
+    return std::pair{sum / 1600.0, values.size()};
+  };
+  Lighting hidden = lighting;
+  hidden.materials[1].hidden = true;
+  const double lit = mean_red(hidden).first;
+  const auto [behind, tones] = mean_red(lighting);
+  std::printf("behind a card of alpha 0.30: %.3f of the light, %zu tones\n", behind / lit, tones);
+  ASSERT_GT(lit, 0.1);
+  EXPECT_NEAR(behind / lit, 1.0 - 77.0 / 255.0, 0.02) << "a card of alpha 0.3 should leave 0.7 of the light";
+  EXPECT_GE(tones, 2u) << "one count of samples at every pixel";
 }
 
 TEST(HeadRenderer, RefusesSampleCountsTheDeviceLacks) {
