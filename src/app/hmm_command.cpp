@@ -119,7 +119,7 @@ void align_script(const AlignArgs& a, const hmm::PhoneModel& own) {
     std::fprintf(stderr, "hmm align: warning: %s: the script does not match the audio from %.2f s on; aligned to it "
                  "anyway (--trust-script)\n", wav.c_str(), r.aligned.check.parting_time_s());
   std::printf("%s (script check: mean gap %.2f, worst window %.2f nats/frame; speaker adaptation: %s)\n", r.lab.c_str(),
-              r.aligned.check.mean_gap, r.aligned.check.worst_gap, pipeline::mllr_note(r.aligned.mllr).c_str());
+              r.aligned.check.mean_gap, r.aligned.check.worst_gap, r.adaptation.c_str());
 }
 
 void align(const AlignArgs& a) {

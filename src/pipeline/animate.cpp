@@ -180,18 +180,9 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
         ScriptCheckOptions check = options.script_check;
         check.adapt = check.adapt && options.speaker.adaptation != Adaptation::off;
         ScriptAlignment aligned;
-        // The script is checked and aligned on features warped to the speaker's vocal tract
-        // when the adaptation includes VTLN: the warp is chosen on free recognition's phones,
-        // never the script's, so a wrong script is not fitted by it. A voice far from the
-        // training voices (espeak-ng's en+f3: warp 0.90) otherwise scores its right script
-        // like a wrong one (docs/benchmarks.md, "VTLN in the script check").
-        const Adaptation a = options.speaker.adaptation;
-        SpeakerRecognition speaker;
-        if ((a == Adaptation::vtln || a == Adaptation::on) && check.adapt && !samples.empty()) {
-          SpeakerOptions vtln = options.speaker;
-          vtln.adaptation = Adaptation::vtln;
-          speaker = recognize_speaker(phones, samples, vtln, &features, heard);
-        }
+        // Checked and aligned on the features warped to the speaker (VTLN) when asked.
+        const SpeakerRecognition speaker =
+            warp_for_script(phones, samples, features, heard, check.adapt ? options.speaker.adaptation : Adaptation::off);
         const bool warped = speaker.warp != 1.0f;
         const Eigen::MatrixXf& checked = warped ? speaker.features : features;
         const hmm::DecodedPath* checked_heard = warped ? &speaker.path : heard;

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "hmm/training_data.h"
 #include "pipeline/corpus_speech.h"
+#include "pipeline/speaker.h"
 #include "words/word_recognizer.h"
 
 namespace speechface::pipeline {
@@ -103,14 +104,21 @@ RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::option
   const hmm::Hearing hearing = hmm::hear(own, many_voices, features);
   const hmm::DecodedPath* heard = hearing.heard ? &*hearing.heard : nullptr;
   r.hmms = hearing.model;
+  // As `animate --text` checks (its default adaptation): on the features warped to the speaker.
+  const SpeakerRecognition speaker =
+      warp_for_script(*r.hmms, samples, features, heard, check.adapt ? parse_adaptation(kDefaultAdaptation) : Adaptation::off);
+  const bool warped = speaker.warp != 1.0f;
+  const Eigen::MatrixXf& checked = warped ? speaker.features : features;
+  if (warped) heard = &speaker.path;
   try {
-    r.aligned = target.words.empty() ? align_script(*r.hmms, features, target.phones, check, heard)
-                                     : align_script_with_words(*r.hmms, features, target.phones, target.words,
+    r.aligned = target.words.empty() ? align_script(*r.hmms, checked, target.phones, check, heard)
+                                     : align_script_with_words(*r.hmms, checked, target.phones, target.words,
                                                                words::WordRecognizer().recognize(samples), check,
                                                                nullptr, heard);
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }
+  r.adaptation = (speaker.note.empty() ? "" : speaker.note + ", ") + mllr_note(r.aligned.mllr);
   r.lab = out / (wav.stem().string() + ".lab");
   hmm::write_htk_lab(r.lab, path_labels(*r.hmms, r.aligned.path, states, frame_times));
   return r;

@@ -21,6 +21,7 @@
 #include "pipeline/animate.h"
 #include "pipeline/corpus_speech.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/hmm_jobs.h"
 #include "pipeline/model_folder.h"
 #include "pipeline/plot.h"
 #include "pipeline/script.h"
@@ -563,6 +564,13 @@ TEST(ScriptOnSyntheticVoices, AHighVoicesScriptIsCheckedOnFeaturesWarpedToIt) {
   mllr_only.script_check.refuse = false;
   const AnimationResult unwarped = animate_file(wav, model, mllr_only);
   EXPECT_GT(unwarped.script_check.mean_share(), r.script_check.mean_share() + 0.05);
+  // `hmm align --text` checks as `animate --text` does.
+  ScriptInput script;
+  script.text = own;
+  const RecordingAlignment aligned = align_recording(model.phones, model.many_voices, wav, script, {}, dir.path(), false, false);
+  EXPECT_TRUE(aligned.aligned.check.matches);
+  EXPECT_NEAR(aligned.aligned.check.mean_gap, r.script_check.mean_gap, 1e-9);
+  EXPECT_NE(aligned.adaptation.find("VTLN warp 0.9"), std::string::npos) << aligned.adaptation;
 }
 
 TEST(ScriptOnAnotherVoice, ItsOwnShortScriptPassesAndASimilarWrongOneIsRefused) {

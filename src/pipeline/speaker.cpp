@@ -151,6 +151,14 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
   return out;
 }
 
+SpeakerRecognition warp_for_script(const hmm::PhoneModel& model, std::span<const float> samples,
+                                   const Eigen::MatrixXf& features, const hmm::DecodedPath* recognised,
+                                   Adaptation adaptation) {
+  if ((adaptation != Adaptation::vtln && adaptation != Adaptation::on) || samples.empty()) return {};
+  SpeakerOptions vtln;
+  vtln.adaptation = Adaptation::vtln;
+  return recognize_speaker(model, samples, vtln, &features, recognised);
+}
 
 hmm::PhoneModel adapt_to_speaker(const hmm::PhoneModel& model, const std::vector<hmm::TrainingUtterance>& speech,
                                  const hmm::AdaptationOptions& options, hmm::AdaptationReport* report) {

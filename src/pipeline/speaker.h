@@ -55,6 +55,17 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
                                      const SpeakerOptions& options, const Eigen::MatrixXf* features = nullptr,
                                      const hmm::DecodedPath* recognised = nullptr);
 
+// VTLN alone, for checking and aligning a script (pipeline/script.h; `animate --text`, `hmm
+// align --text`): when `adaptation` includes it and there are samples, the features warped to the
+// speaker with their free recognition (recognize_speaker's search: the warp is chosen on free
+// recognition's phones, never the script's, so that a wrong script is not fitted by it); else
+// warp 1 and nothing else set. A voice far from the training voices (espeak-ng's en+f3: warp
+// 0.90) otherwise scores its right script like a wrong one (docs/benchmarks.md, "VTLN in the
+// script check").
+SpeakerRecognition warp_for_script(const hmm::PhoneModel& model, std::span<const float> samples,
+                                   const Eigen::MatrixXf& features, const hmm::DecodedPath* recognised,
+                                   Adaptation adaptation);
+
 }  // namespace speechface::pipeline
 
 namespace speechface::pipeline {
