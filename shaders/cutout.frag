@@ -25,9 +25,10 @@ const float kDither[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3
 void main() {
   uint t = draw.first_triangle + uint(gl_PrimitiveID);
   float alpha = coverage(t);
-  ivec2 px = ivec2(gl_FragCoord.xy) & 3;
-  float dither = (kDither[px.y * 4 + px.x] + 0.5) / 16.0;
   const int samples = int(frame.pixel.w);
+  // One sample: the alpha test at 0.5 (dithered, a single sample draws a halftone screen).
+  ivec2 px = ivec2(gl_FragCoord.xy) & 3;
+  float dither = samples > 1 ? (kDither[px.y * 4 + px.x] + 0.5) / 16.0 : 0.5;
   int count = clamp(int(floor(alpha * float(samples) + dither)), 0, samples);
   if (count == 0) discard;
   gl_SampleMask[0] = int((1u << uint(count)) - 1u);

@@ -368,8 +368,8 @@ TEST(HeadRenderer, ACardsAlphaIsItsMeanCoverage) {
   scene::Camera camera;
   camera.position = glm::vec3(0.0f, 0.0f, 400.0f);
   camera.fov_y_degrees = 30.0f;
-  auto mean_red = [&](const Lighting& l) {
-    HeadRenderer renderer(*ctx, g, small_image(160, 160, 4), {"beauty"});
+  auto mean_red = [&](const Lighting& l, int samples = 4) {
+    HeadRenderer renderer(*ctx, g, small_image(160, 160, samples), {"beauty"});
     const Image image = renderer.render(camera, l, scene::FaceState{});
     double sum = 0.0;
     std::set<float> values;
@@ -388,6 +388,10 @@ TEST(HeadRenderer, ACardsAlphaIsItsMeanCoverage) {
   ASSERT_GT(lit, 0.1);
   EXPECT_NEAR(behind / lit, 1.0 - 77.0 / 255.0, 0.02) << "a card of alpha 0.3 should leave 0.7 of the light";
   EXPECT_GE(tones, 2u) << "one count of samples at every pixel";
+  // One sample: the alpha test at 0.5, no halftone: a 0.3 card is not drawn.
+  const auto [one_sample, one_sample_tones] = mean_red(lighting, 1);
+  EXPECT_NEAR(one_sample / lit, 1.0, 1e-6);
+  EXPECT_EQ(one_sample_tones, 1u);
 }
 
 TEST(HeadRenderer, RefusesSampleCountsTheDeviceLacks) {
