@@ -21,7 +21,8 @@ const float kDither[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3
 // one alpha the same count, so a strand's soft alpha fell into samples + 1 flat tones (5 at
 // MSAA 4: brows posterised at a close-up), and lavapipe's rounds up (alpha 0.3 kept 2 of 4
 // samples: the brows denser than their texture); dithered, the counts of a pixel's neighbours
-// average to its alpha (HeadRenderer.ACardsAlphaIsItsMeanCoverage). The same pixel always gets the same dither: renders stay deterministic.
+// average to its alpha (HeadRenderer.ACardsAlphaIsItsMeanCoverage). The same pixel always
+// gets the same dither: renders stay deterministic.
 void main() {
   uint t = draw.first_triangle + uint(gl_PrimitiveID);
   float alpha = coverage(t);

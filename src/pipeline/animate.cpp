@@ -196,7 +196,7 @@ AnimationResult animate(const Eigen::MatrixXf& features, double duration_s, cons
           aligned = align_script(phones, checked, *options.script_phones, check, checked_heard);
         }
         result.script_check = aligned.check;
-        if (check.adapt) result.adaptation = (speaker.note.empty() ? "" : speaker.note + ", ") + mllr_note(aligned.mllr);
+        if (check.adapt) result.adaptation = adaptation_note(speaker.note, aligned.mllr);
         path = table_state_path(model.phones, phones, features, aligned.path, *options.script_phones, check.adapt,
                                 check.mllr, own_heard);
         result.source = "script";

@@ -118,7 +118,7 @@ RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::option
   } catch (const Error& e) {
     throw Error(wav.string() + ": " + e.what());
   }
-  r.adaptation = (speaker.note.empty() ? "" : speaker.note + ", ") + mllr_note(r.aligned.mllr);
+  r.adaptation = adaptation_note(speaker.note, r.aligned.mllr);
   r.lab = out / (wav.stem().string() + ".lab");
   hmm::write_htk_lab(r.lab, path_labels(*r.hmms, r.aligned.path, states, frame_times));
   return r;

@@ -74,7 +74,7 @@ struct RecordingAlignment {
   ScriptAlignment aligned;
   const hmm::PhoneModel* hmms = nullptr;  // `own` or `many_voices`'s set that aligned it
   std::filesystem::path lab;              // the label file written
-  std::string adaptation;                 // what the speaker adaptation did: the warp, MLLR (mllr_note)
+  std::string adaptation;                 // what the speaker adaptation did (adaptation_note)
 };
 RecordingAlignment align_recording(const hmm::PhoneModel& own, const std::optional<hmm::PhoneModel>& many_voices,
                                    const std::filesystem::path& wav, const ScriptInput& script,

@@ -982,13 +982,6 @@ class ScriptOnManyVoices : public ::testing::Test {
     std::getline(in, t);
     return t;
   }
-  static AnimateOptions with_script(const std::string& text) {
-    AnimateOptions o;
-    o.script_phones = phones_of_text(text, "en", kDefaultWordPauses);
-    o.script_words = script_words(text);
-    o.speaker.adaptation = parse_adaptation(kDefaultAdaptation);  // as `animate` does
-    return o;
-  }
 };
 
 TEST_F(ScriptOnManyVoices, OwnScriptsPassOthersAndHalvesAreRefused) {
@@ -998,17 +991,17 @@ TEST_F(ScriptOnManyVoices, OwnScriptsPassOthersAndHalvesAreRefused) {
   for (std::size_t k = 0; k < ids.size(); ++k) {
     const fs::path clip = data / "librispeech" / "flac" / (ids[k] + ".flac");
     ASSERT_TRUE(fs::exists(clip)) << clip;
-    const AnimationResult own = animate_file(clip, model, with_script(text_of(data, ids[k])));
+    const AnimationResult own = animate_file(clip, model, script_options(text_of(data, ids[k])));
     ASSERT_TRUE(own.word_check.has_value());
     EXPECT_TRUE(own.script_check.matches) << ids[k] << ": agreement " << own.word_check->agreement;
     const std::string swapped = text_of(data, ids[(k + 1) % ids.size()]);
-    const std::string refused = testing::error_message([&] { animate_file(clip, model, with_script(swapped)); });
+    const std::string refused = testing::error_message([&] { animate_file(clip, model, script_options(swapped)); });
     EXPECT_NE(refused.find("the script does not match the audio from"), std::string::npos) << ids[k] << ": " << refused;
     std::vector<std::string> half = script_words(text_of(data, ids[k]));
     half.resize(half.size() / 2);
     std::string half_text;
     for (const std::string& w : half) half_text += w + " ";
-    const std::string halved = testing::error_message([&] { animate_file(clip, model, with_script(half_text)); });
+    const std::string halved = testing::error_message([&] { animate_file(clip, model, script_options(half_text)); });
     EXPECT_NE(halved.find("does not match the audio from"), std::string::npos) << ids[k] << ": " << halved;
   }
 }
@@ -1051,7 +1044,7 @@ TEST_F(ScriptOnManyVoices, LeadingSilenceAndNoiseAreNotAMismatch) {
   const std::vector<float> speech = audio::read_speech(data / "librispeech" / "flac" / (id + ".flac"));
   samples.insert(samples.end(), speech.begin(), speech.end());
   const AnimationResult r = animate(audio::compute_features(samples), static_cast<double>(samples.size()) / 16000.0,
-                                    model, with_script(text_of(data, id)), id, samples);
+                                    model, script_options(text_of(data, id)), id, samples);
   EXPECT_TRUE(r.script_check.matches);
 }
 

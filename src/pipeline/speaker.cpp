@@ -89,6 +89,10 @@ std::string mllr_note(const hmm::AdaptationReport& report) {
   return report.reason.empty() ? "off" : "no MLLR (" + report.reason + ")";
 }
 
+std::string adaptation_note(const std::string& vtln_note, const hmm::AdaptationReport& mllr) {
+  return vtln_note.empty() ? mllr_note(mllr) : vtln_note + ", " + mllr_note(mllr);
+}
+
 SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<const float> samples,
                                      const SpeakerOptions& options, const Eigen::MatrixXf* features,
                                      const hmm::DecodedPath* recognised) {
@@ -145,8 +149,7 @@ SpeakerRecognition recognize_speaker(const hmm::PhoneModel& model, std::span<con
       out.adapted = std::move(adapted);
     }
     out.mllr = report;
-    const std::string m = mllr_note(report);
-    out.note = out.note.empty() ? m : out.note + ", " + m;
+    out.note = adaptation_note(out.note, report);
   }
   return out;
 }

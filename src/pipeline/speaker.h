@@ -47,6 +47,9 @@ struct SpeakerRecognition {
 
 // "MLLR on N frames" or "no MLLR (why)": the user's line about one adaptation.
 std::string mllr_note(const hmm::AdaptationReport& report);
+// The user's line about both adaptations: `vtln_note` (SpeakerRecognition::note of a VTLN
+// search; empty when none ran), then MLLR's.
+std::string adaptation_note(const std::string& vtln_note, const hmm::AdaptationReport& mllr);
 
 // `samples`: 16 kHz mono speech. `features` (audio::compute_features of the samples) and
 // `recognised` (`model`'s unadapted free recognition of them, hmm::Hearing) when the caller
