@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_header.h"
 #include "core/file.h"
 #include "core/shape_names.h"
 #include "core/text_fields.h"
@@ -110,8 +111,7 @@ ArkitTrack arkit_json_track(const std::filesystem::path& path, const std::string
   } catch (const json::exception& e) {
     fail_in_file(path, std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != kFormat) fail_in_file(path, std::string("\"format\" must be \"") + kFormat + "\"");
-  if (j.value("version", 0) > 1) fail_in_file(path, "written by a newer speechface");
+  check_json_header(path, j, kFormat, 1);
   ArkitTrack track;
   if (!j.contains("fps") || !j["fps"].is_number() || !(j["fps"].get<double>() >= 1.0 && j["fps"].get<double>() <= 1000.0))
     fail_in_file(path, "\"fps\" must be a number within 1..1000");

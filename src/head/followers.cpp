@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_header.h"
 #include "core/file.h"
 
 namespace speechface::head {
@@ -26,8 +27,7 @@ std::vector<Follower> read_followers(const std::filesystem::path& path, int vert
   }
   std::vector<Follower> out;
   try {
-    if (j.value("format", "") != kFormat) fail_in_file(path, std::string("\"format\" must be \"") + kFormat + "\"");
-    if (j.value("version", 0) > 1) fail_in_file(path, "written by a newer speechface");
+    check_json_header(path, j, kFormat, 1);
     for (const json& f : j.at("followers")) {
       // [vertex, a, b, c, wa, wb, wc]
       if (!f.is_array() || f.size() != 7) fail_in_file(path, "a follower is [vertex, a, b, c, wa, wb, wc], got " + f.dump());

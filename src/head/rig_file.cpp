@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_header.h"
 #include "core/file.h"
 #include "core/shape_names.h"
 
@@ -131,8 +132,7 @@ Rig read_rig(const std::filesystem::path& rig_json) {
     fail_in_file(rig_json, std::string("not valid JSON: ") + e.what());
   }
   try {
-    if (j.value("format", "") != kFormat) fail_in_file(rig_json, std::string("\"format\" must be \"") + kFormat + "\"");
-    if (j.value("version", 0) > kVersion) fail_in_file(rig_json, "written by a newer speechface");
+    check_json_header(rig_json, j, kFormat, kVersion);
     Rig rig;
     // A rig folder is self-contained: its cage is a file beside rig.json, never a path that
     // leaves the folder (a shared rig must not make the reader open other files).
@@ -223,8 +223,7 @@ std::vector<Shape> read_shapes(const std::filesystem::path& path, int vertex_cou
     fail_in_file(path, std::string("not valid JSON: ") + e.what());
   }
   try {
-    if (j.value("format", "") != kShapesFormat) fail_in_file(path, std::string("\"format\" must be \"") + kShapesFormat + "\"");
-    if (j.value("version", 0) > 1) fail_in_file(path, "written by a newer speechface");
+    check_json_header(path, j, kShapesFormat, 1);
     std::vector<Shape> shapes;
     for (const json& sh : j.at("shapes")) shapes.push_back(shape_from_json(sh, path));
     check_shapes(shapes, vertex_count, [&](const std::string& m) { fail_in_file(path, m); });

@@ -12,6 +12,7 @@
 #include "core/file.h"
 #include "core/shape_names.h"
 #include "core/error.h"
+#include "core/json_header.h"
 #include "core/text_fields.h"
 #include "core/toml_place.h"
 
@@ -102,10 +103,7 @@ Animation parse_json_checked(const std::filesystem::path& path, const std::strin
     if (!j.contains(key)) fail_in_file(path, std::string("missing \"") + key + "\"");
     return j[key];
   };
-  if (!j.is_object()) fail_in_file(path, "expected a JSON object with \"format\": \"" + std::string(kFormat) + "\"");
-  if (need("format") != kFormat) fail_in_file(path, std::string("\"format\" must be \"") + kFormat + "\"");
-  if (need("version").get<int>() > kVersion)
-    fail_in_file(path, "written by a newer speechface (version " + need("version").dump() + ")");
+  check_json_header(path, j, kFormat, kVersion, /*version_required=*/true);
   Animation a;
   if (!need("fps").is_number()) fail_in_file(path, "\"fps\": expected a number");
   if (!need("components").is_number_integer()) fail_in_file(path, "\"components\": expected a whole number");
