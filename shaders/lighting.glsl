@@ -1,6 +1,7 @@
 // Surface lighting, shared by the shading pass: energy-conserving Lambert + GGX (Smith,
 // Schlick), a wrap / subsurface term for skin, PCF shadows from the key light, the
-// environment's SH or a hemispheric sky. Needs shading.glsl and a `shadow_map` sampler.
+// environment's SH or a hemispheric sky. Needs shading.glsl and the `shadow_map` and
+// `second_shadow_map` samplers (the key's, and a second casting light's).
 const float PI = 3.14159265358979;
 
 float ggx_d(float n_h, float a) {
@@ -17,19 +18,19 @@ vec3 fresnel(float v_h, vec3 f0) {
   return f0 + (1.0 - f0) * (x2 * x2 * x);
 }
 
-// The key light's shadow at `p`: 1 lit, 0 shadowed. A light has a size, so its shadow
+// A casting light's shadow at `p` from its map (`to_map`: world -> the map's clip space):
+// 1 lit, 0 shadowed. `half_width` is half its penumbra in the map's uv (0: hard). A light has a size, so its shadow
 // edge is a penumbra (frame.shadow.y wide, in the map's uv; 0: hard, one bilinear
 // comparison): a 5x5 grid of bilinear depth comparisons across it, whose sum rises
 // monotonically across a straight edge. Only where the four corner taps disagree (the SIMD
 // vectors near an edge, on lavapipe) are the other 21 taken: in full light or full shadow
 // four lookups decide. (Point-sampled corner depths instead, a fetch each where a
 // comparison is a 2x2 gather, measured no faster: docs/benchmarks.md.)
-float shadow_factor(vec3 p) {
-  vec4 l = frame.light_view_proj * vec4(p, 1.0);
+float shadow_factor(sampler2DShadow shadow_map, mat4 to_map, vec3 p, float half_width) {
+  vec4 l = to_map * vec4(p, 1.0);
   vec3 c = l.xyz / l.w;
   vec2 uv = c.xy * 0.5 + 0.5;
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || c.z > 1.0) return 1.0;
-  float half_width = 0.5 * frame.shadow.y;
   // Hard or soft; the loops have counts the compiler cannot know (shading.glsl's once_if),
   // so lavapipe neither unrolls them (the unrolled kernel cost every pixel 14 ms at 720p
   // even where it never ran) nor enters one that no pixel of a SIMD vector needs.
@@ -63,9 +64,17 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
              F_env * max(sh_irradiance(reflect(-v, n)), vec3(0.0)) / PI;
   }
   if (frame.counts.y != 1u) colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
-  // The key light's shadow, looked up once (only the key casts one).
-  float key_shadow = 1.0;
-  for (uint i = 0u; i < once_if(frame.counts.z == 1u); ++i) key_shadow = shadow_factor(p + n * frame.shadow.x);
+  // Each casting light's shadow, looked up once, before the loop over the lights. A second
+  // casting light (a rim from behind) keeps its light off what the face hides from it: the
+  // nose's side behind the cheek would otherwise catch its grazing Fresnel.
+  float key_shadow = 1.0, second_shadow = 1.0;
+  vec3 offset_p = p + n * frame.shadow.x;
+  // The second's edges are hard (one bilinear lookup): a rim light's shadow lies where it
+  // grazes, and the penumbra's taps would double the shadows' cost.
+  for (uint i = 0u; i < once_if(frame.counts.z >= 1u); ++i)
+    key_shadow = shadow_factor(shadow_map, frame.light_view_proj[0], offset_p, 0.5 * frame.shadow.y);
+  for (uint i = 0u; i < once_if(frame.counts.z >= 2u); ++i)
+    second_shadow = shadow_factor(second_shadow_map, frame.light_view_proj[1], offset_p, 0.0);
   for (uint i = 0; i < frame.counts.x; ++i) {
     Light light = frame.lights[i];
     vec3 l;
@@ -78,7 +87,7 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
       l = to_light * inversesqrt(dist2);
       radiance /= dist2;  // inverse-square falloff
     }
-    float shadow = light.colour.a > 0.5 ? key_shadow : 1.0;
+    float shadow = light.colour.a > 1.5 ? second_shadow : light.colour.a > 0.5 ? key_shadow : 1.0;
     float n_l_raw = dot(n, l);
     float n_l = max(n_l_raw, 0.0);
     // Wrap lighting: light bleeds past the terminator, tinted like blood under skin.

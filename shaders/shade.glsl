@@ -53,6 +53,7 @@ layout(binding = 12) uniform sampler2D visibility;
 #endif
 // Every textured object's base colour, one layer each (render/textures.h), sRGB decoded by the sampler.
 layout(binding = 13) uniform sampler2DArray base_colour_textures;
+layout(binding = 14) uniform sampler2DShadow second_shadow_map;  // a second casting light's (lighting.glsl)
 #include "lighting.glsl"
 
 layout(push_constant) uniform Params {

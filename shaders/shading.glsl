@@ -1,7 +1,7 @@
 // Frame parameters shared by the raster and shading passes (std430, mirrored by GpuFrame in render/head_renderer.cpp).
 struct Light {
   vec4 position_type;   // xyz: direction TO the light (directional) or position (point); w: 0 dir, 1 point
-  vec4 colour;          // rgb: colour * intensity (radiance scale); a: casts the shadow (1) or not
+  vec4 colour;          // rgb: colour * intensity (radiance scale); a: the shadow map it casts into + 1 (0: none)
 };
 struct Material {
   vec4 base_colour;     // rgb linear albedo, a: roughness
@@ -18,15 +18,15 @@ struct Material {
 layout(std430, binding = 4) readonly buffer Frame {
   mat4 view_proj;
   mat4 view;
-  mat4 light_view_proj;
+  mat4 light_view_proj[2];  // world -> each shadow map's clip space (the key's first)
   mat4 inverse_view_proj;  // pixel -> world ray (the shading pass)
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
   vec4 shadow;           // x: how far out along the normal the shadow map is looked up (world units)
   vec4 pixel;            // x: the angle one pixel subtends at the image's centre (radians); yz: the image's
                          // size; w: the samples per pixel
-  uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: 1 when a
-                         // light casts the shadow, w: always 1 (once_if)
+  uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: how many
+                         // lights cast shadows (0..2, a map each), w: always 1 (once_if)
   Light lights[4];
   Material materials[16];  // head::kMaxObjects
   vec4 sh[9];            // environment radiance in 9 SH coefficients (rgb)

@@ -1,10 +1,5 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Shadow-map pass from the key light: depth only.
-layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
-layout(std430, binding = 1) readonly buffer Normals { vec4 nrm[]; };
-layout(std430, binding = 2) readonly buffer CornerUvs { vec2 corner_uv[]; };
-layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
-#include "shading.glsl"
-
-void main() { gl_Position = frame.light_view_proj * vec4(pos[gl_VertexIndex].xyz, 1.0); }
+// The key light's shadow map (shadow.glsl).
+#define SHADOW_MAP 0
+#include "shadow.glsl"

@@ -38,7 +38,9 @@ struct GpuMaterial {
   glm::uvec4 crypto;
 };
 struct GpuFrame {
-  glm::mat4 view_proj, view, light_view_proj, inverse_view_proj;
+  glm::mat4 view_proj, view;
+  glm::mat4 light_view_proj[scene::kMaxShadowingLights];  // world -> each casting light's shadow map
+  glm::mat4 inverse_view_proj;
   glm::vec4 camera_position, ambient, shadow;
   glm::vec4 pixel;  // x: the angle one pixel subtends at the image's centre (radians), for texture level of
                     // detail; y, z: the image's width and height in pixels; w: the samples per pixel
@@ -47,7 +49,7 @@ struct GpuFrame {
   GpuMaterial materials[head::kMaxObjects];  // shading.glsl has the same count
   glm::vec4 sh[9];
 };
-static_assert(sizeof(GpuFrame) == 4 * 64 + 5 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
+static_assert(sizeof(GpuFrame) == 5 * 64 + 5 * 16 + 4 * 32 + head::kMaxObjects * 128 + 9 * 16, "GpuFrame must match shading.glsl");
 
 // The per-vertex and per-triangle passes' workgroup (their shaders' local_size_x): lavapipe
 // pays a start-up per workgroup, and 256 made the set-up and normals 1 ms (of 8.4) faster
@@ -239,14 +241,16 @@ struct HeadRenderer::Impl {
   vk::Buffer other_sheets;
   vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background, shade, shade_others;
   VkSampleCountFlagBits samples;
-  std::unique_ptr<vk::Image> visibility, depth, shadow_map, floor_target;
+  // One shadow map per casting light (scene::kMaxShadowingLights): the key's, and a second
+  // light's, drawn only on frames where a second light casts.
+  std::unique_ptr<vk::Image> visibility, depth, shadow_map, second_shadow_map, floor_target;
   vk::Sampler shadow_sampler, visibility_sampler, texture_sampler;
   // The objects' base-colour textures as one array (render/textures.h; a white texel when
   // none has one) and each object's layer + 1 (0: untextured).
   std::unique_ptr<vk::Image> textures;
   std::vector<uint32_t> texture_layer;
   std::vector<uint32_t> cut_out;  // per object: 1 where its texture's alpha cuts it out (shaders/cutout.glsl)
-  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, visibility_pipeline, cutout_pipeline, flat_pipeline;
+  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, second_shadow_pipeline, visibility_pipeline, cutout_pipeline, flat_pipeline;
   std::vector<std::pair<Draw, uint32_t>> visibility_draws;  // (draw, its object): opaque objects, then the cut-out cards
   // The instants a frame's stages end at, and the raster floor's pass (bench_render).
   std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
@@ -302,9 +306,9 @@ struct HeadRenderer::Impl {
         normal_pass(c, "normals.comp", 4, sizeof(uint32_t)),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
-        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 11, sizeof(ShadeParams), 3,
+        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 11, sizeof(ShadeParams), 4,
               shade_constants(layout, s.samples)),
-        shade_others(c, "shade_others.comp", 11, sizeof(ShadeParams), 3, shade_constants(layout, s.samples)),
+        shade_others(c, "shade_others.comp", 11, sizeof(ShadeParams), 4, shade_constants(layout, s.samples)),
         samples(sample_bits(c, s.samples)),
         shadow_sampler(c, true),
         visibility_sampler(c, false),
@@ -357,8 +361,14 @@ struct HeadRenderer::Impl {
     depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                         samples);
     const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size);
-    shadow_map = std::make_unique<vk::Image>(
-        c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+    for (std::unique_ptr<vk::Image>* map : {&shadow_map, &second_shadow_map})
+      *map = std::make_unique<vk::Image>(
+          c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+    // The shading pass binds the second map on every frame; frames without a second casting
+    // light never read it, but its layout must be one a sampler may see.
+    c.run_commands([&](VkCommandBuffer cmd) {
+      second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    });
 
     const std::vector<const vk::Buffer*> raster_buffers = {&refined, &normals, &corner_uvs, &triangle_object, &frame,
                                                            &triangles};
@@ -373,6 +383,9 @@ struct HeadRenderer::Impl {
     shadow_desc.cull = VK_CULL_MODE_FRONT_BIT;
     shadow_pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
     shadow_pipeline->bind_resources(raster_buffers, {});
+    shadow_desc.vertex_shader = "shadow_second.vert";
+    second_shadow_pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
+    second_shadow_pipeline->bind_resources(raster_buffers, {});
 
     vk::GraphicsPipelineDesc visibility_desc;
     visibility_desc.vertex_shader = "visibility.vert";
@@ -582,21 +595,22 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   if (lighting.materials.size() != meta.objects.size())
     throw Error("render: " + std::to_string(meta.objects.size()) + " objects but " +
                 std::to_string(lighting.materials.size()) + " materials");
-  bool key_taken = false;
-  f.light_view_proj = glm::mat4(1.0f);
+  // The casting lights in order: the first is the key (its map 0), the next map 1.
+  uint32_t maps = 0;
+  for (glm::mat4& m : f.light_view_proj) m = glm::mat4(1.0f);
   for (size_t i = 0; i < lighting.lights.size(); ++i) {
     const scene::Light& l = lighting.lights[i];
     const bool point = l.type == scene::Light::Type::point;
-    const bool casts = l.shadow && !key_taken;
-    if (casts) {
-      f.light_view_proj = light_matrix(l, centre, radius);
-      key_taken = true;
-    }
+    const bool casts = l.shadow && maps < static_cast<uint32_t>(scene::kMaxShadowingLights);
+    if (casts) f.light_view_proj[maps] = light_matrix(l, centre, radius);
     f.lights[i].position_type = glm::vec4(point ? l.position : glm::normalize(l.direction), point ? 1.0f : 0.0f);
-    f.lights[i].colour = glm::vec4(l.colour * l.intensity, casts ? 1.0f : 0.0f);
+    f.lights[i].colour = glm::vec4(l.colour * l.intensity, casts ? static_cast<float>(++maps) : 0.0f);
   }
-  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), lighting.environment ? 1u : 0u,
-                        key_taken ? 1u : 0u, 1u);  // w: shading.glsl's once_if
+  if (std::count_if(lighting.lights.begin(), lighting.lights.end(), [](const scene::Light& l) { return l.shadow; }) >
+      scene::kMaxShadowingLights)
+    throw Error("render: at most " + std::to_string(scene::kMaxShadowingLights) + " lights cast shadows");
+  f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), lighting.environment ? 1u : 0u, maps,
+                        1u);  // w: shading.glsl's once_if
   if (lighting.environment)
     for (int k = 0; k < 9; ++k) f.sh[k] = glm::vec4((*lighting.environment)[static_cast<size_t>(k)], 0.0f);
   for (size_t i = 0; i < lighting.materials.size(); ++i) {
@@ -636,8 +650,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     params.materials[i].crypto =
         glm::uvec4(r.crypto_hashes[i], r.texture_layer[i], lighting.materials[i].hidden ? 2u : r.cut_out[i]);
   std::memcpy(r.frame.data(), &params, sizeof params);
-  const bool has_shadow = params.lights[0].colour.a > 0.5f || params.lights[1].colour.a > 0.5f ||
-                          params.lights[2].colour.a > 0.5f || params.lights[3].colour.a > 0.5f;
+  const uint32_t shadow_maps = params.counts.z;
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
 
   r.ctx.run_commands([&](VkCommandBuffer cmd) {
@@ -649,9 +662,17 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     const uint32_t sm = static_cast<uint32_t>(r.settings.shadow_map_size);
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     const Draw casters{r.shadow_pipeline.get(), 0, r.shadow_triangles.count};
-    draw_pass(cmd, {&casters, has_shadow ? 1u : 0u}, r.shadow_triangles.buffer, sm, sm, {},
+    draw_pass(cmd, {&casters, shadow_maps >= 1 ? 1u : 0u}, r.shadow_triangles.buffer, sm, sm, {},
               depth_attachment(r.shadow_map->view(), true));
     r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    if (shadow_maps >= 2) {
+      r.second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+      const Draw second{r.second_shadow_pipeline.get(), 0, r.shadow_triangles.count};
+      draw_pass(cmd, {&second, 1u}, r.shadow_triangles.buffer, sm, sm, {},
+                depth_attachment(r.second_shadow_map->view(), true));
+      r.second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    }
     r.frame_clock->write(cmd, "shadow");
 
     // Visibility: every sample keeps the nearest triangle; nothing is shaded here.
@@ -687,7 +708,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
                                     &r.other_sheets, &r.corner_uvs};
     const vk::SampledImage images[] = {{r.shadow_map->view(), r.shadow_sampler.handle()},
                                        {r.visibility->view(), r.visibility_sampler.handle()},
-                                       {r.textures->view(), r.texture_sampler.handle()}};
+                                       {r.textures->view(), r.texture_sampler.handle()},
+                                       {r.second_shadow_map->view(), r.shadow_sampler.handle()}};
     r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images);
     if (r.samples != VK_SAMPLE_COUNT_1_BIT) {  // one sample sees one sheet
       memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,

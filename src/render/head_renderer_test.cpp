@@ -337,6 +337,54 @@ TEST(HeadRenderer, ASoftKeyLightsShadowEdgeRisesMonotonicallyOverPixels) {
   EXPECT_LT(hard, 2.0) << "penumbra 0 should be the hard edge, got " << hard << " pixels";
 }
 
+// Issue 32: a rim light casts too (a second shadow map). A wall on a floor between two lights
+// from opposite sides: each light's shadow falls on its own side's far side of the wall. With
+// both casting, the floor in light B's shadow gets exactly what light A alone gives it, and
+// the other way round; with only the first casting (as before: a second `shadow = true` was
+// ignored) B's light lands in its own shadow.
+TEST(HeadRenderer, ASecondCastingLightShadowsWhatItCannotSee) {
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const head::HeadGeometry g = quads_geometry({
+      {glm::vec3(-450, -200, 0), glm::vec3(300, -200, 0), glm::vec3(300, 200, 0), glm::vec3(-450, 200, 0)},
+      {glm::vec3(-250, -200, 0), glm::vec3(-250, 200, 0), glm::vec3(-250, 200, 100), glm::vec3(-250, -200, 100)},
+      {glm::vec3(-250, -200, 0), glm::vec3(-250, -200, 100), glm::vec3(-250, 200, 100), glm::vec3(-250, 200, 0)},
+  });
+  scene::Light a, b;
+  a.direction = glm::vec3(1.0f, 0.0f, 1.0f);   // from +x: the wall shades -350 < x < -250
+  b.direction = glm::vec3(-1.0f, 0.0f, 0.8f);  // from -x: the wall shades -250 < x < -125
+  b.intensity = 0.7f;
+  scene::Camera camera;
+  camera.position = glm::vec3(-150.0f, 0.0f, 1000.0f);
+  camera.target = glm::vec3(-150.0f, 0.0f, 0.0f);
+  camera.fov_y_degrees = 14.5f;  // 254 mm over the rows, 452 mm over the columns
+  scene::RenderSettings settings = small_image(640, 360, 4);
+  settings.shadow_map_size = 1024;
+  HeadRenderer renderer(*ctx, g, settings, {"beauty"});
+  // The floor's red at world x (the row through the middle).
+  auto floor_at = [&](const std::vector<scene::Light>& lights, std::initializer_list<float> xs) {
+    Lighting lighting;
+    lighting.lights = lights;
+    lighting.materials.push_back(scene::Material{});
+    const Image image = renderer.render(camera, lighting, scene::FaceState{});
+    std::vector<double> out;
+    for (float x : xs) out.push_back(image.at(static_cast<int>((x + 376.0f) / 452.0f * 640.0f), 180, image.channel_index("R")));
+    return out;
+  };
+  a.shadow = b.shadow = true;
+  const std::vector<double> both = floor_at({a, b}, {-200.0f, -300.0f});
+  const std::vector<double> a_alone = floor_at({a}, {-200.0f, -300.0f});
+  const std::vector<double> b_alone = floor_at({b}, {-200.0f, -300.0f});
+  b.shadow = false;
+  const std::vector<double> only_a_casts = floor_at({a, b}, {-200.0f, -300.0f});
+  // x = -200: in B's shadow, lit by A; x = -300: in A's shadow, lit by B.
+  EXPECT_NEAR(both[0], a_alone[0], 0.01 * a_alone[0]) << "B's light reached its own shadow";
+  EXPECT_NEAR(both[1], b_alone[1], 0.01 * b_alone[1]) << "A's light reached its own shadow";
+  EXPECT_GT(only_a_casts[0], both[0] + 0.2 * a_alone[0]) << "without B's map its light should land there";
+  EXPECT_GT(a_alone[0], 3.0 * a_alone[1]) << "A's own shadow is missing";
+}
+
 // A card's alpha becomes coverage (cutout.frag): a black brow card of alpha 0.3 in front of a
 // lit white quad leaves it 0.7 of its light on average, as blending would. Fixed-function alpha
 // to coverage gave every pixel of one alpha the same count of the 4 samples (1 or 2: 0.75 or

@@ -24,6 +24,10 @@ struct Camera {
   float far_clip = 5000.0f;
 };
 
+// The key and one more (a rim or a second key): each casting light costs a shadow pass and
+// its lookups in every shaded pixel.
+inline constexpr int kMaxShadowingLights = 2;
+
 struct Light {
   enum class Type { directional, point };
   Type type = Type::directional;
@@ -31,7 +35,7 @@ struct Light {
   glm::vec3 position{0.0f};               // point
   glm::vec3 colour{1.0f};
   float intensity = 1.0f;  // directional: 1 lights a white diffuser facing it to 1; point: same at 1 unit
-  bool shadow = false;     // only the first shadowing light (the key) casts shadows
+  bool shadow = false;     // casts a shadow (a map of its own; at most kMaxShadowingLights do)
 };
 
 struct Material {

@@ -359,6 +359,7 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
     const toml::array* lights = n->as_array();
     if (!lights || !lights->is_array_of_tables()) throw Error(loc(path, n->source()), "light: expected [[light]] tables");
     if (lights->size() > 4) throw Error(loc(path, n->source()), "at most 4 [[light]] tables are supported");
+    int shadowing = 0;
     for (const toml::node& e : *lights) {
       Fields f(*e.as_table(), "[[light]]", path);
       Light l;
@@ -375,6 +376,9 @@ Scene parse_scene(std::string_view text, const fs::path& path) {
       // half a metre takes 1e5 and more. A directional one lights a facing diffuser to it.
       l.intensity = f.real("intensity", l.intensity, 0.0, l.type == Light::Type::point ? 1e12 : 1e4);
       l.shadow = f.boolean("shadow", l.shadow);
+      if (l.shadow && ++shadowing > kMaxShadowingLights)
+        f.fail(*e.as_table()->get("shadow"), "shadow",
+               "at most " + std::to_string(kMaxShadowingLights) + " lights cast shadows (a shadow map each)");
       f.finish();
       scene.lights.push_back(l);
     }

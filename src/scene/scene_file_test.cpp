@@ -216,6 +216,9 @@ TEST(SceneFile, HostileValuesAreRefusedWithTheFileLineAndKey) {
       // Numbers that overflow the shading or half-float output.
       {"[[light]]\ndirection = [1e30, 1, 1]\nshadow = true\n", "[[light]] direction: expected numbers in [-1e+06, 1e+06]"},
       {"[[light]]\nintensity = 1e12\n", "[[light]] intensity: expected a value in [0, 10000]"},
+      // Two lights may cast (a map each); a third would be silently unshadowed.
+      {"[[light]]\nshadow = true\n[[light]]\nshadow = true\n[[light]]\nshadow = true\n",
+       "test.toml:8:10: [[light]] shadow: at most 2 lights cast shadows"},
       {"[[light]]\ncolour = [1e30, 1, 1]\n", "[[light]] colour: expected numbers in [0, 100]"},
       {"[render]\nbackground = [1e5, 0, 0]\n", "[render] background: expected numbers in [0, 10000]"},
       {"[environment]\nintensity = 1e6\n", "[environment] intensity: expected a value in [0, 1000]"},

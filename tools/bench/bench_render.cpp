@@ -37,7 +37,9 @@ scene::Camera camera() {
   return c;
 }
 
-render::Lighting lighting(const head::HeadGeometry& head) {
+// `rim_shadow`: the shipped scenes' lights (scenes/demo.toml: a rim from behind that casts
+// its own shadow) instead of the key and fill the series was first taken with.
+render::Lighting lighting(const head::HeadGeometry& head, bool rim_shadow = false) {
   scene::Light key;
   key.direction = {-0.6f, 0.55f, 0.8f};
   key.intensity = 2.2f;
@@ -46,12 +48,21 @@ render::Lighting lighting(const head::HeadGeometry& head) {
   fill.type = scene::Light::Type::point;
   fill.position = {500, 700, 600};
   fill.intensity = 250000;
-  return {{key, fill}, scene::materials_for(head.objects, {})};
+  if (!rim_shadow) return {{key, fill}, scene::materials_for(head.objects, {})};
+  key.intensity = 1.3f;
+  fill.position = {500, 100, 600};
+  fill.intensity = 120000;
+  scene::Light rim;
+  rim.direction = {0.3f, 0.4f, -1.0f};
+  rim.intensity = 0.8f;
+  rim.shadow = true;
+  return {{key, fill, rim}, scene::materials_for(head.objects, {})};
 }
 
 // Renders frames of `head` and reports the mean per-stage GPU times and the raster floor.
 void time_frames(benchmark::State& state, const head::HeadGeometry& head, const scene::Camera& view,
-                 const std::vector<std::string>& aovs, float shadow_penumbra = scene::RenderSettings{}.shadow_penumbra) {
+                 const std::vector<std::string>& aovs, float shadow_penumbra = scene::RenderSettings{}.shadow_penumbra,
+                 bool rim_shadow = false) {
   vk::Context ctx;
   scene::RenderSettings settings;
   settings.shadow_penumbra = shadow_penumbra;
@@ -59,7 +70,7 @@ void time_frames(benchmark::State& state, const head::HeadGeometry& head, const 
   settings.height = 720;
   settings.samples = 4;
   render::HeadRenderer renderer(ctx, head, settings, aovs);
-  const render::Lighting light = lighting(head);
+  const render::Lighting light = lighting(head, rim_shadow);
   std::map<std::string, double> sum;
   int n = 0;
   scene::FaceState previous;
@@ -128,6 +139,14 @@ void BM_ShippedHeadFrame(benchmark::State& state) {
               static_cast<float>(state.range(0)));
 }
 BENCHMARK(BM_ShippedHeadFrame)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The shipped scenes' three lights, the rim casting its own (hard) shadow: what the demo's
+// frames pay for the second shadow map (issue 32).
+void BM_ShippedHeadFrameRimShadow(benchmark::State& state) {
+  time_frames(state, shipped_head(), render::portrait_camera(shipped_head(), 1280, 720), render::default_aovs(),
+              scene::RenderSettings{}.shadow_penumbra, true);
+}
+BENCHMARK(BM_ShippedHeadFrameRimShadow)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A user's character (the shipped Face Cap head, FBX through character/), its ARKit shapes
 // driven, framed as a scene without [camera] frames it: issue 31's 2x-the-floor measure.
