@@ -26,6 +26,12 @@ class TempDir {
 // ../shared/data beside the project (SPEECHFACE_SHARED overrides); empty when missing.
 std::filesystem::path shared_data_dir();
 
+// A glTF character written for a test (character/, render/): a 5 x 5 grid, 80 mm square facing
+// +z, skinned to a root bone and below its mouth line to a "Jaw" bone at (0, 10, -20) mm whose
+// child "teeth_lower" holds the bottom row; one morph target named `target` (moving the lower
+// rows down). Written as FOLDER/jaw_TARGET.gltf.
+std::filesystem::path write_skinned_jaw_gltf(const std::filesystem::path& folder, const std::string& target);
+
 // True when CI=true: missing prerequisites are failures there, not skips.
 bool in_ci();
 

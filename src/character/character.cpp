@@ -11,11 +11,14 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/shape_names.h"
 #include "head/head_geometry.h"
 
 namespace speechface::character {
@@ -136,6 +139,57 @@ std::string target_name(const Instance& inst, unsigned a) {
   return name.empty() ? inst.name + "_target" + std::to_string(a) : name;
 }
 
+// The jaw bone: the shallowest node named like a jaw (any case: "Jaw", "CC_Base_JawRoot",
+// "DEF-jaw", "FACIAL_C_Jaw") that deforms a mesh itself or through a bone under it, and
+// the names of it and every node under it (the lower teeth and the tongue open with it).
+struct JawBone {
+  const aiNode* node = nullptr;
+  std::set<std::string> moving;
+};
+JawBone find_jaw_bone(const aiScene& scene, const std::vector<Instance>& instances) {
+  std::set<std::string> deforming;
+  for (const Instance& i : instances)
+    for (unsigned b = 0; b < i.mesh->mNumBones; ++b)
+      if (i.mesh->mBones[b]->mNumWeights > 0) deforming.insert(i.mesh->mBones[b]->mName.C_Str());
+  JawBone jaw;
+  if (deforming.empty()) return jaw;
+  auto names_under = [](const aiNode& node) {
+    std::set<std::string> out;
+    std::vector<const aiNode*> stack{&node};
+    while (!stack.empty()) {
+      const aiNode* n = stack.back();
+      stack.pop_back();
+      out.insert(n->mName.C_Str());
+      for (unsigned c = 0; c < n->mNumChildren; ++c) stack.push_back(n->mChildren[c]);
+    }
+    return out;
+  };
+  std::deque<const aiNode*> queue{scene.mRootNode};  // breadth first: the shallowest match wins
+  while (!queue.empty()) {
+    const aiNode* n = queue.front();
+    queue.pop_front();
+    std::string name = n->mName.C_Str();
+    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (name.find("jaw") != std::string::npos) {
+      std::set<std::string> under = names_under(*n);
+      if (std::any_of(under.begin(), under.end(), [&](const std::string& b) { return deforming.count(b) > 0; })) {
+        jaw.node = n;
+        jaw.moving = std::move(under);
+        return jaw;
+      }
+    }
+    for (unsigned c = 0; c < n->mNumChildren; ++c) queue.push_back(n->mChildren[c]);
+  }
+  return jaw;
+}
+
+// A node's transform in the file's world (its rest pose).
+aiMatrix4x4 world_of(const aiNode& node) {
+  aiMatrix4x4 m = node.mTransformation;
+  for (const aiNode* p = node.mParent; p; p = p->mParent) m = p->mTransformation * m;
+  return m;
+}
+
 void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, std::vector<Instance>& out) {
   const aiMatrix4x4 world = parent * node.mTransformation;
   for (unsigned i = 0; i < node.mNumMeshes; ++i) {
@@ -191,6 +245,14 @@ Character read_character(const fs::path& path) {
       if (std::find(shape_names.begin(), shape_names.end(), name) == shape_names.end()) shape_names.push_back(name);
     }
 
+  // A jaw bone opens the jaw only where no jawOpen shape does (both would open it twice).
+  const bool has_jaw_open = std::any_of(shape_names.begin(), shape_names.end(), [](const std::string& n) {
+    return canonical_shape_name(n).value_or("") == "jawOpen";
+  });
+  const JawBone jaw = has_jaw_open ? JawBone{} : find_jaw_bone(*scene, instances);
+  std::vector<float> jaw_weight;  // per cage vertex
+  std::optional<glm::vec3> jaw_pivot;
+
   head::Mesh& cage = out.rig.cage;
   std::vector<std::vector<glm::vec3>> deltas;  // per cage vertex, per shape
   std::vector<std::string> used_names;
@@ -229,6 +291,27 @@ Character read_character(const fs::path& path) {
         same.push_back(found);
       }
       cage_vertex[v] = found;
+    }
+    if (jaw.node) {
+      // Each vertex's share of the jaw: the summed skin weights of the jaw's bones. The pivot
+      // is the jaw bone's origin where the mesh was bound to it (its offset matrix maps the
+      // mesh into the bone), else its rest pose.
+      std::vector<float> share(mesh.mNumVertices, 0.0f);
+      for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+        const aiBone& bone = *mesh.mBones[b];
+        if (!jaw.moving.count(bone.mName.C_Str())) continue;
+        for (unsigned k = 0; k < bone.mNumWeights; ++k)
+          if (bone.mWeights[k].mVertexId < mesh.mNumVertices) share[bone.mWeights[k].mVertexId] += bone.mWeights[k].mWeight;
+        if (!jaw_pivot && bone.mName == jaw.node->mName) {
+          aiMatrix4x4 bind = bone.mOffsetMatrix;
+          jaw_pivot = to_glm(inst.world * bind.Inverse() * aiVector3D(0.0f)) * scale;
+        }
+      }
+      jaw_weight.resize(cage.positions.size(), 0.0f);
+      for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+        float& w = jaw_weight[static_cast<size_t>(cage_vertex[v])];
+        w = std::max(w, std::clamp(share[v], 0.0f, 1.0f));
+      }
     }
     const bool uvs = mesh.HasTextureCoords(0);
     std::map<std::array<float, 2>, int> uv_index;  // corners sharing a UV share its entry
@@ -276,6 +359,20 @@ Character read_character(const fs::path& path) {
   }
   if (out.mouth_found)
     for (Eigen::Vector3f& p : cage.positions) p -= Eigen::Vector3f(out.mouth.x, out.mouth.y, out.mouth.z);
+
+  if (jaw.node) {
+    const glm::vec3 pivot = jaw_pivot.value_or(to_glm(world_of(*jaw.node) * aiVector3D(0.0f)) * scale) - out.mouth;
+    out.jaw_bone = jaw.node->mName.C_Str();
+    if (!(std::abs(pivot.x) < 1e6f && std::abs(pivot.y) < 1e6f && std::abs(pivot.z) < 1e6f))
+      fail_in_file(path, "the jaw bone \"" + out.jaw_bone + "\" has no usable bind pose (its origin is not a finite point within 1 km)");
+    out.rig.jaw.pivot = Eigen::Vector3f(pivot.x, pivot.y, pivot.z);
+    out.rig.jaw.axis = Eigen::Vector3f::UnitX();  // the character's left: turning the chin down (glTF's +y up, +z forward)
+    for (size_t v = 0; v < jaw_weight.size(); ++v)
+      if (jaw_weight[v] > 0.0f) {
+        out.rig.jaw.vertices.push_back(static_cast<int>(v));
+        out.rig.jaw.weights.push_back(jaw_weight[v]);
+      }
+  }
 
   try {
     out.rig.validate("the character");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 
@@ -91,6 +92,40 @@ TEST(CharacterFile, ItRefinesIntoTheRenderersGeometryWithItsShapesAsTargets) {
   EXPECT_EQ(g.shape_names.size(), 52u);
   EXPECT_EQ(g.objects.size(), 4u);
   EXPECT_GT(g.triangle_count(), 4u * 8042u / 2);
+}
+
+// A character whose jaw is a bone (no jawOpen shape): the jaw's vertices are the ones its
+// bone and the bones under it are skinned to, turned about the bone's bind-pose origin; with
+// a jawOpen shape the bone is left alone (the shape opens the jaw; both would open it twice).
+TEST(CharacterFile, ASkinnedJawOpensAboutItsBoneWhenNoJawOpenShapeDoes) {
+  testing::TempDir dir;
+  const Character c = read_character(testing::write_skinned_jaw_gltf(dir.path(), "mouthFunnel"));
+  EXPECT_EQ(c.jaw_bone, "Jaw");
+  EXPECT_NEAR(c.rig.jaw.pivot.x(), 0.0f, 1e-3f);
+  EXPECT_NEAR(c.rig.jaw.pivot.y(), 10.0f, 1e-3f);
+  EXPECT_NEAR(c.rig.jaw.pivot.z(), -20.0f, 1e-3f);
+  // The two rows below the mouth line, the bottom one through teeth_lower: 10 vertices.
+  ASSERT_EQ(c.rig.jaw.vertices.size(), 10u);
+  for (size_t k = 0; k < c.rig.jaw.vertices.size(); ++k) {
+    EXPECT_LT(c.rig.cage.positions[static_cast<size_t>(c.rig.jaw.vertices[k])].y(), 0.0f);
+    EXPECT_FLOAT_EQ(c.rig.jaw.weights[k], 1.0f);
+  }
+  // Opened by 0.3 rad, the chin turns down and back about the pivot; the upper rows stay.
+  const head::HeadGeometry g = head::head_from_rig(c.rig, 0);
+  const std::vector<glm::vec3> open = head::deform_control_cpu(g, {}, 0.3f);
+  for (size_t v = 0; v < g.base.size(); ++v) {
+    const glm::vec3 rest = g.base[v], arm = rest - g.jaw_pivot;
+    if (rest.y >= 0.0f) {
+      EXPECT_LT(glm::length(open[v] - rest), 1e-4f) << v;
+      continue;
+    }
+    const glm::vec3 turned(arm.x, arm.y * std::cos(0.3f) - arm.z * std::sin(0.3f), arm.y * std::sin(0.3f) + arm.z * std::cos(0.3f));
+    EXPECT_LT(glm::length(open[v] - (g.jaw_pivot + turned)), 1e-3f) << v;
+    EXPECT_LT(open[v].y, rest.y) << "the chin goes down";
+  }
+  const Character shaped = read_character(testing::write_skinned_jaw_gltf(dir.path(), "jawOpen"));
+  EXPECT_EQ(shaped.jaw_bone, "");
+  EXPECT_TRUE(shaped.rig.jaw.vertices.empty());
 }
 
 TEST(CharacterFile, OnlyCharacterFilesAreCharacters) {

@@ -21,6 +21,7 @@
 #include "render/contact_sheet.h"
 #include "render/preview_writer.h"
 #include "character/character.h"
+#include "core/shape_names.h"
 #include "head/head_loader.h"
 #include "scene/animation.h"
 #include "scene/materials.h"
@@ -63,6 +64,17 @@ void attach_textures(head::HeadGeometry& geometry, std::map<std::string, head::O
   for (size_t o = 0; o < geometry.objects.size(); ++o)
     if (auto t = textures.find(geometry.objects[o]); t != textures.end()) geometry.object_textures[o] = std::move(t->second);
   geometry.validate();
+}
+}  // namespace
+
+namespace {
+// The jaw angle of a frame whose animation gives none: the default head's follows its PCA
+// weights (the rig's degrees per weight); a character's jaw bone (character::Character::
+// jaw_bone) turns as its jawOpen says (a Live Link track gives shapes alone).
+float implied_jaw_radians(const SceneHead& h, const scene::FaceState& face) {
+  if (!h.character) return head::jaw_radians_from_weights(h.geometry, face.weights);
+  const size_t jaw_open = static_cast<size_t>(named_shape_index("jawOpen"));
+  return face.shapes.size() > jaw_open ? face.shapes[jaw_open] * character::kJawOpenRadians : 0.0f;
 }
 }  // namespace
 
@@ -248,7 +260,9 @@ RenderJobResult run_render_job(const scene::Scene& scene, const RenderJobOptions
     }
     auto face_at_time = [&](double t) {
       scene::FaceState face = animation ? animation->at_time(t) : scene.animation.constant;
-      if (animation && !animation->has_jaw) face.jaw_radians = head::jaw_radians_from_weights(head, face.weights);
+      // A still's jaw is its jaw_degrees; a character's still without one takes its jawOpen's.
+      const bool jaw_given = animation ? animation->has_jaw : (!scene_head.character || face.jaw_radians != 0.0f);
+      if (!jaw_given) face.jaw_radians = implied_jaw_radians(scene_head, face);
       return face;
     };
     auto face_at = [&](int f) { return face_at_time(static_cast<double>(f) / scene.output.fps); };

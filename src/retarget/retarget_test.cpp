@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "arkit/arkit_head.h"
+#include "character/character.h"
 #include "core/error.h"
 #include "core/shape_names.h"
 #include "testing.h"
@@ -119,6 +120,15 @@ TEST(Retarget, TheCharactersLipsFollowTheMethodsLips) {
               testing::pearson(method_gap, own_gap));
   EXPECT_GE(r, 0.85);
   EXPECT_GE(testing::pearson(method_gap, own_gap), 0.95);
+}
+
+// A skinned jaw turns by jawOpen x character::kJawOpenRadians when an animation gives shapes
+// alone: the angle the ARKit solve maps a jaw angle to jawOpen with (measured on the shipped
+// head's hm08 jawOpen), so the jaw a track was solved from is the jaw the bone turns.
+TEST(Retarget, ASkinnedJawTurnsAsFarAsTheSolveMeasuresJawOpen) {
+  const arkit::ArkitHead head = arkit::load_arkit_head(kSource / "assets/head");
+  EXPECT_NEAR(head.jaw_open_radians, character::kJawOpenRadians, 0.005f)
+      << "re-measure character::kJawOpenRadians (character/character.h)";
 }
 
 TEST(Retarget, ARigWithoutMorphTargetsIsRefusedAndNothingIsWritten) {
