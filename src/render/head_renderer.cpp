@@ -378,9 +378,13 @@ struct HeadRenderer::Impl {
     shadow_desc.depth_bias = true;
     // The map keeps the surfaces facing away from the light: a lit surface then never
     // compares against itself (no acne), everything behind an occluder still sees its far
-    // side, and the pass rasterises half the triangles (13 -> 8 ms at 720p). The eyelids'
-    // shadow on the eyes comes from the lids' inner faces, which face away from the key.
-    shadow_desc.cull = VK_CULL_MODE_FRONT_BIT;
+    // side, and the pass rasterises half the triangles (13 -> 8 ms at 720p). The light's
+    // projection has no y flip (the camera's has: Vulkan's framebuffer y points down), so a
+    // face turned to the light is clockwise in the map: a back face for the pipeline's
+    // counter-clockwise front. Culling front faces (until 2026-12-24) kept the lit
+    // surfaces: the penumbra's taps, 1 mm to the side on a slanted cheek, then compared it
+    // against its own coarse facets (a faint grid of acne, a step on the nose's midline).
+    shadow_desc.cull = VK_CULL_MODE_BACK_BIT;
     shadow_pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
     shadow_pipeline->bind_resources(raster_buffers, {});
     shadow_desc.vertex_shader = "shadow_second.vert";

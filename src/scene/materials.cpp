@@ -35,7 +35,10 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
     // half the skin's, with the cavity occlusion below.
     // Issue 32: with the textured skin (brighter than the old flat colour) the teeth's median
     // fell to 0.56 of the skin's on make demo's open vowels (tests/e2e/look_test.cpp); enamel
-    // white and less occlusion of the deep molars bring it back above 0.6.
+    // white and less occlusion of the deep molars bring it back above 0.6. When the shadow
+    // map stopped leaving acne on the lit skin (2026-12-24: it had taken 4 % of the skin's
+    // light), the ratio fell from 0.61 to 0.59 with the teeth unchanged; the cavity's depth
+    // 150 -> 200 mm gives the teeth back what the skin gained (0.61).
     Material teeth;
     teeth.base_colour = {0.90f, 0.87f, 0.80f};
     teeth.roughness = 0.6f;
@@ -43,7 +46,7 @@ std::vector<Material> materials_for(std::span<const std::string> objects, const 
     teeth.subsurface = 0.8f;
     teeth.wrap = 0.6f;
     teeth.subsurface_tint = {1.0f, 0.9f, 0.8f};
-    teeth.cavity_depth = 150.0f;  // incisors (9 mm behind the lips) keep 94 % of the light, molars (45 mm) 74 %
+    teeth.cavity_depth = 200.0f;  // incisors (9 mm behind the lips) keep 96 % of the light, molars (45 mm) 80 %
     d["teeth"] = teeth;
     Material gums;  // attached gingiva: pink, moist, a little translucent
     gums.base_colour = {0.62f, 0.27f, 0.27f};
