@@ -68,13 +68,13 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   // casting light (a rim from behind) keeps its light off what the face hides from it: the
   // nose's side behind the cheek would otherwise catch its grazing Fresnel.
   float key_shadow = 1.0, second_shadow = 1.0;
-  vec3 offset_p = p + n * frame.shadow.x;
-  // The second's edges are hard (one bilinear lookup): a rim light's shadow lies where it
-  // grazes, and the penumbra's taps would double the shadows' cost.
+  // The second's edges are hard (one bilinear lookup in a map of half the key's size, with
+  // its own offset of two of its texels): a rim light's shadow lies where it grazes, and the
+  // penumbra's taps would double the shadows' cost.
   for (uint i = 0u; i < once_if(frame.counts.z >= 1u); ++i)
-    key_shadow = shadow_factor(shadow_map, frame.light_view_proj[0], offset_p, 0.5 * frame.shadow.y);
+    key_shadow = shadow_factor(shadow_map, frame.light_view_proj[0], p + n * frame.shadow.x, 0.5 * frame.shadow.y);
   for (uint i = 0u; i < once_if(frame.counts.z >= 2u); ++i)
-    second_shadow = shadow_factor(second_shadow_map, frame.light_view_proj[1], offset_p, 0.0);
+    second_shadow = shadow_factor(second_shadow_map, frame.light_view_proj[1], p + n * frame.shadow.z, 0.0);
   for (uint i = 0; i < frame.counts.x; ++i) {
     Light light = frame.lights[i];
     vec3 l;

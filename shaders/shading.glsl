@@ -22,7 +22,8 @@ layout(std430, binding = 4) readonly buffer Frame {
   mat4 inverse_view_proj;  // pixel -> world ray (the shading pass)
   vec4 camera_position;  // xyz
   vec4 ambient;          // rgb ambient (sky) radiance
-  vec4 shadow;           // x: how far out along the normal the shadow map is looked up (world units)
+  vec4 shadow;           // x: how far out along the normal the key's shadow map is looked up (world units);
+                         // y: the key's penumbra in the map's uv; z: x for the second map
   vec4 pixel;            // x: the angle one pixel subtends at the image's centre (radians); yz: the image's
                          // size; w: the samples per pixel
   uvec4 counts;          // x: light count, y: 1 when an environment map lights the scene, z: how many

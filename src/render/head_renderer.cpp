@@ -148,6 +148,13 @@ VkSampleCountFlagBits sample_bits(const vk::Context& ctx, int samples) {
 
 // The visibility target: each sample's triangle + 1 as a float (0 = nothing).
 constexpr VkFormat kVisibilityFormat = VK_FORMAT_R32_SFLOAT;
+// A second casting light's map (a rim's): half the key's size a side. Its edges are hard (one
+// lookup: lighting.glsl) and lie where the light grazes; a quarter of the texels makes its
+// pass about a quarter of the key's.
+uint32_t second_shadow_map_size(const scene::RenderSettings& s) {
+  return std::max<uint32_t>(64, static_cast<uint32_t>(s.shadow_map_size) / 2);
+}
+
 constexpr VkFormat kFloorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // the raster floor's target
 
 // The shading pass's push constants (shade.glsl's Params).
@@ -360,10 +367,10 @@ struct HeadRenderer::Impl {
         c, w, h, kVisibilityFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, samples);
     depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                         samples);
-    const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size);
-    for (std::unique_ptr<vk::Image>* map : {&shadow_map, &second_shadow_map})
+    const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size), sm2 = second_shadow_map_size(s);
+    for (auto [map, size] : {std::pair{&shadow_map, sm}, std::pair{&second_shadow_map, sm2}})
       *map = std::make_unique<vk::Image>(
-          c, sm, sm, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+          c, size, size, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
     // The shading pass binds the second map on every frame; frames without a second casting
     // light never read it, but its layout must be one a sampler may see.
     c.run_commands([&](VkCommandBuffer cmd) {
@@ -590,9 +597,11 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   // cannot cover them where the light meets the surface squarely (its slope term
   // vanishes) without detaching shadows at grazing light.
   // y: the key light's penumbra, from the head's units into the map's uv (the orthographic
-  // map spans 2 * radius; a point light's, about that at the head's centre).
+  // map spans 2 * radius; a point light's, about that at the head's centre). z: the second
+  // map's offset, two of its texels.
   f.shadow = glm::vec4(2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)),
-                       settings.shadow_penumbra / (2.0f * radius), 0.0f, 0.0f);
+                       settings.shadow_penumbra / (2.0f * radius),
+                       2.0f * (2.0f * radius / static_cast<float>(second_shadow_map_size(settings))), 0.0f);
   f.pixel = glm::vec4(2.0f * std::tan(0.5f * glm::radians(camera.fov_y_degrees)) / static_cast<float>(settings.height),
                       static_cast<float>(settings.width), static_cast<float>(settings.height), 0.0f);
   if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
@@ -672,7 +681,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     if (shadow_maps >= 2) {
       r.second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
       const Draw second{r.second_shadow_pipeline.get(), 0, r.shadow_triangles.count};
-      draw_pass(cmd, {&second, 1u}, r.shadow_triangles.buffer, sm, sm, {},
+      const uint32_t sm2 = second_shadow_map_size(r.settings);
+      draw_pass(cmd, {&second, 1u}, r.shadow_triangles.buffer, sm2, sm2, {},
                 depth_attachment(r.second_shadow_map->view(), true));
       r.second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
