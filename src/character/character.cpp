@@ -139,8 +139,8 @@ std::string target_name(const Instance& inst, unsigned a) {
   return name.empty() ? inst.name + "_target" + std::to_string(a) : name;
 }
 
-// The jaw bone: the shallowest node named like a jaw (any case: "Jaw", "CC_Base_JawRoot",
-// "DEF-jaw", "FACIAL_C_Jaw") that deforms a mesh itself or through a bone under it, and
+// The jaw bone: the shallowest node named like a jaw (names_a_jaw_bone) that deforms a mesh
+// itself or through a bone under it, and
 // the names of it and every node under it (the lower teeth and the tongue open with it).
 struct JawBone {
   const aiNode* node = nullptr;
@@ -168,9 +168,7 @@ JawBone find_jaw_bone(const aiScene& scene, const std::vector<Instance>& instanc
   while (!queue.empty()) {
     const aiNode* n = queue.front();
     queue.pop_front();
-    std::string name = n->mName.C_Str();
-    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (name.find("jaw") != std::string::npos) {
+    if (names_a_jaw_bone(n->mName.C_Str())) {
       std::set<std::string> under = names_under(*n);
       if (std::any_of(under.begin(), under.end(), [&](const std::string& b) { return deforming.count(b) > 0; })) {
         jaw.node = n;
@@ -202,6 +200,12 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
 }
 
 }  // namespace
+
+bool names_a_jaw_bone(std::string_view name) {
+  std::string lower(name);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower.find("jaw") != std::string::npos;
+}
 
 bool is_character_file(const fs::path& path) {
   const std::string e = lower_extension(path);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 
 #include "head/head_geometry.h"
 #include "head/rig_file.h"
@@ -25,6 +26,10 @@ bool is_character_file(const std::filesystem::path& path);
 // measures on the hm08 jawOpen target of the shipped head (0.454 rad); a test holds the two
 // together.
 inline constexpr float kJawOpenRadians = 0.454f;
+
+// A node's name that names a jaw bone, in any case: "Jaw", "CC_Base_JawRoot", "DEF-jaw",
+// "FACIAL_C_Jaw". The renderer (read_character) and `retarget` find a rig's jaw by it.
+bool names_a_jaw_bone(std::string_view name);
 
 struct Character {
   head::Rig rig;  // cage (groups = meshes), shapes (morph targets by the file's names)

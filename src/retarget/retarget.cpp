@@ -4,6 +4,7 @@
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <glm/gtc/quaternion.hpp>
 #include <tiny_gltf.h>
 
 #include <nlohmann/json.hpp>
@@ -140,6 +141,57 @@ int float_accessor(tinygltf::Model& model, const std::vector<float>& values, int
   return static_cast<int>(model.accessors.size() - 1);
 }
 
+// A rig's jaw bone (the rule the renderer reads a character's jaw by: the shallowest node
+// named like a jaw, character::names_a_jaw_bone, that is a skin's joint or has one under
+// it), or -1; and the world rotation of its parent in the rest pose.
+struct JawJoint {
+  int node = -1;
+  glm::quat parent_world{1.0f, 0.0f, 0.0f, 0.0f};
+};
+glm::quat rest_rotation(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    glm::mat3 m;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) m[c][r] = static_cast<float>(n.matrix[static_cast<size_t>(4 * c + r)]);
+    for (int c = 0; c < 3; ++c) m[c] = glm::normalize(m[c]);  // without its scale
+    return glm::quat_cast(m);
+  }
+  if (n.rotation.size() == 4)
+    return glm::quat(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]), static_cast<float>(n.rotation[1]),
+                     static_cast<float>(n.rotation[2]));
+  return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+}
+JawJoint jaw_joint(const tinygltf::Model& model) {
+  const size_t n = model.nodes.size();
+  std::vector<int> parent(n, -1);
+  for (size_t p = 0; p < n; ++p)
+    for (int c : model.nodes[p].children)
+      if (c >= 0 && static_cast<size_t>(c) < n) parent[static_cast<size_t>(c)] = static_cast<int>(p);
+  std::vector<char> joint(n, 0);
+  for (const tinygltf::Skin& s : model.skins)
+    for (int j : s.joints)
+      if (j >= 0 && static_cast<size_t>(j) < n) joint[static_cast<size_t>(j)] = 1;
+  // A joint makes every node above it one that deforms through it.
+  std::vector<char> deforms = joint;
+  for (size_t j = 0; j < n; ++j)
+    if (joint[j])
+      for (int p = parent[j], steps = 0; p >= 0 && steps < static_cast<int>(n); p = parent[static_cast<size_t>(p)], ++steps)
+        deforms[static_cast<size_t>(p)] = 1;
+  JawJoint out;
+  int best_depth = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (!deforms[k] || !character::names_a_jaw_bone(model.nodes[k].name)) continue;
+    int depth = 0;
+    for (int p = parent[k]; p >= 0 && depth <= static_cast<int>(n); p = parent[static_cast<size_t>(p)]) ++depth;
+    if (out.node < 0 || depth < best_depth) out.node = static_cast<int>(k), best_depth = depth;
+  }
+  if (out.node < 0) return out;
+  for (int p = parent[static_cast<size_t>(out.node)], steps = 0; p >= 0 && steps < static_cast<int>(n);
+       p = parent[static_cast<size_t>(p)], ++steps)
+    out.parent_world = rest_rotation(model.nodes[static_cast<size_t>(p)]) * out.parent_world;
+  return out;
+}
+
 }  // namespace
 
 std::vector<RigTargets> rig_targets(const fs::path& rig) { return targets_of(load_rig(rig), rig); }
@@ -178,6 +230,17 @@ std::string retarget_glb(const fs::path& rig, const arkit::ArkitTrack& track,
     fail_in_file(rig, "none of its morph targets is an ARKit or Oculus shape (it has: " + list +
                           "); give a name map (--names MAP.json) from its names to ARKit's");
   }
+  // A rig without a jawOpen target opens its jaw bone, as the renderer does: a rotation channel
+  // about the rig's x axis (its left: the chin down for a face looking along +z), jawOpen x
+  // character::kJawOpenRadians, composed with the bone's rest rotation in its parent's frame.
+  const JawJoint jaw = present.count("jawOpen") ? JawJoint{} : jaw_joint(model);
+  if (jaw.node >= 0 && model.nodes[static_cast<size_t>(jaw.node)].matrix.size() == 16) {
+    r.not_driven.push_back("jaw bone " + model.nodes[static_cast<size_t>(jaw.node)].name +
+                           " (placed by a matrix, which glTF does not let an animation move)");
+  } else if (jaw.node >= 0) {
+    present.insert("jawOpen");
+    r.driven.push_back("jawOpen -> jaw bone " + model.nodes[static_cast<size_t>(jaw.node)].name);
+  }
   for (const std::string& n : arkit_shape_names()) {
     bool moves = false;
     for (const arkit::ArkitFrame& f : track.frames) moves = moves || track_value(f, n) > 0.0f;
@@ -214,9 +277,33 @@ std::string retarget_glb(const fs::path& rig, const arkit::ArkitTrack& track,
     animation.channels.push_back(channel);
     ++r.meshes;
   }
+  if (jaw.node >= 0 && model.nodes[static_cast<size_t>(jaw.node)].matrix.empty()) {
+    const glm::quat rest = rest_rotation(model.nodes[static_cast<size_t>(jaw.node)]);
+    std::vector<float> rotations;
+    rotations.reserve(4 * track.frames.size());
+    for (const arkit::ArkitFrame& f : track.frames) {
+      const float angle = std::clamp(track_value(f, "jawOpen"), 0.0f, 1.0f) * character::kJawOpenRadians;
+      const glm::quat turn = glm::angleAxis(angle, glm::vec3(1.0f, 0.0f, 0.0f));
+      const glm::quat local = glm::normalize(glm::inverse(jaw.parent_world) * turn * jaw.parent_world * rest);
+      rotations.insert(rotations.end(), {local.x, local.y, local.z, local.w});  // glTF's order
+    }
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input;
+    sampler.output = float_accessor(model, rotations, TINYGLTF_TYPE_VEC4, track.frames.size());
+    sampler.interpolation = "LINEAR";
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+    channel.target_node = jaw.node;
+    channel.target_path = "rotation";
+    animation.channels.push_back(channel);
+  }
   if (animation.channels.empty()) fail_in_file(rig, "no node shows a mesh with morph targets: nothing to animate");
   model.animations.push_back(animation);
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4, 0);
+  // A .glb carries its buffer in its binary chunk: a .gltf's data URI or .bin file name would
+  // make the writer keep it as text, which readers of the .glb do not look for.
+  model.buffers[0].uri.clear();
 
   std::ostringstream glb;
   tinygltf::TinyGLTF writer;

@@ -131,6 +131,48 @@ TEST(Retarget, ASkinnedJawTurnsAsFarAsTheSolveMeasuresJawOpen) {
       << "re-measure character::kJawOpenRadians (character/character.h)";
 }
 
+// A rig whose jaw is a bone (no jawOpen target) gets a rotation channel on that bone, the
+// turn the renderer gives it (jawOpen x character::kJawOpenRadians about the rig's x axis);
+// an independent reader (assimp) finds it by the bone's name. A rig with a jawOpen target
+// gets none (the target opens the jaw).
+TEST(Retarget, ASkinnedJawGetsARotationChannelOnItsBone) {
+  testing::TempDir dir;
+  arkit::ArkitTrack track;
+  const size_t jaw_open = static_cast<size_t>(
+      std::find(arkit_shape_names().begin(), arkit_shape_names().end(), "jawOpen") - arkit_shape_names().begin());
+  for (int i = 0; i <= 10; ++i) {
+    arkit::ArkitFrame f;
+    f.arkit[jaw_open] = 0.1f * static_cast<float>(i);
+    track.frames.push_back(f);
+  }
+  const fs::path out = dir.path() / "out.glb";
+  const RetargetReport report = retarget_file(testing::write_skinned_jaw_gltf(dir.path(), "mouthFunnel"), track, {}, out);
+  EXPECT_NE(std::find(report.driven.begin(), report.driven.end(), "jawOpen -> jaw bone Jaw"), report.driven.end());
+  EXPECT_EQ(std::find(report.missing.begin(), report.missing.end(), "jawOpen"), report.missing.end());
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(out.string(), 0);
+  ASSERT_TRUE(scene) << importer.GetErrorString();
+  ASSERT_EQ(scene->mNumAnimations, 1u);
+  const aiNodeAnim* jaw = nullptr;
+  for (unsigned c = 0; c < scene->mAnimations[0]->mNumChannels; ++c)
+    if (std::string(scene->mAnimations[0]->mChannels[c]->mNodeName.C_Str()) == "Jaw") jaw = scene->mAnimations[0]->mChannels[c];
+  ASSERT_NE(jaw, nullptr) << "no channel on the jaw bone";
+  ASSERT_EQ(jaw->mNumRotationKeys, 11u);
+  // The bone's parents are unrotated: its rotation is the turn itself, about +x (chin down).
+  const aiQuaternion first = jaw->mRotationKeys[0].mValue, last = jaw->mRotationKeys[10].mValue;
+  EXPECT_NEAR(first.w, 1.0f, 1e-5f);
+  EXPECT_NEAR(2.0f * std::atan2(last.x, last.w), character::kJawOpenRadians, 1e-4f);
+  EXPECT_NEAR(last.y, 0.0f, 1e-6f);
+  EXPECT_NEAR(last.z, 0.0f, 1e-6f);
+
+  const RetargetReport shaped = retarget_file(testing::write_skinned_jaw_gltf(dir.path(), "jawOpen"), track, {}, out);
+  EXPECT_NE(std::find(shaped.driven.begin(), shaped.driven.end(), "jawOpen"), shaped.driven.end());
+  const aiScene* again = importer.ReadFile(out.string(), 0);
+  ASSERT_TRUE(again) << importer.GetErrorString();
+  for (unsigned c = 0; c < again->mAnimations[0]->mNumChannels; ++c)
+    EXPECT_NE(std::string(again->mAnimations[0]->mChannels[c]->mNodeName.C_Str()), "Jaw") << "the jawOpen target opens it";
+}
+
 TEST(Retarget, ARigWithoutMorphTargetsIsRefusedAndNothingIsWritten) {
   testing::TempDir dir;
   const std::string e = testing::error_message(
