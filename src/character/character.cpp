@@ -140,8 +140,8 @@ std::string target_name(const Instance& inst, unsigned a) {
 }
 
 // The jaw bone: the shallowest node named like a jaw (names_a_jaw_bone) that deforms a mesh
-// itself or through a bone under it, and
-// the names of it and every node under it (the lower teeth and the tongue open with it).
+// itself or through a bone under it, and the names of it and every node under it (the lower
+// teeth and the tongue open with it).
 struct JawBone {
   const aiNode* node = nullptr;
   std::set<std::string> moving;

@@ -148,11 +148,12 @@ VkSampleCountFlagBits sample_bits(const vk::Context& ctx, int samples) {
 
 // The visibility target: each sample's triangle + 1 as a float (0 = nothing).
 constexpr VkFormat kVisibilityFormat = VK_FORMAT_R32_SFLOAT;
-// A second casting light's map (a rim's): half the key's size a side. Its edges are hard (one
-// lookup: lighting.glsl) and lie where the light grazes; a quarter of the texels makes its
-// pass about a quarter of the key's.
-uint32_t second_shadow_map_size(const scene::RenderSettings& s) {
-  return std::max<uint32_t>(64, static_cast<uint32_t>(s.shadow_map_size) / 2);
+// Casting light k's map a side: the key's (k = 0) as the settings say; a second light's (a
+// rim's) half that. Its edges are hard (one lookup: lighting.glsl) and lie where the light
+// grazes; a quarter of the texels makes its pass about a quarter of the key's.
+uint32_t shadow_map_size(const scene::RenderSettings& s, size_t k) {
+  const uint32_t key = static_cast<uint32_t>(s.shadow_map_size);
+  return k == 0 ? key : std::max<uint32_t>(64, key / 2);
 }
 
 constexpr VkFormat kFloorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // the raster floor's target
@@ -248,16 +249,22 @@ struct HeadRenderer::Impl {
   vk::Buffer other_sheets;
   vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background, shade, shade_others;
   VkSampleCountFlagBits samples;
-  // One shadow map per casting light (scene::kMaxShadowingLights): the key's, and a second
-  // light's, drawn only on frames where a second light casts.
-  std::unique_ptr<vk::Image> visibility, depth, shadow_map, second_shadow_map, floor_target;
+  std::unique_ptr<vk::Image> visibility, depth, floor_target;
+  // One shadow map per casting light (scene::kMaxShadowingLights), and the pipeline that draws
+  // it (shadow.glsl's SHADOW_MAP picks the light): the key's, cleared every frame (far = lit),
+  // and a second light's, drawn only on frames where a second light casts.
+  struct ShadowMap {
+    std::unique_ptr<vk::Image> image;
+    std::unique_ptr<vk::GraphicsPipeline> pipeline;
+  };
+  std::array<ShadowMap, scene::kMaxShadowingLights> shadow_maps;
   vk::Sampler shadow_sampler, visibility_sampler, texture_sampler;
   // The objects' base-colour textures as one array (render/textures.h; a white texel when
   // none has one) and each object's layer + 1 (0: untextured).
   std::unique_ptr<vk::Image> textures;
   std::vector<uint32_t> texture_layer;
   std::vector<uint32_t> cut_out;  // per object: 1 where its texture's alpha cuts it out (shaders/cutout.glsl)
-  std::unique_ptr<vk::GraphicsPipeline> shadow_pipeline, second_shadow_pipeline, visibility_pipeline, cutout_pipeline, flat_pipeline;
+  std::unique_ptr<vk::GraphicsPipeline> visibility_pipeline, cutout_pipeline, flat_pipeline;
   std::vector<std::pair<Draw, uint32_t>> visibility_draws;  // (draw, its object): opaque objects, then the cut-out cards
   // The instants a frame's stages end at, and the raster floor's pass (bench_render).
   std::unique_ptr<vk::TimestampQueries> frame_clock, floor_clock;
@@ -367,20 +374,21 @@ struct HeadRenderer::Impl {
         c, w, h, kVisibilityFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, samples);
     depth = std::make_unique<vk::Image>(c, w, h, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                         samples);
-    const uint32_t sm = static_cast<uint32_t>(s.shadow_map_size), sm2 = second_shadow_map_size(s);
-    for (auto [map, size] : {std::pair{&shadow_map, sm}, std::pair{&second_shadow_map, sm2}})
-      *map = std::make_unique<vk::Image>(
+    for (size_t k = 0; k < shadow_maps.size(); ++k) {
+      const uint32_t size = shadow_map_size(s, k);
+      shadow_maps[k].image = std::make_unique<vk::Image>(
           c, size, size, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
-    // The shading pass binds the second map on every frame; frames without a second casting
-    // light never read it, but its layout must be one a sampler may see.
+    }
+    // The shading pass binds every map on every frame; frames without a second casting light
+    // never read its map, but its layout must be one a sampler may see.
     c.run_commands([&](VkCommandBuffer cmd) {
-      second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      for (size_t k = 1; k < shadow_maps.size(); ++k)
+        shadow_maps[k].image->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     });
 
     const std::vector<const vk::Buffer*> raster_buffers = {&refined, &normals, &corner_uvs, &triangle_object, &frame,
                                                            &triangles};
     vk::GraphicsPipelineDesc shadow_desc;
-    shadow_desc.vertex_shader = "shadow.vert";
     shadow_desc.storage_buffers = 6;
     shadow_desc.depth_bias = true;
     // The map keeps the surfaces facing away from the light: a lit surface then never
@@ -392,11 +400,11 @@ struct HeadRenderer::Impl {
     // surfaces: the penumbra's taps, 1 mm to the side on a slanted cheek, then compared it
     // against its own coarse facets (a faint grid of acne, a step on the nose's midline).
     shadow_desc.cull = VK_CULL_MODE_BACK_BIT;
-    shadow_pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
-    shadow_pipeline->bind_resources(raster_buffers, {});
-    shadow_desc.vertex_shader = "shadow_second.vert";
-    second_shadow_pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
-    second_shadow_pipeline->bind_resources(raster_buffers, {});
+    for (size_t k = 0; k < shadow_maps.size(); ++k) {
+      shadow_desc.vertex_shader = k == 0 ? "shadow.vert" : "shadow_second.vert";
+      shadow_maps[k].pipeline = std::make_unique<vk::GraphicsPipeline>(c, shadow_desc);
+      shadow_maps[k].pipeline->bind_resources(raster_buffers, {});
+    }
 
     vk::GraphicsPipelineDesc visibility_desc;
     visibility_desc.vertex_shader = "visibility.vert";
@@ -599,29 +607,28 @@ GpuFrame frame_params(const scene::Camera& camera, const Lighting& lighting, con
   // y: the key light's penumbra, from the head's units into the map's uv (the orthographic
   // map spans 2 * radius; a point light's, about that at the head's centre). z: the second
   // map's offset, two of its texels.
-  f.shadow = glm::vec4(2.0f * (2.0f * radius / static_cast<float>(settings.shadow_map_size)),
+  f.shadow = glm::vec4(2.0f * (2.0f * radius / static_cast<float>(shadow_map_size(settings, 0))),
                        settings.shadow_penumbra / (2.0f * radius),
-                       2.0f * (2.0f * radius / static_cast<float>(second_shadow_map_size(settings))), 0.0f);
+                       2.0f * (2.0f * radius / static_cast<float>(shadow_map_size(settings, 1))), 0.0f);
   f.pixel = glm::vec4(2.0f * std::tan(0.5f * glm::radians(camera.fov_y_degrees)) / static_cast<float>(settings.height),
                       static_cast<float>(settings.width), static_cast<float>(settings.height), 0.0f);
   if (lighting.lights.size() > 4) throw Error("render: at most 4 lights are supported");
   if (lighting.materials.size() != meta.objects.size())
     throw Error("render: " + std::to_string(meta.objects.size()) + " objects but " +
                 std::to_string(lighting.materials.size()) + " materials");
+  if (std::count_if(lighting.lights.begin(), lighting.lights.end(), [](const scene::Light& l) { return l.shadow; }) >
+      scene::kMaxShadowingLights)
+    throw Error("render: at most " + std::to_string(scene::kMaxShadowingLights) + " lights cast shadows");
   // The casting lights in order: the first is the key (its map 0), the next map 1.
   uint32_t maps = 0;
   for (glm::mat4& m : f.light_view_proj) m = glm::mat4(1.0f);
   for (size_t i = 0; i < lighting.lights.size(); ++i) {
     const scene::Light& l = lighting.lights[i];
     const bool point = l.type == scene::Light::Type::point;
-    const bool casts = l.shadow && maps < static_cast<uint32_t>(scene::kMaxShadowingLights);
-    if (casts) f.light_view_proj[maps] = light_matrix(l, centre, radius);
+    if (l.shadow) f.light_view_proj[maps] = light_matrix(l, centre, radius);
     f.lights[i].position_type = glm::vec4(point ? l.position : glm::normalize(l.direction), point ? 1.0f : 0.0f);
-    f.lights[i].colour = glm::vec4(l.colour * l.intensity, casts ? static_cast<float>(++maps) : 0.0f);
+    f.lights[i].colour = glm::vec4(l.colour * l.intensity, l.shadow ? static_cast<float>(++maps) : 0.0f);
   }
-  if (std::count_if(lighting.lights.begin(), lighting.lights.end(), [](const scene::Light& l) { return l.shadow; }) >
-      scene::kMaxShadowingLights)
-    throw Error("render: at most " + std::to_string(scene::kMaxShadowingLights) + " lights cast shadows");
   f.counts = glm::uvec4(static_cast<uint32_t>(lighting.lights.size()), lighting.environment ? 1u : 0u, maps,
                         1u);  // w: shading.glsl's once_if
   if (lighting.environment)
@@ -663,7 +670,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     params.materials[i].crypto =
         glm::uvec4(r.crypto_hashes[i], r.texture_layer[i], lighting.materials[i].hidden ? 2u : r.cut_out[i]);
   std::memcpy(r.frame.data(), &params, sizeof params);
-  const uint32_t shadow_maps = params.counts.z;
+  const uint32_t casting = params.counts.z;  // lights casting shadows, a map each
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
 
   r.ctx.run_commands([&](VkCommandBuffer cmd) {
@@ -671,21 +678,17 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     r.record_surface(cmd, params.view_proj);
     r.frame_clock->write(cmd, "normals");
 
-    // Shadow map from the key light (cleared to "far" = lit when no light casts).
-    const uint32_t sm = static_cast<uint32_t>(r.settings.shadow_map_size);
-    r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    const Draw casters{r.shadow_pipeline.get(), 0, r.shadow_triangles.count};
-    draw_pass(cmd, {&casters, shadow_maps >= 1 ? 1u : 0u}, r.shadow_triangles.buffer, sm, sm, {},
-              depth_attachment(r.shadow_map->view(), true));
-    r.shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    if (shadow_maps >= 2) {
-      r.second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-      const Draw second{r.second_shadow_pipeline.get(), 0, r.shadow_triangles.count};
-      const uint32_t sm2 = second_shadow_map_size(r.settings);
-      draw_pass(cmd, {&second, 1u}, r.shadow_triangles.buffer, sm2, sm2, {},
-                depth_attachment(r.second_shadow_map->view(), true));
-      r.second_shadow_map->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    // A shadow map per casting light; the key's is cleared to "far" (= lit) when none casts.
+    for (size_t k = 0; k < r.shadow_maps.size(); ++k) {
+      const bool casts = k < casting;
+      if (k > 0 && !casts) continue;
+      const Impl::ShadowMap& map = r.shadow_maps[k];
+      const uint32_t size = shadow_map_size(r.settings, k);
+      const Draw casters{map.pipeline.get(), 0, r.shadow_triangles.count};
+      map.image->transition(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+      draw_pass(cmd, {&casters, casts ? 1u : 0u}, r.shadow_triangles.buffer, size, size, {},
+                depth_attachment(map.image->view(), true));
+      map.image->transition(cmd, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     }
     r.frame_clock->write(cmd, "shadow");
 
@@ -720,10 +723,11 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     const vk::Buffer* shade_io[] = {&r.refined, &r.normals, &r.triangles, &r.triangle_object, &r.frame,
                                     motion ? &r.previous_refined : &r.refined, &r.pixels, &r.tile_lists, &r.setup,
                                     &r.other_sheets, &r.corner_uvs};
-    const vk::SampledImage images[] = {{r.shadow_map->view(), r.shadow_sampler.handle()},
+    static_assert(scene::kMaxShadowingLights == 2, "shade.glsl binds two shadow maps (bindings 11 and 14)");
+    const vk::SampledImage images[] = {{r.shadow_maps[0].image->view(), r.shadow_sampler.handle()},
                                        {r.visibility->view(), r.visibility_sampler.handle()},
                                        {r.textures->view(), r.texture_sampler.handle()},
-                                       {r.second_shadow_map->view(), r.shadow_sampler.handle()}};
+                                       {r.shadow_maps[1].image->view(), r.shadow_sampler.handle()}};
     r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images);
     if (r.samples != VK_SAMPLE_COUNT_1_BIT) {  // one sample sees one sheet
       memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,

@@ -65,9 +65,7 @@ void attach_textures(head::HeadGeometry& geometry, std::map<std::string, head::O
     if (auto t = textures.find(geometry.objects[o]); t != textures.end()) geometry.object_textures[o] = std::move(t->second);
   geometry.validate();
 }
-}  // namespace
 
-namespace {
 // The jaw angle of a frame whose animation gives none: the default head's follows its PCA
 // weights (the rig's degrees per weight); a character's jaw bone (character::Character::
 // jaw_bone) turns as its jawOpen says (a Live Link track gives shapes alone).
