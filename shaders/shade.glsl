@@ -23,9 +23,7 @@ layout(local_size_x = 64) in;
 layout(local_size_x = 128) in;  // a 16 x 8 tile (tiles.glsl's tile_local)
 #endif
 
-layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
-layout(std430, binding = 1) readonly buffer Normals { vec4 nrm[]; };
-layout(std430, binding = 2) readonly buffer Triangles { uint tri[]; };
+// Bindings 0-2 (positions, normals, triangles) are read as texels (15-19 below).
 layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
 #include "shading.glsl"
 layout(std430, binding = 5) readonly buffer PreviousPositions { vec4 previous_pos[]; };
@@ -43,8 +41,6 @@ layout(std430, binding = 8) readonly buffer Setup { vec4 setup[]; };  // per tri
 // varies from run to run; what each pixel gets does not depend on it.
 layout(std430, binding = 9) buffer OtherSheets { uint other_sheets[]; };
 const uint kOtherGroups = 0u, kOtherCount = 3u, kFirstOther = 4u;
-// Per triangle corner (3 per triangle): the UVs, seams kept (head::HeadGeometry::corner_uvs).
-layout(std430, binding = 10) readonly buffer CornerUvs { vec2 corner_uv[]; };
 layout(binding = 11) uniform sampler2DShadow shadow_map;
 #ifdef MULTISAMPLED
 layout(binding = 12) uniform sampler2DMS visibility;
@@ -54,6 +50,23 @@ layout(binding = 12) uniform sampler2D visibility;
 // Every textured object's base colour, one layer each (render/textures.h), sRGB decoded by the sampler.
 layout(binding = 13) uniform sampler2DArray base_colour_textures;
 layout(binding = 14) uniform sampler2DShadow second_shadow_map;  // a second casting light's (lighting.glsl)
+// What every pixel reads of its triangles, as texels (vk::TexelView says why): the set-up
+// (binding 8's), the refined positions (w: the lips' share) and normals (bindings 0 and 1's),
+// the triangles' corners (binding 2's), and per triangle corner (3 per triangle) the UVs,
+// seams kept (head::HeadGeometry::corner_uvs; binding 10's).
+layout(binding = 15) uniform samplerBuffer setup_texels;
+layout(binding = 16) uniform samplerBuffer position_texels;
+layout(binding = 17) uniform samplerBuffer normal_texels;
+layout(binding = 18) uniform usamplerBuffer corner_texels;
+layout(binding = 19) uniform samplerBuffer corner_uv_texels;
+uvec3 corners_of(uint triangle) {
+  const int first = int(3u * triangle);
+  return uvec3(texelFetch(corner_texels, first).r, texelFetch(corner_texels, first + 1).r,
+               texelFetch(corner_texels, first + 2).r);
+}
+vec4 position_of(uint vertex) { return texelFetch(position_texels, int(vertex)); }
+vec3 normal_of(uint vertex) { return texelFetch(normal_texels, int(vertex)).xyz; }
+vec2 corner_uv(uint corner) { return texelFetch(corner_uv_texels, int(corner)).xy; }
 #include "lighting.glsl"
 
 layout(push_constant) uniform Params {
@@ -99,8 +112,8 @@ struct Surface {
 
 // A corner behind the camera, or a triangle seen edge-on: the ray meets the triangle's plane.
 void ray_plane(inout Surface s, vec3 origin, vec3 dir) {
-  uvec3 c = uvec3(tri[3u * s.triangle], tri[3u * s.triangle + 1u], tri[3u * s.triangle + 2u]);
-  vec3 a = pos[c.x].xyz, e1 = pos[c.y].xyz - a, e2 = pos[c.z].xyz - a;
+  uvec3 c = corners_of(s.triangle);
+  vec3 a = position_of(c.x).xyz, e1 = position_of(c.y).xyz - a, e2 = position_of(c.z).xyz - a;
   vec3 p = cross(dir, e2);
   float det = dot(e1, p);
   if (det == 0.0) {
@@ -128,7 +141,9 @@ vec3 unit_from_octahedron(vec2 e) {
 Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
   Surface s;
   s.triangle = triangle;
-  vec4 s0 = setup[3u * triangle], s1 = setup[3u * triangle + 1u], s2 = setup[3u * triangle + 2u];
+  const int first = int(3u * triangle);
+  vec4 s0 = texelFetch(setup_texels, first), s1 = texelFetch(setup_texels, first + 1),
+       s2 = texelFetch(setup_texels, first + 2);
   vec3 x = vec3(ndc, 1.0);
   vec3 q = vec3(dot(s0.xyz, x), dot(s1.xyz, x), dot(s2.xyz, x));
   float sum = q.x + q.y + q.z;
@@ -144,14 +159,15 @@ Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
 
 // The corners and the point the centre sees, for a surface that is shaded or gives the AOVs.
 Surface on_surface(Surface s) {
-  s.corners = uvec3(tri[3u * s.triangle], tri[3u * s.triangle + 1u], tri[3u * s.triangle + 2u]);
-  s.p = s.weights.x * pos[s.corners.x] + s.weights.y * pos[s.corners.y] + s.weights.z * pos[s.corners.z];
+  s.corners = corners_of(s.triangle);
+  s.p = s.weights.x * position_of(s.corners.x) + s.weights.y * position_of(s.corners.y) +
+        s.weights.z * position_of(s.corners.z);
   return s;
 }
 
 Surface with_normal(Surface s, vec3 origin) {
   vec3 w = s.weights;
-  s.n = normalize(w.x * nrm[s.corners.x].xyz + w.y * nrm[s.corners.y].xyz + w.z * nrm[s.corners.z].xyz);
+  s.n = normalize(w.x * normal_of(s.corners.x) + w.y * normal_of(s.corners.y) + w.z * normal_of(s.corners.z));
   if (dot(s.n, origin - s.p.xyz) < 0.0) s.n = -s.n;  // inside of the mouth and lips seen from behind
   return s;
 }
@@ -201,10 +217,10 @@ vec3 albedo_of(Surface s, Material m, vec3 origin) {
   vec3 albedo = surface_albedo(m, s.p.xyz, s.p.w);
   for (uint i = 0u; i < once_if(m.crypto.z > 0u && m.params.z < 0.5); ++i) {
     uint t = 3u * s.triangle;
-    vec2 a = corner_uv[t], b = corner_uv[t + 1u], c = corner_uv[t + 2u];
+    vec2 a = corner_uv(t), b = corner_uv(t + 1u), c = corner_uv(t + 2u);
     vec2 uv = s.weights.x * a + s.weights.y * b + s.weights.z * c;
-    vec3 pa = pos[s.corners.x].xyz;
-    float area = length(cross(pos[s.corners.y].xyz - pa, pos[s.corners.z].xyz - pa));
+    vec3 pa = position_of(s.corners.x).xyz;
+    float area = length(cross(position_of(s.corners.y).xyz - pa, position_of(s.corners.z).xyz - pa));
     vec2 size = vec2(textureSize(base_colour_textures, 0).xy);
     vec2 e1 = (b - a) * size, e2 = (c - a) * size;
     float texels_per_unit = sqrt(abs(e1.x * e2.y - e1.y * e2.x) / max(area, 1e-12));

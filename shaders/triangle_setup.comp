@@ -15,17 +15,19 @@
 #include "tiles.glsl"
 layout(local_size_x = 256) in;
 
-layout(std430, binding = 0) readonly buffer Positions { vec4 pos[]; };
-layout(std430, binding = 1) readonly buffer Triangles { uint tri[]; };
-layout(std430, binding = 2) readonly buffer TriangleObject { uint triangle_object[]; };
-layout(std430, binding = 3) writeonly buffer FaceNormals { vec4 face_normal[]; };
+layout(std430, binding = 0) writeonly buffer FaceNormals { vec4 face_normal[]; };
 // Per triangle three vec4: xyz the plane of corner k's perspective-correct weight before
 // normalisation, q_k = dot(xyz, (ndc, 1)) (its screen-space barycentric over its clip w);
 // w: the unit plane normal octahedron-encoded (planes 0 and 1), the object (plane 2, as a
 // float: exact). All planes zero: a corner is behind the camera or the triangle is seen
 // edge-on, and the shading pass meets the ray with it.
-layout(std430, binding = 4) writeonly buffer Setup { vec4 setup[]; };
-layout(std430, binding = 5) writeonly buffer TileFlags { uint covered[]; };  // per tile, then "every tile"
+layout(std430, binding = 1) writeonly buffer Setup { vec4 setup[]; };
+layout(std430, binding = 2) writeonly buffer TileFlags { uint covered[]; };  // per tile, then "every tile"
+// The positions (w: the lips' share), the triangles' corners and objects, as texels
+// (vk::TexelView says why).
+layout(binding = 3) uniform samplerBuffer pos;
+layout(binding = 4) uniform usamplerBuffer tri;
+layout(binding = 5) uniform usamplerBuffer triangle_object;
 
 layout(push_constant) uniform Params {
   mat4 view_proj;
@@ -38,7 +40,7 @@ void main() {
   vec3 corner[3];
   vec4 clip[3];
   for (uint k = 0u; k < 3u; ++k) {
-    corner[k] = pos[tri[3u * t + k]].xyz;
+    corner[k] = texelFetch(pos, int(texelFetch(tri, int(3u * t + k)).r)).xyz;
     clip[k] = params.view_proj * vec4(corner[k], 1.0);
   }
   const vec3 normal = cross(corner[1] - corner[0], corner[2] - corner[0]);
@@ -49,7 +51,7 @@ void main() {
   // the lower half onto its corners.
   vec2 oct = unit.xy / (abs(unit.x) + abs(unit.y) + abs(unit.z));
   if (unit.z < 0.0) oct = (1.0 - abs(oct.yx)) * vec2(oct.x >= 0.0 ? 1.0 : -1.0, oct.y >= 0.0 ? 1.0 : -1.0);
-  const vec3 extra = vec3(oct, float(triangle_object[t]));
+  const vec3 extra = vec3(oct, float(texelFetch(triangle_object, int(t)).r));
 
   const bool behind = !(clip[0].w > 0.0) || !(clip[1].w > 0.0) || !(clip[2].w > 0.0);
   vec2 p[3];

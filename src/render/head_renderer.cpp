@@ -247,6 +247,10 @@ struct HeadRenderer::Impl {
   // The pixels that see more than one sheet of surface, for the second shading pass
   // (shade.glsl's OtherSheets: a dispatch, a count, then up to one entry per pixel, 2 uints).
   vk::Buffer other_sheets;
+  // What the shading pass reads per pixel, as texels (vk::TexelView says why; shade.glsl).
+  vk::TexelView setup_texels, position_texels, normal_texels, corner_texels, corner_uv_texels;
+  vk::TexelView deformed_texels, stencil_index_texels, stencil_weight_texels;  // stencil.comp's
+  vk::TexelView triangle_object_texels, face_normal_texels, vertex_face_texels;  // triangle_setup's, normals
   vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background, shade, shade_others;
   VkSampleCountFlagBits samples;
   std::unique_ptr<vk::Image> visibility, depth, floor_target;
@@ -285,21 +289,25 @@ struct HeadRenderer::Impl {
         shares(c, std::max<VkDeviceSize>(sizeof(float) * head.target_count(), 16)),
         morphed(c, sizeof(glm::vec4) * head.base.size()),
         jaw_weight(make_buffer(c, head.jaw_weight)),
-        deformed(c, sizeof(glm::vec4) * head.base.size()),
+        deformed(c, sizeof(glm::vec4) * head.base.size(),
+                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
         stencil_offsets(make_buffer(c, head.stencil_offsets)),
-        stencil_indices(make_buffer(c, head.stencil_indices)),
-        stencil_weights(make_buffer(c, head.stencil_weights)),
+        stencil_indices(make_buffer(c, head.stencil_indices, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
+        stencil_weights(make_buffer(c, head.stencil_weights, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         refined(c, sizeof(glm::vec4) * head.refined_count(),
-                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                    VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
         previous_refined(c, sizeof(glm::vec4) * head.refined_count(),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT),
-        triangles(make_buffer(c, head.triangles, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
+        triangles(make_buffer(c, head.triangles,
+                              VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         shadow_triangles(shadow_casters(c, head, card)),
         vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
-        vertex_faces(make_buffer(c, head.vertex_faces)),
-        normals(c, sizeof(glm::vec4) * head.refined_count()),
-        corner_uvs(make_buffer(c, head.corner_uvs)),
-        triangle_object(make_buffer(c, head.triangle_object)),
+        vertex_faces(make_buffer(c, head.vertex_faces, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
+        normals(c, sizeof(glm::vec4) * head.refined_count(),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
+        corner_uvs(make_buffer(c, head.corner_uvs, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
+        triangle_object(make_buffer(c, head.triangle_object, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         frame(c, sizeof(GpuFrame)),
         pixels(c, sizeof(float) * static_cast<VkDeviceSize>(s.width) * s.height * layout.floats_per_pixel),
         tiles_across((static_cast<uint32_t>(s.width) + kTileWidth - 1) / kTileWidth),
@@ -308,21 +316,34 @@ struct HeadRenderer::Impl {
         tile_lists(c, sizeof(uint32_t) * (kTileListHeader + 2 * tile_count),
                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                        VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT),
-        face_normals(c, sizeof(glm::vec4) * head.triangle_count()),
-        setup(c, 3 * sizeof(glm::vec4) * head.triangle_count()),
+        face_normals(c, sizeof(glm::vec4) * head.triangle_count(),
+                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
+        setup(c, 3 * sizeof(glm::vec4) * head.triangle_count(),
+              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
         other_sheets(c, sizeof(uint32_t) * (kOtherSheetsHeader + 2 * static_cast<VkDeviceSize>(s.width) * s.height),
                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                          VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT),
+        setup_texels(c, setup, VK_FORMAT_R32G32B32A32_SFLOAT),
+        position_texels(c, refined, VK_FORMAT_R32G32B32A32_SFLOAT),
+        normal_texels(c, normals, VK_FORMAT_R32G32B32A32_SFLOAT),
+        corner_texels(c, triangles, VK_FORMAT_R32_UINT),
+        corner_uv_texels(c, corner_uvs, VK_FORMAT_R32G32_SFLOAT),
+        deformed_texels(c, deformed, VK_FORMAT_R32G32B32A32_SFLOAT),
+        stencil_index_texels(c, stencil_indices, VK_FORMAT_R32_UINT),
+        stencil_weight_texels(c, stencil_weights, VK_FORMAT_R32_SFLOAT),
+        triangle_object_texels(c, triangle_object, VK_FORMAT_R32_UINT),
+        face_normal_texels(c, face_normals, VK_FORMAT_R32G32B32A32_SFLOAT),
+        vertex_face_texels(c, vertex_faces, VK_FORMAT_R32_UINT),
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
-        stencil(c, "stencil.comp", 5, sizeof(uint32_t)),
-        triangle_setup(c, "triangle_setup.comp", 6, sizeof(TriangleSetupParams)),
-        normal_pass(c, "normals.comp", 4, sizeof(uint32_t)),
+        stencil(c, "stencil.comp", 2, sizeof(uint32_t), 0, {}, 3),
+        triangle_setup(c, "triangle_setup.comp", 3, sizeof(TriangleSetupParams), 0, {}, 3),
+        normal_pass(c, "normals.comp", 2, sizeof(uint32_t), 0, {}, 2),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
         shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 11, sizeof(ShadeParams), 4,
-              shade_constants(layout, s.samples)),
-        shade_others(c, "shade_others.comp", 11, sizeof(ShadeParams), 4, shade_constants(layout, s.samples)),
+              shade_constants(layout, s.samples), 5),
+        shade_others(c, "shade_others.comp", 11, sizeof(ShadeParams), 4, shade_constants(layout, s.samples), 5),
         samples(sample_bits(c, s.samples)),
         shadow_sampler(c, true),
         visibility_sampler(c, false),
@@ -464,8 +485,10 @@ struct HeadRenderer::Impl {
     jaw.dispatch(cmd, jaw_io, &jaw_params, groups(nc));
     vk::compute_to_compute_barrier(cmd);
     stamp("jaw");
-    const vk::Buffer* stencil_io[] = {&deformed, &stencil_offsets, &stencil_indices, &stencil_weights, &refined};
-    stencil.dispatch(cmd, stencil_io, &nr, groups(nr));
+    const vk::Buffer* stencil_io[] = {&stencil_offsets, &refined};
+    const VkBufferView stencil_texels[] = {deformed_texels.handle(), stencil_index_texels.handle(),
+                                           stencil_weight_texels.handle()};
+    stencil.dispatch(cmd, stencil_io, &nr, groups(nr), 1, {}, stencil_texels);
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT);
     stamp("stencil");
@@ -484,11 +507,13 @@ struct HeadRenderer::Impl {
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
     const uint32_t nt = static_cast<uint32_t>(triangle_count), nr = static_cast<uint32_t>(refined_count);
     const TriangleSetupParams params{view_proj, glm::uvec4(w, h, tiles_across, nt)};
-    const vk::Buffer* setup_io[] = {&refined, &triangles, &triangle_object, &face_normals, &setup, &tile_flags};
-    triangle_setup.dispatch(cmd, setup_io, &params, groups(nt));
+    const vk::Buffer* setup_io[] = {&face_normals, &setup, &tile_flags};
+    const VkBufferView setup_in[] = {position_texels.handle(), corner_texels.handle(), triangle_object_texels.handle()};
+    triangle_setup.dispatch(cmd, setup_io, &params, groups(nt), 1, {}, setup_in);
     vk::compute_to_compute_barrier(cmd);
-    const vk::Buffer* normal_io[] = {&face_normals, &vertex_face_offsets, &vertex_faces, &normals};
-    normal_pass.dispatch(cmd, normal_io, &nr, groups(nr));
+    const vk::Buffer* normal_io[] = {&vertex_face_offsets, &normals};
+    const VkBufferView normal_in[] = {face_normal_texels.handle(), vertex_face_texels.handle()};
+    normal_pass.dispatch(cmd, normal_io, &nr, groups(nr), 1, {}, normal_in);
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
@@ -728,11 +753,13 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
                                        {r.visibility->view(), r.visibility_sampler.handle()},
                                        {r.textures->view(), r.texture_sampler.handle()},
                                        {r.shadow_maps[1].image->view(), r.shadow_sampler.handle()}};
-    r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images);
+    const VkBufferView texels[] = {r.setup_texels.handle(), r.position_texels.handle(), r.normal_texels.handle(),
+                                   r.corner_texels.handle(), r.corner_uv_texels.handle()};
+    r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images, texels);
     if (r.samples != VK_SAMPLE_COUNT_1_BIT) {  // one sample sees one sheet
       memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT);
-      r.shade_others.dispatch_indirect(cmd, shade_io, &shade_params, r.other_sheets, 0, images);
+      r.shade_others.dispatch_indirect(cmd, shade_io, &shade_params, r.other_sheets, 0, images, texels);
     }
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
     r.frame_clock->write(cmd, "shade");

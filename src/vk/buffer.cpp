@@ -41,4 +41,17 @@ Buffer::~Buffer() {
   if (buffer_) vkDestroyBuffer(device_, buffer_, nullptr);
 }
 
+TexelView::TexelView(const Context& ctx, const Buffer& buffer, VkFormat format) : device_(ctx.device()) {
+  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  info.buffer = buffer.handle();
+  info.format = format;
+  info.offset = 0;
+  info.range = VK_WHOLE_SIZE;
+  check(vkCreateBufferView(device_, &info, nullptr, &view_), "vkCreateBufferView");
+}
+
+TexelView::~TexelView() {
+  if (view_) vkDestroyBufferView(device_, view_, nullptr);
+}
+
 }  // namespace speechface::vk

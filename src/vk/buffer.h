@@ -42,4 +42,24 @@ class Buffer {
   void* mapped_ = nullptr;
 };
 
+// A view of a buffer as an array of `format` texels, read in shaders as a samplerBuffer
+// (texelFetch). The buffer needs UNIFORM_TEXEL_BUFFER usage and outlives the view. On
+// lavapipe a texelFetch of a vec4 texel gathers all eight lanes' texels at once, where a
+// storage buffer's vec4 with a per-lane index is four scalar loads per lane, each a branch
+// on its lane's mask (docs/benchmarks.md): the shading pass reads its per-triangle and
+// per-vertex data this way.
+class TexelView {
+ public:
+  TexelView(const Context& ctx, const Buffer& buffer, VkFormat format);
+  ~TexelView();
+  TexelView(const TexelView&) = delete;
+  TexelView& operator=(const TexelView&) = delete;
+
+  VkBufferView handle() const { return view_; }
+
+ private:
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkBufferView view_ = VK_NULL_HANDLE;
+};
+
 }  // namespace speechface::vk

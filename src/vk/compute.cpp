@@ -21,20 +21,21 @@ VkShaderModule create_shader_module(VkDevice device, const std::string& shader) 
 
 ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
                                  uint32_t push_constant_bytes, uint32_t sampler_count,
-                                 std::span<const int32_t> specialization)
+                                 std::span<const int32_t> specialization, uint32_t texel_buffer_count)
     : device_(ctx.device()),
       buffer_count_(buffer_count),
       sampler_count_(sampler_count),
+      texel_buffer_count_(texel_buffer_count),
       push_constant_bytes_(push_constant_bytes) {
   try {
     module_ = create_shader_module(device_, shader);
 
-    std::vector<VkDescriptorSetLayoutBinding> bindings(buffer_count + sampler_count);
-    for (uint32_t i = 0; i < buffer_count + sampler_count; ++i)
-      bindings[i] = {i, i < buffer_count ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                     1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    const uint32_t binding_count = buffer_count + sampler_count + texel_buffer_count;
+    std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
+    for (uint32_t i = 0; i < binding_count; ++i)
+      bindings[i] = {i, descriptor_type(i), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    set_info.bindingCount = buffer_count + sampler_count;
+    set_info.bindingCount = binding_count;
     set_info.pBindings = bindings.data();
     check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout_), "vkCreateDescriptorSetLayout");
 
@@ -62,10 +63,11 @@ ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, 
 
     const VkDescriptorPoolSize pool_sizes[] = {
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kMaxSets * std::max(buffer_count, 1u)},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kMaxSets * std::max(sampler_count, 1u)}};
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kMaxSets * std::max(sampler_count, 1u)},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kMaxSets * std::max(texel_buffer_count, 1u)}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = kMaxSets;
-    pool_info.poolSizeCount = 2;
+    pool_info.poolSizeCount = 3;
     pool_info.pPoolSizes = pool_sizes;
     check(vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool_), "vkCreateDescriptorPool");
   } catch (...) {
@@ -76,6 +78,12 @@ ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, 
 
 ComputePipeline::~ComputePipeline() { release(); }
 
+VkDescriptorType ComputePipeline::descriptor_type(uint32_t binding) const {
+  if (binding < buffer_count_) return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  if (binding < buffer_count_ + sampler_count_) return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+}
+
 void ComputePipeline::release() noexcept {
   destroy_pipeline_objects(device_, pool_, pipeline_, layout_, set_layout_);
   if (module_) vkDestroyShaderModule(device_, module_, nullptr);
@@ -83,13 +91,15 @@ void ComputePipeline::release() noexcept {
 }
 
 VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* const> buffers,
-                                                    std::span<const SampledImage> images) {
+                                                    std::span<const SampledImage> images,
+                                                    std::span<const VkBufferView> texels) {
   std::vector<uint64_t> key;
   for (const Buffer* b : buffers) key.push_back(reinterpret_cast<uint64_t>(b->handle()));
   for (const SampledImage& i : images) {
     key.push_back(reinterpret_cast<uint64_t>(i.view));
     key.push_back(reinterpret_cast<uint64_t>(i.sampler));
   }
+  for (VkBufferView t : texels) key.push_back(reinterpret_cast<uint64_t>(t));
   for (const auto& [k, set] : sets_)
     if (k == key) return set;
   if (sets_.size() >= kMaxSets) throw Error("internal: too many distinct buffer bindings for one pipeline");
@@ -102,20 +112,21 @@ VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* cons
   check(vkAllocateDescriptorSets(device_, &alloc, &set), "vkAllocateDescriptorSets");
   std::vector<VkDescriptorBufferInfo> infos(buffers.size());
   std::vector<VkDescriptorImageInfo> image_infos(images.size());
-  std::vector<VkWriteDescriptorSet> writes(buffers.size() + images.size());
+  std::vector<VkWriteDescriptorSet> writes(buffers.size() + images.size() + texels.size());
   for (size_t i = 0; i < writes.size(); ++i) {
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = set;
     writes[i].dstBinding = static_cast<uint32_t>(i);
     writes[i].descriptorCount = 1;
-    if (i < buffers.size()) {
+    writes[i].descriptorType = descriptor_type(static_cast<uint32_t>(i));
+    if (i >= buffers.size() + images.size()) {
+      writes[i].pTexelBufferView = &texels[i - buffers.size() - images.size()];
+    } else if (i < buffers.size()) {
       infos[i] = {buffers[i]->handle(), 0, VK_WHOLE_SIZE};
-      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       writes[i].pBufferInfo = &infos[i];
     } else {
       const SampledImage& image = images[i - buffers.size()];
       image_infos[i - buffers.size()] = {image.sampler, image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       writes[i].pImageInfo = &image_infos[i - buffers.size()];
     }
   }
@@ -125,10 +136,10 @@ VkDescriptorSet ComputePipeline::descriptor_set_for(std::span<const Buffer* cons
 }
 
 void ComputePipeline::bind(VkCommandBuffer cmd, std::span<const Buffer* const> buffers, const void* constants,
-                           std::span<const SampledImage> images) {
-  if (buffers.size() != buffer_count_ || images.size() != sampler_count_)
-    throw Error("internal: compute pass bound the wrong number of buffers or images");
-  VkDescriptorSet set = descriptor_set_for(buffers, images);
+                           std::span<const SampledImage> images, std::span<const VkBufferView> texels) {
+  if (buffers.size() != buffer_count_ || images.size() != sampler_count_ || texels.size() != texel_buffer_count_)
+    throw Error("internal: compute pass bound the wrong number of buffers, images or texel buffers");
+  VkDescriptorSet set = descriptor_set_for(buffers, images, texels);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
   if (push_constant_bytes_)
@@ -137,15 +148,15 @@ void ComputePipeline::bind(VkCommandBuffer cmd, std::span<const Buffer* const> b
 
 void ComputePipeline::dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
                                const void* constants, uint32_t groups_x, uint32_t groups_y,
-                               std::span<const SampledImage> images) {
-  bind(cmd, buffers, constants, images);
+                               std::span<const SampledImage> images, std::span<const VkBufferView> texels) {
+  bind(cmd, buffers, constants, images, texels);
   vkCmdDispatch(cmd, groups_x, groups_y, 1);
 }
 
 void ComputePipeline::dispatch_indirect(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
                                         const void* constants, const Buffer& args, VkDeviceSize offset,
-                                        std::span<const SampledImage> images) {
-  bind(cmd, buffers, constants, images);
+                                        std::span<const SampledImage> images, std::span<const VkBufferView> texels) {
+  bind(cmd, buffers, constants, images, texels);
   vkCmdDispatchIndirect(cmd, args.handle(), offset);
 }
 

@@ -1,6 +1,6 @@
 // A compute pipeline over N storage buffers (bindings 0..N-1 of set 0), M combined
-// image samplers after them (bindings N..N+M-1) and a push-constant block: the shape of
-// every compute pass the renderer runs.
+// image samplers after them (bindings N..N+M-1), T uniform texel buffers after those
+// (N+M..N+M+T-1) and a push-constant block: the shape of every compute pass the renderer runs.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -25,7 +25,7 @@ class ComputePipeline {
   // which the driver folds away (lavapipe runs both sides of every runtime branch).
   ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
                   uint32_t push_constant_bytes, uint32_t sampler_count = 0,
-                  std::span<const int32_t> specialization = {});
+                  std::span<const int32_t> specialization = {}, uint32_t texel_buffer_count = 0);
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
@@ -34,28 +34,32 @@ class ComputePipeline {
   // Descriptor sets come from a per-pipeline pool, allocated once per distinct binding.
   void dispatch(VkCommandBuffer cmd, std::span<const Buffer* const> buffers,
                 const void* constants, uint32_t groups_x, uint32_t groups_y = 1,
-                std::span<const SampledImage> images = {});
+                std::span<const SampledImage> images = {}, std::span<const VkBufferView> texels = {});
   // The same, with the group counts read on the device from `args` at `offset` (a
   // VkDispatchIndirectCommand a previous pass wrote; the buffer needs INDIRECT usage).
   void dispatch_indirect(VkCommandBuffer cmd, std::span<const Buffer* const> buffers, const void* constants,
-                         const Buffer& args, VkDeviceSize offset, std::span<const SampledImage> images = {});
+                         const Buffer& args, VkDeviceSize offset, std::span<const SampledImage> images = {},
+                         std::span<const VkBufferView> texels = {});
 
  private:
   void bind(VkCommandBuffer cmd, std::span<const Buffer* const> buffers, const void* constants,
-            std::span<const SampledImage> images);
+            std::span<const SampledImage> images, std::span<const VkBufferView> texels);
   void release() noexcept;
-  VkDescriptorSet descriptor_set_for(std::span<const Buffer* const> buffers, std::span<const SampledImage> images);
+  VkDescriptorType descriptor_type(uint32_t binding) const;
+  VkDescriptorSet descriptor_set_for(std::span<const Buffer* const> buffers, std::span<const SampledImage> images,
+                                     std::span<const VkBufferView> texels);
 
   VkDevice device_ = VK_NULL_HANDLE;
   uint32_t buffer_count_ = 0;
   uint32_t sampler_count_ = 0;
+  uint32_t texel_buffer_count_ = 0;
   uint32_t push_constant_bytes_ = 0;
   VkShaderModule module_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
-  // Descriptor sets by the handles they bind (buffers, then image views and samplers).
+  // Descriptor sets by the handles they bind (buffers, then image views and samplers, then texel views).
   std::vector<std::pair<std::vector<uint64_t>, VkDescriptorSet>> sets_;
 };
 
