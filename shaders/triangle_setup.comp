@@ -11,7 +11,9 @@
 // - the screen tiles its projected box touches, padded by a pixel (a pixel's MSAA samples
 //   lie inside it; rounding). Conservative: a marked tile may see nothing, which the
 //   shading pass handles; an unmarked one is background for certain. A triangle reaching
-//   behind the camera marks every tile.
+//   behind the camera marks every tile; one of a hidden object (the visibility pass does
+//   not draw it: the shipped head's hair by default) marks none, or the tiles only its
+//   box reaches would be shaded for nothing (16 % of the shipped head's portrait tiles).
 #include "tiles.glsl"
 layout(local_size_x = 256) in;
 
@@ -31,7 +33,8 @@ layout(binding = 5) uniform usamplerBuffer triangle_object;
 
 layout(push_constant) uniform Params {
   mat4 view_proj;
-  uvec4 size;  // x width, y height, z tiles across, w triangles
+  uvec4 size;    // x width, y height, z tiles across, w triangles
+  uvec4 hidden;  // x: bit i set when object i is hidden
 } params;
 
 void main() {
@@ -51,7 +54,8 @@ void main() {
   // the lower half onto its corners.
   vec2 oct = unit.xy / (abs(unit.x) + abs(unit.y) + abs(unit.z));
   if (unit.z < 0.0) oct = (1.0 - abs(oct.yx)) * vec2(oct.x >= 0.0 ? 1.0 : -1.0, oct.y >= 0.0 ? 1.0 : -1.0);
-  const vec3 extra = vec3(oct, float(texelFetch(triangle_object, int(t)).r));
+  const uint object = texelFetch(triangle_object, int(t)).r;
+  const vec3 extra = vec3(oct, float(object));
 
   const bool behind = !(clip[0].w > 0.0) || !(clip[1].w > 0.0) || !(clip[2].w > 0.0);
   vec2 p[3];
@@ -68,6 +72,7 @@ void main() {
     setup[3u * t + k] = vec4(usable ? plane : vec3(0.0), extra[k]);
   }
 
+  if ((params.hidden.x & (1u << object)) != 0u) return;
   const uint tiles = params.size.z * ((params.size.y + kTileHeight - 1u) / kTileHeight);
   if (behind) {
     covered[tiles] = 1u;

@@ -171,7 +171,8 @@ constexpr uint32_t kOtherSheetsHeader = 4;  // a VkDispatchIndirectCommand, then
 
 struct TriangleSetupParams {
   glm::mat4 view_proj;
-  glm::uvec4 size;  // width, height, tiles across, triangles
+  glm::uvec4 size;     // width, height, tiles across, triangles
+  glm::uvec4 hidden;   // x: bit i set when object i is hidden (head::kMaxObjects <= 32)
 };
 struct FillParams {
   glm::vec4 background;
@@ -497,7 +498,7 @@ struct HeadRenderer::Impl {
   // What a frame seen through `view_proj` needs of the deformed surface: each triangle's
   // set-up and screen tiles (triangle_setup.comp; the tile lists start empty), then the
   // vertex normals from the triangles' normals.
-  void record_surface(VkCommandBuffer cmd, const glm::mat4& view_proj) {
+  void record_surface(VkCommandBuffer cmd, const glm::mat4& view_proj, uint32_t hidden_objects) {
     const uint32_t w = static_cast<uint32_t>(settings.width), h = static_cast<uint32_t>(settings.height);
     vkCmdFillBuffer(cmd, tile_flags.handle(), 0, sizeof(uint32_t) * (tile_count + 1), 0);
     const uint32_t no_groups[kTileListHeader] = {0, 1, 1, 0, 1, 1};
@@ -506,7 +507,7 @@ struct HeadRenderer::Impl {
     vkCmdUpdateBuffer(cmd, other_sheets.handle(), 0, sizeof no_others, no_others);
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
     const uint32_t nt = static_cast<uint32_t>(triangle_count), nr = static_cast<uint32_t>(refined_count);
-    const TriangleSetupParams params{view_proj, glm::uvec4(w, h, tiles_across, nt)};
+    const TriangleSetupParams params{view_proj, glm::uvec4(w, h, tiles_across, nt), glm::uvec4(hidden_objects, 0, 0, 0)};
     const vk::Buffer* setup_io[] = {&face_normals, &setup, &tile_flags};
     const VkBufferView setup_in[] = {position_texels.handle(), corner_texels.handle(), triangle_object_texels.handle()};
     triangle_setup.dispatch(cmd, setup_io, &params, groups(nt), 1, {}, setup_in);
@@ -696,11 +697,15 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
         glm::uvec4(r.crypto_hashes[i], r.texture_layer[i], lighting.materials[i].hidden ? 2u : r.cut_out[i]);
   std::memcpy(r.frame.data(), &params, sizeof params);
   const uint32_t casting = params.counts.z;  // lights casting shadows, a map each
+  static_assert(head::kMaxObjects <= 32, "the hidden objects are a 32-bit mask");
+  uint32_t hidden_objects = 0;
+  for (size_t i = 0; i < lighting.materials.size(); ++i)
+    if (lighting.materials[i].hidden) hidden_objects |= 1u << i;
   const uint32_t w = static_cast<uint32_t>(r.settings.width), h = static_cast<uint32_t>(r.settings.height);
 
   r.ctx.run_commands([&](VkCommandBuffer cmd) {
     r.record_deform(cmd, true);
-    r.record_surface(cmd, params.view_proj);
+    r.record_surface(cmd, params.view_proj, hidden_objects);
     r.frame_clock->write(cmd, "normals");
 
     // A shadow map per casting light; the key's is cleared to "far" (= lit) when none casts.
