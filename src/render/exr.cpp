@@ -63,12 +63,13 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
                             options.float_channels.end();
       spec.channelformats.push_back(is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
     }
-    auto index_in_part = [&](const std::string& c) {
-      auto it = std::find(channels.begin(), channels.end(), c);
-      return it == channels.end() ? -1 : static_cast<int>(it - channels.begin());
+    // `channels` passed in, not captured: clang before 16 cannot capture a structured binding.
+    auto index_in_part = [](const std::vector<std::string>& names, const std::string& c) {
+      auto it = std::find(names.begin(), names.end(), c);
+      return it == names.end() ? -1 : static_cast<int>(it - names.begin());
     };
-    spec.alpha_channel = index_in_part(options.alpha_channel);
-    spec.z_channel = index_in_part(options.depth_channel);
+    spec.alpha_channel = index_in_part(channels, options.alpha_channel);
+    spec.z_channel = index_in_part(channels, options.depth_channel);
     spec.attribute("compression", options.compression);
     // OpenEXR files carry a DateTime that OIIO fills with the wall clock when absent,
     // which would make two renders of one scene differ. Renders are deterministic, so
