@@ -71,10 +71,18 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   // The second's edges are hard (one bilinear lookup in a map of half the key's size, with
   // its own offset of two of its texels): a rim light's shadow lies where it grazes, and the
   // penumbra's taps would double the shadows' cost.
+  // An eye looks its shadows up where it is, with no offset along the normal: it is a
+  // closed sphere, and the shadow pass keeps the faces turned from the light, so the map
+  // holds only its far side and it cannot shadow itself; the offset (two texels) would lift
+  // a point under the upper lid above the lid's inner face, which lies within a fraction
+  // of a millimetre of the eyeball, and the lid's shadow on the eye (a close-up's cue) would
+  // be lost.
+  const float along_normal = m.params.z > 0.5 ? 0.0 : 1.0;
   for (uint i = 0u; i < once_if(frame.counts.z >= 1u); ++i)
-    key_shadow = shadow_factor(shadow_map, frame.light_view_proj[0], p + n * frame.shadow.x, 0.5 * frame.shadow.y);
+    key_shadow = shadow_factor(shadow_map, frame.light_view_proj[0], p + n * (along_normal * frame.shadow.x),
+                               0.5 * frame.shadow.y);
   for (uint i = 0u; i < once_if(frame.counts.z >= 2u); ++i)
-    second_shadow = shadow_factor(second_shadow_map, frame.light_view_proj[1], p + n * frame.shadow.z, 0.0);
+    second_shadow = shadow_factor(second_shadow_map, frame.light_view_proj[1], p + n * (along_normal * frame.shadow.z), 0.0);
   for (uint i = 0; i < frame.counts.x; ++i) {
     Light light = frame.lights[i];
     vec3 l;

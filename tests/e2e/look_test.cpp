@@ -264,5 +264,57 @@ TEST_F(DemoLook, TheCloseUpHoldsIncisorsTeethLightSymmetryAndACleanNeck) {
   }
 }
 
+// The upper lids shadow the eyes under them at the close-up: the key light alone, its shadow
+// on and off, the head at rest; an eye pixel is in shadow where the key's shadow takes a
+// third or more of its light. The lids lie within a fraction of a millimetre of the
+// eyeballs, so a lookup offset along the normal (which the skin needs) lifts the eyeball's
+// points out of the lid's shadow: the eyes take none (lighting.glsl).
+TEST(CloseUpLook, TheUpperLidsShadowTheEyesUnderThem) {
+  std::string why;
+  SPEECHFACE_REQUIRE(testing::try_create<vk::Context>(&why), "no Vulkan device: " << why);
+  testing::TempDir dir;
+  std::map<bool, Frame> frames;
+  for (const bool shadow : {true, false}) {
+    scene::Scene scene = scene::load_scene(kSource / "scenes/closeup.toml");
+    scene.lights.resize(1);  // the key
+    scene.lights[0].shadow = shadow;
+    scene.animation = {};
+    scene.output.preview.clear();
+    scene.output.contact_sheet.clear();
+    scene.output.folder = dir.path() / (shadow ? "on" : "off");
+    scene.output.aovs = {"beauty", "id"};
+    scene.render.width = kWidth;
+    scene.render.height = kHeight;
+    render::RenderJobOptions job;
+    job.quiet = true;
+    render::run_render_job(scene, job);
+    frames[shadow] = read_frame(scene.output.folder / scene::frame_file_name(scene.output.pattern, 0));
+  }
+  const head::HeadGeometry head = head::load_head(kSource / "assets/head/rig/rig.json", 0);
+  for (const char* eye : {"eye_left", "eye_right"}) {
+    const auto it = std::find(head.objects.begin(), head.objects.end(), eye);
+    ASSERT_NE(it, head.objects.end()) << eye;
+    const float id = static_cast<float>(it - head.objects.begin() + 1);
+    // In each column, the eye's top three pixels: those just under the upper lid.
+    size_t pixels = 0, shadowed = 0;
+    for (int x = 0; x < kWidth; ++x) {
+      int under_lid = 0;
+      for (int y = 0; y < kHeight && under_lid < 3; ++y) {
+        const size_t i = static_cast<size_t>(y) * kWidth + static_cast<size_t>(x);
+        if (frames[true].id[i] != id || frames[false].id[i] != id || frames[false].luminance[i] < 0.02f) continue;
+        ++under_lid;
+        ++pixels;
+        if (frames[true].luminance[i] < 0.67f * frames[false].luminance[i]) ++shadowed;
+      }
+    }
+    ASSERT_GT(pixels, 60u) << eye << " is not in the close-up's frame";
+    const double share = static_cast<double>(shadowed) / static_cast<double>(pixels);
+    std::printf("%s: %zu pixels, %.3f in the lid's shadow\n", eye, pixels, share);
+    // 0.64 and 0.40 with the skin's offset on the eyes too (the lids' shadow lifted off them), 0.85 and
+    // 0.78 without it: the key from the upper left shades nearly the whole band under each lid.
+    EXPECT_GT(share, 0.7) << eye << ": its upper lid casts too little shadow on it";
+  }
+}
+
 }  // namespace
 }  // namespace speechface
