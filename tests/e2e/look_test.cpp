@@ -278,7 +278,8 @@ TEST(CloseUpLook, TheUpperLidsShadowTheEyesUnderThem) {
     scene::Scene scene = scene::load_scene(kSource / "scenes/closeup.toml");
     scene.lights.resize(1);  // the key
     scene.lights[0].shadow = shadow;
-    scene.animation = {};
+    scene.animation.file.clear();  // a still: the head at rest
+    scene.animation.audio.clear();
     scene.output.preview.clear();
     scene.output.contact_sheet.clear();
     scene.output.folder = dir.path() / (shadow ? "on" : "off");
