@@ -23,42 +23,43 @@ layout(local_size_x = 64) in;
 layout(local_size_x = 128) in;  // a 16 x 8 tile (tiles.glsl's tile_local)
 #endif
 
-// Bindings 0-2 (positions, normals, triangles) are read as texels (15-19 below).
-layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
-#include "shading.glsl"
-layout(std430, binding = 5) readonly buffer PreviousPositions { vec4 previous_pos[]; };
+// Storage buffers: the frame's pixels, the tile lists and the other sheets in 0-2, the
+// triangles' objects in 3 (Cryptomatte's), the frame parameters in 4 (shading.glsl's, where
+// the raster passes have them too), the previous frame's positions in 5 (motion).
 #ifdef SHADE_OTHERS
-layout(std430, binding = 6) buffer Pixels { float pixels[]; };
+layout(std430, binding = 0) buffer Pixels { float pixels[]; };
 #else
-layout(std430, binding = 6) writeonly buffer Pixels { float pixels[]; };
+layout(std430, binding = 0) writeonly buffer Pixels { float pixels[]; };
 #endif
-layout(std430, binding = 7) readonly buffer TileLists { uint tile_lists[]; };
-layout(std430, binding = 8) readonly buffer Setup { vec4 setup[]; };  // per triangle (triangle_setup.comp)
+layout(std430, binding = 1) readonly buffer TileLists { uint tile_lists[]; };
 // The pixels with other sheets: a VkDispatchIndirectCommand for shade_others.comp (groups
 // of 64), their count, then per pixel its index (y * width + x) and which of its distinct
 // triangles the first pass left (bit k: the k-th; the second pass does not decide again,
 // so a sheet on the edge of the same_sheet tolerances is shaded exactly once). Their order
 // varies from run to run; what each pixel gets does not depend on it.
-layout(std430, binding = 9) buffer OtherSheets { uint other_sheets[]; };
+layout(std430, binding = 2) buffer OtherSheets { uint other_sheets[]; };
 const uint kOtherGroups = 0u, kOtherCount = 3u, kFirstOther = 4u;
-layout(binding = 11) uniform sampler2DShadow shadow_map;
+layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
+#include "shading.glsl"
+layout(std430, binding = 5) readonly buffer PreviousPositions { vec4 previous_pos[]; };
+layout(binding = 6) uniform sampler2DShadow shadow_map;
 #ifdef MULTISAMPLED
-layout(binding = 12) uniform sampler2DMS visibility;
+layout(binding = 7) uniform sampler2DMS visibility;
 #else
-layout(binding = 12) uniform sampler2D visibility;
+layout(binding = 7) uniform sampler2D visibility;
 #endif
 // Every textured object's base colour, one layer each (render/textures.h), sRGB decoded by the sampler.
-layout(binding = 13) uniform sampler2DArray base_colour_textures;
-layout(binding = 14) uniform sampler2DShadow second_shadow_map;  // a second casting light's (lighting.glsl)
+layout(binding = 8) uniform sampler2DArray base_colour_textures;
+layout(binding = 9) uniform sampler2DShadow second_shadow_map;  // a second casting light's (lighting.glsl)
 // What every pixel reads of its triangles, as texels (vk::TexelView says why): the set-up
-// (binding 8's), the refined positions (w: the lips' share) and normals (bindings 0 and 1's),
-// the triangles' corners (binding 2's), and per triangle corner (3 per triangle) the UVs,
-// seams kept (head::HeadGeometry::corner_uvs; binding 10's).
-layout(binding = 15) uniform samplerBuffer setup_texels;
-layout(binding = 16) uniform samplerBuffer position_texels;
-layout(binding = 17) uniform samplerBuffer normal_texels;
-layout(binding = 18) uniform usamplerBuffer corner_texels;
-layout(binding = 19) uniform samplerBuffer corner_uv_texels;
+// (triangle_setup.comp's), the refined positions (w: the lips' share) and normals, the
+// triangles' corners, and per triangle corner (3 per triangle) the UVs, seams kept
+// (head::HeadGeometry::corner_uvs).
+layout(binding = 10) uniform samplerBuffer setup_texels;
+layout(binding = 11) uniform samplerBuffer position_texels;
+layout(binding = 12) uniform samplerBuffer normal_texels;
+layout(binding = 13) uniform usamplerBuffer corner_texels;
+layout(binding = 14) uniform samplerBuffer corner_uv_texels;
 uvec3 corners_of(uint triangle) {
   const int first = int(3u * triangle);
   return uvec3(texelFetch(corner_texels, first).r, texelFetch(corner_texels, first + 1).r,

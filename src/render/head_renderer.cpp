@@ -342,9 +342,9 @@ struct HeadRenderer::Impl {
         normal_pass(c, "normals.comp", 2, sizeof(uint32_t), 0, {}, 2),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
-        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 11, sizeof(ShadeParams), 4,
+        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 6, sizeof(ShadeParams), 4,
               shade_constants(layout, s.samples), 5),
-        shade_others(c, "shade_others.comp", 11, sizeof(ShadeParams), 4, shade_constants(layout, s.samples), 5),
+        shade_others(c, "shade_others.comp", 6, sizeof(ShadeParams), 4, shade_constants(layout, s.samples), 5),
         samples(sample_bits(c, s.samples)),
         shadow_sampler(c, true),
         visibility_sampler(c, false),
@@ -750,10 +750,9 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     const vk::Buffer* fill_io[] = {&r.tile_lists, &r.pixels};
     r.fill_background.dispatch_indirect(cmd, fill_io, &fill, r.tile_lists, 3 * sizeof(uint32_t));
     const ShadeParams shade_params{background, glm::uvec4(w, h, r.tiles_across, 0)};
-    const vk::Buffer* shade_io[] = {&r.refined, &r.normals, &r.triangles, &r.triangle_object, &r.frame,
-                                    motion ? &r.previous_refined : &r.refined, &r.pixels, &r.tile_lists, &r.setup,
-                                    &r.other_sheets, &r.corner_uvs};
-    static_assert(scene::kMaxShadowingLights == 2, "shade.glsl binds two shadow maps (bindings 11 and 14)");
+    const vk::Buffer* shade_io[] = {&r.pixels,         &r.tile_lists, &r.other_sheets,
+                                    &r.triangle_object, &r.frame,      motion ? &r.previous_refined : &r.refined};
+    static_assert(scene::kMaxShadowingLights == 2, "shade.glsl binds two shadow maps (bindings 6 and 9)");
     const vk::SampledImage images[] = {{r.shadow_maps[0].image->view(), r.shadow_sampler.handle()},
                                        {r.visibility->view(), r.visibility_sampler.handle()},
                                        {r.textures->view(), r.texture_sampler.handle()},
