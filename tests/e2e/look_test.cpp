@@ -52,6 +52,28 @@ Frame read_frame(const fs::path& exr) {
   return f;
 }
 
+// The shipped head's object ids (index + 1, as the id AOV has them) whose object `pick` takes.
+std::set<float> object_ids(const std::function<bool(const std::string& object)>& pick) {
+  const head::HeadGeometry head = head::load_head(kSource / "assets/head/rig/rig.json", 0);
+  std::set<float> out;
+  for (size_t o = 0; o < head.objects.size(); ++o)
+    if (pick(head.objects[o])) out.insert(static_cast<float>(o + 1));
+  return out;
+}
+
+// Renders `scene` at the tests' size into `folder`, beauty and id only, no preview or sheet.
+void render_small(scene::Scene& scene, const fs::path& folder) {
+  scene.output.preview.clear();
+  scene.output.contact_sheet.clear();
+  scene.output.folder = folder;
+  scene.output.aovs = {"beauty", "id"};
+  scene.render.width = kWidth;
+  scene.render.height = kHeight;
+  render::RenderJobOptions job;
+  job.quiet = true;
+  render::run_render_job(scene, job);
+}
+
 // make demo's speech animated with its script (so the frames' phones are known), the demo
 // scene rendered from it at half size: once for the suite.
 class DemoLook : public ::testing::Test {
@@ -87,15 +109,7 @@ class DemoLook : public ::testing::Test {
     scene_ = new scene::Scene(scene::load_scene(kSource / "scenes/demo.toml"));
     scene_->animation.audio.clear();
     scene_->animation.file = dir_->path() / "anim.json";
-    scene_->output.preview.clear();
-    scene_->output.contact_sheet.clear();
-    scene_->output.folder = dir_->path() / "frames";
-    scene_->output.aovs = {"beauty", "id"};
-    scene_->render.width = kWidth;
-    scene_->render.height = kHeight;
-    render::RenderJobOptions job;
-    job.quiet = true;
-    render::run_render_job(*scene_, job);
+    render_small(*scene_, dir_->path() / "frames");
   }
   static void TearDownTestSuite() {
     delete scene_;
@@ -108,14 +122,6 @@ class DemoLook : public ::testing::Test {
   void clean_neck();
 
   static Frame frame(int n) { return read_frame(dir_->path() / "frames" / scene::frame_file_name(scene_->output.pattern, n)); }
-  // Object ids (index + 1) by material kind, and the upper teeth.
-  static std::set<float> ids(const std::function<bool(const std::string& object)>& pick) {
-    const head::HeadGeometry head = head::load_head(kSource / "assets/head/rig/rig.json", 0);
-    std::set<float> out;
-    for (size_t o = 0; o < head.objects.size(); ++o)
-      if (pick(head.objects[o])) out.insert(static_cast<float>(o + 1));
-    return out;
-  }
   static std::vector<int> open_vowel_frames() {
     const std::set<std::string> open{"aa", "ae", "ah", "ao", "aw", "ay"};
     std::vector<int> out;
@@ -131,13 +137,13 @@ class DemoLook : public ::testing::Test {
 };
 
 void DemoLook::incisors_and_teeth_light() {
-  const std::set<float> inner = ids([](const std::string& o) {
+  const std::set<float> inner = object_ids([](const std::string& o) {
     const std::string k = scene::material_key(o);
     return k == "teeth" || k == "gums" || k == "tongue" || k == "palate";
   });
-  const std::set<float> upper = ids([](const std::string& o) { return o == "teeth_upper"; });
-  const std::set<float> teeth = ids([](const std::string& o) { return scene::material_key(o) == "teeth"; });
-  const std::set<float> skin = ids([](const std::string& o) { return o == "skin"; });
+  const std::set<float> upper = object_ids([](const std::string& o) { return o == "teeth_upper"; });
+  const std::set<float> teeth = object_ids([](const std::string& o) { return scene::material_key(o) == "teeth"; });
+  const std::set<float> skin = object_ids([](const std::string& o) { return o == "skin"; });
   ASSERT_EQ(upper.size(), 1u);
   const std::vector<int> open = open_vowel_frames();
   ASSERT_GE(open.size(), 8u) << "the demo sentence has open vowels";
@@ -175,7 +181,7 @@ void DemoLook::incisors_and_teeth_light() {
 // The mouth's opening left and right of the face's midline, at the widest frames, seen from
 // straight ahead (the demo's camera is 7 deg to the side, which foreshortens one half).
 void DemoLook::symmetric_opening() {
-  const std::set<float> inner = ids([](const std::string& o) {
+  const std::set<float> inner = object_ids([](const std::string& o) {
     const std::string k = scene::material_key(o);
     return k == "teeth" || k == "gums" || k == "tongue" || k == "palate";
   });
@@ -280,22 +286,13 @@ TEST(CloseUpLook, TheUpperLidsShadowTheEyesUnderThem) {
     scene.lights[0].shadow = shadow;
     scene.animation.file.clear();  // a still: the head at rest
     scene.animation.audio.clear();
-    scene.output.preview.clear();
-    scene.output.contact_sheet.clear();
-    scene.output.folder = dir.path() / (shadow ? "on" : "off");
-    scene.output.aovs = {"beauty", "id"};
-    scene.render.width = kWidth;
-    scene.render.height = kHeight;
-    render::RenderJobOptions job;
-    job.quiet = true;
-    render::run_render_job(scene, job);
+    render_small(scene, dir.path() / (shadow ? "on" : "off"));
     frames[shadow] = read_frame(scene.output.folder / scene::frame_file_name(scene.output.pattern, 0));
   }
-  const head::HeadGeometry head = head::load_head(kSource / "assets/head/rig/rig.json", 0);
-  for (const char* eye : {"eye_left", "eye_right"}) {
-    const auto it = std::find(head.objects.begin(), head.objects.end(), eye);
-    ASSERT_NE(it, head.objects.end()) << eye;
-    const float id = static_cast<float>(it - head.objects.begin() + 1);
+  for (const std::string eye : {"eye_left", "eye_right"}) {
+    const std::set<float> ids = object_ids([&](const std::string& o) { return o == eye; });
+    ASSERT_EQ(ids.size(), 1u) << eye;
+    const float id = *ids.begin();
     // In each column, the eye's top three pixels: those just under the upper lid.
     size_t pixels = 0, shadowed = 0;
     for (int x = 0; x < kWidth; ++x) {
@@ -310,7 +307,7 @@ TEST(CloseUpLook, TheUpperLidsShadowTheEyesUnderThem) {
     }
     ASSERT_GT(pixels, 60u) << eye << " is not in the close-up's frame";
     const double share = static_cast<double>(shadowed) / static_cast<double>(pixels);
-    std::printf("%s: %zu pixels, %.3f in the lid's shadow\n", eye, pixels, share);
+    std::printf("%s: %zu pixels, %.3f in the lid's shadow\n", eye.c_str(), pixels, share);
     // 0.64 and 0.40 with the skin's offset on the eyes too (the lids' shadow lifted off them), 0.85 and
     // 0.78 without it: the key from the upper left shades nearly the whole band under each lid.
     EXPECT_GT(share, 0.7) << eye << ": its upper lid casts too little shadow on it";
