@@ -1,5 +1,6 @@
 #include "vk/buffer.h"
 
+#include <string>
 #include <utility>
 
 namespace speechface::vk {
@@ -41,7 +42,25 @@ Buffer::~Buffer() {
   if (buffer_) vkDestroyBuffer(device_, buffer_, nullptr);
 }
 
+namespace {
+VkDeviceSize texel_bytes(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R32_UINT:
+    case VK_FORMAT_R32_SFLOAT: return 4;
+    case VK_FORMAT_R32G32_SFLOAT: return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+    default: throw Error("internal: vk::TexelView knows no texel size for format " + std::to_string(format));
+  }
+}
+}  // namespace
+
 TexelView::TexelView(const Context& ctx, const Buffer& buffer, VkFormat format) : device_(ctx.device()) {
+  // A device reads at most maxTexelBufferElements texels through one view (Vulkan asks only
+  // 65536 of it; lavapipe gives 2^27): past it the view would read garbage, so say so.
+  const VkDeviceSize texels = buffer.size() / texel_bytes(format);
+  if (texels > ctx.limits().maxTexelBufferElements)
+    throw Error("Vulkan: " + std::to_string(texels) + " texels in one buffer, more than this device's " +
+                std::to_string(ctx.limits().maxTexelBufferElements) + " (lower the subdivision level)");
   VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
   info.buffer = buffer.handle();
   info.format = format;

@@ -87,4 +87,22 @@ TEST(ComputePipeline, UnknownShaderIsAClearError) {
   }
 }
 
+TEST(TexelView, MoreTexelsThanTheDeviceReadsIsAClearError) {
+  std::string why;
+  auto ctx = testing::try_create<Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const VkDeviceSize limit = ctx->limits().maxTexelBufferElements;
+  Buffer fits(*ctx, 4 * 1024, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+  EXPECT_NE(TexelView(*ctx, fits, VK_FORMAT_R32_UINT).handle(), VkBufferView{VK_NULL_HANDLE});
+  // One texel more than the limit (the memory is reserved, never touched).
+  Buffer over(*ctx, 4 * (limit + 1), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+  try {
+    TexelView view(*ctx, over, VK_FORMAT_R32_UINT);
+    FAIL() << "a view past maxTexelBufferElements was made";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(limit + 1) + " texels"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(limit)), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace speechface::vk
