@@ -19,27 +19,27 @@ vec3 fresnel(float v_h, vec3 f0) {
 }
 
 // A casting light's shadow at `p` from its map (`to_map`: world -> the map's clip space):
-// 1 lit, 0 shadowed. `half_width` is half its penumbra in the map's uv (0: hard). A light has a size, so its shadow
-// edge is a penumbra (frame.shadow.y wide, in the map's uv; 0: hard, one bilinear
-// comparison): a 5x5 grid of bilinear depth comparisons across it, whose sum rises
+// 1 lit, 0 shadowed. Hard (`soft` false, a constant at every call, so the compiler keeps
+// one of the two): one bilinear comparison. Soft: a light has a size, so its shadow edge is
+// a penumbra (`half_width` is half its width in the map's uv, the key's frame.shadow.y
+// wide): a 5x5 grid of bilinear depth comparisons across it, whose sum rises
 // monotonically across a straight edge. Only where the four corner taps disagree (the SIMD
 // vectors near an edge, on lavapipe) are the other 21 taken: in full light or full shadow
 // four lookups decide. (Point-sampled corner depths instead, a fetch each where a
 // comparison is a 2x2 gather, measured no faster: docs/benchmarks.md.)
-float shadow_factor(sampler2DShadow shadow_map, mat4 to_map, vec3 p, float half_width) {
+float shadow_factor(sampler2DShadow shadow_map, mat4 to_map, vec3 p, float half_width, const bool soft) {
   vec4 l = to_map * vec4(p, 1.0);
   vec3 c = l.xyz / l.w;
   vec2 uv = c.xy * 0.5 + 0.5;
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || c.z > 1.0) return 1.0;
-  // Hard or soft; the loops have counts the compiler cannot know (shading.glsl's once_if),
-  // so lavapipe neither unrolls them (the unrolled kernel cost every pixel 14 ms at 720p
-  // even where it never ran) nor enters one that no pixel of a SIMD vector needs.
-  float lit = 1.0, corners = 0.0;
-  for (uint i = 0u; i < once_if(half_width <= 0.0); ++i) lit = textureLod(shadow_map, vec3(uv, c.z), 0.0);
-  for (uint k = 0u; k < 4u * once_if(half_width > 0.0); ++k)
+  if (!soft) return textureLod(shadow_map, vec3(uv, c.z), 0.0);
+  // The loops have counts the compiler cannot know (shading.glsl's once_if), so lavapipe
+  // neither unrolls them (the unrolled kernel cost every pixel 14 ms at 720p even where it
+  // never ran) nor enters one that no pixel of a SIMD vector needs.
+  float corners = 0.0;
+  for (uint k = 0u; k < 4u * frame.counts.w; ++k)
     corners += textureLod(shadow_map, vec3(uv + half_width * vec2(float(k & 1u) * 2.0 - 1.0, float(k >> 1) * 2.0 - 1.0), c.z), 0.0);
-  if (half_width > 0.0) lit = 0.25 * corners;
-  float sum = 0.0;
+  float lit = 0.25 * corners, sum = 0.0;
   uint taps = 25u * once_if(corners > 0.001 && corners < 3.999);
   for (uint k = 0u; k < taps; ++k)
     sum += textureLod(shadow_map, vec3(uv + 0.5 * half_width * vec2(float(k % 5u) - 2.0, float(k / 5u) - 2.0), c.z), 0.0);
@@ -48,6 +48,7 @@ float shadow_factor(sampler2DShadow shadow_map, mat4 to_map, vec3 p, float half_
 }
 
 // Linear, un-tone-mapped radiance leaving `p` towards the camera; `n` faces the viewer.
+// Needs shade.glsl's feature constants (kEnvironment, kSoftKey, kShadowMaps).
 vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   float roughness = max(m.base_colour.a, 0.03);
   float a = roughness * roughness;
@@ -55,15 +56,16 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   float wrap = m.params.y;
 
   vec3 colour = vec3(0.0);
-  for (uint i = 0u; i < once_if(frame.counts.y == 1u); ++i) {
+  if (kEnvironment) {
     // Image-based: diffuse irradiance from the SH, and a rough stand-in for the
     // specular reflection (the irradiance seen along the mirror direction).
     float n_v0 = max(dot(n, v), 1e-4);
     vec3 F_env = fresnel(n_v0, f0) * (1.0 - roughness) * (1.0 - roughness);
     colour = (1.0 - F_env) * albedo * max(sh_irradiance(n), vec3(0.0)) / PI +
              F_env * max(sh_irradiance(reflect(-v, n)), vec3(0.0)) / PI;
+  } else {
+    colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
   }
-  if (frame.counts.y != 1u) colour = frame.ambient.rgb * albedo * (0.6 + 0.4 * n.y);  // hemispheric sky
   // Each casting light's shadow, looked up once, before the loop over the lights. A second
   // casting light (a rim from behind) keeps its light off what the face hides from it: the
   // nose's side behind the cheek would otherwise catch its grazing Fresnel.
@@ -78,11 +80,12 @@ vec3 lit_colour(Material m, vec3 p, vec3 n, vec3 v, vec3 albedo) {
   // of a millimetre of the eyeball, and the lid's shadow on the eye (a close-up's cue) would
   // be lost.
   const float along_normal = m.params.z > 0.5 ? 0.0 : 1.0;
-  for (uint i = 0u; i < once_if(frame.counts.z >= 1u); ++i)
+  if (kShadowMaps >= 1)
     key_shadow = shadow_factor(shadow_map, frame.light_view_proj[0], p + n * (along_normal * frame.shadow.x),
-                               0.5 * frame.shadow.y);
-  for (uint i = 0u; i < once_if(frame.counts.z >= 2u); ++i)
-    second_shadow = shadow_factor(second_shadow_map, frame.light_view_proj[1], p + n * (along_normal * frame.shadow.z), 0.0);
+                               0.5 * frame.shadow.y, kSoftKey);
+  if (kShadowMaps >= 2)
+    second_shadow = shadow_factor(second_shadow_map, frame.light_view_proj[1], p + n * (along_normal * frame.shadow.z),
+                                  0.0, false);
   for (uint i = 0; i < frame.counts.x; ++i) {
     Light light = frame.lights[i];
     vec3 l;

@@ -68,6 +68,15 @@ uvec3 corners_of(uint triangle) {
 vec4 position_of(uint vertex) { return texelFetch(position_texels, int(vertex)); }
 vec3 normal_of(uint vertex) { return texelFetch(normal_texels, int(vertex)).xyz; }
 vec2 corner_uv(uint corner) { return texelFetch(corner_uv_texels, int(corner)).xy; }
+
+// What of the code below a frame runs (render/head_renderer.cpp's ShadingFeatures): lavapipe
+// pays for code that no pixel enters, so the renderer builds the pass for the parts its
+// frames have. Textured eyes; the environment's SH (else the hemispheric sky); the key's
+// penumbra (else one hard lookup); how many shadow maps are cast (0-2, the key's first).
+layout(constant_id = 9) const bool kEyeTextures = true;
+layout(constant_id = 10) const bool kEnvironment = true;
+layout(constant_id = 11) const bool kSoftKey = true;
+layout(constant_id = 12) const int kShadowMaps = 2;
 #include "lighting.glsl"
 
 layout(push_constant) uniform Params {
@@ -231,7 +240,8 @@ vec3 albedo_of(Surface s, Material m, vec3 origin) {
     // v runs up the image (glTF, OBJ), the texture's rows down.
     albedo *= textureLod(base_colour_textures, vec3(uv.x, 1.0 - uv.y, float(m.crypto.z - 1u)), lod).rgb;
   }
-  for (uint i = 0u; i < once_if(m.crypto.z > 0u && m.params.z > 0.5); ++i) albedo = eye_texel(s, m, origin, albedo);
+  for (uint i = 0u; i < once_if(kEyeTextures && m.crypto.z > 0u && m.params.z > 0.5); ++i)
+    albedo = eye_texel(s, m, origin, albedo);
   return albedo;
 }
 

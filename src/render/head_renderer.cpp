@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <optional>
 #include <span>
 
@@ -210,12 +211,36 @@ IndexBuffer shadow_casters(const vk::Context& ctx, const head::HeadGeometry& hea
   return {make_buffer(ctx, casters, VK_BUFFER_USAGE_INDEX_BUFFER_BIT), static_cast<uint32_t>(casters.size())};
 }
 
-// shade.glsl's specialization constants: samples, floats per pixel, then each AOV's first
-// float in the frame's layout (-1 absent), in shade.glsl's constant_id order.
-std::vector<int32_t> shade_constants(const AovLayout& layout, int samples) {
+// What of the shading pass's code a frame runs (shade.glsl's constants 9-12): textured
+// eyes, an environment's SH, the key's penumbra, the shadow maps cast. lavapipe pays for
+// code a frame never enters, each of these about 1 ms of the character's 35 ms of shading
+// (docs/benchmarks.md), so the pass is built for the parts a frame has, on the first
+// frame that has them.
+struct ShadingFeatures {
+  bool eye_textures = false, environment = false, soft_key = false;
+  uint32_t shadow_maps = 0;
+  uint32_t key() const {
+    return (eye_textures ? 1u : 0u) | (environment ? 2u : 0u) | (soft_key ? 4u : 0u) | shadow_maps << 3;
+  }
+};
+
+ShadingFeatures shading_features(const GpuFrame& f) {
+  ShadingFeatures s;
+  for (const GpuMaterial& m : f.materials) s.eye_textures |= m.params.z > 0.5f && m.crypto.z > 0u;
+  s.environment = f.counts.y == 1u;
+  s.soft_key = f.shadow.y > 0.0f;
+  s.shadow_maps = f.counts.z;
+  return s;
+}
+
+// shade.glsl's specialization constants: samples, floats per pixel, each AOV's first float
+// in the frame's layout (-1 absent), then the frame's features, in constant_id order.
+std::vector<int32_t> shade_constants(const AovLayout& layout, int samples, const ShadingFeatures& features) {
   std::vector<int32_t> c = {samples, layout.floats_per_pixel};
   for (Aov a : {Aov::beauty, Aov::depth, Aov::normal, Aov::albedo, Aov::id, Aov::cryptomatte, Aov::motion})
     c.push_back(layout.offset[static_cast<size_t>(a)]);
+  for (bool on : {features.eye_textures, features.environment, features.soft_key}) c.push_back(on ? 1 : 0);
+  c.push_back(static_cast<int32_t>(features.shadow_maps));
   return c;
 }
 
@@ -252,7 +277,16 @@ struct HeadRenderer::Impl {
   vk::TexelView setup_texels, position_texels, normal_texels, corner_texels, corner_uv_texels;
   vk::TexelView deformed_texels, stencil_index_texels, stencil_weight_texels;  // stencil.comp's
   vk::TexelView triangle_object_texels, face_normal_texels, vertex_face_texels;  // triangle_setup's, normals
-  vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background, shade, shade_others;
+  vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background;
+  // The shading passes (the first, and the second for the other sheets) for each set of
+  // ShadingFeatures a frame has had, by ShadingFeatures::key.
+  struct ShadingPasses {
+    ShadingPasses(const vk::Context& c, int samples, const std::vector<int32_t>& constants)
+        : first(c, samples == 1 ? "shade_single.comp" : "shade.comp", 6, sizeof(ShadeParams), 4, constants, 5),
+          others(c, "shade_others.comp", 6, sizeof(ShadeParams), 4, constants, 5) {}
+    vk::ComputePipeline first, others;
+  };
+  std::map<uint32_t, std::unique_ptr<ShadingPasses>> shading;
   VkSampleCountFlagBits samples;
   std::unique_ptr<vk::Image> visibility, depth, floor_target;
   // One shadow map per casting light (scene::kMaxShadowingLights), and the pipeline that draws
@@ -342,9 +376,6 @@ struct HeadRenderer::Impl {
         normal_pass(c, "normals.comp", 2, sizeof(uint32_t), 0, {}, 2),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
-        shade(c, s.samples == 1 ? "shade_single.comp" : "shade.comp", 6, sizeof(ShadeParams), 4,
-              shade_constants(layout, s.samples), 5),
-        shade_others(c, "shade_others.comp", 6, sizeof(ShadeParams), 4, shade_constants(layout, s.samples), 5),
         samples(sample_bits(c, s.samples)),
         shadow_sampler(c, true),
         visibility_sampler(c, false),
@@ -518,6 +549,14 @@ struct HeadRenderer::Impl {
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+  }
+
+  ShadingPasses& shading_for(const ShadingFeatures& features) {
+    std::unique_ptr<ShadingPasses>& passes = shading[features.key()];
+    if (!passes) {
+      passes = std::make_unique<ShadingPasses>(ctx, settings.samples, shade_constants(layout, settings.samples, features));
+    }
+    return *passes;
   }
 
   void upload_face(const scene::FaceState& face) {
@@ -759,11 +798,12 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
                                        {r.shadow_maps[1].image->view(), r.shadow_sampler.handle()}};
     const VkBufferView texels[] = {r.setup_texels.handle(), r.position_texels.handle(), r.normal_texels.handle(),
                                    r.corner_texels.handle(), r.corner_uv_texels.handle()};
-    r.shade.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images, texels);
+    Impl::ShadingPasses& shading = r.shading_for(shading_features(params));
+    shading.first.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images, texels);
     if (r.samples != VK_SAMPLE_COUNT_1_BIT) {  // one sample sees one sheet
       memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT);
-      r.shade_others.dispatch_indirect(cmd, shade_io, &shade_params, r.other_sheets, 0, images, texels);
+      shading.others.dispatch_indirect(cmd, shade_io, &shade_params, r.other_sheets, 0, images, texels);
     }
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
     r.frame_clock->write(cmd, "shade");

@@ -283,6 +283,37 @@ TEST(HeadRenderer, AFrameDoesNotDependOnTheFramesBeforeIt) {
 // demo portrait's scale (0.35 mm a pixel at 720p): across the edge the floor's brightness
 // must rise without a step back over at least 3 pixels (10 % to 90 %). With the penumbra
 // set to 0 the same measure finds the hard edge of one lookup (under 2 pixels): it can fail.
+// The shading pass is built for the parts of the code a frame's lighting uses (an
+// environment, the shadow maps cast, textured eyes): a renderer that has lit frames one way
+// renders a frame lit another way as a fresh one does.
+TEST(HeadRenderer, AFrameLitAnotherWayMatchesAFreshRenderersFrame) {
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const head::HeadGeometry g = cube_rig();
+  const scene::RenderSettings settings = small_image(96, 64, 4);
+  const scene::FaceState face{{0.5f, 0.2f}, 0.05f};
+  std::vector<Lighting> lightings(5, simple_lighting());
+  lightings[1].environment = ShCoefficients{};
+  for (glm::vec3& c : *lightings[1].environment) c = glm::vec3(0.2f, 0.3f, 0.4f);
+  lightings[2].lights[0].shadow = false;
+  scene::Light rim;
+  rim.direction = glm::vec3(-0.4f, 0.3f, -1.0f);
+  rim.shadow = true;
+  lightings[3].lights.push_back(rim);
+  HeadRenderer reused(*ctx, g, settings);
+  std::vector<std::vector<float>> frames;
+  for (size_t i = 0; i < lightings.size(); ++i) {
+    const Image after_others = reused.render(front_camera(), lightings[i], face);
+    HeadRenderer fresh(*ctx, g, settings);
+    ASSERT_EQ(after_others.pixels, fresh.render(front_camera(), lightings[i], face).pixels) << "lighting " << i;
+    frames.push_back(after_others.pixels);
+  }
+  // Each lighting shows: the environment, the key's shadow and the rim change the frame.
+  for (size_t i = 1; i < 4; ++i) EXPECT_NE(frames[i], frames[0]) << "lighting " << i;
+  EXPECT_EQ(frames[4], frames[0]);
+}
+
 TEST(HeadRenderer, ASoftKeyLightsShadowEdgeRisesMonotonicallyOverPixels) {
   std::string why;
   auto ctx = testing::try_create<vk::Context>(&why);

@@ -150,12 +150,25 @@ BENCHMARK(BM_ShippedHeadFrameRimShadow)->Unit(benchmark::kMillisecond)->UseRealT
 
 // A user's character (the shipped Face Cap head, FBX through character/), its ARKit shapes
 // driven, framed as a scene without [camera] frames it: issue 31's 2x-the-floor measure.
-void BM_CharacterFrame(benchmark::State& state) {
+const render::SceneHead& facecap_character() {
   static const render::SceneHead character = render::load_scene_head(
       std::filesystem::path(SPEECHFACE_SOURCE_DIR) / "assets/characters/facecap/FaceCapHeadGeneric.fbx", 2);
-  time_frames(state, character.geometry, render::portrait_camera(character.geometry, 1280, 720), render::default_aovs());
+  return character;
+}
+void BM_CharacterFrame(benchmark::State& state) {
+  const head::HeadGeometry& head = facecap_character().geometry;
+  time_frames(state, head, render::portrait_camera(head, 1280, 720), render::default_aovs());
 }
 BENCHMARK(BM_CharacterFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The character as scenes/facecap.toml lights it: the key, the fill and the rim, which casts
+// a second (hard) shadow.
+void BM_CharacterFrameRimShadow(benchmark::State& state) {
+  const head::HeadGeometry& head = facecap_character().geometry;
+  time_frames(state, head, render::portrait_camera(head, 1280, 720), render::default_aovs(),
+              scene::RenderSettings{}.shadow_penumbra, true);
+}
+BENCHMARK(BM_CharacterFrameRimShadow)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // What each AOV group adds to a frame: the groups of aov_names() up to range(0).
 void BM_AovCost(benchmark::State& state) {
