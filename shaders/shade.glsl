@@ -120,26 +120,6 @@ struct Surface {
   uint object;
 };
 
-// A corner behind the camera, or a triangle seen edge-on: the ray meets the triangle's plane.
-void ray_plane(inout Surface s, vec3 origin, vec3 dir) {
-  uvec3 c = corners_of(s.triangle);
-  vec3 a = position_of(c.x).xyz, e1 = position_of(c.y).xyz - a, e2 = position_of(c.z).xyz - a;
-  vec3 p = cross(dir, e2);
-  float det = dot(e1, p);
-  if (det == 0.0) {
-    s.weights = vec3(1.0 / 3.0);
-    s.depth = length(a - origin);
-    s.inside = false;
-    return;
-  }
-  vec3 t = origin - a;
-  vec3 q = cross(t, e1);
-  float u = dot(t, p) / det, v = dot(dir, q) / det;
-  s.weights = vec3(1.0 - u - v, u, v);
-  s.depth = dot(e2, q) / det;
-  s.inside = all(greaterThanEqual(s.weights, vec3(0.0)));
-}
-
 // triangle_setup.comp's encoding of the plane normal.
 vec3 unit_from_octahedron(vec2 e) {
   vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
@@ -148,7 +128,7 @@ vec3 unit_from_octahedron(vec2 e) {
   return normalize(n);
 }
 
-Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
+Surface hit_at(uint triangle, vec2 ndc, vec3 dir) {
   Surface s;
   s.triangle = triangle;
   const int first = int(3u * triangle);
@@ -160,7 +140,6 @@ Surface hit_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
   s.weights = q / sum;
   s.depth = 1.0 / sum;
   s.inside = all(greaterThanEqual(q, vec3(0.0)));
-  for (uint i = 0u; i < once_if(s0.xyz == vec3(0.0) && s1.xyz == vec3(0.0)); ++i) ray_plane(s, origin, dir);
   s.facing = unit_from_octahedron(vec2(s0.w, s1.w));
   if (dot(s.facing, dir) > 0.0) s.facing = -s.facing;
   s.object = uint(s2.w);
@@ -183,7 +162,7 @@ Surface with_normal(Surface s, vec3 origin) {
 }
 
 Surface surface_at(uint triangle, vec2 ndc, vec3 origin, vec3 dir) {
-  return with_normal(on_surface(hit_at(triangle, ndc, origin, dir)), origin);
+  return with_normal(on_surface(hit_at(triangle, ndc, dir)), origin);
 }
 
 // Another triangle's surface under the same pixel centre (its depth, plane and object)
@@ -383,7 +362,7 @@ void main() {
   // nothing from it.
   for (uint k = 0u; k < samples; ++k) {
     if (k >= distinct) break;
-    Surface s = hit_at(triangles[k], ndc, origin, dir);
+    Surface s = hit_at(triangles[k], ndc, dir);
     depth_of[k] = s.depth;
     facing_of[k] = s.facing;
     object_of[k] = s.object;

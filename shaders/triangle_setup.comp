@@ -21,8 +21,9 @@ layout(std430, binding = 0) writeonly buffer FaceNormals { vec4 face_normal[]; }
 // Per triangle three vec4: xyz the plane of corner k's perspective-correct weight before
 // normalisation, q_k = dot(xyz, (ndc, 1)) (its screen-space barycentric over its clip w);
 // w: the unit plane normal octahedron-encoded (planes 0 and 1), the object (plane 2, as a
-// float: exact). All planes zero: a corner is behind the camera or the triangle is seen
-// edge-on, and the shading pass meets the ray with it.
+// float: exact). Every triangle has them, one with a corner behind the camera too, so the
+// shading pass decodes every triangle alike (a second way for the few, a loop inside its
+// loop over a pixel's triangles, cost lavapipe 4 ms a frame where no pixel took it).
 layout(std430, binding = 1) writeonly buffer Setup { vec4 setup[]; };
 layout(std430, binding = 2) writeonly buffer TileFlags { uint covered[]; };  // per tile, then "every tile"
 // The positions (w: the lips' share), the triangles' corners and objects, as texels
@@ -64,12 +65,21 @@ void main() {
   // area (the rasteriser's), a plane over NDC; over its clip w it interpolates linearly
   // in screen space, and the three normalised are the perspective-correct weights.
   const float area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
-  const bool usable = !behind && area != 0.0;
+  // With a corner behind the camera the projected corners mean nothing, but the planes are
+  // still the rows of the inverse of the corners' (x, y, w) as columns (homogeneous
+  // rasterisation, Olano & Greer 1997): a point of the triangle's plane with weights b has
+  // (x, y, w) = M b = w (ndc, 1), so q = M^-1 (ndc, 1) = b / w. Seen edge-on (no sample can
+  // see it) the weights are a third each at the corners' mean depth.
+  const vec3 c0 = clip[0].xyw, c1 = clip[1].xyw, c2 = clip[2].xyw;
+  const float det = dot(c0, cross(c1, c2));
+  const vec3 inverse_rows[3] = vec3[3](cross(c1, c2), cross(c2, c0), cross(c0, c1));
+  const float mean_w = max(abs(clip[0].w + clip[1].w + clip[2].w) / 3.0, 1e-30);
   for (uint k = 0u; k < 3u; ++k) {
     const vec2 a = p[(k + 1u) % 3u], b = p[(k + 2u) % 3u];
     // edge(a, b, x) = (b.x - a.x)(x.y - a.y) - (b.y - a.y)(x.x - a.x), as a plane in x
     vec3 plane = vec3(-(b.y - a.y), b.x - a.x, (b.y - a.y) * a.x - (b.x - a.x) * a.y) / (area * clip[k].w);
-    setup[3u * t + k] = vec4(usable ? plane : vec3(0.0), extra[k]);
+    if (behind || area == 0.0) plane = det != 0.0 ? inverse_rows[k] / det : vec3(0.0, 0.0, 1.0 / (3.0 * mean_w));
+    setup[3u * t + k] = vec4(plane, extra[k]);
   }
 
   if ((params.hidden.x & (1u << object)) != 0u) return;

@@ -283,6 +283,49 @@ TEST(HeadRenderer, AFrameDoesNotDependOnTheFramesBeforeIt) {
 // demo portrait's scale (0.35 mm a pixel at 720p): across the edge the floor's brightness
 // must rise without a step back over at least 3 pixels (10 % to 90 %). With the penumbra
 // set to 0 the same measure finds the hard edge of one lookup (under 2 pixels): it can fail.
+// A floor reaching behind the camera: its triangles' corners behind it project to nothing,
+// and the shading pass meets each pixel's ray with their plane (triangle_setup.comp's
+// homogeneous set-up): every pixel below the horizon sees the floor at the depth of that
+// meeting, none above it does.
+TEST(HeadRenderer, TrianglesReachingBehindTheCameraAreSeenAtTheirTrueDepth) {
+  std::string why;
+  auto ctx = testing::try_create<vk::Context>(&why);
+  SPEECHFACE_REQUIRE(ctx, "no Vulkan device: " << why);
+  const float below = 50.0f, reach = 2000.0f;
+  const head::HeadGeometry g = quads_geometry(
+      {{glm::vec3(-reach, -below, reach), glm::vec3(reach, -below, reach), glm::vec3(reach, -below, -reach),
+        glm::vec3(-reach, -below, -reach)}});
+  const scene::RenderSettings settings = small_image(80, 64, 4);
+  scene::Camera camera;
+  camera.position = glm::vec3(0.0f);
+  camera.target = glm::vec3(0.0f, 0.0f, -100.0f);
+  camera.fov_y_degrees = 60.0f;
+  camera.near_clip = 1.0f;
+  camera.far_clip = 10000.0f;
+  HeadRenderer renderer(*ctx, g, settings);
+  const Image image = renderer.render(camera, simple_lighting(), scene::FaceState{{0.0f, 0.0f}, 0.0f});
+  const int Z = image.channel_index("Z"), id = image.channel_index("id");
+  const float t = std::tan(glm::radians(camera.fov_y_degrees) / 2.0f);
+  int floor_pixels = 0;
+  for (int y = 0; y < image.height; ++y) {
+    // The pixel centre's NDC y, down the image (Vulkan's framebuffer): the floor is below.
+    const float ndc_y = (static_cast<float>(y) + 0.5f) / static_cast<float>(image.height) * 2.0f - 1.0f;
+    for (int x = 0; x < image.width; ++x) {
+      if (ndc_y < 0.0f) {
+        EXPECT_EQ(image.at(x, y, id), 0.0f) << "above the horizon at " << x << ", " << y;
+        continue;
+      }
+      // Far rows meet the floor beyond its edge; the near ones lie on it.
+      const float depth = below / (t * ndc_y);
+      if (depth > 0.5f * reach) continue;
+      ASSERT_EQ(image.at(x, y, id), 1.0f) << "the floor at " << x << ", " << y;
+      EXPECT_NEAR(image.at(x, y, Z), depth, 1e-3f * depth) << x << ", " << y;
+      ++floor_pixels;
+    }
+  }
+  EXPECT_GT(floor_pixels, image.width * image.height / 3);
+}
+
 // The shading pass is built for the parts of the code a frame's lighting uses (an
 // environment, the shadow maps cast, textured eyes): a renderer that has lit frames one way
 // renders a frame lit another way as a fresh one does.
