@@ -60,6 +60,9 @@ layout(binding = 11) uniform samplerBuffer position_texels;
 layout(binding = 12) uniform samplerBuffer normal_texels;
 layout(binding = 13) uniform usamplerBuffer corner_texels;
 layout(binding = 14) uniform samplerBuffer corner_uv_texels;
+// Per triangle the cross product of its edges (triangle_setup.comp's face normals): its
+// length, twice the area, gives the texture's level of detail one read instead of three.
+layout(binding = 15) uniform samplerBuffer face_normal_texels;
 uvec3 corners_of(uint triangle) {
   const int first = int(3u * triangle);
   return uvec3(texelFetch(corner_texels, first).r, texelFetch(corner_texels, first + 1).r,
@@ -72,11 +75,13 @@ vec2 corner_uv(uint corner) { return texelFetch(corner_uv_texels, int(corner)).x
 // What of the code below a frame runs (render/head_renderer.cpp's ShadingFeatures): lavapipe
 // pays for code that no pixel enters, so the renderer builds the pass for the parts its
 // frames have. Textured eyes; the environment's SH (else the hemispheric sky); the key's
-// penumbra (else one hard lookup); how many shadow maps are cast (0-2, the key's first).
+// penumbra (else one hard lookup); how many shadow maps are cast (0-2, the key's first);
+// textured surfaces other than eyes.
 layout(constant_id = 9) const bool kEyeTextures = true;
 layout(constant_id = 10) const bool kEnvironment = true;
 layout(constant_id = 11) const bool kSoftKey = true;
 layout(constant_id = 12) const int kShadowMaps = 2;
+layout(constant_id = 13) const bool kSurfaceTextures = true;
 #include "lighting.glsl"
 
 layout(push_constant) uniform Params {
@@ -204,12 +209,13 @@ vec3 eye_texel(Surface s, Material m, vec3 origin, vec3 procedural) {
 // area).
 vec3 albedo_of(Surface s, Material m, vec3 origin) {
   vec3 albedo = surface_albedo(m, s.p.xyz, s.p.w);
-  for (uint i = 0u; i < once_if(m.crypto.z > 0u && m.params.z < 0.5); ++i) {
+  // An if, not a once_if loop: most vectors have a textured pixel, and the loop costs them
+  // more than the few without pay for running it masked.
+  if (kSurfaceTextures && m.crypto.z > 0u && m.params.z < 0.5) {
     uint t = 3u * s.triangle;
     vec2 a = corner_uv(t), b = corner_uv(t + 1u), c = corner_uv(t + 2u);
     vec2 uv = s.weights.x * a + s.weights.y * b + s.weights.z * c;
-    vec3 pa = position_of(s.corners.x).xyz;
-    float area = length(cross(position_of(s.corners.y).xyz - pa, position_of(s.corners.z).xyz - pa));
+    float area = length(texelFetch(face_normal_texels, int(s.triangle)).xyz);
     vec2 size = vec2(textureSize(base_colour_textures, 0).xy);
     vec2 e1 = (b - a) * size, e2 = (c - a) * size;
     float texels_per_unit = sqrt(abs(e1.x * e2.y - e1.y * e2.x) / max(area, 1e-12));

@@ -211,22 +211,27 @@ IndexBuffer shadow_casters(const vk::Context& ctx, const head::HeadGeometry& hea
   return {make_buffer(ctx, casters, VK_BUFFER_USAGE_INDEX_BUFFER_BIT), static_cast<uint32_t>(casters.size())};
 }
 
-// What of the shading pass's code a frame runs (shade.glsl's constants 9-12): textured
-// eyes, an environment's SH, the key's penumbra, the shadow maps cast. lavapipe pays for
+// What of the shading pass's code a frame runs (shade.glsl's constants 9-13): textured
+// eyes, an environment's SH, the key's penumbra, the shadow maps cast, textured surfaces
+// other than eyes. lavapipe pays for
 // code a frame never enters, each of these about 1 ms of the character's 35 ms of shading
 // (docs/benchmarks.md), so the pass is built for the parts a frame has, on the first
 // frame that has them.
 struct ShadingFeatures {
-  bool eye_textures = false, environment = false, soft_key = false;
+  bool eye_textures = false, environment = false, soft_key = false, surface_textures = false;
   uint32_t shadow_maps = 0;
   uint32_t key() const {
-    return (eye_textures ? 1u : 0u) | (environment ? 2u : 0u) | (soft_key ? 4u : 0u) | shadow_maps << 3;
+    return (eye_textures ? 1u : 0u) | (environment ? 2u : 0u) | (soft_key ? 4u : 0u) | (surface_textures ? 8u : 0u) |
+           shadow_maps << 4;
   }
 };
 
 ShadingFeatures shading_features(const GpuFrame& f) {
   ShadingFeatures s;
-  for (const GpuMaterial& m : f.materials) s.eye_textures |= m.params.z > 0.5f && m.crypto.z > 0u;
+  for (const GpuMaterial& m : f.materials) {
+    s.eye_textures |= m.params.z > 0.5f && m.crypto.z > 0u;
+    s.surface_textures |= m.params.z < 0.5f && m.crypto.z > 0u;
+  }
   s.environment = f.counts.y == 1u;
   s.soft_key = f.shadow.y > 0.0f;
   s.shadow_maps = f.counts.z;
@@ -241,6 +246,7 @@ std::vector<int32_t> shade_constants(const AovLayout& layout, int samples, const
     c.push_back(layout.offset[static_cast<size_t>(a)]);
   for (bool on : {features.eye_textures, features.environment, features.soft_key}) c.push_back(on ? 1 : 0);
   c.push_back(static_cast<int32_t>(features.shadow_maps));
+  c.push_back(features.surface_textures ? 1 : 0);
   return c;
 }
 
@@ -282,8 +288,8 @@ struct HeadRenderer::Impl {
   // ShadingFeatures a frame has had, by ShadingFeatures::key.
   struct ShadingPasses {
     ShadingPasses(const vk::Context& c, int samples, const std::vector<int32_t>& constants)
-        : first(c, samples == 1 ? "shade_single.comp" : "shade.comp", 6, sizeof(ShadeParams), 4, constants, 5),
-          others(c, "shade_others.comp", 6, sizeof(ShadeParams), 4, constants, 5) {}
+        : first(c, samples == 1 ? "shade_single.comp" : "shade.comp", 6, sizeof(ShadeParams), 4, constants, 6),
+          others(c, "shade_others.comp", 6, sizeof(ShadeParams), 4, constants, 6) {}
     vk::ComputePipeline first, others;
   };
   std::map<uint32_t, std::unique_ptr<ShadingPasses>> shading;
@@ -797,7 +803,7 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
                                        {r.textures->view(), r.texture_sampler.handle()},
                                        {r.shadow_maps[1].image->view(), r.shadow_sampler.handle()}};
     const VkBufferView texels[] = {r.setup_texels.handle(), r.position_texels.handle(), r.normal_texels.handle(),
-                                   r.corner_texels.handle(), r.corner_uv_texels.handle()};
+                                   r.corner_texels.handle(), r.corner_uv_texels.handle(), r.face_normal_texels.handle()};
     Impl::ShadingPasses& shading = r.shading_for(shading_features(params));
     shading.first.dispatch_indirect(cmd, shade_io, &shade_params, r.tile_lists, 0, images, texels);
     if (r.samples != VK_SAMPLE_COUNT_1_BIT) {  // one sample sees one sheet
