@@ -15,7 +15,10 @@
 // because they see more than one sheet (an object's edge, a fold), each adding the other
 // sheets' shading to its beauty. lavapipe runs a loop for all pixels of a SIMD vector as
 // often as its busiest pixel needs, so shading them in the first pass cost every pixel
-// near an edge a second shading; listed, they fill vectors of their own.
+// near an edge a second shading; listed, they fill vectors of their own. The eyes are
+// shaded there too, all their sheets: lavapipe pays for code no pixel of a vector enters,
+// and the eyes' (their procedural iris, their texture) cost the first pass 2 ms of the Face
+// Cap head's 27 for the few pixels that see an eye.
 #include "tiles.glsl"
 #ifdef SHADE_OTHERS
 layout(local_size_x = 64) in;
@@ -33,12 +36,15 @@ layout(std430, binding = 0) writeonly buffer Pixels { float pixels[]; };
 #endif
 layout(std430, binding = 1) readonly buffer TileLists { uint tile_lists[]; };
 // The pixels with other sheets: a VkDispatchIndirectCommand for shade_others.comp (groups
-// of 64), their count, then per pixel its index (y * width + x) and which of its distinct
-// triangles the first pass left (bit k: the k-th; the second pass does not decide again,
-// so a sheet on the edge of the same_sheet tolerances is shaded exactly once). Their order
-// varies from run to run; what each pixel gets does not depend on it.
+// of 64), their count, then per pixel its index (y * width + x) and what the first pass
+// left of it: bits 0-7, which of its distinct triangles (bit k: the k-th; the second pass
+// does not decide again, so a sheet on the edge of the same_sheet tolerances is shaded
+// exactly once); when the AOVs' surface is an eye, bits 8-11 the samples of its sheet,
+// 12-14 its triangle's k, and bit 15 set when its albedo is the pixel's albedo AOV. Their
+// order varies from run to run; what each pixel gets does not depend on it.
 layout(std430, binding = 2) buffer OtherSheets { uint other_sheets[]; };
 const uint kOtherGroups = 0u, kOtherCount = 3u, kFirstOther = 4u;
+const uint kLeftTriangles = 0xFFu, kEyeHitsShift = 8u, kEyeTriangleShift = 12u, kEyeAlbedoBit = 1u << 15;
 layout(std430, binding = 3) readonly buffer TriangleObject { uint triangle_object[]; };
 #include "shading.glsl"
 layout(std430, binding = 5) readonly buffer PreviousPositions { vec4 previous_pos[]; };
@@ -101,6 +107,14 @@ layout(constant_id = 5) const int kAlbedo = -1;
 layout(constant_id = 6) const int kId = -1;
 layout(constant_id = 7) const int kCryptomatte = -1;
 layout(constant_id = 8) const int kMotion = -1;
+
+// Whether this pass shades eyes: the second does; the first only when there is no second
+// (one sample a pixel) or it shades nothing (no beauty: the albedo AOV from the surface).
+#ifdef SHADE_OTHERS
+const bool kEyesHere = true;
+#else
+const bool kEyesHere = kBeauty < 0 || kSamples == 1u;
+#endif
 
 const uint kMaxSamples = 8u;
 const uint kRanks = 6u;  // Cryptomatte ranks per layer (the specification's default)
@@ -208,7 +222,7 @@ vec3 eye_texel(Surface s, Material m, vec3 origin, vec3 procedural) {
 // than alias) times the triangle's texels per world unit (its UV area in texels over its
 // area).
 vec3 albedo_of(Surface s, Material m, vec3 origin) {
-  vec3 albedo = surface_albedo(m, s.p.xyz, s.p.w);
+  vec3 albedo = surface_albedo(m, s.p.w);
   // An if, not a once_if loop: most vectors have a textured pixel, and the loop costs them
   // more than the few without pay for running it masked.
   if (kSurfaceTextures && m.crypto.z > 0u && m.params.z < 0.5) {
@@ -225,8 +239,12 @@ vec3 albedo_of(Surface s, Material m, vec3 origin) {
     // v runs up the image (glTF, OBJ), the texture's rows down.
     albedo *= textureLod(base_colour_textures, vec3(uv.x, 1.0 - uv.y, float(m.crypto.z - 1u)), lod).rgb;
   }
-  for (uint i = 0u; i < once_if(kEyeTextures && m.crypto.z > 0u && m.params.z > 0.5); ++i)
-    albedo = eye_texel(s, m, origin, albedo);
+  // An eye (in the passes that shade eyes: kEyesHere): procedural, or its texture faded
+  // into the procedural sclera.
+  for (uint i = 0u; i < once_if(kEyesHere && m.params.z > 0.5); ++i) {
+    albedo = eye_albedo(m, s.p.xyz);
+    if (kEyeTextures && m.crypto.z > 0u) albedo = eye_texel(s, m, origin, albedo);
+  }
   return albedo;
 }
 
@@ -295,6 +313,7 @@ void main() {
   if (gl_GlobalInvocationID.x >= other_sheets[kOtherCount]) return;
   const uint listed = other_sheets[kFirstOther + 2u * gl_GlobalInvocationID.x];
   const uint left = other_sheets[kFirstOther + 2u * gl_GlobalInvocationID.x + 1u];
+  const uint eye_hits = (left >> kEyeHitsShift) & 0xFu, eye_k = (left >> kEyeTriangleShift) & 0x7u;
   const uvec2 px = uvec2(listed % params.size.x, listed / params.size.x);
 #else
   const uvec2 px = tile_pixel(tile_lists[kFirstListed + gl_WorkGroupID.x], params.size.z, tile_local(gl_LocalInvocationIndex));
@@ -337,11 +356,16 @@ void main() {
   // Over the left sheets' bits, lowest first (the order of k): lavapipe runs a loop as often
   // as the busiest pixel of a SIMD vector needs, so looping over every distinct triangle
   // shaded each vector once per triangle (3-4 times) to add the one or two sheets left.
+  // An eye's sheet that holds the AOVs' surface: its triangle's bit is among them, shaded
+  // for all the sheet's samples, and its albedo is the albedo AOV when bit 15 says so.
   vec4 others_beauty = vec4(0.0);
-  for (uint bits = left; bits != 0u; bits &= bits - 1u) {
+  for (uint bits = left & kLeftTriangles; bits != 0u; bits &= bits - 1u) {
     const uint k = uint(findLSB(bits));
-    vec3 unused;
-    others_beauty += float(hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, unused);
+    vec3 albedo;
+    const bool eye_sheet = eye_hits > 0u && k == eye_k;
+    others_beauty += float(eye_sheet ? eye_hits : hits[k]) * shaded(surface_at(triangles[k], ndc, origin, dir), origin, albedo);
+    if (kAlbedo >= 0 && eye_sheet && (left & kEyeAlbedoBit) != 0u)
+      for (uint c = 0u; c < 3u; ++c) pixels[base + uint(kAlbedo) + c] = albedo[c];
   }
   for (uint c = 0u; c < 4u; ++c) pixels[base + uint(kBeauty) + c] += others_beauty[c] / float(samples);
 #else
@@ -390,7 +414,14 @@ void main() {
       else
         left |= 1u << k;
     }
-    if (distinct > 0u) beauty += float(aov_hits) * shaded(aov, origin, aov_albedo);
+    // An eye's sheet goes to the second pass whole (SHADE_OTHERS says why), with its
+    // samples and whether its albedo is the AOV's (the AOVs are kept, below).
+    const bool eye = !kEyesHere && have_aov && frame.materials[aov.object].params.z > 0.5;
+    if (eye) {
+      left |= 1u << aov_k | aov_hits << kEyeHitsShift | aov_k << kEyeTriangleShift;
+      if (aov.inside || 2u * empty < samples) left |= kEyeAlbedoBit;
+    }
+    if (distinct > 0u && !eye) beauty += float(aov_hits) * shaded(aov, origin, aov_albedo);
     if (left != 0u) {
       const uint n = atomicAdd(other_sheets[kOtherCount], 1u);
       if (n % 64u == 0u) atomicAdd(other_sheets[kOtherGroups], 1u);
@@ -400,6 +431,7 @@ void main() {
   }
   beauty /= float(samples);
   for (uint c = 0u; c < 4u; ++c) put(base, kBeauty, c, beauty[c]);
+  // Mostly off a silhouette: no surface for the AOVs (the eye's bit 15 above says the same).
   if (have_aov && !aov.inside && 2u * empty >= samples) have_aov = false;
 
   vec3 normal = vec3(0.0), albedo = vec3(0.0), motion = vec3(0.0);

@@ -86,9 +86,8 @@ float cavity_occlusion(Material m, vec3 p) {
   return m.subsurface.a > 0.0 ? exp(-max(-p.z, 0.0) / m.subsurface.a) : 1.0;
 }
 
-// `lips`: the surface's share of the lips' colour (the refined control points' w).
-vec3 surface_albedo(Material m, vec3 p, float lips) {
-  vec3 albedo = m.lip_colour.a > 0.5 ? mix(m.base_colour.rgb, m.lip_colour.rgb, lips) : m.base_colour.rgb;
-  for (uint i = 0u; i < once_if(m.params.z > 0.5); ++i) albedo = eye_albedo(m, p);
-  return albedo;
+// `lips`: the surface's share of the lips' colour (the refined control points' w). Not an
+// eye's (eye_albedo).
+vec3 surface_albedo(Material m, float lips) {
+  return m.lip_colour.a > 0.5 ? mix(m.base_colour.rgb, m.lip_colour.rgb, lips) : m.base_colour.rgb;
 }
