@@ -278,11 +278,6 @@ TEST(HeadRenderer, AFrameDoesNotDependOnTheFramesBeforeIt) {
 }
 
 
-// Issue 32: a key light has a size, so a straight occluder's shadow edge is a penumbra that
-// rises smoothly. A floor lit at 45 deg past the top of a wall 100 mm high, seen at the
-// demo portrait's scale (0.35 mm a pixel at 720p): across the edge the floor's brightness
-// must rise without a step back over at least 3 pixels (10 % to 90 %). With the penumbra
-// set to 0 the same measure finds the hard edge of one lookup (under 2 pixels): it can fail.
 // A floor reaching behind the camera: its triangles' corners behind it project to nothing,
 // and the shading pass meets each pixel's ray with their plane (triangle_setup.comp's
 // homogeneous set-up): every pixel below the horizon sees the floor at the depth of that
@@ -357,6 +352,11 @@ TEST(HeadRenderer, AFrameLitAnotherWayMatchesAFreshRenderersFrame) {
   EXPECT_EQ(frames[4], frames[0]);
 }
 
+// Issue 32: a key light has a size, so a straight occluder's shadow edge is a penumbra that
+// rises smoothly. A floor lit at 45 deg past the top of a wall 100 mm high, seen at the
+// demo portrait's scale (0.35 mm a pixel at 720p): across the edge the floor's brightness
+// must rise without a step back over at least 3 pixels (10 % to 90 %). With the penumbra
+// set to 0 the same measure finds the hard edge of one lookup (under 2 pixels): it can fail.
 TEST(HeadRenderer, ASoftKeyLightsShadowEdgeRisesMonotonicallyOverPixels) {
   std::string why;
   auto ctx = testing::try_create<vk::Context>(&why);
