@@ -405,6 +405,9 @@ void main() {
     }
   }
   if (have_aov) aov = with_normal(on_surface(aov), origin);
+  // The AOVs take that surface unless the centre is off it and most samples saw nothing (a
+  // pixel mostly off a silhouette); the beauty shades it either way.
+  const bool keeps_aovs = have_aov && (aov.inside || 2u * empty < samples);
   vec3 aov_albedo = vec3(0.0);  // the AOVs' surface's, from its shading
   if (kBeauty >= 0) {
     uint aov_hits = 0u, left = 0u;
@@ -415,11 +418,11 @@ void main() {
         left |= 1u << k;
     }
     // An eye's sheet goes to the second pass whole (SHADE_OTHERS says why), with its
-    // samples and whether its albedo is the AOV's (the AOVs are kept, below).
+    // samples and whether its albedo is the AOV's.
     const bool eye = !kEyesHere && have_aov && frame.materials[aov.object].params.z > 0.5;
     if (eye) {
       left |= 1u << aov_k | aov_hits << kEyeHitsShift | aov_k << kEyeTriangleShift;
-      if (aov.inside || 2u * empty < samples) left |= kEyeAlbedoBit;
+      if (keeps_aovs) left |= kEyeAlbedoBit;
     }
     if (distinct > 0u && !eye) beauty += float(aov_hits) * shaded(aov, origin, aov_albedo);
     if (left != 0u) {
@@ -431,12 +434,10 @@ void main() {
   }
   beauty /= float(samples);
   for (uint c = 0u; c < 4u; ++c) put(base, kBeauty, c, beauty[c]);
-  // Mostly off a silhouette: no surface for the AOVs (the eye's bit 15 above says the same).
-  if (have_aov && !aov.inside && 2u * empty >= samples) have_aov = false;
 
   vec3 normal = vec3(0.0), albedo = vec3(0.0), motion = vec3(0.0);
   float depth = 0.0, object_id = 0.0;
-  if (have_aov) {
+  if (keeps_aovs) {
     normal = aov.n;
     if (kAlbedo >= 0) albedo = kBeauty >= 0 ? aov_albedo : albedo_of(aov, frame.materials[aov.object], origin);
     depth = -(frame.view * vec4(aov.p.xyz, 1.0)).z;

@@ -213,10 +213,9 @@ IndexBuffer shadow_casters(const vk::Context& ctx, const head::HeadGeometry& hea
 
 // What of the shading pass's code a frame runs (shade.glsl's constants 9-13): textured
 // eyes, an environment's SH, the key's penumbra, the shadow maps cast, textured surfaces
-// other than eyes. lavapipe pays for
-// code a frame never enters, each of these about 1 ms of the character's 35 ms of shading
-// (docs/benchmarks.md), so the pass is built for the parts a frame has, on the first
-// frame that has them.
+// other than eyes. lavapipe pays for code a frame never enters, each of these about 1 ms of
+// the character's 35 ms of shading (docs/benchmarks.md), so the pass is built for the parts
+// a frame has, on the first frame that has them.
 struct ShadingFeatures {
   bool eye_textures = false, environment = false, soft_key = false, surface_textures = false;
   uint32_t shadow_maps = 0;
