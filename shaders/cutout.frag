@@ -10,7 +10,7 @@ layout(std430, binding = 5) readonly buffer Triangles { uint triangles[]; };
 #include "shading.glsl"
 #include "cutout.glsl"
 
-layout(push_constant) uniform Draw { uint first_triangle; } draw;
+layout(location = 0) flat in uint triangle_plus_one;  // visibility.vert's
 layout(location = 0) out float out_triangle;
 
 // A 4 x 4 ordered (Bayer) dither, in [0, 1): the offset of a pixel's coverage count.
@@ -24,7 +24,7 @@ const float kDither[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3
 // average to its alpha (HeadRenderer.ACardsAlphaIsItsMeanCoverage). The same pixel always
 // gets the same dither: renders stay deterministic.
 void main() {
-  uint t = draw.first_triangle + uint(gl_PrimitiveID);
+  uint t = triangle_plus_one - 1u;
   float alpha = coverage(t);
   const int samples = int(frame.pixel.w);
   // One sample: the alpha test at 0.5 (dithered, a single sample draws a halftone screen).

@@ -102,17 +102,18 @@ VkRenderingAttachmentInfo depth_attachment(VkImageView view, bool keep) {
   return a;
 }
 
-// One draw of a raster pass: `count` indices from `first_index` with `pipeline`, whose push
-// constant (when it has one) is the draw's first triangle.
+// One draw of a raster pass: `count` indices from `first_index` with `pipeline`.
 struct Draw {
   const vk::GraphicsPipeline* pipeline;
   uint32_t first_index, count;
 };
 
 // One raster pass: clear the attachments, the draws, end. `draws` may be empty: the pass
-// only clears (a shadow map no light casts into).
+// only clears (a shadow map no light casts into). `push_constant`: what the pipelines that
+// have one get (the visibility pass's, the refined vertex count: visibility.vert).
 void draw_pass(VkCommandBuffer cmd, std::span<const Draw> draws, const vk::Buffer& triangles, uint32_t width,
-               uint32_t height, std::span<const VkRenderingAttachmentInfo> colours, const VkRenderingAttachmentInfo& depth) {
+               uint32_t height, std::span<const VkRenderingAttachmentInfo> colours, const VkRenderingAttachmentInfo& depth,
+               uint32_t push_constant = 0) {
   VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
   info.renderArea = {{0, 0}, {width, height}};
   info.layerCount = 1;
@@ -125,8 +126,7 @@ void draw_pass(VkCommandBuffer cmd, std::span<const Draw> draws, const vk::Buffe
   for (const Draw& d : draws) {
     vkCmdSetViewport(cmd, 0, 1, &vp);
     vkCmdSetScissor(cmd, 0, 1, &sc);
-    const uint32_t first_triangle = d.first_index / 3;
-    d.pipeline->bind(cmd, &first_triangle);
+    d.pipeline->bind(cmd, &push_constant);
     vkCmdBindIndexBuffer(cmd, triangles.handle(), 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cmd, d.count, 1, d.first_index, 0, 0);
   }
@@ -189,6 +189,16 @@ std::vector<char> card_objects(const head::HeadGeometry& head) {
   std::vector<char> card;
   for (const std::string& o : head.objects) card.push_back(scene::material_key(o) == "hair");
   return card;
+}
+
+// The visibility pass's index buffer: the head's triangles, each one's first corner an
+// index of its own, the refined vertex count + the triangle's number (visibility.vert says
+// why and reads it back).
+std::vector<uint32_t> visibility_indices(const head::HeadGeometry& head) {
+  std::vector<uint32_t> indices = head.triangles;
+  const uint32_t own_corners = static_cast<uint32_t>(head.refined_count());
+  for (size_t t = 0; t < head.triangle_count(); ++t) indices[3 * t] = own_corners + static_cast<uint32_t>(t);
+  return indices;
 }
 
 // An index buffer and how many indices it holds.
@@ -265,7 +275,7 @@ struct HeadRenderer::Impl {
 
   vk::Buffer base, delta_offsets, deltas, shares, morphed, jaw_weight, deformed;
   vk::Buffer stencil_offsets, stencil_indices, stencil_weights, refined, previous_refined;
-  vk::Buffer triangles;
+  vk::Buffer triangles, visibility_triangles;  // the head's, and the visibility pass's (visibility_indices)
   IndexBuffer shadow_triangles;  // the shadow map's casters
   vk::Buffer vertex_face_offsets, vertex_faces, normals, corner_uvs, triangle_object, frame, pixels;
   uint32_t tiles_across, tile_count;
@@ -341,6 +351,7 @@ struct HeadRenderer::Impl {
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT),
         triangles(make_buffer(c, head.triangles,
                               VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
+        visibility_triangles(make_buffer(c, visibility_indices(head), VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
         shadow_triangles(shadow_casters(c, head, card)),
         vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
         vertex_faces(make_buffer(c, head.vertex_faces, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
@@ -595,7 +606,7 @@ double HeadRenderer::raster_floor_ms() {
   Impl& r = *impl_;
   if (!r.flat_pipeline) {
     vk::GraphicsPipelineDesc d;
-    d.vertex_shader = "visibility.vert";
+    d.vertex_shader = "floor.vert";
     d.fragment_shader = "flat.frag";
     d.storage_buffers = 5;
     d.color_formats = {kFloorFormat};
@@ -773,7 +784,8 @@ Image HeadRenderer::render(const scene::Camera& camera, const Lighting& lighting
     std::vector<Draw> draws;
     for (const auto& [draw, object] : r.visibility_draws)
       if (!lighting.materials[object].hidden) draws.push_back(draw);
-    draw_pass(cmd, draws, r.triangles, w, h, {&ids, 1}, depth_attachment(r.depth->view(), false));
+    draw_pass(cmd, draws, r.visibility_triangles, w, h, {&ids, 1}, depth_attachment(r.depth->view(), false),
+              static_cast<uint32_t>(r.refined_count));
     r.visibility->transition(cmd, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     r.frame_clock->write(cmd, "raster");
 

@@ -50,8 +50,9 @@ class HeadRenderer {
   const AovLayout& layout() const;
   const StageTimings& timings() const { return timings_; }
 
-  // Benchmark floor: GPU milliseconds to raster the current refined triangles into an
-  // RGBA16F target with a constant-colour fragment shader (same size, same MSAA).
+  // Benchmark floor: GPU milliseconds to raster the current refined triangles (the head's
+  // own index buffer, positions only: floor.vert) into an RGBA16F target with a
+  // constant-colour fragment shader (same size, same MSAA).
   double raster_floor_ms();
 
   // Runs the compute passes only and returns the refined positions (tests, exports).
