@@ -1,4 +1,7 @@
-// Frame parameters shared by the raster and shading passes (std430, mirrored by GpuFrame in render/head_renderer.cpp).
+// Frame parameters shared by the raster and shading passes (mirrored by GpuFrame in
+// render/head_renderer.cpp; every member a vec4 or made of them, so std140 lays it out as
+// std430 would). A uniform buffer, not a storage buffer: lavapipe reads the latter one lane
+// at a time even where every lane reads the same address (vk::buffer_descriptor_type).
 struct Light {
   vec4 position_type;   // xyz: direction TO the light (directional) or position (point); w: 0 dir, 1 point
   vec4 colour;          // rgb: colour * intensity (radiance scale); a: the shadow map it casts into + 1 (0: none)
@@ -15,7 +18,7 @@ struct Material {
                         // z: its base-colour texture's layer + 1 (0: untextured; shade.glsl); w: 1 when the
                         // texture's alpha cuts it out, 2 when it is hidden (cutout.glsl)
 };
-layout(std430, binding = 4) readonly buffer Frame {
+layout(std140, binding = 4) uniform Frame {
   mat4 view_proj;
   mat4 view;
   mat4 light_view_proj[2];  // world -> each shadow map's clip space (the key's first)

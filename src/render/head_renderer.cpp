@@ -157,6 +157,10 @@ uint32_t shadow_map_size(const scene::RenderSettings& s, size_t k) {
   return k == 0 ? key : std::max<uint32_t>(64, key / 2);
 }
 
+// Buffer binding 4 of the raster and shading passes, the frame's parameters (GpuFrame,
+// shading.glsl's Frame), is a uniform buffer.
+constexpr uint32_t kFrameUniform = 1u << 4;
+
 constexpr VkFormat kFloorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // the raster floor's target
 
 // The shading pass's push constants (shade.glsl's Params).
@@ -297,8 +301,9 @@ struct HeadRenderer::Impl {
   // ShadingFeatures a frame has had, by ShadingFeatures::key.
   struct ShadingPasses {
     ShadingPasses(const vk::Context& c, int samples, const std::vector<int32_t>& constants)
-        : first(c, samples == 1 ? "shade_single.comp" : "shade.comp", 6, sizeof(ShadeParams), 4, constants, 6),
-          others(c, "shade_others.comp", 6, sizeof(ShadeParams), 4, constants, 6) {}
+        : first(c, samples == 1 ? "shade_single.comp" : "shade.comp", 6, sizeof(ShadeParams), 4, constants, 6,
+                kFrameUniform),
+          others(c, "shade_others.comp", 6, sizeof(ShadeParams), 4, constants, 6, kFrameUniform) {}
     vk::ComputePipeline first, others;
   };
   std::map<uint32_t, std::unique_ptr<ShadingPasses>> shading;
@@ -359,7 +364,7 @@ struct HeadRenderer::Impl {
                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
         corner_uvs(make_buffer(c, head.corner_uvs, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         triangle_object(make_buffer(c, head.triangle_object, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
-        frame(c, sizeof(GpuFrame)),
+        frame(c, sizeof(GpuFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
         pixels(c, sizeof(float) * static_cast<VkDeviceSize>(s.width) * s.height * layout.floats_per_pixel),
         tiles_across((static_cast<uint32_t>(s.width) + kTileWidth - 1) / kTileWidth),
         tile_count(tiles_across * ((static_cast<uint32_t>(s.height) + kTileHeight - 1) / kTileHeight)),
@@ -459,6 +464,7 @@ struct HeadRenderer::Impl {
                                                            &triangles};
     vk::GraphicsPipelineDesc shadow_desc;
     shadow_desc.storage_buffers = 6;
+    shadow_desc.uniform_buffers = kFrameUniform;
     shadow_desc.depth_bias = true;
     // The map keeps the surfaces facing away from the light: a lit surface then never
     // compares against itself (no acne), everything behind an occluder still sees its far
@@ -479,6 +485,7 @@ struct HeadRenderer::Impl {
     visibility_desc.vertex_shader = "visibility.vert";
     visibility_desc.fragment_shader = "visibility.frag";
     visibility_desc.storage_buffers = 6;
+    visibility_desc.uniform_buffers = kFrameUniform;
     visibility_desc.push_constant_bytes = sizeof(uint32_t);
     visibility_desc.color_formats = {kVisibilityFormat};
     visibility_desc.samples = samples;
@@ -609,6 +616,7 @@ double HeadRenderer::raster_floor_ms() {
     d.vertex_shader = "floor.vert";
     d.fragment_shader = "flat.frag";
     d.storage_buffers = 5;
+    d.uniform_buffers = kFrameUniform;
     d.color_formats = {kFloorFormat};
     d.samples = r.samples;
     r.flat_pipeline = std::make_unique<vk::GraphicsPipeline>(r.ctx, d);

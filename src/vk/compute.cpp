@@ -21,11 +21,13 @@ VkShaderModule create_shader_module(VkDevice device, const std::string& shader) 
 
 ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
                                  uint32_t push_constant_bytes, uint32_t sampler_count,
-                                 std::span<const int32_t> specialization, uint32_t texel_buffer_count)
+                                 std::span<const int32_t> specialization, uint32_t texel_buffer_count,
+                                 uint32_t uniform_buffers)
     : device_(ctx.device()),
       buffer_count_(buffer_count),
       sampler_count_(sampler_count),
       texel_buffer_count_(texel_buffer_count),
+      uniform_buffers_(uniform_buffers),
       push_constant_bytes_(push_constant_bytes) {
   try {
     module_ = create_shader_module(device_, shader);
@@ -63,11 +65,12 @@ ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, 
 
     const VkDescriptorPoolSize pool_sizes[] = {
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kMaxSets * std::max(buffer_count, 1u)},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kMaxSets * std::max(buffer_count, 1u)},
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kMaxSets * std::max(sampler_count, 1u)},
         {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kMaxSets * std::max(texel_buffer_count, 1u)}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = kMaxSets;
-    pool_info.poolSizeCount = 3;
+    pool_info.poolSizeCount = 4;
     pool_info.pPoolSizes = pool_sizes;
     check(vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool_), "vkCreateDescriptorPool");
   } catch (...) {
@@ -79,7 +82,7 @@ ComputePipeline::ComputePipeline(const Context& ctx, const std::string& shader, 
 ComputePipeline::~ComputePipeline() { release(); }
 
 VkDescriptorType ComputePipeline::descriptor_type(uint32_t binding) const {
-  if (binding < buffer_count_) return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  if (binding < buffer_count_) return buffer_descriptor_type(uniform_buffers_, binding);
   if (binding < buffer_count_ + sampler_count_) return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
 }
@@ -163,6 +166,11 @@ void ComputePipeline::dispatch_indirect(VkCommandBuffer cmd, std::span<const Buf
 }  // namespace speechface::vk
 
 namespace speechface::vk {
+VkDescriptorType buffer_descriptor_type(uint32_t uniform_buffers, uint32_t binding) {
+  return binding < 32 && (uniform_buffers >> binding & 1u) ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                           : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+}
+
 void compute_to_compute_barrier(VkCommandBuffer cmd) {
   VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;

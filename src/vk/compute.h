@@ -1,6 +1,7 @@
-// A compute pipeline over N storage buffers (bindings 0..N-1 of set 0), M combined
-// image samplers after them (bindings N..N+M-1), T uniform texel buffers after those
-// (N+M..N+M+T-1) and a push-constant block: the shape of every compute pass the renderer runs.
+// A compute pipeline over N buffers (bindings 0..N-1 of set 0: storage buffers, or uniform
+// buffers where a bit of `uniform_buffers` says so), M combined image samplers after them
+// (bindings N..N+M-1), T uniform texel buffers after those (N+M..N+M+T-1) and a
+// push-constant block: the shape of every compute pass the renderer runs.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -23,9 +24,11 @@ class ComputePipeline {
   // `shader` names an embedded shader (e.g. "scale_buffer.comp"). `specialization[i]` is
   // the value of the shader's `constant_id = i`: settings fixed for the pipeline's life,
   // which the driver folds away (lavapipe runs both sides of every runtime branch).
+  // `uniform_buffers`: bit i makes buffer binding i a uniform buffer (buffer_descriptor_type says why).
   ComputePipeline(const Context& ctx, const std::string& shader, uint32_t buffer_count,
                   uint32_t push_constant_bytes, uint32_t sampler_count = 0,
-                  std::span<const int32_t> specialization = {}, uint32_t texel_buffer_count = 0);
+                  std::span<const int32_t> specialization = {}, uint32_t texel_buffer_count = 0,
+                  uint32_t uniform_buffers = 0);
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
@@ -53,6 +56,7 @@ class ComputePipeline {
   uint32_t buffer_count_ = 0;
   uint32_t sampler_count_ = 0;
   uint32_t texel_buffer_count_ = 0;
+  uint32_t uniform_buffers_ = 0;
   uint32_t push_constant_bytes_ = 0;
   VkShaderModule module_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
@@ -62,6 +66,13 @@ class ComputePipeline {
   // Descriptor sets by the handles they bind (buffers, then image views and samplers, then texel views).
   std::vector<std::pair<std::vector<uint64_t>, VkDescriptorSet>> sets_;
 };
+
+// The descriptor type of buffer binding `binding` under a `uniform_buffers` mask. Data every
+// invocation reads alike (a frame's matrices, lights, materials) belongs in a uniform
+// buffer: lavapipe (Mesa 22) reads a storage buffer one invocation at a time, a branch per
+// lane and component even where the address is the same for all, and a uniform buffer at a
+// constant offset with one load for the whole SIMD vector (a gather where it varies).
+VkDescriptorType buffer_descriptor_type(uint32_t uniform_buffers, uint32_t binding);
 
 // Makes one compute pass's writes visible to the next pass and to the host.
 void compute_to_compute_barrier(VkCommandBuffer cmd);

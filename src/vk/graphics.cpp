@@ -11,7 +11,7 @@ GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDes
     const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t i = 0; i < desc.storage_buffers; ++i)
-      bindings.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
+      bindings.push_back({i, buffer_descriptor_type(desc.uniform_buffers, i), 1, stages, nullptr});
     for (uint32_t i = 0; i < desc.samplers; ++i)
       bindings.push_back({desc.storage_buffers + i, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, stages, nullptr});
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
@@ -96,7 +96,10 @@ GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDes
     vs = fs = VK_NULL_HANDLE;
 
     std::vector<VkDescriptorPoolSize> sizes;
-    if (desc.storage_buffers) sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, desc.storage_buffers});
+    if (desc.storage_buffers) {
+      sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, desc.storage_buffers});
+      sizes.push_back({VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, desc.storage_buffers});
+    }
     if (desc.samplers) sizes.push_back({VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, desc.samplers});
     if (!sizes.empty()) {
       VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -135,7 +138,7 @@ void GraphicsPipeline::bind_resources(const std::vector<const Buffer*>& buffers,
     w.dstSet = set_;
     w.dstBinding = static_cast<uint32_t>(i);
     w.descriptorCount = 1;
-    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.descriptorType = buffer_descriptor_type(desc_.uniform_buffers, static_cast<uint32_t>(i));
     w.pBufferInfo = &buffer_infos[i];
     writes.push_back(w);
   }

@@ -1,6 +1,7 @@
 // A graphics pipeline for dynamic rendering that pulls its vertices from storage
-// buffers (gl_VertexIndex), with one descriptor set: storage buffers at bindings
-// 0..B-1, combined image samplers after them, and a push-constant block.
+// buffers (gl_VertexIndex), with one descriptor set: buffers at bindings 0..B-1 (storage,
+// or uniform where the desc's mask says), combined image samplers after them, and a
+// push-constant block.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -15,7 +16,8 @@ namespace speechface::vk {
 struct GraphicsPipelineDesc {
   std::string vertex_shader;
   std::string fragment_shader;  // empty: depth-only (shadow maps)
-  uint32_t storage_buffers = 0;
+  uint32_t storage_buffers = 0;  // buffer bindings 0..storage_buffers-1
+  uint32_t uniform_buffers = 0;  // bit i: buffer binding i is a uniform buffer (vk::buffer_descriptor_type)
   uint32_t samplers = 0;
   uint32_t push_constant_bytes = 0;
   std::vector<VkFormat> color_formats;
