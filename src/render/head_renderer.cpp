@@ -294,8 +294,9 @@ struct HeadRenderer::Impl {
   vk::Buffer other_sheets;
   // What the shading pass reads per pixel, as texels (vk::TexelView says why; shade.glsl).
   vk::TexelView setup_texels, position_texels, normal_texels, corner_texels, corner_uv_texels;
-  vk::TexelView deformed_texels, stencil_index_texels, stencil_weight_texels;  // stencil.comp's
-  vk::TexelView triangle_object_texels, face_normal_texels, vertex_face_texels;  // triangle_setup's, normals
+  vk::TexelView deformed_texels, stencil_offset_texels, stencil_index_texels, stencil_weight_texels;  // stencil.comp's
+  vk::TexelView triangle_object_texels, face_normal_texels, vertex_face_offset_texels,
+      vertex_face_texels;  // triangle_setup's, normals.comp's
   vk::ComputePipeline morph, jaw, stencil, triangle_setup, normal_pass, list_tiles, fill_background;
   // The shading passes (the first, and the second for the other sheets) for each set of
   // ShadingFeatures a frame has had, by ShadingFeatures::key.
@@ -346,7 +347,7 @@ struct HeadRenderer::Impl {
         jaw_weight(make_buffer(c, head.jaw_weight)),
         deformed(c, sizeof(glm::vec4) * head.base.size(),
                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
-        stencil_offsets(make_buffer(c, head.stencil_offsets)),
+        stencil_offsets(make_buffer(c, head.stencil_offsets, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         stencil_indices(make_buffer(c, head.stencil_indices, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         stencil_weights(make_buffer(c, head.stencil_weights, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         refined(c, sizeof(glm::vec4) * head.refined_count(),
@@ -358,7 +359,7 @@ struct HeadRenderer::Impl {
                               VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         visibility_triangles(make_buffer(c, visibility_indices(head), VK_BUFFER_USAGE_INDEX_BUFFER_BIT)),
         shadow_triangles(shadow_casters(c, head, card)),
-        vertex_face_offsets(make_buffer(c, head.vertex_face_offsets)),
+        vertex_face_offsets(make_buffer(c, head.vertex_face_offsets, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         vertex_faces(make_buffer(c, head.vertex_faces, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT)),
         normals(c, sizeof(glm::vec4) * head.refined_count(),
                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT),
@@ -385,16 +386,18 @@ struct HeadRenderer::Impl {
         corner_texels(c, triangles, VK_FORMAT_R32_UINT),
         corner_uv_texels(c, corner_uvs, VK_FORMAT_R32G32_SFLOAT),
         deformed_texels(c, deformed, VK_FORMAT_R32G32B32A32_SFLOAT),
+        stencil_offset_texels(c, stencil_offsets, VK_FORMAT_R32_UINT),
         stencil_index_texels(c, stencil_indices, VK_FORMAT_R32_UINT),
         stencil_weight_texels(c, stencil_weights, VK_FORMAT_R32_SFLOAT),
         triangle_object_texels(c, triangle_object, VK_FORMAT_R32_UINT),
         face_normal_texels(c, face_normals, VK_FORMAT_R32G32B32A32_SFLOAT),
+        vertex_face_offset_texels(c, vertex_face_offsets, VK_FORMAT_R32_UINT),
         vertex_face_texels(c, vertex_faces, VK_FORMAT_R32_UINT),
         morph(c, "morph.comp", 5, sizeof(uint32_t)),
         jaw(c, "jaw.comp", 3, 2 * sizeof(glm::vec4) + sizeof(uint32_t)),
-        stencil(c, "stencil.comp", 2, sizeof(uint32_t), 0, {}, 3),
+        stencil(c, "stencil.comp", 1, sizeof(uint32_t), 0, {}, 4),
         triangle_setup(c, "triangle_setup.comp", 3, sizeof(TriangleSetupParams), 0, {}, 3),
-        normal_pass(c, "normals.comp", 2, sizeof(uint32_t), 0, {}, 2),
+        normal_pass(c, "normals.comp", 1, sizeof(uint32_t), 0, {}, 3),
         list_tiles(c, "list_tiles.comp", 2, sizeof(uint32_t)),
         fill_background(c, "fill_background.comp", 2, sizeof(FillParams)),
         samples(sample_bits(c, s.samples)),
@@ -540,9 +543,9 @@ struct HeadRenderer::Impl {
     jaw.dispatch(cmd, jaw_io, &jaw_params, groups(nc));
     vk::compute_to_compute_barrier(cmd);
     stamp("jaw");
-    const vk::Buffer* stencil_io[] = {&stencil_offsets, &refined};
-    const VkBufferView stencil_texels[] = {deformed_texels.handle(), stencil_index_texels.handle(),
-                                           stencil_weight_texels.handle()};
+    const vk::Buffer* stencil_io[] = {&refined};
+    const VkBufferView stencil_texels[] = {stencil_offset_texels.handle(), deformed_texels.handle(),
+                                           stencil_index_texels.handle(), stencil_weight_texels.handle()};
     stencil.dispatch(cmd, stencil_io, &nr, groups(nr), 1, {}, stencil_texels);
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT);
@@ -566,8 +569,9 @@ struct HeadRenderer::Impl {
     const VkBufferView setup_in[] = {position_texels.handle(), corner_texels.handle(), triangle_object_texels.handle()};
     triangle_setup.dispatch(cmd, setup_io, &params, groups(nt), 1, {}, setup_in);
     vk::compute_to_compute_barrier(cmd);
-    const vk::Buffer* normal_io[] = {&vertex_face_offsets, &normals};
-    const VkBufferView normal_in[] = {face_normal_texels.handle(), vertex_face_texels.handle()};
+    const vk::Buffer* normal_io[] = {&normals};
+    const VkBufferView normal_in[] = {vertex_face_offset_texels.handle(), face_normal_texels.handle(),
+                                      vertex_face_texels.handle()};
     normal_pass.dispatch(cmd, normal_io, &nr, groups(nr), 1, {}, normal_in);
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
