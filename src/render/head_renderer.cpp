@@ -606,6 +606,14 @@ HeadRenderer::HeadRenderer(const vk::Context& ctx, const head::HeadGeometry& hea
   if (head.triangle_count() >= (size_t{1} << 24))
     throw Error("render: " + std::to_string(head.triangle_count()) +
                 " refined triangles; at most 16777215 (lower the subdivision level)");
+  // The visibility pass's indices run to the refined count + the triangle count
+  // (visibility_indices); Vulkan guarantees indices up to 2^24 - 1 only.
+  const uint64_t indices = uint64_t{head.refined_count()} + head.triangle_count();
+  if (indices > uint64_t{ctx.limits().maxDrawIndexedIndexValue} + 1)
+    throw Error("render: " + std::to_string(head.refined_count()) + " refined vertices and " +
+                std::to_string(head.triangle_count()) + " triangles need vertex indices up to " +
+                std::to_string(indices - 1) + "; " + ctx.info().name + " draws up to " +
+                std::to_string(ctx.limits().maxDrawIndexedIndexValue) + " (lower the subdivision level)");
   impl_ = std::make_unique<Impl>(ctx, head, settings, aovs);
 }
 
