@@ -1,5 +1,6 @@
 #include "render/exr.h"
 
+#include <Imath/half.h>
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
@@ -7,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 #include <cstdlib>
 #include <ctime>
@@ -29,6 +31,48 @@ std::string reproducible_date_time() {
   char text[32];
   std::strftime(text, sizeof text, "%Y:%m:%d %H:%M:%S", &utc);
   return text;
+}
+
+// One part's channels [first, first + count) of `image` as the file stores them, packed
+// pixel by pixel (OpenImageIO's native layout for per-channel types): half, or float where
+// `as_float` says. Converted here rather than by OpenImageIO, whose conversion of mixed
+// channel types runs channel by channel through its generic path: with the checks below it
+// was a fifth of a render job's CPU time (docs/benchmarks.md). Half floats end at 65504: a
+// larger value would be stored as infinity, so it is clamped (counted in `clamped`); a
+// non-finite one means the scene's numbers overflowed, and is refused. Float channels (depth,
+// ids) are stored as they are.
+std::vector<unsigned char> native_part(const std::filesystem::path& path, const Image& image, size_t first,
+                                       size_t count, const std::vector<char>& as_float, size_t& clamped) {
+  const size_t nc = image.channels.size(), pixel_count = static_cast<size_t>(image.width) * image.height;
+  std::vector<size_t> offset(count);
+  size_t pixel_bytes = 0;
+  for (size_t c = 0; c < count; ++c) {
+    offset[c] = pixel_bytes;
+    pixel_bytes += as_float[first + c] ? sizeof(float) : sizeof(Imath::half);
+  }
+  std::vector<unsigned char> bytes(pixel_count * pixel_bytes);
+  unsigned char* out = bytes.data();
+  for (size_t i = 0; i < pixel_count; ++i, out += pixel_bytes) {
+    const float* in = image.pixels.data() + i * nc + first;
+    for (size_t c = 0; c < count; ++c) {
+      float v = in[c];
+      if (as_float[first + c]) {
+        std::memcpy(out + offset[c], &v, sizeof v);
+        continue;
+      }
+      if (!std::isfinite(v))
+        throw Error(FileLoc{path.string()}, "channel " + image.channels[first + c] +
+                                                " holds a non-finite value at pixel " + std::to_string(i) +
+                                                ": nothing written (docs/reliability.md)");
+      if (std::abs(v) > kMaxHalf) {
+        v = std::copysign(kMaxHalf, v);
+        ++clamped;
+      }
+      const Imath::half h(v);
+      std::memcpy(out + offset[c], &h, sizeof h);
+    }
+  }
+  return bytes;
 }
 }  // namespace
 
@@ -84,38 +128,22 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   }
   if (next != static_cast<int>(nc)) throw Error("internal: EXR parts leave channels out of " + path.string());
 
-  // Half floats end at 65504: a larger value would be stored as infinity, and a non-finite
-  // one means the scene's numbers overflowed. The first is clamped with a warning (once per
-  // process), the second refused; the float channels (depth, ids) are written as they are.
-  std::optional<Image> clamped;
-  const Image* source = &image;
-  {
-    std::vector<bool> half(nc, true);
-    for (size_t c = 0; c < nc; ++c)
-      half[c] = std::find(options.float_channels.begin(), options.float_channels.end(), image.channels[c]) ==
-                options.float_channels.end();
-    size_t over = 0;
-    for (size_t i = 0; i < image.pixels.size(); ++i) {
-      const float v = image.pixels[i];
-      if (!half[i % nc]) continue;
-      if (!std::isfinite(v))
-        throw Error(FileLoc{path.string()}, "channel " + image.channels[i % nc] + " holds a non-finite value at pixel " +
-                                                std::to_string(i / nc) + ": nothing written (docs/reliability.md)");
-      if (std::abs(v) > kMaxHalf) {
-        if (!clamped) clamped = image;
-        clamped->pixels[i] = std::copysign(kMaxHalf, v);
-        ++over;
-      }
-    }
-    if (clamped) {
-      source = &*clamped;
-      static std::atomic<bool> warned{false};
-      if (!warned.exchange(true))
-        std::fprintf(stderr, "render: warning: %s: %zu value(s) above half-float's 65504 clamped to it (lights or "
-                             "background too bright; said once per render)\n", path.c_str(), over);
-    }
+  // Every part converted before anything is encoded: a refused value leaves nothing written.
+  std::vector<char> as_float(nc, 0);
+  for (size_t c = 0; c < nc; ++c)
+    as_float[c] = std::find(options.float_channels.begin(), options.float_channels.end(), image.channels[c]) !=
+                  options.float_channels.end();
+  std::vector<std::vector<unsigned char>> native;
+  size_t clamped = 0;
+  for (size_t p = 0; p < specs.size(); ++p)
+    native.push_back(native_part(path, image, static_cast<size_t>(first_channel[p]),
+                                 static_cast<size_t>(specs[p].nchannels), as_float, clamped));
+  if (clamped > 0) {
+    static std::atomic<bool> warned{false};
+    if (!warned.exchange(true))
+      std::fprintf(stderr, "render: warning: %s: %zu value(s) above half-float's 65504 clamped to it (lights or "
+                           "background too bright; said once per render)\n", path.c_str(), clamped);
   }
-  const Image& pixels_in = *source;
 
   // One part: encode in memory, then write the bytes ourselves: OpenEXR's stream writer
   // can leave a short file without an error when the disk fills, and an error from
@@ -124,6 +152,7 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   // read back whole before the rename. Either way the final name appears only complete.
   const bool multipart = specs.size() > 1;
   std::vector<unsigned char> bytes;
+  bytes.reserve(native.front().size());  // compressed, it is smaller: no copies as it grows
   OIIO::Filesystem::IOVecOutput memory(bytes);
   std::optional<AtomicFile> part_file;
   if (multipart) {
@@ -140,20 +169,10 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
     throw Error("OpenImageIO's OpenEXR writer cannot write multi-part files");
   if (!out->open(target, static_cast<int>(specs.size()), specs.data()))
     throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
-  std::vector<float> part_pixels;
-  const size_t pixel_count = static_cast<size_t>(image.width) * image.height;
   for (size_t p = 0; p < specs.size(); ++p) {
     if (p > 0 && !out->open(target, specs[p], OIIO::ImageOutput::AppendSubimage))
       throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
-    const float* data = pixels_in.pixels.data();
-    if (multipart) {  // this part's channels, contiguous
-      const size_t pn = static_cast<size_t>(specs[p].nchannels), first = static_cast<size_t>(first_channel[p]);
-      part_pixels.resize(pixel_count * pn);
-      for (size_t i = 0; i < pixel_count; ++i)
-        for (size_t c = 0; c < pn; ++c) part_pixels[i * pn + c] = pixels_in.pixels[i * nc + first + c];
-      data = part_pixels.data();
-    }
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, data))
+    if (!out->write_image(OIIO::TypeDesc::UNKNOWN, native[p].data()))  // UNKNOWN: the file's own types
       throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
   }
   if (!out->close()) throw Error(FileLoc{path.string()}, "cannot encode: " + out->geterror());
@@ -163,6 +182,8 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
     return;
   }
   // A short file fails here, before it can take the final name.
+  const size_t pixel_count = static_cast<size_t>(image.width) * image.height;
+  std::vector<float> part_pixels;
   auto in = OIIO::ImageInput::open(part_file->temp_path().string());
   for (size_t p = 0; in && p < specs.size(); ++p) {
     part_pixels.resize(pixel_count * static_cast<size_t>(specs[p].nchannels));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <thread>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -59,6 +60,51 @@ TEST(Exr, WritingTwiceGivesTheSameBytes) {
     return s.str();
   };
   EXPECT_EQ(bytes(dir.path() / "a.exr"), bytes(dir.path() / "b.exr"));
+}
+
+// Half floats end at 65504: a brighter half value is clamped to it (not stored as infinity),
+// and a float channel keeps what it holds.
+TEST(Exr, HalfChannelsClampAt65504AndFloatChannelsKeepTheirValues) {
+  testing::TempDir dir;
+  Image img = gradient(8, 4);
+  img.pixels[0] = 1e6f;        // pixel 0's R
+  img.pixels[1] = -70000.0f;   // its G
+  img.pixels[4] = 1e6f;        // its Z
+  img.pixels[5 + 2] = 65504.0f;  // pixel 1's B, at the limit
+  const fs::path path = dir.path() / "bright.exr";
+  write_exr(path, img);
+  const Image back = read_image(path);
+  EXPECT_EQ(back.pixels[0], 65504.0f);
+  EXPECT_EQ(back.pixels[1], -65504.0f);
+  EXPECT_EQ(back.pixels[4], 1e6f);
+  EXPECT_EQ(back.pixels[5 + 2], 65504.0f);
+  EXPECT_NEAR(back.pixels[5], img.pixels[5], 1e-3f);  // the rest as they were
+}
+
+// A non-finite value in a half channel means the scene's numbers overflowed: refused, naming
+// the channel and the pixel, and nothing is written, in a later part of a multi-part file too.
+TEST(Exr, ANonFiniteHalfValueIsRefusedAndNothingIsWritten) {
+  testing::TempDir dir;
+  Image img = gradient(8, 4);
+  img.pixels[5 * 5 + 3] = std::numeric_limits<float>::infinity();  // pixel 5's A
+  const fs::path path = dir.path() / "overflow.exr";
+  try {
+    write_exr(path, img);
+    FAIL() << "an infinite alpha was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("channel A"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pixel 5"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(path));
+
+  Image late = gradient(8, 4);
+  late.pixels[3 * 5 + 4] = std::nanf("");  // pixel 3's Z, stored as half here, in the second part
+  ExrOptions parts;
+  parts.float_channels = {};
+  parts.parts = {{"beauty", {"R", "G", "B", "A"}}, {"depth", {"Z"}}};
+  const fs::path multipart = dir.path() / "parts.exr";
+  EXPECT_THROW(write_exr(multipart, late, parts), Error);
+  EXPECT_TRUE(fs::is_empty(dir.path())) << "a part or a temporary file was left";
 }
 
 TEST(Exr, AnUncreatableFolderIsAnError) {
