@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Imath/half.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
@@ -17,10 +16,6 @@ namespace speechface::render {
 namespace {
 constexpr double kMargin = 0.06;          // of the head box's larger side, on every side
 constexpr long kMaxSheetHeight = 32768;  // a side; PNG readers and viewers give up beyond
-
-// The frames' colour is stored as half floats: rounding to them first makes a rendered frame
-// and the same frame read back by a resumed job give the same 8-bit value.
-unsigned char stored_srgb8(float linear) { return srgb8(static_cast<float>(Imath::half(linear))); }
 }  // namespace
 
 ContactSheet::ContactSheet(std::filesystem::path path, int width, int height, const ContactSheetOptions& options,

@@ -1,7 +1,11 @@
 #include "render/preview_writer.h"
 
+#include <Imath/half.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "core/error.h"
@@ -12,6 +16,20 @@ unsigned char srgb8(float linear) {
   const float c = std::clamp(linear, 0.0f, 1.0f);
   const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
   return static_cast<unsigned char>(std::lround(s * 255.0f));
+}
+
+unsigned char stored_srgb8(float linear) {
+  static const std::array<unsigned char, 65536> of_half = [] {
+    std::array<unsigned char, 65536> t{};
+    for (uint32_t bits = 0; bits < t.size(); ++bits) {
+      Imath::half h;
+      h.setBits(static_cast<uint16_t>(bits));
+      const float v = static_cast<float>(h);
+      t[bits] = std::isnan(v) ? 0 : srgb8(v);
+    }
+    return t;
+  }();
+  return of_half[Imath::half(linear).bits()];
 }
 
 std::string beauty_channel(const std::string& red, char letter) { return red.substr(0, red.size() - 1) + letter; }
@@ -40,9 +58,9 @@ void PreviewWriter::add(const Image& frame) {
                 std::to_string(height_));
   const size_t n = static_cast<size_t>(width_) * height_, nc = frame.channels.size();
   for (size_t i = 0; i < n; ++i) {
-    rgb_[3 * i] = srgb8(frame.pixels[i * nc + static_cast<size_t>(r)]);
-    rgb_[3 * i + 1] = srgb8(frame.pixels[i * nc + static_cast<size_t>(g)]);
-    rgb_[3 * i + 2] = srgb8(frame.pixels[i * nc + static_cast<size_t>(b)]);
+    rgb_[3 * i] = stored_srgb8(frame.pixels[i * nc + static_cast<size_t>(r)]);
+    rgb_[3 * i + 1] = stored_srgb8(frame.pixels[i * nc + static_cast<size_t>(g)]);
+    rgb_[3 * i + 2] = stored_srgb8(frame.pixels[i * nc + static_cast<size_t>(b)]);
   }
   try {
     ffmpeg_->write(rgb_.data(), rgb_.size());

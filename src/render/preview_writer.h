@@ -37,6 +37,11 @@ class PreviewWriter {
 
 // Linear [0, 1] -> 8-bit sRGB (IEC 61966-2-1), clamped.
 unsigned char srgb8(float linear);
+// srgb8 of what a half channel of the frame's EXR stores of `linear`: the preview and the
+// contact sheet show the frames as written, so a rendered frame and the same frame read back
+// by a resumed job give the same 8-bit value. From a table over the 65536 halves (a pow per
+// value of every pixel was 6 % of a render job's CPU). NaN gives 0.
+unsigned char stored_srgb8(float linear);
 
 // The beauty's channel named as `red` is with `letter` (G, B, A) for its last letter:
 // "R" -> "G", "ViewLayer.Combined.R" -> "ViewLayer.Combined.G".
