@@ -33,22 +33,25 @@ std::string reproducible_date_time() {
   return text;
 }
 
-// One part's channels [first, first + count) of `image` as the file stores them, packed
-// pixel by pixel (OpenImageIO's native layout for per-channel types): half, or float where
-// `as_float` says. Converted here rather than by OpenImageIO, whose conversion of mixed
+// One part's channels (`spec`'s, from `first` on in `image`) as the file stores them, packed
+// pixel by pixel in the spec's per-channel types (OpenImageIO's native layout): half, or
+// float. Converted here rather than by OpenImageIO, whose conversion of mixed
 // channel types runs channel by channel through its generic path: with the checks below it
 // was a fifth of a render job's CPU time (docs/benchmarks.md). Half floats end at 65504: a
 // larger value would be stored as infinity, so it is clamped (counted in `clamped`); a
 // non-finite one means the scene's numbers overflowed, and is refused. Float channels (depth,
 // ids) are stored as they are.
 std::vector<unsigned char> native_part(const std::filesystem::path& path, const Image& image, size_t first,
-                                       size_t count, const std::vector<char>& as_float, size_t& clamped) {
+                                       const OIIO::ImageSpec& spec, size_t& clamped) {
   const size_t nc = image.channels.size(), pixel_count = static_cast<size_t>(image.width) * image.height;
+  const size_t count = static_cast<size_t>(spec.nchannels);
+  std::vector<char> as_float(count);
   std::vector<size_t> offset(count);
   size_t pixel_bytes = 0;
   for (size_t c = 0; c < count; ++c) {
+    as_float[c] = spec.channelformat(static_cast<int>(c)) == OIIO::TypeDesc::FLOAT;
     offset[c] = pixel_bytes;
-    pixel_bytes += as_float[first + c] ? sizeof(float) : sizeof(Imath::half);
+    pixel_bytes += as_float[c] ? sizeof(float) : sizeof(Imath::half);
   }
   std::vector<unsigned char> bytes(pixel_count * pixel_bytes);
   unsigned char* out = bytes.data();
@@ -56,7 +59,7 @@ std::vector<unsigned char> native_part(const std::filesystem::path& path, const 
     const float* in = image.pixels.data() + i * nc + first;
     for (size_t c = 0; c < count; ++c) {
       float v = in[c];
-      if (as_float[first + c]) {
+      if (as_float[c]) {
         std::memcpy(out + offset[c], &v, sizeof v);
         continue;
       }
@@ -129,15 +132,10 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   if (next != static_cast<int>(nc)) throw Error("internal: EXR parts leave channels out of " + path.string());
 
   // Every part converted before anything is encoded: a refused value leaves nothing written.
-  std::vector<char> as_float(nc, 0);
-  for (size_t c = 0; c < nc; ++c)
-    as_float[c] = std::find(options.float_channels.begin(), options.float_channels.end(), image.channels[c]) !=
-                  options.float_channels.end();
   std::vector<std::vector<unsigned char>> native;
   size_t clamped = 0;
   for (size_t p = 0; p < specs.size(); ++p)
-    native.push_back(native_part(path, image, static_cast<size_t>(first_channel[p]),
-                                 static_cast<size_t>(specs[p].nchannels), as_float, clamped));
+    native.push_back(native_part(path, image, static_cast<size_t>(first_channel[p]), specs[p], clamped));
   if (clamped > 0) {
     static std::atomic<bool> warned{false};
     if (!warned.exchange(true))
@@ -152,7 +150,7 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrO
   // read back whole before the rename. Either way the final name appears only complete.
   const bool multipart = specs.size() > 1;
   std::vector<unsigned char> bytes;
-  bytes.reserve(native.front().size());  // compressed, it is smaller: no copies as it grows
+  if (!multipart) bytes.reserve(native.front().size());  // compressed, it is smaller: no copies as it grows
   OIIO::Filesystem::IOVecOutput memory(bytes);
   std::optional<AtomicFile> part_file;
   if (multipart) {
